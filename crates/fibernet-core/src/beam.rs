@@ -1,0 +1,203 @@
+//! Two-node corotational beam in the plane: the pure element kernel.
+//!
+//! Degrees of freedom per node: `(ux, uy, theta)`; element vector
+//! `d = (u1, v1, theta1, u2, v2, theta2)`.
+//!
+//! Kinematics (Crisfield, *Non-linear Finite Element Analysis of Solids and
+//! Structures*, vol. 1, ch. 7): reference chord `X2 - X1` of length `l0` and
+//! direction `e0`; current chord `x2 - x1` of length `l` and direction
+//! `e = (c, s)`. The rigid rotation of the chord is `alpha = angle(e0 -> e)`,
+//! exact for any rotation in `(-pi, pi]`. Local deformations:
+//!
+//! ```text
+//! u_l = l - l0,   tb1 = wrap(theta1 - alpha),   tb2 = wrap(theta2 - alpha)
+//! ```
+//!
+//! Local element (linear, small local deformation): axial force
+//! `N = EA u_l / l0`; end moments from the exact two-node Timoshenko beam with
+//! `phi = 12 EI / (k_s G A l0^2)` (Przemieniecki 1968):
+//!
+//! ```text
+//! M1 = EI / (l0 (1 + phi)) [(4 + phi) tb1 + (2 - phi) tb2]
+//! M2 = EI / (l0 (1 + phi)) [(2 - phi) tb1 + (4 + phi) tb2]
+//! ```
+//!
+//! (`phi = 0` is Euler-Bernoulli.) Energy split: stretching `N^2 l0 / (2 EA)`;
+//! the moment varies linearly along the element, `m(0) = -M1`, `m(l0) = M2`,
+//! and the shear force is constant `V = (M1 + M2) / l0`, so bending
+//! `l0 (M1^2 - M1 M2 + M2^2) / (6 EI)` and shear `V^2 l0 / (2 k_s G A)`; they
+//! add up to `(M1 tb1 + M2 tb2) / 2` (tested).
+//!
+//! Global internal force `f = B^T q` with `q = (N, M1, M2)` and
+//! `B = d(u_l, tb1, tb2)/dd`; with `r = (-c, -s, 0, c, s, 0)` and
+//! `z = (s, -c, 0, -s, c, 0)`: `du_l/dd = r`, `dalpha/dd = z / l`. The
+//! consistent tangent is symmetric:
+//!
+//! ```text
+//! K = B^T D B + (N / l) z z^T + ((M1 + M2) / l^2) (r z^T + z r^T)
+//! ```
+
+use nalgebra::{SMatrix, SVector};
+
+use crate::params::material::Section;
+
+/// 6-vector of element DOFs or forces.
+pub type Vec6 = SVector<f64, 6>;
+/// 6x6 element matrix.
+pub type Mat6 = SMatrix<f64, 6, 6>;
+
+/// Energy of one element, split by mode, pN um.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct EnergySplit {
+    /// Axial stretching energy `N^2 l0 / (2 EA)`.
+    pub stretch: f64,
+    /// Bending energy `int m^2 / (2 EI) ds`.
+    pub bend: f64,
+    /// Transverse shear energy `int V^2 / (2 k_s G A) ds` (zero for Euler-Bernoulli).
+    pub shear: f64,
+}
+
+impl EnergySplit {
+    /// Sum of the three parts.
+    pub fn total(&self) -> f64 {
+        self.stretch + self.bend + self.shear
+    }
+}
+
+/// Wrap an angle to `(-pi, pi]`.
+fn wrap_angle(a: f64) -> f64 {
+    use std::f64::consts::PI;
+    let mut a = a % (2.0 * PI);
+    if a > PI {
+        a -= 2.0 * PI;
+    } else if a <= -PI {
+        a += 2.0 * PI;
+    }
+    a
+}
+
+/// Corotational state of one element: chord direction, length and local
+/// deformations, with the local forces they give.
+#[derive(Debug, Clone, Copy)]
+pub struct Corotated {
+    /// Reference length `l0`, um.
+    pub l0: f64,
+    /// Current chord length `l`, um.
+    pub l: f64,
+    /// Current chord direction cosine.
+    pub c: f64,
+    /// Current chord direction sine.
+    pub s: f64,
+    /// Local deformations `(u_l, tb1, tb2)`.
+    pub local: [f64; 3],
+    /// Local forces `(N, M1, M2)`, pN and pN um.
+    pub forces: [f64; 3],
+    /// Local tangent `D` of `(u_l, tb1, tb2)`: `[EA/l0, k11, k12, k22]`.
+    pub stiff: [f64; 4],
+}
+
+/// The corotational state of an element with reference end points `x1`, `x2`
+/// (um) and element displacements `d`.
+#[inline]
+pub fn corotate(section: &Section, x1: [f64; 2], x2: [f64; 2], d: &[f64; 6]) -> Corotated {
+    let dx0 = x2[0] - x1[0];
+    let dy0 = x2[1] - x1[1];
+    let l0 = (dx0 * dx0 + dy0 * dy0).sqrt();
+    let dx = dx0 + d[3] - d[0];
+    let dy = dy0 + d[4] - d[1];
+    let l = (dx * dx + dy * dy).sqrt();
+    let (c, s) = (dx / l, dy / l);
+    let (c0, s0) = (dx0 / l0, dy0 / l0);
+    // Rigid rotation of the chord, exact in (-pi, pi].
+    let alpha = (c0 * s - s0 * c).atan2(c0 * c + s0 * s);
+    let ul = l - l0;
+    let tb1 = wrap_angle(d[2] - alpha);
+    let tb2 = wrap_angle(d[5] - alpha);
+    let phi = section.shear_length_sq() / (l0 * l0);
+    let kb = section.ei / (l0 * (1.0 + phi));
+    let k11 = kb * (4.0 + phi);
+    let k12 = kb * (2.0 - phi);
+    let ka = section.ea / l0;
+    let n = ka * ul;
+    let m1 = k11 * tb1 + k12 * tb2;
+    let m2 = k12 * tb1 + k11 * tb2;
+    Corotated {
+        l0,
+        l,
+        c,
+        s,
+        local: [ul, tb1, tb2],
+        forces: [n, m1, m2],
+        stiff: [ka, k11, k12, k11],
+    }
+}
+
+impl Corotated {
+    /// The energy of the element split into stretching, bending and shear.
+    #[inline]
+    pub fn energy(&self, section: &Section) -> EnergySplit {
+        let [n, m1, m2] = self.forces;
+        let stretch = 0.5 * n * self.local[0];
+        let bend = self.l0 * (m1 * m1 - m1 * m2 + m2 * m2) / (6.0 * section.ei);
+        let shear = if section.ksga.is_finite() {
+            let v = (m1 + m2) / self.l0;
+            0.5 * v * v * self.l0 / section.ksga
+        } else {
+            0.0
+        };
+        EnergySplit {
+            stretch,
+            bend,
+            shear,
+        }
+    }
+
+    /// Total element energy `N u_l / 2 + (M1 tb1 + M2 tb2) / 2`, pN um.
+    #[inline]
+    pub fn energy_total(&self) -> f64 {
+        let [n, m1, m2] = self.forces;
+        let [ul, t1, t2] = self.local;
+        0.5 * (n * ul + m1 * t1 + m2 * t2)
+    }
+
+    #[inline]
+    fn rz(&self) -> (Vec6, Vec6) {
+        let (c, s) = (self.c, self.s);
+        (
+            Vec6::new(-c, -s, 0.0, c, s, 0.0),
+            Vec6::new(s, -c, 0.0, -s, c, 0.0),
+        )
+    }
+
+    /// Global internal force vector `f = B^T q` (pN, pN um).
+    #[inline]
+    pub fn force(&self) -> Vec6 {
+        let (r, z) = self.rz();
+        let [n, m1, m2] = self.forces;
+        let mut f = r * n - z * ((m1 + m2) / self.l);
+        f[2] += m1;
+        f[5] += m2;
+        f
+    }
+
+    /// Consistent (symmetric) tangent `df/dd`.
+    #[inline]
+    pub fn tangent(&self) -> Mat6 {
+        let (r, z) = self.rz();
+        let [n, m1, m2] = self.forces;
+        let [ka, k11, k12, k22] = self.stiff;
+        // Rows of B: du_l/dd = r, dtb_i/dd = e_i - z / l.
+        let zl = z / self.l;
+        let mut b1 = -zl;
+        b1[2] += 1.0;
+        let mut b2 = -zl;
+        b2[5] += 1.0;
+        let mut k = r * r.transpose() * ka;
+        k += (b1 * b1.transpose()) * k11;
+        k += (b1 * b2.transpose() + b2 * b1.transpose()) * k12;
+        k += (b2 * b2.transpose()) * k22;
+        k += (z * z.transpose()) * (n / self.l);
+        k += (r * z.transpose() + z * r.transpose()) * ((m1 + m2) / (self.l * self.l));
+        k
+    }
+}

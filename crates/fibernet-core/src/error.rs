@@ -1,0 +1,36 @@
+//! The error type of `fibernet-core`.
+
+use thiserror::Error;
+
+/// Everything that can go wrong in the core: bad input (named by field and
+/// rule), structural problems, and solver failures with their history.
+#[derive(Debug, Error)]
+pub enum CoreError {
+    /// An input field breaks a rule; `field` is a path such as `material.radius_um`.
+    #[error("{field}: {rule}")]
+    Invalid {
+        /// Path of the offending field.
+        field: String,
+        /// The rule it breaks, with the value found.
+        rule: String,
+    },
+    /// The structure has an unrestrained rigid-body mode (or a free unattached node).
+    #[error("floppy structure: {0}")]
+    Floppy(String),
+    /// The linear solver met a singular matrix.
+    #[error("singular tangent: {0}")]
+    Singular(String),
+    /// The load-stepping solver gave up; the converged steps are kept by the caller.
+    #[error("{0}")]
+    Solver(Box<crate::solve::SolveFailure>),
+}
+
+impl CoreError {
+    /// Shorthand for [`CoreError::Invalid`].
+    pub fn invalid(field: impl Into<String>, rule: impl Into<String>) -> Self {
+        CoreError::Invalid {
+            field: field.into(),
+            rule: rule.into(),
+        }
+    }
+}

@@ -1,0 +1,243 @@
+//! The energy-model interface the minimisers work on, and its frame implementation.
+//!
+//! A model has free unknowns `u` and, at load factor `lambda`, a total energy
+//! `U(u) = sum_e U_e(d(u, lambda)) - lambda f_ext . u`, its gradient (the
+//! residual `R = f_int - lambda f_ext` on the free DOFs) and its Hessian (the
+//! tangent, symmetric, upper triangle in a fixed [`Pattern`]).
+
+use crate::assembly::{DofMap, Pattern, NONE};
+use crate::beam::{corotate, EnergySplit};
+use crate::error::CoreError;
+use crate::frame::Frame;
+use crate::loads::Loads;
+
+/// What an evaluation returns besides the gradient.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Eval {
+    /// Total energy `U`, pN um.
+    pub energy: f64,
+    /// Force scale for relative residuals: the norm of the internal force over
+    /// all DOFs (reactions included) plus the norm of the applied loads, pN.
+    pub force_scale: f64,
+}
+
+/// An energy to be minimised over free unknowns at a load factor.
+pub trait EnergyModel {
+    /// Number of free unknowns.
+    fn n_free(&self) -> usize;
+    /// Set the load factor `lambda` (prescribed values and loads scale with it).
+    fn set_load_factor(&mut self, lambda: f64);
+    /// The current load factor.
+    fn load_factor(&self) -> f64;
+    /// Energy only.
+    fn energy(&mut self, u: &[f64]) -> f64;
+    /// Energy and gradient `g = dU/du`.
+    fn gradient(&mut self, u: &[f64], g: &mut [f64]) -> Eval;
+    /// Energy, gradient, and the Hessian's upper-triangle values in [`EnergyModel::pattern`].
+    fn hessian(&mut self, u: &[f64], g: &mut [f64], h: &mut [f64]) -> Eval;
+    /// The fixed sparsity pattern of the Hessian.
+    fn pattern(&self) -> &Pattern;
+    /// A force below which a residual counts as zero whatever the scale, pN.
+    fn force_floor(&self) -> f64;
+    /// A length scale of the unknowns (for step sizes of escape directions), um.
+    fn length_scale(&self) -> f64;
+}
+
+/// A frame with its boundary conditions, as an [`EnergyModel`].
+#[derive(Debug, Clone)]
+pub struct FrameModel {
+    /// The structure.
+    pub frame: Frame,
+    /// Boundary conditions and loads at full load.
+    pub loads: Loads,
+    /// DOF numbering.
+    pub dofs: DofMap,
+    pattern: Pattern,
+    lambda: f64,
+    full: Vec<f64>,
+    fint: Vec<f64>,
+    fext: Vec<f64>,
+    force_floor: f64,
+    length_scale: f64,
+}
+
+/// Per-element results of a state.
+#[derive(Debug, Clone, Default)]
+pub struct StateFields {
+    /// Full displacement `(ux, uy, theta)` per node.
+    pub displacement: Vec<[f64; 3]>,
+    /// Energy split per element.
+    pub energy: Vec<EnergySplit>,
+    /// Reaction `(fx, fy, moment)` per node at prescribed DOFs, zero elsewhere.
+    pub reaction: Vec<[f64; 3]>,
+    /// Axial (chord) strain `(l - l0) / l0` per element.
+    pub axial_strain: Vec<f64>,
+}
+
+impl FrameModel {
+    /// Build the model; validates the frame and loads and checks that no
+    /// rigid-body mode is left free.
+    pub fn new(frame: Frame, loads: Loads) -> Result<Self, CoreError> {
+        frame.validate()?;
+        loads.validate(frame.n_nodes())?;
+        crate::solve::floppy::check_restrained(&frame, &loads)?;
+        let dofs = DofMap::new(frame.n_nodes(), &loads);
+        let pattern = Pattern::new(&frame, &dofs);
+        let n_dof = dofs.n_dof();
+        let mut fext = vec![0.0; n_dof];
+        for (&dof, &v) in &loads.forces {
+            fext[dof as usize] = v;
+        }
+        let max_ea = frame.sections.iter().map(|s| s.ea).fold(0.0, f64::max);
+        let mean_len = (0..frame.n_elements())
+            .map(|e| frame.element_length(e))
+            .sum::<f64>()
+            / frame.n_elements() as f64;
+        Ok(FrameModel {
+            frame,
+            loads,
+            dofs,
+            pattern,
+            lambda: 0.0,
+            full: vec![0.0; n_dof],
+            fint: vec![0.0; n_dof],
+            fext,
+            force_floor: 1e-13 * max_ea,
+            length_scale: mean_len,
+        })
+    }
+
+    /// Evaluate element by element. `g`: gradient on free DOFs; `h`: Hessian values.
+    fn evaluate(&mut self, u: &[f64], g: Option<&mut [f64]>, h: Option<&mut [f64]>) -> Eval {
+        self.dofs.expand(u, self.lambda, &mut self.full);
+        let want_force = g.is_some();
+        if want_force {
+            self.fint.iter_mut().for_each(|v| *v = 0.0);
+        }
+        let mut h = h;
+        if let Some(h) = h.as_deref_mut() {
+            h.iter_mut().for_each(|v| *v = 0.0);
+        }
+        let mut energy = 0.0;
+        for e in 0..self.frame.n_elements() {
+            let [i, j] = self.frame.elements[e];
+            let (i, j) = (i as usize, j as usize);
+            let d = [
+                self.full[3 * i],
+                self.full[3 * i + 1],
+                self.full[3 * i + 2],
+                self.full[3 * j],
+                self.full[3 * j + 1],
+                self.full[3 * j + 2],
+            ];
+            let sec = self.frame.section(e);
+            let st = corotate(sec, self.frame.nodes[i], self.frame.nodes[j], &d);
+            energy += st.energy_total();
+            if want_force {
+                let f = st.force();
+                for k in 0..3 {
+                    self.fint[3 * i + k] += f[k];
+                    self.fint[3 * j + k] += f[3 + k];
+                }
+            }
+            if let Some(h) = h.as_deref_mut() {
+                let k = st.tangent();
+                let pos = &self.pattern.element_pos[e];
+                for a in 0..6 {
+                    for b in 0..6 {
+                        let p = pos[6 * a + b];
+                        if p != NONE {
+                            h[p as usize] += k[(a, b)];
+                        }
+                    }
+                }
+            }
+        }
+        let mut work = 0.0;
+        for (&dof, &f) in &self.loads.forces {
+            work += self.lambda * f * self.full[dof as usize];
+        }
+        let mut scale = 0.0;
+        if let Some(g) = g {
+            for (k, &dof) in self.dofs.free_dofs.iter().enumerate() {
+                g[k] = self.fint[dof as usize] - self.lambda * self.fext[dof as usize];
+            }
+            let fi: f64 = self.fint.iter().map(|v| v * v).sum::<f64>().sqrt();
+            let fe: f64 = self.fext.iter().map(|v| v * v).sum::<f64>().sqrt();
+            scale = fi + self.lambda.abs() * fe;
+        }
+        Eval {
+            energy: energy - work,
+            force_scale: scale,
+        }
+    }
+
+    /// Displacements, element energies, reactions and strains of the state `u`
+    /// at the current load factor.
+    pub fn fields(&mut self, u: &[f64]) -> StateFields {
+        let mut g = vec![0.0; self.n_free()];
+        self.evaluate(u, Some(&mut g), None);
+        let n = self.frame.n_nodes();
+        let displacement = (0..n)
+            .map(|i| [self.full[3 * i], self.full[3 * i + 1], self.full[3 * i + 2]])
+            .collect();
+        let mut reaction = vec![[0.0; 3]; n];
+        for &(dof, _) in &self.dofs.prescribed {
+            reaction[dof as usize / 3][dof as usize % 3] = self.fint[dof as usize];
+        }
+        let mut energy = Vec::with_capacity(self.frame.n_elements());
+        let mut axial_strain = Vec::with_capacity(self.frame.n_elements());
+        for e in 0..self.frame.n_elements() {
+            let [i, j] = self.frame.elements[e];
+            let (i, j) = (i as usize, j as usize);
+            let d = [
+                self.full[3 * i],
+                self.full[3 * i + 1],
+                self.full[3 * i + 2],
+                self.full[3 * j],
+                self.full[3 * j + 1],
+                self.full[3 * j + 2],
+            ];
+            let sec = self.frame.section(e);
+            let st = corotate(sec, self.frame.nodes[i], self.frame.nodes[j], &d);
+            energy.push(st.energy(sec));
+            axial_strain.push(st.local[0] / st.l0);
+        }
+        StateFields {
+            displacement,
+            energy,
+            reaction,
+            axial_strain,
+        }
+    }
+}
+
+impl EnergyModel for FrameModel {
+    fn n_free(&self) -> usize {
+        self.dofs.n_free()
+    }
+    fn set_load_factor(&mut self, lambda: f64) {
+        self.lambda = lambda;
+    }
+    fn load_factor(&self) -> f64 {
+        self.lambda
+    }
+    fn energy(&mut self, u: &[f64]) -> f64 {
+        self.evaluate(u, None, None).energy
+    }
+    fn gradient(&mut self, u: &[f64], g: &mut [f64]) -> Eval {
+        self.evaluate(u, Some(g), None)
+    }
+    fn hessian(&mut self, u: &[f64], g: &mut [f64], h: &mut [f64]) -> Eval {
+        self.evaluate(u, Some(g), Some(h))
+    }
+    fn pattern(&self) -> &Pattern {
+        &self.pattern
+    }
+    fn force_floor(&self) -> f64 {
+        self.force_floor
+    }
+    fn length_scale(&self) -> f64 {
+        self.length_scale
+    }
+}

@@ -1,0 +1,10 @@
+//! Serde input types with validation: the material of the fibers and the
+//! JSON network format of `fibernet run --network`.
+
+pub mod material;
+pub mod network;
+pub mod solver;
+
+pub use material::{BeamTheory, Material};
+pub use network::{NetworkSpec, PrescribedSpec, ForceSpec};
+pub use solver::{SolverMethod, SolverSpec};

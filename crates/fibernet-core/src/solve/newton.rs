@@ -1,0 +1,348 @@
+//! Newton's method for one load level, with and without safeguards.
+//!
+//! Iteration: `K du = -R`, `u <- u + a du`. Safeguards (all on by default,
+//! each can be switched off; with all off this is the plain method):
+//! - the tangent is factored as `LDL^T`; where it has negative pivots the
+//!   step is no descent direction, so `K + mu D` (`D = diag |K_ii|`) is
+//!   factored instead with `mu` raised tenfold from `mu0` until no pivot is
+//!   negative (a Levenberg-Marquardt / trust-region style shift);
+//! - backtracking line search on the energy: `a` halves until the Armijo
+//!   condition `U(u + a du) <= U(u) + c a R.du` holds (plus a round-off
+//!   allowance of `1e-12 |U|`, without which the test fails at convergence
+//!   from cancellation alone);
+//! - escape from saddles: a state with a converged residual whose tangent
+//!   still has negative pivots is an unstable equilibrium (a perfect column
+//!   past its buckling load); a direction `w` of negative curvature is found
+//!   by inverse iteration with the shifted factor, `w <- (K + mu D)^-1 D w`,
+//!   and the energy is decreased along it before Newton resumes.
+//!
+//! Plain Newton ([`NewtonOptions::plain`]) uses Cholesky `LL^T` and full
+//! steps and fails on the first non-positive pivot.
+//!
+//! Convergence: `|R| <= residual_rel * force_scale` (or below the model's
+//! force floor) and the Newton decrement `|R . du|` below `energy_rel * |U|`.
+
+use super::linear::{norm, SparseSolver};
+use super::{converged_residual, dot, LevelError, LevelFailure, LevelStats, Minimizer, Tolerances};
+use crate::model::EnergyModel;
+
+/// Options of [`Newton`].
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct NewtonOptions {
+    /// Convergence tolerances.
+    pub tolerances: Tolerances,
+    /// Iteration limit per level.
+    pub max_iterations: usize,
+    /// Backtracking line search on the energy.
+    pub line_search: bool,
+    /// `LDL^T` with inertia and the `K + mu D` shift (else plain `LL^T`).
+    pub regularize: bool,
+    /// Leave saddles along negative curvature.
+    pub escape_saddles: bool,
+    /// First shift tried.
+    pub mu0: f64,
+    /// Largest shift before giving up.
+    pub mu_max: f64,
+}
+
+impl Default for NewtonOptions {
+    fn default() -> Self {
+        NewtonOptions {
+            tolerances: Tolerances::default(),
+            max_iterations: 50,
+            line_search: true,
+            regularize: true,
+            escape_saddles: true,
+            mu0: 1e-6,
+            mu_max: 1e8,
+        }
+    }
+}
+
+impl NewtonOptions {
+    /// Newton without any safeguard: Cholesky, full steps, no escapes.
+    pub fn plain() -> Self {
+        NewtonOptions {
+            line_search: false,
+            regularize: false,
+            escape_saddles: false,
+            ..Default::default()
+        }
+    }
+}
+
+/// Newton's method; holds the symbolic factorisation of the model it first met.
+#[derive(Debug)]
+pub struct Newton {
+    /// Options.
+    pub options: NewtonOptions,
+    solver: Option<SparseSolver>,
+    g: Vec<f64>,
+    h: Vec<f64>,
+    du: Vec<f64>,
+    rhs: Vec<f64>,
+    trial: Vec<f64>,
+    last_mu: f64,
+}
+
+impl Newton {
+    /// A Newton minimiser with these options.
+    pub fn new(options: NewtonOptions) -> Self {
+        Newton {
+            options,
+            solver: None,
+            g: Vec::new(),
+            h: Vec::new(),
+            du: Vec::new(),
+            rhs: Vec::new(),
+            trial: Vec::new(),
+            last_mu: 0.0,
+        }
+    }
+
+    fn prepare(&mut self, model: &dyn EnergyModel) -> Result<(), LevelFailure> {
+        let n = model.n_free();
+        let nnz = model.pattern().nnz();
+        let fresh = match &self.solver {
+            Some(s) => s.dim() != n,
+            None => true,
+        };
+        if fresh {
+            self.solver = Some(
+                SparseSolver::new(model.pattern()).map_err(|e| LevelFailure::Singular(e.to_string()))?,
+            );
+        }
+        self.g.resize(n, 0.0);
+        self.h.resize(nnz, 0.0);
+        self.du.resize(n, 0.0);
+        self.rhs.resize(n, 0.0);
+        self.trial.resize(n, 0.0);
+        Ok(())
+    }
+
+    /// Number of stored values of the Cholesky factor (after the first level).
+    pub fn factor_nnz(&self) -> Option<usize> {
+        self.solver.as_ref().map(|s| s.factor_nnz())
+    }
+
+    /// Factor the tangent in `self.h`; returns the unshifted number of negative pivots.
+    fn factor(&mut self, stats: &mut LevelStats) -> Result<(usize, f64), LevelFailure> {
+        let solver = self.solver.as_mut().expect("prepared");
+        if !self.options.regularize {
+            stats.factorizations += 1;
+            return if solver.factor_llt(&self.h) {
+                Ok((0, 0.0))
+            } else {
+                Err(LevelFailure::NonPositivePivot)
+            };
+        }
+        stats.factorizations += 1;
+        let inertia = solver
+            .factor_ldlt(&self.h, 0.0)
+            .map_err(|e| LevelFailure::Singular(e.to_string()))
+            .ok();
+        let negative = inertia.map(|i| i.negative).unwrap_or(usize::MAX);
+        if negative == 0 {
+            self.last_mu = 0.0;
+            return Ok((0, 0.0));
+        }
+        let mut mu = if self.last_mu > 0.0 {
+            (self.last_mu * 0.1).max(self.options.mu0)
+        } else {
+            self.options.mu0
+        };
+        loop {
+            stats.factorizations += 1;
+            let ok = solver.factor_ldlt(&self.h, mu).map(|i| i.negative == 0 && i.zero == 0).unwrap_or(false);
+            if ok {
+                self.last_mu = mu;
+                return Ok((negative, mu));
+            }
+            mu *= 10.0;
+            if mu > self.options.mu_max {
+                return Err(LevelFailure::Singular(format!(
+                    "tangent stays indefinite up to the shift mu = {:.1e}",
+                    self.options.mu_max
+                )));
+            }
+        }
+    }
+
+    /// A direction of negative curvature by inverse iteration with the held
+    /// shifted factor; `None` when the curvature found is not negative.
+    fn negative_curvature(&mut self, model: &dyn EnergyModel) -> Option<Vec<f64>> {
+        let n = model.n_free();
+        let pat = model.pattern();
+        let dscale: Vec<f64> = pat
+            .diag_pos
+            .iter()
+            .map(|&p| self.h[p as usize].abs().max(f64::MIN_POSITIVE))
+            .collect();
+        // Deterministic pseudo-random start (a fixed LCG), so runs repeat exactly.
+        let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
+        let mut w: Vec<f64> = (0..n)
+            .map(|_| {
+                state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                ((state >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+            })
+            .collect();
+        let solver = self.solver.as_mut().expect("prepared");
+        let mut b = vec![0.0; n];
+        let mut x = vec![0.0; n];
+        for _ in 0..30 {
+            for i in 0..n {
+                b[i] = dscale[i] * w[i];
+            }
+            solver.solve(&b, &mut x);
+            let nx = norm(&x);
+            if !(nx.is_finite() && nx > 0.0) {
+                return None;
+            }
+            for i in 0..n {
+                w[i] = x[i] / nx;
+            }
+        }
+        let mut kw = vec![0.0; n];
+        pat.sym_mul(&self.h, &w, &mut kw);
+        if dot(&w, &kw) < 0.0 {
+            Some(w)
+        } else {
+            None
+        }
+    }
+
+    /// Decrease the energy along `w` (either sign) from `u`; true on success.
+    fn escape(&mut self, model: &mut dyn EnergyModel, u: &mut [f64], e0: f64, w: &[f64]) -> bool {
+        let n = u.len();
+        let wmax = w.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        if wmax == 0.0 {
+            return false;
+        }
+        let sign = if dot(&self.g, w) > 0.0 { -1.0 } else { 1.0 };
+        let base = sign * 1e-3 * model.length_scale() / wmax;
+        let mut best = (0.0, e0);
+        let mut a = base;
+        for _ in 0..40 {
+            for i in 0..n {
+                self.trial[i] = u[i] + a * w[i];
+            }
+            let e = model.energy(&self.trial);
+            if e.is_finite() && e < best.1 {
+                best = (a, e);
+                a *= 2.0;
+            } else if best.0 != 0.0 {
+                break;
+            } else {
+                a *= 0.25;
+            }
+        }
+        if best.0 == 0.0 {
+            return false;
+        }
+        for i in 0..n {
+            u[i] += best.0 * w[i];
+        }
+        true
+    }
+}
+
+impl Minimizer for Newton {
+    fn name(&self) -> &'static str {
+        "newton"
+    }
+
+    fn minimize(&mut self, model: &mut dyn EnergyModel, u: &mut [f64]) -> Result<LevelStats, LevelError> {
+        let mut stats = LevelStats::default();
+        let fail = |failure: LevelFailure, stats: LevelStats| Err(LevelError { failure, stats });
+        if let Err(f) = self.prepare(model) {
+            return fail(f, stats);
+        }
+        let opts = self.options;
+        let tol = opts.tolerances;
+        let floor = model.force_floor();
+        let n = u.len();
+        let mut first_rn = None;
+        for it in 0..=opts.max_iterations {
+            let ev = model.hessian(u, &mut self.g, &mut self.h);
+            let rn = norm(&self.g);
+            if !(rn.is_finite() && ev.energy.is_finite()) {
+                return fail(LevelFailure::Diverged, stats);
+            }
+            let scale = ev.force_scale.max(floor);
+            stats.residual_history.push(rn / scale);
+            stats.energy = ev.energy;
+            stats.residual = rn / scale;
+            stats.iterations = it;
+            let r0 = *first_rn.get_or_insert(rn);
+            if rn > 1e8 * r0.max(floor) {
+                return fail(LevelFailure::Diverged, stats);
+            }
+            if it == opts.max_iterations {
+                return fail(LevelFailure::MaxIterations, stats);
+            }
+            let res_ok = converged_residual(rn, scale, floor, &tol);
+            if rn == 0.0 {
+                return Ok(stats);
+            }
+            let (negative, _mu) = match self.factor(&mut stats) {
+                Ok(x) => x,
+                Err(f) => return fail(f, stats),
+            };
+            stats.negative_pivots = stats.negative_pivots.max(negative);
+            for i in 0..n {
+                self.rhs[i] = -self.g[i];
+            }
+            let solver = self.solver.as_mut().expect("prepared");
+            let lin = solver.solve(&self.rhs, &mut self.du);
+            if !(lin < 1e-6) {
+                return fail(
+                    LevelFailure::Singular(format!("linear residual {lin:.1e} after refinement")),
+                    stats,
+                );
+            }
+            let slope = dot(&self.g, &self.du);
+            let escale = ev.energy.abs().max(floor * model.length_scale());
+            if res_ok && slope.abs() <= tol.energy_rel * escale {
+                if negative > 0 && opts.escape_saddles && stats.escapes < 8 {
+                    // Converged onto a saddle: leave it along negative curvature.
+                    if let Some(w) = self.negative_curvature(model) {
+                        if self.escape(model, u, ev.energy, &w) {
+                            stats.escapes += 1;
+                            continue;
+                        }
+                    }
+                }
+                for i in 0..n {
+                    u[i] += self.du[i];
+                }
+                stats.final_negative_pivots = negative;
+                return Ok(stats);
+            }
+            if slope >= 0.0 && opts.line_search {
+                return fail(LevelFailure::LineSearchStalled, stats);
+            }
+            let mut a = 1.0;
+            if opts.line_search {
+                let noise = 1e-12 * ev.energy.abs();
+                loop {
+                    for i in 0..n {
+                        self.trial[i] = u[i] + a * self.du[i];
+                    }
+                    let e = model.energy(&self.trial);
+                    if e.is_finite() && e <= ev.energy + 1e-4 * a * slope + noise {
+                        break;
+                    }
+                    a *= 0.5;
+                    if a < 1e-8 {
+                        return fail(LevelFailure::LineSearchStalled, stats);
+                    }
+                }
+            }
+            for i in 0..n {
+                u[i] += a * self.du[i];
+            }
+        }
+        unreachable!("the loop returns at max_iterations")
+    }
+}

@@ -1,0 +1,229 @@
+//! The load path: load factor `lambda` from 0 to 1 in output steps.
+//!
+//! Output step `k` of `S` ends at `lambda_k = k / S`; every converged output
+//! step is kept. Between outputs the increment adapts: a level that fails is
+//! retried from the last converged state without extrapolation, then with the
+//! increment halved (up to `max_cuts` times); after a level that converged in
+//! at most `easy_iterations` iterations the increment doubles again, up to the
+//! output spacing. The predictor extrapolates linearly from the last two
+//! converged states. Where the primary method fails at the smallest
+//! increment, the fallback (FIRE, typically) is tried before giving up.
+
+use super::{LevelStats, Minimizer, SolveFailure};
+use crate::model::EnergyModel;
+
+/// Options of the load stepping.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct StepOptions {
+    /// Halvings of the increment allowed below the output spacing.
+    pub max_cuts: u32,
+    /// A level converged within this many iterations lets the increment grow.
+    pub easy_iterations: usize,
+    /// Extrapolate the predictor from the last two converged states.
+    pub extrapolate: bool,
+}
+
+impl Default for StepOptions {
+    fn default() -> Self {
+        StepOptions {
+            max_cuts: 10,
+            easy_iterations: 8,
+            extrapolate: true,
+        }
+    }
+}
+
+impl StepOptions {
+    /// No step cutting and no retries: one attempt per output step.
+    pub fn no_cuts() -> Self {
+        StepOptions {
+            max_cuts: 0,
+            ..Default::default()
+        }
+    }
+}
+
+/// What is recorded of one converged output step.
+#[derive(Debug, Clone)]
+pub struct StepRecord {
+    /// 1-based output step.
+    pub step: usize,
+    /// Load factor reached.
+    pub load_factor: f64,
+    /// Free unknowns at the converged state.
+    pub u: Vec<f64>,
+    /// Energy, pN um.
+    pub energy: f64,
+    /// Final relative residual.
+    pub residual: f64,
+    /// Iterations summed over the sub-levels of this step (Newton or FIRE).
+    pub iterations: usize,
+    /// Sub-levels solved to reach this step (1 without cuts).
+    pub levels: usize,
+    /// Halvings of the increment within this step.
+    pub cuts: usize,
+    /// Most negative pivots met in the step (> 0: an instability was passed).
+    pub negative_pivots: usize,
+    /// Negative pivots at the accepted state (> 0: an unstable equilibrium).
+    pub final_negative_pivots: usize,
+    /// Saddle escapes in the step.
+    pub escapes: usize,
+    /// Method that solved the last sub-level.
+    pub method: &'static str,
+    /// Relative residual history of the last sub-level.
+    pub residual_history: Vec<f64>,
+}
+
+/// The converged steps and, if the path was not completed, why.
+#[derive(Debug, Clone)]
+pub struct PathResult {
+    /// Converged output steps, in order.
+    pub steps: Vec<StepRecord>,
+    /// The failure that ended the path early.
+    pub failure: Option<SolveFailure>,
+}
+
+impl PathResult {
+    /// True when every requested step converged.
+    pub fn complete(&self) -> bool {
+        self.failure.is_none()
+    }
+}
+
+/// Follow the load path of `model` in `n_steps` output steps from `u0` (the
+/// state at `lambda = 0`, usually zeros), with `primary` and an optional
+/// `fallback` minimiser. `on_step` sees every converged output step as it
+/// comes (for progress or streaming output).
+pub fn solve_path(
+    model: &mut dyn EnergyModel,
+    n_steps: usize,
+    u0: &[f64],
+    primary: &mut dyn Minimizer,
+    mut fallback: Option<&mut dyn Minimizer>,
+    options: &StepOptions,
+    on_step: &mut dyn FnMut(&StepRecord),
+) -> PathResult {
+    let n = model.n_free();
+    let spacing = 1.0 / n_steps as f64;
+    let mut steps = Vec::with_capacity(n_steps);
+    let mut u_c = u0.to_vec();
+    let mut lam_c = 0.0;
+    let mut prev: Option<(Vec<f64>, f64)> = None;
+    let mut inc = spacing;
+    let mut u = vec![0.0; n];
+    for k in 1..=n_steps {
+        let target = k as f64 / n_steps as f64;
+        let mut acc = StepRecord {
+            step: k,
+            load_factor: target,
+            u: Vec::new(),
+            energy: 0.0,
+            residual: 0.0,
+            iterations: 0,
+            levels: 0,
+            cuts: 0,
+            negative_pivots: 0,
+            final_negative_pivots: 0,
+            escapes: 0,
+            method: primary.name(),
+            residual_history: Vec::new(),
+        };
+        while lam_c < target - 1e-14 {
+            let lam_t = if target - lam_c <= inc * (1.0 + 1e-9) { target } else { lam_c + inc };
+            model.set_load_factor(lam_t);
+            let mut causes = Vec::new();
+            let mut last_hist = Vec::new();
+            let mut solved: Option<(LevelStats, &'static str)> = None;
+            // Attempt 1: extrapolated predictor; attempt 2: the last state.
+            let attempts: &[bool] = if options.extrapolate && prev.is_some() {
+                if options.max_cuts > 0 { &[true, false] } else { &[true] }
+            } else {
+                &[false]
+            };
+            for &extrapolate in attempts {
+                u.copy_from_slice(&u_c);
+                if extrapolate {
+                    let (u_p, lam_p) = prev.as_ref().expect("checked");
+                    let s = (lam_t - lam_c) / (lam_c - lam_p);
+                    for i in 0..n {
+                        u[i] += s * (u_c[i] - u_p[i]);
+                    }
+                }
+                match primary.minimize(model, &mut u) {
+                    Ok(st) => {
+                        solved = Some((st, primary.name()));
+                        break;
+                    }
+                    Err(e) => {
+                        acc.iterations += e.stats.iterations;
+                        causes.push(format!("{}: {}", primary.name(), e.failure));
+                        last_hist = e.stats.residual_history;
+                    }
+                }
+            }
+            let smallest = spacing / 2f64.powi(options.max_cuts as i32);
+            let at_limit = inc <= smallest * (1.0 + 1e-9);
+            if solved.is_none() && at_limit {
+                if let Some(fb) = fallback.as_deref_mut() {
+                    u.copy_from_slice(&u_c);
+                    match fb.minimize(model, &mut u) {
+                        Ok(st) => solved = Some((st, fb.name())),
+                        Err(e) => {
+                            acc.iterations += e.stats.iterations;
+                            causes.push(format!("{}: {}", fb.name(), e.failure));
+                            last_hist = e.stats.residual_history;
+                        }
+                    }
+                }
+            }
+            match solved {
+                Some((st, method)) => {
+                    acc.iterations += st.iterations;
+                    acc.levels += 1;
+                    acc.negative_pivots = acc.negative_pivots.max(st.negative_pivots);
+                    acc.final_negative_pivots = st.final_negative_pivots;
+                    acc.escapes += st.escapes;
+                    acc.energy = st.energy;
+                    acc.residual = st.residual;
+                    acc.method = method;
+                    acc.residual_history = st.residual_history;
+                    let easy = st.iterations <= options.easy_iterations;
+                    prev = Some((std::mem::replace(&mut u_c, u.clone()), lam_c));
+                    lam_c = lam_t;
+                    if easy {
+                        inc = (inc * 2.0).min(spacing);
+                    }
+                }
+                None if !at_limit => {
+                    inc *= 0.5;
+                    acc.cuts += 1;
+                }
+                None => {
+                    model.set_load_factor(lam_c);
+                    return PathResult {
+                        steps,
+                        failure: Some(SolveFailure {
+                            step: k,
+                            steps: n_steps,
+                            load_factor: target,
+                            converged_load_factor: lam_c,
+                            smallest_increment: inc,
+                            causes,
+                            residual_history: last_hist,
+                        }),
+                    };
+                }
+            }
+        }
+        lam_c = target;
+        acc.load_factor = target;
+        acc.u = u_c.clone();
+        on_step(&acc);
+        steps.push(acc);
+    }
+    PathResult {
+        steps,
+        failure: None,
+    }
+}

@@ -1,0 +1,160 @@
+//! The corotational kernel and the assembled model against finite differences,
+//! rigid-body motion and the energy split identity.
+
+mod common;
+
+use common::{material, random_frame, Rng};
+use fibernet_core::beam::corotate;
+use fibernet_core::model::{EnergyModel, FrameModel};
+use fibernet_core::params::material::BeamTheory;
+
+fn random_state(rng: &mut Rng) -> ([f64; 2], [f64; 2], [f64; 6]) {
+    let x1 = [rng.next() * 2.0 - 1.0, rng.next() * 2.0 - 1.0];
+    let a = rng.next() * std::f64::consts::TAU;
+    let l0 = 0.5 + rng.next();
+    let x2 = [x1[0] + l0 * a.cos(), x1[1] + l0 * a.sin()];
+    // Large rigid rotation (up to +-2.5 rad) plus moderate local deformation.
+    let rot = 5.0 * (rng.next() - 0.5);
+    let (c, s) = (rot.cos(), rot.sin());
+    let t = [rng.next() - 0.5, rng.next() - 0.5];
+    let mv = |p: [f64; 2]| [c * p[0] - s * p[1] + t[0] - p[0], s * p[0] + c * p[1] + t[1] - p[1]];
+    let (d1, d2) = (mv(x1), mv(x2));
+    let d = [
+        d1[0] + 0.02 * (rng.next() - 0.5),
+        d1[1] + 0.02 * (rng.next() - 0.5),
+        rot + 0.4 * (rng.next() - 0.5),
+        d2[0] + 0.02 * (rng.next() - 0.5),
+        d2[1] + 0.02 * (rng.next() - 0.5),
+        rot + 0.4 * (rng.next() - 0.5),
+    ];
+    (x1, x2, d)
+}
+
+/// Central differences of the energy give the force, and of the force the
+/// tangent, to a relative error below 1e-6 at random large-rotation states.
+#[test]
+fn kernel_force_and_tangent_match_finite_differences() {
+    let mut rng = Rng(7);
+    for beam in [BeamTheory::Timoshenko, BeamTheory::EulerBernoulli] {
+        // A thick section so that shear matters for Timoshenko.
+        let sec = material(0.1, beam).section();
+        for _ in 0..200 {
+            let (x1, x2, d) = random_state(&mut rng);
+            let st = corotate(&sec, x1, x2, &d);
+            let f = st.force();
+            let k = st.tangent();
+            let h = 1e-6;
+            let fscale = f.norm();
+            let kscale = k.norm();
+            for a in 0..6 {
+                let (mut dp, mut dm) = (d, d);
+                dp[a] += h;
+                dm[a] -= h;
+                let sp = corotate(&sec, x1, x2, &dp);
+                let sm = corotate(&sec, x1, x2, &dm);
+                let fd_force = (sp.energy_total() - sm.energy_total()) / (2.0 * h);
+                assert!(
+                    (fd_force - f[a]).abs() <= 1e-6 * fscale,
+                    "force {a}: analytic {} vs fd {fd_force}",
+                    f[a]
+                );
+                let col = (sp.force() - sm.force()) / (2.0 * h);
+                let err = (col - k.column(a)).norm();
+                assert!(err <= 1e-6 * kscale, "tangent column {a}: error {err:e} of {kscale:e}");
+            }
+            let asym = (k - k.transpose()).norm();
+            assert!(asym <= 1e-12 * kscale, "tangent not symmetric: {asym:e}");
+        }
+    }
+}
+
+/// Bending plus shear energy equal the local rotational energy
+/// `(M1 tb1 + M2 tb2) / 2`: the split loses nothing (1e-12 relative).
+#[test]
+fn energy_split_adds_up() {
+    let mut rng = Rng(11);
+    for beam in [BeamTheory::Timoshenko, BeamTheory::EulerBernoulli] {
+        let sec = material(0.2, beam).section();
+        for _ in 0..100 {
+            let (x1, x2, d) = random_state(&mut rng);
+            let st = corotate(&sec, x1, x2, &d);
+            let e = st.energy(&sec);
+            let total = st.energy_total();
+            assert!((e.total() - total).abs() <= 1e-12 * total.abs().max(1e-30));
+            assert!(e.stretch >= 0.0 && e.bend >= 0.0 && e.shear >= 0.0);
+            if beam == BeamTheory::EulerBernoulli {
+                assert_eq!(e.shear, 0.0);
+            } else {
+                assert!(e.shear > 0.0);
+            }
+        }
+    }
+}
+
+/// A whole frame translated and rotated by 90 degrees carries no force and
+/// no energy (to round-off).
+#[test]
+fn rigid_body_motion_gives_zero_force_and_energy() {
+    let sec = material(0.1, BeamTheory::Timoshenko).section();
+    let (frame, _) = random_frame(5, 4, 1.0, sec, 3);
+    // No constraints: use the frame unloaded with every DOF prescribed to the
+    // rigid motion, then evaluate internal forces as reactions.
+    let mut loads = fibernet_core::loads::Loads::default();
+    let rot = std::f64::consts::FRAC_PI_2;
+    let (c, s) = (rot.cos(), rot.sin());
+    let t = [3.0, -2.0];
+    for (i, p) in frame.nodes.iter().enumerate() {
+        let q = [c * p[0] - s * p[1] + t[0], s * p[0] + c * p[1] + t[1]];
+        loads.prescribe(i as u32, 0, q[0] - p[0]);
+        loads.prescribe(i as u32, 1, q[1] - p[1]);
+        loads.prescribe(i as u32, 2, rot);
+    }
+    let ea = sec.ea;
+    let mut model = FrameModel::new(frame, loads).unwrap();
+    model.set_load_factor(1.0);
+    let fields = model.fields(&[]);
+    let e: f64 = fields.energy.iter().map(|e| e.total()).sum();
+    let fmax = fields.reaction.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
+    // Round-off scale: EA times machine epsilon times a few.
+    assert!(fmax <= 1e-12 * ea, "max force {fmax:e} (EA = {ea:e})");
+    assert!(e <= 1e-20 * ea, "energy {e:e}");
+}
+
+/// The assembled residual is the gradient of the assembled energy and the
+/// assembled tangent its Hessian, at a random large-rotation state.
+#[test]
+fn assembled_model_matches_finite_differences() {
+    let sec = material(0.05, BeamTheory::Timoshenko).section();
+    let (frame, mut loads) = random_frame(4, 4, 1.0, sec, 5);
+    loads.prescribe(14, 0, 0.7).prescribe(14, 1, -0.4).force(9, 2, 0.3);
+    let mut model = FrameModel::new(frame, loads).unwrap();
+    model.set_load_factor(0.8);
+    let n = model.n_free();
+    let mut rng = Rng(13);
+    let u: Vec<f64> = (0..n).map(|k| if k % 3 == 2 { 1.5 * (rng.next() - 0.5) } else { 0.3 * (rng.next() - 0.5) }).collect();
+    let mut g = vec![0.0; n];
+    let mut h = vec![0.0; model.pattern().nnz()];
+    model.hessian(&u, &mut g, &mut h);
+    let gscale = g.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let hstep = 1e-6;
+    let mut kcol = vec![0.0; n];
+    let mut e = vec![0.0; n];
+    let hscale = h.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    for a in 0..n {
+        let (mut up, mut um) = (u.clone(), u.clone());
+        up[a] += hstep;
+        um[a] -= hstep;
+        let (mut gp, mut gm) = (vec![0.0; n], vec![0.0; n]);
+        let ep = model.gradient(&up, &mut gp).energy;
+        let em = model.gradient(&um, &mut gm).energy;
+        let fd = (ep - em) / (2.0 * hstep);
+        assert!((fd - g[a]).abs() <= 1e-6 * gscale, "gradient {a}: {} vs {fd}", g[a]);
+        e.iter_mut().for_each(|x| *x = 0.0);
+        e[a] = 1.0;
+        model.pattern().sym_mul(&h, &e, &mut kcol);
+        for b in 0..n {
+            let fdk = (gp[b] - gm[b]) / (2.0 * hstep);
+            assert!((fdk - kcol[b]).abs() <= 1e-6 * hscale, "K[{b},{a}]: {} vs {fdk}", kcol[b]);
+        }
+    }
+}
