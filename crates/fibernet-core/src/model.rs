@@ -173,10 +173,13 @@ impl FrameModel {
     }
 
     /// Displacements, element energies, reactions and strains of the state `u`
-    /// at the current load factor.
-    pub fn fields(&mut self, u: &[f64]) -> StateFields {
+    /// at load factor `lambda` (the model's own load factor is left unchanged).
+    pub fn fields(&mut self, u: &[f64], lambda: f64) -> StateFields {
         let mut g = vec![0.0; self.n_free()];
+        let keep = self.lambda;
+        self.lambda = lambda;
         self.evaluate(u, Some(&mut g), None);
+        self.lambda = keep;
         let n = self.frame.n_nodes();
         let displacement = (0..n)
             .map(|i| [self.full[3 * i], self.full[3 * i + 1], self.full[3 * i + 2]])

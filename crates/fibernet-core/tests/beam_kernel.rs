@@ -112,7 +112,7 @@ fn rigid_body_motion_gives_zero_force_and_energy() {
     let ea = sec.ea;
     let mut model = FrameModel::new(frame, loads).unwrap();
     model.set_load_factor(1.0);
-    let fields = model.fields(&[]);
+    let fields = model.fields(&[], 1.0);
     let e: f64 = fields.energy.iter().map(|e| e.total()).sum();
     let fmax = fields.reaction.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
     // Round-off scale: EA times machine epsilon times a few.

@@ -1,0 +1,201 @@
+//! The solver against closed-form mechanics: axial bar, small-deflection
+//! cantilevers (Euler-Bernoulli and Timoshenko), the large-deflection
+//! elastica, and Euler buckling of a clamped-free column.
+
+mod common;
+
+use common::{elastica_tip, line, material, run};
+use fibernet_core::loads::{Loads, THETA, UX, UY};
+use fibernet_core::model::FrameModel;
+use fibernet_core::params::material::BeamTheory;
+use fibernet_core::solve::{Newton, NewtonOptions};
+use std::f64::consts::PI;
+
+/// Axial bar: force `E A u / L`, energy `E A u^2 / (2 L)` (1e-9 relative).
+#[test]
+fn axial_bar() {
+    let mat = material(0.25, BeamTheory::Timoshenko);
+    let sec = mat.section();
+    let (l, u) = (10.0, 0.01);
+    for angle in [0.0, 0.7] {
+        let frame = line(4, l, angle, sec, |_| 0.0);
+        let mut loads = Loads::default();
+        loads.clamp(0);
+        loads.prescribe(4, UX, u * angle.cos()).prescribe(4, UY, u * angle.sin()).prescribe(4, THETA, 0.0);
+        let mut model = FrameModel::new(frame, loads).unwrap();
+        let res = run(&mut model, 1, &mut Newton::new(NewtonOptions::default()), None);
+        let last = res.steps.last().unwrap();
+        let f = model.fields(&last.u, 1.0);
+        // The chord shortens by u exactly only to first order; compare with the
+        // corotational measure N = EA (l - l0) / l0 at the tip.
+        let stretched = ((l * angle.cos() + u * angle.cos()).powi(2) + (l * angle.sin() + u * angle.sin()).powi(2)).sqrt() - l;
+        let n_exact = sec.ea * stretched / l;
+        let r = f.reaction[4];
+        let n_fe = r[0] * angle.cos() + r[1] * angle.sin();
+        assert!((n_fe - n_exact).abs() <= 1e-9 * n_exact, "N {n_fe} vs {n_exact}");
+        assert!((n_exact - sec.ea * u / l).abs() <= 1e-12 * n_exact);
+        let e: f64 = f.energy.iter().map(|e| e.stretch).sum();
+        let e_exact = sec.ea * u * u / (2.0 * l);
+        assert!((e - e_exact).abs() <= 1e-9 * e_exact, "energy {e} vs {e_exact}");
+        let eb: f64 = f.energy.iter().map(|e| e.bend + e.shear).sum();
+        assert!(eb <= 1e-12 * e_exact);
+    }
+}
+
+fn cantilever_tip(n_el: usize, l: f64, radius: f64, beam: BeamTheory, p: f64, steps: usize) -> (f64, f64, FrameModel, Vec<f64>) {
+    let sec = material(radius, beam).section();
+    let frame = line(n_el, l, 0.0, sec, |_| 0.0);
+    let mut loads = Loads::default();
+    loads.clamp(0);
+    loads.force(n_el as u32, UY, p);
+    let mut model = FrameModel::new(frame, loads).unwrap();
+    let res = run(&mut model, steps, &mut Newton::new(NewtonOptions::default()), None);
+    let u = res.steps.last().unwrap().u.clone();
+    let f = model.fields(&u, 1.0);
+    let tip = f.displacement[n_el];
+    (tip[0], tip[1], model, u)
+}
+
+/// Small-deflection Euler-Bernoulli cantilever: tip stiffness `3 E I / L^3`
+/// within 0.5 % (deflection 1e-5 L, so geometric nonlinearity is ~1e-10).
+#[test]
+fn cantilever_euler_bernoulli_stiffness() {
+    let (l, r): (f64, f64) = (10.0, 0.1);
+    let sec = material(r, BeamTheory::EulerBernoulli).section();
+    let k = 3.0 * sec.ei / l.powi(3);
+    let p = k * 1e-5 * l;
+    for n_el in [1, 4] {
+        let (_, v, _, _) = cantilever_tip(n_el, l, r, BeamTheory::EulerBernoulli, p, 1);
+        let k_fe = p / v;
+        assert!((k_fe / k - 1.0).abs() < 5e-3, "n_el {n_el}: stiffness {k_fe} vs {k}");
+    }
+}
+
+/// Short, thick Timoshenko cantilever (L / r = 4): tip deflection
+/// `P L^3 / (3 E I) + P L / (k_s G A)` within 0.5 %; the shear term is a
+/// large part of it, and Euler-Bernoulli misses it.
+#[test]
+fn cantilever_timoshenko_short_thick() {
+    let (l, r): (f64, f64) = (1.0, 0.25);
+    let mat = material(r, BeamTheory::Timoshenko);
+    let sec = mat.section();
+    let flex = l.powi(3) / (3.0 * sec.ei) + l / sec.ksga;
+    let p = 1e-5 * l / flex;
+    let (_, v, _, _) = cantilever_tip(4, l, r, BeamTheory::Timoshenko, p, 1);
+    let expected = p * flex;
+    assert!((v / expected - 1.0).abs() < 5e-3, "tip {v} vs {expected}");
+    let shear_share = (l / sec.ksga) / flex;
+    assert!(shear_share > 0.1, "the case must exercise shear: share {shear_share}");
+    let (_, v_eb, _, _) = cantilever_tip(4, l, r, BeamTheory::EulerBernoulli, p, 1);
+    assert!((v_eb / expected - 1.0).abs() > 0.1, "Euler-Bernoulli should miss the shear term");
+}
+
+/// The reference elastica itself: small loads recover `y/L = alpha / 3`, and
+/// the length identity `x^2 + ...` is checked by a direct quadrature of
+/// `y = int sin(theta) ds`.
+#[test]
+fn elastica_reference_is_right() {
+    let (x, y, _) = elastica_tip(1e-4);
+    assert!((y / (1e-4 / 3.0) - 1.0).abs() < 1e-3, "y {y}");
+    assert!((x - 1.0).abs() < 1e-8);
+    // Quadrature of L = sqrt(EI / 2P) int_0^t0 dtheta / sqrt(sin t0 - sin theta),
+    // with theta = t0 (1 - v^2) to remove the end singularity.
+    for alpha in [1.0, 2.0, 5.0, 10.0] {
+        let (_, y_ref, t0) = elastica_tip(alpha);
+        let n = 20000;
+        let (mut len, mut yy) = (0.0, 0.0);
+        for k in 0..n {
+            let v = (k as f64 + 0.5) / n as f64;
+            let th = t0 * (1.0 - v * v);
+            let jac = 2.0 * t0 * v / (t0.sin() - th.sin()).sqrt();
+            len += jac / n as f64;
+            yy += th.sin() * jac / n as f64;
+        }
+        // In units of L: L = sqrt(1 / (2 alpha)) * len, so len = sqrt(2 alpha).
+        assert!((len / (2.0 * alpha).sqrt() - 1.0).abs() < 1e-6, "alpha {alpha}: length {len}");
+        let y_q = yy / len;
+        assert!((y_q - y_ref).abs() < 1e-6, "alpha {alpha}: y {y_q} vs {y_ref}");
+    }
+}
+
+/// Large deflection: a cantilever with a dead tip load at `P L^2 / (E I)` =
+/// 1, 2, 5, 10 against the elastica. The tip error falls as `h^2` with the
+/// elements per beam (observed order printed, asserted above 1.8), and is
+/// below 2e-4 L with 32 elements.
+#[test]
+fn elastica_convergence() {
+    let (l, r) = (10.0, 0.01);
+    let sec = material(r, BeamTheory::EulerBernoulli).section();
+    println!("alpha  n_el   tip error / L   order");
+    for alpha in [1.0, 2.0, 5.0, 10.0] {
+        let p = alpha * sec.ei / (l * l);
+        let (xr, yr, _) = elastica_tip(alpha);
+        let mut errs = Vec::new();
+        for n_el in [4, 8, 16, 32] {
+            let (u, v, _, _) = cantilever_tip(n_el, l, r, BeamTheory::EulerBernoulli, p, 10);
+            let (x, y) = ((l + u) / l, v / l);
+            let err = (x - xr).hypot(y - yr);
+            let order = errs.last().map(|e: &f64| (e / err).log2());
+            println!("{alpha:5.1}  {n_el:4}   {err:.3e}      {}", order.map_or("-".into(), |o| format!("{o:.2}")));
+            errs.push(err);
+        }
+        for w in errs.windows(2) {
+            let order = (w[0] / w[1]).log2();
+            assert!(order > 1.8, "alpha {alpha}: order {order:.2} ({errs:?})");
+        }
+        assert!(errs[3] < 2e-4, "alpha {alpha}: error with 32 elements {}", errs[3]);
+    }
+}
+
+/// Euler buckling: a clamped-free column with a tip imperfection of 1e-3 L,
+/// compressed by displacement control to 1 % end shortening. The axial force
+/// levels off at `pi^2 E I / (4 L^2)`: within 2 % over the last quarter of
+/// the path, and every step converges.
+#[test]
+fn euler_buckling_clamped_free() {
+    let (l, r, n_el) = (10.0, 0.05, 16);
+    let sec = material(r, BeamTheory::Timoshenko).section();
+    let p_cr = PI * PI * sec.ei / (4.0 * l * l);
+    let frame = line(n_el, l, 0.0, sec, |s| 1e-3 * l * (1.0 - (PI * s / 2.0).cos()));
+    let mut loads = Loads::default();
+    loads.clamp(0);
+    loads.prescribe(n_el as u32, UX, -0.01 * l);
+    let mut model = FrameModel::new(frame, loads).unwrap();
+    let steps = 40;
+    let res = run(&mut model, steps, &mut Newton::new(NewtonOptions::default()), None);
+    assert_eq!(res.steps.len(), steps);
+    let mut forces = Vec::new();
+    for s in &res.steps {
+        let f = model.fields(&s.u, s.load_factor);
+        forces.push(-f.reaction[n_el][0]);
+    }
+    for (k, p) in forces.iter().enumerate().skip(3 * steps / 4) {
+        assert!((p / p_cr - 1.0).abs() < 0.02, "step {k}: P / P_cr = {}", p / p_cr);
+    }
+    // Before buckling the force grows (nearly) linearly and stays below P_cr.
+    assert!(forces[0] < p_cr);
+}
+
+/// A perfect column has a symmetric path: without an imperfection Newton
+/// stays on the straight, unstable branch. The safeguarded solver sees the
+/// negative pivot, leaves the saddle along negative curvature and ends on the
+/// buckled branch at `P_cr` (2 %), with a stable tangent.
+#[test]
+fn perfect_column_leaves_the_saddle() {
+    let (l, r, n_el) = (10.0, 0.05, 16);
+    let sec = material(r, BeamTheory::Timoshenko).section();
+    let p_cr = PI * PI * sec.ei / (4.0 * l * l);
+    let frame = line(n_el, l, 0.0, sec, |_| 0.0);
+    let mut loads = Loads::default();
+    loads.clamp(0);
+    loads.prescribe(n_el as u32, UX, -0.01 * l);
+    let mut model = FrameModel::new(frame, loads).unwrap();
+    let res = run(&mut model, 20, &mut Newton::new(NewtonOptions::default()), None);
+    let last = res.steps.last().unwrap();
+    let f = model.fields(&last.u, 1.0);
+    let p = -f.reaction[n_el][0];
+    assert!((p / p_cr - 1.0).abs() < 0.02, "P / P_cr = {}", p / p_cr);
+    assert!(f.displacement[n_el][1].abs() > 0.05 * l, "tip deflection {}", f.displacement[n_el][1]);
+    assert!(res.steps.iter().any(|s| s.escapes > 0 && s.negative_pivots > 0));
+    assert_eq!(last.final_negative_pivots, 0);
+}
