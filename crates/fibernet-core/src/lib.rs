@@ -26,6 +26,7 @@ pub mod frame;
 pub mod loads;
 pub mod model;
 pub mod params;
+pub mod reference;
 pub mod solve;
 
 pub use error::CoreError;

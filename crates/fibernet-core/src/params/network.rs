@@ -2,6 +2,7 @@
 //!
 //! ```json
 //! {
+//!   "description": "free text (optional)",
 //!   "nodes": [[x, y], ...],                      // um
 //!   "elements": [[i, j], ...],                   // node ids, 0-based
 //!   "material": {"young_modulus_pa": 2.0e8, "poisson_ratio": 0.3,
@@ -65,6 +66,9 @@ pub struct ForceSpec {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct NetworkSpec {
+    /// Free text describing the problem (optional).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub description: Option<String>,
     /// Reference node positions, um.
     pub nodes: Vec<[f64; 2]>,
     /// Elements as node-id pairs.

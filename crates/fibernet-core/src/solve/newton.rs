@@ -9,7 +9,16 @@
 //! - backtracking line search on the energy: `a` halves until the Armijo
 //!   condition `U(u + a du) <= U(u) + c a R.du` holds (plus a round-off
 //!   allowance of `1e-12 |U|`, without which the test fails at convergence
-//!   from cancellation alone);
+//!   from cancellation alone). It runs as a watchdog (non-monotone) search
+//!   (Chamberlain, Powell, Lemarechal and Pedersen, Math. Prog. Study 16,
+//!   1982): where the tangent is positive definite up to `watchdog` full
+//!   steps may be taken without energy decrease; if the energy has not fallen
+//!   below that of the last monotone point by then, the iteration returns
+//!   there and backtracks. Slender beams need this: a full Newton step moves
+//!   nodes along the rotation of their beams and overstretches them, so a
+//!   strictly monotone search takes tiny steps (measured: 160 instead of 6
+//!   iterations for an elastica load step), while the next full step removes
+//!   the stretch;
 //! - escape from saddles: a state with a converged residual whose tangent
 //!   still has negative pivots is an unstable equilibrium (a perfect column
 //!   past its buckling load); a direction `w` of negative curvature is found
@@ -38,6 +47,8 @@ pub struct NewtonOptions {
     pub line_search: bool,
     /// `LDL^T` with inertia and the `K + mu D` shift (else plain `LL^T`).
     pub regularize: bool,
+    /// Full steps allowed without energy decrease before backtracking (0: monotone).
+    pub watchdog: usize,
     /// Leave saddles along negative curvature.
     pub escape_saddles: bool,
     /// First shift tried.
@@ -52,6 +63,7 @@ impl Default for NewtonOptions {
             tolerances: Tolerances::default(),
             max_iterations: 50,
             line_search: true,
+            watchdog: 4,
             regularize: true,
             escape_saddles: true,
             mu0: 1e-6,
@@ -263,6 +275,11 @@ impl Minimizer for Newton {
         let floor = model.force_floor();
         let n = u.len();
         let mut first_rn = None;
+        // Watchdog: the last point reached by a monotone (Armijo) step.
+        let mut watch_u = u.to_vec();
+        let mut watch_e = f64::INFINITY;
+        let mut relaxed = 0usize;
+        let mut must_backtrack = false;
         for it in 0..=opts.max_iterations {
             let ev = model.hessian(u, &mut self.g, &mut self.h);
             let rn = norm(&self.g);
@@ -324,13 +341,46 @@ impl Minimizer for Newton {
             }
             let mut a = 1.0;
             if opts.line_search {
+                if !watch_e.is_finite() {
+                    watch_e = ev.energy;
+                }
                 let noise = 1e-12 * ev.energy.abs();
+                for i in 0..n {
+                    self.trial[i] = u[i] + self.du[i];
+                }
+                let e_full = model.energy(&self.trial);
+                let armijo = |e: f64, a: f64| e.is_finite() && e <= ev.energy + 1e-4 * a * slope + noise;
+                if armijo(e_full, 1.0) && e_full <= watch_e + noise {
+                    // Monotone full step: a new watchdog point after it.
+                    relaxed = 0;
+                    must_backtrack = false;
+                    watch_e = e_full;
+                    for i in 0..n {
+                        u[i] = self.trial[i];
+                    }
+                    watch_u.copy_from_slice(u);
+                    continue;
+                }
+                if !must_backtrack && negative == 0 && e_full.is_finite() && relaxed < opts.watchdog {
+                    relaxed += 1;
+                    u.copy_from_slice(&self.trial);
+                    continue;
+                }
+                if relaxed > 0 && !must_backtrack {
+                    // The relaxed steps did not pay off: back to the watchdog point.
+                    u.copy_from_slice(&watch_u);
+                    relaxed = 0;
+                    must_backtrack = true;
+                    continue;
+                }
+                a = 0.5;
                 loop {
                     for i in 0..n {
                         self.trial[i] = u[i] + a * self.du[i];
                     }
                     let e = model.energy(&self.trial);
-                    if e.is_finite() && e <= ev.energy + 1e-4 * a * slope + noise {
+                    if armijo(e, a) {
+                        watch_e = e;
                         break;
                     }
                     a *= 0.5;
@@ -338,6 +388,12 @@ impl Minimizer for Newton {
                         return fail(LevelFailure::LineSearchStalled, stats);
                     }
                 }
+                must_backtrack = false;
+                for i in 0..n {
+                    u[i] += a * self.du[i];
+                }
+                watch_u.copy_from_slice(u);
+                continue;
             }
             for i in 0..n {
                 u[i] += a * self.du[i];
