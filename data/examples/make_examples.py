@@ -57,7 +57,7 @@ def main():
         "nodes": n, "elements": e,
         "material": {**MAT, "radius_um": r, "beam": "euler-bernoulli"},
         "fixed": [0], "forces": [{"node": 16, "fy": 10.0 * EI / L**2}], "steps": 10},
-        "Elastica: dead tip load P L^2 / (E I) = 10; tip at x/L = 0.4160, y/L = 0.8117 (Bisshopp-Drucker)")
+        "Elastica: dead tip load P L^2 / (E I) = 10; closed form (Bisshopp-Drucker): tip at x/L = 0.4450, y/L = 0.8106, tip angle 1.4303 rad")
 
     r, L = 0.05, 10.0
     n, e = line(16, L, lambda s: 1e-3 * L * (1 - math.cos(math.pi * s / 2)))

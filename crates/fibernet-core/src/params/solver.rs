@@ -19,7 +19,7 @@ pub enum SolverMethod {
 }
 
 /// The `solver` block of an input file; every field optional.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SolverSpec {
     /// Which minimiser.
@@ -31,12 +31,19 @@ pub struct SolverSpec {
     /// Load stepping options.
     pub stepping: StepOptions,
     /// Try FIRE where Newton fails at the smallest increment (Newton only).
-    #[serde(default = "yes")]
     pub fallback: bool,
 }
 
-fn yes() -> bool {
-    true
+impl Default for SolverSpec {
+    fn default() -> Self {
+        SolverSpec {
+            method: SolverMethod::default(),
+            newton: NewtonOptions::default(),
+            fire: FireOptions::default(),
+            stepping: StepOptions::default(),
+            fallback: true,
+        }
+    }
 }
 
 /// The minimisers a [`SolverSpec`] asks for: primary, optional fallback, stepping.
