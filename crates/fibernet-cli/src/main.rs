@@ -17,7 +17,9 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Solve one problem and write it to an HDF5 file.
-    #[command(after_help = "Examples:\n  fibernet run --network data/examples/elastica.json -o elastica.h5\n  fibernet run --network data/examples/snap-through-arch.json -o arch.h5 --quiet")]
+    #[command(
+        after_help = "Examples:\n  fibernet run --network data/examples/elastica.json -o elastica.h5\n  fibernet run --network data/examples/snap-through-arch.json -o arch.h5 --quiet"
+    )]
     Run(commands::run::RunArgs),
 }
 

@@ -24,7 +24,10 @@ struct Out {
 }
 
 fn fibernet(args: &[&str]) -> Out {
-    let o = Command::new(env!("CARGO_BIN_EXE_fibernet")).args(args).output().unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_fibernet"))
+        .args(args)
+        .output()
+        .unwrap();
     Out {
         code: o.status.code().unwrap_or(-1),
         stderr: String::from_utf8_lossy(&o.stderr).into_owned(),
@@ -33,7 +36,14 @@ fn fibernet(args: &[&str]) -> Out {
 
 /// Run an example (or a JSON file) and open what it wrote.
 fn run(input: &Path, out: &Path) -> ResultFile {
-    let o = fibernet(&["run", "--network", input.to_str().unwrap(), "-o", out.to_str().unwrap(), "-q"]);
+    let o = fibernet(&[
+        "run",
+        "--network",
+        input.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "-q",
+    ]);
     assert_eq!(o.code, 0, "{}", o.stderr);
     ResultFile::open(out).unwrap()
 }
@@ -57,49 +67,81 @@ fn examples_match_closed_form() {
     let sec = spec("axial-bar.json").material.section();
     let (l, u) = (10.0, 0.01);
     let r = last_row(&f, "axial-bar", "reaction");
-    assert!((r[12] / (sec.ea * u / l) - 1.0).abs() < 1e-6, "reaction {}", r[12]);
+    assert!(
+        (r[12] / (sec.ea * u / l) - 1.0).abs() < 1e-6,
+        "reaction {}",
+        r[12]
+    );
     let e = last_row(&f, "axial-bar", "energy");
     let stretch: f64 = e.chunks(3).map(|c| c[0]).sum();
     assert!((stretch / (sec.ea * u * u / (2.0 * l)) - 1.0).abs() < 1e-6);
 
     // Euler-Bernoulli cantilever: tip 1e-4 um (0.5 %).
-    let f = run(&examples().join("cantilever-euler-bernoulli.json"), &dir.join("eb.h5"));
+    let f = run(
+        &examples().join("cantilever-euler-bernoulli.json"),
+        &dir.join("eb.h5"),
+    );
     let d = last_row(&f, "cantilever-euler-bernoulli", "displacement");
     assert!((d[13] / 1e-4 - 1.0).abs() < 5e-3, "tip {}", d[13]);
 
     // Thick Timoshenko cantilever: bending plus shear (0.5 %).
-    let f = run(&examples().join("cantilever-timoshenko-thick.json"), &dir.join("tim.h5"));
+    let f = run(
+        &examples().join("cantilever-timoshenko-thick.json"),
+        &dir.join("tim.h5"),
+    );
     let sec = spec("cantilever-timoshenko-thick.json").material.section();
     let expected = 10.0 * (1.0 / (3.0 * sec.ei) + 1.0 / sec.ksga);
     let d = last_row(&f, "cantilever-timoshenko-thick", "displacement");
-    assert!((d[13] / expected - 1.0).abs() < 5e-3, "tip {} vs {expected}", d[13]);
+    assert!(
+        (d[13] / expected - 1.0).abs() < 5e-3,
+        "tip {} vs {expected}",
+        d[13]
+    );
 
     // Elastica, alpha = 10, 16 elements: tip within 1e-3 L of the closed form.
     let f = run(&examples().join("elastica.json"), &dir.join("elastica.h5"));
     let (xr, yr, _) = fibernet_core::reference::elastica_tip(10.0);
     let d = last_row(&f, "elastica", "displacement");
     let (x, y) = ((10.0 + d[48]) / 10.0, d[49] / 10.0);
-    assert!((x - xr).hypot(y - yr) < 1e-3, "tip ({x}, {y}) vs ({xr}, {yr})");
+    assert!(
+        (x - xr).hypot(y - yr) < 1e-3,
+        "tip ({x}, {y}) vs ({xr}, {yr})"
+    );
 
     // Euler buckling: the axial force at the end is P_cr within 2 %.
-    let f = run(&examples().join("euler-buckling.json"), &dir.join("buckling.h5"));
+    let f = run(
+        &examples().join("euler-buckling.json"),
+        &dir.join("buckling.h5"),
+    );
     let sec = spec("euler-buckling.json").material.section();
     let p_cr = std::f64::consts::PI.powi(2) * sec.ei / (4.0 * 100.0);
     let r = last_row(&f, "euler-buckling", "reaction");
-    assert!((-r[48] / p_cr - 1.0).abs() < 0.02, "P / P_cr = {}", -r[48] / p_cr);
-    let (conv, shape) = f.u32s("scenes/euler-buckling/steps/newton_iterations").unwrap();
+    assert!(
+        (-r[48] / p_cr - 1.0).abs() < 0.02,
+        "P / P_cr = {}",
+        -r[48] / p_cr
+    );
+    let (conv, shape) = f
+        .u32s("scenes/euler-buckling/steps/newton_iterations")
+        .unwrap();
     assert_eq!(shape, vec![40]);
     assert!(conv.iter().all(|&i| i > 0));
 
     // Snap-through: the arch ends inverted, every step converged.
-    let f = run(&examples().join("snap-through-arch.json"), &dir.join("arch.h5"));
+    let f = run(
+        &examples().join("snap-through-arch.json"),
+        &dir.join("arch.h5"),
+    );
     let d = last_row(&f, "snap-through-arch", "displacement");
     assert!(d[31] < -1.0, "apex {}", d[31]);
     let attrs = f.attrs("scenes/snap-through-arch").unwrap();
     assert_eq!(attr_str(&attrs, "status").as_deref(), Some("complete"));
 
     // Random frame: Newton and FIRE agree on the energy (1e-6).
-    let f = run(&examples().join("random-frame.json"), &dir.join("rf-newton.h5"));
+    let f = run(
+        &examples().join("random-frame.json"),
+        &dir.join("rf-newton.h5"),
+    );
     let en: f64 = last_row(&f, "random-frame", "energy").iter().sum();
     let mut s = spec("random-frame.json");
     s.solver.method = fibernet_core::params::SolverMethod::Fire;
@@ -116,7 +158,11 @@ fn file_layout_has_the_documented_shapes() {
     let dir = scratch("layout");
     let f = run(&examples().join("random-frame.json"), &dir.join("rf.h5"));
     let s = spec("random-frame.json");
-    let (n, m, st) = (s.nodes.len() as u64, s.elements.len() as u64, s.steps as u64);
+    let (n, m, st) = (
+        s.nodes.len() as u64,
+        s.elements.len() as u64,
+        s.steps as u64,
+    );
     let sc = "scenes/random-frame";
     for (name, shape) in [
         ("network/nodes", vec![n, 2]),
@@ -142,7 +188,9 @@ fn file_layout_has_the_documented_shapes() {
     assert!((lf[0] - 1.0 / 8.0).abs() < 1e-15 && (lf[7] - 1.0).abs() < 1e-15);
     let root = f.attrs("/").unwrap();
     assert_eq!(attr_str(&root, "format").as_deref(), Some("fibernet"));
-    assert!(attr_str(&f.attrs("config").unwrap(), "json").unwrap().contains("\"elements\""));
+    assert!(attr_str(&f.attrs("config").unwrap(), "json")
+        .unwrap()
+        .contains("\"elements\""));
     std::fs::remove_dir_all(dir).ok();
 }
 
@@ -156,14 +204,30 @@ fn solver_failure_keeps_converged_steps() {
     let input = dir.join("arch-plain.json");
     std::fs::write(&input, serde_json::to_string(&s).unwrap()).unwrap();
     let out = dir.join("arch-plain.h5");
-    let o = fibernet(&["run", "--network", input.to_str().unwrap(), "-o", out.to_str().unwrap(), "-q"]);
+    let o = fibernet(&[
+        "run",
+        "--network",
+        input.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "-q",
+    ]);
     assert_eq!(o.code, 2, "{}", o.stderr);
-    assert!(o.stderr.contains("step 7 of 10") && o.stderr.contains("residual history"), "{}", o.stderr);
+    assert!(
+        o.stderr.contains("step 7 of 10") && o.stderr.contains("residual history"),
+        "{}",
+        o.stderr
+    );
     let f = ResultFile::open(&out).unwrap();
     let a = f.attrs("scenes/arch-plain").unwrap();
     assert_eq!(attr_str(&a, "status").as_deref(), Some("failed"));
-    assert!(attr_str(&a, "error").unwrap().contains("non-positive pivot"));
-    assert_eq!(f.f64s("scenes/arch-plain/steps/load_factor").unwrap().1, vec![6]);
+    assert!(attr_str(&a, "error")
+        .unwrap()
+        .contains("non-positive pivot"));
+    assert_eq!(
+        f.f64s("scenes/arch-plain/steps/load_factor").unwrap().1,
+        vec![6]
+    );
     std::fs::remove_dir_all(dir).ok();
 }
 
@@ -173,22 +237,105 @@ fn solver_failure_keeps_converged_steps() {
 fn bad_input_is_refused_with_a_clear_error() {
     let dir = scratch("bad");
     let base: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(examples().join("axial-bar.json")).unwrap()).unwrap();
+        serde_json::from_str(&std::fs::read_to_string(examples().join("axial-bar.json")).unwrap())
+            .unwrap();
     type Edit = fn(&mut serde_json::Value);
     let cases: Vec<(&str, Edit, &str)> = vec![
-        ("missing", |v| { v.as_object_mut().unwrap().remove("steps"); }, "missing field `steps`"),
-        ("unknown", |v| { v["stepz"] = 3.into(); }, "unknown field `stepz`"),
-        ("range", |v| { v["elements"][0][1] = 99.into(); }, "elements[0][1]: node id must be < 5"),
-        ("zero-length", |v| { v["nodes"][1] = serde_json::json!([0.0, 0.0]); }, "elements[0]: has zero length"),
-        ("duplicate", |v| { v["elements"].as_array_mut().unwrap().push(serde_json::json!([1, 0])); }, "elements[4]: duplicates"),
-        ("modulus", |v| { v["material"]["young_modulus_pa"] = (-1.0).into(); }, "material.young_modulus_pa: must be a positive"),
-        ("radius", |v| { v["material"]["radius_um"] = 0.0.into(); }, "material.radius_um: must be a positive"),
-        ("poisson", |v| { v["material"]["poisson_ratio"] = 0.5.into(); }, "material.poisson_ratio: must lie in (-1, 0.5), got 0.5"),
-        ("steps", |v| { v["steps"] = 0.into(); }, "steps: must be >= 1, got 0"),
-        ("fixed-range", |v| { v["fixed"] = serde_json::json!([7]); }, "fixed[0]: node id must be < 5"),
-        ("floppy", |v| { v["fixed"] = serde_json::json!([]); v["prescribed"] = serde_json::json!([{"node": 4, "ux": 0.01}]); }, "floppy structure"),
-        ("beam", |v| { v["material"]["beam"] = "bernoulli".into(); }, "unknown variant `bernoulli`"),
-        ("negative-id", |v| { v["fixed"] = serde_json::json!([-1]); }, "invalid value: integer `-1`"),
+        (
+            "missing",
+            |v| {
+                v.as_object_mut().unwrap().remove("steps");
+            },
+            "missing field `steps`",
+        ),
+        (
+            "unknown",
+            |v| {
+                v["stepz"] = 3.into();
+            },
+            "unknown field `stepz`",
+        ),
+        (
+            "range",
+            |v| {
+                v["elements"][0][1] = 99.into();
+            },
+            "elements[0][1]: node id must be < 5",
+        ),
+        (
+            "zero-length",
+            |v| {
+                v["nodes"][1] = serde_json::json!([0.0, 0.0]);
+            },
+            "elements[0]: has zero length",
+        ),
+        (
+            "duplicate",
+            |v| {
+                v["elements"]
+                    .as_array_mut()
+                    .unwrap()
+                    .push(serde_json::json!([1, 0]));
+            },
+            "elements[4]: duplicates",
+        ),
+        (
+            "modulus",
+            |v| {
+                v["material"]["young_modulus_pa"] = (-1.0).into();
+            },
+            "material.young_modulus_pa: must be a positive",
+        ),
+        (
+            "radius",
+            |v| {
+                v["material"]["radius_um"] = 0.0.into();
+            },
+            "material.radius_um: must be a positive",
+        ),
+        (
+            "poisson",
+            |v| {
+                v["material"]["poisson_ratio"] = 0.5.into();
+            },
+            "material.poisson_ratio: must lie in (-1, 0.5), got 0.5",
+        ),
+        (
+            "steps",
+            |v| {
+                v["steps"] = 0.into();
+            },
+            "steps: must be >= 1, got 0",
+        ),
+        (
+            "fixed-range",
+            |v| {
+                v["fixed"] = serde_json::json!([7]);
+            },
+            "fixed[0]: node id must be < 5",
+        ),
+        (
+            "floppy",
+            |v| {
+                v["fixed"] = serde_json::json!([]);
+                v["prescribed"] = serde_json::json!([{"node": 4, "ux": 0.01}]);
+            },
+            "floppy structure",
+        ),
+        (
+            "beam",
+            |v| {
+                v["material"]["beam"] = "bernoulli".into();
+            },
+            "unknown variant `bernoulli`",
+        ),
+        (
+            "negative-id",
+            |v| {
+                v["fixed"] = serde_json::json!([-1]);
+            },
+            "invalid value: integer `-1`",
+        ),
     ];
     for (name, edit, expected) in cases {
         let mut v = base.clone();
@@ -196,15 +343,35 @@ fn bad_input_is_refused_with_a_clear_error() {
         let input = dir.join(format!("{name}.json"));
         std::fs::write(&input, v.to_string()).unwrap();
         let out = dir.join(format!("{name}.h5"));
-        let o = fibernet(&["run", "--network", input.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+        let o = fibernet(&[
+            "run",
+            "--network",
+            input.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ]);
         assert_eq!(o.code, 1, "{name}: {}", o.stderr);
-        assert!(o.stderr.contains(expected), "{name}: expected `{expected}` in: {}", o.stderr);
+        assert!(
+            o.stderr.contains(expected),
+            "{name}: expected `{expected}` in: {}",
+            o.stderr
+        );
         assert!(!o.stderr.contains("panicked"), "{name}: {}", o.stderr);
         assert!(!out.exists(), "{name}: wrote an output file");
     }
     // Not a file at all.
-    let o = fibernet(&["run", "--network", "/nonexistent/x.json", "-o", dir.join("x.h5").to_str().unwrap()]);
+    let o = fibernet(&[
+        "run",
+        "--network",
+        "/nonexistent/x.json",
+        "-o",
+        dir.join("x.h5").to_str().unwrap(),
+    ]);
     assert_eq!(o.code, 1);
-    assert!(o.stderr.contains("cannot read /nonexistent/x.json"), "{}", o.stderr);
+    assert!(
+        o.stderr.contains("cannot read /nonexistent/x.json"),
+        "{}",
+        o.stderr
+    );
     std::fs::remove_dir_all(dir).ok();
 }

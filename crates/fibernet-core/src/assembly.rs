@@ -118,7 +118,10 @@ impl Pattern {
             col_ptr.push(row_idx.len() as u32);
         }
         let find = |row: u32, col: u32| -> u32 {
-            let (s, t) = (col_ptr[col as usize] as usize, col_ptr[col as usize + 1] as usize);
+            let (s, t) = (
+                col_ptr[col as usize] as usize,
+                col_ptr[col as usize + 1] as usize,
+            );
             let k = row_idx[s..t]
                 .binary_search(&row)
                 .expect("entry is in the pattern by construction");

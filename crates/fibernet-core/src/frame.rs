@@ -62,10 +62,16 @@ impl Frame {
     pub fn validate(&self) -> Result<(), CoreError> {
         let n = self.nodes.len();
         if n == 0 {
-            return Err(CoreError::invalid("nodes", "must hold at least two nodes, got none"));
+            return Err(CoreError::invalid(
+                "nodes",
+                "must hold at least two nodes, got none",
+            ));
         }
         if self.elements.is_empty() {
-            return Err(CoreError::invalid("elements", "must hold at least one element, got none"));
+            return Err(CoreError::invalid(
+                "elements",
+                "must hold at least one element, got none",
+            ));
         }
         for (i, p) in self.nodes.iter().enumerate() {
             if !(p[0].is_finite() && p[1].is_finite()) {

@@ -42,7 +42,10 @@ impl Loads {
 
     /// Add a nodal load on one component at full load.
     pub fn force(&mut self, node: u32, component: usize, value: f64) -> &mut Self {
-        *self.forces.entry(3 * node + component as u32).or_insert(0.0) += value;
+        *self
+            .forces
+            .entry(3 * node + component as u32)
+            .or_insert(0.0) += value;
         self
     }
 

@@ -47,8 +47,10 @@ pub fn carlson_rd(mut x: f64, mut y: f64, mut z: f64) -> f64 {
     let ed = ea - 6.0 * eb;
     let ee = ed + ec + ec;
     3.0 * sum
-        + fac * (1.0 + ed * (-3.0 / 14.0 + 9.0 / 88.0 * ed - 4.5 / 26.0 * dz * ee)
-            + dz * (ee / 6.0 + dz * (-9.0 / 22.0 * ec + dz * 3.0 / 26.0 * ea)))
+        + fac
+            * (1.0
+                + ed * (-3.0 / 14.0 + 9.0 / 88.0 * ed - 4.5 / 26.0 * dz * ee)
+                + dz * (ee / 6.0 + dz * (-9.0 / 22.0 * ec + dz * 3.0 / 26.0 * ea)))
             / (m * m.sqrt())
 }
 
@@ -91,4 +93,3 @@ pub fn elastica_tip(alpha: f64) -> (f64, f64, f64) {
     let y = 1.0 - 2.0 * (ell_e(FRAC_PI_2, k) - ell_e(phi1, k)) / alpha.sqrt();
     (x, y, t0)
 }
-

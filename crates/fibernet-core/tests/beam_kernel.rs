@@ -17,7 +17,12 @@ fn random_state(rng: &mut Rng) -> ([f64; 2], [f64; 2], [f64; 6]) {
     let rot = 5.0 * (rng.next() - 0.5);
     let (c, s) = (rot.cos(), rot.sin());
     let t = [rng.next() - 0.5, rng.next() - 0.5];
-    let mv = |p: [f64; 2]| [c * p[0] - s * p[1] + t[0] - p[0], s * p[0] + c * p[1] + t[1] - p[1]];
+    let mv = |p: [f64; 2]| {
+        [
+            c * p[0] - s * p[1] + t[0] - p[0],
+            s * p[0] + c * p[1] + t[1] - p[1],
+        ]
+    };
     let (d1, d2) = (mv(x1), mv(x2));
     let d = [
         d1[0] + 0.02 * (rng.next() - 0.5),
@@ -60,7 +65,10 @@ fn kernel_force_and_tangent_match_finite_differences() {
                 );
                 let col = (sp.force() - sm.force()) / (2.0 * h);
                 let err = (col - k.column(a)).norm();
-                assert!(err <= 1e-6 * kscale, "tangent column {a}: error {err:e} of {kscale:e}");
+                assert!(
+                    err <= 1e-6 * kscale,
+                    "tangent column {a}: error {err:e} of {kscale:e}"
+                );
             }
             let asym = (k - k.transpose()).norm();
             assert!(asym <= 1e-12 * kscale, "tangent not symmetric: {asym:e}");
@@ -114,7 +122,11 @@ fn rigid_body_motion_gives_zero_force_and_energy() {
     model.set_load_factor(1.0);
     let fields = model.fields(&[], 1.0);
     let e: f64 = fields.energy.iter().map(|e| e.total()).sum();
-    let fmax = fields.reaction.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
+    let fmax = fields
+        .reaction
+        .iter()
+        .flatten()
+        .fold(0.0f64, |m, v| m.max(v.abs()));
     // Round-off scale: EA times machine epsilon times a few.
     assert!(fmax <= 1e-12 * ea, "max force {fmax:e} (EA = {ea:e})");
     assert!(e <= 1e-20 * ea, "energy {e:e}");
@@ -126,12 +138,23 @@ fn rigid_body_motion_gives_zero_force_and_energy() {
 fn assembled_model_matches_finite_differences() {
     let sec = material(0.05, BeamTheory::Timoshenko).section();
     let (frame, mut loads) = random_frame(4, 4, 1.0, sec, 5);
-    loads.prescribe(14, 0, 0.7).prescribe(14, 1, -0.4).force(9, 2, 0.3);
+    loads
+        .prescribe(14, 0, 0.7)
+        .prescribe(14, 1, -0.4)
+        .force(9, 2, 0.3);
     let mut model = FrameModel::new(frame, loads).unwrap();
     model.set_load_factor(0.8);
     let n = model.n_free();
     let mut rng = Rng(13);
-    let u: Vec<f64> = (0..n).map(|k| if k % 3 == 2 { 1.5 * (rng.next() - 0.5) } else { 0.3 * (rng.next() - 0.5) }).collect();
+    let u: Vec<f64> = (0..n)
+        .map(|k| {
+            if k % 3 == 2 {
+                1.5 * (rng.next() - 0.5)
+            } else {
+                0.3 * (rng.next() - 0.5)
+            }
+        })
+        .collect();
     let mut g = vec![0.0; n];
     let mut h = vec![0.0; model.pattern().nnz()];
     model.hessian(&u, &mut g, &mut h);
@@ -148,13 +171,21 @@ fn assembled_model_matches_finite_differences() {
         let ep = model.gradient(&up, &mut gp).energy;
         let em = model.gradient(&um, &mut gm).energy;
         let fd = (ep - em) / (2.0 * hstep);
-        assert!((fd - g[a]).abs() <= 1e-6 * gscale, "gradient {a}: {} vs {fd}", g[a]);
+        assert!(
+            (fd - g[a]).abs() <= 1e-6 * gscale,
+            "gradient {a}: {} vs {fd}",
+            g[a]
+        );
         e.iter_mut().for_each(|x| *x = 0.0);
         e[a] = 1.0;
         model.pattern().sym_mul(&h, &e, &mut kcol);
         for b in 0..n {
             let fdk = (gp[b] - gm[b]) / (2.0 * hstep);
-            assert!((fdk - kcol[b]).abs() <= 1e-6 * hscale, "K[{b},{a}]: {} vs {fdk}", kcol[b]);
+            assert!(
+                (fdk - kcol[b]).abs() <= 1e-6 * hscale,
+                "K[{b},{a}]: {} vs {fdk}",
+                kcol[b]
+            );
         }
     }
 }

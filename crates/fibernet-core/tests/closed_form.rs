@@ -21,35 +21,64 @@ fn axial_bar() {
         let frame = line(4, l, angle, sec, |_| 0.0);
         let mut loads = Loads::default();
         loads.clamp(0);
-        loads.prescribe(4, UX, u * angle.cos()).prescribe(4, UY, u * angle.sin()).prescribe(4, THETA, 0.0);
+        loads
+            .prescribe(4, UX, u * angle.cos())
+            .prescribe(4, UY, u * angle.sin())
+            .prescribe(4, THETA, 0.0);
         let mut model = FrameModel::new(frame, loads).unwrap();
-        let res = run(&mut model, 1, &mut Newton::new(NewtonOptions::default()), None);
+        let res = run(
+            &mut model,
+            1,
+            &mut Newton::new(NewtonOptions::default()),
+            None,
+        );
         let last = res.steps.last().unwrap();
         let f = model.fields(&last.u, 1.0);
         // The chord shortens by u exactly only to first order; compare with the
         // corotational measure N = EA (l - l0) / l0 at the tip.
-        let stretched = ((l * angle.cos() + u * angle.cos()).powi(2) + (l * angle.sin() + u * angle.sin()).powi(2)).sqrt() - l;
+        let stretched = ((l * angle.cos() + u * angle.cos()).powi(2)
+            + (l * angle.sin() + u * angle.sin()).powi(2))
+        .sqrt()
+            - l;
         let n_exact = sec.ea * stretched / l;
         let r = f.reaction[4];
         let n_fe = r[0] * angle.cos() + r[1] * angle.sin();
-        assert!((n_fe - n_exact).abs() <= 1e-9 * n_exact, "N {n_fe} vs {n_exact}");
+        assert!(
+            (n_fe - n_exact).abs() <= 1e-9 * n_exact,
+            "N {n_fe} vs {n_exact}"
+        );
         assert!((n_exact - sec.ea * u / l).abs() <= 1e-12 * n_exact);
         let e: f64 = f.energy.iter().map(|e| e.stretch).sum();
         let e_exact = sec.ea * u * u / (2.0 * l);
-        assert!((e - e_exact).abs() <= 1e-9 * e_exact, "energy {e} vs {e_exact}");
+        assert!(
+            (e - e_exact).abs() <= 1e-9 * e_exact,
+            "energy {e} vs {e_exact}"
+        );
         let eb: f64 = f.energy.iter().map(|e| e.bend + e.shear).sum();
         assert!(eb <= 1e-12 * e_exact);
     }
 }
 
-fn cantilever_tip(n_el: usize, l: f64, radius: f64, beam: BeamTheory, p: f64, steps: usize) -> (f64, f64, FrameModel, Vec<f64>) {
+fn cantilever_tip(
+    n_el: usize,
+    l: f64,
+    radius: f64,
+    beam: BeamTheory,
+    p: f64,
+    steps: usize,
+) -> (f64, f64, FrameModel, Vec<f64>) {
     let sec = material(radius, beam).section();
     let frame = line(n_el, l, 0.0, sec, |_| 0.0);
     let mut loads = Loads::default();
     loads.clamp(0);
     loads.force(n_el as u32, UY, p);
     let mut model = FrameModel::new(frame, loads).unwrap();
-    let res = run(&mut model, steps, &mut Newton::new(NewtonOptions::default()), None);
+    let res = run(
+        &mut model,
+        steps,
+        &mut Newton::new(NewtonOptions::default()),
+        None,
+    );
     let u = res.steps.last().unwrap().u.clone();
     let f = model.fields(&u, 1.0);
     let tip = f.displacement[n_el];
@@ -67,7 +96,10 @@ fn cantilever_euler_bernoulli_stiffness() {
     for n_el in [1, 4] {
         let (_, v, _, _) = cantilever_tip(n_el, l, r, BeamTheory::EulerBernoulli, p, 1);
         let k_fe = p / v;
-        assert!((k_fe / k - 1.0).abs() < 5e-3, "n_el {n_el}: stiffness {k_fe} vs {k}");
+        assert!(
+            (k_fe / k - 1.0).abs() < 5e-3,
+            "n_el {n_el}: stiffness {k_fe} vs {k}"
+        );
     }
 }
 
@@ -85,9 +117,15 @@ fn cantilever_timoshenko_short_thick() {
     let expected = p * flex;
     assert!((v / expected - 1.0).abs() < 5e-3, "tip {v} vs {expected}");
     let shear_share = (l / sec.ksga) / flex;
-    assert!(shear_share > 0.1, "the case must exercise shear: share {shear_share}");
+    assert!(
+        shear_share > 0.1,
+        "the case must exercise shear: share {shear_share}"
+    );
     let (_, v_eb, _, _) = cantilever_tip(4, l, r, BeamTheory::EulerBernoulli, p, 1);
-    assert!((v_eb / expected - 1.0).abs() > 0.1, "Euler-Bernoulli should miss the shear term");
+    assert!(
+        (v_eb / expected - 1.0).abs() > 0.1,
+        "Euler-Bernoulli should miss the shear term"
+    );
 }
 
 /// The reference elastica itself: small loads recover `y/L = alpha / 3`, and
@@ -112,9 +150,15 @@ fn elastica_reference_is_right() {
             yy += th.sin() * jac / n as f64;
         }
         // In units of L: L = sqrt(1 / (2 alpha)) * len, so len = sqrt(2 alpha).
-        assert!((len / (2.0 * alpha).sqrt() - 1.0).abs() < 1e-6, "alpha {alpha}: length {len}");
+        assert!(
+            (len / (2.0 * alpha).sqrt() - 1.0).abs() < 1e-6,
+            "alpha {alpha}: length {len}"
+        );
         let y_q = yy / len;
-        assert!((y_q - y_ref).abs() < 1e-6, "alpha {alpha}: y {y_q} vs {y_ref}");
+        assert!(
+            (y_q - y_ref).abs() < 1e-6,
+            "alpha {alpha}: y {y_q} vs {y_ref}"
+        );
     }
 }
 
@@ -136,14 +180,21 @@ fn elastica_convergence() {
             let (x, y) = ((l + u) / l, v / l);
             let err = (x - xr).hypot(y - yr);
             let order = errs.last().map(|e: &f64| (e / err).log2());
-            println!("{alpha:5.1}  {n_el:4}   {err:.3e}      {}", order.map_or("-".into(), |o| format!("{o:.2}")));
+            println!(
+                "{alpha:5.1}  {n_el:4}   {err:.3e}      {}",
+                order.map_or("-".into(), |o| format!("{o:.2}"))
+            );
             errs.push(err);
         }
         for w in errs.windows(2) {
             let order = (w[0] / w[1]).log2();
             assert!(order > 1.8, "alpha {alpha}: order {order:.2} ({errs:?})");
         }
-        assert!(errs[3] < 2e-4, "alpha {alpha}: error with 32 elements {}", errs[3]);
+        assert!(
+            errs[3] < 2e-4,
+            "alpha {alpha}: error with 32 elements {}",
+            errs[3]
+        );
     }
 }
 
@@ -156,13 +207,20 @@ fn euler_buckling_clamped_free() {
     let (l, r, n_el) = (10.0, 0.05, 16);
     let sec = material(r, BeamTheory::Timoshenko).section();
     let p_cr = PI * PI * sec.ei / (4.0 * l * l);
-    let frame = line(n_el, l, 0.0, sec, |s| 1e-3 * l * (1.0 - (PI * s / 2.0).cos()));
+    let frame = line(n_el, l, 0.0, sec, |s| {
+        1e-3 * l * (1.0 - (PI * s / 2.0).cos())
+    });
     let mut loads = Loads::default();
     loads.clamp(0);
     loads.prescribe(n_el as u32, UX, -0.01 * l);
     let mut model = FrameModel::new(frame, loads).unwrap();
     let steps = 40;
-    let res = run(&mut model, steps, &mut Newton::new(NewtonOptions::default()), None);
+    let res = run(
+        &mut model,
+        steps,
+        &mut Newton::new(NewtonOptions::default()),
+        None,
+    );
     assert_eq!(res.steps.len(), steps);
     let mut forces = Vec::new();
     for s in &res.steps {
@@ -170,7 +228,11 @@ fn euler_buckling_clamped_free() {
         forces.push(-f.reaction[n_el][0]);
     }
     for (k, p) in forces.iter().enumerate().skip(3 * steps / 4) {
-        assert!((p / p_cr - 1.0).abs() < 0.02, "step {k}: P / P_cr = {}", p / p_cr);
+        assert!(
+            (p / p_cr - 1.0).abs() < 0.02,
+            "step {k}: P / P_cr = {}",
+            p / p_cr
+        );
     }
     // Before buckling the force grows (nearly) linearly and stays below P_cr.
     assert!(forces[0] < p_cr);
@@ -190,13 +252,24 @@ fn perfect_column_leaves_the_saddle() {
     loads.clamp(0);
     loads.prescribe(n_el as u32, UX, -0.01 * l);
     let mut model = FrameModel::new(frame, loads).unwrap();
-    let res = run(&mut model, 20, &mut Newton::new(NewtonOptions::default()), None);
+    let res = run(
+        &mut model,
+        20,
+        &mut Newton::new(NewtonOptions::default()),
+        None,
+    );
     let last = res.steps.last().unwrap();
     let f = model.fields(&last.u, 1.0);
     let p = -f.reaction[n_el][0];
     assert!((p / p_cr - 1.0).abs() < 0.02, "P / P_cr = {}", p / p_cr);
-    assert!(f.displacement[n_el][1].abs() > 0.05 * l, "tip deflection {}", f.displacement[n_el][1]);
-    assert!(res.steps.iter().any(|s| s.escapes > 0 && s.negative_pivots > 0));
+    assert!(
+        f.displacement[n_el][1].abs() > 0.05 * l,
+        "tip deflection {}",
+        f.displacement[n_el][1]
+    );
+    assert!(res
+        .steps
+        .iter()
+        .any(|s| s.escapes > 0 && s.negative_pivots > 0));
     assert_eq!(last.final_negative_pivots, 0);
 }
-

@@ -39,9 +39,20 @@ fn arch_limit_load() -> f64 {
     let mut model = arch(|l| {
         l.prescribe(10, UY, -1.25);
     });
-    let res = run(&mut model, 50, &mut Newton::new(NewtonOptions::default()), None);
-    let r: Vec<f64> = res.steps.iter().map(|s| -model.fields(&s.u, s.load_factor).reaction[10][1]).collect();
-    let k = (1..r.len()).find(|&k| r[k] < r[k - 1]).expect("the arch has a limit point");
+    let res = run(
+        &mut model,
+        50,
+        &mut Newton::new(NewtonOptions::default()),
+        None,
+    );
+    let r: Vec<f64> = res
+        .steps
+        .iter()
+        .map(|s| -model.fields(&s.u, s.load_factor).reaction[10][1])
+        .collect();
+    let k = (1..r.len())
+        .find(|&k| r[k] < r[k - 1])
+        .expect("the arch has a limit point");
     r[k - 1]
 }
 
@@ -60,8 +71,18 @@ fn snap_through_plain_newton_fails_safeguarded_and_fire_agree() {
         l.force(10, UY, -p);
     });
     let u0 = vec![0.0; plain.n_free()];
-    let res = solve_path(&mut plain, steps, &u0, &mut Newton::new(NewtonOptions::plain()), None, &StepOptions::no_cuts(), &mut |_| {});
-    let failure = res.failure.expect("plain Newton must fail past the limit point");
+    let res = solve_path(
+        &mut plain,
+        steps,
+        &u0,
+        &mut Newton::new(NewtonOptions::plain()),
+        None,
+        &StepOptions::no_cuts(),
+        &mut |_| {},
+    );
+    let failure = res
+        .failure
+        .expect("plain Newton must fail past the limit point");
     println!("plain Newton: {failure}");
     assert!(res.steps.len() < steps);
     // It got to the limit point: the steps it did converge are on the upper branch.
@@ -70,7 +91,12 @@ fn snap_through_plain_newton_fails_safeguarded_and_fire_agree() {
     let mut safe = arch(|l| {
         l.force(10, UY, -p);
     });
-    let res_n = run(&mut safe, steps, &mut Newton::new(NewtonOptions::default()), None);
+    let res_n = run(
+        &mut safe,
+        steps,
+        &mut Newton::new(NewtonOptions::default()),
+        None,
+    );
     let last_n = res_n.steps.last().unwrap();
     let apex_n = safe.fields(&last_n.u, 1.0).displacement[10][1];
     assert!(apex_n < -1.0, "Newton did not snap: apex {apex_n}");
@@ -86,7 +112,10 @@ fn snap_through_plain_newton_fails_safeguarded_and_fire_agree() {
     let (e_n, e_f) = (last_n.energy, last_f.energy);
     println!("apex: Newton {apex_n}, FIRE {apex_f}; energy: Newton {e_n}, FIRE {e_f}");
     assert!(((e_n - e_f) / e_n).abs() < 1e-6, "energies {e_n} vs {e_f}");
-    assert!(((apex_n - apex_f) / apex_n).abs() < 1e-5, "apex {apex_n} vs {apex_f}");
+    assert!(
+        ((apex_n - apex_f) / apex_n).abs() < 1e-5,
+        "apex {apex_n} vs {apex_f}"
+    );
 }
 
 /// Newton and FIRE minimise the same energy: on a small random frame sheared
@@ -96,14 +125,23 @@ fn newton_and_fire_agree_on_a_random_frame() {
     let sec = material(0.05, BeamTheory::Timoshenko).section();
     let (frame, mut loads) = random_frame(5, 5, 1.0, sec, 21);
     for i in 20..25u32 {
-        loads.prescribe(i, UX, 0.8).prescribe(i, UY, -0.3).prescribe(i, 2, 0.0);
+        loads
+            .prescribe(i, UX, 0.8)
+            .prescribe(i, UY, -0.3)
+            .prescribe(i, 2, 0.0);
     }
     let mut m1 = FrameModel::new(frame.clone(), loads.clone()).unwrap();
     let mut m2 = FrameModel::new(frame, loads).unwrap();
     let rn = run(&mut m1, 8, &mut Newton::new(NewtonOptions::default()), None);
     let rf = run(&mut m2, 8, &mut Fire::new(FireOptions::default()), None);
-    let (en, ef) = (rn.steps.last().unwrap().energy, rf.steps.last().unwrap().energy);
-    println!("energy Newton {en}, FIRE {ef}; FIRE iterations {}", rf.steps.iter().map(|s| s.iterations).sum::<usize>());
+    let (en, ef) = (
+        rn.steps.last().unwrap().energy,
+        rf.steps.last().unwrap().energy,
+    );
+    println!(
+        "energy Newton {en}, FIRE {ef}; FIRE iterations {}",
+        rf.steps.iter().map(|s| s.iterations).sum::<usize>()
+    );
     assert!(((en - ef) / en).abs() < 1e-6, "{en} vs {ef}");
 }
 
@@ -119,7 +157,12 @@ fn energy_equals_boundary_work() {
     loads.force(6, UY, 2.0);
     let mut model = FrameModel::new(frame, loads).unwrap();
     let steps = 200;
-    let res = run(&mut model, steps, &mut Newton::new(NewtonOptions::default()), None);
+    let res = run(
+        &mut model,
+        steps,
+        &mut Newton::new(NewtonOptions::default()),
+        None,
+    );
     let prescribed: Vec<(u32, f64)> = model.dofs.prescribed.clone();
     let mut work = 0.0;
     let mut prev_r = vec![0.0; prescribed.len()];
@@ -145,7 +188,10 @@ fn energy_equals_boundary_work() {
     let strain: f64 = f.energy.iter().map(|e| e.total()).sum();
     println!("strain energy {strain}, boundary work {work}");
     assert!(strain > 0.0);
-    assert!(((strain - work) / strain).abs() < 5e-3, "energy {strain} vs work {work}");
+    assert!(
+        ((strain - work) / strain).abs() < 5e-3,
+        "energy {strain} vs work {work}"
+    );
 }
 
 /// A frame held at one pinned node can still rotate: reported as floppy,
@@ -153,7 +199,11 @@ fn energy_equals_boundary_work() {
 #[test]
 fn floppy_structures_are_reported() {
     let sec = material(0.1, BeamTheory::Timoshenko).section();
-    let frame = Frame::uniform(vec![[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]], vec![[0, 1], [1, 2]], sec);
+    let frame = Frame::uniform(
+        vec![[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]],
+        vec![[0, 1], [1, 2]],
+        sec,
+    );
     let mut loads = Loads::default();
     loads.prescribe(0, UX, 0.0).prescribe(0, UY, 0.0);
     match FrameModel::new(frame.clone(), loads) {
@@ -162,7 +212,10 @@ fn floppy_structures_are_reported() {
     }
     // Two pins restrain it.
     let mut loads = Loads::default();
-    loads.prescribe(0, UX, 0.0).prescribe(0, UY, 0.0).prescribe(2, UY, 0.0);
+    loads
+        .prescribe(0, UX, 0.0)
+        .prescribe(0, UY, 0.0)
+        .prescribe(2, UY, 0.0);
     assert!(FrameModel::new(frame, loads).is_ok());
     // A second, unconstrained part.
     let frame = Frame::uniform(
@@ -173,7 +226,10 @@ fn floppy_structures_are_reported() {
     let mut loads = Loads::default();
     loads.clamp(0);
     match FrameModel::new(frame, loads) {
-        Err(CoreError::Floppy(msg)) => assert!(msg.contains("node 2") && msg.contains("3 unrestrained"), "{msg}"),
+        Err(CoreError::Floppy(msg)) => assert!(
+            msg.contains("node 2") && msg.contains("3 unrestrained"),
+            "{msg}"
+        ),
         other => panic!("expected a floppy structure, got {other:?}"),
     }
 }

@@ -73,7 +73,10 @@ pub fn run_model(
         steps,
         &u0,
         solvers.primary.as_mut(),
-        solvers.fallback.as_mut().map(|b| b.as_mut() as &mut dyn Minimizer),
+        solvers
+            .fallback
+            .as_mut()
+            .map(|b| b.as_mut() as &mut dyn Minimizer),
         &solvers.stepping,
         on_step,
     );

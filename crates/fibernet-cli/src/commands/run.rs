@@ -28,8 +28,11 @@ pub struct RunArgs {
 pub fn run(args: RunArgs) -> Result<ExitCode> {
     let text = std::fs::read_to_string(&args.network)
         .with_context(|| format!("cannot read {}", args.network.display()))?;
-    let spec = NetworkSpec::from_json(&text).with_context(|| format!("in {}", args.network.display()))?;
-    let model = spec.to_model().with_context(|| format!("in {}", args.network.display()))?;
+    let spec =
+        NetworkSpec::from_json(&text).with_context(|| format!("in {}", args.network.display()))?;
+    let model = spec
+        .to_model()
+        .with_context(|| format!("in {}", args.network.display()))?;
     let id = args
         .network
         .file_stem()
@@ -47,7 +50,7 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
     let tty = std::io::stderr().is_terminal();
     let steps = spec.steps;
     let mut on_step = |r: &fibernet_core::solve::StepRecord| {
-        if verbose && (tty || steps <= 100 || r.step % (steps / 20).max(1) == 0) {
+        if verbose && (tty || steps <= 100 || r.step.is_multiple_of((steps / 20).max(1))) {
             eprintln!(
                 "  step {:>4}/{steps}  load {:.4}  {} {:>3} it  residual {:.1e}  energy {:.6e} pN um{}",
                 r.step,
@@ -66,7 +69,15 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
         "solver": spec.solver,
         "source": args.network.display().to_string(),
     });
-    let scene = run_model(&id, "network", params.to_string(), model, steps, &spec.solver, &mut on_step);
+    let scene = run_model(
+        &id,
+        "network",
+        params.to_string(),
+        model,
+        steps,
+        &spec.solver,
+        &mut on_step,
+    );
     let meta = FileMeta {
         command: std::env::args().collect::<Vec<_>>().join(" "),
         config_json: serde_json::to_string(&spec)?,

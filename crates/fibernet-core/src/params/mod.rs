@@ -6,5 +6,5 @@ pub mod network;
 pub mod solver;
 
 pub use material::{BeamTheory, Material};
-pub use network::{NetworkSpec, PrescribedSpec, ForceSpec};
+pub use network::{ForceSpec, NetworkSpec, PrescribedSpec};
 pub use solver::{SolverMethod, SolverSpec};

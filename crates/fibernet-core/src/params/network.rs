@@ -105,11 +105,18 @@ impl NetworkSpec {
             return Err(CoreError::invalid("steps", "must be >= 1, got 0"));
         }
         let n = self.nodes.len();
-        let frame = Frame::uniform(self.nodes.clone(), self.elements.clone(), self.material.section());
+        let frame = Frame::uniform(
+            self.nodes.clone(),
+            self.elements.clone(),
+            self.material.section(),
+        );
         frame.validate()?;
         let check = |field: String, id: u32| -> Result<(), CoreError> {
             if id as usize >= n {
-                Err(CoreError::invalid(field, format!("node id must be < {n} (the number of nodes), got {id}")))
+                Err(CoreError::invalid(
+                    field,
+                    format!("node id must be < {n} (the number of nodes), got {id}"),
+                ))
             } else {
                 Ok(())
             }
@@ -121,11 +128,18 @@ impl NetworkSpec {
         }
         for (k, p) in self.prescribed.iter().enumerate() {
             check(format!("prescribed[{k}].node"), p.node)?;
-            for (comp, name, v) in [(UX, "ux", p.ux), (UY, "uy", p.uy), (THETA, "theta", p.theta)] {
+            for (comp, name, v) in [
+                (UX, "ux", p.ux),
+                (UY, "uy", p.uy),
+                (THETA, "theta", p.theta),
+            ] {
                 let Some(v) = v else { continue };
                 let field = format!("prescribed[{k}].{name}");
                 if !v.is_finite() {
-                    return Err(CoreError::invalid(field, format!("must be finite, got {v}")));
+                    return Err(CoreError::invalid(
+                        field,
+                        format!("must be finite, got {v}"),
+                    ));
                 }
                 let dof = 3 * p.node + comp as u32;
                 if let Some(old) = loads.prescribed.get(&dof) {
@@ -141,10 +155,17 @@ impl NetworkSpec {
         }
         for (k, f) in self.forces.iter().enumerate() {
             check(format!("forces[{k}].node"), f.node)?;
-            for (comp, name, v) in [(UX, "fx", f.fx), (UY, "fy", f.fy), (THETA, "moment", f.moment)] {
+            for (comp, name, v) in [
+                (UX, "fx", f.fx),
+                (UY, "fy", f.fy),
+                (THETA, "moment", f.moment),
+            ] {
                 let field = format!("forces[{k}].{name}");
                 if !v.is_finite() {
-                    return Err(CoreError::invalid(field, format!("must be finite, got {v}")));
+                    return Err(CoreError::invalid(
+                        field,
+                        format!("must be finite, got {v}"),
+                    ));
                 }
                 if v != 0.0 {
                     if loads.prescribed.contains_key(&(3 * f.node + comp as u32)) {

@@ -60,10 +60,22 @@ impl SolverSpec {
     /// Check the numeric options.
     pub fn validate(&self, path: &str) -> Result<(), crate::CoreError> {
         let t = [
-            ("newton.tolerances.residual_rel", self.newton.tolerances.residual_rel),
-            ("newton.tolerances.energy_rel", self.newton.tolerances.energy_rel),
-            ("fire.tolerances.residual_rel", self.fire.tolerances.residual_rel),
-            ("fire.tolerances.energy_rel", self.fire.tolerances.energy_rel),
+            (
+                "newton.tolerances.residual_rel",
+                self.newton.tolerances.residual_rel,
+            ),
+            (
+                "newton.tolerances.energy_rel",
+                self.newton.tolerances.energy_rel,
+            ),
+            (
+                "fire.tolerances.residual_rel",
+                self.fire.tolerances.residual_rel,
+            ),
+            (
+                "fire.tolerances.energy_rel",
+                self.fire.tolerances.energy_rel,
+            ),
             ("fire.dt_start", self.fire.dt_start),
             ("fire.dt_max", self.fire.dt_max),
         ];

@@ -104,7 +104,11 @@ impl Minimizer for Fire {
         "fire"
     }
 
-    fn minimize(&mut self, model: &mut dyn EnergyModel, u: &mut [f64]) -> Result<LevelStats, LevelError> {
+    fn minimize(
+        &mut self,
+        model: &mut dyn EnergyModel,
+        u: &mut [f64],
+    ) -> Result<LevelStats, LevelError> {
         let o = self.options;
         let n = model.n_free();
         self.g.resize(n, 0.0);
@@ -126,7 +130,10 @@ impl Minimizer for Fire {
             let ev = model.gradient(u, &mut self.g);
             let rn = norm(&self.g);
             if !(rn.is_finite() && ev.energy.is_finite()) {
-                return Err(LevelError { failure: LevelFailure::Diverged, stats });
+                return Err(LevelError {
+                    failure: LevelFailure::Diverged,
+                    stats,
+                });
             }
             let scale = ev.force_scale.max(floor);
             stats.iterations = it;
@@ -137,7 +144,10 @@ impl Minimizer for Fire {
             }
             let escale = ev.energy.abs().max(floor * model.length_scale());
             let de = (ev.energy - e_prev).abs();
-            if converged_residual(rn, scale, floor, &o.tolerances) && de <= o.tolerances.energy_rel * escale {
+            stats.energy_change = de;
+            if converged_residual(rn, scale, floor, &o.tolerances)
+                && de <= o.tolerances.energy_rel * escale
+            {
                 stats.residual_history.push(rn / scale);
                 return Ok(stats);
             }
@@ -179,7 +189,9 @@ impl Minimizer for Fire {
                 u[k] += dt * self.v[k] * self.inv_sqrt_m[k];
             }
         }
-        Err(LevelError { failure: LevelFailure::MaxIterations, stats })
+        Err(LevelError {
+            failure: LevelFailure::MaxIterations,
+            stats,
+        })
     }
 }
-

@@ -24,6 +24,7 @@ use faer::sparse::linalg::cholesky::{
     factorize_symbolic_cholesky, supernodal::SupernodalLdltRef, CholeskySymbolicParams, LdltRef,
     LltRef, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering,
 };
+use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par, Side, Spec};
 
@@ -36,6 +37,18 @@ enum Held {
     None,
     Ldlt,
     Llt,
+}
+
+/// Which numeric factorisation faer uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum FactorPath {
+    /// faer's choice from the flop ratio (the default).
+    #[default]
+    Auto,
+    /// Always simplicial (column by column).
+    Simplicial,
+    /// Always supernodal (dense blocks).
+    Supernodal,
 }
 
 /// The inertia read off an `LDL^T` factorisation.
@@ -75,6 +88,16 @@ impl std::fmt::Debug for SparseSolver {
 impl SparseSolver {
     /// Symbolic analysis (AMD ordering) of the upper-triangular pattern.
     pub fn new(pattern: &Pattern) -> Result<Self, CoreError> {
+        Self::with_path(pattern, FactorPath::Auto)
+    }
+
+    /// As [`SparseSolver::new`], with the factorisation path chosen.
+    pub fn with_path(pattern: &Pattern, path: FactorPath) -> Result<Self, CoreError> {
+        let threshold = match path {
+            FactorPath::Auto => SupernodalThreshold::AUTO,
+            FactorPath::Simplicial => SupernodalThreshold::FORCE_SIMPLICIAL,
+            FactorPath::Supernodal => SupernodalThreshold::FORCE_SUPERNODAL,
+        };
         let n = pattern.dim();
         let col_ptr = pattern.col_ptr.clone();
         let row_idx = pattern.row_idx.clone();
@@ -84,13 +107,20 @@ impl SparseSolver {
                 a,
                 Side::Upper,
                 SymmetricOrdering::Amd,
-                CholeskySymbolicParams::default(),
+                CholeskySymbolicParams {
+                    supernodal_flop_ratio_threshold: threshold,
+                    ..Default::default()
+                },
             )
             .map_err(|e| CoreError::Singular(format!("symbolic analysis failed: {e:?}")))?
         };
         let req = StackReq::any_of(&[
-            symbolic.factorize_numeric_ldlt_scratch::<f64>(Par::Seq, Spec::<LdltParams, f64>::default()),
-            symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Spec::<LltParams, f64>::default()),
+            symbolic.factorize_numeric_ldlt_scratch::<f64>(
+                Par::Seq,
+                Spec::<LdltParams, f64>::default(),
+            ),
+            symbolic
+                .factorize_numeric_llt_scratch::<f64>(Par::Seq, Spec::<LltParams, f64>::default()),
             symbolic.solve_in_place_scratch::<f64>(1, Par::Seq),
         ]);
         let l_values = vec![0.0; symbolic.len_val()];
@@ -114,6 +144,12 @@ impl SparseSolver {
         self.n
     }
 
+    /// True when faer chose the supernodal factorisation (large or dense
+    /// factors), false for the simplicial one.
+    pub fn is_supernodal(&self) -> bool {
+        matches!(self.symbolic.raw(), SymbolicCholeskyRaw::Supernodal(_))
+    }
+
     /// Number of stored values of the factor.
     pub fn factor_nnz(&self) -> usize {
         self.l_values.len()
@@ -130,7 +166,13 @@ impl SparseSolver {
             }
         }
         self.held = Held::None;
-        let sym = SymbolicSparseColMatRef::new_checked(self.n, self.n, &self.col_ptr, None, &self.row_idx);
+        let sym = SymbolicSparseColMatRef::new_checked(
+            self.n,
+            self.n,
+            &self.col_ptr,
+            None,
+            &self.row_idx,
+        );
         let a = SparseColMatRef::new(sym, &self.matrix);
         let stack = MemStack::new(&mut self.mem);
         let res = self.symbolic.factorize_numeric_ldlt(
@@ -158,7 +200,13 @@ impl SparseSolver {
     pub fn factor_llt(&mut self, values: &[f64]) -> bool {
         self.matrix.copy_from_slice(values);
         self.held = Held::None;
-        let sym = SymbolicSparseColMatRef::new_checked(self.n, self.n, &self.col_ptr, None, &self.row_idx);
+        let sym = SymbolicSparseColMatRef::new_checked(
+            self.n,
+            self.n,
+            &self.col_ptr,
+            None,
+            &self.row_idx,
+        );
         let a = SparseColMatRef::new(sym, &self.matrix);
         let stack = MemStack::new(&mut self.mem);
         let res = self.symbolic.factorize_numeric_llt(
@@ -212,10 +260,18 @@ impl SparseSolver {
         let stack = MemStack::new(&mut self.mem);
         let b = MatMut::from_column_major_slice_mut(rhs, self.n, 1);
         match self.held {
-            Held::Ldlt => LdltRef::new(&self.symbolic, &self.l_values)
-                .solve_in_place_with_conj(Conj::No, b, Par::Seq, stack),
-            Held::Llt => LltRef::new(&self.symbolic, &self.l_values)
-                .solve_in_place_with_conj(Conj::No, b, Par::Seq, stack),
+            Held::Ldlt => LdltRef::new(&self.symbolic, &self.l_values).solve_in_place_with_conj(
+                Conj::No,
+                b,
+                Par::Seq,
+                stack,
+            ),
+            Held::Llt => LltRef::new(&self.symbolic, &self.l_values).solve_in_place_with_conj(
+                Conj::No,
+                b,
+                Par::Seq,
+                stack,
+            ),
             Held::None => panic!("solve without a factorisation"),
         }
     }

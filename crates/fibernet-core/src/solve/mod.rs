@@ -51,6 +51,9 @@ pub struct LevelStats {
     pub energy: f64,
     /// Final relative residual.
     pub residual: f64,
+    /// Final energy change measure, pN um: the Newton decrement `|R . du|`
+    /// (Newton) or the energy change of the last iteration (FIRE).
+    pub energy_change: f64,
     /// Largest number of negative pivots met in the tangent during the level
     /// (an instability was passed when > 0).
     pub negative_pivots: usize,
@@ -82,7 +85,10 @@ impl std::fmt::Display for LevelFailure {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             LevelFailure::NonPositivePivot => {
-                write!(f, "Cholesky met a non-positive pivot (tangent not positive definite)")
+                write!(
+                    f,
+                    "Cholesky met a non-positive pivot (tangent not positive definite)"
+                )
             }
             LevelFailure::LineSearchStalled => write!(f, "line search stalled"),
             LevelFailure::MaxIterations => write!(f, "iteration limit reached"),
@@ -107,7 +113,11 @@ pub trait Minimizer {
     /// Short name, recorded with results (`"newton"`, `"fire"`).
     fn name(&self) -> &'static str;
     /// Minimise; on error `u` holds the last iterate.
-    fn minimize(&mut self, model: &mut dyn EnergyModel, u: &mut [f64]) -> Result<LevelStats, LevelError>;
+    fn minimize(
+        &mut self,
+        model: &mut dyn EnergyModel,
+        u: &mut [f64],
+    ) -> Result<LevelStats, LevelError>;
 }
 
 /// The load path could not be completed; the converged steps are in the

@@ -122,7 +122,8 @@ impl Newton {
         };
         if fresh {
             self.solver = Some(
-                SparseSolver::new(model.pattern()).map_err(|e| LevelFailure::Singular(e.to_string()))?,
+                SparseSolver::new(model.pattern())
+                    .map_err(|e| LevelFailure::Singular(e.to_string()))?,
             );
         }
         self.g.resize(n, 0.0);
@@ -166,7 +167,10 @@ impl Newton {
         };
         loop {
             stats.factorizations += 1;
-            let ok = solver.factor_ldlt(&self.h, mu).map(|i| i.negative == 0 && i.zero == 0).unwrap_or(false);
+            let ok = solver
+                .factor_ldlt(&self.h, mu)
+                .map(|i| i.negative == 0 && i.zero == 0)
+                .unwrap_or(false);
             if ok {
                 self.last_mu = mu;
                 return Ok((negative, mu));
@@ -195,7 +199,9 @@ impl Newton {
         let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
         let mut w: Vec<f64> = (0..n)
             .map(|_| {
-                state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                state = state
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
                 ((state >> 11) as f64 / (1u64 << 53) as f64) - 0.5
             })
             .collect();
@@ -264,7 +270,11 @@ impl Minimizer for Newton {
         "newton"
     }
 
-    fn minimize(&mut self, model: &mut dyn EnergyModel, u: &mut [f64]) -> Result<LevelStats, LevelError> {
+    fn minimize(
+        &mut self,
+        model: &mut dyn EnergyModel,
+        u: &mut [f64],
+    ) -> Result<LevelStats, LevelError> {
         let mut stats = LevelStats::default();
         let fail = |failure: LevelFailure, stats: LevelStats| Err(LevelError { failure, stats });
         if let Err(f) = self.prepare(model) {
@@ -312,7 +322,7 @@ impl Minimizer for Newton {
             }
             let solver = self.solver.as_mut().expect("prepared");
             let lin = solver.solve(&self.rhs, &mut self.du);
-            if !(lin < 1e-6) {
+            if lin.is_nan() || lin >= 1e-6 {
                 return fail(
                     LevelFailure::Singular(format!("linear residual {lin:.1e} after refinement")),
                     stats,
@@ -320,6 +330,7 @@ impl Minimizer for Newton {
             }
             let slope = dot(&self.g, &self.du);
             let escale = ev.energy.abs().max(floor * model.length_scale());
+            stats.energy_change = slope.abs();
             if res_ok && slope.abs() <= tol.energy_rel * escale {
                 if negative > 0 && opts.escape_saddles && stats.escapes < 8 {
                     // Converged onto a saddle: leave it along negative curvature.
@@ -349,19 +360,19 @@ impl Minimizer for Newton {
                     self.trial[i] = u[i] + self.du[i];
                 }
                 let e_full = model.energy(&self.trial);
-                let armijo = |e: f64, a: f64| e.is_finite() && e <= ev.energy + 1e-4 * a * slope + noise;
+                let armijo =
+                    |e: f64, a: f64| e.is_finite() && e <= ev.energy + 1e-4 * a * slope + noise;
                 if armijo(e_full, 1.0) && e_full <= watch_e + noise {
                     // Monotone full step: a new watchdog point after it.
                     relaxed = 0;
                     must_backtrack = false;
                     watch_e = e_full;
-                    for i in 0..n {
-                        u[i] = self.trial[i];
-                    }
+                    u.copy_from_slice(&self.trial);
                     watch_u.copy_from_slice(u);
                     continue;
                 }
-                if !must_backtrack && negative == 0 && e_full.is_finite() && relaxed < opts.watchdog {
+                if !must_backtrack && negative == 0 && e_full.is_finite() && relaxed < opts.watchdog
+                {
                     relaxed += 1;
                     u.copy_from_slice(&self.trial);
                     continue;

@@ -57,6 +57,8 @@ pub struct StepRecord {
     pub energy: f64,
     /// Final relative residual.
     pub residual: f64,
+    /// Final energy change measure (see `LevelStats::energy_change`), pN um.
+    pub energy_change: f64,
     /// Iterations summed over the sub-levels of this step (Newton or FIRE).
     pub iterations: usize,
     /// Sub-levels solved to reach this step (1 without cuts).
@@ -120,6 +122,7 @@ pub fn solve_path(
             u: Vec::new(),
             energy: 0.0,
             residual: 0.0,
+            energy_change: 0.0,
             iterations: 0,
             levels: 0,
             cuts: 0,
@@ -130,14 +133,22 @@ pub fn solve_path(
             residual_history: Vec::new(),
         };
         while lam_c < target - 1e-14 {
-            let lam_t = if target - lam_c <= inc * (1.0 + 1e-9) { target } else { lam_c + inc };
+            let lam_t = if target - lam_c <= inc * (1.0 + 1e-9) {
+                target
+            } else {
+                lam_c + inc
+            };
             model.set_load_factor(lam_t);
             let mut causes = Vec::new();
             let mut last_hist = Vec::new();
             let mut solved: Option<(LevelStats, &'static str)> = None;
             // Attempt 1: extrapolated predictor; attempt 2: the last state.
             let attempts: &[bool] = if options.extrapolate && prev.is_some() {
-                if options.max_cuts > 0 { &[true, false] } else { &[true] }
+                if options.max_cuts > 0 {
+                    &[true, false]
+                } else {
+                    &[true]
+                }
             } else {
                 &[false]
             };
@@ -186,6 +197,7 @@ pub fn solve_path(
                     acc.escapes += st.escapes;
                     acc.energy = st.energy;
                     acc.residual = st.residual;
+                    acc.energy_change = st.energy_change;
                     acc.method = method;
                     acc.residual_history = st.residual_history;
                     let easy = st.iterations <= options.easy_iterations;

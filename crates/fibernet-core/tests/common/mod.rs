@@ -19,7 +19,13 @@ pub fn material(radius_um: f64, beam: BeamTheory) -> Material {
 
 /// A straight line of `n_el` elements from (0, 0) to (L cos a, L sin a),
 /// with optional lateral offsets `w(s)` (s in [0, 1]) normal to the line.
-pub fn line(n_el: usize, length: f64, angle: f64, section: Section, w: impl Fn(f64) -> f64) -> Frame {
+pub fn line(
+    n_el: usize,
+    length: f64,
+    angle: f64,
+    section: Section,
+    w: impl Fn(f64) -> f64,
+) -> Frame {
     let (c, s) = (angle.cos(), angle.sin());
     let nodes = (0..=n_el)
         .map(|k| {
@@ -33,9 +39,22 @@ pub fn line(n_el: usize, length: f64, angle: f64, section: Section, w: impl Fn(f
 }
 
 /// Run a load path; panics with the failure message when it does not complete.
-pub fn run(model: &mut FrameModel, steps: usize, primary: &mut dyn Minimizer, fallback: Option<&mut dyn Minimizer>) -> PathResult {
+pub fn run(
+    model: &mut FrameModel,
+    steps: usize,
+    primary: &mut dyn Minimizer,
+    fallback: Option<&mut dyn Minimizer>,
+) -> PathResult {
     let u0 = vec![0.0; fibernet_core::model::EnergyModel::n_free(model)];
-    let res = solve_path(model, steps, &u0, primary, fallback, &StepOptions::default(), &mut |_| {});
+    let res = solve_path(
+        model,
+        steps,
+        &u0,
+        primary,
+        fallback,
+        &StepOptions::default(),
+        &mut |_| {},
+    );
     if let Some(f) = &res.failure {
         panic!("{f}");
     }
@@ -61,7 +80,13 @@ impl Rng {
 
 /// A small random frame: a perturbed `nx x ny` grid with all horizontal and
 /// vertical bars and a random half of the diagonals; bottom row clamped.
-pub fn random_frame(nx: usize, ny: usize, spacing: f64, section: Section, seed: u64) -> (Frame, Loads) {
+pub fn random_frame(
+    nx: usize,
+    ny: usize,
+    spacing: f64,
+    section: Section,
+    seed: u64,
+) -> (Frame, Loads) {
     let mut rng = Rng(seed);
     let id = |i: usize, j: usize| (j * nx + i) as u32;
     let mut nodes = Vec::new();

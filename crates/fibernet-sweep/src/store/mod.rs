@@ -18,7 +18,8 @@
 //!   steps/reaction          (S, N, 3) f64: fx, fy (pN), moment (pN um) at prescribed DOFs, else 0
 //!   steps/converged         (S) u8: 1 for every stored step (only converged steps are stored)
 //!   steps/newton_iterations (S) u32: iterations of the step (FIRE iterations where FIRE solved it)
-//!   steps/residual          (S) f64: final relative residual
+//!   steps/residual          (S) f64: final relative residual |R| / force scale
+//!   steps/energy_change     (S) f64, pN um: final Newton decrement |R . du| (FIRE: last dU)
 //!   steps/cuts              (S) u32: load-increment halvings within the step
 //!   steps/negative_pivots   (S) u32: most negative pivots met (> 0: an instability was passed)
 //!   steps/method            (S) str: minimiser that solved the step

@@ -14,7 +14,10 @@ pub struct ResultFile {
 }
 
 /// The string value of an attribute, if it is a string.
-pub fn attr_str(attrs: &std::collections::HashMap<String, AttrValue>, name: &str) -> Option<String> {
+pub fn attr_str(
+    attrs: &std::collections::HashMap<String, AttrValue>,
+    name: &str,
+) -> Option<String> {
     attrs.get(name).and_then(|a| a.as_str().map(str::to_string))
 }
 
@@ -32,10 +35,13 @@ impl ResultFile {
             path: shown.clone(),
             reason: format!("cannot be read as HDF5 ({e})"),
         })?;
-        let attrs = file.root().attrs().map_err(|e| SweepError::NotAResultFile {
-            path: shown.clone(),
-            reason: e.to_string(),
-        })?;
+        let attrs = file
+            .root()
+            .attrs()
+            .map_err(|e| SweepError::NotAResultFile {
+                path: shown.clone(),
+                reason: e.to_string(),
+            })?;
         match attr_str(&attrs, "format") {
             Some(f) if f == FORMAT => Ok(ResultFile { path: shown, file }),
             _ => Err(SweepError::NotAResultFile {
@@ -54,13 +60,20 @@ impl ResultFile {
 
     /// Scene ids in the file, sorted.
     pub fn scene_ids(&self) -> Result<Vec<String>, SweepError> {
-        let mut v = self.file.group("scenes").and_then(|g| g.groups()).map_err(|e| self.err(e))?;
+        let mut v = self
+            .file
+            .group("scenes")
+            .and_then(|g| g.groups())
+            .map_err(|e| self.err(e))?;
         v.sort();
         Ok(v)
     }
 
     /// Attributes of a group or dataset at `path`.
-    pub fn attrs(&self, path: &str) -> Result<std::collections::HashMap<String, AttrValue>, SweepError> {
+    pub fn attrs(
+        &self,
+        path: &str,
+    ) -> Result<std::collections::HashMap<String, AttrValue>, SweepError> {
         match self.file.group(path) {
             Ok(g) => g.attrs().map_err(|e| self.err(e)),
             Err(_) => self
@@ -73,7 +86,10 @@ impl ResultFile {
 
     /// A dataset as f64 values with its shape.
     pub fn f64s(&self, path: &str) -> Result<(Vec<f64>, Vec<u64>), SweepError> {
-        let d = self.file.dataset(path).map_err(|e| self.err(format!("{path}: {e}")))?;
+        let d = self
+            .file
+            .dataset(path)
+            .map_err(|e| self.err(format!("{path}: {e}")))?;
         let shape = d.shape().map_err(|e| self.err(e))?;
         let v = d.read_f64().map_err(|e| self.err(format!("{path}: {e}")))?;
         Ok((v, shape))
@@ -81,7 +97,10 @@ impl ResultFile {
 
     /// A dataset as u32 values with its shape.
     pub fn u32s(&self, path: &str) -> Result<(Vec<u32>, Vec<u64>), SweepError> {
-        let d = self.file.dataset(path).map_err(|e| self.err(format!("{path}: {e}")))?;
+        let d = self
+            .file
+            .dataset(path)
+            .map_err(|e| self.err(format!("{path}: {e}")))?;
         let shape = d.shape().map_err(|e| self.err(e))?;
         let v = d.read_u32().map_err(|e| self.err(format!("{path}: {e}")))?;
         Ok((v, shape))

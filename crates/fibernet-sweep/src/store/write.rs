@@ -49,7 +49,10 @@ fn write_scene(parent: &mut GroupBuilder, sc: &SceneResult) {
     g.set_attr("status", s(sc.status()));
     g.set_attr(
         "error",
-        s(sc.failure.as_ref().map(|f| f.to_string()).unwrap_or_default()),
+        s(sc.failure
+            .as_ref()
+            .map(|f| f.to_string())
+            .unwrap_or_default()),
     );
     g.set_attr("params", s(sc.params_json.clone()));
     g.set_attr("steps_requested", AttrValue::I64(sc.steps_requested as i64));
@@ -57,7 +60,11 @@ fn write_scene(parent: &mut GroupBuilder, sc: &SceneResult) {
     g.set_attr("n_free_dofs", AttrValue::I64(sc.n_free as i64));
     g.set_attr("wall_time_s", AttrValue::F64(sc.wall_time_s));
 
-    let (n, m, ns) = (sc.nodes.len() as u64, sc.elements.len() as u64, sc.steps.len() as u64);
+    let (n, m, ns) = (
+        sc.nodes.len() as u64,
+        sc.elements.len() as u64,
+        sc.steps.len() as u64,
+    );
     let mut net = g.create_group("network");
     let nodes: Vec<f64> = sc.nodes.iter().flatten().copied().collect();
     net.create_dataset("nodes")
@@ -65,8 +72,14 @@ fn write_scene(parent: &mut GroupBuilder, sc: &SceneResult) {
         .with_shape(&[n, 2])
         .set_attr("units", s("um"));
     let elements: Vec<u32> = sc.elements.iter().flatten().copied().collect();
-    net.create_dataset("elements").with_u32_data(&elements).with_shape(&[m, 2]);
-    let pres: Vec<u32> = sc.prescribed.iter().flat_map(|&(nd, c)| [nd, c as u32]).collect();
+    net.create_dataset("elements")
+        .with_u32_data(&elements)
+        .with_shape(&[m, 2]);
+    let pres: Vec<u32> = sc
+        .prescribed
+        .iter()
+        .flat_map(|&(nd, c)| [nd, c as u32])
+        .collect();
     net.create_dataset("prescribed")
         .with_u32_data(&pres)
         .with_shape(&[sc.prescribed.len() as u64, 2])
@@ -75,9 +88,16 @@ fn write_scene(parent: &mut GroupBuilder, sc: &SceneResult) {
 
     let mut st = g.create_group("steps");
     let steps = &sc.steps;
-    let col = |f: &dyn Fn(&crate::scene::StepResult) -> f64| -> Vec<f64> { steps.iter().map(f).collect() };
-    st.create_dataset("load_factor").with_f64_data(&col(&|x| x.record.load_factor)).with_shape(&[ns]);
-    let disp: Vec<f64> = steps.iter().flat_map(|x| x.fields.displacement.iter().flatten().copied()).collect();
+    let col = |f: &dyn Fn(&crate::scene::StepResult) -> f64| -> Vec<f64> {
+        steps.iter().map(f).collect()
+    };
+    st.create_dataset("load_factor")
+        .with_f64_data(&col(&|x| x.record.load_factor))
+        .with_shape(&[ns]);
+    let disp: Vec<f64> = steps
+        .iter()
+        .flat_map(|x| x.fields.displacement.iter().flatten().copied())
+        .collect();
     let big = |b: &mut hdf5_pure::DatasetBuilder, rows: u64, width: &[u64]| {
         if ns > 0 && rows > 0 {
             let mut chunk = vec![1, rows];
@@ -93,7 +113,12 @@ fn write_scene(parent: &mut GroupBuilder, sc: &SceneResult) {
     }
     let energy: Vec<f64> = steps
         .iter()
-        .flat_map(|x| x.fields.energy.iter().flat_map(|e| [e.stretch, e.bend, e.shear]))
+        .flat_map(|x| {
+            x.fields
+                .energy
+                .iter()
+                .flat_map(|e| [e.stretch, e.bend, e.shear])
+        })
         .collect();
     {
         let b = st.create_dataset("energy");
@@ -102,13 +127,19 @@ fn write_scene(parent: &mut GroupBuilder, sc: &SceneResult) {
         b.set_attr("units", s("pN um"));
         b.set_attr("columns", s("stretch, bend, shear"));
     }
-    let strain: Vec<f64> = steps.iter().flat_map(|x| x.fields.axial_strain.iter().copied()).collect();
+    let strain: Vec<f64> = steps
+        .iter()
+        .flat_map(|x| x.fields.axial_strain.iter().copied())
+        .collect();
     {
         let b = st.create_dataset("axial_strain");
         b.with_f64_data(&strain).with_shape(&[ns, m]);
         big(b, m, &[]);
     }
-    let reaction: Vec<f64> = steps.iter().flat_map(|x| x.fields.reaction.iter().flatten().copied()).collect();
+    let reaction: Vec<f64> = steps
+        .iter()
+        .flat_map(|x| x.fields.reaction.iter().flatten().copied())
+        .collect();
     {
         let b = st.create_dataset("reaction");
         b.with_f64_data(&reaction).with_shape(&[ns, n, 3]);
@@ -116,13 +147,25 @@ fn write_scene(parent: &mut GroupBuilder, sc: &SceneResult) {
         b.set_attr("units", s("pN, pN, pN um"));
     }
     let conv: Vec<u8> = vec![1; steps.len()];
-    st.create_dataset("converged").with_u8_data(&conv).with_shape(&[ns]);
+    st.create_dataset("converged")
+        .with_u8_data(&conv)
+        .with_shape(&[ns]);
     let u32col = |f: &dyn Fn(&crate::scene::StepResult) -> usize| -> Vec<u32> {
         steps.iter().map(|x| f(x) as u32).collect()
     };
-    st.create_dataset("newton_iterations").with_u32_data(&u32col(&|x| x.record.iterations)).with_shape(&[ns]);
-    st.create_dataset("residual").with_f64_data(&col(&|x| x.record.residual)).with_shape(&[ns]);
-    st.create_dataset("cuts").with_u32_data(&u32col(&|x| x.record.cuts)).with_shape(&[ns]);
+    st.create_dataset("newton_iterations")
+        .with_u32_data(&u32col(&|x| x.record.iterations))
+        .with_shape(&[ns]);
+    st.create_dataset("residual")
+        .with_f64_data(&col(&|x| x.record.residual))
+        .with_shape(&[ns]);
+    st.create_dataset("energy_change")
+        .with_f64_data(&col(&|x| x.record.energy_change))
+        .with_shape(&[ns])
+        .set_attr("units", s("pN um"));
+    st.create_dataset("cuts")
+        .with_u32_data(&u32col(&|x| x.record.cuts))
+        .with_shape(&[ns]);
     st.create_dataset("negative_pivots")
         .with_u32_data(&u32col(&|x| x.record.negative_pivots))
         .with_shape(&[ns]);

@@ -1,0 +1,102 @@
+#!/usr/bin/env python3
+"""h5py round trip of the result file layout (README, "Result files").
+
+Runs `fibernet run --network` on a verification example and checks, in h5py
+alone, that every documented dataset and attribute exists with the stated
+shape and dtype, that strings read as `str`, and that values agree with the
+input and with each other. Usage:
+
+    python tests/h5py_roundtrip.py [path/to/fibernet]
+
+(default binary: target/release/fibernet). Exits non-zero on any failure and
+prints a pytest-style summary line.
+"""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+import h5py
+import numpy as np
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+BIN = sys.argv[1] if len(sys.argv) > 1 else os.path.join(ROOT, "target", "release", "fibernet")
+
+passed, failed = 0, 0
+
+
+def check(name, cond, detail=""):
+    global passed, failed
+    if cond:
+        passed += 1
+    else:
+        failed += 1
+        print(f"FAILED {name} {detail}")
+
+
+def main():
+    example = os.path.join(ROOT, "data", "examples", "euler-buckling.json")
+    spec = json.load(open(example))
+    n, m, s = len(spec["nodes"]), len(spec["elements"]), spec["steps"]
+    with tempfile.TemporaryDirectory() as d:
+        out = os.path.join(d, "buckling.h5")
+        subprocess.run([BIN, "run", "--network", example, "-o", out, "-q"], check=True)
+        with h5py.File(out, "r") as f:
+            for a in ["format", "fibernet_version", "created", "command"]:
+                check(f"root attr {a} is str", isinstance(f.attrs[a], str), repr(f.attrs.get(a)))
+            check("format", f.attrs["format"] == "fibernet")
+            check("format_version", int(f.attrs["format_version"]) == 1)
+            cfg = json.loads(f["config"].attrs["json"])
+            check("config round trip", cfg["nodes"] == spec["nodes"] and cfg["steps"] == s)
+            g = f["scenes/euler-buckling"]
+            for a in ["kind", "status", "error", "params"]:
+                check(f"scene attr {a} is str", isinstance(g.attrs[a], str))
+            check("status", g.attrs["status"] == "complete")
+            check("params is JSON", json.loads(g.attrs["params"])["steps"] == s)
+            check("steps_completed", int(g.attrs["steps_completed"]) == s)
+            layout = {
+                "network/nodes": ((n, 2), np.float64),
+                "network/elements": ((m, 2), np.uint32),
+                "network/prescribed": (None, np.uint32),
+                "steps/load_factor": ((s,), np.float64),
+                "steps/displacement": ((s, n, 3), np.float64),
+                "steps/energy": ((s, m, 3), np.float64),
+                "steps/axial_strain": ((s, m), np.float64),
+                "steps/reaction": ((s, n, 3), np.float64),
+                "steps/converged": ((s,), np.uint8),
+                "steps/newton_iterations": ((s,), np.uint32),
+                "steps/residual": ((s,), np.float64),
+                "steps/energy_change": ((s,), np.float64),
+                "steps/cuts": ((s,), np.uint32),
+                "steps/negative_pivots": ((s,), np.uint32),
+            }
+            for name, (shape, dtype) in layout.items():
+                ds = g[name]
+                if shape is not None:
+                    check(f"{name} shape", ds.shape == shape, f"{ds.shape} != {shape}")
+                check(f"{name} dtype", ds.dtype == dtype, f"{ds.dtype} != {dtype}")
+            check("displacement chunked per step", g["steps/displacement"].chunks == (1, n, 3))
+            methods = g["steps/method"].asstr()[:]
+            check("method strings", list(methods) == ["newton"] * s, repr(methods[:3]))
+            check("units attr", g["steps/energy"].attrs["units"] == "pN um")
+            np.testing.assert_allclose(g["network/nodes"][:], np.array(spec["nodes"]), rtol=0, atol=0)
+            check("nodes equal input", True)
+            lf = g["steps/load_factor"][:]
+            check("load factors", np.allclose(lf, np.arange(1, s + 1) / s, rtol=0, atol=1e-15))
+            disp = g["steps/displacement"][:]
+            # The prescribed tip shortening is reached linearly.
+            check("prescribed ux", np.allclose(disp[:, 16, 0], -0.1 * lf, rtol=1e-12, atol=0))
+            check("clamped node", np.all(disp[:, 0, :] == 0.0))
+            e = g["steps/energy"][:]
+            check("energies non-negative", np.all(e >= 0))
+            # Reactions balance: base and tip axial forces are equal and opposite.
+            r = g["steps/reaction"][:]
+            check("equilibrium", np.allclose(r[:, 0, 0] + r[:, 16, 0], 0, atol=1e-9 * np.abs(r[:, 0, 0]).max()))
+            check("all converged", np.all(g["steps/converged"][:] == 1))
+    print(f"{passed} passed, {failed} failed")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
