@@ -20,9 +20,6 @@ pub enum CoreError {
     /// The linear solver met a singular matrix.
     #[error("singular tangent: {0}")]
     Singular(String),
-    /// The load-stepping solver gave up; the converged steps are kept by the caller.
-    #[error("{0}")]
-    Solver(Box<crate::solve::SolveFailure>),
 }
 
 impl CoreError {

@@ -144,6 +144,12 @@ impl SparseSolver {
         self.n
     }
 
+    /// True when this solver's symbolic analysis belongs to `pattern`
+    /// (same structure, compared entry by entry).
+    pub fn matches(&self, pattern: &Pattern) -> bool {
+        self.col_ptr == pattern.col_ptr && self.row_idx == pattern.row_idx
+    }
+
     /// True when faer chose the supernodal factorisation (large or dense
     /// factors), false for the simplicial one.
     pub fn is_supernodal(&self) -> bool {

@@ -117,7 +117,7 @@ impl Newton {
         let n = model.n_free();
         let nnz = model.pattern().nnz();
         let fresh = match &self.solver {
-            Some(s) => s.dim() != n,
+            Some(s) => !s.matches(model.pattern()),
             None => true,
         };
         if fresh {
