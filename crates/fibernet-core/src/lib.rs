@@ -17,16 +17,21 @@
 //! - [`assembly`]: DOF numbering, the sparse pattern built once, refilled values;
 //! - [`model`]: the energy-model interface a minimiser works on, and the frame model;
 //! - [`solve`]: the sparse `LDL^T` with inertia, Newton, FIRE and load stepping;
-//! - [`params`]: serde input types with validation.
+//! - [`params`]: serde input types with validation (network JSON, scene TOML);
+//! - [`geometry`], [`network`]: Mikado networks, crosslinks, cell cuts, pruning;
+//! - [`scene`]: contracting-cell scenes and the boundary check.
 
 pub mod assembly;
 pub mod beam;
 pub mod error;
 pub mod frame;
+pub mod geometry;
 pub mod loads;
 pub mod model;
+pub mod network;
 pub mod params;
 pub mod reference;
+pub mod scene;
 pub mod solve;
 
 pub use error::CoreError;

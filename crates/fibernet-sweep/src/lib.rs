@@ -4,6 +4,7 @@
 //! This crate holds the result file layout ([`store`]) and the scene
 //! runner ([`scene`]); grids, scheduling, resume and shards build on them.
 
+pub mod cell;
 pub mod error;
 pub mod scene;
 pub mod store;

@@ -16,6 +16,53 @@ pub struct StepResult {
     pub fields: StateFields,
 }
 
+/// A value of a scene attribute.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Attr {
+    /// Text (JSON included).
+    Str(String),
+    /// Floating point.
+    F64(f64),
+    /// Integer.
+    I64(i64),
+}
+
+/// A dataset beyond the common layout: name under its group, values, shape, unit.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Extra {
+    /// Unsigned integers.
+    U32 {
+        /// Name under the group.
+        name: String,
+        /// Values, row-major.
+        values: Vec<u32>,
+        /// Shape.
+        shape: Vec<u64>,
+    },
+    /// Floating point, with a unit (empty when dimensionless).
+    F64 {
+        /// Name under the group.
+        name: String,
+        /// Values, row-major.
+        values: Vec<f64>,
+        /// Shape.
+        shape: Vec<u64>,
+        /// Unit.
+        unit: String,
+    },
+}
+
+/// Scene-specific additions to the common layout.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Extras {
+    /// More attributes of the scene group.
+    pub attrs: Vec<(String, Attr)>,
+    /// More datasets under `network/`.
+    pub network: Vec<Extra>,
+    /// More datasets under `steps/`, one row per stored step.
+    pub steps: Vec<Extra>,
+}
+
 /// Everything recorded of a solved scene.
 #[derive(Debug, Clone)]
 pub struct SceneResult {
@@ -41,6 +88,8 @@ pub struct SceneResult {
     pub n_free: usize,
     /// Wall time of the solve, s.
     pub wall_time_s: f64,
+    /// Scene-specific attributes and datasets.
+    pub extras: Extras,
 }
 
 impl SceneResult {
@@ -60,7 +109,7 @@ pub fn run_model(
     id: &str,
     kind: &str,
     params_json: String,
-    mut model: FrameModel,
+    model: &mut FrameModel,
     steps: usize,
     solver: &SolverSpec,
     on_step: &mut dyn FnMut(&StepRecord),
@@ -69,7 +118,7 @@ pub fn run_model(
     let mut solvers = solver.build();
     let u0 = vec![0.0; model.n_free()];
     let path = solve_path(
-        &mut model,
+        model,
         steps,
         &u0,
         solvers.primary.as_mut(),
@@ -106,5 +155,6 @@ pub fn run_model(
         failure: path.failure,
         n_free: model.n_free(),
         wall_time_s,
+        extras: Extras::default(),
     }
 }

@@ -3,8 +3,10 @@
 
 pub mod material;
 pub mod network;
+pub mod scene;
 pub mod solver;
 
 pub use material::{BeamTheory, Material};
 pub use network::{ForceSpec, NetworkSpec, PrescribedSpec};
+pub use scene::SceneSpec;
 pub use solver::{SolverMethod, SolverSpec};

@@ -6,7 +6,7 @@ use hdf5_pure::{AttrValue, FileBuilder, GroupBuilder};
 
 use super::{FORMAT, FORMAT_VERSION};
 use crate::error::SweepError;
-use crate::scene::SceneResult;
+use crate::scene::{Attr, Extra, SceneResult};
 
 fn s(v: impl Into<String>) -> AttrValue {
     AttrValue::VarLenString(v.into())
@@ -43,6 +43,21 @@ pub struct FileMeta {
     pub config_json: String,
 }
 
+fn write_extra(g: &mut GroupBuilder, x: &Extra) {
+    match x {
+        Extra::U32 { name, values, shape } => {
+            g.create_dataset(name).with_u32_data(values).with_shape(shape);
+        }
+        Extra::F64 { name, values, shape, unit } => {
+            let b = g.create_dataset(name);
+            b.with_f64_data(values).with_shape(shape);
+            if !unit.is_empty() {
+                b.set_attr("units", s(unit.clone()));
+            }
+        }
+    }
+}
+
 fn write_scene(parent: &mut GroupBuilder, sc: &SceneResult) {
     let mut g = parent.create_group(&sc.id);
     g.set_attr("kind", s(sc.kind.clone()));
@@ -59,6 +74,14 @@ fn write_scene(parent: &mut GroupBuilder, sc: &SceneResult) {
     g.set_attr("steps_completed", AttrValue::I64(sc.steps.len() as i64));
     g.set_attr("n_free_dofs", AttrValue::I64(sc.n_free as i64));
     g.set_attr("wall_time_s", AttrValue::F64(sc.wall_time_s));
+    for (name, v) in &sc.extras.attrs {
+        let v = match v {
+            Attr::Str(t) => s(t.clone()),
+            Attr::F64(x) => AttrValue::F64(*x),
+            Attr::I64(i) => AttrValue::I64(*i),
+        };
+        g.set_attr(name, v);
+    }
 
     let (n, m, ns) = (
         sc.nodes.len() as u64,
@@ -84,6 +107,9 @@ fn write_scene(parent: &mut GroupBuilder, sc: &SceneResult) {
         .with_u32_data(&pres)
         .with_shape(&[sc.prescribed.len() as u64, 2])
         .set_attr("columns", s("node, component (0 ux, 1 uy, 2 theta)"));
+    for x in &sc.extras.network {
+        write_extra(&mut net, x);
+    }
     g.add_group(net.finish());
 
     let mut st = g.create_group("steps");
@@ -171,6 +197,9 @@ fn write_scene(parent: &mut GroupBuilder, sc: &SceneResult) {
         .with_shape(&[ns]);
     let methods: Vec<&str> = steps.iter().map(|x| x.record.method).collect();
     st.create_dataset("method").with_vlen_strings(&methods);
+    for x in &sc.extras.steps {
+        write_extra(&mut st, x);
+    }
     g.add_group(st.finish());
     parent.add_group(g.finish());
 }
