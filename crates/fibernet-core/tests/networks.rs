@@ -1,0 +1,269 @@
+//! Random networks and cell scenes: density, crosslink spacing, rigidity,
+//! exact pruning, determinism, objectivity, export, and the physics of a
+//! contracting elongated cell.
+
+use std::collections::HashMap;
+
+use fibernet_core::frame::Frame;
+use fibernet_core::geometry::Ellipse;
+use fibernet_core::loads::Loads;
+use fibernet_core::model::{EnergyModel, FrameModel};
+use fibernet_core::network::{graph, mikado};
+use fibernet_core::params::SceneSpec;
+use fibernet_core::scene::CellScene;
+use fibernet_core::solve::{solve_path, Newton, NewtonOptions, PathResult, StepOptions};
+use fibernet_core::CoreError;
+
+fn scene(extra: &str) -> SceneSpec {
+    let text = format!(
+        r#"
+[domain]
+width_um = 60.0
+height_um = 60.0
+[network]
+concentration_mg_ml = 3.0
+seed = 7
+{extra}
+[cells]
+aspect_ratio = 4.0
+[contraction]
+max = 0.25
+step = 0.05
+"#
+    );
+    SceneSpec::from_toml(&text).unwrap()
+}
+
+fn solve(model: &mut FrameModel, steps: usize) -> PathResult {
+    let u0 = vec![0.0; model.n_free()];
+    let mut newton = Newton::new(NewtonOptions::default());
+    let res = solve_path(model, steps, &u0, &mut newton, None, &StepOptions::default(), &mut |_| {});
+    if let Some(f) = &res.failure {
+        panic!("{f}");
+    }
+    res
+}
+
+fn total_energy(model: &mut FrameModel, res: &PathResult) -> f64 {
+    let last = res.steps.last().unwrap();
+    model.fields(&last.u, last.load_factor).energy.iter().map(|e| e.total()).sum()
+}
+
+/// In a 500 um box the clipped fiber length per area is the requested line
+/// density within 2 %, and the mean crosslink spacing along fibers
+/// (total length / (2 crossings)) is `pi / (2 rho)` within 5 %.
+#[test]
+fn density_and_crosslink_spacing() {
+    let (w, l, rho) = (500.0, 10.0, 1.0);
+    let fibers = mikado::generate(w, w, l, rho, 3);
+    let length: f64 = fibers.iter().map(|f| f.length()).sum();
+    let measured = length / (w * w);
+    println!("line density {measured:.4} (asked {rho}); {} fibers", fibers.len());
+    assert!((measured / rho - 1.0).abs() < 0.02, "density {measured}");
+    let g = graph::build(&fibers, &[], w, w, l, 0.0);
+    let spacing = length / (2.0 * g.crossings as f64);
+    let expected = std::f64::consts::PI / (2.0 * rho);
+    println!("crosslink spacing {spacing:.4} um (expected {expected:.4})");
+    assert!((spacing / expected - 1.0).abs() < 0.05, "spacing {spacing}");
+}
+
+/// The binned crossing search finds exactly the crossings of an all-pairs
+/// search on a small network.
+#[test]
+fn binned_crossings_equal_all_pairs() {
+    let (w, l) = (40.0, 10.0);
+    let fibers = mikado::generate(w, w, l, 1.2, 9);
+    let g = graph::build(&fibers, &[], w, w, l, 0.0);
+    let mut all = 0;
+    for i in 0..fibers.len() {
+        for j in i + 1..fibers.len() {
+            let (a, b) = (fibers[i], fibers[j]);
+            if fibernet_core::geometry::segment_intersection(a.p0, a.p1, b.p0, b.p1).is_some() {
+                all += 1;
+            }
+        }
+    }
+    assert_eq!(g.crossings, all);
+}
+
+/// Below rigidity (L / l_c = 2) nothing joins the cell to the edge: a clear
+/// error. Well above (3 mg/ml, L / l_c = 7.1) the scene builds.
+#[test]
+fn rigidity_threshold() {
+    let mut s = scene("");
+    let l = s.network.fiber_length_um;
+    s.network.concentration_mg_ml = None;
+    s.network.line_density_per_um = Some(2.0 * std::f64::consts::PI / (2.0 * l));
+    match CellScene::build(&s) {
+        Err(CoreError::Invalid { field, rule }) => {
+            assert_eq!(field, "network");
+            assert!(rule.contains("below rigidity") && rule.contains("L / l_c = 2.00"), "{rule}");
+        }
+        other => panic!("expected the rigidity error, got {:?}", other.map(|_| ())),
+    }
+    let ok = CellScene::build(&scene("")).unwrap();
+    assert!((ok.stats.length_over_spacing - 7.1).abs() < 0.05);
+    assert!(!ok.fixed_nodes.is_empty() && !ok.cell_nodes.is_empty());
+}
+
+/// Pruning dangling ends changes nothing: total energy and the displacements
+/// of every kept node agree with the unpruned network to 1e-9 (relative).
+#[test]
+fn pruning_is_exact() {
+    let mut pruned = CellScene::build(&scene("")).unwrap();
+    let mut full = CellScene::build(&scene("prune_dangling = false")).unwrap();
+    assert!(pruned.prune.dangling_segments_removed > 0);
+    assert!(full.model.frame.n_elements() > pruned.model.frame.n_elements());
+    let rp = solve(&mut pruned.model, 5);
+    let rf = solve(&mut full.model, 5);
+    let (ep, ef) = (total_energy(&mut pruned.model, &rp), total_energy(&mut full.model, &rf));
+    assert!(((ep - ef) / ep).abs() < 1e-9, "energy {ep} vs {ef}");
+    let dp = pruned.model.fields(&rp.steps.last().unwrap().u, 1.0).displacement;
+    let df = full.model.fields(&rf.steps.last().unwrap().u, 1.0).displacement;
+    let key = |p: [f64; 2]| (p[0].to_bits(), p[1].to_bits());
+    let index: HashMap<_, _> = full.model.frame.nodes.iter().enumerate().map(|(i, &p)| (key(p), i)).collect();
+    let umax = dp.iter().map(|d| d[0].hypot(d[1])).fold(0.0, f64::max);
+    for (i, &p) in pruned.model.frame.nodes.iter().enumerate() {
+        let j = index[&key(p)];
+        for k in 0..2 {
+            assert!((dp[i][k] - df[j][k]).abs() <= 1e-9 * umax, "node {i}: {:?} vs {:?}", dp[i], df[j]);
+        }
+    }
+}
+
+/// The same seed gives bit-identical networks and energies; another seed differs.
+#[test]
+fn determinism() {
+    let a = CellScene::build(&scene("")).unwrap();
+    let b = CellScene::build(&scene("")).unwrap();
+    let mut other = scene("");
+    other.network.seed = 8;
+    let c = CellScene::build(&other).unwrap();
+    let bits = |s: &CellScene| s.model.frame.nodes.iter().flat_map(|p| [p[0].to_bits(), p[1].to_bits()]).collect::<Vec<_>>();
+    assert_eq!(bits(&a), bits(&b));
+    assert_eq!(a.model.frame.elements, b.model.frame.elements);
+    assert_ne!(bits(&a), bits(&c));
+    let (mut ma, mut mb) = (a.model, b.model);
+    let (ra, rb) = (solve(&mut ma, 5), solve(&mut mb, 5));
+    assert_eq!(total_energy(&mut ma, &ra).to_bits(), total_energy(&mut mb, &rb).to_bits());
+}
+
+/// Objectivity: the same network and cell rotated by 30 degrees give the
+/// same total energy (1e-6 relative).
+#[test]
+fn objectivity_under_rotation() {
+    let mut s = CellScene::build(&scene("")).unwrap();
+    let (sn, cs) = 30f64.to_radians().sin_cos();
+    let rot = |p: [f64; 2]| [cs * p[0] - sn * p[1], sn * p[0] + cs * p[1]];
+    let frame = &s.model.frame;
+    let rotated = Frame {
+        nodes: frame.nodes.iter().map(|&p| rot(p)).collect(),
+        ..frame.clone()
+    };
+    let mut loads = Loads::default();
+    for (&dof, &v) in &s.model.loads.prescribed {
+        loads.prescribed.insert(dof, v);
+    }
+    // Rotate the prescribed displacement vectors node by node.
+    for node in 0..frame.n_nodes() as u32 {
+        let (dx, dy) = (3 * node, 3 * node + 1);
+        if let (Some(&ux), Some(&uy)) = (s.model.loads.prescribed.get(&dx), s.model.loads.prescribed.get(&dy)) {
+            let r = rot([ux, uy]);
+            loads.prescribed.insert(dx, r[0]);
+            loads.prescribed.insert(dy, r[1]);
+        }
+    }
+    let mut m2 = FrameModel::new(rotated, loads).unwrap();
+    let r1 = solve(&mut s.model, 5);
+    let r2 = solve(&mut m2, 5);
+    let (e1, e2) = (total_energy(&mut s.model, &r1), total_energy(&mut m2, &r2));
+    assert!(((e1 - e2) / e1).abs() < 1e-6, "{e1} vs {e2}");
+}
+
+/// The exported network at 15 % contraction, solved as a plain network
+/// problem, has the energies of the scene at that step (1e-8 relative).
+#[test]
+fn export_reproduces_the_scene() {
+    let mut s = CellScene::build(&scene("")).unwrap();
+    let res = solve(&mut s.model, 5);
+    let step = &res.steps[2];
+    assert!((s.contraction(step.load_factor) - 0.15).abs() < 1e-12);
+    let f_scene = s.model.fields(&step.u, step.load_factor);
+    let spec = s.to_network_spec(0.15);
+    assert_eq!(spec.steps, 3);
+    let json = serde_json::to_string(&spec).unwrap();
+    let back = fibernet_core::params::NetworkSpec::from_json(&json).unwrap();
+    let mut m = back.to_model().unwrap();
+    let r = solve(&mut m, back.steps);
+    let f_net = m.fields(&r.steps.last().unwrap().u, 1.0);
+    for k in 0..3 {
+        let a: f64 = f_scene.energy.iter().map(|e| [e.stretch, e.bend, e.shear][k]).sum();
+        let b: f64 = f_net.energy.iter().map(|e| [e.stretch, e.bend, e.shear][k]).sum();
+        assert!(((a - b) / a).abs() < 1e-8, "energy part {k}: {a} vs {b}");
+    }
+}
+
+/// Around a contracting AR 4 cell the strain energy within 5 um of the poles
+/// exceeds that within 5 um of the flanks at 25 % contraction (the poles move
+/// four times farther), and the total energy grows with every step.
+#[test]
+fn poles_carry_more_energy_than_flanks() {
+    let mut s = CellScene::build(&scene("")).unwrap();
+    let res = solve(&mut s.model, 5);
+    let last = res.steps.last().unwrap();
+    let f = s.model.fields(&last.u, 1.0);
+    let cell: Ellipse = s.cells[0];
+    let near = |m: [f64; 2], q: [f64; 2]| (m[0] - q[0]).hypot(m[1] - q[1]) < 5.0;
+    let (mut poles, mut flanks) = (0.0, 0.0);
+    for (e, &[i, j]) in s.model.frame.elements.iter().enumerate() {
+        let (a, b) = (s.model.frame.nodes[i as usize], s.model.frame.nodes[j as usize]);
+        let m = [(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0];
+        let en = f.energy[e].total();
+        if near(m, [cell.a, 0.0]) || near(m, [-cell.a, 0.0]) {
+            poles += en;
+        }
+        if near(m, [0.0, cell.b]) || near(m, [0.0, -cell.b]) {
+            flanks += en;
+        }
+    }
+    println!("energy within 5 um: poles {poles:.4e}, flanks {flanks:.4e} pN um");
+    assert!(poles > flanks, "poles {poles} vs flanks {flanks}");
+    let energies: Vec<f64> = res.steps.iter().map(|st| s.model.fields(&st.u, st.load_factor).energy.iter().map(|e| e.total()).sum()).collect();
+    for w in energies.windows(2) {
+        assert!(w[1] > w[0], "{energies:?}");
+    }
+}
+
+/// Bad scene input is refused naming the field and the rule.
+#[test]
+fn scene_validation() {
+    let cases: [(&str, &str, &str); 8] = [
+        ("aspect_ratio = 4.0", "aspect_ratio = 0.5", "cells.aspect_ratio: must be >= 1, got 0.5"),
+        ("max = 0.25", "max = 1.0", "contraction.max: must lie in (0, 1), got 1"),
+        ("step = 0.05", "step = 0.03", "contraction.step: must divide"),
+        ("width_um = 60.0", "width_um = 30.0", "does not fit in the domain"),
+        ("seed = 7", "seed = 7\nn_el = 1", "network.n_el: must be >= 2"),
+        ("seed = 7", "seed = 7\nline_density_per_um = 1.0", "not both"),
+        ("seed = 7", "seed = 7\ncolour = 3", "unknown field `colour`"),
+        ("aspect_ratio = 4.0", "aspect_ratio = 4.0\ncount = 2", "cells.separation_um: is needed for count = 2"),
+    ];
+    let base = r#"
+[domain]
+width_um = 60.0
+height_um = 60.0
+[network]
+concentration_mg_ml = 3.0
+seed = 7
+[cells]
+aspect_ratio = 4.0
+[contraction]
+max = 0.25
+step = 0.05
+"#;
+    for (from, to, expected) in cases {
+        let text = base.replace(from, to);
+        let err = SceneSpec::from_toml(&text).and_then(|s| s.validate().map(|_| s));
+        let msg = err.err().map(|e| e.to_string()).unwrap_or_default();
+        assert!(msg.contains(expected), "{to}: expected `{expected}`, got `{msg}`");
+    }
+}
