@@ -102,7 +102,11 @@ impl Ellipse {
         let sq = disc.sqrt();
         // Numerically stable roots.
         let k = -0.5 * (qb + qb.signum() * sq);
-        let (r1, r2) = if k != 0.0 { (k / qa, qc / k) } else { (-0.5 * sq / qa, 0.5 * sq / qa) };
+        let (r1, r2) = if k != 0.0 {
+            (k / qa, qc / k)
+        } else {
+            (-0.5 * sq / qa, 0.5 * sq / qa)
+        };
         Some((r1.min(r2), r1.max(r2)))
     }
 

@@ -37,7 +37,15 @@ step = 0.05
 fn solve(model: &mut FrameModel, steps: usize) -> PathResult {
     let u0 = vec![0.0; model.n_free()];
     let mut newton = Newton::new(NewtonOptions::default());
-    let res = solve_path(model, steps, &u0, &mut newton, None, &StepOptions::default(), &mut |_| {});
+    let res = solve_path(
+        model,
+        steps,
+        &u0,
+        &mut newton,
+        None,
+        &StepOptions::default(),
+        &mut |_| {},
+    );
     if let Some(f) = &res.failure {
         panic!("{f}");
     }
@@ -46,7 +54,12 @@ fn solve(model: &mut FrameModel, steps: usize) -> PathResult {
 
 fn total_energy(model: &mut FrameModel, res: &PathResult) -> f64 {
     let last = res.steps.last().unwrap();
-    model.fields(&last.u, last.load_factor).energy.iter().map(|e| e.total()).sum()
+    model
+        .fields(&last.u, last.load_factor)
+        .energy
+        .iter()
+        .map(|e| e.total())
+        .sum()
 }
 
 /// In a 500 um box the clipped fiber length per area is the requested line
@@ -58,7 +71,10 @@ fn density_and_crosslink_spacing() {
     let fibers = mikado::generate(w, w, l, rho, 3);
     let length: f64 = fibers.iter().map(|f| f.length()).sum();
     let measured = length / (w * w);
-    println!("line density {measured:.4} (asked {rho}); {} fibers", fibers.len());
+    println!(
+        "line density {measured:.4} (asked {rho}); {} fibers",
+        fibers.len()
+    );
     assert!((measured / rho - 1.0).abs() < 0.02, "density {measured}");
     let g = graph::build(&fibers, &[], w, w, l, 0.0);
     let spacing = length / (2.0 * g.crossings as f64);
@@ -97,7 +113,10 @@ fn rigidity_threshold() {
     match CellScene::build(&s) {
         Err(CoreError::Invalid { field, rule }) => {
             assert_eq!(field, "network");
-            assert!(rule.contains("below rigidity") && rule.contains("L / l_c = 2.00"), "{rule}");
+            assert!(
+                rule.contains("below rigidity") && rule.contains("L / l_c = 2.00"),
+                "{rule}"
+            );
         }
         other => panic!("expected the rigidity error, got {:?}", other.map(|_| ())),
     }
@@ -116,17 +135,38 @@ fn pruning_is_exact() {
     assert!(full.model.frame.n_elements() > pruned.model.frame.n_elements());
     let rp = solve(&mut pruned.model, 5);
     let rf = solve(&mut full.model, 5);
-    let (ep, ef) = (total_energy(&mut pruned.model, &rp), total_energy(&mut full.model, &rf));
+    let (ep, ef) = (
+        total_energy(&mut pruned.model, &rp),
+        total_energy(&mut full.model, &rf),
+    );
     assert!(((ep - ef) / ep).abs() < 1e-9, "energy {ep} vs {ef}");
-    let dp = pruned.model.fields(&rp.steps.last().unwrap().u, 1.0).displacement;
-    let df = full.model.fields(&rf.steps.last().unwrap().u, 1.0).displacement;
+    let dp = pruned
+        .model
+        .fields(&rp.steps.last().unwrap().u, 1.0)
+        .displacement;
+    let df = full
+        .model
+        .fields(&rf.steps.last().unwrap().u, 1.0)
+        .displacement;
     let key = |p: [f64; 2]| (p[0].to_bits(), p[1].to_bits());
-    let index: HashMap<_, _> = full.model.frame.nodes.iter().enumerate().map(|(i, &p)| (key(p), i)).collect();
+    let index: HashMap<_, _> = full
+        .model
+        .frame
+        .nodes
+        .iter()
+        .enumerate()
+        .map(|(i, &p)| (key(p), i))
+        .collect();
     let umax = dp.iter().map(|d| d[0].hypot(d[1])).fold(0.0, f64::max);
     for (i, &p) in pruned.model.frame.nodes.iter().enumerate() {
         let j = index[&key(p)];
         for k in 0..2 {
-            assert!((dp[i][k] - df[j][k]).abs() <= 1e-9 * umax, "node {i}: {:?} vs {:?}", dp[i], df[j]);
+            assert!(
+                (dp[i][k] - df[j][k]).abs() <= 1e-9 * umax,
+                "node {i}: {:?} vs {:?}",
+                dp[i],
+                df[j]
+            );
         }
     }
 }
@@ -139,13 +179,23 @@ fn determinism() {
     let mut other = scene("");
     other.network.seed = 8;
     let c = CellScene::build(&other).unwrap();
-    let bits = |s: &CellScene| s.model.frame.nodes.iter().flat_map(|p| [p[0].to_bits(), p[1].to_bits()]).collect::<Vec<_>>();
+    let bits = |s: &CellScene| {
+        s.model
+            .frame
+            .nodes
+            .iter()
+            .flat_map(|p| [p[0].to_bits(), p[1].to_bits()])
+            .collect::<Vec<_>>()
+    };
     assert_eq!(bits(&a), bits(&b));
     assert_eq!(a.model.frame.elements, b.model.frame.elements);
     assert_ne!(bits(&a), bits(&c));
     let (mut ma, mut mb) = (a.model, b.model);
     let (ra, rb) = (solve(&mut ma, 5), solve(&mut mb, 5));
-    assert_eq!(total_energy(&mut ma, &ra).to_bits(), total_energy(&mut mb, &rb).to_bits());
+    assert_eq!(
+        total_energy(&mut ma, &ra).to_bits(),
+        total_energy(&mut mb, &rb).to_bits()
+    );
 }
 
 /// Objectivity: the same network and cell rotated by 30 degrees give the
@@ -167,7 +217,10 @@ fn objectivity_under_rotation() {
     // Rotate the prescribed displacement vectors node by node.
     for node in 0..frame.n_nodes() as u32 {
         let (dx, dy) = (3 * node, 3 * node + 1);
-        if let (Some(&ux), Some(&uy)) = (s.model.loads.prescribed.get(&dx), s.model.loads.prescribed.get(&dy)) {
+        if let (Some(&ux), Some(&uy)) = (
+            s.model.loads.prescribed.get(&dx),
+            s.model.loads.prescribed.get(&dy),
+        ) {
             let r = rot([ux, uy]);
             loads.prescribed.insert(dx, r[0]);
             loads.prescribed.insert(dy, r[1]);
@@ -197,8 +250,16 @@ fn export_reproduces_the_scene() {
     let r = solve(&mut m, back.steps);
     let f_net = m.fields(&r.steps.last().unwrap().u, 1.0);
     for k in 0..3 {
-        let a: f64 = f_scene.energy.iter().map(|e| [e.stretch, e.bend, e.shear][k]).sum();
-        let b: f64 = f_net.energy.iter().map(|e| [e.stretch, e.bend, e.shear][k]).sum();
+        let a: f64 = f_scene
+            .energy
+            .iter()
+            .map(|e| [e.stretch, e.bend, e.shear][k])
+            .sum();
+        let b: f64 = f_net
+            .energy
+            .iter()
+            .map(|e| [e.stretch, e.bend, e.shear][k])
+            .sum();
         assert!(((a - b) / a).abs() < 1e-8, "energy part {k}: {a} vs {b}");
     }
 }
@@ -216,7 +277,10 @@ fn poles_carry_more_energy_than_flanks() {
     let near = |m: [f64; 2], q: [f64; 2]| (m[0] - q[0]).hypot(m[1] - q[1]) < 5.0;
     let (mut poles, mut flanks) = (0.0, 0.0);
     for (e, &[i, j]) in s.model.frame.elements.iter().enumerate() {
-        let (a, b) = (s.model.frame.nodes[i as usize], s.model.frame.nodes[j as usize]);
+        let (a, b) = (
+            s.model.frame.nodes[i as usize],
+            s.model.frame.nodes[j as usize],
+        );
         let m = [(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0];
         let en = f.energy[e].total();
         if near(m, [cell.a, 0.0]) || near(m, [-cell.a, 0.0]) {
@@ -228,7 +292,18 @@ fn poles_carry_more_energy_than_flanks() {
     }
     println!("energy within 5 um: poles {poles:.4e}, flanks {flanks:.4e} pN um");
     assert!(poles > flanks, "poles {poles} vs flanks {flanks}");
-    let energies: Vec<f64> = res.steps.iter().map(|st| s.model.fields(&st.u, st.load_factor).energy.iter().map(|e| e.total()).sum()).collect();
+    let energies: Vec<f64> = res
+        .steps
+        .iter()
+        .map(|st| {
+            s.model
+                .fields(&st.u, st.load_factor)
+                .energy
+                .iter()
+                .map(|e| e.total())
+                .sum()
+        })
+        .collect();
     for w in energies.windows(2) {
         assert!(w[1] > w[0], "{energies:?}");
     }
@@ -238,14 +313,42 @@ fn poles_carry_more_energy_than_flanks() {
 #[test]
 fn scene_validation() {
     let cases: [(&str, &str, &str); 8] = [
-        ("aspect_ratio = 4.0", "aspect_ratio = 0.5", "cells.aspect_ratio: must be >= 1, got 0.5"),
-        ("max = 0.25", "max = 1.0", "contraction.max: must lie in (0, 1), got 1"),
-        ("step = 0.05", "step = 0.03", "contraction.step: must divide"),
-        ("width_um = 60.0", "width_um = 30.0", "does not fit in the domain"),
-        ("seed = 7", "seed = 7\nn_el = 1", "network.n_el: must be >= 2"),
-        ("seed = 7", "seed = 7\nline_density_per_um = 1.0", "not both"),
+        (
+            "aspect_ratio = 4.0",
+            "aspect_ratio = 0.5",
+            "cells.aspect_ratio: must be >= 1, got 0.5",
+        ),
+        (
+            "max = 0.25",
+            "max = 1.0",
+            "contraction.max: must lie in (0, 1), got 1",
+        ),
+        (
+            "step = 0.05",
+            "step = 0.03",
+            "contraction.step: must divide",
+        ),
+        (
+            "width_um = 60.0",
+            "width_um = 30.0",
+            "does not fit in the domain",
+        ),
+        (
+            "seed = 7",
+            "seed = 7\nn_el = 1",
+            "network.n_el: must be >= 2",
+        ),
+        (
+            "seed = 7",
+            "seed = 7\nline_density_per_um = 1.0",
+            "not both",
+        ),
         ("seed = 7", "seed = 7\ncolour = 3", "unknown field `colour`"),
-        ("aspect_ratio = 4.0", "aspect_ratio = 4.0\ncount = 2", "cells.separation_um: is needed for count = 2"),
+        (
+            "aspect_ratio = 4.0",
+            "aspect_ratio = 4.0\ncount = 2",
+            "cells.separation_um: is needed for count = 2",
+        ),
     ];
     let base = r#"
 [domain]
@@ -264,6 +367,9 @@ step = 0.05
         let text = base.replace(from, to);
         let err = SceneSpec::from_toml(&text).and_then(|s| s.validate().map(|_| s));
         let msg = err.err().map(|e| e.to_string()).unwrap_or_default();
-        assert!(msg.contains(expected), "{to}: expected `{expected}`, got `{msg}`");
+        assert!(
+            msg.contains(expected),
+            "{to}: expected `{expected}`, got `{msg}`"
+        );
     }
 }

@@ -31,7 +31,9 @@ pub struct RunArgs {
 }
 
 fn stem(p: &Path, fallback: &str) -> String {
-    p.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| fallback.into())
+    p.file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| fallback.into())
 }
 
 /// A progress printer for converged steps; `scale` maps load factor to the shown quantity.
@@ -57,15 +59,19 @@ fn progress(quiet: bool, steps: usize, label: &'static str, scale: f64) -> impl 
 pub fn run(args: RunArgs) -> Result<ExitCode> {
     let (input, config_json, scene) = match (&args.scene, &args.network) {
         (Some(path), None) => {
-            let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
-            let spec = SceneSpec::from_toml(&text).with_context(|| format!("in {}", path.display()))?;
-            spec.validate().with_context(|| format!("in {}", path.display()))?;
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("cannot read {}", path.display()))?;
+            let spec =
+                SceneSpec::from_toml(&text).with_context(|| format!("in {}", path.display()))?;
+            spec.validate()
+                .with_context(|| format!("in {}", path.display()))?;
             let id = spec.name_or(&stem(path, "scene"));
             eprintln!("{id}: building the network");
             let t = std::time::Instant::now();
             let steps = spec.n_steps();
             let mut on_step = progress(args.quiet, steps, "contraction", spec.contraction.max);
-            let res = run_cell_scene(&id, &spec, &mut on_step).with_context(|| format!("in {}", path.display()))?;
+            let res = run_cell_scene(&id, &spec, &mut on_step)
+                .with_context(|| format!("in {}", path.display()))?;
             eprintln!(
                 "{id}: {} elements, {} free DOFs; built and solved in {:.2} s",
                 res.elements.len(),
@@ -75,9 +81,13 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
             (path.clone(), serde_json::to_string(&spec)?, res)
         }
         (None, Some(path)) => {
-            let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
-            let spec = NetworkSpec::from_json(&text).with_context(|| format!("in {}", path.display()))?;
-            let mut model = spec.to_model().with_context(|| format!("in {}", path.display()))?;
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("cannot read {}", path.display()))?;
+            let spec =
+                NetworkSpec::from_json(&text).with_context(|| format!("in {}", path.display()))?;
+            let mut model = spec
+                .to_model()
+                .with_context(|| format!("in {}", path.display()))?;
             let id = stem(path, "network");
             let n_free = fibernet_core::model::EnergyModel::n_free(&model);
             eprintln!(
@@ -94,7 +104,15 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
                 "source": path.display().to_string(),
             });
             let mut on_step = progress(args.quiet, spec.steps, "load", 1.0);
-            let res = run_model(&id, "network", params.to_string(), &mut model, spec.steps, &spec.solver, &mut on_step);
+            let res = run_model(
+                &id,
+                "network",
+                params.to_string(),
+                &mut model,
+                spec.steps,
+                &spec.solver,
+                &mut on_step,
+            );
             (path.clone(), serde_json::to_string(&spec)?, res)
         }
         _ => bail!("give a scene file (SCENE.toml) or --network FILE.json"),
@@ -102,7 +120,12 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
     finish(&args.output, &input, config_json, scene)
 }
 
-fn finish(output: &Path, input: &Path, config_json: String, scene: SceneResult) -> Result<ExitCode> {
+fn finish(
+    output: &Path,
+    input: &Path,
+    config_json: String,
+    scene: SceneResult,
+) -> Result<ExitCode> {
     let meta = FileMeta {
         command: std::env::args().collect::<Vec<_>>().join(" "),
         config_json,
@@ -118,10 +141,17 @@ fn finish(output: &Path, input: &Path, config_json: String, scene: SceneResult) 
         output.display(),
         input.display()
     );
-    if let Some(w) = scene.extras.attrs.iter().find_map(|(k, v)| match (k.as_str(), v) {
-        ("boundary_warning", fibernet_sweep::scene::Attr::Str(s)) if !s.is_empty() => Some(s.clone()),
-        _ => None,
-    }) {
+    if let Some(w) = scene
+        .extras
+        .attrs
+        .iter()
+        .find_map(|(k, v)| match (k.as_str(), v) {
+            ("boundary_warning", fibernet_sweep::scene::Attr::Str(s)) if !s.is_empty() => {
+                Some(s.clone())
+            }
+            _ => None,
+        })
+    {
         eprintln!("warning: {id}: {w}");
     }
     if let Some(f) = &scene.failure {

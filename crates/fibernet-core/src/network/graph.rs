@@ -74,7 +74,14 @@ fn find(parent: &mut [u32], mut i: u32) -> u32 {
 
 /// Build the graph of `fibers` (already clipped to the `wx x wy` domain) cut
 /// by `cells`, merging points closer than `merge_um` along a fiber.
-pub fn build(fibers: &[Fiber], cells: &[Ellipse], wx: f64, wy: f64, l: f64, merge_um: f64) -> Graph {
+pub fn build(
+    fibers: &[Fiber],
+    cells: &[Ellipse],
+    wx: f64,
+    wy: f64,
+    l: f64,
+    merge_um: f64,
+) -> Graph {
     let mut nodes: Vec<P2> = Vec::new();
     let mut kind: Vec<NodeKind> = Vec::new();
     let edge_tol = 1e-9 * (wx + wy);
@@ -91,10 +98,18 @@ pub fn build(fibers: &[Fiber], cells: &[Ellipse], wx: f64, wy: f64, l: f64, merg
         let at = |t: f64| [f.p0[0] + t * d[0], f.p0[1] + t * d[1]];
         // Intervals of t outside all cells, with the kind of each end.
         let mut intervals: Vec<(f64, NodeKind, f64, NodeKind)> = Vec::new();
-        let end_kind = |p: P2| if on_edge(p) { NodeKind::Boundary } else { NodeKind::FreeEnd };
+        let end_kind = |p: P2| {
+            if on_edge(p) {
+                NodeKind::Boundary
+            } else {
+                NodeKind::FreeEnd
+            }
+        };
         intervals.push((0.0, end_kind(f.p0), 1.0, end_kind(f.p1)));
         for (ci, cell) in cells.iter().enumerate() {
-            let Some((t1, t2)) = cell.line_crossings(f.p0, f.p1) else { continue };
+            let Some((t1, t2)) = cell.line_crossings(f.p0, f.p1) else {
+                continue;
+            };
             let ck = NodeKind::Cell(ci as u8);
             let mut next = Vec::with_capacity(intervals.len() + 1);
             for &(a, ka, b, kb) in &intervals {
@@ -118,7 +133,12 @@ pub fn build(fibers: &[Fiber], cells: &[Ellipse], wx: f64, wy: f64, l: f64, merg
             let (q0, q1) = (at(a), at(b));
             let n0 = add(q0, ka, &mut nodes, &mut kind);
             let n1 = add(q1, kb, &mut nodes, &mut kind);
-            pieces.push(Piece { p0: q0, p1: q1, fiber: f.id, points: vec![(0.0, n0), (1.0, n1)] });
+            pieces.push(Piece {
+                p0: q0,
+                p1: q1,
+                fiber: f.id,
+                points: vec![(0.0, n0), (1.0, n1)],
+            });
         }
     }
     // 2. Crossings, bin by bin.
@@ -139,7 +159,9 @@ pub fn build(fibers: &[Fiber], cells: &[Ellipse], wx: f64, wy: f64, l: f64, merg
                 if pieces[i].fiber == pieces[j].fiber {
                     continue;
                 }
-                let Some((s, t)) = segment_intersection(pieces[i].p0, pieces[i].p1, pieces[j].p0, pieces[j].p1) else {
+                let Some((s, t)) =
+                    segment_intersection(pieces[i].p0, pieces[i].p1, pieces[j].p0, pieces[j].p1)
+                else {
                     continue;
                 };
                 let q = [
@@ -165,7 +187,10 @@ pub fn build(fibers: &[Fiber], cells: &[Ellipse], wx: f64, wy: f64, l: f64, merg
         let len = (p.p1[0] - p.p0[0]).hypot(p.p1[1] - p.p0[1]);
         for w in 1..p.points.len() {
             if (p.points[w].0 - p.points[w - 1].0) * len < merge_um {
-                let (a, b) = (find(&mut parent, p.points[w].1), find(&mut parent, p.points[w - 1].1));
+                let (a, b) = (
+                    find(&mut parent, p.points[w].1),
+                    find(&mut parent, p.points[w - 1].1),
+                );
                 if a != b {
                     parent[a.max(b) as usize] = a.min(b);
                     merged += 1;
@@ -191,11 +216,16 @@ pub fn build(fibers: &[Fiber], cells: &[Ellipse], wx: f64, wy: f64, l: f64, merg
         }
     }
     let mut new_id = vec![u32::MAX; n];
-    let mut g = Graph { crossings, merged, ..Default::default() };
+    let mut g = Graph {
+        crossings,
+        merged,
+        ..Default::default()
+    };
     for r in 0..n {
         if let Some(k) = rep_kind[r] {
             new_id[r] = g.nodes.len() as u32;
-            let p = rep_fixed[r].unwrap_or([rep_pos[r][0] / rep_pos[r][2], rep_pos[r][1] / rep_pos[r][2]]);
+            let p = rep_fixed[r]
+                .unwrap_or([rep_pos[r][0] / rep_pos[r][2], rep_pos[r][1] / rep_pos[r][2]]);
             g.nodes.push(p);
             g.kind.push(k);
         }

@@ -59,7 +59,11 @@ pub fn generate(wx: f64, wy: f64, l: f64, rho: f64, seed: u64) -> Vec<Fiber> {
         let p1 = [cx + h * c, cy + h * s];
         if let Some((a, b)) = clip_to_box(p0, p1, wx, wy) {
             if (b[0] - a[0]).hypot(b[1] - a[1]) > 1e-9 * l {
-                out.push(Fiber { p0: a, p1: b, id: id as u32 });
+                out.push(Fiber {
+                    p0: a,
+                    p1: b,
+                    id: id as u32,
+                });
             }
         }
     }

@@ -46,7 +46,8 @@ pub fn discretize(g: &Graph, n_el: usize) -> Discrete {
                 b
             } else {
                 let t = k as f64 / n_el as f64;
-                d.nodes.push([pa[0] + t * (pb[0] - pa[0]), pa[1] + t * (pb[1] - pa[1])]);
+                d.nodes
+                    .push([pa[0] + t * (pb[0] - pa[0]), pa[1] + t * (pb[1] - pa[1])]);
                 d.kind.push(NodeKind::Crosslink);
                 (d.nodes.len() - 1) as u32
             };

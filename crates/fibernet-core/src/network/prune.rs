@@ -62,13 +62,16 @@ pub fn prune(g: &mut Graph, dangling: bool, clamp_rotation: bool, n_el: usize) -
     }
     let mut degree: Vec<usize> = adj.iter().map(|a| a.len()).collect();
     if dangling {
-        let mut stack: Vec<u32> =
-            (0..n as u32).filter(|&i| degree[i as usize] == 1 && !g.kind[i as usize].constrained()).collect();
+        let mut stack: Vec<u32> = (0..n as u32)
+            .filter(|&i| degree[i as usize] == 1 && !g.kind[i as usize].constrained())
+            .collect();
         while let Some(i) = stack.pop() {
             if degree[i as usize] != 1 {
                 continue;
             }
-            let Some(&k) = adj[i as usize].iter().find(|&&k| alive[k as usize]) else { continue };
+            let Some(&k) = adj[i as usize].iter().find(|&&k| alive[k as usize]) else {
+                continue;
+            };
             alive[k as usize] = false;
             report.dangling_segments_removed += 1;
             let [a, b] = g.segments[k as usize].0;
@@ -105,7 +108,8 @@ pub fn prune(g: &mut Graph, dangling: bool, clamp_rotation: bool, n_el: usize) -
     }
     let keep_cluster = |r: usize| {
         let loaded = cell_nodes[r] > 0;
-        let restrained = clamps[r] > 0 || cell_nodes[r] >= 2 || (clamp_rotation && cell_nodes[r] >= 1);
+        let restrained =
+            clamps[r] > 0 || cell_nodes[r] >= 2 || (clamp_rotation && cell_nodes[r] >= 1);
         loaded && restrained
     };
     let mut dropped_roots = std::collections::HashSet::new();
@@ -151,7 +155,8 @@ pub fn prune(g: &mut Graph, dangling: bool, clamp_rotation: bool, n_el: usize) -
     report.nodes_removed = n - nodes.len();
     report.nodes_kept = nodes.len();
     report.segments_kept = segments.len();
-    report.elements_removed = (report.dangling_segments_removed + report.cluster_segments_removed) * n_el;
+    report.elements_removed =
+        (report.dangling_segments_removed + report.cluster_segments_removed) * n_el;
     g.nodes = nodes;
     g.kind = kind;
     g.segments = segments;

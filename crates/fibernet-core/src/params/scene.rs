@@ -129,7 +129,10 @@ pub struct ContractionSpec {
 
 impl Default for ContractionSpec {
     fn default() -> Self {
-        ContractionSpec { max: 0.55, step: 0.025 }
+        ContractionSpec {
+            max: 0.55,
+            step: 0.025,
+        }
     }
 }
 
@@ -161,7 +164,10 @@ fn positive(field: &str, v: f64) -> Result<(), CoreError> {
     if v.is_finite() && v > 0.0 {
         Ok(())
     } else {
-        Err(CoreError::invalid(field, format!("must be a positive finite number, got {v}")))
+        Err(CoreError::invalid(
+            field,
+            format!("must be a positive finite number, got {v}"),
+        ))
     }
 }
 
@@ -211,10 +217,16 @@ impl NetworkGenSpec {
                 ),
             ));
         }
-        if !(self.merge_tolerance.is_finite() && self.merge_tolerance >= 0.0 && self.merge_tolerance < 0.1) {
+        if !(self.merge_tolerance.is_finite()
+            && self.merge_tolerance >= 0.0
+            && self.merge_tolerance < 0.1)
+        {
             return Err(CoreError::invalid(
                 "network.merge_tolerance",
-                format!("must lie in [0, 0.1) (a fraction of the fiber length), got {}", self.merge_tolerance),
+                format!(
+                    "must lie in [0, 0.1) (a fraction of the fiber length), got {}",
+                    self.merge_tolerance
+                ),
             ));
         }
         Ok(())
@@ -270,19 +282,33 @@ impl SceneSpec {
         self.solver.validate("solver")?;
         let c = &self.cells;
         if !(c.aspect_ratio.is_finite() && c.aspect_ratio >= 1.0) {
-            return Err(CoreError::invalid("cells.aspect_ratio", format!("must be >= 1, got {}", c.aspect_ratio)));
+            return Err(CoreError::invalid(
+                "cells.aspect_ratio",
+                format!("must be >= 1, got {}", c.aspect_ratio),
+            ));
         }
         positive("cells.area_um2", c.area_um2)?;
         if !c.angle_deg.is_finite() {
-            return Err(CoreError::invalid("cells.angle_deg", format!("must be finite, got {}", c.angle_deg)));
+            return Err(CoreError::invalid(
+                "cells.angle_deg",
+                format!("must be finite, got {}", c.angle_deg),
+            ));
         }
         let (a, _) = c.semi_axes();
         match (c.count, c.separation_um) {
             (1, None) => {}
             (1, Some(_)) => {
-                return Err(CoreError::invalid("cells.separation_um", "applies only to count = 2"));
+                return Err(CoreError::invalid(
+                    "cells.separation_um",
+                    "applies only to count = 2",
+                ));
             }
-            (2, None) => return Err(CoreError::invalid("cells.separation_um", "is needed for count = 2")),
+            (2, None) => {
+                return Err(CoreError::invalid(
+                    "cells.separation_um",
+                    "is needed for count = 2",
+                ))
+            }
             (2, Some(d)) => {
                 positive("cells.separation_um", d)?;
                 if d <= 2.0 * a {
@@ -292,23 +318,37 @@ impl SceneSpec {
                     ));
                 }
             }
-            (n, _) => return Err(CoreError::invalid("cells.count", format!("must be 1 or 2, got {n}"))),
+            (n, _) => {
+                return Err(CoreError::invalid(
+                    "cells.count",
+                    format!("must be 1 or 2, got {n}"),
+                ))
+            }
         }
         let m = &self.contraction;
         if !(m.max.is_finite() && m.max > 0.0 && m.max < 1.0) {
-            return Err(CoreError::invalid("contraction.max", format!("must lie in (0, 1), got {}", m.max)));
+            return Err(CoreError::invalid(
+                "contraction.max",
+                format!("must lie in (0, 1), got {}", m.max),
+            ));
         }
         if !(m.step.is_finite() && m.step > 0.0 && m.step <= m.max) {
             return Err(CoreError::invalid(
                 "contraction.step",
-                format!("must lie in (0, contraction.max = {}], got {}", m.max, m.step),
+                format!(
+                    "must lie in (0, contraction.max = {}], got {}",
+                    m.max, m.step
+                ),
             ));
         }
         let k = (m.max / m.step).round();
         if (k * m.step - m.max).abs() > 1e-9 * m.max {
             return Err(CoreError::invalid(
                 "contraction.step",
-                format!("must divide contraction.max = {} into whole steps, got {}", m.max, m.step),
+                format!(
+                    "must divide contraction.max = {} into whole steps, got {}",
+                    m.max, m.step
+                ),
             ));
         }
         // The cells and one fiber length around them must lie inside the domain.

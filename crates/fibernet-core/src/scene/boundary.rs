@@ -31,7 +31,13 @@ impl BoundaryCheck {
 }
 
 /// Which elements lie in the band of width `band` inside the `wx x wy` domain edge.
-pub fn band_elements(nodes: &[P2], elements: &[[u32; 2]], wx: f64, wy: f64, band: f64) -> Vec<bool> {
+pub fn band_elements(
+    nodes: &[P2],
+    elements: &[[u32; 2]],
+    wx: f64,
+    wy: f64,
+    band: f64,
+) -> Vec<bool> {
     elements
         .iter()
         .map(|&[i, j]| {

@@ -76,7 +76,17 @@ impl CellScene {
         let fibers = mikado::generate(wx, wy, l, rho, net.seed);
         let (a, b) = spec.cells.semi_axes();
         let angle = spec.cells.angle_deg.to_radians();
-        let cells: Vec<Ellipse> = spec.cells.centres().into_iter().map(|c| Ellipse { centre: c, a, b, angle }).collect();
+        let cells: Vec<Ellipse> = spec
+            .cells
+            .centres()
+            .into_iter()
+            .map(|c| Ellipse {
+                centre: c,
+                a,
+                b,
+                angle,
+            })
+            .collect();
         let mut g = graph::build(&fibers, &cells, wx, wy, l, net.merge_tolerance * l);
         let stats = NetworkStats {
             line_density_per_um: rho,
@@ -87,7 +97,12 @@ impl CellScene {
             crossings: g.crossings,
             merged_points: g.merged,
         };
-        let report = prune::prune(&mut g, net.prune_dangling, spec.cells.clamp_rotation, net.n_el);
+        let report = prune::prune(
+            &mut g,
+            net.prune_dangling,
+            spec.cells.clamp_rotation,
+            net.n_el,
+        );
         let touches_edge = g.kind.iter().any(|k| *k == NodeKind::Boundary);
         if g.segments.is_empty() || !touches_edge {
             return Err(CoreError::invalid(

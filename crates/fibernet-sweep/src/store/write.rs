@@ -45,10 +45,21 @@ pub struct FileMeta {
 
 fn write_extra(g: &mut GroupBuilder, x: &Extra) {
     match x {
-        Extra::U32 { name, values, shape } => {
-            g.create_dataset(name).with_u32_data(values).with_shape(shape);
+        Extra::U32 {
+            name,
+            values,
+            shape,
+        } => {
+            g.create_dataset(name)
+                .with_u32_data(values)
+                .with_shape(shape);
         }
-        Extra::F64 { name, values, shape, unit } => {
+        Extra::F64 {
+            name,
+            values,
+            shape,
+            unit,
+        } => {
             let b = g.create_dataset(name);
             b.with_f64_data(values).with_shape(shape);
             if !unit.is_empty() {

@@ -1,0 +1,181 @@
+//! `fibernet run SCENE.toml` and `fibernet export-network` end to end.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+use fibernet_sweep::store::read::{attr_str, ResultFile};
+
+const SCENE: &str = r#"
+name = "small-ar4"
+[domain]
+width_um = 60.0
+height_um = 60.0
+[network]
+concentration_mg_ml = 3.0
+seed = 3
+[cells]
+aspect_ratio = 4.0
+[contraction]
+max = 0.25
+step = 0.05
+"#;
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("fibernet-scene-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn fibernet(args: &[&str]) -> (i32, String) {
+    let o = Command::new(env!("CARGO_BIN_EXE_fibernet"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        o.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+fn sums(f: &ResultFile, scene: &str, step: usize) -> [f64; 3] {
+    let (e, shape) = f.f64s(&format!("scenes/{scene}/steps/energy")).unwrap();
+    let m = shape[1] as usize;
+    let mut out = [0.0; 3];
+    for row in e[step * m * 3..(step + 1) * m * 3].chunks(3) {
+        for k in 0..3 {
+            out[k] += row[k];
+        }
+    }
+    out
+}
+
+/// The scene runs, writes the cell-scene datasets, and its exported network
+/// at 15 % contraction reproduces its energies there through `run --network`
+/// (1e-8 relative).
+#[test]
+fn scene_run_and_export_round_trip() {
+    let dir = scratch("roundtrip");
+    let toml = dir.join("small-ar4.toml");
+    std::fs::write(&toml, SCENE).unwrap();
+    let out = dir.join("scene.h5");
+    let (code, err) = fibernet(&[
+        "run",
+        toml.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "-q",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let f = ResultFile::open(&out).unwrap();
+    let g = "scenes/small-ar4";
+    let a = f.attrs(g).unwrap();
+    assert_eq!(attr_str(&a, "kind").as_deref(), Some("cell"));
+    assert_eq!(attr_str(&a, "status").as_deref(), Some("complete"));
+    assert!(attr_str(&a, "prune_report")
+        .unwrap()
+        .contains("dangling_segments_removed"));
+    let (contraction, shape) = f.f64s(&format!("{g}/steps/contraction")).unwrap();
+    assert_eq!(shape, vec![5]);
+    assert!((contraction[2] - 0.15).abs() < 1e-12);
+    let (_, eshape) = f.f64s(&format!("{g}/steps/energy")).unwrap();
+    assert_eq!(
+        f.u32s(&format!("{g}/network/fiber")).unwrap().1,
+        vec![eshape[1]]
+    );
+    assert_eq!(
+        f.f64s(&format!("{g}/steps/axial_strain")).unwrap().1,
+        vec![5, eshape[1]]
+    );
+    for name in ["fixed", "cell_nodes", "cell_of"] {
+        assert!(
+            !f.u32s(&format!("{g}/network/{name}")).unwrap().0.is_empty(),
+            "{name}"
+        );
+    }
+    let (share, _) = f.f64s(&format!("{g}/steps/boundary_energy_share")).unwrap();
+    assert!(share.iter().all(|s| (0.0..=1.0).contains(s)));
+
+    let json = dir.join("net.json");
+    let (code, err) = fibernet(&[
+        "export-network",
+        toml.to_str().unwrap(),
+        "--contraction",
+        "0.15",
+        "-o",
+        json.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let out2 = dir.join("net.h5");
+    let (code, err) = fibernet(&[
+        "run",
+        "--network",
+        json.to_str().unwrap(),
+        "-o",
+        out2.to_str().unwrap(),
+        "-q",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let f2 = ResultFile::open(&out2).unwrap();
+    let (a, b) = (sums(&f, "small-ar4", 2), sums(&f2, "net", 2));
+    for k in 0..3 {
+        assert!(
+            ((a[k] - b[k]) / a[k]).abs() < 1e-8,
+            "energy part {k}: scene {} vs network {}",
+            a[k],
+            b[k]
+        );
+    }
+    std::fs::remove_dir_all(dir).ok();
+}
+
+/// Bad scene files fail with exit code 1 and a message naming the field.
+#[test]
+fn bad_scenes_are_refused() {
+    let dir = scratch("bad");
+    let cases = [
+        (
+            "aspect_ratio = 4.0",
+            "aspect_ratio = 0.5",
+            "cells.aspect_ratio: must be >= 1, got 0.5",
+        ),
+        (
+            "max = 0.25",
+            "max = 1.5",
+            "contraction.max: must lie in (0, 1)",
+        ),
+        (
+            "width_um = 60.0",
+            "width_um = 20.0",
+            "does not fit in the domain",
+        ),
+        ("seed = 3", "seed = 3\nspeed = 2", "unknown field `speed`"),
+        (
+            "concentration_mg_ml = 3.0",
+            "concentration_mg_ml = 0.3",
+            "below rigidity",
+        ),
+    ];
+    for (from, to, expected) in cases {
+        let toml = dir.join("bad.toml");
+        std::fs::write(&toml, SCENE.replace(from, to)).unwrap();
+        let out = dir.join("bad.h5");
+        let (code, err) = fibernet(&["run", toml.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+        assert_eq!(code, 1, "{to}: {err}");
+        assert!(
+            err.contains(expected),
+            "{to}: expected `{expected}` in {err}"
+        );
+        assert!(!err.contains("panicked") && !out.exists());
+    }
+    let (code, err) = fibernet(&[
+        "export-network",
+        dir.join("bad.toml").to_str().unwrap(),
+        "--contraction",
+        "1.5",
+        "-o",
+        "x.json",
+    ]);
+    assert_eq!(code, 1);
+    assert!(err.contains("--contraction must lie in (0, 1)"), "{err}");
+    std::fs::remove_dir_all(dir).ok();
+}
