@@ -94,8 +94,63 @@ def main():
             r = g["steps/reaction"][:]
             check("equilibrium", np.allclose(r[:, 0, 0] + r[:, 16, 0], 0, atol=1e-9 * np.abs(r[:, 0, 0]).max()))
             check("all converged", np.all(g["steps/converged"][:] == 1))
+    scene_checks()
     print(f"{passed} passed, {failed} failed")
     return 1 if failed else 0
+
+
+SCENE = """
+name = "small-ar4"
+[domain]
+width_um = 60.0
+height_um = 60.0
+[network]
+concentration_mg_ml = 3.0
+seed = 3
+[cells]
+aspect_ratio = 4.0
+[contraction]
+max = 0.2
+step = 0.05
+"""
+
+
+def scene_checks():
+    """A small cell scene: the cell-scene datasets and attributes."""
+    with tempfile.TemporaryDirectory() as d:
+        toml = os.path.join(d, "small.toml")
+        open(toml, "w").write(SCENE)
+        out = os.path.join(d, "small.h5")
+        subprocess.run([BIN, "run", toml, "-o", out, "-q"], check=True)
+        with h5py.File(out, "r") as f:
+            g = f["scenes/small-ar4"]
+            m = g["network/elements"].shape[0]
+            n = g["network/nodes"].shape[0]
+            check("kind cell", g.attrs["kind"] == "cell")
+            check("aspect_ratio attr", float(g.attrs["aspect_ratio"]) == 4.0)
+            check("seed attr", int(g.attrs["seed"]) == 3)
+            report = json.loads(g.attrs["prune_report"])
+            check("prune report", report["segments_kept"] > 0)
+            stats = json.loads(g.attrs["network_stats"])
+            check("network stats", abs(stats["length_over_spacing"] - 7.1) < 0.05)
+            cells = json.loads(g.attrs["cells"])
+            check("cells attr", len(cells) == 1 and cells[0]["a_um"] > cells[0]["b_um"])
+            check("boundary_warning is str", isinstance(g.attrs["boundary_warning"], str))
+            check("fiber per element", g["network/fiber"].shape == (m,) and g["network/fiber"].dtype == np.uint32)
+            fixed = g["network/fixed"][:]
+            cell = g["network/cell_nodes"][:]
+            check("constrained ids in range", fixed.max() < n and cell.max() < n)
+            check("cell_of", g["network/cell_of"].shape == cell.shape)
+            c = g["steps/contraction"][:]
+            check("contraction", np.allclose(c, [0.05, 0.1, 0.15, 0.2], atol=1e-15))
+            check("boundary share", g["steps/boundary_energy_share"].shape == (4,))
+            d = g["steps/displacement"][:]
+            nodes = g["network/nodes"][:]
+            # Cell nodes move by -eps (p - c), the cell being centred at the origin.
+            check("cell nodes follow the cell", np.allclose(d[-1, cell, :2], -0.2 * nodes[cell], atol=1e-12))
+            check("clamped edge", np.all(d[:, fixed, :] == 0.0))
+            e = g["steps/energy"][:].sum(axis=(1, 2))
+            check("energy grows", np.all(np.diff(e) > 0))
 
 
 if __name__ == "__main__":

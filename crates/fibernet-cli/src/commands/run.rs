@@ -78,6 +78,11 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
                 res.n_free,
                 t.elapsed().as_secs_f64()
             );
+            for (k, v) in &res.extras.attrs {
+                if let (true, fibernet_sweep::scene::Attr::Str(text)) = (k == "prune_report", v) {
+                    eprintln!("{id}: pruned (exact) {text}");
+                }
+            }
             (path.clone(), serde_json::to_string(&spec)?, res)
         }
         (None, Some(path)) => {
