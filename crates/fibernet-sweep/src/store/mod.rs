@@ -30,6 +30,8 @@
 //! UTF-8, so h5py reads them as `str`.
 
 pub mod read;
+pub mod sweepfile;
+pub mod tree;
 pub mod write;
 
 /// Value of the root attribute `format`.

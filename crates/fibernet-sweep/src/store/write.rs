@@ -1,16 +1,13 @@
-//! Writing result files.
+//! The layout of a scene as a [`Tree`], and writing whole files.
 
 use std::path::Path;
 
-use hdf5_pure::{AttrValue, FileBuilder, GroupBuilder};
+use hdf5_pure::{AttrValue, FileBuilder};
 
+use super::tree::{into_builder, vstr, Data, Tree};
 use super::{FORMAT, FORMAT_VERSION};
 use crate::error::SweepError;
-use crate::scene::{Attr, Extra, SceneResult};
-
-fn s(v: impl Into<String>) -> AttrValue {
-    AttrValue::VarLenString(v.into())
-}
+use crate::scene::{Attr, Extra, SceneResult, StepResult};
 
 /// Seconds since 1970 as `YYYY-MM-DDTHH:MM:SSZ` (proleptic Gregorian, UTC).
 pub fn iso8601_utc(secs: u64) -> String {
@@ -26,12 +23,16 @@ pub fn iso8601_utc(secs: u64) -> String {
     let d = doy - (153 * mp + 2) / 5 + 1;
     let m = if mp < 10 { mp + 3 } else { mp - 9 };
     let y = yoe + era * 400 + i64::from(m <= 2);
-    format!(
-        "{y:04}-{m:02}-{d:02}T{:02}:{:02}:{:02}Z",
-        rem / 3600,
-        (rem % 3600) / 60,
-        rem % 60
-    )
+    format!("{y:04}-{m:02}-{d:02}T{:02}:{:02}:{:02}Z", rem / 3600, (rem % 3600) / 60, rem % 60)
+}
+
+/// The current time as [`iso8601_utc`].
+pub fn now_utc() -> String {
+    let now = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map(|d| d.as_secs())
+        .unwrap_or(0);
+    iso8601_utc(now)
 }
 
 /// Root-level metadata of a file.
@@ -43,204 +44,121 @@ pub struct FileMeta {
     pub config_json: String,
 }
 
-fn write_extra(g: &mut GroupBuilder, x: &Extra) {
+fn extra(g: &mut Tree, x: &Extra) {
     match x {
-        Extra::U32 {
-            name,
-            values,
-            shape,
-        } => {
-            g.create_dataset(name)
-                .with_u32_data(values)
-                .with_shape(shape);
+        Extra::U32 { name, values, shape } => {
+            g.dataset(name, Data::U32(values.clone()), shape.clone());
         }
-        Extra::F64 {
-            name,
-            values,
-            shape,
-            unit,
-        } => {
-            let b = g.create_dataset(name);
-            b.with_f64_data(values).with_shape(shape);
+        Extra::F64 { name, values, shape, unit } => {
+            let d = g.dataset(name, Data::F64(values.clone()), shape.clone());
+            if shape.len() > 1 {
+                d.chunked_per_step();
+            }
             if !unit.is_empty() {
-                b.set_attr("units", s(unit.clone()));
+                d.attr("units", vstr(unit.clone()));
             }
         }
     }
 }
 
-fn write_scene(parent: &mut GroupBuilder, sc: &SceneResult) {
-    let mut g = parent.create_group(&sc.id);
-    g.set_attr("kind", s(sc.kind.clone()));
-    g.set_attr("status", s(sc.status()));
-    g.set_attr(
-        "error",
-        s(sc.failure
-            .as_ref()
-            .map(|f| f.to_string())
-            .unwrap_or_default()),
-    );
-    g.set_attr("params", s(sc.params_json.clone()));
-    g.set_attr("steps_requested", AttrValue::I64(sc.steps_requested as i64));
-    g.set_attr("steps_completed", AttrValue::I64(sc.steps.len() as i64));
-    g.set_attr("n_free_dofs", AttrValue::I64(sc.n_free as i64));
-    g.set_attr("wall_time_s", AttrValue::F64(sc.wall_time_s));
+/// The group of one scene in the layout of the README.
+pub fn scene_tree(sc: &SceneResult) -> Tree {
+    let mut g = Tree::default();
+    g.attr("kind", vstr(sc.kind.clone()))
+        .attr("status", vstr(sc.status()))
+        .attr("error", vstr(sc.failure.as_ref().map(|f| f.to_string()).unwrap_or_default()))
+        .attr("params", vstr(sc.params_json.clone()))
+        .attr("steps_requested", AttrValue::I64(sc.steps_requested as i64))
+        .attr("steps_completed", AttrValue::I64(sc.steps.len() as i64))
+        .attr("n_free_dofs", AttrValue::I64(sc.n_free as i64))
+        .attr("wall_time_s", AttrValue::F64(sc.wall_time_s));
     for (name, v) in &sc.extras.attrs {
         let v = match v {
-            Attr::Str(t) => s(t.clone()),
+            Attr::Str(t) => vstr(t.clone()),
             Attr::F64(x) => AttrValue::F64(*x),
             Attr::I64(i) => AttrValue::I64(*i),
         };
-        g.set_attr(name, v);
+        g.attr(name, v);
     }
-
-    let (n, m, ns) = (
-        sc.nodes.len() as u64,
-        sc.elements.len() as u64,
-        sc.steps.len() as u64,
-    );
-    let mut net = g.create_group("network");
-    let nodes: Vec<f64> = sc.nodes.iter().flatten().copied().collect();
-    net.create_dataset("nodes")
-        .with_f64_data(&nodes)
-        .with_shape(&[n, 2])
-        .set_attr("units", s("um"));
-    let elements: Vec<u32> = sc.elements.iter().flatten().copied().collect();
-    net.create_dataset("elements")
-        .with_u32_data(&elements)
-        .with_shape(&[m, 2]);
-    let pres: Vec<u32> = sc
-        .prescribed
-        .iter()
-        .flat_map(|&(nd, c)| [nd, c as u32])
-        .collect();
-    net.create_dataset("prescribed")
-        .with_u32_data(&pres)
-        .with_shape(&[sc.prescribed.len() as u64, 2])
-        .set_attr("columns", s("node, component (0 ux, 1 uy, 2 theta)"));
+    let (n, m, ns) = (sc.nodes.len() as u64, sc.elements.len() as u64, sc.steps.len() as u64);
+    let net = g.group("network");
+    net.dataset("nodes", Data::F64(sc.nodes.iter().flatten().copied().collect()), vec![n, 2])
+        .attr("units", vstr("um"));
+    net.dataset("elements", Data::U32(sc.elements.iter().flatten().copied().collect()), vec![m, 2]);
+    let pres: Vec<u32> = sc.prescribed.iter().flat_map(|&(nd, c)| [nd, c as u32]).collect();
+    net.dataset("prescribed", Data::U32(pres), vec![sc.prescribed.len() as u64, 2])
+        .attr("columns", vstr("node, component (0 ux, 1 uy, 2 theta)"));
     for x in &sc.extras.network {
-        write_extra(&mut net, x);
+        extra(net, x);
     }
-    g.add_group(net.finish());
-
-    let mut st = g.create_group("steps");
     let steps = &sc.steps;
-    let col = |f: &dyn Fn(&crate::scene::StepResult) -> f64| -> Vec<f64> {
-        steps.iter().map(f).collect()
-    };
-    st.create_dataset("load_factor")
-        .with_f64_data(&col(&|x| x.record.load_factor))
-        .with_shape(&[ns]);
-    let disp: Vec<f64> = steps
+    let col = |f: &dyn Fn(&StepResult) -> f64| -> Data { Data::F64(steps.iter().map(f).collect()) };
+    let ucol = |f: &dyn Fn(&StepResult) -> usize| -> Data { Data::U32(steps.iter().map(|x| f(x) as u32).collect()) };
+    let st = g.group("steps");
+    st.dataset("load_factor", col(&|x| x.record.load_factor), vec![ns]);
+    let disp = steps.iter().flat_map(|x| x.fields.displacement.iter().flatten().copied()).collect();
+    st.dataset("displacement", Data::F64(disp), vec![ns, n, 3])
+        .chunked_per_step()
+        .attr("units", vstr("um, um, rad"));
+    let energy = steps
         .iter()
-        .flat_map(|x| x.fields.displacement.iter().flatten().copied())
+        .flat_map(|x| x.fields.energy.iter().flat_map(|e| [e.stretch, e.bend, e.shear]))
         .collect();
-    let big = |b: &mut hdf5_pure::DatasetBuilder, rows: u64, width: &[u64]| {
-        if ns > 0 && rows > 0 {
-            let mut chunk = vec![1, rows];
-            chunk.extend_from_slice(width);
-            b.with_chunks(&chunk).with_deflate(4);
-        }
-    };
-    {
-        let b = st.create_dataset("displacement");
-        b.with_f64_data(&disp).with_shape(&[ns, n, 3]);
-        big(b, n, &[3]);
-        b.set_attr("units", s("um, um, rad"));
-    }
-    let energy: Vec<f64> = steps
-        .iter()
-        .flat_map(|x| {
-            x.fields
-                .energy
-                .iter()
-                .flat_map(|e| [e.stretch, e.bend, e.shear])
-        })
-        .collect();
-    {
-        let b = st.create_dataset("energy");
-        b.with_f64_data(&energy).with_shape(&[ns, m, 3]);
-        big(b, m, &[3]);
-        b.set_attr("units", s("pN um"));
-        b.set_attr("columns", s("stretch, bend, shear"));
-    }
-    let strain: Vec<f64> = steps
-        .iter()
-        .flat_map(|x| x.fields.axial_strain.iter().copied())
-        .collect();
-    {
-        let b = st.create_dataset("axial_strain");
-        b.with_f64_data(&strain).with_shape(&[ns, m]);
-        big(b, m, &[]);
-    }
-    let reaction: Vec<f64> = steps
-        .iter()
-        .flat_map(|x| x.fields.reaction.iter().flatten().copied())
-        .collect();
-    {
-        let b = st.create_dataset("reaction");
-        b.with_f64_data(&reaction).with_shape(&[ns, n, 3]);
-        big(b, n, &[3]);
-        b.set_attr("units", s("pN, pN, pN um"));
-    }
-    let conv: Vec<u8> = vec![1; steps.len()];
-    st.create_dataset("converged")
-        .with_u8_data(&conv)
-        .with_shape(&[ns]);
-    let u32col = |f: &dyn Fn(&crate::scene::StepResult) -> usize| -> Vec<u32> {
-        steps.iter().map(|x| f(x) as u32).collect()
-    };
-    st.create_dataset("newton_iterations")
-        .with_u32_data(&u32col(&|x| x.record.iterations))
-        .with_shape(&[ns]);
-    st.create_dataset("residual")
-        .with_f64_data(&col(&|x| x.record.residual))
-        .with_shape(&[ns]);
-    st.create_dataset("energy_change")
-        .with_f64_data(&col(&|x| x.record.energy_change))
-        .with_shape(&[ns])
-        .set_attr("units", s("pN um"));
-    st.create_dataset("cuts")
-        .with_u32_data(&u32col(&|x| x.record.cuts))
-        .with_shape(&[ns]);
-    st.create_dataset("negative_pivots")
-        .with_u32_data(&u32col(&|x| x.record.negative_pivots))
-        .with_shape(&[ns]);
-    let methods: Vec<&str> = steps.iter().map(|x| x.record.method).collect();
-    st.create_dataset("method").with_vlen_strings(&methods);
+    st.dataset("energy", Data::F64(energy), vec![ns, m, 3])
+        .chunked_per_step()
+        .attr("units", vstr("pN um"))
+        .attr("columns", vstr("stretch, bend, shear"));
+    let strain = steps.iter().flat_map(|x| x.fields.axial_strain.iter().copied()).collect();
+    st.dataset("axial_strain", Data::F64(strain), vec![ns, m]).chunked_per_step();
+    let reaction = steps.iter().flat_map(|x| x.fields.reaction.iter().flatten().copied()).collect();
+    st.dataset("reaction", Data::F64(reaction), vec![ns, n, 3])
+        .chunked_per_step()
+        .attr("units", vstr("pN, pN, pN um"));
+    st.dataset("converged", Data::U8(vec![1; steps.len()]), vec![ns]);
+    st.dataset("newton_iterations", ucol(&|x| x.record.iterations), vec![ns]);
+    st.dataset("residual", col(&|x| x.record.residual), vec![ns]);
+    st.dataset("energy_change", col(&|x| x.record.energy_change), vec![ns])
+        .attr("units", vstr("pN um"));
+    st.dataset("cuts", ucol(&|x| x.record.cuts), vec![ns]);
+    st.dataset("negative_pivots", ucol(&|x| x.record.negative_pivots), vec![ns]);
+    st.dataset("method", Data::Str(steps.iter().map(|x| x.record.method.to_string()).collect()), vec![ns]);
     for x in &sc.extras.steps {
-        write_extra(&mut st, x);
+        extra(st, x);
     }
-    g.add_group(st.finish());
-    parent.add_group(g.finish());
+    g
 }
 
-/// Write a new file holding `scenes`, atomically (temporary name, then rename).
-pub fn write_file(path: &Path, meta: &FileMeta, scenes: &[SceneResult]) -> Result<(), SweepError> {
-    let shown = path.display().to_string();
-    let h5err = |e: &dyn std::fmt::Display| SweepError::Hdf5 {
-        path: shown.clone(),
-        message: e.to_string(),
-    };
+/// The root attributes and `/config` of a file.
+pub fn root_tree(meta: &FileMeta) -> Tree {
+    let mut t = Tree::default();
+    t.attr("format", vstr(FORMAT))
+        .attr("format_version", AttrValue::I64(FORMAT_VERSION))
+        .attr("fibernet_version", vstr(env!("CARGO_PKG_VERSION")))
+        .attr("created", vstr(now_utc()))
+        .attr("command", vstr(meta.command.clone()));
+    t.group("config").attr("json", vstr(meta.config_json.clone()));
+    t.group("scenes");
+    t
+}
+
+/// Write `tree` as a new file, atomically (temporary name, then rename).
+pub fn write_tree_file(path: &Path, tree: &Tree) -> Result<(), SweepError> {
     let mut fb = FileBuilder::new();
-    fb.set_attr("format", s(FORMAT));
-    fb.set_attr("format_version", AttrValue::I64(FORMAT_VERSION));
-    fb.set_attr("fibernet_version", s(env!("CARGO_PKG_VERSION")));
-    let now = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map(|d| d.as_secs())
-        .unwrap_or(0);
-    fb.set_attr("created", s(iso8601_utc(now)));
-    fb.set_attr("command", s(meta.command.clone()));
-    let mut cfg = fb.create_group("config");
-    cfg.set_attr("json", s(meta.config_json.clone()));
-    fb.add_group(cfg.finish());
-    let mut sg = fb.create_group("scenes");
-    for sc in scenes {
-        write_scene(&mut sg, sc);
+    for (n, v) in &tree.attrs {
+        fb.set_attr(n, v.clone());
     }
-    fb.add_group(sg.finish());
-    let bytes = fb.finish().map_err(|e| h5err(&e))?;
+    for (n, d) in &tree.datasets {
+        d.build(fb.create_dataset(n));
+    }
+    for (n, sub) in &tree.groups {
+        let mut g = fb.create_group(n);
+        into_builder(sub, &mut g);
+        fb.add_group(g.finish());
+    }
+    let bytes = fb.finish().map_err(|e| SweepError::Hdf5 {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    })?;
     let tmp = path.with_extension("h5.tmp");
     let io = |p: &Path, e: std::io::Error| SweepError::Io {
         path: p.display().to_string(),
@@ -249,4 +167,14 @@ pub fn write_file(path: &Path, meta: &FileMeta, scenes: &[SceneResult]) -> Resul
     std::fs::write(&tmp, &bytes).map_err(|e| io(&tmp, e))?;
     std::fs::rename(&tmp, path).map_err(|e| io(path, e))?;
     Ok(())
+}
+
+/// Write a new file holding `scenes`, atomically.
+pub fn write_file(path: &Path, meta: &FileMeta, scenes: &[SceneResult]) -> Result<(), SweepError> {
+    let mut t = root_tree(meta);
+    let sg = t.groups.iter_mut().find(|(n, _)| n == "scenes").map(|(_, g)| g).expect("root has scenes");
+    for sc in scenes {
+        sg.groups.push((sc.id.clone(), scene_tree(sc)));
+    }
+    write_tree_file(path, &t)
 }
