@@ -31,6 +31,21 @@ enum Command {
   fibernet run --network net.json -o net.h5"
     )]
     ExportNetwork(commands::export::ExportArgs),
+    /// Run a grid of scenes in parallel into one resumable HDF5 file (or write Slurm scripts).
+    #[command(after_help = "Examples:
+  fibernet sweep data/sweeps/smoke.toml -o smoke.h5           # run; rerun to resume
+  fibernet sweep data/sweeps/paper.toml -o paper.h5 -j 2
+  fibernet sweep data/sweeps/paper.toml -o part1.h5 --shard 1/4
+  fibernet sweep data/sweeps/paper.toml -o paper.h5 --slurm --shards 16")]
+    Sweep(commands::sweep::SweepArgs),
+    /// Join the shard files of one sweep into one file.
+    #[command(after_help = "Example:
+  fibernet merge part1.h5 part2.h5 part3.h5 part4.h5 -o paper.h5")]
+    Merge(commands::merge::MergeArgs),
+    /// List the scenes of a result file: status, DOFs, steps, wall time, what is missing.
+    #[command(after_help = "Example:
+  fibernet info smoke.h5")]
+    Info(commands::info::InfoArgs),
 }
 
 fn main() -> ExitCode {
@@ -38,6 +53,9 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Run(args) => commands::run::run(args),
         Command::ExportNetwork(args) => commands::export::run(args).map(|()| ExitCode::SUCCESS),
+        Command::Sweep(args) => commands::sweep::run(args),
+        Command::Merge(args) => commands::merge::run(args).map(|()| ExitCode::SUCCESS),
+        Command::Info(args) => commands::info::run(args).map(|()| ExitCode::SUCCESS),
     };
     match result {
         Ok(code) => code,

@@ -42,6 +42,8 @@ pub fn run_cell_scene(
         String::new()
     };
     let ns = res.steps.len() as u64;
+    let iterations: usize = res.steps.iter().map(|s| s.record.iterations).sum();
+    let cuts: usize = res.steps.iter().map(|s| s.record.cuts).sum();
     let m = scene.fiber.len() as u64;
     let x = &mut res.extras;
     x.attrs
@@ -57,6 +59,9 @@ pub fn run_cell_scene(
     x.attrs.push(("r0_um".into(), Attr::F64(spec.cells.r0())));
     x.attrs
         .push(("boundary_warning".into(), Attr::Str(warning)));
+    x.attrs
+        .push(("iterations_total".into(), Attr::I64(iterations as i64)));
+    x.attrs.push(("cuts_total".into(), Attr::I64(cuts as i64)));
     x.attrs.push((
         "prune_report".into(),
         Attr::Str(serde_json::to_string(&scene.prune).expect("serialises")),

@@ -65,7 +65,14 @@ pub fn read_identity(path: &Path) -> Result<(SweepIdentity, String), SweepError>
     let config_hash = attr_str(&a, "config_hash").unwrap_or_default();
     let total_scenes = a.get("total_scenes").and_then(|v| v.as_i64()).unwrap_or(0) as usize;
     let config = attr_str(&rf.attrs("config")?, "json").unwrap_or_default();
-    Ok((SweepIdentity { name, config_hash, total_scenes }, config))
+    Ok((
+        SweepIdentity {
+            name,
+            config_hash,
+            total_scenes,
+        },
+        config,
+    ))
 }
 
 impl SweepFile {
@@ -90,7 +97,10 @@ impl SweepFile {
                 reason: "its root attribute `format` is not \"fibernet\"".into(),
             });
         }
-        Ok(SweepFile { path: path.to_path_buf(), file: Some(f) })
+        Ok(SweepFile {
+            path: path.to_path_buf(),
+            file: Some(f),
+        })
     }
 
     fn file(&mut self) -> Result<&File, SweepError> {
@@ -107,7 +117,10 @@ impl SweepFile {
         let g = f.group("scenes").map_err(|e| h5(&path, e))?;
         let mut out = BTreeMap::new();
         for id in g.groups().map_err(|e| h5(&path, e))? {
-            let a = f.group(&format!("scenes/{id}")).and_then(|s| s.attrs()).map_err(|e| h5(&path, e))?;
+            let a = f
+                .group(&format!("scenes/{id}"))
+                .and_then(|s| s.attrs())
+                .map_err(|e| h5(&path, e))?;
             out.insert(id, attr_str(&a, "status").unwrap_or_default());
         }
         Ok(out)
@@ -127,7 +140,10 @@ impl SweepFile {
     /// Remove scene `id` (a failed one about to be redone).
     pub fn remove_scene(&mut self, id: &str) -> Result<(), SweepError> {
         let path = self.path.clone();
-        self.file()?.root().delete(&format!("scenes/{id}")).map_err(|e| h5(&path, e))?;
+        self.file()?
+            .root()
+            .delete(&format!("scenes/{id}"))
+            .map_err(|e| h5(&path, e))?;
         self.commit()
     }
 
@@ -135,7 +151,10 @@ impl SweepFile {
     pub fn add_scene(&mut self, id: &str, tree: &Tree) -> Result<(), SweepError> {
         let path = self.path.clone();
         let f = self.file()?;
-        if let Err(e) = f.root().create_group_with(&format!("scenes/{id}"), |g| into_staged(tree, g)) {
+        if let Err(e) = f
+            .root()
+            .create_group_with(&format!("scenes/{id}"), |g| into_staged(tree, g))
+        {
             self.file = None;
             return Err(h5(&path, e));
         }
@@ -152,7 +171,8 @@ impl SweepFile {
 /// Read scene `id` of any result file as a tree (opened read-only, without
 /// the OS lock, so a file being written can be read).
 pub fn read_scene_tree(path: &Path, id: &str) -> Result<Tree, SweepError> {
-    let props = hdf5_pure::FileAccessProperties::new().with_locking(hdf5_pure::FileLocking::Disabled);
+    let props =
+        hdf5_pure::FileAccessProperties::new().with_locking(hdf5_pure::FileLocking::Disabled);
     let f = File::open_with_options(path, props).map_err(|e| h5(path, e))?;
     read_tree(&f, &format!("scenes/{id}")).map_err(|e| h5(path, e))
 }

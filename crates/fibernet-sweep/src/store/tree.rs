@@ -85,7 +85,10 @@ impl Tree {
 
     /// A dataset by name.
     pub fn get_dataset(&self, name: &str) -> Option<&Dataset> {
-        self.datasets.iter().find(|(n, _)| n == name).map(|(_, d)| d)
+        self.datasets
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, d)| d)
     }
 
     /// An attribute by name.
@@ -187,9 +190,13 @@ pub fn read_tree(file: &hdf5_pure::File, path: &str) -> Result<Tree, hdf5_pure::
         let data = match d.dtype()? {
             DType::F64 | DType::F32 => Data::F64(d.read_f64()?),
             DType::U8 => Data::U8(d.read_u8()?),
-            DType::U32 | DType::U16 | DType::I32 | DType::I64 | DType::U64 | DType::I16 | DType::I8 => {
-                Data::U32(d.read_u32()?)
-            }
+            DType::U32
+            | DType::U16
+            | DType::I32
+            | DType::I64
+            | DType::U64
+            | DType::I16
+            | DType::I8 => Data::U32(d.read_u32()?),
             _ => Data::Str(d.read_string()?),
         };
         let mut da: Vec<(String, AttrValue)> = d.attrs()?.into_iter().collect();

@@ -23,7 +23,12 @@ pub fn iso8601_utc(secs: u64) -> String {
     let d = doy - (153 * mp + 2) / 5 + 1;
     let m = if mp < 10 { mp + 3 } else { mp - 9 };
     let y = yoe + era * 400 + i64::from(m <= 2);
-    format!("{y:04}-{m:02}-{d:02}T{:02}:{:02}:{:02}Z", rem / 3600, (rem % 3600) / 60, rem % 60)
+    format!(
+        "{y:04}-{m:02}-{d:02}T{:02}:{:02}:{:02}Z",
+        rem / 3600,
+        (rem % 3600) / 60,
+        rem % 60
+    )
 }
 
 /// The current time as [`iso8601_utc`].
@@ -46,10 +51,19 @@ pub struct FileMeta {
 
 fn extra(g: &mut Tree, x: &Extra) {
     match x {
-        Extra::U32 { name, values, shape } => {
+        Extra::U32 {
+            name,
+            values,
+            shape,
+        } => {
             g.dataset(name, Data::U32(values.clone()), shape.clone());
         }
-        Extra::F64 { name, values, shape, unit } => {
+        Extra::F64 {
+            name,
+            values,
+            shape,
+            unit,
+        } => {
             let d = g.dataset(name, Data::F64(values.clone()), shape.clone());
             if shape.len() > 1 {
                 d.chunked_per_step();
@@ -66,7 +80,15 @@ pub fn scene_tree(sc: &SceneResult) -> Tree {
     let mut g = Tree::default();
     g.attr("kind", vstr(sc.kind.clone()))
         .attr("status", vstr(sc.status()))
-        .attr("error", vstr(sc.failure.as_ref().map(|f| f.to_string()).unwrap_or_default()))
+        .attr(
+            "error",
+            vstr(
+                sc.failure
+                    .as_ref()
+                    .map(|f| f.to_string())
+                    .unwrap_or_default(),
+            ),
+        )
         .attr("params", vstr(sc.params_json.clone()))
         .attr("steps_requested", AttrValue::I64(sc.steps_requested as i64))
         .attr("steps_completed", AttrValue::I64(sc.steps.len() as i64))
@@ -80,48 +102,97 @@ pub fn scene_tree(sc: &SceneResult) -> Tree {
         };
         g.attr(name, v);
     }
-    let (n, m, ns) = (sc.nodes.len() as u64, sc.elements.len() as u64, sc.steps.len() as u64);
+    let (n, m, ns) = (
+        sc.nodes.len() as u64,
+        sc.elements.len() as u64,
+        sc.steps.len() as u64,
+    );
     let net = g.group("network");
-    net.dataset("nodes", Data::F64(sc.nodes.iter().flatten().copied().collect()), vec![n, 2])
-        .attr("units", vstr("um"));
-    net.dataset("elements", Data::U32(sc.elements.iter().flatten().copied().collect()), vec![m, 2]);
-    let pres: Vec<u32> = sc.prescribed.iter().flat_map(|&(nd, c)| [nd, c as u32]).collect();
-    net.dataset("prescribed", Data::U32(pres), vec![sc.prescribed.len() as u64, 2])
-        .attr("columns", vstr("node, component (0 ux, 1 uy, 2 theta)"));
+    net.dataset(
+        "nodes",
+        Data::F64(sc.nodes.iter().flatten().copied().collect()),
+        vec![n, 2],
+    )
+    .attr("units", vstr("um"));
+    net.dataset(
+        "elements",
+        Data::U32(sc.elements.iter().flatten().copied().collect()),
+        vec![m, 2],
+    );
+    let pres: Vec<u32> = sc
+        .prescribed
+        .iter()
+        .flat_map(|&(nd, c)| [nd, c as u32])
+        .collect();
+    net.dataset(
+        "prescribed",
+        Data::U32(pres),
+        vec![sc.prescribed.len() as u64, 2],
+    )
+    .attr("columns", vstr("node, component (0 ux, 1 uy, 2 theta)"));
     for x in &sc.extras.network {
         extra(net, x);
     }
     let steps = &sc.steps;
     let col = |f: &dyn Fn(&StepResult) -> f64| -> Data { Data::F64(steps.iter().map(f).collect()) };
-    let ucol = |f: &dyn Fn(&StepResult) -> usize| -> Data { Data::U32(steps.iter().map(|x| f(x) as u32).collect()) };
+    let ucol = |f: &dyn Fn(&StepResult) -> usize| -> Data {
+        Data::U32(steps.iter().map(|x| f(x) as u32).collect())
+    };
     let st = g.group("steps");
     st.dataset("load_factor", col(&|x| x.record.load_factor), vec![ns]);
-    let disp = steps.iter().flat_map(|x| x.fields.displacement.iter().flatten().copied()).collect();
+    let disp = steps
+        .iter()
+        .flat_map(|x| x.fields.displacement.iter().flatten().copied())
+        .collect();
     st.dataset("displacement", Data::F64(disp), vec![ns, n, 3])
         .chunked_per_step()
         .attr("units", vstr("um, um, rad"));
     let energy = steps
         .iter()
-        .flat_map(|x| x.fields.energy.iter().flat_map(|e| [e.stretch, e.bend, e.shear]))
+        .flat_map(|x| {
+            x.fields
+                .energy
+                .iter()
+                .flat_map(|e| [e.stretch, e.bend, e.shear])
+        })
         .collect();
     st.dataset("energy", Data::F64(energy), vec![ns, m, 3])
         .chunked_per_step()
         .attr("units", vstr("pN um"))
         .attr("columns", vstr("stretch, bend, shear"));
-    let strain = steps.iter().flat_map(|x| x.fields.axial_strain.iter().copied()).collect();
-    st.dataset("axial_strain", Data::F64(strain), vec![ns, m]).chunked_per_step();
-    let reaction = steps.iter().flat_map(|x| x.fields.reaction.iter().flatten().copied()).collect();
+    let strain = steps
+        .iter()
+        .flat_map(|x| x.fields.axial_strain.iter().copied())
+        .collect();
+    st.dataset("axial_strain", Data::F64(strain), vec![ns, m])
+        .chunked_per_step();
+    let reaction = steps
+        .iter()
+        .flat_map(|x| x.fields.reaction.iter().flatten().copied())
+        .collect();
     st.dataset("reaction", Data::F64(reaction), vec![ns, n, 3])
         .chunked_per_step()
         .attr("units", vstr("pN, pN, pN um"));
     st.dataset("converged", Data::U8(vec![1; steps.len()]), vec![ns]);
-    st.dataset("newton_iterations", ucol(&|x| x.record.iterations), vec![ns]);
+    st.dataset(
+        "newton_iterations",
+        ucol(&|x| x.record.iterations),
+        vec![ns],
+    );
     st.dataset("residual", col(&|x| x.record.residual), vec![ns]);
     st.dataset("energy_change", col(&|x| x.record.energy_change), vec![ns])
         .attr("units", vstr("pN um"));
     st.dataset("cuts", ucol(&|x| x.record.cuts), vec![ns]);
-    st.dataset("negative_pivots", ucol(&|x| x.record.negative_pivots), vec![ns]);
-    st.dataset("method", Data::Str(steps.iter().map(|x| x.record.method.to_string()).collect()), vec![ns]);
+    st.dataset(
+        "negative_pivots",
+        ucol(&|x| x.record.negative_pivots),
+        vec![ns],
+    );
+    st.dataset(
+        "method",
+        Data::Str(steps.iter().map(|x| x.record.method.to_string()).collect()),
+        vec![ns],
+    );
     for x in &sc.extras.steps {
         extra(st, x);
     }
@@ -136,7 +207,8 @@ pub fn root_tree(meta: &FileMeta) -> Tree {
         .attr("fibernet_version", vstr(env!("CARGO_PKG_VERSION")))
         .attr("created", vstr(now_utc()))
         .attr("command", vstr(meta.command.clone()));
-    t.group("config").attr("json", vstr(meta.config_json.clone()));
+    t.group("config")
+        .attr("json", vstr(meta.config_json.clone()));
     t.group("scenes");
     t
 }
@@ -172,7 +244,12 @@ pub fn write_tree_file(path: &Path, tree: &Tree) -> Result<(), SweepError> {
 /// Write a new file holding `scenes`, atomically.
 pub fn write_file(path: &Path, meta: &FileMeta, scenes: &[SceneResult]) -> Result<(), SweepError> {
     let mut t = root_tree(meta);
-    let sg = t.groups.iter_mut().find(|(n, _)| n == "scenes").map(|(_, g)| g).expect("root has scenes");
+    let sg = t
+        .groups
+        .iter_mut()
+        .find(|(n, _)| n == "scenes")
+        .map(|(_, g)| g)
+        .expect("root has scenes");
     for sc in scenes {
         sg.groups.push((sc.id.clone(), scene_tree(sc)));
     }

@@ -1,0 +1,125 @@
+//! `fibernet sweep`: a grid of scenes in parallel into one resumable file,
+//! or the Slurm scripts that run it as a job array.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use fibernet_sweep::grid::{Shard, SweepSpec};
+use fibernet_sweep::schedule::{run_sweep, RunOptions};
+use fibernet_sweep::slurm::{write_scripts, SlurmOptions};
+use fibernet_sweep::store::write::FileMeta;
+
+/// Arguments of `fibernet sweep`.
+#[derive(Args)]
+pub struct SweepArgs {
+    /// The sweep file (TOML, as in `data/sweeps/`).
+    #[arg(value_name = "SWEEP.toml")]
+    sweep: PathBuf,
+    /// The result file; rerunning with the same file resumes it.
+    #[arg(short, long, value_name = "OUT.h5")]
+    output: PathBuf,
+    /// Scenes solved at once (default: the number of cores).
+    #[arg(short, long)]
+    jobs: Option<usize>,
+    /// Run only shard K of N (1-based), e.g. one task of a job array.
+    #[arg(long, value_name = "K/N")]
+    shard: Option<Shard>,
+    /// Write Slurm scripts (job array over shards plus a merge job) instead of running.
+    #[arg(long)]
+    slurm: bool,
+    /// Shards of the Slurm job array.
+    #[arg(long, default_value_t = 8, requires = "slurm")]
+    shards: usize,
+    /// CPUs per Slurm task.
+    #[arg(long, default_value_t = 2, requires = "slurm")]
+    cpus_per_task: usize,
+    /// Wall-time limit per Slurm task.
+    #[arg(long, default_value = "04:00:00", requires = "slurm")]
+    time: String,
+    /// No progress output (the summary is still printed).
+    #[arg(short, long)]
+    quiet: bool,
+}
+
+/// Run the command: exit code 2 when some scene failed.
+pub fn run(args: SweepArgs) -> Result<ExitCode> {
+    let text = std::fs::read_to_string(&args.sweep)
+        .with_context(|| format!("cannot read {}", args.sweep.display()))?;
+    let spec =
+        SweepSpec::from_toml(&text).with_context(|| format!("in {}", args.sweep.display()))?;
+    let plan = spec
+        .plan()
+        .with_context(|| format!("in {}", args.sweep.display()))?;
+    if args.slurm {
+        if args.shards == 0 || args.cpus_per_task == 0 {
+            bail!("--shards and --cpus-per-task must be >= 1");
+        }
+        let dir = args.output.with_extension("slurm");
+        let exe = std::env::current_exe().context("cannot find the fibernet executable")?;
+        let o = SlurmOptions {
+            shards: args.shards.min(plan.len()),
+            cpus_per_task: args.cpus_per_task,
+            time: args.time.clone(),
+        };
+        let submit = write_scripts(&exe, &args.sweep, &args.output, &dir, &spec.name, &o)?;
+        eprintln!(
+            "wrote Slurm scripts for {} scenes in {} shards to {}; submit with: bash {}",
+            plan.len(),
+            o.shards,
+            dir.display(),
+            submit.display()
+        );
+        return Ok(ExitCode::SUCCESS);
+    }
+    let jobs = match args.jobs {
+        Some(0) => bail!("-j must be >= 1, got 0"),
+        Some(j) => j,
+        None => std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1),
+    };
+    let meta = FileMeta {
+        command: std::env::args().collect::<Vec<_>>().join(" "),
+        config_json: spec.canonical_json(),
+    };
+    let selected = args
+        .shard
+        .map(|s| s.select(&plan).len())
+        .unwrap_or(plan.len());
+    eprintln!(
+        "sweep {}: {} scenes{}, {jobs} at a time, into {}",
+        spec.name,
+        selected,
+        args.shard
+            .map(|s| format!(" (shard {s} of {} in all)", plan.len()))
+            .unwrap_or_default(),
+        args.output.display()
+    );
+    let opts = RunOptions {
+        jobs,
+        shard: args.shard,
+        quiet: args.quiet,
+    };
+    let s = run_sweep(&spec, &args.output, opts, &meta)
+        .with_context(|| format!("sweep {}", spec.name))?;
+    eprintln!(
+        "sweep {}: {} complete now, {} skipped (already complete), {} redone, {} failed; {:.1} s; {}",
+        spec.name,
+        s.completed,
+        s.skipped,
+        s.redone,
+        s.failed.len(),
+        s.wall_time_s,
+        args.output.display()
+    );
+    for (id, e) in &s.failed {
+        eprintln!("failed: {id}: {e}");
+    }
+    Ok(if s.failed.is_empty() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(2)
+    })
+}
