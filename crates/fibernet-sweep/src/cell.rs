@@ -52,10 +52,9 @@ pub fn run_cell_scene(
         .push(("seed".into(), Attr::I64(spec.network.seed as i64)));
     x.attrs
         .push(("cell_count".into(), Attr::I64(spec.cells.count as i64)));
-    x.attrs.push((
-        "separation_um".into(),
-        Attr::F64(spec.cells.separation_um.unwrap_or(f64::NAN)),
-    ));
+    if let Some(d) = spec.cells.separation_um {
+        x.attrs.push(("separation_um".into(), Attr::F64(d)));
+    }
     x.attrs.push(("r0_um".into(), Attr::F64(spec.cells.r0())));
     x.attrs
         .push(("boundary_warning".into(), Attr::Str(warning)));

@@ -64,6 +64,9 @@ impl Default for Sizing {
 pub struct SingleCellGrid {
     /// Aspect ratios.
     pub aspect_ratios: Vec<f64>,
+    /// Contraction steps of this grid (default: the sweep's).
+    #[serde(default)]
+    pub contraction: Option<ContractionSpec>,
 }
 
 /// The two-cell grid: aspect ratios times centre separations.
@@ -74,6 +77,10 @@ pub struct TwoCellGrid {
     pub aspect_ratios: Vec<f64>,
     /// Centre-to-centre separations, um.
     pub separations_um: Vec<f64>,
+    /// Contraction steps of this grid (default: the sweep's); the paper's
+    /// two-cell map reaches about 90 %.
+    #[serde(default)]
+    pub contraction: Option<ContractionSpec>,
 }
 
 /// Cell options shared by every scene of a sweep.
@@ -93,6 +100,14 @@ impl Default for CellOptions {
             clamp_rotation: false,
         }
     }
+}
+
+/// What a sweep stores of each scene.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct OutputSpec {
+    /// Precision of the per-step fields.
+    pub field_precision: crate::store::write::FieldPrecision,
 }
 
 /// A whole sweep.
@@ -126,6 +141,9 @@ pub struct SweepSpec {
     /// Solver options.
     #[serde(default)]
     pub solver: SolverSpec,
+    /// What is stored.
+    #[serde(default)]
+    pub output: OutputSpec,
 }
 
 /// Which grid a scene belongs to.
@@ -229,15 +247,16 @@ impl SweepSpec {
                 format!("must be >= 0, got {}", sz.margin_per_semi_axis),
             ));
         }
-        let mut points: Vec<(GridKind, f64, Option<f64>)> = Vec::new();
+        let mut points: Vec<(GridKind, f64, Option<f64>, ContractionSpec)> = Vec::new();
         if let Some(g) = &self.single_cell {
             if g.aspect_ratios.is_empty() {
                 return Err(invalid("single_cell.aspect_ratios", "is empty"));
             }
+            let c = g.contraction.unwrap_or(self.contraction);
             points.extend(
                 g.aspect_ratios
                     .iter()
-                    .map(|&ar| (GridKind::SingleCell, ar, None)),
+                    .map(|&ar| (GridKind::SingleCell, ar, None, c)),
             );
         }
         if let Some(g) = &self.two_cell {
@@ -247,11 +266,12 @@ impl SweepSpec {
                     "needs at least one aspect ratio and one separation",
                 ));
             }
+            let c = g.contraction.unwrap_or(self.contraction);
             for &ar in &g.aspect_ratios {
                 points.extend(
                     g.separations_um
                         .iter()
-                        .map(|&d| (GridKind::TwoCell, ar, Some(d))),
+                        .map(|&d| (GridKind::TwoCell, ar, Some(d), c)),
                 );
             }
         }
@@ -262,7 +282,7 @@ impl SweepSpec {
             ));
         }
         let mut out = Vec::new();
-        for (kind, ar, d) in points {
+        for (kind, ar, d, contraction) in points {
             for &seed in &self.seeds {
                 let id = match (kind, d) {
                     (GridKind::SingleCell, _) => format!("single-ar{ar}-seed{seed}"),
@@ -285,7 +305,7 @@ impl SweepSpec {
                         angle_deg: 0.0,
                         clamp_rotation: self.cells.clamp_rotation,
                     },
-                    contraction: self.contraction,
+                    contraction,
                     solver: self.solver,
                 };
                 spec.validate()

@@ -193,7 +193,7 @@ pub fn run_sweep(
                     } else {
                         summary.completed += 1;
                     }
-                    (scene_tree(sc), line)
+                    (scene_tree(sc, spec.output.field_precision), line)
                 }
                 Err(e) => {
                     summary.failed.push((p.id.clone(), e.to_string()));

@@ -25,7 +25,7 @@ pub struct SweepArgs {
     jobs: Option<usize>,
     /// Run only shard K of N (1-based), e.g. one task of a job array.
     #[arg(long, value_name = "K/N")]
-    shard: Option<Shard>,
+    shard: Option<String>,
     /// Write Slurm scripts (job array over shards plus a merge job) instead of running.
     #[arg(long)]
     slurm: bool,
@@ -52,6 +52,13 @@ pub fn run(args: SweepArgs) -> Result<ExitCode> {
     let plan = spec
         .plan()
         .with_context(|| format!("in {}", args.sweep.display()))?;
+    let shard: Option<Shard> = match &args.shard {
+        Some(s) => Some(
+            s.parse()
+                .map_err(|e: String| anyhow::anyhow!("--shard: {e}"))?,
+        ),
+        None => None,
+    };
     if args.slurm {
         if args.shards == 0 || args.cpus_per_task == 0 {
             bail!("--shards and --cpus-per-task must be >= 1");
@@ -84,22 +91,19 @@ pub fn run(args: SweepArgs) -> Result<ExitCode> {
         command: std::env::args().collect::<Vec<_>>().join(" "),
         config_json: spec.canonical_json(),
     };
-    let selected = args
-        .shard
-        .map(|s| s.select(&plan).len())
-        .unwrap_or(plan.len());
+    let selected = shard.map(|s| s.select(&plan).len()).unwrap_or(plan.len());
     eprintln!(
         "sweep {}: {} scenes{}, {jobs} at a time, into {}",
         spec.name,
         selected,
-        args.shard
+        shard
             .map(|s| format!(" (shard {s} of {} in all)", plan.len()))
             .unwrap_or_default(),
         args.output.display()
     );
     let opts = RunOptions {
         jobs,
-        shard: args.shard,
+        shard,
         quiet: args.quiet,
     };
     let s = run_sweep(&spec, &args.output, opts, &meta)

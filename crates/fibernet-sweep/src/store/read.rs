@@ -31,10 +31,15 @@ impl ResultFile {
                 source: std::io::Error::new(std::io::ErrorKind::NotFound, "no such file"),
             });
         }
-        let file = File::open(path).map_err(|e| SweepError::NotAResultFile {
-            path: shown.clone(),
-            reason: format!("cannot be read as HDF5 ({e})"),
-        })?;
+        // Read-only access needs no OS lock; without one a file that a sweep
+        // is still writing can be inspected.
+        let props =
+            hdf5_pure::FileAccessProperties::new().with_locking(hdf5_pure::FileLocking::Disabled);
+        let file =
+            File::open_with_options(path, props).map_err(|e| SweepError::NotAResultFile {
+                path: shown.clone(),
+                reason: format!("cannot be read as HDF5 ({e})"),
+            })?;
         let attrs = file
             .root()
             .attrs()

@@ -14,6 +14,8 @@ use hdf5_pure::{AttrValue, DatasetBuilder, GroupBuilder};
 pub enum Data {
     /// 64-bit floats.
     F64(Vec<f64>),
+    /// 32-bit floats (fields of sweeps stored at single precision).
+    F32(Vec<f32>),
     /// 32-bit unsigned integers.
     U32(Vec<u32>),
     /// Bytes (flags).
@@ -116,6 +118,9 @@ impl Dataset {
             Data::F64(v) => {
                 b.with_f64_data(v);
             }
+            Data::F32(v) => {
+                b.with_f32_data(v);
+            }
             Data::U32(v) => {
                 b.with_u32_data(v);
             }
@@ -188,7 +193,8 @@ pub fn read_tree(file: &hdf5_pure::File, path: &str) -> Result<Tree, hdf5_pure::
         let d = file.dataset(&format!("{path}/{n}"))?;
         let shape = d.shape()?;
         let data = match d.dtype()? {
-            DType::F64 | DType::F32 => Data::F64(d.read_f64()?),
+            DType::F64 => Data::F64(d.read_f64()?),
+            DType::F32 => Data::F32(d.read_f32()?),
             DType::U8 => Data::U8(d.read_u8()?),
             DType::U32
             | DType::U16

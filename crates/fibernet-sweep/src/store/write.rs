@@ -75,8 +75,27 @@ fn extra(g: &mut Tree, x: &Extra) {
     }
 }
 
-/// The group of one scene in the layout of the README.
-pub fn scene_tree(sc: &SceneResult) -> Tree {
+/// Precision of the per-step fields (displacement, energy, axial strain,
+/// reaction) in a file; everything else is always stored as it is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum FieldPrecision {
+    /// 64-bit floats (the default).
+    #[default]
+    F64,
+    /// 32-bit floats: half the file for large sweeps; relative rounding 6e-8.
+    F32,
+}
+
+fn field(v: Vec<f64>, p: FieldPrecision) -> Data {
+    match p {
+        FieldPrecision::F64 => Data::F64(v),
+        FieldPrecision::F32 => Data::F32(v.into_iter().map(|x| x as f32).collect()),
+    }
+}
+
+/// The group of one scene in the layout of the README, fields at precision `p`.
+pub fn scene_tree(sc: &SceneResult, p: FieldPrecision) -> Tree {
     let mut g = Tree::default();
     g.attr("kind", vstr(sc.kind.clone()))
         .attr("status", vstr(sc.status()))
@@ -144,7 +163,7 @@ pub fn scene_tree(sc: &SceneResult) -> Tree {
         .iter()
         .flat_map(|x| x.fields.displacement.iter().flatten().copied())
         .collect();
-    st.dataset("displacement", Data::F64(disp), vec![ns, n, 3])
+    st.dataset("displacement", field(disp, p), vec![ns, n, 3])
         .chunked_per_step()
         .attr("units", vstr("um, um, rad"));
     let energy = steps
@@ -156,7 +175,7 @@ pub fn scene_tree(sc: &SceneResult) -> Tree {
                 .flat_map(|e| [e.stretch, e.bend, e.shear])
         })
         .collect();
-    st.dataset("energy", Data::F64(energy), vec![ns, m, 3])
+    st.dataset("energy", field(energy, p), vec![ns, m, 3])
         .chunked_per_step()
         .attr("units", vstr("pN um"))
         .attr("columns", vstr("stretch, bend, shear"));
@@ -164,13 +183,13 @@ pub fn scene_tree(sc: &SceneResult) -> Tree {
         .iter()
         .flat_map(|x| x.fields.axial_strain.iter().copied())
         .collect();
-    st.dataset("axial_strain", Data::F64(strain), vec![ns, m])
+    st.dataset("axial_strain", field(strain, p), vec![ns, m])
         .chunked_per_step();
     let reaction = steps
         .iter()
         .flat_map(|x| x.fields.reaction.iter().flatten().copied())
         .collect();
-    st.dataset("reaction", Data::F64(reaction), vec![ns, n, 3])
+    st.dataset("reaction", field(reaction, p), vec![ns, n, 3])
         .chunked_per_step()
         .attr("units", vstr("pN, pN, pN um"));
     st.dataset("converged", Data::U8(vec![1; steps.len()]), vec![ns]);
@@ -251,7 +270,8 @@ pub fn write_file(path: &Path, meta: &FileMeta, scenes: &[SceneResult]) -> Resul
         .map(|(_, g)| g)
         .expect("root has scenes");
     for sc in scenes {
-        sg.groups.push((sc.id.clone(), scene_tree(sc)));
+        sg.groups
+            .push((sc.id.clone(), scene_tree(sc, FieldPrecision::F64)));
     }
     write_tree_file(path, &t)
 }

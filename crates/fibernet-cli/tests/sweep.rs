@@ -1,0 +1,301 @@
+//! `fibernet sweep`, `merge` and `info` end to end: resume, kill and resume,
+//! shards and merge, and bad input that must leave files untouched.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+use fibernet_sweep::store::read::{attr_str, ResultFile};
+use fibernet_sweep::store::sweepfile::read_scene_tree;
+use fibernet_sweep::store::tree::Tree;
+
+const SWEEP: &str = r#"
+name = "test-sweep"
+seeds = [1, 2]
+[network]
+concentration_mg_ml = 3.0
+n_el = 2
+[contraction]
+max = 0.2
+step = 0.05
+[domain]
+margin_um = 16.0
+margin_per_semi_axis = 0.0
+[single_cell]
+aspect_ratios = [1.0, 4.0]
+[two_cell]
+aspect_ratios = [4.0]
+separations_um = [30.0]
+"#;
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("fibernet-sweep-{}-{name}", std::process::id()));
+    std::fs::remove_dir_all(&d).ok();
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn fibernet(args: &[&str]) -> (i32, String) {
+    let o = Command::new(env!("CARGO_BIN_EXE_fibernet"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        o.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+fn write_sweep(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+fn sweep(spec: &Path, out: &Path, extra: &[&str]) -> (i32, String) {
+    let mut args = vec![
+        "sweep",
+        spec.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "-q",
+    ];
+    args.extend_from_slice(extra);
+    fibernet(&args)
+}
+
+/// Every scene of a file as trees, without the wall-time attribute.
+fn scenes(path: &Path) -> Vec<(String, Tree)> {
+    let f = ResultFile::open(path).unwrap();
+    f.scene_ids()
+        .unwrap()
+        .into_iter()
+        .map(|id| {
+            let mut t = read_scene_tree(path, &id).unwrap();
+            t.attrs.retain(|(n, _)| n != "wall_time_s");
+            (id, t)
+        })
+        .collect()
+}
+
+fn complete(path: &Path) -> usize {
+    let Ok(f) = ResultFile::open(path) else {
+        return 0;
+    };
+    let Ok(ids) = f.scene_ids() else { return 0 };
+    ids.iter()
+        .filter(|id| {
+            f.attrs(&format!("scenes/{id}"))
+                .map(|a| attr_str(&a, "status").as_deref() == Some("complete"))
+                .unwrap_or(false)
+        })
+        .count()
+}
+
+#[test]
+fn sweep_resume_and_info() {
+    let dir = scratch("resume");
+    let spec = write_sweep(&dir, "s.toml", SWEEP);
+    let out = dir.join("r.h5");
+    let (code, err) = sweep(&spec, &out, &["-j", "2"]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(complete(&out), 6);
+    let before = scenes(&out);
+    // Rerun: everything is skipped and nothing changes.
+    let (code, err) = fibernet(&["sweep", spec.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("6 skipped"), "{err}");
+    assert_eq!(scenes(&out), before);
+    // info lists every scene and nothing missing.
+    let o = Command::new(env!("CARGO_BIN_EXE_fibernet"))
+        .args(["info", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success());
+    for id in ["single-ar1-seed1", "single-ar4-seed2", "two-ar4-d30-seed1"] {
+        assert!(text.contains(id), "{text}");
+    }
+    assert!(
+        text.contains("6 complete, 0 failed") && text.contains("0 missing"),
+        "{text}"
+    );
+    std::fs::remove_dir_all(dir).ok();
+}
+
+/// Kill the sweep after its first committed scene: the file opens, keeps
+/// that scene, and resuming gives the same scenes as an uninterrupted run.
+#[test]
+fn kill_and_resume_equals_uninterrupted() {
+    let dir = scratch("kill");
+    let spec = write_sweep(&dir, "s.toml", SWEEP);
+    let full = dir.join("full.h5");
+    assert_eq!(sweep(&spec, &full, &["-j", "1"]).0, 0);
+    let out = dir.join("killed.h5");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_fibernet"))
+        .args([
+            "sweep",
+            spec.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "-q",
+            "-j",
+            "1",
+        ])
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let t = Instant::now();
+    while complete(&out) == 0 {
+        assert!(
+            t.elapsed() < Duration::from_secs(120),
+            "no scene was committed"
+        );
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let after_kill = complete(&out);
+    assert!(
+        (1..6).contains(&after_kill),
+        "killed too late to test: {after_kill} complete"
+    );
+    let (code, err) = sweep(&spec, &out, &["-j", "2"]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(scenes(&out), scenes(&full));
+    std::fs::remove_dir_all(dir).ok();
+}
+
+/// Shards 1/2 and 2/2 merged equal the unsharded run; merging different
+/// sweeps is refused.
+#[test]
+fn shards_merge_to_the_whole() {
+    let dir = scratch("shards");
+    let spec = write_sweep(&dir, "s.toml", SWEEP);
+    let whole = dir.join("whole.h5");
+    assert_eq!(sweep(&spec, &whole, &[]).0, 0);
+    let (a, b) = (dir.join("a.h5"), dir.join("b.h5"));
+    assert_eq!(sweep(&spec, &a, &["--shard", "1/2"]).0, 0);
+    assert_eq!(sweep(&spec, &b, &["--shard", "2/2"]).0, 0);
+    assert_eq!(complete(&a) + complete(&b), 6);
+    let merged = dir.join("merged.h5");
+    let (code, err) = fibernet(&[
+        "merge",
+        a.to_str().unwrap(),
+        b.to_str().unwrap(),
+        "-o",
+        merged.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(scenes(&merged), scenes(&whole));
+    // A different sweep (other seeds) is not merged.
+    let other_spec = write_sweep(
+        &dir,
+        "o.toml",
+        &SWEEP.replace("seeds = [1, 2]", "seeds = [3]"),
+    );
+    let other = dir.join("other.h5");
+    assert_eq!(sweep(&other_spec, &other, &["--shard", "1/3"]).0, 0);
+    let out = dir.join("bad-merge.h5");
+    let (code, err) = fibernet(&[
+        "merge",
+        a.to_str().unwrap(),
+        other.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1);
+    assert!(err.contains("different sweeps are not merged"), "{err}");
+    assert!(!out.exists());
+    std::fs::remove_dir_all(dir).ok();
+}
+
+/// Bad input: a clear error, exit code 1, and existing files untouched.
+#[test]
+fn bad_sweep_input() {
+    let dir = scratch("bad");
+    let spec = write_sweep(&dir, "s.toml", SWEEP);
+    // Result files that are not fibernet sweep files.
+    let junk = dir.join("junk.h5");
+    std::fs::write(&junk, b"this is not HDF5").unwrap();
+    let (code, err) = sweep(&spec, &junk, &[]);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("not a fibernet result file") && err.contains("cannot be read as HDF5"),
+        "{err}"
+    );
+    assert_eq!(std::fs::read(&junk).unwrap(), b"this is not HDF5");
+    let good = dir.join("good.h5");
+    assert_eq!(sweep(&spec, &good, &["--shard", "1/3"]).0, 0);
+    let bytes = std::fs::read(&good).unwrap();
+    let truncated = dir.join("truncated.h5");
+    std::fs::write(&truncated, &bytes[..bytes.len() / 2]).unwrap();
+    let (code, err) = sweep(&spec, &truncated, &[]);
+    assert_eq!(code, 1, "{err}");
+    assert_eq!(
+        std::fs::read(&truncated).unwrap(),
+        &bytes[..bytes.len() / 2]
+    );
+    // Another sweep's file is not overwritten.
+    let other = write_sweep(
+        &dir,
+        "o.toml",
+        &SWEEP.replace("seeds = [1, 2]", "seeds = [5]"),
+    );
+    let (code, err) = sweep(&other, &good, &[]);
+    assert_eq!(code, 1);
+    assert!(err.contains("not this sweep"), "{err}");
+    assert_eq!(std::fs::read(&good).unwrap(), bytes);
+    // Bad sweep files and options.
+    let cases: Vec<(String, Vec<&str>, &str)> = vec![
+        (
+            SWEEP.replace("n_el = 2", "n_el = 2\ncolour = 1"),
+            vec![],
+            "unknown field `colour`",
+        ),
+        (
+            SWEEP.replace("n_el = 2", "n_el = 2\nseed = 3"),
+            vec![],
+            "network.seed",
+        ),
+        (
+            SWEEP.replace("aspect_ratios = [1.0, 4.0]", "aspect_ratios = []"),
+            vec![],
+            "single_cell.aspect_ratios: is empty",
+        ),
+        (
+            SWEEP.split("[single_cell]").next().unwrap().to_string(),
+            vec![],
+            "the grid is empty",
+        ),
+        (
+            SWEEP.replace("seeds = [1, 2]", "seeds = []"),
+            vec![],
+            "seeds: must list at least one seed",
+        ),
+        (
+            SWEEP.replace("aspect_ratios = [1.0, 4.0]", "aspect_ratios = [0.5]"),
+            vec![],
+            "cells.aspect_ratio: must be >= 1, got 0.5",
+        ),
+        (SWEEP.to_string(), vec!["-j", "0"], "-j must be >= 1, got 0"),
+        (
+            SWEEP.to_string(),
+            vec!["--shard", "3/2"],
+            "shard must be K/N with 1 <= K <= N, got 3/2",
+        ),
+    ];
+    for (k, (text, extra, expected)) in cases.into_iter().enumerate() {
+        let s = write_sweep(&dir, &format!("bad{k}.toml"), &text);
+        let out = dir.join(format!("bad{k}.h5"));
+        let (code, err) = sweep(&s, &out, &extra);
+        assert_eq!(code, 1, "case {k}: {err}");
+        assert!(
+            err.contains(expected),
+            "case {k}: expected `{expected}` in {err}"
+        );
+        assert!(!err.contains("panicked"), "{err}");
+        assert!(!out.exists(), "case {k} wrote a file");
+    }
+    std::fs::remove_dir_all(dir).ok();
+}
