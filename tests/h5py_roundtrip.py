@@ -95,6 +95,8 @@ def main():
             check("equilibrium", np.allclose(r[:, 0, 0] + r[:, 16, 0], 0, atol=1e-9 * np.abs(r[:, 0, 0]).max()))
             check("all converged", np.all(g["steps/converged"][:] == 1))
     scene_checks()
+    large_chunk_checks()
+    sweep_checks()
     print(f"{passed} passed, {failed} failed")
     return 1 if failed else 0
 
@@ -151,6 +153,83 @@ def scene_checks():
             check("clamped edge", np.all(d[:, fixed, :] == 0.0))
             e = g["steps/energy"][:].sum(axis=(1, 2))
             check("energy grows", np.all(np.diff(e) > 0))
+
+
+def large_chunk_checks():
+    """Datasets whose rows exceed 2^16 (a line of 70 000 elements) open in h5py."""
+    n = 70000
+    spec = {
+        "nodes": [[0.01 * k, 0.0] for k in range(n + 1)],
+        "elements": [[k, k + 1] for k in range(n)],
+        "material": {"young_modulus_pa": 2.0e8, "poisson_ratio": 0.3, "radius_um": 0.05},
+        "fixed": [0],
+        "prescribed": [{"node": n, "ux": 0.7, "uy": 0.0, "theta": 0.0}],
+        "steps": 2,
+    }
+    with tempfile.TemporaryDirectory() as d:
+        path = os.path.join(d, "long-bar.json")
+        json.dump(spec, open(path, "w"))
+        out = os.path.join(d, "long-bar.h5")
+        subprocess.run([BIN, "run", "--network", path, "-o", out, "-q"], check=True)
+        with h5py.File(out, "r") as f:
+            g = f["scenes/long-bar"]
+            for name in ["displacement", "energy", "axial_strain", "reaction"]:
+                try:
+                    v = g["steps/" + name][:]
+                    check(f"large {name} reads", v.shape[1] >= n)
+                except Exception as e:  # noqa: BLE001
+                    check(f"large {name} reads", False, str(e))
+            strain = g["steps/axial_strain"][-1]
+            check("uniform bar strain", np.allclose(strain, 0.7 / (0.01 * n), rtol=1e-6))
+
+
+SWEEP = """
+name = "h5py-sweep"
+seeds = [1, 2]
+[network]
+concentration_mg_ml = 3.0
+n_el = 2
+[contraction]
+max = 0.1
+step = 0.05
+[domain]
+margin_um = 16.0
+margin_per_semi_axis = 0.0
+[single_cell]
+aspect_ratios = [2.0]
+[two_cell]
+aspect_ratios = [4.0]
+separations_um = [30.0]
+[output]
+field_precision = "f32"
+"""
+
+
+def sweep_checks():
+    """A sweep file: /sweep identity, one group per scene, f32 fields."""
+    with tempfile.TemporaryDirectory() as d:
+        toml = os.path.join(d, "sweep.toml")
+        open(toml, "w").write(SWEEP)
+        out = os.path.join(d, "sweep.h5")
+        subprocess.run([BIN, "sweep", toml, "-o", out, "-q"], check=True)
+        with h5py.File(out, "r") as f:
+            s = f["sweep"].attrs
+            check("sweep name", s["name"] == "h5py-sweep")
+            check("config hash", isinstance(s["config_hash"], str) and len(s["config_hash"]) == 16)
+            check("total scenes", int(s["total_scenes"]) == 4)
+            ids = sorted(f["scenes"].keys())
+            check("scene ids", ids == ["single-ar2-seed1", "single-ar2-seed2", "two-ar4-d30-seed1", "two-ar4-d30-seed2"], repr(ids))
+            cfg = json.loads(f["config"].attrs["json"])
+            check("sweep config", cfg["seeds"] == [1, 2] and cfg["output"]["field_precision"] == "f32")
+            for sid in ids:
+                g = f["scenes/" + sid]
+                check(f"{sid} complete", g.attrs["status"] == "complete")
+                check(f"{sid} f32 fields", g["steps/energy"].dtype == np.float32 and g["steps/displacement"].dtype == np.float32)
+                check(f"{sid} f64 geometry", g["network/nodes"].dtype == np.float64)
+                check(f"{sid} contraction", np.allclose(g["steps/contraction"][:], [0.05, 0.1]))
+                check(f"{sid} iterations attr", int(g.attrs["iterations_total"]) == int(g["steps/newton_iterations"][:].sum()))
+            check("two cells", json.loads(f["scenes/two-ar4-d30-seed1"].attrs["cells"])[1]["centre_um"] == [15.0, 0.0])
+            check("separation attr", float(f["scenes/two-ar4-d30-seed1"].attrs["separation_um"]) == 30.0)
 
 
 if __name__ == "__main__":

@@ -19,6 +19,13 @@ pub struct Eval {
     /// Force scale for relative residuals: the norm of the internal force over
     /// all DOFs (reactions included) plus the norm of the applied loads, pN.
     pub force_scale: f64,
+    /// Round-off level of the residual, pN: the norm over the free DOFs of
+    /// `4 eps sum_e (|f_e| + (EA / l0) (|d_i| + |d_j|))`, the rounding of the
+    /// sum of element forces plus the force error from rounding the
+    /// displacement difference of each element's end nodes. A residual below
+    /// it cannot be resolved and counts as zero (a 70 000-element chain of
+    /// 0.01 um elements stalled at 1.1e-9 relative otherwise).
+    pub force_noise: f64,
 }
 
 /// An energy to be minimised over free unknowns at a load factor.
@@ -56,6 +63,7 @@ pub struct FrameModel {
     lambda: f64,
     full: Vec<f64>,
     fint: Vec<f64>,
+    fabs: Vec<f64>,
     fext: Vec<f64>,
     force_floor: f64,
     length_scale: f64,
@@ -101,6 +109,7 @@ impl FrameModel {
             lambda: 0.0,
             full: vec![0.0; n_dof],
             fint: vec![0.0; n_dof],
+            fabs: vec![0.0; n_dof],
             fext,
             force_floor: 1e-13 * max_ea,
             length_scale: mean_len,
@@ -113,6 +122,7 @@ impl FrameModel {
         let want_force = g.is_some();
         if want_force {
             self.fint.iter_mut().for_each(|v| *v = 0.0);
+            self.fabs.iter_mut().for_each(|v| *v = 0.0);
         }
         let mut h = h;
         if let Some(h) = h.as_deref_mut() {
@@ -135,9 +145,13 @@ impl FrameModel {
             energy += st.energy_total();
             if want_force {
                 let f = st.force();
+                let dmag = d.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                let kin = st.stiff[0] * 2.0 * dmag;
                 for k in 0..3 {
                     self.fint[3 * i + k] += f[k];
                     self.fint[3 * j + k] += f[3 + k];
+                    self.fabs[3 * i + k] += f[k].abs() + kin;
+                    self.fabs[3 * j + k] += f[3 + k].abs() + kin;
                 }
             }
             if let Some(h) = h.as_deref_mut() {
@@ -158,6 +172,7 @@ impl FrameModel {
             work += self.lambda * f * self.full[dof as usize];
         }
         let mut scale = 0.0;
+        let mut noise = 0.0;
         if let Some(g) = g {
             for (k, &dof) in self.dofs.free_dofs.iter().enumerate() {
                 g[k] = self.fint[dof as usize] - self.lambda * self.fext[dof as usize];
@@ -165,10 +180,18 @@ impl FrameModel {
             let fi: f64 = self.fint.iter().map(|v| v * v).sum::<f64>().sqrt();
             let fe: f64 = self.fext.iter().map(|v| v * v).sum::<f64>().sqrt();
             scale = fi + self.lambda.abs() * fe;
+            let na: f64 = self
+                .dofs
+                .free_dofs
+                .iter()
+                .map(|&d| self.fabs[d as usize].powi(2))
+                .sum();
+            noise = 4.0 * f64::EPSILON * na.sqrt();
         }
         Eval {
             energy: energy - work,
             force_scale: scale,
+            force_noise: noise,
         }
     }
 

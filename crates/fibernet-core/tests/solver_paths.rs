@@ -233,3 +233,38 @@ fn floppy_structures_are_reported() {
         other => panic!("expected a floppy structure, got {other:?}"),
     }
 }
+
+/// A chain of 70 000 elements of 0.01 um stretched by 0.1 %: its residual
+/// cannot be resolved below ~1e-9 relative (rounding of the displacement
+/// differences); the round-off floor lets Newton stop there, in a couple of
+/// iterations, with the uniform strain to 1e-6.
+#[test]
+fn long_chain_converges_at_its_round_off_floor() {
+    let n = 70_000usize;
+    let sec = material(0.05, BeamTheory::EulerBernoulli).section();
+    let frame = common::line(n, 0.01 * n as f64, 0.0, sec, |_| 0.0);
+    let mut loads = Loads::default();
+    loads.clamp(0);
+    loads
+        .prescribe(n as u32, UX, 0.7)
+        .prescribe(n as u32, UY, 0.0)
+        .prescribe(n as u32, 2, 0.0);
+    let mut model = FrameModel::new(frame, loads).unwrap();
+    let res = run(
+        &mut model,
+        2,
+        &mut Newton::new(NewtonOptions::default()),
+        None,
+    );
+    assert!(
+        res.steps.iter().all(|s| s.iterations <= 3),
+        "{:?}",
+        res.steps.iter().map(|s| s.iterations).collect::<Vec<_>>()
+    );
+    let f = model.fields(&res.steps[1].u, 1.0);
+    let expected = 0.7 / (0.01 * n as f64);
+    assert!(f
+        .axial_strain
+        .iter()
+        .all(|e| (e / expected - 1.0).abs() < 1e-6));
+}

@@ -103,7 +103,7 @@ impl CellScene {
             spec.cells.clamp_rotation,
             net.n_el,
         );
-        let touches_edge = g.kind.iter().any(|k| *k == NodeKind::Boundary);
+        let touches_edge = g.kind.contains(&NodeKind::Boundary);
         if g.segments.is_empty() || !touches_edge {
             return Err(CoreError::invalid(
                 "network",

@@ -145,7 +145,7 @@ impl Minimizer for Fire {
             let escale = ev.energy.abs().max(floor * model.length_scale());
             let de = (ev.energy - e_prev).abs();
             stats.energy_change = de;
-            if converged_residual(rn, scale, floor, &o.tolerances)
+            if converged_residual(rn, scale, floor.max(ev.force_noise), &o.tolerances)
                 && de <= o.tolerances.energy_rel * escale
             {
                 stats.residual_history.push(rn / scale);

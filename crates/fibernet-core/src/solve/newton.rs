@@ -308,7 +308,7 @@ impl Minimizer for Newton {
             if it == opts.max_iterations {
                 return fail(LevelFailure::MaxIterations, stats);
             }
-            let res_ok = converged_residual(rn, scale, floor, &tol);
+            let res_ok = converged_residual(rn, scale, floor.max(ev.force_noise), &tol);
             if rn == 0.0 {
                 return Ok(stats);
             }

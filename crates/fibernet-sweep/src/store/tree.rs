@@ -4,8 +4,9 @@
 //! merging and comparing).
 //!
 //! Storage rule: datasets under `steps/` whose first dimension is the step
-//! and that have more than one dimension are chunked one step per chunk and
-//! deflated (level 4); everything else is contiguous.
+//! and that have more than one dimension are chunked one step per chunk
+//! (split into at most 32 768 rows of the second dimension) and deflated
+//! (level 4); everything else is contiguous.
 
 use hdf5_pure::{AttrValue, DatasetBuilder, GroupBuilder};
 
@@ -47,6 +48,9 @@ pub struct Tree {
     /// Subgroups by name.
     pub groups: Vec<(String, Tree)>,
 }
+
+/// Largest chunk dimension written (see [`Dataset::build`]).
+pub const MAX_CHUNK_DIM: u64 = 32768;
 
 /// A variable-length string attribute value (h5py reads it as `str`).
 pub fn vstr(v: impl Into<String>) -> AttrValue {
@@ -140,6 +144,11 @@ impl Dataset {
         if self.per_step && rows > 0 && rest > 0 && self.shape.len() > 1 {
             let mut chunk = vec![1];
             chunk.extend_from_slice(&self.shape[1..]);
+            // Keep every chunk dimension below 2^16: hdf5-pure 0.47.0 encodes
+            // larger chunk dimensions with a width HDF5 (h5py) refuses
+            // ("stored chunk dimension encoding length does not match"),
+            // measured with 99 729 x 3 chunks.
+            chunk[1] = chunk[1].min(MAX_CHUNK_DIM);
             b.with_chunks(&chunk).with_deflate(4);
         }
         for (n, v) in &self.attrs {
