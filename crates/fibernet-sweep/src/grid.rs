@@ -34,9 +34,9 @@ use crate::error::SweepError;
 /// Half widths: `x_ext + m` along x and `y_ext + m` along y, where `x_ext`
 /// and `y_ext` are the extents of the cells (`a + d/2` and `b`) and
 /// `m = margin_um + margin_per_semi_axis * a`; rounded up to `round_to_um`.
-/// With the defaults (60 um, 3) an AR 1 cell gets 152 um, AR 4 190 x 170 um,
-/// AR 16 250 x 220 um; the boundary checks of the presets at those sizes held
-/// 1.2 to 1.9 % of the energy near the edge (issue 3 note, seed 1).
+/// With the defaults (60 um, 3) an AR 1 cell gets 160 x 160 um, AR 4 190 x 180
+/// um, AR 16 250 x 220 um; the boundary checks at those sizes held 0.5 to 1.9 %
+/// of the energy near the edge (seed 1, BENCHMARKS.md).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Sizing {
