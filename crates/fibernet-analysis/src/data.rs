@@ -1,0 +1,64 @@
+//! The data of one solved cell scene that the measures need.
+
+use fibernet_core::geometry::{Ellipse, P2};
+
+/// One solved cell scene, in memory.
+#[derive(Debug, Clone, Default)]
+pub struct SceneData {
+    /// Scene id.
+    pub id: String,
+    /// Aspect ratio of the cells.
+    pub aspect_ratio: f64,
+    /// Network seed.
+    pub seed: u64,
+    /// Centre separation of two cells, um.
+    pub separation_um: Option<f64>,
+    /// Radius of the circle of the cell area, um.
+    pub r0_um: f64,
+    /// Slab depth for energy densities (`energy / (area h_ref)`), um.
+    pub h_ref_um: f64,
+    /// Domain width and height, um.
+    pub domain_um: [f64; 2],
+    /// The cells (reference geometry).
+    pub cells: Vec<Ellipse>,
+    /// Reference node positions, um.
+    pub nodes: Vec<P2>,
+    /// Elements.
+    pub elements: Vec<[u32; 2]>,
+    /// Contraction of every stored step.
+    pub contraction: Vec<f64>,
+    /// Per step, per element: stretch, bend, shear energy, pN um.
+    pub energy: Vec<Vec<[f64; 3]>>,
+    /// Per step, per node: ux, uy (um), theta (empty when not loaded).
+    pub displacement: Vec<Vec<[f64; 3]>>,
+    /// Per step, per element: chord strain (empty when not loaded).
+    pub axial_strain: Vec<Vec<f64>>,
+}
+
+impl SceneData {
+    /// Reference midpoint of element `e`.
+    pub fn midpoint(&self, e: usize) -> P2 {
+        let [i, j] = self.elements[e];
+        let (a, b) = (self.nodes[i as usize], self.nodes[j as usize]);
+        [(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0]
+    }
+
+    /// Index of the stored step whose contraction is closest to `eps`.
+    pub fn step_near(&self, eps: f64) -> Option<usize> {
+        (0..self.contraction.len()).min_by(|&a, &b| {
+            (self.contraction[a] - eps).abs().total_cmp(&(self.contraction[b] - eps).abs())
+        })
+    }
+}
+
+/// Polar coordinates of `p` about the cell: distance from the centre and the
+/// angle from the long axis, in `(-pi, pi]`.
+pub fn polar(cell: &Ellipse, p: P2) -> (f64, f64) {
+    let q = cell.local(p);
+    (q[0].hypot(q[1]), q[1].atan2(q[0]))
+}
+
+/// True when the polar angle `phi` (from the long axis) is within 45 degrees of it, either side.
+pub fn in_la_quadrant(phi: f64) -> bool {
+    phi.cos().abs() >= std::f64::consts::FRAC_1_SQRT_2
+}

@@ -1,0 +1,94 @@
+//! Ensembles over seeds (DESIGN section 3): single realisations are noisy
+//! (10 to 250 elements per ring were measured), so the ring energies of all
+//! seeds are pooled before the ratio is taken; the spread of the per-seed
+//! zones is reported beside the pooled one.
+
+use serde::{Deserialize, Serialize};
+
+use crate::analysis::SceneAnalysis;
+use crate::interaction::{critical_contraction, StripEnergy};
+use crate::rings::Ring;
+use crate::zone::{zone, Zone};
+
+/// Ring profiles summed over realisations (same rings in each).
+pub fn pool_rings(profiles: &[&[Ring]]) -> Vec<Ring> {
+    let Some(first) = profiles.first() else { return Vec::new() };
+    let mut out: Vec<Ring> = first.iter().map(|r| Ring { median: f64::NAN, mean: f64::NAN, stretch: 0.0, bend: 0.0, total: 0.0, count: 0, ..*r }).collect();
+    for p in profiles {
+        for (o, r) in out.iter_mut().zip(p.iter()) {
+            o.stretch += r.stretch;
+            o.bend += r.bend;
+            o.total += r.total;
+            o.count += r.count;
+        }
+    }
+    out
+}
+
+/// Statistics of a quantity over seeds, "none" counted apart.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct Spread {
+    /// Seeds with a value.
+    pub n: usize,
+    /// Seeds with "none".
+    pub n_none: usize,
+    /// Mean of the values (NaN without any).
+    pub mean: f64,
+    /// Sample standard deviation (NaN with fewer than two).
+    pub std: f64,
+    /// Smallest value.
+    pub min: f64,
+    /// Largest value.
+    pub max: f64,
+}
+
+/// The spread of `values` (None = "none").
+pub fn spread(values: &[Option<f64>]) -> Spread {
+    let v: Vec<f64> = values.iter().flatten().copied().collect();
+    let n = v.len();
+    let mean = if n > 0 { v.iter().sum::<f64>() / n as f64 } else { f64::NAN };
+    let std = if n > 1 { (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt() } else { f64::NAN };
+    Spread {
+        n,
+        n_none: values.len() - n,
+        mean,
+        std,
+        min: v.iter().copied().fold(f64::NAN, f64::min),
+        max: v.iter().copied().fold(f64::NAN, f64::max),
+    }
+}
+
+/// The pooled zone and the per-seed spread of the zones (r / r0) at step `k`.
+pub fn zone_ensemble(members: &[&SceneAnalysis], k: usize, la: bool) -> (Option<Zone>, Spread) {
+    let profiles: Vec<&[Ring]> = members.iter().map(|m| if la { m.la[k].as_slice() } else { m.sa[k].as_slice() }).collect();
+    let r0 = members.first().map(|m| m.r0_um).unwrap_or(1.0);
+    let pooled = zone(&pool_rings(&profiles), r0);
+    let per: Vec<Option<f64>> = members
+        .iter()
+        .map(|m| if la { m.zone_la[k] } else { m.zone_sa[k] }.map(|z| z.r_over_r0))
+        .collect();
+    (pooled, spread(&per))
+}
+
+/// Pooled critical contraction of two-cell members and the per-seed spread.
+pub fn critical_ensemble(members: &[&SceneAnalysis]) -> (Option<f64>, Spread) {
+    let per: Vec<Option<f64>> = members.iter().map(|m| m.critical_contraction).collect();
+    let strips: Vec<&Vec<StripEnergy>> = members.iter().filter_map(|m| m.strip.as_ref()).collect();
+    let Some(first) = strips.first() else { return (None, spread(&per)) };
+    let steps = strips.iter().map(|s| s.len()).min().unwrap_or(0);
+    let pooled: Vec<StripEnergy> = (0..steps)
+        .map(|k| {
+            let mut bins = first[k].clone();
+            for s in &strips[1..] {
+                for (b, o) in bins.iter_mut().zip(&s[k]) {
+                    b.0 += o.0;
+                    b.1 += o.1;
+                    b.2 += o.2;
+                }
+            }
+            bins
+        })
+        .collect();
+    let contraction = &members[0].contraction[..steps];
+    (critical_contraction(contraction, &pooled), spread(&per))
+}

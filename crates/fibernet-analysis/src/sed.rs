@@ -1,0 +1,82 @@
+//! Strain energy density (SED), J/m^3: energies (pN um) over volumes
+//! (um^2 times the slab depth `h_ref`, um); 1 pN um / um^3 = 1 J/m^3.
+//!
+//! Profiles along LA and SA: the energy of each ring sector over its area
+//! (the annular sector outside the cell, integrated over 720 angles). Maps:
+//! element energies binned by reference midpoint on square pixels.
+
+use crate::data::{in_la_quadrant, SceneData};
+use crate::rings::{Axis, Ring};
+
+/// Area of the part of the annulus `r1 <= r < r2` in the sector of `axis`
+/// that lies outside the ellipse `(a, b)`, um^2.
+pub fn sector_area(a: f64, b: f64, r1: f64, r2: f64, axis: Axis) -> f64 {
+    let n = 720;
+    let dphi = std::f64::consts::TAU / n as f64;
+    let mut area = 0.0;
+    for k in 0..n {
+        let phi = (k as f64 + 0.5) * dphi;
+        if in_la_quadrant(phi) != (axis == Axis::La) {
+            continue;
+        }
+        let (s, c) = phi.sin_cos();
+        let re = a * b / ((b * c).powi(2) + (a * s).powi(2)).sqrt();
+        let lo = r1.max(re);
+        if r2 > lo {
+            area += 0.5 * (r2 * r2 - lo * lo) * dphi;
+        }
+    }
+    area
+}
+
+/// SED of each ring of a profile, J/m^3.
+pub fn profile(rings: &[Ring], a: f64, b: f64, axis: Axis, h_ref: f64) -> Vec<f64> {
+    rings
+        .iter()
+        .map(|r| {
+            let area = sector_area(a, b, r.r_inner, r.r_outer, axis);
+            if area > 0.0 {
+                r.total / (area * h_ref)
+            } else {
+                f64::NAN
+            }
+        })
+        .collect()
+}
+
+/// A square raster over `[x0, x0 + nx p] x [y0, y0 + ny p]`.
+#[derive(Debug, Clone)]
+pub struct Raster {
+    /// Lower-left corner, um.
+    pub origin: [f64; 2],
+    /// Pixel size, um.
+    pub pixel: f64,
+    /// Pixels along x.
+    pub nx: usize,
+    /// Pixels along y.
+    pub ny: usize,
+    /// Values, row-major from the bottom row.
+    pub values: Vec<f64>,
+}
+
+/// The SED map of one step on pixels of `pixel` um over a window of half
+/// widths `half` around the first cell.
+pub fn map(scene: &SceneData, energy: &[[f64; 3]], pixel: f64, half: [f64; 2]) -> Raster {
+    let c = scene.cells[0].centre;
+    let nx = ((2.0 * half[0]) / pixel).ceil() as usize;
+    let ny = ((2.0 * half[1]) / pixel).ceil() as usize;
+    let origin = [c[0] - half[0], c[1] - half[1]];
+    let mut values = vec![0.0; nx * ny];
+    for e in 0..scene.elements.len() {
+        let m = scene.midpoint(e);
+        let (i, j) = (((m[0] - origin[0]) / pixel).floor(), ((m[1] - origin[1]) / pixel).floor());
+        if i < 0.0 || j < 0.0 || i as usize >= nx || j as usize >= ny {
+            continue;
+        }
+        let [s, b, sh] = energy[e];
+        values[j as usize * nx + i as usize] += s + b + sh;
+    }
+    let vol = pixel * pixel * scene.h_ref_um;
+    values.iter_mut().for_each(|v| *v /= vol);
+    Raster { origin, pixel, nx, ny, values }
+}

@@ -1,0 +1,212 @@
+//! The measures on synthetic element data with known answers.
+
+use fibernet_analysis::analysis::{analyze_scene, Options};
+use fibernet_analysis::ensemble::{pool_rings, spread, zone_ensemble};
+use fibernet_analysis::interaction::{critical_contraction, joined, Strip, StripSpec};
+use fibernet_analysis::orientation::orientation;
+use fibernet_analysis::rings::{Axis, RingIndex, RingSpec};
+use fibernet_analysis::sed::sector_area;
+use fibernet_analysis::zone::zone;
+use fibernet_analysis::SceneData;
+use fibernet_core::geometry::Ellipse;
+
+/// A circular cell of radius 4 um at the origin and short radial elements at
+/// distances `r` along the x axis (LA) and the y axis (SA).
+fn radial(rs: &[f64]) -> SceneData {
+    let mut s = SceneData {
+        id: "synthetic".into(),
+        aspect_ratio: 1.0,
+        r0_um: 4.0,
+        h_ref_um: 25.0,
+        domain_um: [200.0, 200.0],
+        cells: vec![Ellipse { centre: [0.0, 0.0], a: 4.0, b: 4.0, angle: 0.0 }],
+        ..Default::default()
+    };
+    for &r in rs {
+        for dir in [[1.0, 0.0], [0.0, 1.0]] {
+            let k = s.nodes.len() as u32;
+            s.nodes.push([dir[0] * (r - 0.1), dir[1] * (r - 0.1)]);
+            s.nodes.push([dir[0] * (r + 0.1), dir[1] * (r + 0.1)]);
+            s.elements.push([k, k + 1]);
+        }
+    }
+    s
+}
+
+/// Rings with known energies give the exact ring E_R (all three statistics)
+/// and the zone: E_R = 3, 2, 0.5, 4 in the first four LA rings -> two rings
+/// of zone, 4 um from the surface, (4 + 4) / 4 = 2 r0 from the centre; the
+/// SA side, whose first ring is below 1, has none.
+#[test]
+fn rings_and_zone_are_exact() {
+    let rs = [5.0, 7.0, 9.0, 11.0];
+    let s = radial(&rs);
+    let idx = RingIndex::new(&s, &RingSpec { width_um: 2.0, reach_um: 20.0 });
+    let la_ratio = [3.0, 2.0, 0.5, 4.0];
+    let mut energy = Vec::new();
+    for (k, _) in rs.iter().enumerate() {
+        energy.push([la_ratio[k], 1.0, 0.25]); // LA element: stretch, bend, shear
+        energy.push([0.5, 1.0, 0.0]); // SA element: bending dominated
+    }
+    let la = idx.profile(&energy, Axis::La);
+    for k in 0..4 {
+        assert_eq!(la[k].count, 1);
+        assert!((la[k].ratio() - la_ratio[k]).abs() < 1e-15);
+        assert!((la[k].median - la_ratio[k]).abs() < 1e-15);
+        assert!((la[k].mean - la_ratio[k]).abs() < 1e-15);
+        assert!((la[k].r_inner - (4.0 + 2.0 * k as f64)).abs() < 1e-12);
+    }
+    let z = zone(&la, 4.0).unwrap();
+    assert_eq!(z.rings, 2);
+    assert!((z.from_surface_um - 4.0).abs() < 1e-12 && (z.r_over_r0 - 2.0).abs() < 1e-12);
+    let sa = idx.profile(&energy, Axis::Sa);
+    assert!(zone(&sa, 4.0).is_none());
+}
+
+/// The ratio of sums, the median and the mean differ as they should on a
+/// ring of three elements with E_R = 1/9, 1 and 9 and bending 9, 1, 1.
+#[test]
+fn ring_statistics_differ() {
+    let s = {
+        let mut s = radial(&[5.0]);
+        // Two more LA elements in the same ring.
+        for dy in [0.3, -0.3] {
+            let k = s.nodes.len() as u32;
+            s.nodes.push([4.9, dy]);
+            s.nodes.push([5.1, dy]);
+            s.elements.push([k, k + 1]);
+        }
+        s
+    };
+    let idx = RingIndex::new(&s, &RingSpec::default());
+    let energy = vec![[1.0, 9.0, 0.0], [0.0, 1.0, 0.0], [1.0, 1.0, 0.0], [9.0, 1.0, 0.0]];
+    let r = idx.profile(&energy, Axis::La)[0];
+    assert_eq!(r.count, 3);
+    assert!((r.ratio() - 11.0 / 11.0).abs() < 1e-15);
+    assert!((r.median - 1.0).abs() < 1e-15);
+    assert!((r.mean - (1.0 / 9.0 + 1.0 + 9.0) / 3.0).abs() < 1e-15);
+}
+
+/// Pooling sums energies before the ratio (not the mean of ratios), and the
+/// spread is the hand-computed one.
+#[test]
+fn ensemble_pools_energies_and_reports_spread() {
+    let s = radial(&[5.0]);
+    let idx = RingIndex::new(&s, &RingSpec::default());
+    let a = idx.profile(&[[3.0, 1.0, 0.0], [0.0, 1.0, 0.0]], Axis::La);
+    let b = idx.profile(&[[1.0, 3.0, 0.0], [0.0, 1.0, 0.0]], Axis::La);
+    let pooled = pool_rings(&[&a, &b]);
+    assert!((pooled[0].ratio() - 1.0).abs() < 1e-15, "pooled (3 + 1) / (1 + 3) = 1, not the mean ratio 5/3");
+    assert_eq!(pooled[0].count, 2);
+    let sp = spread(&[Some(2.0), None, Some(4.0), Some(3.0)]);
+    assert_eq!((sp.n, sp.n_none), (3, 1));
+    assert!((sp.mean - 3.0).abs() < 1e-15 && (sp.std - 1.0).abs() < 1e-15);
+    assert_eq!((sp.min, sp.max), (2.0, 4.0));
+}
+
+/// The zone ensemble of two analysed synthetic scenes: per-seed zones 1 and
+/// 2 rings, pooled profile decides the pooled zone.
+#[test]
+fn zone_ensemble_over_seeds() {
+    let mut s1 = radial(&[5.0, 7.0]);
+    s1.contraction = vec![0.5];
+    s1.energy = vec![vec![[2.0, 1.0, 0.0], [0.1, 1.0, 0.0], [0.5, 1.0, 0.0], [0.1, 1.0, 0.0]]];
+    let mut s2 = s1.clone();
+    s2.energy = vec![vec![[2.0, 1.0, 0.0], [0.1, 1.0, 0.0], [3.0, 1.0, 0.0], [0.1, 1.0, 0.0]]];
+    let o = Options::default();
+    let (a1, a2) = (analyze_scene(&s1, &o), analyze_scene(&s2, &o));
+    assert_eq!(a1.zone_la[0].unwrap().rings, 1);
+    assert_eq!(a2.zone_la[0].unwrap().rings, 2);
+    let (pooled, sp) = zone_ensemble(&[&a1, &a2], 0, true);
+    // Pooled second ring: (0.5 + 3) / 2 = 1.75 > 1: two rings, (4 + 4) / 4 = 2 r0.
+    assert!((pooled.unwrap().r_over_r0 - 2.0).abs() < 1e-12);
+    assert!((sp.min - 1.5).abs() < 1e-12 && (sp.max - 2.0).abs() < 1e-12);
+}
+
+/// A tract along the axis between two cells: the critical contraction is the
+/// first step at which every strip bin is stretching dominated.
+#[test]
+fn tract_gives_critical_contraction() {
+    let mut s = SceneData {
+        id: "two".into(),
+        r0_um: 4.0,
+        h_ref_um: 25.0,
+        domain_um: [100.0, 60.0],
+        cells: vec![
+            Ellipse { centre: [-10.0, 0.0], a: 4.0, b: 4.0, angle: 0.0 },
+            Ellipse { centre: [10.0, 0.0], a: 4.0, b: 4.0, angle: 0.0 },
+        ],
+        ..Default::default()
+    };
+    // Elements along the axis from x = -6 to 6 (the gap), 0.5 um each.
+    for k in 0..24 {
+        let x = -6.0 + 0.5 * k as f64;
+        let n = s.nodes.len() as u32;
+        s.nodes.push([x, 0.0]);
+        s.nodes.push([x + 0.5, 0.0]);
+        s.elements.push([n, n + 1]);
+    }
+    // An element off the strip that never matters.
+    let n = s.nodes.len() as u32;
+    s.nodes.push([0.0, 5.0]);
+    s.nodes.push([0.5, 5.0]);
+    s.elements.push([n, n + 1]);
+    let strip = Strip::new(&s, &StripSpec::default()).unwrap();
+    assert_eq!(strip.bins, 6);
+    let m = s.elements.len();
+    let step = |stretched_upto: f64| -> Vec<[f64; 3]> {
+        (0..m)
+            .map(|e| {
+                let x = s.midpoint(e)[0];
+                if e < 24 && x < stretched_upto { [2.0, 1.0, 0.0] } else { [0.5, 1.0, 0.0] }
+            })
+            .collect()
+    };
+    let contraction = [0.1, 0.2, 0.3, 0.4];
+    let strips: Vec<_> = [-6.0, 0.0, 6.0, 6.0].iter().map(|&u| strip.energies(&step(u))).collect();
+    assert!(!joined(&strips[1]));
+    assert!(joined(&strips[2]));
+    assert_eq!(critical_contraction(&contraction, &strips), Some(0.3));
+    assert_eq!(critical_contraction(&contraction[..2], &strips[..2]), None);
+}
+
+/// Fibers all along the long axis give S = 1 in the LA sector (and -1 in
+/// the SA sector, where theta is measured from the short axis); an
+/// isotropic set gives S near 0.
+#[test]
+fn orientation_parameter() {
+    let mut s = radial(&[]);
+    for k in 0..40 {
+        let (x, y) = (8.0 + k as f64 * 0.3, 0.5);
+        let n = s.nodes.len() as u32;
+        s.nodes.push([x, y]);
+        s.nodes.push([x + 0.2, y]);
+        s.elements.push([n, n + 1]);
+    }
+    let (la, _) = orientation(&s, None, 100.0);
+    assert!((la.s - 1.0).abs() < 1e-12, "{}", la.s);
+    assert!((la.aligned_fraction - 1.0).abs() < 1e-12);
+    let mut iso = radial(&[]);
+    for k in 0..3600 {
+        let t = std::f64::consts::PI * (k as f64 + 0.5) / 3600.0;
+        let p = [10.0 + (k % 7) as f64, ((k % 11) as f64 - 5.0) * 0.5];
+        let n = iso.nodes.len() as u32;
+        iso.nodes.push(p);
+        iso.nodes.push([p[0] + 0.3 * t.cos(), p[1] + 0.3 * t.sin()]);
+        iso.elements.push([n, n + 1]);
+    }
+    let (la, _) = orientation(&iso, None, 100.0);
+    assert!(la.s.abs() < 1e-3, "{}", la.s);
+    let total: f64 = la.histogram.iter().sum();
+    assert!((total - 1.0).abs() < 1e-12);
+}
+
+/// The sector area of a full LA annulus outside a circle is half the annulus.
+#[test]
+fn sector_areas() {
+    let a = sector_area(4.0, 4.0, 4.0, 6.0, Axis::La);
+    let exact = 0.5 * std::f64::consts::PI * (36.0 - 16.0);
+    assert!((a / exact - 1.0).abs() < 1e-6, "{a} vs {exact}");
+    let s = sector_area(4.0, 4.0, 4.0, 6.0, Axis::Sa);
+    assert!((s / exact - 1.0).abs() < 1e-6);
+}
