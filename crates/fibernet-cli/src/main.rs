@@ -46,6 +46,21 @@ enum Command {
     #[command(after_help = "Example:
   fibernet info smoke.h5")]
     Info(commands::info::InfoArgs),
+    /// Compute E_R rings, zones, critical contractions, alignment, SED and
+    /// displacement zones, and store them in the file with the phase diagrams.
+    #[command(after_help = "Example:
+  fibernet analyze smoke.h5")]
+    Analyze(commands::analyze::AnalyzeArgs),
+    /// Draw the paper's figures (PNG and SVG) from a result file.
+    #[command(after_help = "Example:
+  fibernet plot smoke.h5 -o figures/")]
+    Plot(commands::plot::PlotArgs),
+    /// Sweep, analyze, plot and report the paper's results in one command.
+    #[command(after_help = "Examples:
+  fibernet reproduce                      # preset quick: a few minutes, every figure
+  fibernet reproduce --preset smoke -o ci
+  fibernet reproduce --preset paper -j 2  # the full grids: hours")]
+    Reproduce(commands::reproduce::ReproduceArgs),
 }
 
 fn main() -> ExitCode {
@@ -56,6 +71,9 @@ fn main() -> ExitCode {
         Command::Sweep(args) => commands::sweep::run(args),
         Command::Merge(args) => commands::merge::run(args).map(|()| ExitCode::SUCCESS),
         Command::Info(args) => commands::info::run(args).map(|()| ExitCode::SUCCESS),
+        Command::Analyze(args) => commands::analyze::run(args).map(|()| ExitCode::SUCCESS),
+        Command::Plot(args) => commands::plot::run(args).map(|()| ExitCode::SUCCESS),
+        Command::Reproduce(args) => commands::reproduce::run(args),
     };
     match result {
         Ok(code) => code,

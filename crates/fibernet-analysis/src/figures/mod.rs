@@ -1,1 +1,93 @@
-//! Figures (placeholder, filled below).
+//! Figures with plotters, as PNG and SVG, named after the paper's figures.
+//!
+//! Text uses DejaVu Sans embedded in the binary (registered once), so figures
+//! render on machines without fonts or fontconfig (`shared/notes/plotters.md`).
+//! Every figure is drawn by one function generic over the backend and written
+//! twice: `<name>.png` and `<name>.svg`.
+
+pub mod curves;
+pub mod heatmap;
+pub mod strain_map;
+
+pub use plotters::style::RGBColor;
+
+use std::path::{Path, PathBuf};
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::error::AnalysisError;
+
+/// Font family name used by all figures.
+pub const FONT: &str = "sans-serif";
+
+static FONT_BYTES: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
+
+/// Register the embedded font (idempotent).
+pub fn register_font() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        plotters::style::register_font(FONT, FontStyle::Normal, FONT_BYTES).ok();
+        plotters::style::register_font(FONT, FontStyle::Bold, FONT_BYTES).ok();
+    });
+}
+
+/// Pixel size of every figure.
+pub const SIZE: (u32, u32) = (1000, 750);
+
+/// A drawing error as a string.
+pub fn err<E: std::fmt::Debug>(e: E) -> String {
+    format!("{e:?}")
+}
+
+/// Write `<dir>/<name>.png` and `.svg` with `draw` (called once per backend).
+pub fn render(
+    dir: &Path,
+    name: &str,
+    png: impl Fn(&DrawingArea<BitMapBackend<'_>, Shift>) -> Result<(), String>,
+    svg: impl Fn(&DrawingArea<SVGBackend<'_>, Shift>) -> Result<(), String>,
+) -> Result<Vec<PathBuf>, AnalysisError> {
+    register_font();
+    let fail = |reason: String| AnalysisError::Figure { name: name.to_string(), reason };
+    let p = dir.join(format!("{name}.png"));
+    {
+        let root = BitMapBackend::new(&p, SIZE).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| fail(err(e)))?;
+        png(&root).map_err(fail)?;
+        root.present().map_err(|e| fail(err(e)))?;
+    }
+    let s = dir.join(format!("{name}.svg"));
+    {
+        let root = SVGBackend::new(&s, SIZE).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| fail(err(e)))?;
+        svg(&root).map_err(fail)?;
+        root.present().map_err(|e| fail(err(e)))?;
+    }
+    Ok(vec![p, s])
+}
+
+/// Write one figure drawn by a generic function `f(root, data)`.
+#[macro_export]
+macro_rules! figure {
+    ($dir:expr, $name:expr, $f:expr) => {
+        $crate::figures::render($dir, $name, |r| $f(r), |r| $f(r))
+    };
+}
+
+/// A colour map from blue (0) through white to red (1).
+pub fn diverging(t: f64) -> RGBColor {
+    let t = t.clamp(0.0, 1.0);
+    if t < 0.5 {
+        let u = t / 0.5;
+        RGBColor((255.0 * u) as u8, (255.0 * u) as u8, 255)
+    } else {
+        let u = (t - 0.5) / 0.5;
+        RGBColor(255, (255.0 * (1.0 - u)) as u8, (255.0 * (1.0 - u)) as u8)
+    }
+}
+
+/// The viridis colour map at `t` in [0, 1].
+pub fn viridis(t: f64) -> RGBColor {
+    use plotters::style::colors::colormaps::{ColorMap, ViridisRGB};
+    ViridisRGB.get_color(t.clamp(0.0, 1.0) as f32)
+}

@@ -161,6 +161,24 @@ impl SweepFile {
         self.commit()
     }
 
+    /// Replace the group at `path` (removed first if present) by `tree`,
+    /// committed on its own. `analyze` uses it, so running it twice gives the
+    /// same contents.
+    pub fn replace_group(&mut self, path: &str, tree: &Tree) -> Result<(), SweepError> {
+        let p = self.path.clone();
+        let exists = self.file()?.group(path).is_ok();
+        if exists {
+            self.file()?.root().delete(path).map_err(|e| h5(&p, e))?;
+            self.commit()?;
+        }
+        let f = self.file()?;
+        if let Err(e) = f.root().create_group_with(path, |g| into_staged(tree, g)) {
+            self.file = None;
+            return Err(h5(&p, e));
+        }
+        self.commit()
+    }
+
     /// Read scene `id` back as a tree.
     pub fn read_scene(&mut self, id: &str) -> Result<Tree, SweepError> {
         let path = self.path.clone();

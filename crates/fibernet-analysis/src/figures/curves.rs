@@ -1,0 +1,145 @@
+//! Line plots: E_R profiles with the `E_R = 1` line and the stretching zone
+//! shaded (Figure 4), SED profiles (Figure 3 j-l), dS against contraction
+//! (Figure 11) and orientation histograms (Figure 10).
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use super::{err, FONT};
+
+/// One curve.
+pub struct Series {
+    /// Legend label.
+    pub label: String,
+    /// Points.
+    pub points: Vec<(f64, f64)>,
+    /// Colour.
+    pub color: RGBColor,
+    /// Dashed (drawn with markers instead of a solid line).
+    pub dashed: bool,
+}
+
+/// What a line plot shows.
+pub struct Plot<'a> {
+    /// Title.
+    pub title: &'a str,
+    /// x axis description.
+    pub x_desc: &'a str,
+    /// y axis description.
+    pub y_desc: &'a str,
+    /// Log-scaled y.
+    pub log_y: bool,
+    /// Draw `y = 1` and shade `y > 1` (the stretching-dominated zone).
+    pub unit_line: bool,
+    /// Curves.
+    pub series: Vec<Series>,
+}
+
+fn bounds(p: &Plot<'_>) -> (f64, f64, f64, f64) {
+    let pts: Vec<(f64, f64)> = p
+        .series
+        .iter()
+        .flat_map(|s| s.points.iter().copied())
+        .filter(|(x, y)| x.is_finite() && y.is_finite() && (!p.log_y || *y > 0.0))
+        .collect();
+    let (mut x0, mut x1, mut y0, mut y1) = pts.iter().fold((f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY), |(a, b, c, d), &(x, y)| {
+        (a.min(x), b.max(x), c.min(y), d.max(y))
+    });
+    if pts.is_empty() {
+        (x0, x1, y0, y1) = (0.0, 1.0, 0.1, 10.0);
+    }
+    if p.unit_line {
+        y0 = y0.min(0.5);
+        y1 = y1.max(2.0);
+    }
+    if x1 <= x0 {
+        x1 = x0 + 1.0;
+    }
+    if y1 <= y0 {
+        y1 = y0 + 1.0;
+    }
+    if p.log_y {
+        (x0, x1, y0 / 1.5, y1 * 1.5)
+    } else {
+        let pad = 0.05 * (y1 - y0);
+        (x0, x1, y0 - pad, y1 + pad)
+    }
+}
+
+/// Draw a line plot into `area`.
+pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Plot<'_>) -> Result<(), String> {
+    let (x0, x1, y0, y1) = bounds(p);
+    let mut cb = ChartBuilder::on(area);
+    cb.caption(p.title, (FONT, 24)).margin(20).x_label_area_size(55).y_label_area_size(75);
+    macro_rules! body {
+        ($chart:expr) => {{
+            let mut chart = $chart;
+            chart
+                .configure_mesh()
+                .x_desc(p.x_desc)
+                .y_desc(p.y_desc)
+                .label_style((FONT, 16))
+                .axis_desc_style((FONT, 18))
+                .light_line_style(RGBColor(235, 235, 235))
+                .draw()
+                .map_err(err)?;
+            if p.unit_line {
+                chart
+                    .draw_series(std::iter::once(Rectangle::new([(x0, 1.0), (x1, y1)], RGBColor(255, 220, 200).mix(0.5).filled())))
+                    .map_err(err)?
+                    .label("stretching dominated (E_R > 1)")
+                    .legend(|(x, y)| Rectangle::new([(x, y - 6), (x + 20, y + 6)], RGBColor(255, 220, 200).filled()));
+                chart.draw_series(LineSeries::new(vec![(x0, 1.0), (x1, 1.0)], BLACK.stroke_width(2))).map_err(err)?;
+            }
+            for s in &p.series {
+                let pts: Vec<(f64, f64)> = s.points.iter().copied().filter(|(x, y)| x.is_finite() && y.is_finite() && (!p.log_y || *y > 0.0)).collect();
+                let c = s.color;
+                if s.dashed {
+                    chart
+                        .draw_series(LineSeries::new(pts.clone(), c.stroke_width(1)))
+                        .map_err(err)?;
+                    chart
+                        .draw_series(pts.iter().map(|&q| Circle::new(q, 3, c.filled())))
+                        .map_err(err)?
+                        .label(s.label.clone())
+                        .legend(move |(x, y)| Circle::new((x + 10, y), 4, c.filled()));
+                } else {
+                    chart
+                        .draw_series(LineSeries::new(pts, c.stroke_width(3)))
+                        .map_err(err)?
+                        .label(s.label.clone())
+                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(3)));
+                }
+            }
+            chart
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .label_font((FONT, 15))
+                .position(SeriesLabelPosition::UpperRight)
+                .draw()
+                .map_err(err)?;
+        }};
+    }
+    if p.log_y {
+        body!(cb.build_cartesian_2d(x0..x1, (y0..y1).log_scale()).map_err(err)?);
+    } else {
+        body!(cb.build_cartesian_2d(x0..x1, y0..y1).map_err(err)?);
+    }
+    Ok(())
+}
+
+/// Colours for a family of curves.
+pub fn palette(k: usize) -> RGBColor {
+    const C: [RGBColor; 8] = [
+        RGBColor(31, 119, 180),
+        RGBColor(214, 39, 40),
+        RGBColor(44, 160, 44),
+        RGBColor(148, 103, 189),
+        RGBColor(255, 127, 14),
+        RGBColor(23, 190, 207),
+        RGBColor(140, 86, 75),
+        RGBColor(127, 127, 127),
+    ];
+    C[k % C.len()]
+}

@@ -1,0 +1,133 @@
+//! `fibernet reproduce`: sweep, analyze, plot and report in one command.
+//!
+//! Presets (compiled in, the files of `data/sweeps/`): `quick` (default, a
+//! few minutes on 2 cores), `smoke` (CI size), `paper` (the full grids).
+//! Rerunning resumes the sweep; analysis, figures and report are redone.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{Context, Result};
+use clap::{Args, ValueEnum};
+use fibernet_analysis::report;
+use fibernet_sweep::grid::SweepSpec;
+use fibernet_sweep::schedule::{run_sweep, RunOptions};
+use fibernet_sweep::store::write::FileMeta;
+
+use super::{analyze, plot};
+
+/// A reproduce preset.
+#[derive(Clone, Copy, Debug, ValueEnum)]
+pub enum Preset {
+    /// CI size: every path in seconds (domains too small for results).
+    Smoke,
+    /// Laptop size: every figure and claim in a few minutes.
+    Quick,
+    /// The paper's full grids, four seeds: hours on a laptop.
+    Paper,
+}
+
+impl Preset {
+    fn text(self) -> &'static str {
+        match self {
+            Preset::Smoke => include_str!("../../../../data/sweeps/smoke.toml"),
+            Preset::Quick => include_str!("../../../../data/sweeps/quick.toml"),
+            Preset::Paper => include_str!("../../../../data/sweeps/paper.toml"),
+        }
+    }
+    fn name(self) -> &'static str {
+        match self {
+            Preset::Smoke => "smoke",
+            Preset::Quick => "quick",
+            Preset::Paper => "paper",
+        }
+    }
+}
+
+/// Arguments of `fibernet reproduce`.
+#[derive(Args)]
+pub struct ReproduceArgs {
+    /// Which grids to run.
+    #[arg(long, value_enum, default_value = "quick")]
+    preset: Preset,
+    /// Output folder (default: reproduce-<preset>).
+    #[arg(short, long, value_name = "DIR")]
+    output: Option<PathBuf>,
+    /// Scenes solved at once (default: the number of cores).
+    #[arg(short, long)]
+    jobs: Option<usize>,
+}
+
+/// Run the command.
+pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
+    let start = std::time::Instant::now();
+    let out = args.output.clone().unwrap_or_else(|| PathBuf::from(format!("reproduce-{}", args.preset.name())));
+    std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
+    let text = args.preset.text();
+    let spec = SweepSpec::from_toml(text).context("preset")?;
+    std::fs::write(out.join("sweep.toml"), text).context("writing sweep.toml")?;
+    let results = out.join("results.h5");
+    let jobs = match args.jobs {
+        Some(0) => anyhow::bail!("-j must be >= 1, got 0"),
+        Some(j) => j,
+        None => std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1),
+    };
+    let meta = FileMeta { command: std::env::args().collect::<Vec<_>>().join(" "), config_json: spec.canonical_json() };
+    eprintln!("reproduce ({}): sweep of {} scenes into {}", args.preset.name(), spec.plan()?.len(), results.display());
+    let summary = run_sweep(&spec, &results, RunOptions { jobs, shard: None, quiet: false }, &meta)?;
+    eprintln!("reproduce: {} scenes complete now, {} already, {} failed; analysing", summary.completed, summary.skipped, summary.failed.len());
+    let fa = analyze::compute(&results, true)?;
+    analyze::store(&results, &fa)?;
+    let figures = plot::plot_all(&results, &fa, &out.join("figures"))?;
+    let claims = report::claims(&fa.scenes, fa.single.as_ref(), fa.two.as_ref());
+    let warned: Vec<String> = {
+        let f = fibernet_sweep::store::read::ResultFile::open(&results)?;
+        let mut w = Vec::new();
+        for id in f.scene_ids()? {
+            let a = f.attrs(&format!("scenes/{id}"))?;
+            if let Some(t) = fibernet_sweep::store::read::attr_str(&a, "boundary_warning") {
+                if !t.is_empty() {
+                    w.push(id);
+                }
+            }
+        }
+        w
+    };
+    let preamble = format!(
+        "Preset `{}` ({} scenes: {} complete in this file, {} failed in this run), seeds {:?}, fibernet {}. \
+         Model: 2D Mikado network, L = {} um, {} mg/ml mapped to a line density by Appendix A with h_ref = {} um, \
+         fiber radius {} um, E = {} Pa, {} elements per segment, Timoshenko corotational beams; cells of area 50 um^2 \
+         contracting isotropically, domain edge clamped. E_R is the ratio of summed stretching to summed bending \
+         energy in 2 um rings (seeds pooled). Boundary check: {} of the scenes hold more than 2 % of their energy \
+         within one fiber length of the edge{}. Results: `results.h5` (h5py), figures in `figures/`. Wall time {:.0} s.",
+        args.preset.name(),
+        summary.total,
+        fa.scenes.len(),
+        summary.failed.len(),
+        spec.seeds,
+        env!("CARGO_PKG_VERSION"),
+        spec.network.fiber_length_um,
+        spec.network.concentration_mg_ml.map_or("-".into(), |c| c.to_string()),
+        spec.network.h_ref_um,
+        spec.material.radius_um,
+        spec.material.young_modulus_pa,
+        spec.network.n_el,
+        warned.len(),
+        if warned.is_empty() { String::new() } else { format!(" ({}): their numbers may be affected by the domain size", warned.join(", ")) },
+        start.elapsed().as_secs_f64()
+    );
+    let title = format!("fibernet reproduce: Nair et al., preset {}", args.preset.name());
+    std::fs::write(out.join("report.md"), report::markdown(&title, &preamble, &claims, &figures)).context("report.md")?;
+    std::fs::write(out.join("report.html"), report::html(&title, &preamble, &claims, &figures)).context("report.html")?;
+    std::fs::write(out.join("claims.json"), serde_json::to_string_pretty(&claims)?).context("claims.json")?;
+    eprintln!(
+        "reproduce: wrote {}/report.md, report.html, claims.json and {} figures in {:.0} s",
+        out.display(),
+        figures.len(),
+        start.elapsed().as_secs_f64()
+    );
+    for c in &claims {
+        eprintln!("  {:<11} {} | paper {} | this run {}", c.verdict, c.claim, c.paper, c.this_run);
+    }
+    Ok(if summary.failed.is_empty() { ExitCode::SUCCESS } else { ExitCode::from(2) })
+}
