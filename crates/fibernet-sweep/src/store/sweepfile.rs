@@ -186,6 +186,13 @@ impl SweepFile {
     }
 }
 
+/// Read the group at `group` of any result file as a tree (read-only, no lock).
+pub fn read_group_tree(path: &Path, group: &str) -> Result<Tree, SweepError> {
+    let props = hdf5_pure::FileAccessProperties::new().with_locking(hdf5_pure::FileLocking::Disabled);
+    let f = File::open_with_options(path, props).map_err(|e| h5(path, e))?;
+    read_tree(&f, group).map_err(|e| h5(path, e))
+}
+
 /// Read scene `id` of any result file as a tree (opened read-only, without
 /// the OS lock, so a file being written can be read).
 pub fn read_scene_tree(path: &Path, id: &str) -> Result<Tree, SweepError> {

@@ -1,0 +1,99 @@
+//! `fibernet reproduce --preset smoke` end to end, `analyze` twice, `plot`.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use fibernet_sweep::store::sweepfile::read_group_tree;
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("fibernet-repro-{}-{name}", std::process::id()));
+    std::fs::remove_dir_all(&d).ok();
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn fibernet(args: &[&str]) -> (i32, String) {
+    let o = Command::new(env!("CARGO_BIN_EXE_fibernet")).args(args).output().unwrap();
+    (o.status.code().unwrap_or(-1), String::from_utf8_lossy(&o.stderr).into_owned())
+}
+
+/// Decode a PNG: (width, height, share of pixels that are not white).
+fn png_stats(p: &Path) -> (u32, u32, f64) {
+    let dec = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(p).unwrap()));
+    let mut r = dec.read_info().unwrap();
+    let mut buf = vec![0; r.output_buffer_size()];
+    let info = r.next_frame(&mut buf).unwrap();
+    let ch = info.color_type.samples();
+    let px = &buf[..info.buffer_size()];
+    let n = px.len() / ch;
+    let coloured = px.chunks(ch).filter(|c| c.iter().take(3).any(|&v| v < 250)).count();
+    (info.width, info.height, coloured as f64 / n as f64)
+}
+
+const FIGURES: [&str; 11] = [
+    "fig3_sed_profiles",
+    "fig3_strain_ar1",
+    "fig3_strain_ar4",
+    "fig4_energy_ratio_ar1",
+    "fig4_energy_ratio_ar4",
+    "fig5_zone_of_influence",
+    "fig5_zone_spread",
+    "fig6_strain_two_cells",
+    "fig6e_critical_contraction",
+    "fig10_orientation",
+    "fig11_alignment",
+];
+
+/// The smoke preset runs end to end: results, every figure (PNG of the
+/// stated size, not blank, and SVG with text), and a report that lists every
+/// claim of the paper; `analyze` run again changes nothing.
+#[test]
+fn reproduce_smoke_end_to_end() {
+    let dir = scratch("smoke");
+    let out = dir.join("out");
+    let (code, err) = fibernet(&["reproduce", "--preset", "smoke", "-o", out.to_str().unwrap(), "-j", "2"]);
+    assert_eq!(code, 0, "{err}");
+    for name in FIGURES {
+        let png = out.join("figures").join(format!("{name}.png"));
+        let (w, h, ink) = png_stats(&png);
+        assert_eq!((w, h), (1000, 750), "{name}");
+        assert!(ink > 0.02, "{name}: only {:.1} % of the pixels are drawn", 100.0 * ink);
+        let svg = std::fs::read_to_string(out.join("figures").join(format!("{name}.svg"))).unwrap();
+        assert!(svg.contains("<text") && svg.contains("Fig."), "{name}.svg has no title text");
+    }
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    for claim in [
+        "Zone of influence of a circular cell (AR 1) at 50 % contraction",
+        "Zone of influence of a spindle cell (AR 16) at 50 % contraction",
+        "A circular cell stays bending dominated up to this contraction",
+        "Critical contraction for two AR 16 cells 50 um apart",
+        "Critical contraction for two AR 1 cells 50 um apart",
+        "Alignment dS along LA",
+        "Alignment dS along SA",
+        "SED in the first ring at the surface along LA, AR 1, 25 % contraction",
+        "SED in the first ring at the surface along LA, AR 4, 25 % contraction",
+        "SED in the first ring at the surface along SA, AR 4, 25 % contraction",
+        "SED in the first ring at the surface along LA, AR 16, 25 % contraction",
+        "SED in the first ring at the surface along SA, AR 16, 25 % contraction",
+    ] {
+        assert!(md.contains(claim), "report.md lacks: {claim}");
+    }
+    for f in FIGURES {
+        assert!(md.contains(&format!("figures/{f}.png")), "report.md does not embed {f}");
+    }
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(html.contains("<table>") && html.contains("fig5_zone_of_influence.png"));
+    // analyze again: the stored analysis is the same.
+    let results = out.join("results.h5");
+    let before = (read_group_tree(&results, "phase_diagrams").unwrap(), read_group_tree(&results, "scenes/single-ar4-seed1/analysis").unwrap());
+    let (code, err) = fibernet(&["analyze", results.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let after = (read_group_tree(&results, "phase_diagrams").unwrap(), read_group_tree(&results, "scenes/single-ar4-seed1/analysis").unwrap());
+    assert!(format!("{:?}", before) == format!("{:?}", after), "analyze is not idempotent");
+    assert!(after.0.get_group("single_cell").is_some() && after.0.get_group("two_cell").is_some());
+    // Rerunning reproduce resumes: nothing is solved again.
+    let (code, err) = fibernet(&["reproduce", "--preset", "smoke", "-o", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("0 scenes complete now, 8 already"), "{err}");
+    std::fs::remove_dir_all(dir).ok();
+}
