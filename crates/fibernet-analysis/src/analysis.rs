@@ -83,13 +83,25 @@ pub struct SceneAnalysis {
 pub fn analyze_scene(scene: &SceneData, o: &Options) -> SceneAnalysis {
     let cell = scene.cells[0];
     let idx = RingIndex::new(scene, &o.rings);
-    let la: Vec<Vec<Ring>> = scene.energy.iter().map(|e| idx.profile(e, Axis::La)).collect();
-    let sa: Vec<Vec<Ring>> = scene.energy.iter().map(|e| idx.profile(e, Axis::Sa)).collect();
+    let la: Vec<Vec<Ring>> = scene
+        .energy
+        .iter()
+        .map(|e| idx.profile(e, Axis::La))
+        .collect();
+    let sa: Vec<Vec<Ring>> = scene
+        .energy
+        .iter()
+        .map(|e| idx.profile(e, Axis::Sa))
+        .collect();
     let r0 = scene.r0_um;
     let reach = cell.a + o.orientation_reach_um;
     let has_disp = scene.displacement.len() == scene.energy.len();
     let orientation_steps = if has_disp {
-        scene.displacement.iter().map(|d| orientation(scene, Some(d), reach)).collect()
+        scene
+            .displacement
+            .iter()
+            .map(|d| orientation(scene, Some(d), reach))
+            .collect()
     } else {
         Vec::new()
     };
@@ -106,8 +118,16 @@ pub fn analyze_scene(scene: &SceneData, o: &Options) -> SceneAnalysis {
     } else {
         Vec::new()
     };
-    let strip = Strip::new(scene, &o.strip).map(|s| scene.energy.iter().map(|e| s.energies(e)).collect::<Vec<_>>());
-    let critical = strip.as_ref().and_then(|s| critical_contraction(&scene.contraction, s));
+    let strip = Strip::new(scene, &o.strip).map(|s| {
+        scene
+            .energy
+            .iter()
+            .map(|e| s.energies(e))
+            .collect::<Vec<_>>()
+    });
+    let critical = strip
+        .as_ref()
+        .and_then(|s| critical_contraction(&scene.contraction, s));
     SceneAnalysis {
         id: scene.id.clone(),
         aspect_ratio: scene.aspect_ratio,
@@ -118,8 +138,14 @@ pub fn analyze_scene(scene: &SceneData, o: &Options) -> SceneAnalysis {
         contraction: scene.contraction.clone(),
         zone_la: la.iter().map(|p| zone(p, r0)).collect(),
         zone_sa: sa.iter().map(|p| zone(p, r0)).collect(),
-        sed_la: la.iter().map(|p| sed::profile(p, cell.a, cell.b, Axis::La, scene.h_ref_um)).collect(),
-        sed_sa: sa.iter().map(|p| sed::profile(p, cell.a, cell.b, Axis::Sa, scene.h_ref_um)).collect(),
+        sed_la: la
+            .iter()
+            .map(|p| sed::profile(p, cell.a, cell.b, Axis::La, scene.h_ref_um))
+            .collect(),
+        sed_sa: sa
+            .iter()
+            .map(|p| sed::profile(p, cell.a, cell.b, Axis::Sa, scene.h_ref_um))
+            .collect(),
         la,
         sa,
         orientation_initial: orientation(scene, None, reach),

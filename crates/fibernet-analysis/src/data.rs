@@ -46,7 +46,9 @@ impl SceneData {
     /// Index of the stored step whose contraction is closest to `eps`.
     pub fn step_near(&self, eps: f64) -> Option<usize> {
         (0..self.contraction.len()).min_by(|&a, &b| {
-            (self.contraction[a] - eps).abs().total_cmp(&(self.contraction[b] - eps).abs())
+            (self.contraction[a] - eps)
+                .abs()
+                .total_cmp(&(self.contraction[b] - eps).abs())
         })
     }
 }

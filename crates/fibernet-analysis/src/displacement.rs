@@ -28,7 +28,10 @@ pub fn magnitude_map(scene: &SceneData, disp: &[[f64; 3]], pixel: f64, half: [f6
     let mut sum = vec![0.0; nx * ny];
     let mut n = vec![0u32; nx * ny];
     for (k, p) in scene.nodes.iter().enumerate() {
-        let (i, j) = (((p[0] - origin[0]) / pixel).floor(), ((p[1] - origin[1]) / pixel).floor());
+        let (i, j) = (
+            ((p[0] - origin[0]) / pixel).floor(),
+            ((p[1] - origin[1]) / pixel).floor(),
+        );
         if i < 0.0 || j < 0.0 || i as usize >= nx || j as usize >= ny {
             continue;
         }
@@ -36,18 +39,36 @@ pub fn magnitude_map(scene: &SceneData, disp: &[[f64; 3]], pixel: f64, half: [f6
         sum[idx] += disp[k][0].hypot(disp[k][1]);
         n[idx] += 1;
     }
-    let values = sum.iter().zip(&n).map(|(s, &c)| if c > 0 { s / c as f64 } else { 0.0 }).collect();
-    Raster { origin, pixel, nx, ny, values }
+    let values = sum
+        .iter()
+        .zip(&n)
+        .map(|(s, &c)| if c > 0 { s / c as f64 } else { 0.0 })
+        .collect();
+    Raster {
+        origin,
+        pixel,
+        nx,
+        ny,
+        values,
+    }
 }
 
 /// The zone above `threshold_um` on a map of pixel size `pixel`.
-pub fn zone(scene: &SceneData, disp: &[[f64; 3]], map: &Raster, threshold_um: f64) -> DisplacementZone {
+pub fn zone(
+    scene: &SceneData,
+    disp: &[[f64; 3]],
+    map: &Raster,
+    threshold_um: f64,
+) -> DisplacementZone {
     let cell = scene.cells[0];
     let px_area = map.pixel * map.pixel;
     let mut area = 0.0;
     for j in 0..map.ny {
         for i in 0..map.nx {
-            let p = [map.origin[0] + (i as f64 + 0.5) * map.pixel, map.origin[1] + (j as f64 + 0.5) * map.pixel];
+            let p = [
+                map.origin[0] + (i as f64 + 0.5) * map.pixel,
+                map.origin[1] + (j as f64 + 0.5) * map.pixel,
+            ];
             if map.values[j * map.nx + i] > threshold_um && cell.level(p) >= 1.0 {
                 area += px_area;
             }

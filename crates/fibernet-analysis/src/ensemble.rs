@@ -12,8 +12,21 @@ use crate::zone::{zone, Zone};
 
 /// Ring profiles summed over realisations (same rings in each).
 pub fn pool_rings(profiles: &[&[Ring]]) -> Vec<Ring> {
-    let Some(first) = profiles.first() else { return Vec::new() };
-    let mut out: Vec<Ring> = first.iter().map(|r| Ring { median: f64::NAN, mean: f64::NAN, stretch: 0.0, bend: 0.0, total: 0.0, count: 0, ..*r }).collect();
+    let Some(first) = profiles.first() else {
+        return Vec::new();
+    };
+    let mut out: Vec<Ring> = first
+        .iter()
+        .map(|r| Ring {
+            median: f64::NAN,
+            mean: f64::NAN,
+            stretch: 0.0,
+            bend: 0.0,
+            total: 0.0,
+            count: 0,
+            ..*r
+        })
+        .collect();
     for p in profiles {
         for (o, r) in out.iter_mut().zip(p.iter()) {
             o.stretch += r.stretch;
@@ -46,8 +59,16 @@ pub struct Spread {
 pub fn spread(values: &[Option<f64>]) -> Spread {
     let v: Vec<f64> = values.iter().flatten().copied().collect();
     let n = v.len();
-    let mean = if n > 0 { v.iter().sum::<f64>() / n as f64 } else { f64::NAN };
-    let std = if n > 1 { (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt() } else { f64::NAN };
+    let mean = if n > 0 {
+        v.iter().sum::<f64>() / n as f64
+    } else {
+        f64::NAN
+    };
+    let std = if n > 1 {
+        (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt()
+    } else {
+        f64::NAN
+    };
     Spread {
         n,
         n_none: values.len() - n,
@@ -60,7 +81,16 @@ pub fn spread(values: &[Option<f64>]) -> Spread {
 
 /// The pooled zone and the per-seed spread of the zones (r / r0) at step `k`.
 pub fn zone_ensemble(members: &[&SceneAnalysis], k: usize, la: bool) -> (Option<Zone>, Spread) {
-    let profiles: Vec<&[Ring]> = members.iter().map(|m| if la { m.la[k].as_slice() } else { m.sa[k].as_slice() }).collect();
+    let profiles: Vec<&[Ring]> = members
+        .iter()
+        .map(|m| {
+            if la {
+                m.la[k].as_slice()
+            } else {
+                m.sa[k].as_slice()
+            }
+        })
+        .collect();
     let r0 = members.first().map(|m| m.r0_um).unwrap_or(1.0);
     let pooled = zone(&pool_rings(&profiles), r0);
     let per: Vec<Option<f64>> = members
@@ -74,7 +104,9 @@ pub fn zone_ensemble(members: &[&SceneAnalysis], k: usize, la: bool) -> (Option<
 pub fn critical_ensemble(members: &[&SceneAnalysis]) -> (Option<f64>, Spread) {
     let per: Vec<Option<f64>> = members.iter().map(|m| m.critical_contraction).collect();
     let strips: Vec<&Vec<StripEnergy>> = members.iter().filter_map(|m| m.strip.as_ref()).collect();
-    let Some(first) = strips.first() else { return (None, spread(&per)) };
+    let Some(first) = strips.first() else {
+        return (None, spread(&per));
+    };
     let steps = strips.iter().map(|s| s.len()).min().unwrap_or(0);
     let pooled: Vec<StripEnergy> = (0..steps)
         .map(|k| {

@@ -89,5 +89,9 @@ pub fn joined(bins: &StripEnergy) -> bool {
 
 /// The critical contraction: the first `contraction[k]` whose strip is joined.
 pub fn critical_contraction(contraction: &[f64], strips: &[StripEnergy]) -> Option<f64> {
-    contraction.iter().zip(strips).find(|(_, s)| joined(s)).map(|(c, _)| *c)
+    contraction
+        .iter()
+        .zip(strips)
+        .find(|(_, s)| joined(s))
+        .map(|(c, _)| *c)
 }

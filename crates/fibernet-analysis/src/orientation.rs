@@ -23,9 +23,16 @@ pub struct Orientation {
 
 /// Orientation of the LA and SA sectors of `scene` with node displacements
 /// `disp` (None: the reference state) for elements within `radius` um.
-pub fn orientation(scene: &SceneData, disp: Option<&[[f64; 3]]>, radius: f64) -> (Orientation, Orientation) {
+pub fn orientation(
+    scene: &SceneData,
+    disp: Option<&[[f64; 3]]>,
+    radius: f64,
+) -> (Orientation, Orientation) {
     let cell = scene.cells[0];
-    let mut acc = [(0.0, 0.0, 0.0, vec![0.0; 18]), (0.0, 0.0, 0.0, vec![0.0; 18])];
+    let mut acc = [
+        (0.0, 0.0, 0.0, vec![0.0; 18]),
+        (0.0, 0.0, 0.0, vec![0.0; 18]),
+    ];
     for (e, &[i, j]) in scene.elements.iter().enumerate() {
         let (r, phi) = polar(&cell, scene.midpoint(e));
         if r > radius {
@@ -59,7 +66,10 @@ pub fn orientation(scene: &SceneData, disp: Option<&[[f64; 3]]>, radius: f64) ->
     let out = |(w, s, al, h): (f64, f64, f64, Vec<f64>)| Orientation {
         s: if w > 0.0 { s / w } else { f64::NAN },
         aligned_fraction: if w > 0.0 { al / w } else { f64::NAN },
-        histogram: h.iter().map(|x| if w > 0.0 { x / w } else { f64::NAN }).collect(),
+        histogram: h
+            .iter()
+            .map(|x| if w > 0.0 { x / w } else { f64::NAN })
+            .collect(),
     };
     let [la, sa] = acc;
     (out(la), out(sa))

@@ -48,22 +48,44 @@ fn sorted_unique(mut v: Vec<f64>) -> Vec<f64> {
 
 /// The single-cell diagram from the single-cell analyses (steps common to all members).
 pub fn single_cell(scenes: &[SceneAnalysis]) -> Option<SingleCellPhase> {
-    let singles: Vec<&SceneAnalysis> = scenes.iter().filter(|s| s.separation_um.is_none()).collect();
+    let singles: Vec<&SceneAnalysis> = scenes
+        .iter()
+        .filter(|s| s.separation_um.is_none())
+        .collect();
     if singles.is_empty() {
         return None;
     }
     let ars = sorted_unique(singles.iter().map(|s| s.aspect_ratio).collect());
-    let steps = singles.iter().map(|s| s.contraction.len()).min().unwrap_or(0);
+    let steps = singles
+        .iter()
+        .map(|s| s.contraction.len())
+        .min()
+        .unwrap_or(0);
     let contraction = singles[0].contraction[..steps].to_vec();
-    let mut p = SingleCellPhase { aspect_ratios: ars.clone(), contraction, zone_la: vec![], zone_sa: vec![], spread_la: vec![], seeds: vec![] };
+    let mut p = SingleCellPhase {
+        aspect_ratios: ars.clone(),
+        contraction,
+        zone_la: vec![],
+        zone_sa: vec![],
+        spread_la: vec![],
+        seeds: vec![],
+    };
     for ar in ars {
-        let members: Vec<&SceneAnalysis> = singles.iter().copied().filter(|s| s.aspect_ratio == ar).collect();
+        let members: Vec<&SceneAnalysis> = singles
+            .iter()
+            .copied()
+            .filter(|s| s.aspect_ratio == ar)
+            .collect();
         let (mut la, mut sa, mut sp) = (Vec::new(), Vec::new(), Vec::new());
         for k in 0..steps {
             let (z, s) = zone_ensemble(&members, k, true);
             la.push(z.map_or(f64::NAN, |z| z.r_over_r0));
             sp.push(s);
-            sa.push(zone_ensemble(&members, k, false).0.map_or(f64::NAN, |z| z.r_over_r0));
+            sa.push(
+                zone_ensemble(&members, k, false)
+                    .0
+                    .map_or(f64::NAN, |z| z.r_over_r0),
+            );
         }
         p.zone_la.push(la);
         p.zone_sa.push(sa);
@@ -75,21 +97,39 @@ pub fn single_cell(scenes: &[SceneAnalysis]) -> Option<SingleCellPhase> {
 
 /// The two-cell diagram from the two-cell analyses.
 pub fn two_cell(scenes: &[SceneAnalysis]) -> Option<TwoCellPhase> {
-    let twos: Vec<&SceneAnalysis> = scenes.iter().filter(|s| s.separation_um.is_some()).collect();
+    let twos: Vec<&SceneAnalysis> = scenes
+        .iter()
+        .filter(|s| s.separation_um.is_some())
+        .collect();
     if twos.is_empty() {
         return None;
     }
     let ars = sorted_unique(twos.iter().map(|s| s.aspect_ratio).collect());
     let ds = sorted_unique(twos.iter().filter_map(|s| s.separation_um).collect());
-    let mut p = TwoCellPhase { aspect_ratios: ars.clone(), separations_um: ds.clone(), critical: vec![], spread: vec![], max_contraction: vec![] };
+    let mut p = TwoCellPhase {
+        aspect_ratios: ars.clone(),
+        separations_um: ds.clone(),
+        critical: vec![],
+        spread: vec![],
+        max_contraction: vec![],
+    };
     for &ar in &ars {
         let (mut row, mut srow, mut mrow) = (Vec::new(), Vec::new(), Vec::new());
         for &d in &ds {
-            let members: Vec<&SceneAnalysis> = twos.iter().copied().filter(|s| s.aspect_ratio == ar && s.separation_um == Some(d)).collect();
+            let members: Vec<&SceneAnalysis> = twos
+                .iter()
+                .copied()
+                .filter(|s| s.aspect_ratio == ar && s.separation_um == Some(d))
+                .collect();
             let (c, s) = critical_ensemble(&members);
             row.push(c.unwrap_or(f64::NAN));
             srow.push(s);
-            mrow.push(members.iter().filter_map(|m| m.contraction.last().copied()).fold(f64::NAN, f64::max));
+            mrow.push(
+                members
+                    .iter()
+                    .filter_map(|m| m.contraction.last().copied())
+                    .fold(f64::NAN, f64::max),
+            );
         }
         p.critical.push(row);
         p.spread.push(srow);

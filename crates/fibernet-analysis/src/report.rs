@@ -47,21 +47,45 @@ fn fmt_opt(v: Option<f64>, digits: usize) -> String {
 }
 
 fn members(scenes: &[SceneAnalysis], ar: f64) -> Vec<&SceneAnalysis> {
-    scenes.iter().filter(|s| s.separation_um.is_none() && (s.aspect_ratio - ar).abs() < 1e-9).collect()
+    scenes
+        .iter()
+        .filter(|s| s.separation_um.is_none() && (s.aspect_ratio - ar).abs() < 1e-9)
+        .collect()
 }
 
 fn step_near(c: &[f64], eps: f64) -> Option<usize> {
-    (0..c.len()).min_by(|&a, &b| (c[a] - eps).abs().total_cmp(&(c[b] - eps).abs())).filter(|&k| (c[k] - eps).abs() < 0.0301)
+    (0..c.len())
+        .min_by(|&a, &b| (c[a] - eps).abs().total_cmp(&(c[b] - eps).abs()))
+        .filter(|&k| (c[k] - eps).abs() < 0.0301)
 }
 
-fn zone_claim(scenes: &[SceneAnalysis], ar: f64, eps: f64, paper: f64, what: &str, source: &str) -> Claim {
+fn zone_claim(
+    scenes: &[SceneAnalysis],
+    ar: f64,
+    eps: f64,
+    paper: f64,
+    what: &str,
+    source: &str,
+) -> Claim {
     let m = members(scenes, ar);
     let k = m.first().and_then(|s| step_near(&s.contraction, eps));
     let (value, text, ok) = match k {
         Some(k) => {
             let (z, sp) = zone_ensemble(&m, k, true);
             let v = z.map(|z| z.r_over_r0);
-            (v, format!("{} r0 at {:.1} % (seeds: {} with a zone, range {:.2}-{:.2} r0, {} none)", fmt_opt(v, 2), 100.0 * m[0].contraction[k], sp.n, sp.min, sp.max, sp.n_none), true)
+            (
+                v,
+                format!(
+                    "{} r0 at {:.1} % (seeds: {} with a zone, range {:.2}-{:.2} r0, {} none)",
+                    fmt_opt(v, 2),
+                    100.0 * m[0].contraction[k],
+                    sp.n,
+                    sp.min,
+                    sp.max,
+                    sp.n_none
+                ),
+                true,
+            )
         }
         None => (None, "-".into(), false),
     };
@@ -77,18 +101,43 @@ fn zone_claim(scenes: &[SceneAnalysis], ar: f64, eps: f64, paper: f64, what: &st
 }
 
 /// The claims of the paper, answered by this run.
-pub fn claims(scenes: &[SceneAnalysis], single: Option<&SingleCellPhase>, two: Option<&TwoCellPhase>) -> Vec<Claim> {
+pub fn claims(
+    scenes: &[SceneAnalysis],
+    single: Option<&SingleCellPhase>,
+    two: Option<&TwoCellPhase>,
+) -> Vec<Claim> {
     let mut out = Vec::new();
-    out.push(zone_claim(scenes, 1.0, 0.5, 2.5, "Zone of influence of a circular cell (AR 1) at 50 % contraction, along LA", "Sec. 3.2, Fig. 4a"));
-    out.push(zone_claim(scenes, 16.0, 0.5, 10.0, "Zone of influence of a spindle cell (AR 16) at 50 % contraction, along LA", "Sec. 3.2, Fig. 4b"));
+    out.push(zone_claim(
+        scenes,
+        1.0,
+        0.5,
+        2.5,
+        "Zone of influence of a circular cell (AR 1) at 50 % contraction, along LA",
+        "Sec. 3.2, Fig. 4a",
+    ));
+    out.push(zone_claim(
+        scenes,
+        16.0,
+        0.5,
+        10.0,
+        "Zone of influence of a spindle cell (AR 16) at 50 % contraction, along LA",
+        "Sec. 3.2, Fig. 4b",
+    ));
     // Onset of stretching around a circular cell.
     {
         let m = members(scenes, 1.0);
         let (value, text, ok) = if let Some(first) = m.first() {
-            let onset = (0..first.contraction.len()).find(|&k| zone_ensemble(&m, k, true).0.is_some()).map(|k| first.contraction[k]);
+            let onset = (0..first.contraction.len())
+                .find(|&k| zone_ensemble(&m, k, true).0.is_some())
+                .map(|k| first.contraction[k]);
             let per: Vec<Option<f64>> = m
                 .iter()
-                .map(|s| s.zone_la.iter().position(|z| z.is_some()).map(|k| s.contraction[k]))
+                .map(|s| {
+                    s.zone_la
+                        .iter()
+                        .position(|z| z.is_some())
+                        .map(|k| s.contraction[k])
+                })
                 .collect();
             let sp = spread(&per);
             (onset, format!("first stretching-dominated ring at {} contraction (seeds: range {:.3}-{:.3}, {} never)", fmt_opt(onset, 3), sp.min, sp.max, sp.n_none), true)
@@ -109,13 +158,27 @@ pub fn claims(scenes: &[SceneAnalysis], single: Option<&SingleCellPhase>, two: O
         let (value, text, ok) = match two {
             Some(t) => {
                 let i = t.aspect_ratios.iter().position(|&a| (a - ar).abs() < 1e-9);
-                let j = t.separations_um.iter().position(|&d| (d - 50.0).abs() < 1e-9);
+                let j = t
+                    .separations_um
+                    .iter()
+                    .position(|&d| (d - 50.0).abs() < 1e-9);
                 match (i, j) {
                     (Some(i), Some(j)) => {
                         let c = t.critical[i][j];
                         let v = c.is_finite().then_some(c);
                         let s = t.spread[i][j];
-                        (v, format!("{} (seeds: range {:.3}-{:.3}, {} without a tract up to {:.2})", fmt_opt(v, 3), s.min, s.max, s.n_none, t.max_contraction[i][j]), true)
+                        (
+                            v,
+                            format!(
+                                "{} (seeds: range {:.3}-{:.3}, {} without a tract up to {:.2})",
+                                fmt_opt(v, 3),
+                                s.min,
+                                s.max,
+                                s.n_none,
+                                t.max_contraction[i][j]
+                            ),
+                            true,
+                        )
                     }
                     _ => (None, "-".into(), false),
                 }
@@ -141,7 +204,9 @@ pub fn claims(scenes: &[SceneAnalysis], single: Option<&SingleCellPhase>, two: O
             .iter()
             .map(|s| {
                 let (li, si) = &s.orientation_initial;
-                s.orientation.last().map(|(l, x)| if la { l.s - li.s } else { x.s - si.s })
+                s.orientation
+                    .last()
+                    .map(|(l, x)| if la { l.s - li.s } else { x.s - si.s })
             })
             .collect();
         let sp = spread(&vals);
@@ -158,24 +223,43 @@ pub fn claims(scenes: &[SceneAnalysis], single: Option<&SingleCellPhase>, two: O
         });
     }
     // SED at the surface at 25 % contraction.
-    for (ar, la, paper) in [(1.0, true, 40.0), (4.0, true, 300.0), (4.0, false, 40.0), (16.0, true, 400.0), (16.0, false, 30.0)] {
+    for (ar, la, paper) in [
+        (1.0, true, 40.0),
+        (4.0, true, 300.0),
+        (4.0, false, 40.0),
+        (16.0, true, 400.0),
+        (16.0, false, 30.0),
+    ] {
         let m = members(scenes, ar);
         let k = m.first().and_then(|s| step_near(&s.contraction, 0.25));
         let vals: Vec<Option<f64>> = match k {
-            Some(k) => m.iter().map(|s| (if la { &s.sed_la } else { &s.sed_sa })[k].first().copied()).collect(),
+            Some(k) => m
+                .iter()
+                .map(|s| (if la { &s.sed_la } else { &s.sed_sa })[k].first().copied())
+                .collect(),
             None => Vec::new(),
         };
         let sp = spread(&vals);
         let ok = sp.n > 0;
         let v = ok.then_some(sp.mean);
         out.push(Claim {
-            claim: format!("SED in the first ring at the surface along {}, AR {ar}, 25 % contraction", if la { "LA" } else { "SA" }),
+            claim: format!(
+                "SED in the first ring at the surface along {}, AR {ar}, 25 % contraction",
+                if la { "LA" } else { "SA" }
+            ),
             source: "Sec. 3.1, Fig. 3 j-l".into(),
             paper: format!("~{paper} J/m^3"),
             paper_value: Some(paper),
             value: v,
             verdict: verdict(Some(paper), v, ok),
-            this_run: if ok { format!("{:.1} J/m^3 (mean of {} seeds, range {:.1}-{:.1})", sp.mean, sp.n, sp.min, sp.max) } else { "-".into() },
+            this_run: if ok {
+                format!(
+                    "{:.1} J/m^3 (mean of {} seeds, range {:.1}-{:.1})",
+                    sp.mean, sp.n, sp.min, sp.max
+                )
+            } else {
+                "-".into()
+            },
         });
     }
     out
@@ -186,7 +270,10 @@ pub fn markdown(title: &str, preamble: &str, claims: &[Claim], figures: &[String
     let mut s = format!("# {title}\n\n{preamble}\n\n## The paper's claims beside this run\n\n");
     s.push_str("| claim | paper | this run | verdict | source |\n|---|---|---|---|---|\n");
     for c in claims {
-        s.push_str(&format!("| {} | {} | {} | **{}** | {} |\n", c.claim, c.paper, c.this_run, c.verdict, c.source));
+        s.push_str(&format!(
+            "| {} | {} | {} | **{}** | {} |\n",
+            c.claim, c.paper, c.this_run, c.verdict, c.source
+        ));
     }
     let dis: Vec<&Claim> = claims.iter().filter(|c| c.verdict == "disagrees").collect();
     s.push_str(&format!(
@@ -208,7 +295,11 @@ pub fn markdown(title: &str, preamble: &str, claims: &[Claim], figures: &[String
 
 /// The report as a self-contained HTML page (figures referenced beside it).
 pub fn html(title: &str, preamble: &str, claims: &[Claim], figures: &[String]) -> String {
-    let esc = |t: &str| t.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;");
+    let esc = |t: &str| {
+        t.replace('&', "&amp;")
+            .replace('<', "&lt;")
+            .replace('>', "&gt;")
+    };
     let mut s = format!(
         "<!doctype html><html><head><meta charset=\"utf-8\"><title>{t}</title><style>body{{font-family:sans-serif;max-width:1100px;margin:auto}}table{{border-collapse:collapse}}td,th{{border:1px solid #ccc;padding:4px 8px}}.agrees{{color:#070}}.disagrees{{color:#b00}}img{{max-width:100%}}</style></head><body><h1>{t}</h1><p>{p}</p><h2>The paper's claims beside this run</h2><table><tr><th>claim</th><th>paper</th><th>this run</th><th>verdict</th><th>source</th></tr>",
         t = esc(title),
@@ -227,7 +318,9 @@ pub fn html(title: &str, preamble: &str, claims: &[Claim], figures: &[String]) -
     }
     s.push_str("</table><h2>Figures</h2>");
     for f in figures {
-        s.push_str(&format!("<h3>{f}</h3><img src=\"figures/{f}.png\" alt=\"{f}\">"));
+        s.push_str(&format!(
+            "<h3>{f}</h3><img src=\"figures/{f}.png\" alt=\"{f}\">"
+        ));
     }
     s.push_str("</body></html>\n");
     s

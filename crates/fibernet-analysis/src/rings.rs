@@ -35,7 +35,10 @@ pub struct RingSpec {
 
 impl Default for RingSpec {
     fn default() -> Self {
-        RingSpec { width_um: 2.0, reach_um: 60.0 }
+        RingSpec {
+            width_um: 2.0,
+            reach_um: 60.0,
+        }
     }
 }
 
@@ -88,14 +91,25 @@ impl RingIndex {
         let cell = scene.cells[0];
         let bounds = |s: f64| -> Vec<(f64, f64)> {
             let n = (spec.reach_um / spec.width_um).floor().max(1.0) as usize;
-            (0..n).map(|k| (s + k as f64 * spec.width_um, s + (k + 1) as f64 * spec.width_um)).collect()
+            (0..n)
+                .map(|k| {
+                    (
+                        s + k as f64 * spec.width_um,
+                        s + (k + 1) as f64 * spec.width_um,
+                    )
+                })
+                .collect()
         };
         let la = bounds(cell.a);
         let sa = bounds(cell.b);
         let of = (0..scene.elements.len())
             .map(|e| {
                 let (r, phi) = polar(&cell, scene.midpoint(e));
-                let (axis, s) = if in_la_quadrant(phi) { (Axis::La, cell.a) } else { (Axis::Sa, cell.b) };
+                let (axis, s) = if in_la_quadrant(phi) {
+                    (Axis::La, cell.a)
+                } else {
+                    (Axis::Sa, cell.b)
+                };
                 if r < s {
                     return None;
                 }
@@ -112,7 +126,11 @@ impl RingIndex {
         let bounds = if axis == Axis::La { &self.la } else { &self.sa };
         let mut rings: Vec<Ring> = bounds
             .iter()
-            .map(|&(a, b)| Ring { r_inner: a, r_outer: b, ..Default::default() })
+            .map(|&(a, b)| Ring {
+                r_inner: a,
+                r_outer: b,
+                ..Default::default()
+            })
             .collect();
         let mut ratios: Vec<Vec<f64>> = vec![Vec::new(); bounds.len()];
         for (e, slot) in self.of.iter().enumerate() {
@@ -136,9 +154,17 @@ impl RingIndex {
             }
             v.sort_by(|a, b| a.total_cmp(b));
             let n = v.len();
-            r.median = if n % 2 == 1 { v[n / 2] } else { 0.5 * (v[n / 2 - 1] + v[n / 2]) };
+            r.median = if n % 2 == 1 {
+                v[n / 2]
+            } else {
+                0.5 * (v[n / 2 - 1] + v[n / 2])
+            };
             let finite: Vec<f64> = v.iter().copied().filter(|x| x.is_finite()).collect();
-            r.mean = if finite.is_empty() { f64::NAN } else { finite.iter().sum::<f64>() / finite.len() as f64 };
+            r.mean = if finite.is_empty() {
+                f64::NAN
+            } else {
+                finite.iter().sum::<f64>() / finite.len() as f64
+            };
         }
         rings
     }

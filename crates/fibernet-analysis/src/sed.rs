@@ -69,7 +69,10 @@ pub fn map(scene: &SceneData, energy: &[[f64; 3]], pixel: f64, half: [f64; 2]) -
     let mut values = vec![0.0; nx * ny];
     for e in 0..scene.elements.len() {
         let m = scene.midpoint(e);
-        let (i, j) = (((m[0] - origin[0]) / pixel).floor(), ((m[1] - origin[1]) / pixel).floor());
+        let (i, j) = (
+            ((m[0] - origin[0]) / pixel).floor(),
+            ((m[1] - origin[1]) / pixel).floor(),
+        );
         if i < 0.0 || j < 0.0 || i as usize >= nx || j as usize >= ny {
             continue;
         }
@@ -78,5 +81,11 @@ pub fn map(scene: &SceneData, energy: &[[f64; 3]], pixel: f64, half: [f64; 2]) -
     }
     let vol = pixel * pixel * scene.h_ref_um;
     values.iter_mut().for_each(|v| *v /= vol);
-    Raster { origin, pixel, nx, ny, values }
+    Raster {
+        origin,
+        pixel,
+        nx,
+        ny,
+        values,
+    }
 }

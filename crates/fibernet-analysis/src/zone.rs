@@ -20,11 +20,18 @@ pub struct Zone {
 
 /// The zone of a profile (rings in order from the surface), or `None`.
 pub fn zone(rings: &[Ring], r0: f64) -> Option<Zone> {
-    let n = rings.iter().take_while(|r| r.count > 0 && r.ratio() > 1.0).count();
+    let n = rings
+        .iter()
+        .take_while(|r| r.count > 0 && r.ratio() > 1.0)
+        .count();
     if n == 0 {
         return None;
     }
     let surface = rings[0].r_inner;
     let outer = rings[n - 1].r_outer;
-    Some(Zone { from_surface_um: outer - surface, r_over_r0: outer / r0, rings: n })
+    Some(Zone {
+        from_surface_um: outer - surface,
+        r_over_r0: outer / r0,
+        rings: n,
+    })
 }

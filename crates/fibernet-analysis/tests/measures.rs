@@ -19,7 +19,12 @@ fn radial(rs: &[f64]) -> SceneData {
         r0_um: 4.0,
         h_ref_um: 25.0,
         domain_um: [200.0, 200.0],
-        cells: vec![Ellipse { centre: [0.0, 0.0], a: 4.0, b: 4.0, angle: 0.0 }],
+        cells: vec![Ellipse {
+            centre: [0.0, 0.0],
+            a: 4.0,
+            b: 4.0,
+            angle: 0.0,
+        }],
         ..Default::default()
     };
     for &r in rs {
@@ -41,7 +46,13 @@ fn radial(rs: &[f64]) -> SceneData {
 fn rings_and_zone_are_exact() {
     let rs = [5.0, 7.0, 9.0, 11.0];
     let s = radial(&rs);
-    let idx = RingIndex::new(&s, &RingSpec { width_um: 2.0, reach_um: 20.0 });
+    let idx = RingIndex::new(
+        &s,
+        &RingSpec {
+            width_um: 2.0,
+            reach_um: 20.0,
+        },
+    );
     let la_ratio = [3.0, 2.0, 0.5, 4.0];
     let mut energy = Vec::new();
     for (k, _) in rs.iter().enumerate() {
@@ -79,7 +90,12 @@ fn ring_statistics_differ() {
         s
     };
     let idx = RingIndex::new(&s, &RingSpec::default());
-    let energy = vec![[1.0, 9.0, 0.0], [0.0, 1.0, 0.0], [1.0, 1.0, 0.0], [9.0, 1.0, 0.0]];
+    let energy = vec![
+        [1.0, 9.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [1.0, 1.0, 0.0],
+        [9.0, 1.0, 0.0],
+    ];
     let r = idx.profile(&energy, Axis::La)[0];
     assert_eq!(r.count, 3);
     assert!((r.ratio() - 11.0 / 11.0).abs() < 1e-15);
@@ -96,7 +112,10 @@ fn ensemble_pools_energies_and_reports_spread() {
     let a = idx.profile(&[[3.0, 1.0, 0.0], [0.0, 1.0, 0.0]], Axis::La);
     let b = idx.profile(&[[1.0, 3.0, 0.0], [0.0, 1.0, 0.0]], Axis::La);
     let pooled = pool_rings(&[&a, &b]);
-    assert!((pooled[0].ratio() - 1.0).abs() < 1e-15, "pooled (3 + 1) / (1 + 3) = 1, not the mean ratio 5/3");
+    assert!(
+        (pooled[0].ratio() - 1.0).abs() < 1e-15,
+        "pooled (3 + 1) / (1 + 3) = 1, not the mean ratio 5/3"
+    );
     assert_eq!(pooled[0].count, 2);
     let sp = spread(&[Some(2.0), None, Some(4.0), Some(3.0)]);
     assert_eq!((sp.n, sp.n_none), (3, 1));
@@ -110,9 +129,19 @@ fn ensemble_pools_energies_and_reports_spread() {
 fn zone_ensemble_over_seeds() {
     let mut s1 = radial(&[5.0, 7.0]);
     s1.contraction = vec![0.5];
-    s1.energy = vec![vec![[2.0, 1.0, 0.0], [0.1, 1.0, 0.0], [0.5, 1.0, 0.0], [0.1, 1.0, 0.0]]];
+    s1.energy = vec![vec![
+        [2.0, 1.0, 0.0],
+        [0.1, 1.0, 0.0],
+        [0.5, 1.0, 0.0],
+        [0.1, 1.0, 0.0],
+    ]];
     let mut s2 = s1.clone();
-    s2.energy = vec![vec![[2.0, 1.0, 0.0], [0.1, 1.0, 0.0], [3.0, 1.0, 0.0], [0.1, 1.0, 0.0]]];
+    s2.energy = vec![vec![
+        [2.0, 1.0, 0.0],
+        [0.1, 1.0, 0.0],
+        [3.0, 1.0, 0.0],
+        [0.1, 1.0, 0.0],
+    ]];
     let o = Options::default();
     let (a1, a2) = (analyze_scene(&s1, &o), analyze_scene(&s2, &o));
     assert_eq!(a1.zone_la[0].unwrap().rings, 1);
@@ -133,8 +162,18 @@ fn tract_gives_critical_contraction() {
         h_ref_um: 25.0,
         domain_um: [100.0, 60.0],
         cells: vec![
-            Ellipse { centre: [-10.0, 0.0], a: 4.0, b: 4.0, angle: 0.0 },
-            Ellipse { centre: [10.0, 0.0], a: 4.0, b: 4.0, angle: 0.0 },
+            Ellipse {
+                centre: [-10.0, 0.0],
+                a: 4.0,
+                b: 4.0,
+                angle: 0.0,
+            },
+            Ellipse {
+                centre: [10.0, 0.0],
+                a: 4.0,
+                b: 4.0,
+                angle: 0.0,
+            },
         ],
         ..Default::default()
     };
@@ -158,12 +197,19 @@ fn tract_gives_critical_contraction() {
         (0..m)
             .map(|e| {
                 let x = s.midpoint(e)[0];
-                if e < 24 && x < stretched_upto { [2.0, 1.0, 0.0] } else { [0.5, 1.0, 0.0] }
+                if e < 24 && x < stretched_upto {
+                    [2.0, 1.0, 0.0]
+                } else {
+                    [0.5, 1.0, 0.0]
+                }
             })
             .collect()
     };
     let contraction = [0.1, 0.2, 0.3, 0.4];
-    let strips: Vec<_> = [-6.0, 0.0, 6.0, 6.0].iter().map(|&u| strip.energies(&step(u))).collect();
+    let strips: Vec<_> = [-6.0, 0.0, 6.0, 6.0]
+        .iter()
+        .map(|&u| strip.energies(&step(u)))
+        .collect();
     assert!(!joined(&strips[1]));
     assert!(joined(&strips[2]));
     assert_eq!(critical_contraction(&contraction, &strips), Some(0.3));

@@ -13,8 +13,14 @@ fn scratch(name: &str) -> PathBuf {
 }
 
 fn fibernet(args: &[&str]) -> (i32, String) {
-    let o = Command::new(env!("CARGO_BIN_EXE_fibernet")).args(args).output().unwrap();
-    (o.status.code().unwrap_or(-1), String::from_utf8_lossy(&o.stderr).into_owned())
+    let o = Command::new(env!("CARGO_BIN_EXE_fibernet"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        o.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
 }
 
 /// Decode a PNG: (width, height, share of pixels that are not white).
@@ -26,7 +32,10 @@ fn png_stats(p: &Path) -> (u32, u32, f64) {
     let ch = info.color_type.samples();
     let px = &buf[..info.buffer_size()];
     let n = px.len() / ch;
-    let coloured = px.chunks(ch).filter(|c| c.iter().take(3).any(|&v| v < 250)).count();
+    let coloured = px
+        .chunks(ch)
+        .filter(|c| c.iter().take(3).any(|&v| v < 250))
+        .count();
     (info.width, info.height, coloured as f64 / n as f64)
 }
 
@@ -51,15 +60,30 @@ const FIGURES: [&str; 11] = [
 fn reproduce_smoke_end_to_end() {
     let dir = scratch("smoke");
     let out = dir.join("out");
-    let (code, err) = fibernet(&["reproduce", "--preset", "smoke", "-o", out.to_str().unwrap(), "-j", "2"]);
+    let (code, err) = fibernet(&[
+        "reproduce",
+        "--preset",
+        "smoke",
+        "-o",
+        out.to_str().unwrap(),
+        "-j",
+        "2",
+    ]);
     assert_eq!(code, 0, "{err}");
     for name in FIGURES {
         let png = out.join("figures").join(format!("{name}.png"));
         let (w, h, ink) = png_stats(&png);
         assert_eq!((w, h), (1000, 750), "{name}");
-        assert!(ink > 0.02, "{name}: only {:.1} % of the pixels are drawn", 100.0 * ink);
+        assert!(
+            ink > 0.02,
+            "{name}: only {:.1} % of the pixels are drawn",
+            100.0 * ink
+        );
         let svg = std::fs::read_to_string(out.join("figures").join(format!("{name}.svg"))).unwrap();
-        assert!(svg.contains("<text") && svg.contains("Fig."), "{name}.svg has no title text");
+        assert!(
+            svg.contains("<text") && svg.contains("Fig."),
+            "{name}.svg has no title text"
+        );
     }
     let md = std::fs::read_to_string(out.join("report.md")).unwrap();
     for claim in [
@@ -79,20 +103,38 @@ fn reproduce_smoke_end_to_end() {
         assert!(md.contains(claim), "report.md lacks: {claim}");
     }
     for f in FIGURES {
-        assert!(md.contains(&format!("figures/{f}.png")), "report.md does not embed {f}");
+        assert!(
+            md.contains(&format!("figures/{f}.png")),
+            "report.md does not embed {f}"
+        );
     }
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
     assert!(html.contains("<table>") && html.contains("fig5_zone_of_influence.png"));
     // analyze again: the stored analysis is the same.
     let results = out.join("results.h5");
-    let before = (read_group_tree(&results, "phase_diagrams").unwrap(), read_group_tree(&results, "scenes/single-ar4-seed1/analysis").unwrap());
+    let before = (
+        read_group_tree(&results, "phase_diagrams").unwrap(),
+        read_group_tree(&results, "scenes/single-ar4-seed1/analysis").unwrap(),
+    );
     let (code, err) = fibernet(&["analyze", results.to_str().unwrap()]);
     assert_eq!(code, 0, "{err}");
-    let after = (read_group_tree(&results, "phase_diagrams").unwrap(), read_group_tree(&results, "scenes/single-ar4-seed1/analysis").unwrap());
-    assert!(format!("{:?}", before) == format!("{:?}", after), "analyze is not idempotent");
+    let after = (
+        read_group_tree(&results, "phase_diagrams").unwrap(),
+        read_group_tree(&results, "scenes/single-ar4-seed1/analysis").unwrap(),
+    );
+    assert!(
+        format!("{:?}", before) == format!("{:?}", after),
+        "analyze is not idempotent"
+    );
     assert!(after.0.get_group("single_cell").is_some() && after.0.get_group("two_cell").is_some());
     // Rerunning reproduce resumes: nothing is solved again.
-    let (code, err) = fibernet(&["reproduce", "--preset", "smoke", "-o", out.to_str().unwrap()]);
+    let (code, err) = fibernet(&[
+        "reproduce",
+        "--preset",
+        "smoke",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
     assert_eq!(code, 0, "{err}");
     assert!(err.contains("0 scenes complete now, 8 already"), "{err}");
     std::fs::remove_dir_all(dir).ok();

@@ -42,9 +42,15 @@ fn bounds(p: &Plot<'_>) -> (f64, f64, f64, f64) {
         .flat_map(|s| s.points.iter().copied())
         .filter(|(x, y)| x.is_finite() && y.is_finite() && (!p.log_y || *y > 0.0))
         .collect();
-    let (mut x0, mut x1, mut y0, mut y1) = pts.iter().fold((f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY), |(a, b, c, d), &(x, y)| {
-        (a.min(x), b.max(x), c.min(y), d.max(y))
-    });
+    let (mut x0, mut x1, mut y0, mut y1) = pts.iter().fold(
+        (
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ),
+        |(a, b, c, d), &(x, y)| (a.min(x), b.max(x), c.min(y), d.max(y)),
+    );
     if pts.is_empty() {
         (x0, x1, y0, y1) = (0.0, 1.0, 0.1, 10.0);
     }
@@ -70,7 +76,10 @@ fn bounds(p: &Plot<'_>) -> (f64, f64, f64, f64) {
 pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Plot<'_>) -> Result<(), String> {
     let (x0, x1, y0, y1) = bounds(p);
     let mut cb = ChartBuilder::on(area);
-    cb.caption(p.title, (FONT, 24)).margin(20).x_label_area_size(55).y_label_area_size(75);
+    cb.caption(p.title, (FONT, 24))
+        .margin(20)
+        .x_label_area_size(55)
+        .y_label_area_size(75);
     macro_rules! body {
         ($chart:expr) => {{
             let mut chart = $chart;
@@ -85,14 +94,32 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Plot<'_>) -> 
                 .map_err(err)?;
             if p.unit_line {
                 chart
-                    .draw_series(std::iter::once(Rectangle::new([(x0, 1.0), (x1, y1)], RGBColor(255, 220, 200).mix(0.5).filled())))
+                    .draw_series(std::iter::once(Rectangle::new(
+                        [(x0, 1.0), (x1, y1)],
+                        RGBColor(255, 220, 200).mix(0.5).filled(),
+                    )))
                     .map_err(err)?
                     .label("stretching dominated (E_R > 1)")
-                    .legend(|(x, y)| Rectangle::new([(x, y - 6), (x + 20, y + 6)], RGBColor(255, 220, 200).filled()));
-                chart.draw_series(LineSeries::new(vec![(x0, 1.0), (x1, 1.0)], BLACK.stroke_width(2))).map_err(err)?;
+                    .legend(|(x, y)| {
+                        Rectangle::new(
+                            [(x, y - 6), (x + 20, y + 6)],
+                            RGBColor(255, 220, 200).filled(),
+                        )
+                    });
+                chart
+                    .draw_series(LineSeries::new(
+                        vec![(x0, 1.0), (x1, 1.0)],
+                        BLACK.stroke_width(2),
+                    ))
+                    .map_err(err)?;
             }
             for s in &p.series {
-                let pts: Vec<(f64, f64)> = s.points.iter().copied().filter(|(x, y)| x.is_finite() && y.is_finite() && (!p.log_y || *y > 0.0)).collect();
+                let pts: Vec<(f64, f64)> = s
+                    .points
+                    .iter()
+                    .copied()
+                    .filter(|(x, y)| x.is_finite() && y.is_finite() && (!p.log_y || *y > 0.0))
+                    .collect();
                 let c = s.color;
                 if s.dashed {
                     chart
@@ -108,7 +135,9 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Plot<'_>) -> 
                         .draw_series(LineSeries::new(pts, c.stroke_width(3)))
                         .map_err(err)?
                         .label(s.label.clone())
-                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(3)));
+                        .legend(move |(x, y)| {
+                            PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(3))
+                        });
                 }
             }
             chart
@@ -122,7 +151,9 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Plot<'_>) -> 
         }};
     }
     if p.log_y {
-        body!(cb.build_cartesian_2d(x0..x1, (y0..y1).log_scale()).map_err(err)?);
+        body!(cb
+            .build_cartesian_2d(x0..x1, (y0..y1).log_scale())
+            .map_err(err)?);
     } else {
         body!(cb.build_cartesian_2d(x0..x1, y0..y1).map_err(err)?);
     }

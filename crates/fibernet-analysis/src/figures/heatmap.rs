@@ -31,11 +31,30 @@ pub struct Heatmap<'a> {
 }
 
 /// Draw a heat map into `area`.
-pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, h: &Heatmap<'_>) -> Result<(), String> {
+pub fn draw<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    h: &Heatmap<'_>,
+) -> Result<(), String> {
     let (nx, ny) = (h.x_labels.len(), h.y_labels.len());
-    let finite: Vec<f64> = h.values.iter().flatten().copied().filter(|v| v.is_finite()).collect();
-    let (lo, hi) = finite.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
-    let (lo, hi) = if finite.is_empty() { (0.0, 1.0) } else if hi > lo { (lo, hi) } else { (lo - 0.5, hi + 0.5) };
+    let finite: Vec<f64> = h
+        .values
+        .iter()
+        .flatten()
+        .copied()
+        .filter(|v| v.is_finite())
+        .collect();
+    let (lo, hi) = finite
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
+    let (lo, hi) = if finite.is_empty() {
+        (0.0, 1.0)
+    } else if hi > lo {
+        (lo, hi)
+    } else {
+        (lo - 0.5, hi + 0.5)
+    };
     let (main, bar) = area.split_horizontally((area.dim_in_pixel().0 as f64 * 0.82) as u32);
     let mut chart = ChartBuilder::on(&main)
         .caption(h.title, (FONT, 24))
@@ -55,11 +74,19 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, h: &Heatmap<'_>) 
         .y_labels(ny * 2 + 1)
         .x_label_formatter(&|x| {
             let k = x - 0.5;
-            if (k - k.round()).abs() < 1e-6 && k >= 0.0 && (k as usize) < xl.len() { xl[k.round() as usize].clone() } else { String::new() }
+            if (k - k.round()).abs() < 1e-6 && k >= 0.0 && (k as usize) < xl.len() {
+                xl[k.round() as usize].clone()
+            } else {
+                String::new()
+            }
         })
         .y_label_formatter(&|y| {
             let k = y - 0.5;
-            if (k - k.round()).abs() < 1e-6 && k >= 0.0 && (k as usize) < yl.len() { yl[k.round() as usize].clone() } else { String::new() }
+            if (k - k.round()).abs() < 1e-6 && k >= 0.0 && (k as usize) < yl.len() {
+                yl[k.round() as usize].clone()
+            } else {
+                String::new()
+            }
         })
         .label_style((FONT, 16))
         .axis_desc_style((FONT, 18))
@@ -67,15 +94,34 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, h: &Heatmap<'_>) 
         .map_err(err)?;
     for (j, row) in h.values.iter().enumerate() {
         for (i, &v) in row.iter().enumerate() {
-            let color = if v.is_finite() { viridis((v - lo) / (hi - lo)) } else { RGBColor(40, 40, 40) };
+            let color = if v.is_finite() {
+                viridis((v - lo) / (hi - lo))
+            } else {
+                RGBColor(40, 40, 40)
+            };
             chart
-                .draw_series(std::iter::once(Rectangle::new([(i as f64, j as f64), (i as f64 + 1.0, j as f64 + 1.0)], color.filled())))
+                .draw_series(std::iter::once(Rectangle::new(
+                    [(i as f64, j as f64), (i as f64 + 1.0, j as f64 + 1.0)],
+                    color.filled(),
+                )))
                 .map_err(err)?;
             if h.annotate {
-                let text = if v.is_finite() { format!("{v:.2}") } else { "none".into() };
-                let c = if v.is_finite() && (v - lo) / (hi - lo) > 0.6 { BLACK } else { WHITE };
+                let text = if v.is_finite() {
+                    format!("{v:.2}")
+                } else {
+                    "none".into()
+                };
+                let c = if v.is_finite() && (v - lo) / (hi - lo) > 0.6 {
+                    BLACK
+                } else {
+                    WHITE
+                };
                 chart
-                    .draw_series(std::iter::once(Text::new(text, (i as f64 + 0.3, j as f64 + 0.55), (FONT, 14).into_font().color(&c))))
+                    .draw_series(std::iter::once(Text::new(
+                        text,
+                        (i as f64 + 0.3, j as f64 + 0.55),
+                        (FONT, 14).into_font().color(&c),
+                    )))
                     .map_err(err)?;
             }
         }
@@ -98,16 +144,32 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, h: &Heatmap<'_>) 
         .map_err(err)?;
     let n = 100;
     for k in 0..n {
-        let (a, b) = (lo + (hi - lo) * k as f64 / n as f64, lo + (hi - lo) * (k + 1) as f64 / n as f64);
-        cb.draw_series(std::iter::once(Rectangle::new([(0.0, a), (1.0, b)], viridis((k as f64 + 0.5) / n as f64).filled())))
-            .map_err(err)?;
+        let (a, b) = (
+            lo + (hi - lo) * k as f64 / n as f64,
+            lo + (hi - lo) * (k + 1) as f64 / n as f64,
+        );
+        cb.draw_series(std::iter::once(Rectangle::new(
+            [(0.0, a), (1.0, b)],
+            viridis((k as f64 + 0.5) / n as f64).filled(),
+        )))
+        .map_err(err)?;
     }
     let (w, hgt) = bar.dim_in_pixel();
-    bar.draw(&Rectangle::new([(10, hgt as i32 - 55), (30, hgt as i32 - 35)], RGBColor(40, 40, 40).filled())).map_err(err)?;
-    bar.draw(&Text::new("none", (35, hgt as i32 - 52), (FONT, 14))).map_err(err)?;
+    bar.draw(&Rectangle::new(
+        [(10, hgt as i32 - 55), (30, hgt as i32 - 35)],
+        RGBColor(40, 40, 40).filled(),
+    ))
+    .map_err(err)?;
+    bar.draw(&Text::new("none", (35, hgt as i32 - 52), (FONT, 14)))
+        .map_err(err)?;
     // What "none" means, under the map.
     let (mw, mh) = main.dim_in_pixel();
-    main.draw(&Text::new(format!("dark grey: {}", h.none_label), (mw as i32 / 2 - 150, mh as i32 - 18), (FONT, 14))).map_err(err)?;
+    main.draw(&Text::new(
+        format!("dark grey: {}", h.none_label),
+        (mw as i32 / 2 - 150, mh as i32 - 18),
+        (FONT, 14),
+    ))
+    .map_err(err)?;
     let _ = w;
     Ok(())
 }

@@ -48,7 +48,10 @@ pub fn render(
     svg: impl Fn(&DrawingArea<SVGBackend<'_>, Shift>) -> Result<(), String>,
 ) -> Result<Vec<PathBuf>, AnalysisError> {
     register_font();
-    let fail = |reason: String| AnalysisError::Figure { name: name.to_string(), reason };
+    let fail = |reason: String| AnalysisError::Figure {
+        name: name.to_string(),
+        reason,
+    };
     let p = dir.join(format!("{name}.png"));
     {
         let root = BitMapBackend::new(&p, SIZE).into_drawing_area();

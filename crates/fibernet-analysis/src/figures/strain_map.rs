@@ -23,7 +23,13 @@ pub fn strain_color(e: f64) -> RGBColor {
 
 /// Draw the strain map of `step` of `scene` over the window `half` (half
 /// widths, um) around the domain centre.
-pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, scene: &SceneData, step: usize, half: [f64; 2], title: &str) -> Result<(), String> {
+pub fn draw<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    scene: &SceneData,
+    step: usize,
+    half: [f64; 2],
+    title: &str,
+) -> Result<(), String> {
     let disp = &scene.displacement[step];
     let strain = &scene.axial_strain[step];
     let mut chart = ChartBuilder::on(area)
@@ -43,19 +49,29 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, scene: &SceneData
         .draw()
         .map_err(err)?;
     chart
-        .draw_series(std::iter::once(Rectangle::new([(-half[0], -half[1]), (half[0], half[1])], RGBColor(150, 150, 150).filled())))
+        .draw_series(std::iter::once(Rectangle::new(
+            [(-half[0], -half[1]), (half[0], half[1])],
+            RGBColor(150, 150, 150).filled(),
+        )))
         .map_err(err)?;
     let inside = |p: [f64; 2]| p[0].abs() <= half[0] && p[1].abs() <= half[1];
-    let lines = scene.elements.iter().enumerate().filter_map(|(e, &[i, j])| {
-        let (a, b) = (scene.nodes[i as usize], scene.nodes[j as usize]);
-        if !inside(a) && !inside(b) {
-            return None;
-        }
-        let (da, db) = (disp[i as usize], disp[j as usize]);
-        let pa = (a[0] + da[0], a[1] + da[1]);
-        let pb = (b[0] + db[0], b[1] + db[1]);
-        Some(PathElement::new(vec![pa, pb], strain_color(strain[e]).stroke_width(1)))
-    });
+    let lines = scene
+        .elements
+        .iter()
+        .enumerate()
+        .filter_map(|(e, &[i, j])| {
+            let (a, b) = (scene.nodes[i as usize], scene.nodes[j as usize]);
+            if !inside(a) && !inside(b) {
+                return None;
+            }
+            let (da, db) = (disp[i as usize], disp[j as usize]);
+            let pa = (a[0] + da[0], a[1] + da[1]);
+            let pb = (b[0] + db[0], b[1] + db[1]);
+            Some(PathElement::new(
+                vec![pa, pb],
+                strain_color(strain[e]).stroke_width(1),
+            ))
+        });
     chart.draw_series(lines).map_err(err)?;
     for c in &scene.cells {
         let pts: Vec<(f64, f64)> = (0..=120)
@@ -66,16 +82,37 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, scene: &SceneData
                 (c.centre[0] + co * x - s * y, c.centre[1] + s * x + co * y)
             })
             .collect();
-        chart.draw_series(std::iter::once(PathElement::new(pts, RGBColor(255, 200, 0).stroke_width(2)))).map_err(err)?;
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                pts,
+                RGBColor(255, 200, 0).stroke_width(2),
+            )))
+            .map_err(err)?;
     }
     // Legend.
-    let legend = [(RGBColor(220, 30, 30), "strain > 1 %"), (RGBColor(255, 255, 255), "1 %"), (RGBColor(0, 0, 0), "0 %"), (RGBColor(40, 80, 230), "compression"), (RGBColor(255, 200, 0), "cell (reference)")];
+    let legend = [
+        (RGBColor(220, 30, 30), "strain > 1 %"),
+        (RGBColor(255, 255, 255), "1 %"),
+        (RGBColor(0, 0, 0), "0 %"),
+        (RGBColor(40, 80, 230), "compression"),
+        (RGBColor(255, 200, 0), "cell (reference)"),
+    ];
     for (k, (c, label)) in legend.iter().enumerate() {
         let y = 50 + 22 * k as i32;
-        area.draw(&Rectangle::new([(area.dim_in_pixel().0 as i32 - 190, y), (area.dim_in_pixel().0 as i32 - 172, y + 14)], c.filled()))
-            .map_err(err)?;
-        area.draw(&Text::new(*label, (area.dim_in_pixel().0 as i32 - 165, y), (FONT, 14).into_font().color(&BLACK)))
-            .map_err(err)?;
+        area.draw(&Rectangle::new(
+            [
+                (area.dim_in_pixel().0 as i32 - 190, y),
+                (area.dim_in_pixel().0 as i32 - 172, y + 14),
+            ],
+            c.filled(),
+        ))
+        .map_err(err)?;
+        area.draw(&Text::new(
+            *label,
+            (area.dim_in_pixel().0 as i32 - 165, y),
+            (FONT, 14).into_font().color(&BLACK),
+        ))
+        .map_err(err)?;
     }
     Ok(())
 }

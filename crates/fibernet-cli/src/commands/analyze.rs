@@ -50,7 +50,11 @@ pub fn compute(path: &Path, quiet: bool) -> Result<FileAnalysis> {
             eprintln!("analyzed {id}");
         }
     }
-    Ok(FileAnalysis { single: phase::single_cell(&scenes), two: phase::two_cell(&scenes), scenes })
+    Ok(FileAnalysis {
+        single: phase::single_cell(&scenes),
+        two: phase::two_cell(&scenes),
+        scenes,
+    })
 }
 
 fn nan(x: Option<f64>) -> f64 {
@@ -61,57 +65,190 @@ fn profile_datasets(t: &mut Tree, prefix: &str, steps: &[Vec<Ring>], sed: &[Vec<
     let s = steps.len() as u64;
     let r = steps.first().map(|p| p.len()).unwrap_or(0) as u64;
     let first = steps.first().cloned().unwrap_or_default();
-    t.dataset(&format!("{prefix}_r_inner"), Data::F64(first.iter().map(|x| x.r_inner).collect()), vec![r]).attr("units", vstr("um"));
-    t.dataset(&format!("{prefix}_r_outer"), Data::F64(first.iter().map(|x| x.r_outer).collect()), vec![r]).attr("units", vstr("um"));
-    let flat = |f: &dyn Fn(&Ring) -> f64| Data::F64(steps.iter().flat_map(|p| p.iter().map(f)).collect());
-    t.dataset(&format!("{prefix}_er"), flat(&|x| x.ratio()), vec![s, r]).attr("definition", vstr("sum E_stretch / sum E_bend per ring"));
-    t.dataset(&format!("{prefix}_er_median"), flat(&|x| x.median), vec![s, r]);
-    t.dataset(&format!("{prefix}_er_mean"), flat(&|x| x.mean), vec![s, r]).attr("definition", vstr("mean of per-element ratios (the paper's wording)"));
-    t.dataset(&format!("{prefix}_stretch"), flat(&|x| x.stretch), vec![s, r]).attr("units", vstr("pN um"));
-    t.dataset(&format!("{prefix}_bend"), flat(&|x| x.bend), vec![s, r]).attr("units", vstr("pN um"));
-    t.dataset(&format!("{prefix}_count"), Data::U32(steps.iter().flat_map(|p| p.iter().map(|x| x.count as u32)).collect()), vec![s, r]);
-    t.dataset(&format!("{prefix}_sed"), Data::F64(sed.iter().flatten().copied().collect()), vec![s, r]).attr("units", vstr("J/m^3"));
+    t.dataset(
+        &format!("{prefix}_r_inner"),
+        Data::F64(first.iter().map(|x| x.r_inner).collect()),
+        vec![r],
+    )
+    .attr("units", vstr("um"));
+    t.dataset(
+        &format!("{prefix}_r_outer"),
+        Data::F64(first.iter().map(|x| x.r_outer).collect()),
+        vec![r],
+    )
+    .attr("units", vstr("um"));
+    let flat =
+        |f: &dyn Fn(&Ring) -> f64| Data::F64(steps.iter().flat_map(|p| p.iter().map(f)).collect());
+    t.dataset(&format!("{prefix}_er"), flat(&|x| x.ratio()), vec![s, r])
+        .attr("definition", vstr("sum E_stretch / sum E_bend per ring"));
+    t.dataset(
+        &format!("{prefix}_er_median"),
+        flat(&|x| x.median),
+        vec![s, r],
+    );
+    t.dataset(&format!("{prefix}_er_mean"), flat(&|x| x.mean), vec![s, r])
+        .attr(
+            "definition",
+            vstr("mean of per-element ratios (the paper's wording)"),
+        );
+    t.dataset(
+        &format!("{prefix}_stretch"),
+        flat(&|x| x.stretch),
+        vec![s, r],
+    )
+    .attr("units", vstr("pN um"));
+    t.dataset(&format!("{prefix}_bend"), flat(&|x| x.bend), vec![s, r])
+        .attr("units", vstr("pN um"));
+    t.dataset(
+        &format!("{prefix}_count"),
+        Data::U32(
+            steps
+                .iter()
+                .flat_map(|p| p.iter().map(|x| x.count as u32))
+                .collect(),
+        ),
+        vec![s, r],
+    );
+    t.dataset(
+        &format!("{prefix}_sed"),
+        Data::F64(sed.iter().flatten().copied().collect()),
+        vec![s, r],
+    )
+    .attr("units", vstr("J/m^3"));
 }
 
 /// The `analysis` group of one scene.
 pub fn scene_tree(a: &SceneAnalysis) -> Tree {
     let mut t = Tree::default();
     let s = a.contraction.len() as u64;
-    t.attr("ring_width_um", AttrValue::F64(2.0)).attr("r0_um", AttrValue::F64(a.r0_um));
+    t.attr("ring_width_um", AttrValue::F64(2.0))
+        .attr("r0_um", AttrValue::F64(a.r0_um));
     t.dataset("contraction", Data::F64(a.contraction.clone()), vec![s]);
     profile_datasets(&mut t, "la", &a.la, &a.sed_la);
     profile_datasets(&mut t, "sa", &a.sa, &a.sed_sa);
     for (name, z) in [("la", &a.zone_la), ("sa", &a.zone_sa)] {
-        t.dataset(&format!("zone_{name}_r_over_r0"), Data::F64(z.iter().map(|z| nan(z.map(|z| z.r_over_r0))).collect()), vec![s])
-            .attr("none", vstr("NaN: the first ring is not stretching dominated"));
-        t.dataset(&format!("zone_{name}_from_surface_um"), Data::F64(z.iter().map(|z| nan(z.map(|z| z.from_surface_um))).collect()), vec![s])
-            .attr("units", vstr("um"));
+        t.dataset(
+            &format!("zone_{name}_r_over_r0"),
+            Data::F64(z.iter().map(|z| nan(z.map(|z| z.r_over_r0))).collect()),
+            vec![s],
+        )
+        .attr(
+            "none",
+            vstr("NaN: the first ring is not stretching dominated"),
+        );
+        t.dataset(
+            &format!("zone_{name}_from_surface_um"),
+            Data::F64(
+                z.iter()
+                    .map(|z| nan(z.map(|z| z.from_surface_um)))
+                    .collect(),
+            ),
+            vec![s],
+        )
+        .attr("units", vstr("um"));
     }
     if !a.orientation.is_empty() {
         let (li, si) = &a.orientation_initial;
-        t.attr("s_la_initial", AttrValue::F64(li.s)).attr("s_sa_initial", AttrValue::F64(si.s));
-        t.dataset("ds_la", Data::F64(a.orientation.iter().map(|(l, _)| l.s - li.s).collect()), vec![s]);
-        t.dataset("ds_sa", Data::F64(a.orientation.iter().map(|(_, x)| x.s - si.s).collect()), vec![s]);
-        t.dataset("aligned_la", Data::F64(a.orientation.iter().map(|(l, _)| l.aligned_fraction).collect()), vec![s]);
-        t.dataset("aligned_sa", Data::F64(a.orientation.iter().map(|(_, x)| x.aligned_fraction).collect()), vec![s]);
-        let hist = |f: &dyn Fn(&(fibernet_analysis::orientation::Orientation, fibernet_analysis::orientation::Orientation)) -> Vec<f64>| {
-            Data::F64(a.orientation.iter().flat_map(f).collect())
-        };
-        t.dataset("histogram_la", hist(&|(l, _)| l.histogram.clone()), vec![s, 18]).attr("bins", vstr("theta from the long axis, 10 degree bins over [0, 180)"));
-        t.dataset("histogram_sa", hist(&|(_, x)| x.histogram.clone()), vec![s, 18]);
-        t.dataset("histogram_la_initial", Data::F64(li.histogram.clone()), vec![18]);
-        t.dataset("histogram_sa_initial", Data::F64(si.histogram.clone()), vec![18]);
+        t.attr("s_la_initial", AttrValue::F64(li.s))
+            .attr("s_sa_initial", AttrValue::F64(si.s));
+        t.dataset(
+            "ds_la",
+            Data::F64(a.orientation.iter().map(|(l, _)| l.s - li.s).collect()),
+            vec![s],
+        );
+        t.dataset(
+            "ds_sa",
+            Data::F64(a.orientation.iter().map(|(_, x)| x.s - si.s).collect()),
+            vec![s],
+        );
+        t.dataset(
+            "aligned_la",
+            Data::F64(
+                a.orientation
+                    .iter()
+                    .map(|(l, _)| l.aligned_fraction)
+                    .collect(),
+            ),
+            vec![s],
+        );
+        t.dataset(
+            "aligned_sa",
+            Data::F64(
+                a.orientation
+                    .iter()
+                    .map(|(_, x)| x.aligned_fraction)
+                    .collect(),
+            ),
+            vec![s],
+        );
+        let hist = |f: &dyn Fn(
+            &(
+                fibernet_analysis::orientation::Orientation,
+                fibernet_analysis::orientation::Orientation,
+            ),
+        ) -> Vec<f64>| { Data::F64(a.orientation.iter().flat_map(f).collect()) };
+        t.dataset(
+            "histogram_la",
+            hist(&|(l, _)| l.histogram.clone()),
+            vec![s, 18],
+        )
+        .attr(
+            "bins",
+            vstr("theta from the long axis, 10 degree bins over [0, 180)"),
+        );
+        t.dataset(
+            "histogram_sa",
+            hist(&|(_, x)| x.histogram.clone()),
+            vec![s, 18],
+        );
+        t.dataset(
+            "histogram_la_initial",
+            Data::F64(li.histogram.clone()),
+            vec![18],
+        );
+        t.dataset(
+            "histogram_sa_initial",
+            Data::F64(si.histogram.clone()),
+            vec![18],
+        );
         let dz = &a.displacement_zone;
-        t.dataset("displacement_zone_r_over_r0", Data::F64(dz.iter().map(|z| z.equivalent_radius_over_r0).collect()), vec![s])
-            .attr("definition", vstr("sqrt(area with |u| > 1 um, cell excluded / pi) / r0"));
-        t.dataset("displacement_la_extent_r_over_r0", Data::F64(dz.iter().map(|z| z.la_extent_over_r0).collect()), vec![s]);
-        t.dataset("displacement_sa_extent_r_over_r0", Data::F64(dz.iter().map(|z| z.sa_extent_over_r0).collect()), vec![s]);
+        t.dataset(
+            "displacement_zone_r_over_r0",
+            Data::F64(dz.iter().map(|z| z.equivalent_radius_over_r0).collect()),
+            vec![s],
+        )
+        .attr(
+            "definition",
+            vstr("sqrt(area with |u| > 1 um, cell excluded / pi) / r0"),
+        );
+        t.dataset(
+            "displacement_la_extent_r_over_r0",
+            Data::F64(dz.iter().map(|z| z.la_extent_over_r0).collect()),
+            vec![s],
+        );
+        t.dataset(
+            "displacement_sa_extent_r_over_r0",
+            Data::F64(dz.iter().map(|z| z.sa_extent_over_r0).collect()),
+            vec![s],
+        );
     }
     if let Some(strip) = &a.strip {
         let bins = strip.first().map(|b| b.len()).unwrap_or(0) as u64;
-        t.attr("critical_contraction", AttrValue::F64(nan(a.critical_contraction)));
-        let er: Vec<f64> = strip.iter().flat_map(|b| b.iter().map(|&(st, be, n)| if n > 0 { st / be } else { f64::NAN })).collect();
-        t.dataset("strip_er", Data::F64(er), vec![s, bins]).attr("definition", vstr("E_R of the 2 um bins of the 2 um strip joining the cells"));
+        t.attr(
+            "critical_contraction",
+            AttrValue::F64(nan(a.critical_contraction)),
+        );
+        let er: Vec<f64> = strip
+            .iter()
+            .flat_map(|b| {
+                b.iter()
+                    .map(|&(st, be, n)| if n > 0 { st / be } else { f64::NAN })
+            })
+            .collect();
+        t.dataset("strip_er", Data::F64(er), vec![s, bins]).attr(
+            "definition",
+            vstr("E_R of the 2 um bins of the 2 um strip joining the cells"),
+        );
     }
     t
 }
@@ -127,29 +264,64 @@ pub fn phase_tree(fa: &FileAnalysis) -> Tree {
         g.dataset("zone_la_r_over_r0", Data::F64(p.zone_la.iter().flatten().copied().collect()), vec![na, nc])
             .attr("axes", vstr("aspect_ratio, contraction"))
             .attr("definition", vstr("zone of influence along LA from ring energies pooled over seeds, r / r0 from the centre; NaN: none"));
-        g.dataset("zone_sa_r_over_r0", Data::F64(p.zone_sa.iter().flatten().copied().collect()), vec![na, nc]);
-        let sp = |f: &dyn Fn(&fibernet_analysis::ensemble::Spread) -> f64| Data::F64(p.spread_la.iter().flatten().map(f).collect());
+        g.dataset(
+            "zone_sa_r_over_r0",
+            Data::F64(p.zone_sa.iter().flatten().copied().collect()),
+            vec![na, nc],
+        );
+        let sp = |f: &dyn Fn(&fibernet_analysis::ensemble::Spread) -> f64| {
+            Data::F64(p.spread_la.iter().flatten().map(f).collect())
+        };
         g.dataset("seed_zone_la_mean", sp(&|s| s.mean), vec![na, nc]);
         g.dataset("seed_zone_la_min", sp(&|s| s.min), vec![na, nc]);
         g.dataset("seed_zone_la_max", sp(&|s| s.max), vec![na, nc]);
         g.dataset("seed_zone_la_std", sp(&|s| s.std), vec![na, nc]);
-        g.dataset("seed_zone_la_none", Data::U32(p.spread_la.iter().flatten().map(|s| s.n_none as u32).collect()), vec![na, nc]);
-        g.dataset("seeds", Data::U32(p.seeds.iter().map(|&s| s as u32).collect()), vec![na]);
+        g.dataset(
+            "seed_zone_la_none",
+            Data::U32(
+                p.spread_la
+                    .iter()
+                    .flatten()
+                    .map(|s| s.n_none as u32)
+                    .collect(),
+            ),
+            vec![na, nc],
+        );
+        g.dataset(
+            "seeds",
+            Data::U32(p.seeds.iter().map(|&s| s as u32).collect()),
+            vec![na],
+        );
     }
     if let Some(p) = &fa.two {
         let g = t.group("two_cell");
         let (na, nd) = (p.aspect_ratios.len() as u64, p.separations_um.len() as u64);
         g.dataset("aspect_ratio", Data::F64(p.aspect_ratios.clone()), vec![na]);
-        g.dataset("separation_um", Data::F64(p.separations_um.clone()), vec![nd]).attr("units", vstr("um"));
+        g.dataset(
+            "separation_um",
+            Data::F64(p.separations_um.clone()),
+            vec![nd],
+        )
+        .attr("units", vstr("um"));
         g.dataset("critical_contraction", Data::F64(p.critical.iter().flatten().copied().collect()), vec![na, nd])
             .attr("axes", vstr("aspect_ratio, separation_um"))
             .attr("definition", vstr("first contraction at which every 2 um bin of the strip joining the cells has E_R > 1, strip energies pooled over seeds; NaN: no tract up to max_contraction"));
-        let sp = |f: &dyn Fn(&fibernet_analysis::ensemble::Spread) -> f64| Data::F64(p.spread.iter().flatten().map(f).collect());
+        let sp = |f: &dyn Fn(&fibernet_analysis::ensemble::Spread) -> f64| {
+            Data::F64(p.spread.iter().flatten().map(f).collect())
+        };
         g.dataset("seed_critical_mean", sp(&|s| s.mean), vec![na, nd]);
         g.dataset("seed_critical_min", sp(&|s| s.min), vec![na, nd]);
         g.dataset("seed_critical_max", sp(&|s| s.max), vec![na, nd]);
-        g.dataset("seed_critical_none", Data::U32(p.spread.iter().flatten().map(|s| s.n_none as u32).collect()), vec![na, nd]);
-        g.dataset("max_contraction", Data::F64(p.max_contraction.iter().flatten().copied().collect()), vec![na, nd]);
+        g.dataset(
+            "seed_critical_none",
+            Data::U32(p.spread.iter().flatten().map(|s| s.n_none as u32).collect()),
+            vec![na, nd],
+        );
+        g.dataset(
+            "max_contraction",
+            Data::F64(p.max_contraction.iter().flatten().copied().collect()),
+            vec![na, nd],
+        );
     }
     t
 }
@@ -172,7 +344,11 @@ pub fn run(args: AnalyzeArgs) -> Result<()> {
         "analyzed {} cell scenes of {}: single-cell diagram {}, two-cell diagram {}",
         fa.scenes.len(),
         args.file.display(),
-        if fa.single.is_some() { "written" } else { "none" },
+        if fa.single.is_some() {
+            "written"
+        } else {
+            "none"
+        },
         if fa.two.is_some() { "written" } else { "none" }
     );
     Ok(())

@@ -14,7 +14,9 @@ pub fn cell_scene_ids(f: &ResultFile) -> Result<Vec<String>> {
     let mut out = Vec::new();
     for id in f.scene_ids()? {
         let a = f.attrs(&format!("scenes/{id}"))?;
-        if attr_str(&a, "kind").as_deref() == Some("cell") && attr_str(&a, "status").as_deref() == Some("complete") {
+        if attr_str(&a, "kind").as_deref() == Some("cell")
+            && attr_str(&a, "status").as_deref() == Some("complete")
+        {
             out.push(id);
         }
     }
@@ -25,9 +27,15 @@ pub fn cell_scene_ids(f: &ResultFile) -> Result<Vec<String>> {
 pub fn load_scene(f: &ResultFile, id: &str, fields: bool) -> Result<SceneData> {
     let g = format!("scenes/{id}");
     let a = f.attrs(&g)?;
-    let params: serde_json::Value = serde_json::from_str(&attr_str(&a, "params").unwrap_or_default()).context("scene params")?;
-    let cells: Vec<serde_json::Value> = serde_json::from_str(&attr_str(&a, "cells").unwrap_or_default()).context("scene cells")?;
-    let num = |v: &serde_json::Value| v.as_f64().ok_or_else(|| anyhow!("scene {id}: bad number in cells"));
+    let params: serde_json::Value =
+        serde_json::from_str(&attr_str(&a, "params").unwrap_or_default())
+            .context("scene params")?;
+    let cells: Vec<serde_json::Value> =
+        serde_json::from_str(&attr_str(&a, "cells").unwrap_or_default()).context("scene cells")?;
+    let num = |v: &serde_json::Value| {
+        v.as_f64()
+            .ok_or_else(|| anyhow!("scene {id}: bad number in cells"))
+    };
     let cells = cells
         .iter()
         .map(|c| {
@@ -44,14 +52,29 @@ pub fn load_scene(f: &ResultFile, id: &str, fields: bool) -> Result<SceneData> {
     let (contraction, _) = f.f64s(&format!("{g}/steps/contraction"))?;
     let (energy, eshape) = f.f64s(&format!("{g}/steps/energy"))?;
     let m = eshape.get(1).copied().unwrap_or(0) as usize;
-    let energy: Vec<Vec<[f64; 3]>> = if m == 0 { Vec::new() } else { energy.chunks_exact(3 * m).map(|c| rows3(c.to_vec())).collect() };
+    let energy: Vec<Vec<[f64; 3]>> = if m == 0 {
+        Vec::new()
+    } else {
+        energy
+            .chunks_exact(3 * m)
+            .map(|c| rows3(c.to_vec()))
+            .collect()
+    };
     let (displacement, axial_strain) = if fields {
         let (d, dshape) = f.f64s(&format!("{g}/steps/displacement"))?;
         let n = dshape.get(1).copied().unwrap_or(0) as usize;
         let (s, _) = f.f64s(&format!("{g}/steps/axial_strain"))?;
         (
-            if n == 0 { Vec::new() } else { d.chunks_exact(3 * n).map(|c| rows3(c.to_vec())).collect() },
-            if m == 0 { Vec::new() } else { s.chunks_exact(m).map(|c| c.to_vec()).collect() },
+            if n == 0 {
+                Vec::new()
+            } else {
+                d.chunks_exact(3 * n).map(|c| rows3(c.to_vec())).collect()
+            },
+            if m == 0 {
+                Vec::new()
+            } else {
+                s.chunks_exact(m).map(|c| c.to_vec()).collect()
+            },
         )
     } else {
         (Vec::new(), Vec::new())

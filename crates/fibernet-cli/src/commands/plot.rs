@@ -27,18 +27,32 @@ pub struct PlotArgs {
 }
 
 fn members(fa: &FileAnalysis, ar: f64) -> Vec<&SceneAnalysis> {
-    fa.scenes.iter().filter(|s| s.separation_um.is_none() && s.aspect_ratio == ar).collect()
+    fa.scenes
+        .iter()
+        .filter(|s| s.separation_um.is_none() && s.aspect_ratio == ar)
+        .collect()
 }
 
 fn step_near(c: &[f64], eps: f64) -> usize {
-    (0..c.len()).min_by(|&a, &b| (c[a] - eps).abs().total_cmp(&(c[b] - eps).abs())).unwrap_or(0)
+    (0..c.len())
+        .min_by(|&a, &b| (c[a] - eps).abs().total_cmp(&(c[b] - eps).abs()))
+        .unwrap_or(0)
 }
 
-fn er_series(rings: &[Ring], label: String, color: fibernet_analysis::figures::RGBColor, dashed: bool) -> Series {
+fn er_series(
+    rings: &[Ring],
+    label: String,
+    color: fibernet_analysis::figures::RGBColor,
+    dashed: bool,
+) -> Series {
     let s0 = rings.first().map(|r| r.r_inner).unwrap_or(0.0);
     Series {
         label,
-        points: rings.iter().filter(|r| r.count > 0).map(|r| (0.5 * (r.r_inner + r.r_outer) - s0, r.ratio())).collect(),
+        points: rings
+            .iter()
+            .filter(|r| r.count > 0)
+            .map(|r| (0.5 * (r.r_inner + r.r_outer) - s0, r.ratio()))
+            .collect(),
         color,
         dashed,
     }
@@ -48,15 +62,24 @@ fn er_series(rings: &[Ring], label: String, color: fibernet_analysis::figures::R
 pub fn plot_all(file: &Path, fa: &FileAnalysis, dir: &Path) -> Result<Vec<String>> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let mut names = Vec::new();
-    let mut add = |name: &str, r: Result<Vec<PathBuf>, fibernet_analysis::AnalysisError>| -> Result<()> {
-        r?;
-        names.push(name.to_string());
-        Ok(())
-    };
+    let mut add =
+        |name: &str, r: Result<Vec<PathBuf>, fibernet_analysis::AnalysisError>| -> Result<()> {
+            r?;
+            names.push(name.to_string());
+            Ok(())
+        };
     if let Some(p) = &fa.single {
         let xl: Vec<String> = p.aspect_ratios.iter().map(|a| format!("{a}")).collect();
-        let yl: Vec<String> = p.contraction.iter().map(|c| format!("{:.1}", 100.0 * c)).collect();
-        let t = |m: &Vec<Vec<f64>>| -> Vec<Vec<f64>> { (0..p.contraction.len()).map(|k| m.iter().map(|row| row[k]).collect()).collect() };
+        let yl: Vec<String> = p
+            .contraction
+            .iter()
+            .map(|c| format!("{:.1}", 100.0 * c))
+            .collect();
+        let t = |m: &Vec<Vec<f64>>| -> Vec<Vec<f64>> {
+            (0..p.contraction.len())
+                .map(|k| m.iter().map(|row| row[k]).collect())
+                .collect()
+        };
         let z = Heatmap {
             title: "Fig. 5: zone of influence along LA (pooled over seeds)",
             x_labels: xl.clone(),
@@ -68,8 +91,24 @@ pub fn plot_all(file: &Path, fa: &FileAnalysis, dir: &Path) -> Result<Vec<String
             none_label: "none (E_R < 1 at the surface)",
             annotate: p.aspect_ratios.len() * p.contraction.len() <= 120,
         };
-        add("fig5_zone_of_influence", render(dir, "fig5_zone_of_influence", |r| heatmap::draw(r, &z), |r| heatmap::draw(r, &z)))?;
-        let spread: Vec<Vec<f64>> = p.spread_la.iter().map(|row| row.iter().map(|s| if s.n > 0 { s.max - s.min } else { f64::NAN }).collect()).collect();
+        add(
+            "fig5_zone_of_influence",
+            render(
+                dir,
+                "fig5_zone_of_influence",
+                |r| heatmap::draw(r, &z),
+                |r| heatmap::draw(r, &z),
+            ),
+        )?;
+        let spread: Vec<Vec<f64>> = p
+            .spread_la
+            .iter()
+            .map(|row| {
+                row.iter()
+                    .map(|s| if s.n > 0 { s.max - s.min } else { f64::NAN })
+                    .collect()
+            })
+            .collect();
         let sz = Heatmap {
             title: "Fig. 5, second panel: spread of the per-seed zones (max - min)",
             values: t(&spread),
@@ -77,25 +116,67 @@ pub fn plot_all(file: &Path, fa: &FileAnalysis, dir: &Path) -> Result<Vec<String
             none_label: "no seed has a zone",
             ..z
         };
-        add("fig5_zone_spread", render(dir, "fig5_zone_spread", |r| heatmap::draw(r, &sz), |r| heatmap::draw(r, &sz)))?;
+        add(
+            "fig5_zone_spread",
+            render(
+                dir,
+                "fig5_zone_spread",
+                |r| heatmap::draw(r, &sz),
+                |r| heatmap::draw(r, &sz),
+            ),
+        )?;
         // Fig. 4: E_R profiles for the least and most elongated cells.
-        let (lo, hi) = (p.aspect_ratios[0], *p.aspect_ratios.last().expect("non-empty"));
+        let (lo, hi) = (
+            p.aspect_ratios[0],
+            *p.aspect_ratios.last().expect("non-empty"),
+        );
         for ar in if lo == hi { vec![lo] } else { vec![lo, hi] } {
             let m = members(fa, ar);
             let c = &m[0].contraction;
             let mut series = Vec::new();
-            let mut steps: Vec<usize> = [0.1, 0.25, 0.4, 0.5].iter().map(|&e| step_near(c, e)).collect();
+            let mut steps: Vec<usize> = [0.1, 0.25, 0.4, 0.5]
+                .iter()
+                .map(|&e| step_near(c, e))
+                .collect();
             steps.dedup();
             for (k, &s) in steps.iter().enumerate() {
                 let la: Vec<&[Ring]> = m.iter().map(|x| x.la[s].as_slice()).collect();
                 let sa: Vec<&[Ring]> = m.iter().map(|x| x.sa[s].as_slice()).collect();
-                series.push(er_series(&pool_rings(&la), format!("LA {:.0} %", 100.0 * c[s]), palette(k), false));
-                series.push(er_series(&pool_rings(&sa), format!("SA {:.0} %", 100.0 * c[s]), palette(k), true));
+                series.push(er_series(
+                    &pool_rings(&la),
+                    format!("LA {:.0} %", 100.0 * c[s]),
+                    palette(k),
+                    false,
+                ));
+                series.push(er_series(
+                    &pool_rings(&sa),
+                    format!("SA {:.0} %", 100.0 * c[s]),
+                    palette(k),
+                    true,
+                ));
             }
-            let title = format!("Fig. 4: E_R = E_stretch / E_bend, AR {ar} ({} seeds pooled)", m.len());
-            let plot = Plot { title: &title, x_desc: "distance from the cell surface (um)", y_desc: "E_R", log_y: true, unit_line: true, series };
+            let title = format!(
+                "Fig. 4: E_R = E_stretch / E_bend, AR {ar} ({} seeds pooled)",
+                m.len()
+            );
+            let plot = Plot {
+                title: &title,
+                x_desc: "distance from the cell surface (um)",
+                y_desc: "E_R",
+                log_y: true,
+                unit_line: true,
+                series,
+            };
             let name = format!("fig4_energy_ratio_ar{ar}");
-            add(&name, render(dir, &name, |r| curves::draw(r, &plot), |r| curves::draw(r, &plot)))?;
+            add(
+                &name,
+                render(
+                    dir,
+                    &name,
+                    |r| curves::draw(r, &plot),
+                    |r| curves::draw(r, &plot),
+                ),
+            )?;
         }
         // Fig. 3 j-l: SED profiles at 25 %.
         let mut series = Vec::new();
@@ -107,16 +188,46 @@ pub fn plot_all(file: &Path, fa: &FileAnalysis, dir: &Path) -> Result<Vec<String
                 let n = v(m[0])[s].len();
                 (0..n)
                     .map(|j| {
-                        let y = m.iter().map(|x| v(x)[s][j]).filter(|y| y.is_finite()).sum::<f64>() / m.len() as f64;
+                        let y = m
+                            .iter()
+                            .map(|x| v(x)[s][j])
+                            .filter(|y| y.is_finite())
+                            .sum::<f64>()
+                            / m.len() as f64;
                         (j as f64 * (rings[0].r_outer - rings[0].r_inner) + 1.0, y)
                     })
                     .collect()
             };
-            series.push(Series { label: format!("AR {ar} LA"), points: mean(&|x| &x.sed_la), color: palette(k), dashed: false });
-            series.push(Series { label: format!("AR {ar} SA"), points: mean(&|x| &x.sed_sa), color: palette(k), dashed: true });
+            series.push(Series {
+                label: format!("AR {ar} LA"),
+                points: mean(&|x| &x.sed_la),
+                color: palette(k),
+                dashed: false,
+            });
+            series.push(Series {
+                label: format!("AR {ar} SA"),
+                points: mean(&|x| &x.sed_sa),
+                color: palette(k),
+                dashed: true,
+            });
         }
-        let plot = Plot { title: "Fig. 3 j-l: strain energy density at 25 % contraction", x_desc: "distance from the cell surface (um)", y_desc: "SED (J/m^3)", log_y: true, unit_line: false, series };
-        add("fig3_sed_profiles", render(dir, "fig3_sed_profiles", |r| curves::draw(r, &plot), |r| curves::draw(r, &plot)))?;
+        let plot = Plot {
+            title: "Fig. 3 j-l: strain energy density at 25 % contraction",
+            x_desc: "distance from the cell surface (um)",
+            y_desc: "SED (J/m^3)",
+            log_y: true,
+            unit_line: false,
+            series,
+        };
+        add(
+            "fig3_sed_profiles",
+            render(
+                dir,
+                "fig3_sed_profiles",
+                |r| curves::draw(r, &plot),
+                |r| curves::draw(r, &plot),
+            ),
+        )?;
         // Fig. 11: dS against contraction; Fig. 10: orientation histograms.
         let mut series = Vec::new();
         for (k, &ar) in p.aspect_ratios.iter().enumerate() {
@@ -129,31 +240,108 @@ pub fn plot_all(file: &Path, fa: &FileAnalysis, dir: &Path) -> Result<Vec<String
                     .map(|s| {
                         let d: f64 = m
                             .iter()
-                            .map(|x| if la { x.orientation[s].0.s - x.orientation_initial.0.s } else { x.orientation[s].1.s - x.orientation_initial.1.s })
+                            .map(|x| {
+                                if la {
+                                    x.orientation[s].0.s - x.orientation_initial.0.s
+                                } else {
+                                    x.orientation[s].1.s - x.orientation_initial.1.s
+                                }
+                            })
                             .sum::<f64>()
                             / m.len() as f64;
                         (100.0 * m[0].contraction[s], d)
                     })
                     .collect()
             };
-            series.push(Series { label: format!("AR {ar} LA"), points: pts(true), color: palette(k), dashed: false });
-            series.push(Series { label: format!("AR {ar} SA"), points: pts(false), color: palette(k), dashed: true });
+            series.push(Series {
+                label: format!("AR {ar} LA"),
+                points: pts(true),
+                color: palette(k),
+                dashed: false,
+            });
+            series.push(Series {
+                label: format!("AR {ar} SA"),
+                points: pts(false),
+                color: palette(k),
+                dashed: true,
+            });
         }
         if !series.is_empty() {
-            let plot = Plot { title: "Fig. 11: alignment dS = S - S_initial (mean over seeds)", x_desc: "contraction (%)", y_desc: "dS", log_y: false, unit_line: false, series };
-            add("fig11_alignment", render(dir, "fig11_alignment", |r| curves::draw(r, &plot), |r| curves::draw(r, &plot)))?;
+            let plot = Plot {
+                title: "Fig. 11: alignment dS = S - S_initial (mean over seeds)",
+                x_desc: "contraction (%)",
+                y_desc: "dS",
+                log_y: false,
+                unit_line: false,
+                series,
+            };
+            add(
+                "fig11_alignment",
+                render(
+                    dir,
+                    "fig11_alignment",
+                    |r| curves::draw(r, &plot),
+                    |r| curves::draw(r, &plot),
+                ),
+            )?;
             let m = members(fa, hi);
-            let hist = |h: &[f64]| -> Vec<(f64, f64)> { h.iter().enumerate().map(|(k, v)| (10.0 * k as f64 + 5.0, 100.0 * v)).collect() };
+            let hist = |h: &[f64]| -> Vec<(f64, f64)> {
+                h.iter()
+                    .enumerate()
+                    .map(|(k, v)| (10.0 * k as f64 + 5.0, 100.0 * v))
+                    .collect()
+            };
             let last = m[0].orientation.last().expect("steps");
             let series = vec![
-                Series { label: "LA sector, before".into(), points: hist(&m[0].orientation_initial.0.histogram), color: palette(7), dashed: true },
-                Series { label: format!("LA sector, at {:.0} %", 100.0 * m[0].contraction.last().copied().unwrap_or(0.0)), points: hist(&last.0.histogram), color: palette(1), dashed: false },
-                Series { label: "SA sector, before".into(), points: hist(&m[0].orientation_initial.1.histogram), color: palette(6), dashed: true },
-                Series { label: "SA sector, after".into(), points: hist(&last.1.histogram), color: palette(0), dashed: false },
+                Series {
+                    label: "LA sector, before".into(),
+                    points: hist(&m[0].orientation_initial.0.histogram),
+                    color: palette(7),
+                    dashed: true,
+                },
+                Series {
+                    label: format!(
+                        "LA sector, at {:.0} %",
+                        100.0 * m[0].contraction.last().copied().unwrap_or(0.0)
+                    ),
+                    points: hist(&last.0.histogram),
+                    color: palette(1),
+                    dashed: false,
+                },
+                Series {
+                    label: "SA sector, before".into(),
+                    points: hist(&m[0].orientation_initial.1.histogram),
+                    color: palette(6),
+                    dashed: true,
+                },
+                Series {
+                    label: "SA sector, after".into(),
+                    points: hist(&last.1.histogram),
+                    color: palette(0),
+                    dashed: false,
+                },
             ];
-            let title = format!("Fig. 10: fiber orientation around an AR {hi} cell ({})", m[0].id);
-            let plot = Plot { title: &title, x_desc: "angle from the sector's axis (degrees)", y_desc: "length fraction (%)", log_y: false, unit_line: false, series };
-            add("fig10_orientation", render(dir, "fig10_orientation", |r| curves::draw(r, &plot), |r| curves::draw(r, &plot)))?;
+            let title = format!(
+                "Fig. 10: fiber orientation around an AR {hi} cell ({})",
+                m[0].id
+            );
+            let plot = Plot {
+                title: &title,
+                x_desc: "angle from the sector's axis (degrees)",
+                y_desc: "length fraction (%)",
+                log_y: false,
+                unit_line: false,
+                series,
+            };
+            add(
+                "fig10_orientation",
+                render(
+                    dir,
+                    "fig10_orientation",
+                    |r| curves::draw(r, &plot),
+                    |r| curves::draw(r, &plot),
+                ),
+            )?;
         }
     }
     if let Some(p) = &fa.two {
@@ -168,34 +356,84 @@ pub fn plot_all(file: &Path, fa: &FileAnalysis, dir: &Path) -> Result<Vec<String
             none_label: "no tract (non-interacting)",
             annotate: true,
         };
-        add("fig6e_critical_contraction", render(dir, "fig6e_critical_contraction", |r| heatmap::draw(r, &z), |r| heatmap::draw(r, &z)))?;
+        add(
+            "fig6e_critical_contraction",
+            render(
+                dir,
+                "fig6e_critical_contraction",
+                |r| heatmap::draw(r, &z),
+                |r| heatmap::draw(r, &z),
+            ),
+        )?;
     }
     // Strain maps: one seed per single-cell aspect ratio at 25 %, and the most
     // elongated, closest two-cell pair at its last step.
     let f = ResultFile::open(file)?;
-    let mut singles: Vec<&SceneAnalysis> = fa.scenes.iter().filter(|s| s.separation_um.is_none()).collect();
-    singles.sort_by(|a, b| a.aspect_ratio.total_cmp(&b.aspect_ratio).then(a.seed.cmp(&b.seed)));
+    let mut singles: Vec<&SceneAnalysis> = fa
+        .scenes
+        .iter()
+        .filter(|s| s.separation_um.is_none())
+        .collect();
+    singles.sort_by(|a, b| {
+        a.aspect_ratio
+            .total_cmp(&b.aspect_ratio)
+            .then(a.seed.cmp(&b.seed))
+    });
     singles.dedup_by(|a, b| a.aspect_ratio == b.aspect_ratio);
     for s in singles {
         let data = load_scene(&f, &s.id, true)?;
         let k = step_near(&data.contraction, 0.25);
         let half = [s.semi_axes_um[0] + 25.0, s.semi_axes_um[0].max(15.0) + 20.0];
-        let title = format!("Fig. 3: fiber strain, AR {} at {:.0} % contraction ({})", s.aspect_ratio, 100.0 * data.contraction[k], s.id);
+        let title = format!(
+            "Fig. 3: fiber strain, AR {} at {:.0} % contraction ({})",
+            s.aspect_ratio,
+            100.0 * data.contraction[k],
+            s.id
+        );
         let name = format!("fig3_strain_ar{}", s.aspect_ratio);
-        add(&name, render(dir, &name, |r| strain_map::draw(r, &data, k, half, &title), |r| strain_map::draw(r, &data, k, half, &title)))?;
+        add(
+            &name,
+            render(
+                dir,
+                &name,
+                |r| strain_map::draw(r, &data, k, half, &title),
+                |r| strain_map::draw(r, &data, k, half, &title),
+            ),
+        )?;
     }
     if let Some(s) = fa
         .scenes
         .iter()
         .filter(|s| s.separation_um.is_some())
-        .max_by(|a, b| a.aspect_ratio.total_cmp(&b.aspect_ratio).then(b.separation_um.unwrap_or(0.0).total_cmp(&a.separation_um.unwrap_or(0.0))))
+        .max_by(|a, b| {
+            a.aspect_ratio.total_cmp(&b.aspect_ratio).then(
+                b.separation_um
+                    .unwrap_or(0.0)
+                    .total_cmp(&a.separation_um.unwrap_or(0.0)),
+            )
+        })
     {
         let data = load_scene(&f, &s.id, true)?;
         let k = data.contraction.len() - 1;
         let d = s.separation_um.unwrap_or(0.0);
-        let half = [d / 2.0 + s.semi_axes_um[0] + 15.0, 0.5 * (d / 2.0 + s.semi_axes_um[0] + 15.0)];
-        let title = format!("Fig. 6: two AR {} cells {d} um apart at {:.0} % contraction", s.aspect_ratio, 100.0 * data.contraction[k]);
-        add("fig6_strain_two_cells", render(dir, "fig6_strain_two_cells", |r| strain_map::draw(r, &data, k, half, &title), |r| strain_map::draw(r, &data, k, half, &title)))?;
+        let half = [
+            d / 2.0 + s.semi_axes_um[0] + 15.0,
+            0.5 * (d / 2.0 + s.semi_axes_um[0] + 15.0),
+        ];
+        let title = format!(
+            "Fig. 6: two AR {} cells {d} um apart at {:.0} % contraction",
+            s.aspect_ratio,
+            100.0 * data.contraction[k]
+        );
+        add(
+            "fig6_strain_two_cells",
+            render(
+                dir,
+                "fig6_strain_two_cells",
+                |r| strain_map::draw(r, &data, k, half, &title),
+                |r| strain_map::draw(r, &data, k, half, &title),
+            ),
+        )?;
     }
     Ok(names)
 }
@@ -204,6 +442,11 @@ pub fn plot_all(file: &Path, fa: &FileAnalysis, dir: &Path) -> Result<Vec<String
 pub fn run(args: PlotArgs) -> Result<()> {
     let fa = compute(&args.file, true)?;
     let names = plot_all(&args.file, &fa, &args.output)?;
-    eprintln!("wrote {} figures (PNG and SVG) to {}: {}", names.len(), args.output.display(), names.join(", "));
+    eprintln!(
+        "wrote {} figures (PNG and SVG) to {}: {}",
+        names.len(),
+        args.output.display(),
+        names.join(", ")
+    );
     Ok(())
 }

@@ -61,7 +61,10 @@ pub struct ReproduceArgs {
 /// Run the command.
 pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
     let start = std::time::Instant::now();
-    let out = args.output.clone().unwrap_or_else(|| PathBuf::from(format!("reproduce-{}", args.preset.name())));
+    let out = args
+        .output
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(format!("reproduce-{}", args.preset.name())));
     std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
     let text = args.preset.text();
     let spec = SweepSpec::from_toml(text).context("preset")?;
@@ -70,12 +73,36 @@ pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
     let jobs = match args.jobs {
         Some(0) => anyhow::bail!("-j must be >= 1, got 0"),
         Some(j) => j,
-        None => std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1),
+        None => std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1),
     };
-    let meta = FileMeta { command: std::env::args().collect::<Vec<_>>().join(" "), config_json: spec.canonical_json() };
-    eprintln!("reproduce ({}): sweep of {} scenes into {}", args.preset.name(), spec.plan()?.len(), results.display());
-    let summary = run_sweep(&spec, &results, RunOptions { jobs, shard: None, quiet: false }, &meta)?;
-    eprintln!("reproduce: {} scenes complete now, {} already, {} failed; analysing", summary.completed, summary.skipped, summary.failed.len());
+    let meta = FileMeta {
+        command: std::env::args().collect::<Vec<_>>().join(" "),
+        config_json: spec.canonical_json(),
+    };
+    eprintln!(
+        "reproduce ({}): sweep of {} scenes into {}",
+        args.preset.name(),
+        spec.plan()?.len(),
+        results.display()
+    );
+    let summary = run_sweep(
+        &spec,
+        &results,
+        RunOptions {
+            jobs,
+            shard: None,
+            quiet: false,
+        },
+        &meta,
+    )?;
+    eprintln!(
+        "reproduce: {} scenes complete now, {} already, {} failed; analysing",
+        summary.completed,
+        summary.skipped,
+        summary.failed.len()
+    );
     let fa = analyze::compute(&results, true)?;
     analyze::store(&results, &fa)?;
     let figures = plot::plot_all(&results, &fa, &out.join("figures"))?;
@@ -116,10 +143,25 @@ pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
         if warned.is_empty() { String::new() } else { format!(" ({}): their numbers may be affected by the domain size", warned.join(", ")) },
         start.elapsed().as_secs_f64()
     );
-    let title = format!("fibernet reproduce: Nair et al., preset {}", args.preset.name());
-    std::fs::write(out.join("report.md"), report::markdown(&title, &preamble, &claims, &figures)).context("report.md")?;
-    std::fs::write(out.join("report.html"), report::html(&title, &preamble, &claims, &figures)).context("report.html")?;
-    std::fs::write(out.join("claims.json"), serde_json::to_string_pretty(&claims)?).context("claims.json")?;
+    let title = format!(
+        "fibernet reproduce: Nair et al., preset {}",
+        args.preset.name()
+    );
+    std::fs::write(
+        out.join("report.md"),
+        report::markdown(&title, &preamble, &claims, &figures),
+    )
+    .context("report.md")?;
+    std::fs::write(
+        out.join("report.html"),
+        report::html(&title, &preamble, &claims, &figures),
+    )
+    .context("report.html")?;
+    std::fs::write(
+        out.join("claims.json"),
+        serde_json::to_string_pretty(&claims)?,
+    )
+    .context("claims.json")?;
     eprintln!(
         "reproduce: wrote {}/report.md, report.html, claims.json and {} figures in {:.0} s",
         out.display(),
@@ -127,7 +169,14 @@ pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
         start.elapsed().as_secs_f64()
     );
     for c in &claims {
-        eprintln!("  {:<11} {} | paper {} | this run {}", c.verdict, c.claim, c.paper, c.this_run);
+        eprintln!(
+            "  {:<11} {} | paper {} | this run {}",
+            c.verdict, c.claim, c.paper, c.this_run
+        );
     }
-    Ok(if summary.failed.is_empty() { ExitCode::SUCCESS } else { ExitCode::from(2) })
+    Ok(if summary.failed.is_empty() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(2)
+    })
 }

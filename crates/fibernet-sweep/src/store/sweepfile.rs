@@ -188,7 +188,8 @@ impl SweepFile {
 
 /// Read the group at `group` of any result file as a tree (read-only, no lock).
 pub fn read_group_tree(path: &Path, group: &str) -> Result<Tree, SweepError> {
-    let props = hdf5_pure::FileAccessProperties::new().with_locking(hdf5_pure::FileLocking::Disabled);
+    let props =
+        hdf5_pure::FileAccessProperties::new().with_locking(hdf5_pure::FileLocking::Disabled);
     let f = File::open_with_options(path, props).map_err(|e| h5(path, e))?;
     read_tree(&f, group).map_err(|e| h5(path, e))
 }
