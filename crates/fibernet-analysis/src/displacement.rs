@@ -21,36 +21,20 @@ pub struct DisplacementZone {
 
 /// Mean `|u|` per pixel (pixels without nodes are 0).
 pub fn magnitude_map(scene: &SceneData, disp: &[[f64; 3]], pixel: f64, half: [f64; 2]) -> Raster {
-    let c = scene.cells[0].centre;
-    let nx = ((2.0 * half[0]) / pixel).ceil() as usize;
-    let ny = ((2.0 * half[1]) / pixel).ceil() as usize;
-    let origin = [c[0] - half[0], c[1] - half[1]];
-    let mut sum = vec![0.0; nx * ny];
-    let mut n = vec![0u32; nx * ny];
+    let mut r = Raster::around(scene.cells[0].centre, pixel, half);
+    let mut n = vec![0u32; r.values.len()];
     for (k, p) in scene.nodes.iter().enumerate() {
-        let (i, j) = (
-            ((p[0] - origin[0]) / pixel).floor(),
-            ((p[1] - origin[1]) / pixel).floor(),
-        );
-        if i < 0.0 || j < 0.0 || i as usize >= nx || j as usize >= ny {
-            continue;
+        if let Some(idx) = r.index(*p) {
+            r.values[idx] += disp[k][0].hypot(disp[k][1]);
+            n[idx] += 1;
         }
-        let idx = j as usize * nx + i as usize;
-        sum[idx] += disp[k][0].hypot(disp[k][1]);
-        n[idx] += 1;
     }
-    let values = sum
-        .iter()
-        .zip(&n)
-        .map(|(s, &c)| if c > 0 { s / c as f64 } else { 0.0 })
-        .collect();
-    Raster {
-        origin,
-        pixel,
-        nx,
-        ny,
-        values,
+    for (v, &c) in r.values.iter_mut().zip(&n) {
+        if c > 0 {
+            *v /= c as f64;
+        }
     }
+    r
 }
 
 /// The zone above `threshold_um` on a map of pixel size `pixel`.

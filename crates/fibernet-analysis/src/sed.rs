@@ -59,33 +59,42 @@ pub struct Raster {
     pub values: Vec<f64>,
 }
 
+impl Raster {
+    /// An empty raster of pixels of `pixel` um over half widths `half` around `centre`.
+    pub fn around(centre: [f64; 2], pixel: f64, half: [f64; 2]) -> Self {
+        let nx = ((2.0 * half[0]) / pixel).ceil() as usize;
+        let ny = ((2.0 * half[1]) / pixel).ceil() as usize;
+        Raster {
+            origin: [centre[0] - half[0], centre[1] - half[1]],
+            pixel,
+            nx,
+            ny,
+            values: vec![0.0; nx * ny],
+        }
+    }
+
+    /// Index of the pixel holding `p`, if inside.
+    pub fn index(&self, p: [f64; 2]) -> Option<usize> {
+        let (i, j) = (
+            ((p[0] - self.origin[0]) / self.pixel).floor(),
+            ((p[1] - self.origin[1]) / self.pixel).floor(),
+        );
+        (i >= 0.0 && j >= 0.0 && (i as usize) < self.nx && (j as usize) < self.ny)
+            .then(|| j as usize * self.nx + i as usize)
+    }
+}
+
 /// The SED map of one step on pixels of `pixel` um over a window of half
 /// widths `half` around the first cell.
 pub fn map(scene: &SceneData, energy: &[[f64; 3]], pixel: f64, half: [f64; 2]) -> Raster {
-    let c = scene.cells[0].centre;
-    let nx = ((2.0 * half[0]) / pixel).ceil() as usize;
-    let ny = ((2.0 * half[1]) / pixel).ceil() as usize;
-    let origin = [c[0] - half[0], c[1] - half[1]];
-    let mut values = vec![0.0; nx * ny];
+    let mut r = Raster::around(scene.cells[0].centre, pixel, half);
     for e in 0..scene.elements.len() {
-        let m = scene.midpoint(e);
-        let (i, j) = (
-            ((m[0] - origin[0]) / pixel).floor(),
-            ((m[1] - origin[1]) / pixel).floor(),
-        );
-        if i < 0.0 || j < 0.0 || i as usize >= nx || j as usize >= ny {
-            continue;
+        if let Some(k) = r.index(scene.midpoint(e)) {
+            let [s, b, sh] = energy[e];
+            r.values[k] += s + b + sh;
         }
-        let [s, b, sh] = energy[e];
-        values[j as usize * nx + i as usize] += s + b + sh;
     }
     let vol = pixel * pixel * scene.h_ref_um;
-    values.iter_mut().for_each(|v| *v /= vol);
-    Raster {
-        origin,
-        pixel,
-        nx,
-        ny,
-        values,
-    }
+    r.values.iter_mut().for_each(|v| *v /= vol);
+    r
 }

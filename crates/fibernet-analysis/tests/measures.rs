@@ -256,3 +256,27 @@ fn sector_areas() {
     let s = sector_area(4.0, 4.0, 4.0, 6.0, Axis::Sa);
     assert!((s / exact - 1.0).abs() < 1e-6);
 }
+
+/// Rasters: the SED of one element in one pixel is its energy over the
+/// pixel volume (J/m^3), and the displacement map averages the nodes of a pixel.
+#[test]
+fn rasters() {
+    let mut s = radial(&[10.0]);
+    let energy = vec![[2.0, 1.0, 0.5], [0.0, 0.0, 0.0]];
+    let m = fibernet_analysis::sed::map(&s, &energy, 1.0, [20.0, 20.0]);
+    let total: f64 = m.values.iter().sum();
+    assert!((total - 3.5 / 25.0).abs() < 1e-15);
+    let k = m.index([10.0, 0.0]).unwrap();
+    assert!((m.values[k] - 3.5 / 25.0).abs() < 1e-15);
+    s.displacement = vec![vec![
+        [3.0, 4.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0],
+    ]];
+    let d =
+        fibernet_analysis::displacement::magnitude_map(&s, &s.displacement[0], 1.0, [20.0, 20.0]);
+    // Nodes 0 and 1 lie at x = 9.9 and 10.1, in two pixels: 5 and 1 um.
+    assert!((d.values[d.index([9.9, 0.0]).unwrap()] - 5.0).abs() < 1e-15);
+    assert!((d.values[d.index([10.1, 0.0]).unwrap()] - 1.0).abs() < 1e-15);
+}

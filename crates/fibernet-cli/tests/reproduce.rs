@@ -1,27 +1,11 @@
 //! `fibernet reproduce --preset smoke` end to end, `analyze` twice, `plot`.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
+use common::{fibernet, scratch};
+
+use std::path::Path;
 
 use fibernet_sweep::store::sweepfile::read_group_tree;
-
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("fibernet-repro-{}-{name}", std::process::id()));
-    std::fs::remove_dir_all(&d).ok();
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn fibernet(args: &[&str]) -> (i32, String) {
-    let o = Command::new(env!("CARGO_BIN_EXE_fibernet"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        o.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&o.stderr).into_owned(),
-    )
-}
 
 /// Decode a PNG: (width, height, share of pixels that are not white).
 fn png_stats(p: &Path) -> (u32, u32, f64) {
@@ -58,7 +42,7 @@ const FIGURES: [&str; 11] = [
 /// claim of the paper; `analyze` run again changes nothing.
 #[test]
 fn reproduce_smoke_end_to_end() {
-    let dir = scratch("smoke");
+    let dir = scratch("repro", "smoke");
     let out = dir.join("out");
     let (code, err) = fibernet(&[
         "reproduce",

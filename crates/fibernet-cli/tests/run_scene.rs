@@ -1,7 +1,7 @@
 //! `fibernet run SCENE.toml` and `fibernet export-network` end to end.
 
-use std::path::PathBuf;
-use std::process::Command;
+mod common;
+use common::{fibernet, scratch};
 
 use fibernet_sweep::store::read::{attr_str, ResultFile};
 
@@ -20,23 +20,6 @@ max = 0.25
 step = 0.05
 "#;
 
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("fibernet-scene-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn fibernet(args: &[&str]) -> (i32, String) {
-    let o = Command::new(env!("CARGO_BIN_EXE_fibernet"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        o.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&o.stderr).into_owned(),
-    )
-}
-
 fn sums(f: &ResultFile, scene: &str, step: usize) -> [f64; 3] {
     let (e, shape) = f.f64s(&format!("scenes/{scene}/steps/energy")).unwrap();
     let m = shape[1] as usize;
@@ -54,7 +37,7 @@ fn sums(f: &ResultFile, scene: &str, step: usize) -> [f64; 3] {
 /// (1e-8 relative).
 #[test]
 fn scene_run_and_export_round_trip() {
-    let dir = scratch("roundtrip");
+    let dir = scratch("scene", "roundtrip");
     let toml = dir.join("small-ar4.toml");
     std::fs::write(&toml, SCENE).unwrap();
     let out = dir.join("scene.h5");
@@ -131,7 +114,7 @@ fn scene_run_and_export_round_trip() {
 /// Bad scene files fail with exit code 1 and a message naming the field.
 #[test]
 fn bad_scenes_are_refused() {
-    let dir = scratch("bad");
+    let dir = scratch("scene", "bad");
     let cases = [
         (
             "aspect_ratio = 4.0",

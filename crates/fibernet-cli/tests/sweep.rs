@@ -1,6 +1,9 @@
 //! `fibernet sweep`, `merge` and `info` end to end: resume, kill and resume,
 //! shards and merge, and bad input that must leave files untouched.
 
+mod common;
+use common::{fibernet, scratch};
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -27,24 +30,6 @@ aspect_ratios = [1.0, 4.0]
 aspect_ratios = [4.0]
 separations_um = [30.0]
 "#;
-
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("fibernet-sweep-{}-{name}", std::process::id()));
-    std::fs::remove_dir_all(&d).ok();
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn fibernet(args: &[&str]) -> (i32, String) {
-    let o = Command::new(env!("CARGO_BIN_EXE_fibernet"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        o.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&o.stderr).into_owned(),
-    )
-}
 
 fn write_sweep(dir: &Path, name: &str, text: &str) -> PathBuf {
     let p = dir.join(name);
@@ -94,7 +79,7 @@ fn complete(path: &Path) -> usize {
 
 #[test]
 fn sweep_resume_and_info() {
-    let dir = scratch("resume");
+    let dir = scratch("sweep", "resume");
     let spec = write_sweep(&dir, "s.toml", SWEEP);
     let out = dir.join("r.h5");
     let (code, err) = sweep(&spec, &out, &["-j", "2"]);
@@ -127,7 +112,7 @@ fn sweep_resume_and_info() {
 /// that scene, and resuming gives the same scenes as an uninterrupted run.
 #[test]
 fn kill_and_resume_equals_uninterrupted() {
-    let dir = scratch("kill");
+    let dir = scratch("sweep", "kill");
     let spec = write_sweep(&dir, "s.toml", SWEEP);
     let full = dir.join("full.h5");
     assert_eq!(sweep(&spec, &full, &["-j", "1"]).0, 0);
@@ -170,7 +155,7 @@ fn kill_and_resume_equals_uninterrupted() {
 /// sweeps is refused.
 #[test]
 fn shards_merge_to_the_whole() {
-    let dir = scratch("shards");
+    let dir = scratch("sweep", "shards");
     let spec = write_sweep(&dir, "s.toml", SWEEP);
     let whole = dir.join("whole.h5");
     assert_eq!(sweep(&spec, &whole, &[]).0, 0);
@@ -213,7 +198,7 @@ fn shards_merge_to_the_whole() {
 /// Bad input: a clear error, exit code 1, and existing files untouched.
 #[test]
 fn bad_sweep_input() {
-    let dir = scratch("bad");
+    let dir = scratch("sweep", "bad");
     let spec = write_sweep(&dir, "s.toml", SWEEP);
     // Result files that are not fibernet sweep files.
     let junk = dir.join("junk.h5");

@@ -116,6 +116,30 @@ impl FrameModel {
         })
     }
 
+    /// End nodes, element displacements (from the expanded full vector) and
+    /// corotational state of element `e`.
+    #[inline]
+    fn element_state(&self, e: usize) -> (usize, usize, [f64; 6], crate::beam::Corotated) {
+        let [i, j] = self.frame.elements[e];
+        let (i, j) = (i as usize, j as usize);
+        let f = &self.full;
+        let d = [
+            f[3 * i],
+            f[3 * i + 1],
+            f[3 * i + 2],
+            f[3 * j],
+            f[3 * j + 1],
+            f[3 * j + 2],
+        ];
+        let st = corotate(
+            self.frame.section(e),
+            self.frame.nodes[i],
+            self.frame.nodes[j],
+            &d,
+        );
+        (i, j, d, st)
+    }
+
     /// Evaluate element by element. `g`: gradient on free DOFs; `h`: Hessian values.
     fn evaluate(&mut self, u: &[f64], g: Option<&mut [f64]>, h: Option<&mut [f64]>) -> Eval {
         self.dofs.expand(u, self.lambda, &mut self.full);
@@ -130,18 +154,7 @@ impl FrameModel {
         }
         let mut energy = 0.0;
         for e in 0..self.frame.n_elements() {
-            let [i, j] = self.frame.elements[e];
-            let (i, j) = (i as usize, j as usize);
-            let d = [
-                self.full[3 * i],
-                self.full[3 * i + 1],
-                self.full[3 * i + 2],
-                self.full[3 * j],
-                self.full[3 * j + 1],
-                self.full[3 * j + 2],
-            ];
-            let sec = self.frame.section(e);
-            let st = corotate(sec, self.frame.nodes[i], self.frame.nodes[j], &d);
+            let (i, j, d, st) = self.element_state(e);
             energy += st.energy_total();
             if want_force {
                 let f = st.force();
@@ -214,19 +227,8 @@ impl FrameModel {
         let mut energy = Vec::with_capacity(self.frame.n_elements());
         let mut axial_strain = Vec::with_capacity(self.frame.n_elements());
         for e in 0..self.frame.n_elements() {
-            let [i, j] = self.frame.elements[e];
-            let (i, j) = (i as usize, j as usize);
-            let d = [
-                self.full[3 * i],
-                self.full[3 * i + 1],
-                self.full[3 * i + 2],
-                self.full[3 * j],
-                self.full[3 * j + 1],
-                self.full[3 * j + 2],
-            ];
-            let sec = self.frame.section(e);
-            let st = corotate(sec, self.frame.nodes[i], self.frame.nodes[j], &d);
-            energy.push(st.energy(sec));
+            let (_, _, _, st) = self.element_state(e);
+            energy.push(st.energy(self.frame.section(e)));
             axial_strain.push(st.local[0] / st.l0);
         }
         StateFields {

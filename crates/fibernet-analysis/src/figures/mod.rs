@@ -69,14 +69,6 @@ pub fn render(
     Ok(vec![p, s])
 }
 
-/// Write one figure drawn by a generic function `f(root, data)`.
-#[macro_export]
-macro_rules! figure {
-    ($dir:expr, $name:expr, $f:expr) => {
-        $crate::figures::render($dir, $name, |r| $f(r), |r| $f(r))
-    };
-}
-
 /// A colour map from blue (0) through white to red (1).
 pub fn diverging(t: f64) -> RGBColor {
     let t = t.clamp(0.0, 1.0);

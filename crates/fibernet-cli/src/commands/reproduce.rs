@@ -70,13 +70,7 @@ pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
     let spec = SweepSpec::from_toml(text).context("preset")?;
     std::fs::write(out.join("sweep.toml"), text).context("writing sweep.toml")?;
     let results = out.join("results.h5");
-    let jobs = match args.jobs {
-        Some(0) => anyhow::bail!("-j must be >= 1, got 0"),
-        Some(j) => j,
-        None => std::thread::available_parallelism()
-            .map(|n| n.get())
-            .unwrap_or(1),
-    };
+    let jobs = super::jobs(args.jobs)?;
     let meta = FileMeta {
         command: std::env::args().collect::<Vec<_>>().join(" "),
         config_json: spec.canonical_json(),

@@ -80,13 +80,7 @@ pub fn run(args: SweepArgs) -> Result<ExitCode> {
         );
         return Ok(ExitCode::SUCCESS);
     }
-    let jobs = match args.jobs {
-        Some(0) => bail!("-j must be >= 1, got 0"),
-        Some(j) => j,
-        None => std::thread::available_parallelism()
-            .map(|n| n.get())
-            .unwrap_or(1),
-    };
+    let jobs = super::jobs(args.jobs)?;
     let meta = FileMeta {
         command: std::env::args().collect::<Vec<_>>().join(" "),
         config_json: spec.canonical_json(),
