@@ -121,5 +121,15 @@ fn reproduce_smoke_end_to_end() {
     ]);
     assert_eq!(code, 0, "{err}");
     assert!(err.contains("0 scenes complete now, 8 already"), "{err}");
+    // A sweep file that is not there is a clear error.
+    let (code, err) = fibernet(&[
+        "reproduce",
+        "--sweep",
+        "/nonexistent/sweep.toml",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1);
+    assert!(err.contains("cannot read /nonexistent/sweep.toml"), "{err}");
     std::fs::remove_dir_all(dir).ok();
 }

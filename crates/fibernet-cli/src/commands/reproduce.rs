@@ -56,19 +56,31 @@ pub struct ReproduceArgs {
     /// Scenes solved at once (default: the number of cores).
     #[arg(short, long)]
     jobs: Option<usize>,
+    /// Run this sweep file instead of a preset (for example data/sweeps/paper-single-cell.toml).
+    #[arg(long, value_name = "SWEEP.toml", conflicts_with = "preset")]
+    sweep: Option<PathBuf>,
 }
 
 /// Run the command.
 pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
     let start = std::time::Instant::now();
+    let (text, label) = match &args.sweep {
+        Some(p) => (
+            std::fs::read_to_string(p).with_context(|| format!("cannot read {}", p.display()))?,
+            p.display().to_string(),
+        ),
+        None => (
+            args.preset.text().to_string(),
+            args.preset.name().to_string(),
+        ),
+    };
+    let spec = SweepSpec::from_toml(&text).with_context(|| format!("in {label}"))?;
     let out = args
         .output
         .clone()
-        .unwrap_or_else(|| PathBuf::from(format!("reproduce-{}", args.preset.name())));
+        .unwrap_or_else(|| PathBuf::from(format!("reproduce-{}", spec.name)));
     std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
-    let text = args.preset.text();
-    let spec = SweepSpec::from_toml(text).context("preset")?;
-    std::fs::write(out.join("sweep.toml"), text).context("writing sweep.toml")?;
+    std::fs::write(out.join("sweep.toml"), &text).context("writing sweep.toml")?;
     let results = out.join("results.h5");
     let jobs = super::jobs(args.jobs)?;
     let meta = FileMeta {
@@ -77,7 +89,7 @@ pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
     };
     eprintln!(
         "reproduce ({}): sweep of {} scenes into {}",
-        args.preset.name(),
+        spec.name,
         spec.plan()?.len(),
         results.display()
     );
@@ -121,7 +133,7 @@ pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
          contracting isotropically, domain edge clamped. E_R is the ratio of summed stretching to summed bending \
          energy in 2 um rings (seeds pooled). Boundary check: {} of the scenes hold more than 2 % of their energy \
          within one fiber length of the edge{}. Results: `results.h5` (h5py), figures in `figures/`. Wall time {:.0} s.",
-        args.preset.name(),
+        spec.name,
         summary.total,
         fa.scenes.len(),
         summary.failed.len(),
@@ -137,10 +149,7 @@ pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
         if warned.is_empty() { String::new() } else { format!(" ({}): their numbers may be affected by the domain size", warned.join(", ")) },
         start.elapsed().as_secs_f64()
     );
-    let title = format!(
-        "fibernet reproduce: Nair et al., preset {}",
-        args.preset.name()
-    );
+    let title = format!("fibernet reproduce: Nair et al., preset {}", spec.name);
     std::fs::write(
         out.join("report.md"),
         report::markdown(&title, &preamble, &claims, &figures),
