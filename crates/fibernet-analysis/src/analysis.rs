@@ -59,8 +59,12 @@ pub struct SceneAnalysis {
     pub la: Vec<Vec<Ring>>,
     /// SA ring profile per step.
     pub sa: Vec<Vec<Ring>>,
+    /// LA ring profile per step with rings from the surface in the tip cone ([`crate::rings::RingMode::Surface`]).
+    pub la_cone: Vec<Vec<Ring>>,
     /// LA zone per step.
     pub zone_la: Vec<Option<Zone>>,
+    /// LA zone per step in the tip cone.
+    pub zone_la_cone: Vec<Option<Zone>>,
     /// SA zone per step.
     pub zone_sa: Vec<Option<Zone>>,
     /// SED of the LA rings per step, J/m^3.
@@ -92,6 +96,16 @@ pub fn analyze_scene(scene: &SceneData, o: &Options) -> SceneAnalysis {
         .energy
         .iter()
         .map(|e| idx.profile(e, Axis::Sa))
+        .collect();
+    let cone_spec = RingSpec {
+        mode: crate::rings::RingMode::Surface,
+        ..o.rings
+    };
+    let cone_idx = RingIndex::new(scene, &cone_spec);
+    let la_cone: Vec<Vec<Ring>> = scene
+        .energy
+        .iter()
+        .map(|e| cone_idx.profile(e, Axis::La))
         .collect();
     let r0 = scene.r0_um;
     let reach = cell.a + o.orientation_reach_um;
@@ -137,6 +151,8 @@ pub fn analyze_scene(scene: &SceneData, o: &Options) -> SceneAnalysis {
         semi_axes_um: [cell.a, cell.b],
         contraction: scene.contraction.clone(),
         zone_la: la.iter().map(|p| zone(p, r0)).collect(),
+        zone_la_cone: la_cone.iter().map(|p| zone(p, r0)).collect(),
+        la_cone,
         zone_sa: sa.iter().map(|p| zone(p, r0)).collect(),
         sed_la: la
             .iter()

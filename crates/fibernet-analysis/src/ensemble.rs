@@ -79,25 +79,40 @@ pub fn spread(values: &[Option<f64>]) -> Spread {
     }
 }
 
-/// The pooled zone and the per-seed spread of the zones (r / r0) at step `k`.
-pub fn zone_ensemble(members: &[&SceneAnalysis], k: usize, la: bool) -> (Option<Zone>, Spread) {
-    let profiles: Vec<&[Ring]> = members
-        .iter()
-        .map(|m| {
-            if la {
-                m.la[k].as_slice()
-            } else {
-                m.sa[k].as_slice()
-            }
-        })
-        .collect();
+/// Which profile of a scene analysis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Profile {
+    /// Polar LA sector.
+    La,
+    /// Polar SA sector.
+    Sa,
+    /// Tip cone, rings from the surface.
+    LaCone,
+}
+
+/// The pooled zone and the per-seed spread of the zones (r / r0) at step `k`
+/// of profile `which`.
+pub fn zone_of(members: &[&SceneAnalysis], k: usize, which: Profile) -> (Option<Zone>, Spread) {
+    fn pick(m: &SceneAnalysis, k: usize, which: Profile) -> &[Ring] {
+        match which {
+            Profile::La => &m.la[k],
+            Profile::Sa => &m.sa[k],
+            Profile::LaCone => &m.la_cone[k],
+        }
+    }
+    let profiles: Vec<&[Ring]> = members.iter().map(|m| pick(m, k, which)).collect();
     let r0 = members.first().map(|m| m.r0_um).unwrap_or(1.0);
     let pooled = zone(&pool_rings(&profiles), r0);
-    let per: Vec<Option<f64>> = members
+    let per: Vec<Option<f64>> = profiles
         .iter()
-        .map(|m| if la { m.zone_la[k] } else { m.zone_sa[k] }.map(|z| z.r_over_r0))
+        .map(|p| zone(p, r0).map(|z| z.r_over_r0))
         .collect();
     (pooled, spread(&per))
+}
+
+/// [`zone_of`] for the polar LA (`la`) or SA profile.
+pub fn zone_ensemble(members: &[&SceneAnalysis], k: usize, la: bool) -> (Option<Zone>, Spread) {
+    zone_of(members, k, if la { Profile::La } else { Profile::Sa })
 }
 
 /// Pooled critical contraction of two-cell members and the per-seed spread.

@@ -6,7 +6,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::analysis::SceneAnalysis;
-use crate::ensemble::{critical_ensemble, zone_ensemble, Spread};
+use crate::ensemble::{critical_ensemble, zone_ensemble, zone_of, Profile, Spread};
 
 /// The single-cell phase diagram.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -19,6 +19,8 @@ pub struct SingleCellPhase {
     pub zone_la: Vec<Vec<f64>>,
     /// Pooled SA zone, r / r0; NaN for "none".
     pub zone_sa: Vec<Vec<f64>>,
+    /// Pooled LA zone in the tip cone with rings from the surface, r / r0; NaN for "none".
+    pub zone_la_cone: Vec<Vec<f64>>,
     /// Per-seed spread of the LA zone.
     pub spread_la: Vec<Vec<Spread>>,
     /// Seeds per aspect ratio.
@@ -67,6 +69,7 @@ pub fn single_cell(scenes: &[SceneAnalysis]) -> Option<SingleCellPhase> {
         contraction,
         zone_la: vec![],
         zone_sa: vec![],
+        zone_la_cone: vec![],
         spread_la: vec![],
         seeds: vec![],
     };
@@ -76,11 +79,16 @@ pub fn single_cell(scenes: &[SceneAnalysis]) -> Option<SingleCellPhase> {
             .copied()
             .filter(|s| s.aspect_ratio == ar)
             .collect();
-        let (mut la, mut sa, mut sp) = (Vec::new(), Vec::new(), Vec::new());
+        let (mut la, mut sa, mut sp, mut cone) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
         for k in 0..steps {
             let (z, s) = zone_ensemble(&members, k, true);
             la.push(z.map_or(f64::NAN, |z| z.r_over_r0));
             sp.push(s);
+            cone.push(
+                zone_of(&members, k, Profile::LaCone)
+                    .0
+                    .map_or(f64::NAN, |z| z.r_over_r0),
+            );
             sa.push(
                 zone_ensemble(&members, k, false)
                     .0
@@ -89,6 +97,7 @@ pub fn single_cell(scenes: &[SceneAnalysis]) -> Option<SingleCellPhase> {
         }
         p.zone_la.push(la);
         p.zone_sa.push(sa);
+        p.zone_la_cone.push(cone);
         p.spread_la.push(sp);
         p.seeds.push(members.len());
     }

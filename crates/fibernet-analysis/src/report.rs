@@ -9,7 +9,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::analysis::SceneAnalysis;
-use crate::ensemble::{spread, zone_ensemble};
+use crate::ensemble::{spread, zone_ensemble, zone_of, Profile};
 use crate::phase::{SingleCellPhase, TwoCellPhase};
 
 /// One claim of the paper and this run's answer.
@@ -66,12 +66,13 @@ fn zone_claim(
     paper: f64,
     what: &str,
     source: &str,
+    which: Profile,
 ) -> Claim {
     let m = members(scenes, ar);
     let k = m.first().and_then(|s| step_near(&s.contraction, eps));
     let (value, text, ok) = match k {
         Some(k) => {
-            let (z, sp) = zone_ensemble(&m, k, true);
+            let (z, sp) = zone_of(&m, k, which);
             let v = z.map(|z| z.r_over_r0);
             (
                 v,
@@ -114,6 +115,7 @@ pub fn claims(
         2.5,
         "Zone of influence of a circular cell (AR 1) at 50 % contraction, along LA",
         "Sec. 3.2, Fig. 4a",
+        Profile::La,
     ));
     out.push(zone_claim(
         scenes,
@@ -122,6 +124,16 @@ pub fn claims(
         10.0,
         "Zone of influence of a spindle cell (AR 16) at 50 % contraction, along LA",
         "Sec. 3.2, Fig. 4b",
+        Profile::La,
+    ));
+    out.push(zone_claim(
+        scenes,
+        16.0,
+        0.5,
+        10.0,
+        "The same AR 16 zone with rings from the surface in the tip cone (DESIGN option)",
+        "Sec. 3.2, Fig. 4b",
+        Profile::LaCone,
     ));
     // Onset of stretching around a circular cell.
     {

@@ -10,6 +10,13 @@
 //! mean of per-element ratios (the paper's wording; measured to be dominated
 //! by elements with almost no bending), and the element count. Shear energy
 //! is in neither sum.
+//!
+//! Option ([`RingMode::Surface`], DESIGN section 3): rings by distance from
+//! the ellipse surface, with the sector chosen by the normal at the nearest
+//! surface point (LA: within 45 degrees of the long axis, the "tip cone"),
+//! which isolates the material in front of the poles from the compressed
+//! flanks. Ring bounds are then reported as `a + distance` (LA) and
+//! `b + distance` (SA), so zones read the same way.
 
 use serde::{Deserialize, Serialize};
 
@@ -24,6 +31,16 @@ pub enum Axis {
     Sa,
 }
 
+/// How elements are assigned to rings and sectors.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum RingMode {
+    /// Distance from the centre, sector by polar angle (the default).
+    #[default]
+    Polar,
+    /// Distance from the surface, sector by the normal of the nearest surface point (tip cone).
+    Surface,
+}
+
 /// How rings are cut.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct RingSpec {
@@ -31,6 +48,8 @@ pub struct RingSpec {
     pub width_um: f64,
     /// Rings reach this far beyond the surface, um.
     pub reach_um: f64,
+    /// Assignment of elements.
+    pub mode: RingMode,
 }
 
 impl Default for RingSpec {
@@ -38,8 +57,40 @@ impl Default for RingSpec {
         RingSpec {
             width_um: 2.0,
             reach_um: 60.0,
+            mode: RingMode::Polar,
         }
     }
+}
+
+/// The nearest point of the ellipse `x^2/a^2 + y^2/b^2 = 1` to `(px, py)`
+/// (ellipse frame, a point outside the ellipse): the root `t > -b^2` of
+/// `(a px / (t + a^2))^2 + (b py / (t + b^2))^2 = 1` by bisection (Eberly,
+/// "Distance from a point to an ellipse"), then
+/// `q = (a^2 px / (t + a^2), b^2 py / (t + b^2))`.
+pub fn nearest_on_ellipse(a: f64, b: f64, px: f64, py: f64) -> [f64; 2] {
+    let (x, y) = (px.abs(), py.abs());
+    let m = a.min(b);
+    let f = |t: f64| (a * x / (t + a * a)).powi(2) + (b * y / (t + b * b)).powi(2) - 1.0;
+    // f decreases on (-m^2, inf); outside the ellipse f(0) >= 0.
+    let mut lo = -m * m * (1.0 - 1e-12);
+    if f(lo) < 0.0 {
+        lo = 0.0;
+    }
+    let mut hi = (a * x).hypot(b * y).max(1.0);
+    while f(hi) > 0.0 {
+        hi *= 2.0;
+    }
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if f(mid) > 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let t = 0.5 * (lo + hi);
+    let q = [a * a * x / (t + a * a), b * b * y / (t + b * b)];
+    [q[0].copysign(px), q[1].copysign(py)]
 }
 
 /// One ring of a profile.
@@ -102,8 +153,25 @@ impl RingIndex {
         };
         let la = bounds(cell.a);
         let sa = bounds(cell.b);
+        let (la_b, sa_b) = (&la, &sa);
+        let surface = spec.mode == RingMode::Surface;
         let of = (0..scene.elements.len())
             .map(|e| {
+                if surface {
+                    let p = scene.midpoint(e);
+                    if cell.level(p) < 1.0 {
+                        return None;
+                    }
+                    let l = cell.local(p);
+                    let q = nearest_on_ellipse(cell.a, cell.b, l[0], l[1]);
+                    let dist = (l[0] - q[0]).hypot(l[1] - q[1]);
+                    let normal = [q[0] / (cell.a * cell.a), q[1] / (cell.b * cell.b)];
+                    let la = normal[0].abs()
+                        >= std::f64::consts::FRAC_1_SQRT_2 * normal[0].hypot(normal[1]);
+                    let k = (dist / spec.width_um).floor() as usize;
+                    let n = if la { la_b.len() } else { sa_b.len() };
+                    return (k < n).then_some((if la { Axis::La } else { Axis::Sa }, k as u32));
+                }
                 let (r, phi) = polar(&cell, scene.midpoint(e));
                 let (axis, s) = if in_la_quadrant(phi) {
                     (Axis::La, cell.a)

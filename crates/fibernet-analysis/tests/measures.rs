@@ -51,6 +51,7 @@ fn rings_and_zone_are_exact() {
         &RingSpec {
             width_um: 2.0,
             reach_um: 20.0,
+            ..Default::default()
         },
     );
     let la_ratio = [3.0, 2.0, 0.5, 4.0];
@@ -279,4 +280,70 @@ fn rasters() {
     // Nodes 0 and 1 lie at x = 9.9 and 10.1, in two pixels: 5 and 1 um.
     assert!((d.values[d.index([9.9, 0.0]).unwrap()] - 5.0).abs() < 1e-15);
     assert!((d.values[d.index([10.1, 0.0]).unwrap()] - 1.0).abs() < 1e-15);
+}
+
+/// The nearest point on an ellipse lies on it, and the offset is normal to it.
+#[test]
+fn nearest_point_on_ellipse() {
+    use fibernet_analysis::rings::nearest_on_ellipse;
+    let (a, b) = (16.0, 1.0);
+    let mut seed: u64 = 1;
+    for _ in 0..2000 {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        let u = (seed >> 11) as f64 / (1u64 << 53) as f64;
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        let v = (seed >> 11) as f64 / (1u64 << 53) as f64;
+        let (px, py) = (60.0 * (u - 0.5), 20.0 * (v - 0.5));
+        if (px / a).powi(2) + (py / b).powi(2) <= 1.0 {
+            continue;
+        }
+        let q = nearest_on_ellipse(a, b, px, py);
+        assert!(
+            ((q[0] / a).powi(2) + (q[1] / b).powi(2) - 1.0).abs() < 1e-9,
+            "{q:?}"
+        );
+        let n = [q[0] / (a * a), q[1] / (b * b)];
+        let d = [px - q[0], py - q[1]];
+        let cross = (n[0] * d[1] - n[1] * d[0]).abs() / (n[0].hypot(n[1]) * d[0].hypot(d[1]));
+        assert!(cross < 1e-6, "offset not normal at {px}, {py}: {cross}");
+    }
+    let q = nearest_on_ellipse(4.0, 2.0, 10.0, 0.0);
+    assert!((q[0] - 4.0).abs() < 1e-12 && q[1] == 0.0, "{q:?}");
+}
+
+/// Surface rings: a point 3 um in front of the pole of an AR 16 cell is in
+/// the second LA ring; a point 3 um off the flank at the middle is in the
+/// second SA ring.
+#[test]
+fn surface_rings_and_tip_cone() {
+    use fibernet_analysis::rings::RingMode;
+    let mut s = radial(&[]);
+    s.cells = vec![Ellipse {
+        centre: [0.0, 0.0],
+        a: 16.0,
+        b: 1.0,
+        angle: 0.0,
+    }];
+    for p in [[19.0, 0.0], [0.0, 4.0]] {
+        let k = s.nodes.len() as u32;
+        s.nodes.push([p[0] - 0.05, p[1]]);
+        s.nodes.push([p[0] + 0.05, p[1]]);
+        s.elements.push([k, k + 1]);
+    }
+    let idx = RingIndex::new(
+        &s,
+        &RingSpec {
+            mode: RingMode::Surface,
+            ..Default::default()
+        },
+    );
+    assert_eq!(idx.of[0], Some((Axis::La, 1)));
+    assert_eq!(idx.of[1], Some((Axis::Sa, 1)));
+    // The polar assignment puts the flank point in the SA sector too, at ring 1 from b = 1.
+    let polar = RingIndex::new(&s, &RingSpec::default());
+    assert_eq!(polar.of[1], Some((Axis::Sa, 1)));
 }

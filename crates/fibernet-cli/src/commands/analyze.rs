@@ -126,7 +126,13 @@ pub fn scene_tree(a: &SceneAnalysis) -> Tree {
     t.dataset("contraction", Data::F64(a.contraction.clone()), vec![s]);
     profile_datasets(&mut t, "la", &a.la, &a.sed_la);
     profile_datasets(&mut t, "sa", &a.sa, &a.sed_sa);
-    for (name, z) in [("la", &a.zone_la), ("sa", &a.zone_sa)] {
+    let cone_sed: Vec<Vec<f64>> = a.la_cone.iter().map(|p| vec![f64::NAN; p.len()]).collect();
+    profile_datasets(&mut t, "la_cone", &a.la_cone, &cone_sed);
+    for (name, z) in [
+        ("la", &a.zone_la),
+        ("sa", &a.zone_sa),
+        ("la_cone", &a.zone_la_cone),
+    ] {
         t.dataset(
             &format!("zone_{name}_r_over_r0"),
             Data::F64(z.iter().map(|z| nan(z.map(|z| z.r_over_r0))).collect()),
@@ -269,6 +275,8 @@ pub fn phase_tree(fa: &FileAnalysis) -> Tree {
             Data::F64(p.zone_sa.iter().flatten().copied().collect()),
             vec![na, nc],
         );
+        g.dataset("zone_la_cone_r_over_r0", Data::F64(p.zone_la_cone.iter().flatten().copied().collect()), vec![na, nc])
+            .attr("definition", vstr("as zone_la_r_over_r0, with rings by distance from the surface in the tip cone (nearest-surface normal within 45 degrees of LA); (a + distance) / r0"));
         let sp = |f: &dyn Fn(&fibernet_analysis::ensemble::Spread) -> f64| {
             Data::F64(p.spread_la.iter().flatten().map(f).collect())
         };
