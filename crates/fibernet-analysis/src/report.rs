@@ -234,6 +234,42 @@ pub fn claims(
             this_run: if ok { format!("{:.3} (mean of {} seeds, range {:.3}-{:.3}; at {:.2})", sp.mean, sp.n, sp.min, sp.max, m[0].contraction.last().copied().unwrap_or(f64::NAN)) } else { "-".into() },
         });
     }
+    // Displacement zone of a circular cell (Figure 7a: |u| > 1 um out to ~4 r0).
+    {
+        let m = members(scenes, 1.0);
+        let vals: Vec<Option<f64>> = m
+            .iter()
+            .map(|s| {
+                s.displacement_zone
+                    .last()
+                    .map(|z| z.la_extent_over_r0.max(z.sa_extent_over_r0))
+            })
+            .collect();
+        let sp = spread(&vals);
+        let ok = sp.n > 0;
+        let v = ok.then_some(sp.mean);
+        out.push(Claim {
+            claim: "Farthest reach of |u| > 1 um around a circular cell (AR 1), at the largest contraction".into(),
+            source: "Sec. 3.4, Fig. 7a".into(),
+            paper: "~4 r0".into(),
+            paper_value: Some(4.0),
+            value: v,
+            verdict: verdict(Some(4.0), v, ok),
+            this_run: if ok {
+                format!(
+                    "{:.2} r0 (mean of {} seeds, range {:.2}-{:.2}; equivalent radius of the zone {:.2} r0; at {:.2})",
+                    sp.mean,
+                    sp.n,
+                    sp.min,
+                    sp.max,
+                    m[0].displacement_zone.last().map_or(f64::NAN, |z| z.equivalent_radius_over_r0),
+                    m[0].contraction.last().copied().unwrap_or(f64::NAN)
+                )
+            } else {
+                "-".into()
+            },
+        });
+    }
     // SED at the surface at 25 % contraction.
     for (ar, la, paper) in [
         (1.0, true, 40.0),

@@ -23,8 +23,12 @@ fn png_stats(p: &Path) -> (u32, u32, f64) {
     (info.width, info.height, coloured as f64 / n as f64)
 }
 
-const FIGURES: [&str; 11] = [
+const FIGURES: [&str; 15] = [
     "fig3_sed_profiles",
+    "fig3_sed_map_ar1",
+    "fig3_sed_map_ar4",
+    "fig7_displacement_ar1",
+    "fig7_displacement_ar4",
     "fig3_strain_ar1",
     "fig3_strain_ar4",
     "fig4_energy_ratio_ar1",
@@ -78,6 +82,8 @@ fn reproduce_smoke_end_to_end() {
         "Critical contraction for two AR 1 cells 50 um apart",
         "Alignment dS along LA",
         "Alignment dS along SA",
+        "Farthest reach of |u| > 1 um around a circular cell",
+        "The same AR 16 zone with rings from the surface in the tip cone",
         "SED in the first ring at the surface along LA, AR 1, 25 % contraction",
         "SED in the first ring at the surface along LA, AR 4, 25 % contraction",
         "SED in the first ring at the surface along SA, AR 4, 25 % contraction",

@@ -7,6 +7,7 @@
 
 pub mod curves;
 pub mod heatmap;
+pub mod raster;
 pub mod strain_map;
 
 pub use plotters::style::RGBColor;

@@ -8,6 +8,7 @@ use fibernet_analysis::analysis::SceneAnalysis;
 use fibernet_analysis::ensemble::pool_rings;
 use fibernet_analysis::figures::curves::{self, palette, Plot, Series};
 use fibernet_analysis::figures::heatmap::{self, Heatmap};
+use fibernet_analysis::figures::raster::{self, RasterMap};
 use fibernet_analysis::figures::{render, strain_map};
 use fibernet_analysis::rings::Ring;
 use fibernet_sweep::store::read::ResultFile;
@@ -399,6 +400,52 @@ pub fn plot_all(file: &Path, fa: &FileAnalysis, dir: &Path) -> Result<Vec<String
                 |r| strain_map::draw(r, &data, k, half, &title),
                 |r| strain_map::draw(r, &data, k, half, &title),
             ),
+        )?;
+        // SED map (Fig. 3 g-i) and displacement map with the |u| > 1 um zone (Fig. 7).
+        let sed = fibernet_analysis::sed::map(&data, &data.energy[k], 1.0, half);
+        let title = format!(
+            "Fig. 3: strain energy density, AR {} at {:.0} % ({})",
+            s.aspect_ratio,
+            100.0 * data.contraction[k],
+            s.id
+        );
+        let m = RasterMap {
+            title: &title,
+            raster: &sed,
+            log: true,
+            bar_desc: "log10 SED (J/m^3)",
+            cells: &data.cells,
+            threshold: None,
+        };
+        let name = format!("fig3_sed_map_ar{}", s.aspect_ratio);
+        add(
+            &name,
+            render(dir, &name, |r| raster::draw(r, &m), |r| raster::draw(r, &m)),
+        )?;
+        let last = data.contraction.len() - 1;
+        let u = fibernet_analysis::displacement::magnitude_map(
+            &data,
+            &data.displacement[last],
+            1.0,
+            half,
+        );
+        let title = format!(
+            "Fig. 7: displacement |u|, AR {} at {:.0} % (red: |u| > 1 um)",
+            s.aspect_ratio,
+            100.0 * data.contraction[last]
+        );
+        let m = RasterMap {
+            title: &title,
+            raster: &u,
+            log: false,
+            bar_desc: "|u| (um)",
+            cells: &data.cells,
+            threshold: Some(1.0),
+        };
+        let name = format!("fig7_displacement_ar{}", s.aspect_ratio);
+        add(
+            &name,
+            render(dir, &name, |r| raster::draw(r, &m), |r| raster::draw(r, &m)),
         )?;
     }
     if let Some(s) = fa

@@ -1,0 +1,147 @@
+//! Raster maps (SED maps, Figure 3 g-i; displacement maps, Figure 7): pixel
+//! values on a log or linear colour scale with a colour bar, the cells'
+//! reference outlines drawn on top.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use super::{err, viridis, FONT};
+use crate::sed::Raster;
+use fibernet_core::geometry::Ellipse;
+
+/// What a raster map shows.
+pub struct RasterMap<'a> {
+    /// Title.
+    pub title: &'a str,
+    /// The pixels.
+    pub raster: &'a Raster,
+    /// Colour scale on log10 of the values (zeros drawn as the lowest colour).
+    pub log: bool,
+    /// Colour bar description.
+    pub bar_desc: &'a str,
+    /// Cells to outline.
+    pub cells: &'a [Ellipse],
+    /// Values at or above this are drawn in red over the map (e.g. |u| > 1 um), if set.
+    pub threshold: Option<f64>,
+}
+
+/// Draw a raster map into `area`.
+pub fn draw<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    m: &RasterMap<'_>,
+) -> Result<(), String> {
+    let r = m.raster;
+    let tr = |v: f64| {
+        if m.log {
+            if v > 0.0 {
+                v.log10()
+            } else {
+                f64::NAN
+            }
+        } else {
+            v
+        }
+    };
+    let vals: Vec<f64> = r
+        .values
+        .iter()
+        .map(|&v| tr(v))
+        .filter(|v| v.is_finite())
+        .collect();
+    let (mut lo, mut hi) = vals
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
+    if vals.is_empty() {
+        (lo, hi) = (0.0, 1.0);
+    }
+    if m.log {
+        // Five decades below the maximum are enough to see the structure.
+        lo = lo.max(hi - 5.0);
+    }
+    if hi <= lo {
+        hi = lo + 1.0;
+    }
+    let (x0, y0) = (r.origin[0], r.origin[1]);
+    let (x1, y1) = (x0 + r.nx as f64 * r.pixel, y0 + r.ny as f64 * r.pixel);
+    let (main, bar) = area.split_horizontally((area.dim_in_pixel().0 as f64 * 0.84) as u32);
+    let mut chart = ChartBuilder::on(&main)
+        .caption(m.title, (FONT, 22))
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(55)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc("x (um)")
+        .y_desc("y (um)")
+        .label_style((FONT, 15))
+        .axis_desc_style((FONT, 17))
+        .draw()
+        .map_err(err)?;
+    let px = r.pixel;
+    chart
+        .draw_series(
+            (0..r.ny)
+                .flat_map(|j| (0..r.nx).map(move |i| (i, j)))
+                .map(|(i, j)| {
+                    let v = r.values[j * r.nx + i];
+                    let t = tr(v);
+                    let c = match m.threshold {
+                        Some(th) if v >= th => RGBColor(220, 30, 30),
+                        _ if t.is_finite() => viridis((t - lo) / (hi - lo)),
+                        _ => viridis(0.0),
+                    };
+                    let (xa, ya) = (x0 + i as f64 * px, y0 + j as f64 * px);
+                    Rectangle::new([(xa, ya), (xa + px, ya + px)], c.filled())
+                }),
+        )
+        .map_err(err)?;
+    for c in m.cells {
+        let pts: Vec<(f64, f64)> = (0..=120)
+            .map(|k| {
+                let t = std::f64::consts::TAU * k as f64 / 120.0;
+                let (s, co) = c.angle.sin_cos();
+                let (x, y) = (c.a * t.cos(), c.b * t.sin());
+                (c.centre[0] + co * x - s * y, c.centre[1] + s * x + co * y)
+            })
+            .collect();
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                pts,
+                WHITE.stroke_width(2),
+            )))
+            .map_err(err)?;
+    }
+    let mut cb = ChartBuilder::on(&bar)
+        .margin_top(60)
+        .margin_bottom(60)
+        .margin_right(10)
+        .y_label_area_size(60)
+        .build_cartesian_2d(0.0..1.0, lo..hi)
+        .map_err(err)?;
+    cb.configure_mesh()
+        .disable_mesh()
+        .disable_x_axis()
+        .y_desc(m.bar_desc)
+        .label_style((FONT, 14))
+        .axis_desc_style((FONT, 16))
+        .draw()
+        .map_err(err)?;
+    let n = 100;
+    for k in 0..n {
+        let (a, b) = (
+            lo + (hi - lo) * k as f64 / n as f64,
+            lo + (hi - lo) * (k + 1) as f64 / n as f64,
+        );
+        cb.draw_series(std::iter::once(Rectangle::new(
+            [(0.0, a), (1.0, b)],
+            viridis((k as f64 + 0.5) / n as f64).filled(),
+        )))
+        .map_err(err)?;
+    }
+    Ok(())
+}
