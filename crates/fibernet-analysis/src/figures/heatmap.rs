@@ -6,7 +6,7 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{err, viridis, FONT};
+use super::{colour_bar, err, viridis, FONT};
 
 /// What a heat map shows.
 pub struct Heatmap<'a> {
@@ -127,33 +127,7 @@ pub fn draw<DB: DrawingBackend>(
         }
     }
     // Colour bar with the "none" swatch below it.
-    let mut cb = ChartBuilder::on(&bar)
-        .margin_top(60)
-        .margin_bottom(70)
-        .margin_right(10)
-        .y_label_area_size(55)
-        .build_cartesian_2d(0.0..1.0, lo..hi)
-        .map_err(err)?;
-    cb.configure_mesh()
-        .disable_mesh()
-        .disable_x_axis()
-        .y_desc(h.bar_desc)
-        .label_style((FONT, 14))
-        .axis_desc_style((FONT, 16))
-        .draw()
-        .map_err(err)?;
-    let n = 100;
-    for k in 0..n {
-        let (a, b) = (
-            lo + (hi - lo) * k as f64 / n as f64,
-            lo + (hi - lo) * (k + 1) as f64 / n as f64,
-        );
-        cb.draw_series(std::iter::once(Rectangle::new(
-            [(0.0, a), (1.0, b)],
-            viridis((k as f64 + 0.5) / n as f64).filled(),
-        )))
-        .map_err(err)?;
-    }
+    colour_bar(&bar, lo, hi, h.bar_desc, 70)?;
     let (w, hgt) = bar.dim_in_pixel();
     bar.draw(&Rectangle::new(
         [(10, hgt as i32 - 55), (30, hgt as i32 - 35)],

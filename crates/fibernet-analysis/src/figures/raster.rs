@@ -5,7 +5,7 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{err, viridis, FONT};
+use super::{colour_bar, ellipse_outline, err, viridis, FONT};
 use crate::sed::Raster;
 use fibernet_core::geometry::Ellipse;
 
@@ -101,14 +101,7 @@ pub fn draw<DB: DrawingBackend>(
         )
         .map_err(err)?;
     for c in m.cells {
-        let pts: Vec<(f64, f64)> = (0..=120)
-            .map(|k| {
-                let t = std::f64::consts::TAU * k as f64 / 120.0;
-                let (s, co) = c.angle.sin_cos();
-                let (x, y) = (c.a * t.cos(), c.b * t.sin());
-                (c.centre[0] + co * x - s * y, c.centre[1] + s * x + co * y)
-            })
-            .collect();
+        let pts = ellipse_outline(c);
         chart
             .draw_series(std::iter::once(PathElement::new(
                 pts,
@@ -116,32 +109,6 @@ pub fn draw<DB: DrawingBackend>(
             )))
             .map_err(err)?;
     }
-    let mut cb = ChartBuilder::on(&bar)
-        .margin_top(60)
-        .margin_bottom(60)
-        .margin_right(10)
-        .y_label_area_size(60)
-        .build_cartesian_2d(0.0..1.0, lo..hi)
-        .map_err(err)?;
-    cb.configure_mesh()
-        .disable_mesh()
-        .disable_x_axis()
-        .y_desc(m.bar_desc)
-        .label_style((FONT, 14))
-        .axis_desc_style((FONT, 16))
-        .draw()
-        .map_err(err)?;
-    let n = 100;
-    for k in 0..n {
-        let (a, b) = (
-            lo + (hi - lo) * k as f64 / n as f64,
-            lo + (hi - lo) * (k + 1) as f64 / n as f64,
-        );
-        cb.draw_series(std::iter::once(Rectangle::new(
-            [(0.0, a), (1.0, b)],
-            viridis((k as f64 + 0.5) / n as f64).filled(),
-        )))
-        .map_err(err)?;
-    }
+    colour_bar(&bar, lo, hi, m.bar_desc, 60)?;
     Ok(())
 }

@@ -6,7 +6,7 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{err, FONT};
+use super::{ellipse_outline, err, FONT};
 use crate::data::SceneData;
 
 /// The colour of an element with axial strain `e`.
@@ -74,14 +74,7 @@ pub fn draw<DB: DrawingBackend>(
         });
     chart.draw_series(lines).map_err(err)?;
     for c in &scene.cells {
-        let pts: Vec<(f64, f64)> = (0..=120)
-            .map(|k| {
-                let t = std::f64::consts::TAU * k as f64 / 120.0;
-                let (s, co) = c.angle.sin_cos();
-                let (x, y) = (c.a * t.cos(), c.b * t.sin());
-                (c.centre[0] + co * x - s * y, c.centre[1] + s * x + co * y)
-            })
-            .collect();
+        let pts = ellipse_outline(c);
         chart
             .draw_series(std::iter::once(PathElement::new(
                 pts,
