@@ -1,6 +1,13 @@
-//! The data of one solved cell scene that the measures need.
+//! The data of one solved cell scene that the measures need, taken from its
+//! [`SceneRecord`].
 
 use fibernet_core::geometry::{Ellipse, P2};
+use fibernet_core::mesh::ElementType;
+use fibernet_core::model::AXIAL_STRAIN;
+use fibernet_core::record::SceneRecord;
+use fibernet_core::scene::SceneSpec;
+
+use crate::error::AnalysisError;
 
 /// One solved cell scene, in memory.
 #[derive(Debug, Clone, Default)]
@@ -36,6 +43,83 @@ pub struct SceneData {
 }
 
 impl SceneData {
+    /// The view of a cell-scene record: its typed parameters, mesh and
+    /// fields (displacements and strains only when the record holds fields).
+    pub fn from_record(rec: &SceneRecord) -> Result<Self, AnalysisError> {
+        let bad = |reason: String| AnalysisError::Data {
+            scene: rec.id.clone(),
+            reason,
+        };
+        let SceneSpec::Cell(spec) = &rec.spec else {
+            return Err(bad(format!(
+                "is a {} scene, not a cell scene",
+                rec.spec.kind()
+            )));
+        };
+        if rec.mesh.element_type != ElementType::Beam2 {
+            return Err(bad("its mesh is not made of beams".into()));
+        }
+        let parts: Vec<usize> = ["stretch", "bend", "shear"]
+            .iter()
+            .map(|p| {
+                rec.energy_part(p)
+                    .ok_or_else(|| bad(format!("has no energy part {p:?}")))
+            })
+            .collect::<Result<_, _>>()?;
+        let np = rec.energy_parts.len();
+        let d = rec.dof_names.len();
+        let energy = rec
+            .fields
+            .iter()
+            .map(|f| {
+                f.energy
+                    .chunks_exact(np)
+                    .map(|e| [e[parts[0]], e[parts[1]], e[parts[2]]])
+                    .collect()
+            })
+            .collect();
+        let displacement = rec
+            .fields
+            .iter()
+            .map(|f| {
+                f.displacement
+                    .chunks_exact(d)
+                    .map(|u| [u[0], u[1], if d > 2 { u[2] } else { 0.0 }])
+                    .collect()
+            })
+            .collect();
+        let axial_strain = rec
+            .fields
+            .iter()
+            .map(|f| {
+                f.element_field(AXIAL_STRAIN)
+                    .map(<[f64]>::to_vec)
+                    .ok_or_else(|| bad("has no axial strain".into()))
+            })
+            .collect::<Result<_, _>>()?;
+        Ok(SceneData {
+            id: rec.id.clone(),
+            aspect_ratio: spec.cells.aspect_ratio,
+            seed: spec.network.seed,
+            separation_um: spec.cells.separation_um,
+            r0_um: spec.cells.r0(),
+            h_ref_um: spec.network.h_ref_um,
+            domain_um: [spec.domain.width_um, spec.domain.height_um],
+            cells: spec.cells.ellipses(),
+            nodes: rec.mesh.nodes.clone(),
+            elements: rec
+                .mesh
+                .connectivity
+                .chunks_exact(2)
+                .map(|c| [c[0], c[1]])
+                .collect(),
+            contraction: rec.load.values.clone(),
+            energy,
+            displacement,
+            axial_strain,
+        })
+    }
+
     /// Reference midpoint of element `e`.
     pub fn midpoint(&self, e: usize) -> P2 {
         let [i, j] = self.elements[e];

@@ -21,6 +21,9 @@ pub enum AnalysisError {
         /// The cause.
         reason: String,
     },
+    /// Reading results failed.
+    #[error("{0}")]
+    Source(String),
     /// Writing a report failed.
     #[error("{path}: {source}")]
     Io {

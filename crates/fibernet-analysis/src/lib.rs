@@ -1,12 +1,14 @@
 //! # fibernet-analysis
 //!
-//! The measures of the paper, made precise in DESIGN section 3, on in-memory
-//! scene data (no files): energy-ratio ring profiles and zones of influence
+//! The measures of the paper (Nair et al., made precise in `docs/model.md`)
+//! on in-memory scene records (no files: results come through
+//! [`file::Source`]): energy-ratio ring profiles and zones of influence
 //! ([`rings`], [`zone`]), the two-cell critical contraction
 //! ([`interaction`]), fiber orientation ([`orientation`]), strain energy
 //! density ([`sed`]), displacement zones ([`displacement`]), ensembles over
-//! seeds ([`ensemble`]) and phase diagrams ([`phase`]); figures with
-//! plotters ([`figures`]) and the report ([`report`]).
+//! seeds ([`ensemble`]) and phase diagrams ([`phase`]); network boxes
+//! ([`network_box`]); the analysis of a whole file ([`file`]); figures as
+//! values drawn with plotters ([`figures`]) and the report ([`report`]).
 
 pub mod analysis;
 pub mod data;
@@ -14,7 +16,9 @@ pub mod displacement;
 pub mod ensemble;
 pub mod error;
 pub mod figures;
+pub mod file;
 pub mod interaction;
+pub mod network_box;
 pub mod orientation;
 pub mod phase;
 pub mod report;
@@ -24,3 +28,4 @@ pub mod zone;
 
 pub use data::SceneData;
 pub use error::AnalysisError;
+pub use file::{FileAnalysis, Source};

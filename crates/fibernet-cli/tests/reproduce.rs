@@ -5,7 +5,7 @@ use common::{fibernet, scratch};
 
 use std::path::Path;
 
-use fibernet_sweep::store::sweepfile::read_group_tree;
+use fibernet_store::sweepfile::read_group_tree;
 
 /// Decode a PNG: (width, height, share of pixels that are not white).
 fn png_stats(p: &Path) -> (u32, u32, f64) {

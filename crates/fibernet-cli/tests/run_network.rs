@@ -5,17 +5,18 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+mod common;
+use common::field_path;
+
 use fibernet_core::params::NetworkSpec;
-use fibernet_sweep::store::read::{attr_str, ResultFile};
+use fibernet_store::{attr_str, ResultFile};
 
 fn examples() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/examples")
 }
 
 fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("fibernet-test-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::scratch("test", name)
 }
 
 struct Out {
@@ -48,10 +49,20 @@ fn run(input: &Path, out: &Path) -> ResultFile {
     ResultFile::open(out).unwrap()
 }
 
+/// The field `name` of the last stored step; `displacement` as
+/// `(ux, uy, theta)` per node.
 fn last_row(f: &ResultFile, scene: &str, name: &str) -> Vec<f64> {
-    let (v, shape) = f.f64s(&format!("scenes/{scene}/steps/{name}")).unwrap();
-    let row: usize = shape[1..].iter().product::<u64>() as usize;
-    v[v.len() - row..].to_vec()
+    let last = f.groups(&format!("scenes/{scene}/fields")).unwrap().len() - 1;
+    let (v, _) = f.f64s(&field_path(scene, last, name)).unwrap();
+    if name != "displacement" {
+        return v;
+    }
+    let (theta, _) = f.f64s(&field_path(scene, last, "theta")).unwrap();
+    theta
+        .iter()
+        .enumerate()
+        .flat_map(|(i, t)| [v[2 * i], v[2 * i + 1], *t])
+        .collect()
 }
 
 fn spec(name: &str) -> NetworkSpec {
@@ -121,9 +132,7 @@ fn examples_match_closed_form() {
         "P / P_cr = {}",
         -r[48] / p_cr
     );
-    let (conv, shape) = f
-        .u32s("scenes/euler-buckling/steps/newton_iterations")
-        .unwrap();
+    let (conv, shape) = f.u32s("scenes/euler-buckling/steps/iterations").unwrap();
     assert_eq!(shape, vec![40]);
     assert!(conv.iter().all(|&i| i > 0));
 
@@ -165,29 +174,49 @@ fn file_layout_has_the_documented_shapes() {
     );
     let sc = "scenes/random-frame";
     for (name, shape) in [
-        ("network/nodes", vec![n, 2]),
+        ("mesh/nodes", vec![n, 2]),
         ("steps/load_factor", vec![st]),
-        ("steps/displacement", vec![st, n, 3]),
-        ("steps/energy", vec![st, m, 3]),
-        ("steps/axial_strain", vec![st, m]),
-        ("steps/reaction", vec![st, n, 3]),
+        ("steps/load", vec![st]),
+        ("steps/total_energy", vec![st]),
         ("steps/residual", vec![st]),
+        ("steps/energy_change", vec![st]),
     ] {
         assert_eq!(f.f64s(&format!("{sc}/{name}")).unwrap().1, shape, "{name}");
     }
+    assert_eq!(f.groups(&format!("{sc}/fields")).unwrap().len() as u64, st);
+    for k in 0..st as usize {
+        for (name, shape) in [
+            ("displacement", vec![n, 2]),
+            ("theta", vec![n]),
+            ("energy", vec![m, 3]),
+            ("axial_strain", vec![m]),
+            ("reaction", vec![n, 3]),
+        ] {
+            let p = field_path("random-frame", k, name);
+            assert_eq!(f.f64s(&p).unwrap().1, shape, "{p}");
+        }
+    }
     for (name, shape) in [
-        ("network/elements", vec![m, 2]),
-        ("steps/converged", vec![st]),
-        ("steps/newton_iterations", vec![st]),
+        ("mesh/elements", vec![m, 2]),
+        ("steps/iterations", vec![st]),
+        ("steps/levels", vec![st]),
         ("steps/cuts", vec![st]),
+        ("steps/factorizations", vec![st]),
         ("steps/negative_pivots", vec![st]),
+        ("steps/final_negative_pivots", vec![st]),
+        ("steps/escapes", vec![st]),
     ] {
         assert_eq!(f.u32s(&format!("{sc}/{name}")).unwrap().1, shape, "{name}");
     }
+    assert_eq!(
+        f.strings(&format!("{sc}/steps/method")).unwrap().len() as u64,
+        st
+    );
     let (lf, _) = f.f64s(&format!("{sc}/steps/load_factor")).unwrap();
     assert!((lf[0] - 1.0 / 8.0).abs() < 1e-15 && (lf[7] - 1.0).abs() < 1e-15);
     let root = f.attrs("/").unwrap();
     assert_eq!(attr_str(&root, "format").as_deref(), Some("fibernet"));
+    assert_eq!(root.get("format_version").and_then(|v| v.as_i64()), Some(2));
     assert!(attr_str(&f.attrs("config").unwrap(), "json")
         .unwrap()
         .contains("\"elements\""));

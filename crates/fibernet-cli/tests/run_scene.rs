@@ -1,9 +1,9 @@
 //! `fibernet run SCENE.toml` and `fibernet export-network` end to end.
 
 mod common;
-use common::{fibernet, scratch};
+use common::{fibernet, field_path, scratch};
 
-use fibernet_sweep::store::read::{attr_str, ResultFile};
+use fibernet_store::{attr_str, ResultFile};
 
 const SCENE: &str = r#"
 name = "small-ar4"
@@ -21,10 +21,9 @@ step = 0.05
 "#;
 
 fn sums(f: &ResultFile, scene: &str, step: usize) -> [f64; 3] {
-    let (e, shape) = f.f64s(&format!("scenes/{scene}/steps/energy")).unwrap();
-    let m = shape[1] as usize;
+    let (e, _) = f.f64s(&field_path(scene, step, "energy")).unwrap();
     let mut out = [0.0; 3];
-    for row in e[step * m * 3..(step + 1) * m * 3].chunks(3) {
+    for row in e.chunks(3) {
         for k in 0..3 {
             out[k] += row[k];
         }
@@ -60,18 +59,23 @@ fn scene_run_and_export_round_trip() {
     let (contraction, shape) = f.f64s(&format!("{g}/steps/contraction")).unwrap();
     assert_eq!(shape, vec![5]);
     assert!((contraction[2] - 0.15).abs() < 1e-12);
-    let (_, eshape) = f.f64s(&format!("{g}/steps/energy")).unwrap();
+    let (_, eshape) = f.f64s(&field_path("small-ar4", 0, "energy")).unwrap();
     assert_eq!(
-        f.u32s(&format!("{g}/network/fiber")).unwrap().1,
-        vec![eshape[1]]
+        f.u32s(&format!("{g}/mesh/fiber")).unwrap().1,
+        vec![eshape[0]]
     );
-    assert_eq!(
-        f.f64s(&format!("{g}/steps/axial_strain")).unwrap().1,
-        vec![5, eshape[1]]
-    );
+    assert_eq!(f.groups(&format!("{g}/fields")).unwrap().len(), 5);
+    for step in 0..5 {
+        assert_eq!(
+            f.f64s(&field_path("small-ar4", step, "axial_strain"))
+                .unwrap()
+                .1,
+            vec![eshape[0]]
+        );
+    }
     for name in ["fixed", "cell_nodes", "cell_of"] {
         assert!(
-            !f.u32s(&format!("{g}/network/{name}")).unwrap().0.is_empty(),
+            !f.u32s(&format!("{g}/mesh/{name}")).unwrap().0.is_empty(),
             "{name}"
         );
     }

@@ -8,9 +8,9 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-use fibernet_sweep::store::read::{attr_str, ResultFile};
-use fibernet_sweep::store::sweepfile::read_scene_tree;
-use fibernet_sweep::store::tree::Tree;
+use fibernet_store::sweepfile::read_scene_tree;
+use fibernet_store::tree::Tree;
+use fibernet_store::{attr_str, ResultFile};
 
 const SWEEP: &str = r#"
 name = "test-sweep"

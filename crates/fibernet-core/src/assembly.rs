@@ -1,15 +1,18 @@
 //! DOF numbering, the sparse pattern of the tangent, and refilling it.
 //!
-//! Prescribed DOFs are eliminated: the unknowns are the free DOFs only, in
-//! increasing global order. The tangent is stored as the upper triangle of a
-//! compressed-sparse-column matrix over the free DOFs; the pattern is built
-//! once per structure and every element keeps, for each of its 36 local
-//! entries, the position of that entry in the value array (or [`NONE`] for an
-//! entry in a prescribed row or column, or below the diagonal). Refilling the
-//! values is then one scatter per element with no search.
+//! Any mesh (elements of `arity` nodes) with `d` DOFs per node: the element
+//! vector of element `e` holds the `d` DOFs of each of its nodes in order, so
+//! it has `k = arity * d` entries. Prescribed DOFs are eliminated: the
+//! unknowns are the free DOFs only, in increasing global order. The tangent
+//! is stored as the upper triangle of a compressed-sparse-column matrix over
+//! the free DOFs; the pattern is built once per structure and every element
+//! keeps, for each of its `k^2` local entries, the position of that entry in
+//! the value array (or [`NONE`] for an entry in a prescribed row or column,
+//! or below the diagonal). Refilling the values is then one scatter per
+//! element with no search.
 
-use crate::frame::Frame;
 use crate::loads::Loads;
+use crate::mesh::MeshRef;
 
 /// Marker for "no free DOF" / "no stored entry".
 pub const NONE: u32 = u32::MAX;
@@ -17,6 +20,8 @@ pub const NONE: u32 = u32::MAX;
 /// Numbering of the free DOFs and the prescribed ones.
 #[derive(Debug, Clone)]
 pub struct DofMap {
+    /// DOFs per node.
+    pub dofs_per_node: usize,
     /// Free index of every global DOF, or [`NONE`] when prescribed.
     pub free_of: Vec<u32>,
     /// Global DOF of every free index.
@@ -26,11 +31,11 @@ pub struct DofMap {
 }
 
 impl DofMap {
-    /// Number the DOFs of a frame with `n_nodes` nodes under `loads`.
+    /// Number the DOFs of `n_nodes` nodes under `loads` (which fixes the DOFs per node).
     pub fn new(n_nodes: usize, loads: &Loads) -> Self {
-        let n_dof = 3 * n_nodes;
+        let n_dof = loads.dofs_per_node * n_nodes;
         let mut free_of = vec![0u32; n_dof];
-        let mut free_dofs = Vec::with_capacity(n_dof - loads.prescribed.len());
+        let mut free_dofs = Vec::with_capacity(n_dof.saturating_sub(loads.prescribed.len()));
         for &dof in loads.prescribed.keys() {
             free_of[dof as usize] = NONE;
         }
@@ -41,6 +46,7 @@ impl DofMap {
             }
         }
         DofMap {
+            dofs_per_node: loads.dofs_per_node,
             free_of,
             free_dofs,
             prescribed: loads.prescribed.iter().map(|(&d, &v)| (d, v)).collect(),
@@ -52,9 +58,18 @@ impl DofMap {
         self.free_dofs.len()
     }
 
-    /// Number of global DOFs (three per node).
+    /// Number of global DOFs (`dofs_per_node` per node).
     pub fn n_dof(&self) -> usize {
         self.free_of.len()
+    }
+
+    /// Prescribed DOFs as `(node, component)`.
+    pub fn prescribed_components(&self) -> Vec<(u32, u8)> {
+        let d = self.dofs_per_node as u32;
+        self.prescribed
+            .iter()
+            .map(|&(dof, _)| (dof / d, (dof % d) as u8))
+            .collect()
     }
 
     /// Write the full displacement vector at load factor `lambda` from the free values `u`.
@@ -64,6 +79,16 @@ impl DofMap {
         }
         for &(dof, v) in &self.prescribed {
             full[dof as usize] = lambda * v;
+        }
+    }
+
+    /// The free indices (or [`NONE`]) of the element vector of `nodes`.
+    pub fn element_free(&self, nodes: &[u32], out: &mut [u32]) {
+        let d = self.dofs_per_node;
+        for (a, &n) in nodes.iter().enumerate() {
+            for k in 0..d {
+                out[d * a + k] = self.free_of[d * n as usize + k];
+            }
         }
     }
 }
@@ -76,30 +101,27 @@ pub struct Pattern {
     pub col_ptr: Vec<u32>,
     /// Row indices, sorted within each column.
     pub row_idx: Vec<u32>,
-    /// Position in the value array of local entry `(a, b)` at `6 a + b`, or [`NONE`].
-    pub element_pos: Vec<[u32; 36]>,
+    /// Entries of an element vector (`arity * dofs_per_node`).
+    pub element_dofs: usize,
+    /// Per element, `element_dofs^2` positions in the value array: local
+    /// entry `(a, b)` at `element_dofs * a + b`, or [`NONE`].
+    pub element_pos: Vec<u32>,
     /// Position of each diagonal entry in the value array.
     pub diag_pos: Vec<u32>,
 }
 
 impl Pattern {
-    /// Build the pattern of `frame` under the numbering `dofs`.
-    pub fn new(frame: &Frame, dofs: &DofMap) -> Self {
+    /// Build the pattern of `mesh` under the numbering `dofs`.
+    pub fn new(mesh: MeshRef<'_>, dofs: &DofMap) -> Self {
         let n = dofs.n_free();
+        let k = mesh.arity() * dofs.dofs_per_node;
+        let m = mesh.n_elements();
         // Every free DOF gets a diagonal entry, so a node without elements
         // still has a (zero) pivot for the floppiness checks to report.
         let mut cols: Vec<Vec<u32>> = (0..n as u32).map(|j| vec![j]).collect();
-        let local = |e: usize| -> [u32; 6] {
-            let [i, j] = frame.elements[e];
-            let mut l = [NONE; 6];
-            for k in 0..3 {
-                l[k] = dofs.free_of[3 * i as usize + k];
-                l[3 + k] = dofs.free_of[3 * j as usize + k];
-            }
-            l
-        };
-        for e in 0..frame.n_elements() {
-            let l = local(e);
+        let mut l = vec![NONE; k];
+        for e in 0..m {
+            dofs.element_free(mesh.element(e), &mut l);
             for &a in &l {
                 for &b in &l {
                     if a != NONE && b != NONE && a <= b {
@@ -117,6 +139,7 @@ impl Pattern {
             row_idx.extend_from_slice(c);
             col_ptr.push(row_idx.len() as u32);
         }
+        drop(cols);
         let find = |row: u32, col: u32| -> u32 {
             let (s, t) = (
                 col_ptr[col as usize] as usize,
@@ -127,27 +150,48 @@ impl Pattern {
                 .expect("entry is in the pattern by construction");
             (s + k) as u32
         };
-        let element_pos = (0..frame.n_elements())
-            .map(|e| {
-                let l = local(e);
-                let mut pos = [NONE; 36];
-                for a in 0..6 {
-                    for b in 0..6 {
-                        let (ra, cb) = (l[a], l[b]);
-                        if ra != NONE && cb != NONE && ra <= cb {
-                            pos[6 * a + b] = find(ra, cb);
-                        }
+        let mut element_pos = vec![NONE; m * k * k];
+        for e in 0..m {
+            dofs.element_free(mesh.element(e), &mut l);
+            let pos = &mut element_pos[e * k * k..(e + 1) * k * k];
+            for a in 0..k {
+                for b in 0..k {
+                    let (ra, cb) = (l[a], l[b]);
+                    if ra != NONE && cb != NONE && ra <= cb {
+                        pos[k * a + b] = find(ra, cb);
                     }
                 }
-                pos
-            })
-            .collect();
+            }
+        }
         let diag_pos = (0..n as u32).map(|j| find(j, j)).collect();
         Pattern {
             col_ptr,
             row_idx,
+            element_dofs: k,
             element_pos,
             diag_pos,
+        }
+    }
+
+    /// The scatter positions of element `e`.
+    #[inline]
+    pub fn positions(&self, e: usize) -> &[u32] {
+        let kk = self.element_dofs * self.element_dofs;
+        &self.element_pos[e * kk..(e + 1) * kk]
+    }
+
+    /// Add the dense element matrix `ke` (row-major, `element_dofs^2`) of element `e` into `values`.
+    #[inline]
+    pub fn scatter(&self, e: usize, ke: impl Fn(usize, usize) -> f64, values: &mut [f64]) {
+        let k = self.element_dofs;
+        let pos = self.positions(e);
+        for a in 0..k {
+            for b in 0..k {
+                let p = pos[k * a + b];
+                if p != NONE {
+                    values[p as usize] += ke(a, b);
+                }
+            }
         }
     }
 

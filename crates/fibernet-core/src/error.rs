@@ -19,7 +19,7 @@ pub enum CoreError {
     Floppy(String),
     /// The linear solver met a singular matrix.
     #[error("singular tangent: {0}")]
-    Singular(String),
+    Singular(crate::solve::SingularCause),
 }
 
 impl CoreError {

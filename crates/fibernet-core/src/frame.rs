@@ -7,6 +7,7 @@
 use std::collections::HashSet;
 
 use crate::error::CoreError;
+use crate::mesh::{ElementType, MeshRef};
 use crate::params::material::Section;
 
 /// Nodes (um), elements (node pairs) and per-element sections.
@@ -31,6 +32,15 @@ impl Frame {
             elements,
             sections: vec![section],
             element_section: vec![0; m],
+        }
+    }
+
+    /// The frame as a mesh of two-node elements.
+    pub fn mesh(&self) -> MeshRef<'_> {
+        MeshRef {
+            nodes: &self.nodes,
+            element_type: ElementType::Beam2,
+            connectivity: self.elements.as_flattened(),
         }
     }
 

@@ -14,12 +14,17 @@
 //!   tangent and energy split out);
 //! - [`frame`]: nodes, elements and sections of a structure;
 //! - [`loads`]: constrained degrees of freedom and nodal loads;
-//! - [`assembly`]: DOF numbering, the sparse pattern built once, refilled values;
-//! - [`model`]: the energy-model interface a minimiser works on, and the frame model;
+//! - [`assembly`]: DOF numbering, the sparse pattern built once, refilled values
+//!   (any DOFs per node, any element arity);
+//! - [`model`]: the energy-model interface a minimiser works on, the field
+//!   interface a scene record needs, and the frame model;
 //! - [`solve`]: the sparse `LDL^T` with inertia, Newton, FIRE and load stepping;
 //! - [`params`]: serde input types with validation (network JSON, scene TOML);
 //! - [`geometry`], [`network`]: Mikado networks, crosslinks, cell cuts, pruning;
-//! - [`scene`]: contracting-cell scenes and the boundary check.
+//! - [`mesh`]: the mesh of any model (element type, flat connectivity);
+//! - [`scene`]: scene kinds (cells, given networks, network boxes), each an
+//!   energy model with a load path, measures and a description;
+//! - [`record`]: the typed record of a solved scene.
 
 pub mod assembly;
 pub mod beam;
@@ -27,9 +32,11 @@ pub mod error;
 pub mod frame;
 pub mod geometry;
 pub mod loads;
+pub mod mesh;
 pub mod model;
 pub mod network;
 pub mod params;
+pub mod record;
 pub mod reference;
 pub mod scene;
 pub mod solve;

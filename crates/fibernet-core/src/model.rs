@@ -5,11 +5,12 @@
 //! residual `R = f_int - lambda f_ext` on the free DOFs) and its Hessian (the
 //! tangent, symmetric, upper triangle in a fixed [`Pattern`]).
 
-use crate::assembly::{DofMap, Pattern, NONE};
+use crate::assembly::{DofMap, Pattern};
 use crate::beam::{corotate, EnergySplit};
 use crate::error::CoreError;
 use crate::frame::Frame;
-use crate::loads::Loads;
+use crate::loads::{Loads, FRAME_DOFS};
+use crate::mesh::MeshRef;
 
 /// What an evaluation returns besides the gradient.
 #[derive(Debug, Clone, Copy, Default)]
@@ -50,6 +51,63 @@ pub trait EnergyModel {
     fn length_scale(&self) -> f64;
 }
 
+/// A per-element field of a state beyond the energies (for example the
+/// axial strain of beams), with its name and unit as stored in result files.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ElementField {
+    /// Dataset name.
+    pub name: String,
+    /// Unit (empty when dimensionless).
+    pub unit: String,
+    /// One value per element.
+    pub values: Vec<f64>,
+}
+
+/// The fields of one state of any model, in the model's own layout.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Fields {
+    /// Full displacement, `dofs_per_node` values per node (um, rad).
+    pub displacement: Vec<f64>,
+    /// Reaction at prescribed DOFs, zero elsewhere, same layout (pN, pN um).
+    pub reaction: Vec<f64>,
+    /// Energy of every element, one value per energy part, pN um.
+    pub energy: Vec<f64>,
+    /// Further per-element fields.
+    pub element: Vec<ElementField>,
+}
+
+impl Fields {
+    /// The values of the element field `name`, if present.
+    pub fn element_field(&self, name: &str) -> Option<&[f64]> {
+        self.element
+            .iter()
+            .find(|f| f.name == name)
+            .map(|f| f.values.as_slice())
+    }
+}
+
+/// An energy model that also reports its mesh, the meaning of its DOFs and
+/// energy parts, and the fields of a state: what a scene record stores.
+pub trait FieldModel: EnergyModel {
+    /// The mesh the energy lives on.
+    fn mesh(&self) -> MeshRef<'_>;
+    /// DOF numbering and prescribed DOFs.
+    fn dofs(&self) -> &DofMap;
+    /// Names of the DOFs of a node (`["ux", "uy", "theta"]` for beams).
+    fn dof_names(&self) -> &'static [&'static str];
+    /// Names of the parts of the element energy (`["stretch", "bend", "shear"]` for beams).
+    fn energy_parts(&self) -> &'static [&'static str];
+    /// The fields of the state `u` at load factor `lambda` (the model's own
+    /// load factor is left unchanged).
+    fn state(&mut self, u: &[f64], lambda: f64) -> Fields;
+}
+
+/// Names of the energy parts of a beam element.
+pub const BEAM_ENERGY_PARTS: [&str; 3] = ["stretch", "bend", "shear"];
+
+/// Name of the beam element field holding the chord strain `(l - l0) / l0`.
+pub const AXIAL_STRAIN: &str = "axial_strain";
+
 /// A frame with its boundary conditions, as an [`EnergyModel`].
 #[derive(Debug, Clone)]
 pub struct FrameModel {
@@ -88,9 +146,18 @@ impl FrameModel {
     pub fn new(frame: Frame, loads: Loads) -> Result<Self, CoreError> {
         frame.validate()?;
         loads.validate(frame.n_nodes())?;
-        crate::solve::floppy::check_restrained(&frame, &loads)?;
+        if loads.dofs_per_node != 3 {
+            return Err(CoreError::invalid(
+                "loads",
+                format!(
+                    "a beam frame has 3 DOFs per node, got loads for {}",
+                    loads.dofs_per_node
+                ),
+            ));
+        }
+        crate::solve::floppy::check_restrained(frame.mesh(), &loads)?;
         let dofs = DofMap::new(frame.n_nodes(), &loads);
-        let pattern = Pattern::new(&frame, &dofs);
+        let pattern = Pattern::new(frame.mesh(), &dofs);
         let n_dof = dofs.n_dof();
         let mut fext = vec![0.0; n_dof];
         for (&dof, &v) in &loads.forces {
@@ -169,15 +236,7 @@ impl FrameModel {
             }
             if let Some(h) = h.as_deref_mut() {
                 let k = st.tangent();
-                let pos = &self.pattern.element_pos[e];
-                for a in 0..6 {
-                    for b in 0..6 {
-                        let p = pos[6 * a + b];
-                        if p != NONE {
-                            h[p as usize] += k[(a, b)];
-                        }
-                    }
-                }
+                self.pattern.scatter(e, |a, b| k[(a, b)], h);
             }
         }
         let mut work = 0.0;
@@ -236,6 +295,38 @@ impl FrameModel {
             energy,
             reaction,
             axial_strain,
+        }
+    }
+}
+
+impl FieldModel for FrameModel {
+    fn mesh(&self) -> MeshRef<'_> {
+        self.frame.mesh()
+    }
+    fn dofs(&self) -> &DofMap {
+        &self.dofs
+    }
+    fn dof_names(&self) -> &'static [&'static str] {
+        &FRAME_DOFS
+    }
+    fn energy_parts(&self) -> &'static [&'static str] {
+        &BEAM_ENERGY_PARTS
+    }
+    fn state(&mut self, u: &[f64], lambda: f64) -> Fields {
+        let f = self.fields(u, lambda);
+        Fields {
+            displacement: f.displacement.into_iter().flatten().collect(),
+            reaction: f.reaction.into_iter().flatten().collect(),
+            energy: f
+                .energy
+                .iter()
+                .flat_map(|e| [e.stretch, e.bend, e.shear])
+                .collect(),
+            element: vec![ElementField {
+                name: AXIAL_STRAIN.into(),
+                unit: String::new(),
+                values: f.axial_strain,
+            }],
         }
     }
 }

@@ -9,8 +9,8 @@ use fibernet_core::geometry::Ellipse;
 use fibernet_core::loads::Loads;
 use fibernet_core::model::{EnergyModel, FrameModel};
 use fibernet_core::network::{graph, mikado};
-use fibernet_core::params::SceneSpec;
 use fibernet_core::scene::CellScene;
+use fibernet_core::scene::CellSceneSpec as SceneSpec;
 use fibernet_core::solve::{solve_path, Newton, NewtonOptions, PathResult, StepOptions};
 use fibernet_core::CoreError;
 

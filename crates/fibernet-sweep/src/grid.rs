@@ -1,4 +1,7 @@
-//! Sweep files (TOML, `data/sweeps/`): grids of cell scenes.
+//! Cell sweeps (TOML, `data/sweeps/`, `kind = "cell"` or no `kind`): the
+//! single-cell grid (aspect ratio x seeds, every contraction step stored) and
+//! the two-cell grid (aspect ratio x separation x seeds), with each scene's
+//! domain sized from its cells.
 //!
 //! ```toml
 //! name = "paper"
@@ -22,14 +25,14 @@
 use serde::{Deserialize, Serialize};
 
 use fibernet_core::params::material::Material;
-use fibernet_core::params::scene::{
-    CellsSpec, ContractionSpec, DomainSpec, NetworkGenSpec, SceneSpec,
-};
+use fibernet_core::params::scene::{ContractionSpec, DomainSpec, NetworkGenSpec};
 use fibernet_core::params::SolverSpec;
+use fibernet_core::scene::{CellSceneSpec, CellsSpec, SceneSpec};
 
 use crate::error::SweepError;
+use crate::plan::{invalid, validate_seeds, OutputSpec, Planned};
 
-/// How each scene's domain is sized from its cells (DESIGN section 4).
+/// How each scene's domain is sized from its cells.
 ///
 /// Half widths: `x_ext + m` along x and `y_ext + m` along y, where `x_ext`
 /// and `y_ext` are the extents of the cells (`a + d/2` and `b`) and
@@ -102,18 +105,10 @@ impl Default for CellOptions {
     }
 }
 
-/// What a sweep stores of each scene.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct OutputSpec {
-    /// Precision of the per-step fields.
-    pub field_precision: crate::store::write::FieldPrecision,
-}
-
-/// A whole sweep.
+/// A whole cell sweep.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct SweepSpec {
+pub struct CellSweep {
     /// Sweep name.
     pub name: String,
     /// Network seeds: one realisation per seed and grid point.
@@ -146,56 +141,7 @@ pub struct SweepSpec {
     pub output: OutputSpec,
 }
 
-/// Which grid a scene belongs to.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum GridKind {
-    /// One cell.
-    SingleCell,
-    /// Two cells.
-    TwoCell,
-}
-
-/// One scene of a sweep.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Planned {
-    /// Scene id (group name).
-    pub id: String,
-    /// Grid.
-    pub kind: GridKind,
-    /// Aspect ratio.
-    pub aspect_ratio: f64,
-    /// Separation (two cells), um.
-    pub separation_um: Option<f64>,
-    /// Seed.
-    pub seed: u64,
-    /// The scene.
-    pub spec: SceneSpec,
-}
-
-fn invalid(field: &str, rule: impl Into<String>) -> SweepError {
-    SweepError::Core(fibernet_core::CoreError::invalid(field, rule))
-}
-
-impl SweepSpec {
-    /// Parse TOML; unknown keys are errors, and so is `network.seed`.
-    pub fn from_toml(text: &str) -> Result<Self, SweepError> {
-        let raw: toml::Table =
-            toml::from_str(text).map_err(|e| invalid("sweep file", e.to_string()))?;
-        if raw.get("network").and_then(|n| n.get("seed")).is_some() {
-            return Err(invalid(
-                "network.seed",
-                "is set per scene from `seeds` in a sweep; remove it",
-            ));
-        }
-        toml::from_str(text).map_err(|e| invalid("sweep file", e.to_string()))
-    }
-
-    /// The canonical configuration (JSON) whose hash identifies the sweep.
-    pub fn canonical_json(&self) -> String {
-        serde_json::to_string(self).expect("a sweep spec serialises")
-    }
-
+impl CellSweep {
     /// The domain of a scene with cells of aspect ratio `ar`, separation `d`.
     pub fn domain_for(&self, ar: f64, d: Option<f64>) -> DomainSpec {
         let r0 = (self.cells.area_um2 / std::f64::consts::PI).sqrt();
@@ -209,26 +155,40 @@ impl SweepSpec {
         }
     }
 
+    /// The model of the sweep in one sentence for reports (`ring_width_um`:
+    /// the ring width of the analysis the numbers come from).
+    pub fn describe_model(&self, ring_width_um: f64) -> String {
+        let beam = match self.material.beam {
+            fibernet_core::params::BeamTheory::Timoshenko => "Timoshenko",
+            fibernet_core::params::BeamTheory::EulerBernoulli => "Euler-Bernoulli",
+        };
+        let density = match (
+            self.network.concentration_mg_ml,
+            self.network.line_density_per_um,
+        ) {
+            (Some(c), _) => format!(
+                "{c} mg/ml mapped to a line density by Appendix A with h_ref = {} um",
+                self.network.h_ref_um
+            ),
+            (None, Some(rho)) => format!("line density {rho} 1/um"),
+            (None, None) => "no density".into(),
+        };
+        format!(
+            "2D Mikado network, L = {} um, {density}, fiber radius {} um, E = {} Pa, {} elements per segment, \
+             {beam} corotational beams; cells of area {} um^2 contracting isotropically, domain edge clamped. \
+             E_R is the ratio of summed stretching to summed bending energy in {} um rings (seeds pooled).",
+            self.network.fiber_length_um,
+            self.material.radius_um,
+            self.material.young_modulus_pa,
+            self.network.n_el,
+            self.cells.area_um2,
+            ring_width_um
+        )
+    }
+
     /// Every scene of the sweep, validated, sorted by id.
     pub fn plan(&self) -> Result<Vec<Planned>, SweepError> {
-        if self.name.is_empty() || self.name.contains('/') {
-            return Err(invalid(
-                "name",
-                format!("must be a non-empty name without '/', got {:?}", self.name),
-            ));
-        }
-        if self.seeds.is_empty() {
-            return Err(invalid("seeds", "must list at least one seed"));
-        }
-        let mut s = self.seeds.clone();
-        s.sort_unstable();
-        s.dedup();
-        if s.len() != self.seeds.len() {
-            return Err(invalid(
-                "seeds",
-                format!("must not repeat a seed, got {:?}", self.seeds),
-            ));
-        }
+        validate_seeds(&self.seeds)?;
         let sz = &self.domain;
         for (f, v) in [
             ("domain.margin_um", sz.margin_um),
@@ -247,17 +207,13 @@ impl SweepSpec {
                 format!("must be >= 0, got {}", sz.margin_per_semi_axis),
             ));
         }
-        let mut points: Vec<(GridKind, f64, Option<f64>, ContractionSpec)> = Vec::new();
+        let mut points: Vec<(f64, Option<f64>, ContractionSpec)> = Vec::new();
         if let Some(g) = &self.single_cell {
             if g.aspect_ratios.is_empty() {
                 return Err(invalid("single_cell.aspect_ratios", "is empty"));
             }
             let c = g.contraction.unwrap_or(self.contraction);
-            points.extend(
-                g.aspect_ratios
-                    .iter()
-                    .map(|&ar| (GridKind::SingleCell, ar, None, c)),
-            );
+            points.extend(g.aspect_ratios.iter().map(|&ar| (ar, None, c)));
         }
         if let Some(g) = &self.two_cell {
             if g.aspect_ratios.is_empty() || g.separations_um.is_empty() {
@@ -268,11 +224,7 @@ impl SweepSpec {
             }
             let c = g.contraction.unwrap_or(self.contraction);
             for &ar in &g.aspect_ratios {
-                points.extend(
-                    g.separations_um
-                        .iter()
-                        .map(|&d| (GridKind::TwoCell, ar, Some(d), c)),
-                );
+                points.extend(g.separations_um.iter().map(|&d| (ar, Some(d), c)));
             }
         }
         if points.is_empty() {
@@ -282,14 +234,13 @@ impl SweepSpec {
             ));
         }
         let mut out = Vec::new();
-        for (kind, ar, d, contraction) in points {
+        for (ar, d, contraction) in points {
             for &seed in &self.seeds {
-                let id = match (kind, d) {
-                    (GridKind::SingleCell, _) => format!("single-ar{ar}-seed{seed}"),
-                    (GridKind::TwoCell, Some(d)) => format!("two-ar{ar}-d{d}-seed{seed}"),
-                    (GridKind::TwoCell, None) => unreachable!("two-cell points carry a separation"),
+                let id = match d {
+                    None => format!("single-ar{ar}-seed{seed}"),
+                    Some(d) => format!("two-ar{ar}-d{d}-seed{seed}"),
                 };
-                let spec = SceneSpec {
+                let spec = CellSceneSpec {
                     name: Some(id.clone()),
                     domain: self.domain_for(ar, d),
                     network: NetworkGenSpec {
@@ -310,67 +261,15 @@ impl SweepSpec {
                 };
                 spec.validate()
                     .map_err(|e| invalid(&format!("scene {id}"), e.to_string()))?;
+                let spec = SceneSpec::Cell(spec);
                 out.push(Planned {
                     id,
-                    kind,
-                    aspect_ratio: ar,
-                    separation_um: d,
                     seed,
+                    cost: spec.size_hint(),
                     spec,
                 });
             }
         }
-        out.sort_by(|a, b| a.id.cmp(&b.id));
-        for w in out.windows(2) {
-            if w[0].id == w[1].id {
-                return Err(invalid(
-                    "sweep",
-                    format!("scene {} appears twice (repeated grid values)", w[0].id),
-                ));
-            }
-        }
-        Ok(out)
-    }
-}
-
-/// A shard `K/N`: the scenes whose index in id order is `K - 1` modulo `N`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Shard {
-    /// 1-based shard number.
-    pub k: usize,
-    /// Number of shards.
-    pub n: usize,
-}
-
-impl std::str::FromStr for Shard {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        let bad = || format!("shard must be K/N with 1 <= K <= N, got {s}");
-        let (k, n) = s.split_once('/').ok_or_else(bad)?;
-        let (k, n): (usize, usize) = (
-            k.trim().parse().map_err(|_| bad())?,
-            n.trim().parse().map_err(|_| bad())?,
-        );
-        if k == 0 || n == 0 || k > n {
-            return Err(bad());
-        }
-        Ok(Shard { k, n })
-    }
-}
-
-impl std::fmt::Display for Shard {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{}/{}", self.k, self.n)
-    }
-}
-
-impl Shard {
-    /// The scenes of this shard (deterministic: by index in id order).
-    pub fn select(&self, plan: &[Planned]) -> Vec<Planned> {
-        plan.iter()
-            .enumerate()
-            .filter(|(i, _)| i % self.n == self.k - 1)
-            .map(|(_, p)| p.clone())
-            .collect()
+        crate::plan::sorted_unique(out)
     }
 }

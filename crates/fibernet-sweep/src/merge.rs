@@ -8,10 +8,12 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+use fibernet_store::keys::{SCENES, STATUS};
+use fibernet_store::sweepfile::{read_identity, read_scene_tree, SweepFile};
+use fibernet_store::write::FileMeta;
+use fibernet_store::{attr_str, ResultFile, StoreError};
+
 use crate::error::SweepError;
-use crate::store::read::ResultFile;
-use crate::store::sweepfile::{read_identity, read_scene_tree, SweepFile};
-use crate::store::write::FileMeta;
 
 /// What a merge did.
 #[derive(Debug, Clone, Default)]
@@ -46,7 +48,7 @@ pub fn merge(inputs: &[PathBuf], output: &Path, command: &str) -> Result<MergeSu
     for p in inputs {
         let (id, _) = read_identity(p)?;
         if id.config_hash != first.config_hash {
-            return Err(SweepError::NotAResultFile {
+            return Err(StoreError::NotAResultFile {
                 path: p.display().to_string(),
                 reason: format!(
                     "it holds sweep {:?} (config hash {}), but {} holds {:?} (config hash {}): different sweeps are not merged",
@@ -56,13 +58,13 @@ pub fn merge(inputs: &[PathBuf], output: &Path, command: &str) -> Result<MergeSu
                     first.name,
                     first.config_hash
                 ),
-            });
+            }
+            .into());
         }
         let rf = ResultFile::open(p)?;
         for sid in rf.scene_ids()? {
-            let a = rf.attrs(&format!("scenes/{sid}"))?;
-            let complete =
-                crate::store::read::attr_str(&a, "status").as_deref() == Some("complete");
+            let a = rf.attrs(&format!("{SCENES}/{sid}"))?;
+            let complete = attr_str(&a, STATUS).as_deref() == Some("complete");
             match chosen.get(&sid) {
                 Some((_, true)) => {}
                 Some((_, false)) if !complete => {}
@@ -85,5 +87,7 @@ pub fn merge(inputs: &[PathBuf], output: &Path, command: &str) -> Result<MergeSu
         summary.complete += usize::from(*complete);
     }
     summary.missing = first.total_scenes.saturating_sub(summary.scenes);
+    drop(out);
+    fibernet_store::xdmf::write_beside(output)?;
     Ok(summary)
 }

@@ -88,11 +88,11 @@ impl Progress {
 }
 
 impl SceneProgress {
-    /// A step converged at contraction `eps`.
-    pub fn step(&self, step: usize, eps: f64) {
+    /// A step converged with the load quantity `name` at `value`.
+    pub fn step(&self, step: usize, name: &str, value: f64) {
         if let Some(b) = &self.bar {
             b.set_position(step as u64);
-            b.set_message(format!("contraction {eps:.3}"));
+            b.set_message(format!("{name} {value:.3}"));
         }
     }
 }

@@ -5,16 +5,16 @@
 use std::path::Path;
 use std::sync::mpsc;
 
-use hdf5_pure::AttrValue;
+use fibernet_core::record::SceneRecord;
+use fibernet_store::record::scene_tree;
+use fibernet_store::sweepfile::{fnv1a_hex, read_identity, SweepFile, SweepIdentity};
+use fibernet_store::write::FileMeta;
+use fibernet_store::StoreError;
 
-use crate::cell::run_cell_scene;
 use crate::error::SweepError;
-use crate::grid::{Planned, Shard, SweepSpec};
+use crate::plan::{Planned, Shard, SweepSpec};
 use crate::progress::Progress;
-use crate::scene::SceneResult;
-use crate::store::sweepfile::{fnv1a_hex, read_identity, SweepFile, SweepIdentity};
-use crate::store::tree::{vstr, Tree};
-use crate::store::write::{scene_tree, FileMeta};
+use crate::runner::{build_failed, run_scene};
 
 /// Options of a sweep run.
 #[derive(Debug, Clone, Copy)]
@@ -49,7 +49,7 @@ pub struct Summary {
 /// The identity of `spec`.
 pub fn identity(spec: &SweepSpec, total: usize) -> SweepIdentity {
     SweepIdentity {
-        name: spec.name.clone(),
+        name: spec.name().to_string(),
         config_hash: fnv1a_hex(&spec.canonical_json()),
         total_scenes: total,
     }
@@ -66,35 +66,19 @@ pub fn open_for(
     if path.exists() {
         let (found, _) = read_identity(path)?;
         if found.config_hash != id.config_hash {
-            return Err(SweepError::NotAResultFile {
+            return Err(StoreError::NotAResultFile {
                 path: path.display().to_string(),
                 reason: format!(
                     "it holds sweep {:?} (config hash {}), not this sweep {:?} (config hash {}); choose another output or remove it",
-                    found.name, found.config_hash, spec.name, id.config_hash
+                    found.name, found.config_hash, spec.name(), id.config_hash
                 ),
-            });
+            }
+            .into());
         }
-        SweepFile::open(path)
+        Ok(SweepFile::open(path)?)
     } else {
-        SweepFile::create(path, meta, id)
+        Ok(SweepFile::create(path, meta, id)?)
     }
-}
-
-/// The tree of a scene that could not even be built (no network, for instance).
-fn failed_tree(p: &Planned, error: &str) -> Tree {
-    let mut t = Tree::default();
-    t.attr("kind", vstr("cell"))
-        .attr("status", vstr("failed"))
-        .attr("error", vstr(error))
-        .attr(
-            "params",
-            vstr(serde_json::to_string(&p.spec).expect("serialises")),
-        )
-        .attr("steps_requested", AttrValue::I64(p.spec.n_steps() as i64))
-        .attr("steps_completed", AttrValue::I64(0))
-        .attr("aspect_ratio", AttrValue::F64(p.aspect_ratio))
-        .attr("seed", AttrValue::I64(p.seed as i64));
-    t
 }
 
 /// Run (or resume) the sweep `spec` into `path`.
@@ -130,21 +114,14 @@ pub fn run_sweep(
             None => todo.push(p),
         }
     }
-    // Largest domains first: the longest scenes start early (better balance).
-    todo.sort_by(|a, b| {
-        let area = |p: &Planned| p.spec.domain.width_um * p.spec.domain.height_um;
-        area(b).total_cmp(&area(a)).then(a.id.cmp(&b.id))
-    });
+    // Largest scenes first: the longest start early (better balance).
+    todo.sort_by(|a, b| b.cost.total_cmp(&a.cost).then(a.id.cmp(&b.id)));
     let progress = Progress::new(todo.len(), opts.quiet);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(opts.jobs)
         .build()
         .map_err(|e| SweepError::Core(fibernet_core::CoreError::invalid("jobs", e.to_string())))?;
-    let (tx, rx) = mpsc::channel::<(
-        Planned,
-        Result<SceneResult, SweepError>,
-        crate::progress::SceneProgress,
-    )>();
+    let (tx, rx) = mpsc::channel::<(Planned, SceneRecord, crate::progress::SceneProgress)>();
     let mut write_error = None;
     std::thread::scope(|scope| {
         let progress = &progress;
@@ -161,10 +138,11 @@ pub fn run_sweep(
                         let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
                         let Some(p) = todo.get(k) else { break };
                         let sp = progress.start(&p.id, p.spec.n_steps());
-                        let eps_max = p.spec.contraction.max;
-                        let res = run_cell_scene(&p.id, &p.spec, &mut |r| {
-                            sp.step(r.step, r.load_factor * eps_max)
-                        });
+                        let load = p.spec.load_path();
+                        let res = run_scene(&p.id, &p.spec, &mut |r| {
+                            sp.step(r.step, load.name, load.at(r.load_factor))
+                        })
+                        .unwrap_or_else(|e| build_failed(&p.id, &p.spec, &e));
                         if tx.send((p.clone(), res, sp)).is_err() {
                             break;
                         }
@@ -176,33 +154,25 @@ pub fn run_sweep(
         let mut done = 0;
         for (p, res, sp) in rx {
             done += 1;
-            let (tree, line) = match &res {
-                Ok(sc) => {
-                    let iters: usize = sc.steps.iter().map(|s| s.record.iterations).sum();
-                    let line = format!(
-                        "{}: {}, {} of {} steps, {} DOFs, {iters} iterations, {:.1} s",
-                        p.id,
-                        sc.status(),
-                        sc.steps.len(),
-                        sc.steps_requested,
-                        sc.n_free,
-                        sc.wall_time_s
-                    );
-                    if let Some(f) = &sc.failure {
-                        summary.failed.push((p.id.clone(), f.to_string()));
-                    } else {
-                        summary.completed += 1;
-                    }
-                    (scene_tree(sc, spec.output.field_precision), line)
-                }
-                Err(e) => {
-                    summary.failed.push((p.id.clone(), e.to_string()));
-                    (
-                        failed_tree(&p, &e.to_string()),
-                        format!("{}: failed: {e}", p.id),
-                    )
-                }
+            let sc = &res;
+            let line = match &sc.failure {
+                Some(fibernet_core::record::Failure::Build(e)) => format!("{}: failed: {e}", p.id),
+                _ => format!(
+                    "{}: {}, {} of {} steps, {} DOFs, {} iterations, {:.1} s",
+                    p.id,
+                    sc.status(),
+                    sc.steps.len(),
+                    sc.steps_requested,
+                    sc.n_free,
+                    sc.iterations(),
+                    sc.wall_time_s
+                ),
             };
+            match &sc.failure {
+                Some(f) => summary.failed.push((p.id.clone(), f.to_string())),
+                None => summary.completed += 1,
+            }
+            let tree = scene_tree(sc, spec.output().field_precision);
             if write_error.is_none() {
                 if let Err(e) = file.add_scene(&p.id, &tree) {
                     write_error = Some(e);
@@ -213,8 +183,10 @@ pub fn run_sweep(
     });
     progress.close();
     if let Some(e) = write_error {
-        return Err(e);
+        return Err(e.into());
     }
+    drop(file);
+    fibernet_store::xdmf::write_beside(path)?;
     summary.wall_time_s = start.elapsed().as_secs_f64();
     Ok(summary)
 }

@@ -8,6 +8,7 @@ use plotters::prelude::*;
 use super::{err, FONT};
 
 /// One curve.
+#[derive(Debug, Clone)]
 pub struct Series {
     /// Legend label.
     pub label: String,
@@ -20,13 +21,14 @@ pub struct Series {
 }
 
 /// What a line plot shows.
-pub struct Plot<'a> {
+#[derive(Debug, Clone)]
+pub struct Plot {
     /// Title.
-    pub title: &'a str,
+    pub title: String,
     /// x axis description.
-    pub x_desc: &'a str,
+    pub x_desc: String,
     /// y axis description.
-    pub y_desc: &'a str,
+    pub y_desc: String,
     /// Log-scaled y.
     pub log_y: bool,
     /// Draw `y = 1` and shade `y > 1` (the stretching-dominated zone).
@@ -35,7 +37,7 @@ pub struct Plot<'a> {
     pub series: Vec<Series>,
 }
 
-fn bounds(p: &Plot<'_>) -> (f64, f64, f64, f64) {
+fn bounds(p: &Plot) -> (f64, f64, f64, f64) {
     let pts: Vec<(f64, f64)> = p
         .series
         .iter()
@@ -73,10 +75,10 @@ fn bounds(p: &Plot<'_>) -> (f64, f64, f64, f64) {
 }
 
 /// Draw a line plot into `area`.
-pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Plot<'_>) -> Result<(), String> {
+pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Plot) -> Result<(), String> {
     let (x0, x1, y0, y1) = bounds(p);
     let mut cb = ChartBuilder::on(area);
-    cb.caption(p.title, (FONT, 24))
+    cb.caption(&p.title, (FONT, 24))
         .margin(20)
         .x_label_area_size(55)
         .y_label_area_size(75);
@@ -85,8 +87,8 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Plot<'_>) -> 
             let mut chart = $chart;
             chart
                 .configure_mesh()
-                .x_desc(p.x_desc)
-                .y_desc(p.y_desc)
+                .x_desc(&p.x_desc)
+                .y_desc(&p.y_desc)
                 .label_style((FONT, 16))
                 .axis_desc_style((FONT, 18))
                 .light_line_style(RGBColor(235, 235, 235))

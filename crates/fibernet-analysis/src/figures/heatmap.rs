@@ -9,32 +9,30 @@ use plotters::prelude::*;
 use super::{colour_bar, err, viridis, FONT};
 
 /// What a heat map shows.
-pub struct Heatmap<'a> {
+#[derive(Debug, Clone)]
+pub struct Heatmap {
     /// Title.
-    pub title: &'a str,
+    pub title: String,
     /// Column labels (x).
     pub x_labels: Vec<String>,
     /// x axis description.
-    pub x_desc: &'a str,
+    pub x_desc: String,
     /// Row labels (y).
     pub y_labels: Vec<String>,
     /// y axis description.
-    pub y_desc: &'a str,
+    pub y_desc: String,
     /// Values `[row][column]`; NaN is "none".
     pub values: Vec<Vec<f64>>,
     /// Colour bar description.
-    pub bar_desc: &'a str,
+    pub bar_desc: String,
     /// What NaN means.
-    pub none_label: &'a str,
+    pub none_label: String,
     /// Print the value in each cell.
     pub annotate: bool,
 }
 
 /// Draw a heat map into `area`.
-pub fn draw<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    h: &Heatmap<'_>,
-) -> Result<(), String> {
+pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, h: &Heatmap) -> Result<(), String> {
     let (nx, ny) = (h.x_labels.len(), h.y_labels.len());
     let finite: Vec<f64> = h
         .values
@@ -57,7 +55,7 @@ pub fn draw<DB: DrawingBackend>(
     };
     let (main, bar) = area.split_horizontally((area.dim_in_pixel().0 as f64 * 0.82) as u32);
     let mut chart = ChartBuilder::on(&main)
-        .caption(h.title, (FONT, 24))
+        .caption(&h.title, (FONT, 24))
         .margin(15)
         .x_label_area_size(55)
         .y_label_area_size(70)
@@ -68,8 +66,8 @@ pub fn draw<DB: DrawingBackend>(
     chart
         .configure_mesh()
         .disable_mesh()
-        .x_desc(h.x_desc)
-        .y_desc(h.y_desc)
+        .x_desc(&h.x_desc)
+        .y_desc(&h.y_desc)
         .x_labels(nx * 2 + 1)
         .y_labels(ny * 2 + 1)
         .x_label_formatter(&|x| {
@@ -127,7 +125,7 @@ pub fn draw<DB: DrawingBackend>(
         }
     }
     // Colour bar with the "none" swatch below it.
-    colour_bar(&bar, lo, hi, h.bar_desc, 70)?;
+    colour_bar(&bar, lo, hi, &h.bar_desc, 70)?;
     let (w, hgt) = bar.dim_in_pixel();
     bar.draw(&Rectangle::new(
         [(10, hgt as i32 - 55), (30, hgt as i32 - 35)],

@@ -1,12 +1,17 @@
 //! Figures with plotters, as PNG and SVG, named after the paper's figures.
 //!
+//! A figure is a value ([`Figure`]): its name and a [`Chart`] that owns the
+//! data it shows and draws itself on any plotters backend, so PNG and SVG
+//! come from one description ([`render`]). The paper's figures are built
+//! from a file's analysis in [`paper`].
+//!
 //! Text uses DejaVu Sans embedded in the binary (registered once), so figures
-//! render on machines without fonts or fontconfig (`shared/notes/plotters.md`).
-//! Every figure is drawn by one function generic over the backend and written
-//! twice: `<name>.png` and `<name>.svg`.
+//! render on machines without fonts or fontconfig (plotters' `ttf` feature
+//! would link fontconfig and freetype).
 
 pub mod curves;
 pub mod heatmap;
+pub mod paper;
 pub mod raster;
 pub mod strain_map;
 
@@ -41,14 +46,44 @@ pub fn err<E: std::fmt::Debug>(e: E) -> String {
     format!("{e:?}")
 }
 
-/// Write `<dir>/<name>.png` and `.svg` with `draw` (called once per backend).
-pub fn render(
-    dir: &Path,
-    name: &str,
-    png: impl Fn(&DrawingArea<BitMapBackend<'_>, Shift>) -> Result<(), String>,
-    svg: impl Fn(&DrawingArea<SVGBackend<'_>, Shift>) -> Result<(), String>,
-) -> Result<Vec<PathBuf>, AnalysisError> {
+/// What a figure draws.
+#[derive(Debug, Clone)]
+pub enum Chart {
+    /// Line plots.
+    Curves(curves::Plot),
+    /// A heat map over two categorical axes.
+    Heatmap(heatmap::Heatmap),
+    /// A raster map of a field.
+    Raster(raster::RasterMap),
+    /// A fiber strain map.
+    Strain(strain_map::StrainMap),
+}
+
+/// A figure: its file name (without extension) and what it draws.
+#[derive(Debug, Clone)]
+pub struct Figure {
+    /// File name without extension.
+    pub name: String,
+    /// The chart.
+    pub chart: Chart,
+}
+
+impl Figure {
+    /// Draw the figure on any backend.
+    pub fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        match &self.chart {
+            Chart::Curves(p) => curves::draw(area, p),
+            Chart::Heatmap(h) => heatmap::draw(area, h),
+            Chart::Raster(r) => raster::draw(area, r),
+            Chart::Strain(m) => strain_map::draw(area, m),
+        }
+    }
+}
+
+/// Write `<dir>/<name>.png` and `.svg` of `figure`.
+pub fn render(dir: &Path, figure: &Figure) -> Result<Vec<PathBuf>, AnalysisError> {
     register_font();
+    let name = &figure.name;
     let fail = |reason: String| AnalysisError::Figure {
         name: name.to_string(),
         reason,
@@ -57,14 +92,14 @@ pub fn render(
     {
         let root = BitMapBackend::new(&p, SIZE).into_drawing_area();
         root.fill(&WHITE).map_err(|e| fail(err(e)))?;
-        png(&root).map_err(fail)?;
+        figure.draw(&root).map_err(fail)?;
         root.present().map_err(|e| fail(err(e)))?;
     }
     let s = dir.join(format!("{name}.svg"));
     {
         let root = SVGBackend::new(&s, SIZE).into_drawing_area();
         root.fill(&WHITE).map_err(|e| fail(err(e)))?;
-        svg(&root).map_err(fail)?;
+        figure.draw(&root).map_err(fail)?;
         root.present().map_err(|e| fail(err(e)))?;
     }
     Ok(vec![p, s])

@@ -10,17 +10,18 @@ use crate::sed::Raster;
 use fibernet_core::geometry::Ellipse;
 
 /// What a raster map shows.
-pub struct RasterMap<'a> {
+#[derive(Debug, Clone)]
+pub struct RasterMap {
     /// Title.
-    pub title: &'a str,
+    pub title: String,
     /// The pixels.
-    pub raster: &'a Raster,
+    pub raster: Raster,
     /// Colour scale on log10 of the values (zeros drawn as the lowest colour).
     pub log: bool,
     /// Colour bar description.
-    pub bar_desc: &'a str,
+    pub bar_desc: String,
     /// Cells to outline.
-    pub cells: &'a [Ellipse],
+    pub cells: Vec<Ellipse>,
     /// Values at or above this are drawn in red over the map (e.g. |u| > 1 um), if set.
     pub threshold: Option<f64>,
 }
@@ -28,9 +29,9 @@ pub struct RasterMap<'a> {
 /// Draw a raster map into `area`.
 pub fn draw<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
-    m: &RasterMap<'_>,
+    m: &RasterMap,
 ) -> Result<(), String> {
-    let r = m.raster;
+    let r = &m.raster;
     let tr = |v: f64| {
         if m.log {
             if v > 0.0 {
@@ -67,7 +68,7 @@ pub fn draw<DB: DrawingBackend>(
     let (x1, y1) = (x0 + r.nx as f64 * r.pixel, y0 + r.ny as f64 * r.pixel);
     let (main, bar) = area.split_horizontally((area.dim_in_pixel().0 as f64 * 0.84) as u32);
     let mut chart = ChartBuilder::on(&main)
-        .caption(m.title, (FONT, 22))
+        .caption(&m.title, (FONT, 22))
         .margin(15)
         .x_label_area_size(45)
         .y_label_area_size(55)
@@ -100,7 +101,7 @@ pub fn draw<DB: DrawingBackend>(
                 }),
         )
         .map_err(err)?;
-    for c in m.cells {
+    for c in &m.cells {
         let pts = ellipse_outline(c);
         chart
             .draw_series(std::iter::once(PathElement::new(
@@ -109,6 +110,6 @@ pub fn draw<DB: DrawingBackend>(
             )))
             .map_err(err)?;
     }
-    colour_bar(&bar, lo, hi, m.bar_desc, 60)?;
+    colour_bar(&bar, lo, hi, &m.bar_desc, 60)?;
     Ok(())
 }

@@ -8,6 +8,53 @@ use plotters::prelude::*;
 
 use super::{ellipse_outline, err, FONT};
 use crate::data::SceneData;
+use fibernet_core::geometry::{Ellipse, P2};
+
+/// What a strain map shows: the deformed elements in its window with their
+/// axial strains, and the cells' reference outlines.
+#[derive(Debug, Clone)]
+pub struct StrainMap {
+    /// Title.
+    pub title: String,
+    /// Half widths of the window around the origin, um.
+    pub half: [f64; 2],
+    /// Deformed end points and axial strain of every element with an end in the window.
+    pub segments: Vec<(P2, P2, f64)>,
+    /// Cells to outline.
+    pub cells: Vec<Ellipse>,
+}
+
+impl StrainMap {
+    /// The map of stored step `step` of `scene` over the window `half`.
+    pub fn of(scene: &SceneData, step: usize, half: [f64; 2], title: String) -> Self {
+        let disp = &scene.displacement[step];
+        let strain = &scene.axial_strain[step];
+        let inside = |p: [f64; 2]| p[0].abs() <= half[0] && p[1].abs() <= half[1];
+        let segments = scene
+            .elements
+            .iter()
+            .enumerate()
+            .filter_map(|(e, &[i, j])| {
+                let (a, b) = (scene.nodes[i as usize], scene.nodes[j as usize]);
+                if !inside(a) && !inside(b) {
+                    return None;
+                }
+                let (da, db) = (disp[i as usize], disp[j as usize]);
+                Some((
+                    [a[0] + da[0], a[1] + da[1]],
+                    [b[0] + db[0], b[1] + db[1]],
+                    strain[e],
+                ))
+            })
+            .collect();
+        StrainMap {
+            title,
+            half,
+            segments,
+            cells: scene.cells.clone(),
+        }
+    }
+}
 
 /// The colour of an element with axial strain `e`.
 pub fn strain_color(e: f64) -> RGBColor {
@@ -21,19 +68,14 @@ pub fn strain_color(e: f64) -> RGBColor {
     }
 }
 
-/// Draw the strain map of `step` of `scene` over the window `half` (half
-/// widths, um) around the domain centre.
+/// Draw a strain map into `area`.
 pub fn draw<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
-    scene: &SceneData,
-    step: usize,
-    half: [f64; 2],
-    title: &str,
+    m: &StrainMap,
 ) -> Result<(), String> {
-    let disp = &scene.displacement[step];
-    let strain = &scene.axial_strain[step];
+    let half = m.half;
     let mut chart = ChartBuilder::on(area)
-        .caption(title, (FONT, 22))
+        .caption(&m.title, (FONT, 22))
         .margin(15)
         .x_label_area_size(45)
         .y_label_area_size(55)
@@ -54,26 +96,14 @@ pub fn draw<DB: DrawingBackend>(
             RGBColor(150, 150, 150).filled(),
         )))
         .map_err(err)?;
-    let inside = |p: [f64; 2]| p[0].abs() <= half[0] && p[1].abs() <= half[1];
-    let lines = scene
-        .elements
-        .iter()
-        .enumerate()
-        .filter_map(|(e, &[i, j])| {
-            let (a, b) = (scene.nodes[i as usize], scene.nodes[j as usize]);
-            if !inside(a) && !inside(b) {
-                return None;
-            }
-            let (da, db) = (disp[i as usize], disp[j as usize]);
-            let pa = (a[0] + da[0], a[1] + da[1]);
-            let pb = (b[0] + db[0], b[1] + db[1]);
-            Some(PathElement::new(
-                vec![pa, pb],
-                strain_color(strain[e]).stroke_width(1),
-            ))
-        });
+    let lines = m.segments.iter().map(|&(a, b, e)| {
+        PathElement::new(
+            vec![(a[0], a[1]), (b[0], b[1])],
+            strain_color(e).stroke_width(1),
+        )
+    });
     chart.draw_series(lines).map_err(err)?;
-    for c in &scene.cells {
+    for c in &m.cells {
         let pts = ellipse_outline(c);
         chart
             .draw_series(std::iter::once(PathElement::new(

@@ -5,8 +5,7 @@ use std::path::PathBuf;
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use fibernet_core::params::SceneSpec;
-use fibernet_core::scene::CellScene;
+use fibernet_core::scene::{CellScene, SceneSpec};
 
 /// Arguments of `fibernet export-network`.
 #[derive(Args)]
@@ -30,7 +29,15 @@ pub fn run(args: ExportArgs) -> Result<()> {
     let path = &args.scene;
     let text =
         std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
-    let spec = SceneSpec::from_toml(&text).with_context(|| format!("in {}", path.display()))?;
+    let spec =
+        match SceneSpec::from_toml(&text).with_context(|| format!("in {}", path.display()))? {
+            SceneSpec::Cell(s) => s,
+            other => bail!(
+                "{}: export-network writes cell scenes, got a {} scene",
+                path.display(),
+                other.kind()
+            ),
+        };
     let scene = CellScene::build(&spec).with_context(|| format!("in {}", path.display()))?;
     let net = scene.to_network_spec(args.contraction);
     let json = serde_json::to_string(&net)?;

@@ -4,8 +4,9 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use clap::Args;
-use fibernet_sweep::grid::SweepSpec;
-use fibernet_sweep::store::read::{attr_str, ResultFile};
+use fibernet_store::keys::*;
+use fibernet_store::{attr_str, ResultFile};
+use fibernet_sweep::plan::SweepSpec;
 
 /// Arguments of `fibernet info`.
 #[derive(Args)]
@@ -23,31 +24,31 @@ pub fn run(args: InfoArgs) -> Result<()> {
     println!(
         "{}: fibernet {} file, created {}",
         args.file.display(),
-        get("fibernet_version"),
-        get("created")
+        get(FIBERNET_VERSION),
+        get(CREATED)
     );
-    println!("command: {}", get("command"));
-    let config = attr_str(&f.attrs("config")?, "json").unwrap_or_default();
-    let sweep = f.attrs("sweep").ok();
+    println!("command: {}", get(COMMAND));
+    let config = attr_str(&f.attrs(CONFIG)?, JSON).unwrap_or_default();
+    let sweep = f.attrs(SWEEP).ok();
     if let Some(s) = &sweep {
         println!(
             "sweep {} (config hash {}), {} scenes in all",
-            attr_str(s, "name").unwrap_or_default(),
-            attr_str(s, "config_hash").unwrap_or_default(),
-            s.get("total_scenes").and_then(|v| v.as_i64()).unwrap_or(0)
+            attr_str(s, SWEEP_NAME).unwrap_or_default(),
+            attr_str(s, CONFIG_HASH).unwrap_or_default(),
+            s.get(TOTAL_SCENES).and_then(|v| v.as_i64()).unwrap_or(0)
         );
     }
     let ids = f.scene_ids()?;
     println!(
-        "{:<34} {:<9} {:>9} {:>7} {:>8} {:>10}  boundary",
-        "scene", "status", "DOF", "steps", "iters", "wall (s)"
+        "{:<34} {:<8} {:<9} {:>9} {:>7} {:>8} {:>10}  warnings",
+        "scene", "kind", "status", "DOF", "steps", "iters", "wall (s)"
     );
     let (mut complete, mut failed) = (0, 0);
     for id in &ids {
         let a = f
-            .attrs(&format!("scenes/{id}"))
+            .attrs(&format!("{SCENES}/{id}"))
             .with_context(|| format!("scene {id}"))?;
-        let status = attr_str(&a, "status").unwrap_or_default();
+        let status = attr_str(&a, STATUS).unwrap_or_default();
         if status == "complete" {
             complete += 1;
         } else {
@@ -55,26 +56,27 @@ pub fn run(args: InfoArgs) -> Result<()> {
         }
         let int = |k: &str| a.get(k).and_then(|v| v.as_i64()).unwrap_or(0);
         let wall = a
-            .get("wall_time_s")
+            .get(WALL_TIME)
             .and_then(|v| v.as_f64())
             .unwrap_or(f64::NAN);
-        let boundary = match attr_str(&a, "boundary_warning") {
-            Some(w) if !w.is_empty() => "WARNING",
-            Some(_) => "ok",
-            None => "-",
-        };
+        let warnings = attr_str(&a, WARNINGS).unwrap_or_default();
         println!(
-            "{:<34} {:<9} {:>9} {:>3}/{:<3} {:>8} {:>10.2}  {boundary}",
+            "{:<34} {:<8} {:<9} {:>9} {:>3}/{:<3} {:>8} {:>10.2}  {}",
             id,
+            attr_str(&a, KIND).unwrap_or_default(),
             status,
-            int("n_free_dofs"),
-            int("steps_completed"),
-            int("steps_requested"),
-            int("iterations_total"),
-            wall
+            int(N_FREE_DOFS),
+            int(STEPS_COMPLETED),
+            int(STEPS_REQUESTED),
+            int(ITERATIONS_TOTAL),
+            wall,
+            if warnings.is_empty() { "-" } else { "WARNING" }
         );
+        for w in warnings.lines() {
+            println!("    warning: {w}");
+        }
         if status != "complete" {
-            println!("    error: {}", attr_str(&a, "error").unwrap_or_default());
+            println!("    error: {}", attr_str(&a, ERROR).unwrap_or_default());
         }
     }
     println!("{complete} complete, {failed} failed");

@@ -3,12 +3,16 @@
 pub mod analyze;
 pub mod export;
 pub mod info;
-pub mod load;
 pub mod merge;
 pub mod plot;
 pub mod reproduce;
 pub mod run;
 pub mod sweep;
+
+use std::path::Path;
+
+/// Exit code of a run or sweep in which a solver failed (converged steps are written).
+pub const EXIT_SOLVER: u8 = 2;
 
 /// The number of scenes to solve at once: `-j` if given (>= 1), else the cores.
 pub fn jobs(j: Option<usize>) -> anyhow::Result<usize> {
@@ -19,4 +23,23 @@ pub fn jobs(j: Option<usize>) -> anyhow::Result<usize> {
             .map(|n| n.get())
             .unwrap_or(1)),
     }
+}
+
+/// Refuse an output path that cannot be written, before any work is done:
+/// its folder must exist and it must not be a folder itself.
+pub fn check_output(path: &Path) -> anyhow::Result<()> {
+    if path.is_dir() {
+        anyhow::bail!("-o {}: is a folder, give a file name", path.display());
+    }
+    let parent = path.parent().filter(|p| !p.as_os_str().is_empty());
+    if let Some(dir) = parent {
+        if !dir.is_dir() {
+            anyhow::bail!(
+                "-o {}: the folder {} does not exist",
+                path.display(),
+                dir.display()
+            );
+        }
+    }
+    Ok(())
 }

@@ -9,12 +9,15 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
+use fibernet_analysis::analysis::Options;
 use fibernet_analysis::report;
-use fibernet_sweep::grid::SweepSpec;
+use fibernet_store::keys::{SCENES, WARNINGS};
+use fibernet_store::write::FileMeta;
+use fibernet_store::{attr_str, ResultFile};
+use fibernet_sweep::plan::SweepSpec;
 use fibernet_sweep::schedule::{run_sweep, RunOptions};
-use fibernet_sweep::store::write::FileMeta;
 
-use super::{analyze, plot};
+use super::plot;
 
 /// A reproduce preset.
 #[derive(Clone, Copy, Debug, ValueEnum)]
@@ -78,7 +81,7 @@ pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
     let out = args
         .output
         .clone()
-        .unwrap_or_else(|| PathBuf::from(format!("reproduce-{}", spec.name)));
+        .unwrap_or_else(|| PathBuf::from(format!("reproduce-{}", spec.name())));
     std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
     std::fs::write(out.join("sweep.toml"), &text).context("writing sweep.toml")?;
     let results = out.join("results.h5");
@@ -89,7 +92,7 @@ pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
     };
     eprintln!(
         "reproduce ({}): sweep of {} scenes into {}",
-        spec.name,
+        spec.name(),
         spec.plan()?.len(),
         results.display()
     );
@@ -109,47 +112,40 @@ pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
         summary.skipped,
         summary.failed.len()
     );
-    let fa = analyze::compute(&results, true)?;
-    analyze::store(&results, &fa)?;
+    let options = Options::default();
+    let fa = fibernet_store::analysis::analyze_file(&results, &options, &mut |_| {})?;
     let figures = plot::plot_all(&results, &fa, &out.join("figures"))?;
     let claims = report::claims(&fa.scenes, fa.single.as_ref(), fa.two.as_ref());
     let warned: Vec<String> = {
-        let f = fibernet_sweep::store::read::ResultFile::open(&results)?;
+        let f = ResultFile::open(&results)?;
         let mut w = Vec::new();
         for id in f.scene_ids()? {
-            let a = f.attrs(&format!("scenes/{id}"))?;
-            if let Some(t) = fibernet_sweep::store::read::attr_str(&a, "boundary_warning") {
-                if !t.is_empty() {
-                    w.push(id);
-                }
+            let a = f.attrs(&format!("{SCENES}/{id}"))?;
+            if attr_str(&a, WARNINGS).is_some_and(|t| !t.is_empty()) {
+                w.push(id);
             }
         }
         w
     };
+    let model = match &spec {
+        SweepSpec::Cell(c) => c.describe_model(options.rings.width_um),
+        other => format!("scenes of kind {}", other.plan()?[0].spec.kind()),
+    };
     let preamble = format!(
         "Preset `{}` ({} scenes: {} complete in this file, {} failed in this run), seeds {:?}, fibernet {}. \
-         Model: 2D Mikado network, L = {} um, {} mg/ml mapped to a line density by Appendix A with h_ref = {} um, \
-         fiber radius {} um, E = {} Pa, {} elements per segment, Timoshenko corotational beams; cells of area 50 um^2 \
-         contracting isotropically, domain edge clamped. E_R is the ratio of summed stretching to summed bending \
-         energy in 2 um rings (seeds pooled). Boundary check: {} of the scenes hold more than 2 % of their energy \
+         Model: {model} Boundary check: {} of the scenes hold more than 2 % of their energy \
          within one fiber length of the edge{}. Results: `results.h5` (h5py), figures in `figures/`. Wall time {:.0} s.",
-        spec.name,
+        spec.name(),
         summary.total,
         fa.scenes.len(),
         summary.failed.len(),
-        spec.seeds,
+        spec.seeds(),
         env!("CARGO_PKG_VERSION"),
-        spec.network.fiber_length_um,
-        spec.network.concentration_mg_ml.map_or("-".into(), |c| c.to_string()),
-        spec.network.h_ref_um,
-        spec.material.radius_um,
-        spec.material.young_modulus_pa,
-        spec.network.n_el,
         warned.len(),
         if warned.is_empty() { String::new() } else { format!(" ({}): their numbers may be affected by the domain size", warned.join(", ")) },
         start.elapsed().as_secs_f64()
     );
-    let title = format!("fibernet reproduce: Nair et al., preset {}", spec.name);
+    let title = format!("fibernet reproduce: Nair et al., preset {}", spec.name());
     std::fs::write(
         out.join("report.md"),
         report::markdown(&title, &preamble, &claims, &figures),
@@ -180,6 +176,6 @@ pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
     Ok(if summary.failed.is_empty() {
         ExitCode::SUCCESS
     } else {
-        ExitCode::from(2)
+        ExitCode::from(super::EXIT_SOLVER)
     })
 }

@@ -1,5 +1,5 @@
-//! `fibernet run`: solve one scene (a cell scene in TOML, or a network in
-//! JSON) and write it to an HDF5 file.
+//! `fibernet run`: solve one scene (a scene file in TOML of any kind, or a
+//! network in JSON) and write it to an HDF5 file.
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -7,16 +7,16 @@ use std::process::ExitCode;
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use fibernet_core::params::{NetworkSpec, SceneSpec};
+use fibernet_core::params::NetworkSpec;
+use fibernet_core::scene::{LoadPath, SceneSpec};
 use fibernet_core::solve::StepRecord;
-use fibernet_sweep::cell::run_cell_scene;
-use fibernet_sweep::scene::{run_model, SceneResult};
-use fibernet_sweep::store::write::{write_file, FileMeta};
+use fibernet_store::write::{write_file, FileMeta};
+use fibernet_sweep::runner::run_scene;
 
 /// Arguments of `fibernet run`.
 #[derive(Args)]
 pub struct RunArgs {
-    /// A cell scene (TOML, as in `data/scenes/`).
+    /// A scene file (TOML, as in `data/scenes/`; `kind` selects the scene kind).
     #[arg(value_name = "SCENE.toml", conflicts_with = "network")]
     scene: Option<PathBuf>,
     /// A network in the JSON format of the README (nodes, elements, material, loads, steps).
@@ -36,15 +36,16 @@ fn stem(p: &Path, fallback: &str) -> String {
         .unwrap_or_else(|| fallback.into())
 }
 
-/// A progress printer for converged steps; `scale` maps load factor to the shown quantity.
-fn progress(quiet: bool, steps: usize, label: &'static str, scale: f64) -> impl FnMut(&StepRecord) {
+/// A progress printer for converged steps of a load path.
+fn progress(quiet: bool, steps: usize, load: LoadPath) -> impl FnMut(&StepRecord) {
     let tty = std::io::stderr().is_terminal();
     move |r: &StepRecord| {
         if !quiet && (tty || steps <= 100 || r.step.is_multiple_of((steps / 20).max(1))) {
             eprintln!(
-                "  step {:>4}/{steps}  {label} {:.4}  {} {:>3} it  residual {:.1e}  energy {:.6e} pN um{}",
+                "  step {:>4}/{steps}  {} {:.4}  {} {:>3} it  residual {:.1e}  energy {:.6e} pN um{}",
                 r.step,
-                r.load_factor * scale,
+                load.name,
+                load.at(r.load_factor),
                 r.method,
                 r.iterations,
                 r.residual,
@@ -55,113 +56,76 @@ fn progress(quiet: bool, steps: usize, label: &'static str, scale: f64) -> impl 
     }
 }
 
-/// Run the command; `Ok(2)` when the solver failed (the converged steps are written).
-pub fn run(args: RunArgs) -> Result<ExitCode> {
-    let (input, config_json, scene) = match (&args.scene, &args.network) {
+/// The scene of the input file, its id, and the configuration to store.
+fn read_input(args: &RunArgs) -> Result<(PathBuf, SceneSpec, String, String)> {
+    match (&args.scene, &args.network) {
         (Some(path), None) => {
             let text = std::fs::read_to_string(path)
                 .with_context(|| format!("cannot read {}", path.display()))?;
             let spec =
                 SceneSpec::from_toml(&text).with_context(|| format!("in {}", path.display()))?;
-            spec.validate()
-                .with_context(|| format!("in {}", path.display()))?;
-            let id = spec.name_or(&stem(path, "scene"));
-            eprintln!("{id}: building the network");
-            let t = std::time::Instant::now();
-            let steps = spec.n_steps();
-            let mut on_step = progress(args.quiet, steps, "contraction", spec.contraction.max);
-            let res = run_cell_scene(&id, &spec, &mut on_step)
-                .with_context(|| format!("in {}", path.display()))?;
-            eprintln!(
-                "{id}: {} elements, {} free DOFs; built and solved in {:.2} s",
-                res.elements.len(),
-                res.n_free,
-                t.elapsed().as_secs_f64()
-            );
-            for (k, v) in &res.extras.attrs {
-                if let (true, fibernet_sweep::scene::Attr::Str(text)) = (k == "prune_report", v) {
-                    eprintln!("{id}: pruned (exact) {text}");
-                }
-            }
-            (path.clone(), serde_json::to_string(&spec)?, res)
+            let id = spec
+                .name()
+                .map(str::to_string)
+                .unwrap_or_else(|| stem(path, "scene"));
+            let config = serde_json::to_string(&spec)?;
+            Ok((path.clone(), spec, id, config))
         }
         (None, Some(path)) => {
             let text = std::fs::read_to_string(path)
                 .with_context(|| format!("cannot read {}", path.display()))?;
             let spec =
                 NetworkSpec::from_json(&text).with_context(|| format!("in {}", path.display()))?;
-            let mut model = spec
-                .to_model()
-                .with_context(|| format!("in {}", path.display()))?;
-            let id = stem(path, "network");
-            let n_free = fibernet_core::model::EnergyModel::n_free(&model);
-            eprintln!(
-                "{id}: {} nodes, {} elements, {n_free} free DOFs, {} steps, {:?}",
-                model.frame.n_nodes(),
-                model.frame.n_elements(),
-                spec.steps,
-                spec.solver.method
-            );
-            let params = serde_json::json!({
-                "material": spec.material,
-                "steps": spec.steps,
-                "solver": spec.solver,
-                "source": path.display().to_string(),
-            });
-            let mut on_step = progress(args.quiet, spec.steps, "load", 1.0);
-            let res = run_model(
-                &id,
-                "network",
-                params.to_string(),
-                &mut model,
-                spec.steps,
-                &spec.solver,
-                &mut on_step,
-            );
-            (path.clone(), serde_json::to_string(&spec)?, res)
+            let config = serde_json::to_string(&spec)?;
+            Ok((
+                path.clone(),
+                SceneSpec::Network(Box::new(spec)),
+                stem(path, "network"),
+                config,
+            ))
         }
         _ => bail!("give a scene file (SCENE.toml) or --network FILE.json"),
-    };
-    finish(&args.output, &input, config_json, scene)
+    }
 }
 
-fn finish(
-    output: &Path,
-    input: &Path,
-    config_json: String,
-    scene: SceneResult,
-) -> Result<ExitCode> {
+/// Run the command; `Ok(2)` when the solver failed (the converged steps are written).
+pub fn run(args: RunArgs) -> Result<ExitCode> {
+    let (input, spec, id, config_json) = read_input(&args)?;
+    spec.validate()
+        .with_context(|| format!("in {}", input.display()))?;
+    super::check_output(&args.output)?;
+    eprintln!("{id}: building the {} scene", spec.kind());
+    let t = std::time::Instant::now();
+    let mut on_step = progress(args.quiet, spec.n_steps(), spec.load_path());
+    let rec =
+        run_scene(&id, &spec, &mut on_step).with_context(|| format!("in {}", input.display()))?;
+    eprintln!(
+        "{id}: {} elements, {} free DOFs; built and solved in {:.2} s",
+        rec.mesh.n_elements(),
+        rec.n_free,
+        t.elapsed().as_secs_f64()
+    );
     let meta = FileMeta {
         command: std::env::args().collect::<Vec<_>>().join(" "),
         config_json,
     };
-    write_file(output, &meta, std::slice::from_ref(&scene))?;
-    let iters: usize = scene.steps.iter().map(|s| s.record.iterations).sum();
-    let id = &scene.id;
+    write_file(&args.output, &meta, std::slice::from_ref(&rec))?;
     eprintln!(
-        "{id}: {} of {} steps converged, {iters} iterations, {:.3} s solving; wrote {} (from {})",
-        scene.steps.len(),
-        scene.steps_requested,
-        scene.wall_time_s,
-        output.display(),
+        "{id}: {} of {} steps converged, {} iterations, {:.3} s; wrote {} and {} (from {})",
+        rec.steps.len(),
+        rec.steps_requested,
+        rec.iterations(),
+        rec.wall_time_s,
+        args.output.display(),
+        fibernet_store::xdmf::path_for(&args.output).display(),
         input.display()
     );
-    if let Some(w) = scene
-        .extras
-        .attrs
-        .iter()
-        .find_map(|(k, v)| match (k.as_str(), v) {
-            ("boundary_warning", fibernet_sweep::scene::Attr::Str(s)) if !s.is_empty() => {
-                Some(s.clone())
-            }
-            _ => None,
-        })
-    {
+    for w in &rec.warnings {
         eprintln!("warning: {id}: {w}");
     }
-    if let Some(f) = &scene.failure {
+    if let Some(f) = &rec.failure {
         eprintln!("error: {id}: {f}");
-        return Ok(ExitCode::from(2));
+        return Ok(ExitCode::from(super::EXIT_SOLVER));
     }
     Ok(ExitCode::SUCCESS)
 }

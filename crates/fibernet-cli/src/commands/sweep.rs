@@ -6,10 +6,10 @@ use std::process::ExitCode;
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use fibernet_sweep::grid::{Shard, SweepSpec};
+use fibernet_store::write::FileMeta;
+use fibernet_sweep::plan::{Shard, SweepSpec};
 use fibernet_sweep::schedule::{run_sweep, RunOptions};
 use fibernet_sweep::slurm::{write_scripts, SlurmOptions};
-use fibernet_sweep::store::write::FileMeta;
 
 /// Arguments of `fibernet sweep`.
 #[derive(Args)]
@@ -70,7 +70,7 @@ pub fn run(args: SweepArgs) -> Result<ExitCode> {
             cpus_per_task: args.cpus_per_task,
             time: args.time.clone(),
         };
-        let submit = write_scripts(&exe, &args.sweep, &args.output, &dir, &spec.name, &o)?;
+        let submit = write_scripts(&exe, &args.sweep, &args.output, &dir, spec.name(), &o)?;
         eprintln!(
             "wrote Slurm scripts for {} scenes in {} shards to {}; submit with: bash {}",
             plan.len(),
@@ -88,7 +88,7 @@ pub fn run(args: SweepArgs) -> Result<ExitCode> {
     let selected = shard.map(|s| s.select(&plan).len()).unwrap_or(plan.len());
     eprintln!(
         "sweep {}: {} scenes{}, {jobs} at a time, into {}",
-        spec.name,
+        spec.name(),
         selected,
         shard
             .map(|s| format!(" (shard {s} of {} in all)", plan.len()))
@@ -101,10 +101,10 @@ pub fn run(args: SweepArgs) -> Result<ExitCode> {
         quiet: args.quiet,
     };
     let s = run_sweep(&spec, &args.output, opts, &meta)
-        .with_context(|| format!("sweep {}", spec.name))?;
+        .with_context(|| format!("sweep {}", spec.name()))?;
     eprintln!(
         "sweep {}: {} complete now, {} skipped (already complete), {} redone, {} failed; {:.1} s; {}",
-        spec.name,
+        spec.name(),
         s.completed,
         s.skipped,
         s.redone,
@@ -118,6 +118,6 @@ pub fn run(args: SweepArgs) -> Result<ExitCode> {
     Ok(if s.failed.is_empty() {
         ExitCode::SUCCESS
     } else {
-        ExitCode::from(2)
+        ExitCode::from(super::EXIT_SOLVER)
     })
 }

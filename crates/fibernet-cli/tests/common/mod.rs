@@ -23,3 +23,11 @@ pub fn fibernet(args: &[&str]) -> (i32, String) {
         String::from_utf8_lossy(&o.stderr).into_owned(),
     )
 }
+
+/// The path of the field `name` of stored step `step` (0-based) of `scene`.
+pub fn field_path(scene: &str, step: usize, name: &str) -> String {
+    format!(
+        "scenes/{scene}/fields/{}/{name}",
+        fibernet_store::keys::field_group(step)
+    )
+}

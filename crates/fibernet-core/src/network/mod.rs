@@ -10,7 +10,55 @@ pub use graph::{Graph, NodeKind};
 pub use mikado::Fiber;
 pub use prune::PruneReport;
 
-use crate::geometry::P2;
+use serde::{Deserialize, Serialize};
+
+use crate::geometry::{Ellipse, P2};
+use crate::params::scene::{DomainSpec, NetworkGenSpec};
+
+/// Facts about a generated network.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct NetworkStats {
+    /// Line density asked for, 1/um.
+    pub line_density_per_um: f64,
+    /// Mean crosslink spacing `pi / (2 rho)`, um.
+    pub crosslink_spacing_um: f64,
+    /// `L / l_c` (the rigidity threshold of 2D Mikado networks is near 3.6).
+    pub length_over_spacing: f64,
+    /// Fibers generated (before clipping).
+    pub fibers_generated: usize,
+    /// Fibers that reach into the domain.
+    pub fibers_in_domain: usize,
+    /// Crossings found.
+    pub crossings: usize,
+    /// Points merged by the merge tolerance.
+    pub merged_points: usize,
+}
+
+/// The graph of a Mikado network in `domain` (fiber radius `radius_um` for
+/// the concentration mapping), cut by `cells`, with its facts; not yet pruned.
+pub fn generate(
+    domain: &DomainSpec,
+    net: &NetworkGenSpec,
+    radius_um: f64,
+    cells: &[Ellipse],
+) -> (Graph, NetworkStats) {
+    let (wx, wy) = (domain.width_um, domain.height_um);
+    let l = net.fiber_length_um;
+    let rho = net.line_density(radius_um);
+    let l_c = std::f64::consts::PI / (2.0 * rho);
+    let fibers = mikado::generate(wx, wy, l, rho, net.seed);
+    let g = graph::build(&fibers, cells, wx, wy, l, net.merge_tolerance * l);
+    let stats = NetworkStats {
+        line_density_per_um: rho,
+        crosslink_spacing_um: l_c,
+        length_over_spacing: l / l_c,
+        fibers_generated: mikado::fiber_count(wx, wy, l, rho),
+        fibers_in_domain: fibers.len(),
+        crossings: g.crossings,
+        merged_points: g.merged,
+    };
+    (g, stats)
+}
 
 /// A network split into beam elements.
 #[derive(Debug, Clone, Default)]

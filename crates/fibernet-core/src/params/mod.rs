@@ -1,5 +1,6 @@
-//! Serde input types with validation: the material of the fibers and the
-//! JSON network format of `fibernet run --network`.
+//! Serde input types with validation: the material of the fibers, the
+//! JSON network format of `fibernet run --network`, the parts scene kinds
+//! share (domain, network generation, load steps) and the solver options.
 
 pub mod material;
 pub mod network;
@@ -8,5 +9,5 @@ pub mod solver;
 
 pub use material::{BeamTheory, Material};
 pub use network::{ForceSpec, NetworkSpec, PrescribedSpec};
-pub use scene::SceneSpec;
+pub use scene::{ContractionSpec, DomainSpec, NetworkGenSpec};
 pub use solver::{SolverMethod, SolverSpec};

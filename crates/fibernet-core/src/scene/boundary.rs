@@ -1,4 +1,4 @@
-//! The boundary check of DESIGN section 3: is the domain large enough?
+//! The boundary check: is the domain large enough?
 //!
 //! Per step, the share of the total strain energy held by elements whose
 //! reference midpoint lies within one fiber length of the domain edge
@@ -8,7 +8,6 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::beam::EnergySplit;
 use crate::geometry::P2;
 
 /// Energy share above which the domain is reported as too small.
@@ -48,17 +47,25 @@ pub fn band_elements(
         .collect()
 }
 
-/// The check from per-element energies and strains and the band membership.
-pub fn check(in_band: &[bool], energy: &[EnergySplit], axial_strain: &[f64]) -> BoundaryCheck {
+/// The check from per-element energies (`parts` values per element, summed)
+/// and strains (empty: no strain reported) and the band membership.
+pub fn check(
+    in_band: &[bool],
+    energy: &[f64],
+    parts: usize,
+    axial_strain: &[f64],
+) -> BoundaryCheck {
     let mut total = 0.0;
     let mut band = 0.0;
     let mut max_strain = 0.0f64;
     for k in 0..in_band.len() {
-        let e = energy[k].total();
+        let e: f64 = energy[parts * k..parts * (k + 1)].iter().sum();
         total += e;
         if in_band[k] {
             band += e;
-            max_strain = max_strain.max(axial_strain[k].abs());
+            if let Some(s) = axial_strain.get(k) {
+                max_strain = max_strain.max(s.abs());
+            }
         }
     }
     BoundaryCheck {

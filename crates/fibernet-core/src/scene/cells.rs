@@ -1,50 +1,283 @@
-//! A random network around one or two contracting cells.
+//! The `cell` kind: a random network around one or two contracting cells.
 //!
-//! Model (DESIGN section 1): a Mikado network in the domain; each cell an
-//! ellipse of area `A` (default 50 um^2) with semi-axes `a = r0 sqrt(AR)`,
-//! `b = r0 / sqrt(AR)`; the fibers inside it removed; the node where a fiber
-//! crosses the surface follows the cell: at contraction `eps` it moves from
-//! `p` to `c + (1 - eps)(p - c)`, i.e. by `-eps (p - c)`, linear in `eps`, so
-//! the load factor is `eps / eps_max` and the target displacement is
-//! `-eps_max (p - c)`. Its rotation is free unless `clamp_rotation`. Every
-//! node on the domain edge is clamped.
+//! Model (Nair et al., Sec. 2; `docs/model.md`): a Mikado network in the
+//! domain; each cell an ellipse of area `A` (default 50 um^2) with semi-axes
+//! `a = r0 sqrt(AR)`, `b = r0 / sqrt(AR)`; the fibers inside it removed; the
+//! node where a fiber crosses the surface follows the cell: at contraction
+//! `eps` it moves from `p` to `c + (1 - eps)(p - c)`, i.e. by `-eps (p - c)`,
+//! linear in `eps`, so the load factor is `eps / eps_max` and the target
+//! displacement is `-eps_max (p - c)`. Its rotation is free unless
+//! `clamp_rotation`. Every node on the domain edge is clamped.
+//!
+//! ```toml
+//! name = "single-cell-ar4"        # kind = "cell" may be omitted
+//! [domain]
+//! width_um = 120.0
+//! height_um = 120.0
+//! [network]
+//! fiber_length_um = 10.0
+//! concentration_mg_ml = 3.0      # or line_density_per_um = 1.115
+//! seed = 1
+//! n_el = 4
+//! [material]                     # optional; defaults E = 200 MPa, nu = 0.3, r = 0.125 um
+//! radius_um = 0.125
+//! [cells]
+//! aspect_ratio = 4.0
+//! count = 1                      # 2: two cells on the x axis, separation_um apart
+//! [contraction]
+//! max = 0.55
+//! step = 0.025
+//! ```
+//!
+//! Per step it measures the boundary check ([`super::boundary`]).
 
 use serde::{Deserialize, Serialize};
 
 use super::boundary::{band_elements, check, BoundaryCheck};
+use super::{Description, IdSet, LoadPath, Measure, Meta, Scene};
+pub use super::{FIBER, NETWORK_STATS, PRUNE_REPORT, SEED};
 use crate::error::CoreError;
 use crate::frame::Frame;
 use crate::geometry::Ellipse;
 use crate::loads::{Loads, THETA, UX, UY};
-use crate::model::{FrameModel, StateFields};
-use crate::network::{discretize, graph, mikado, prune, NodeKind, PruneReport};
+use crate::model::{FieldModel, Fields, FrameModel, StateFields, AXIAL_STRAIN};
+pub use crate::network::NetworkStats;
+use crate::network::{discretize, prune, NodeKind, PruneReport};
+use crate::params::material::Material;
 use crate::params::network::{NetworkSpec, PrescribedSpec};
-use crate::params::scene::SceneSpec;
+use crate::params::scene::{positive, ContractionSpec, DomainSpec, NetworkGenSpec};
+use crate::params::solver::SolverSpec;
 
-/// Facts about the generated network.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
-pub struct NetworkStats {
-    /// Line density asked for, 1/um.
-    pub line_density_per_um: f64,
-    /// Mean crosslink spacing `pi / (2 rho)`, um.
-    pub crosslink_spacing_um: f64,
-    /// `L / l_c` (the rigidity threshold of 2D Mikado networks is near 3.6).
-    pub length_over_spacing: f64,
-    /// Fibers generated (before clipping).
-    pub fibers_generated: usize,
-    /// Fibers that reach into the domain.
-    pub fibers_in_domain: usize,
-    /// Crossings found.
-    pub crossings: usize,
-    /// Points merged by the merge tolerance.
-    pub merged_points: usize,
+fn default_area() -> f64 {
+    50.0
 }
+fn default_count() -> usize {
+    1
+}
+
+/// The cells of a scene.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CellsSpec {
+    /// Aspect ratio `a / b` (>= 1).
+    pub aspect_ratio: f64,
+    /// Cell area `pi a b`, um^2.
+    #[serde(default = "default_area")]
+    pub area_um2: f64,
+    /// One cell at the centre, or two on the x axis.
+    #[serde(default = "default_count")]
+    pub count: usize,
+    /// Centre-to-centre separation of two cells, um.
+    #[serde(default)]
+    pub separation_um: Option<f64>,
+    /// Direction of the long axes from x, degrees.
+    #[serde(default)]
+    pub angle_deg: f64,
+    /// Clamp the rotation of the nodes on the cell surface (default: free).
+    #[serde(default)]
+    pub clamp_rotation: bool,
+}
+
+impl CellsSpec {
+    /// Semi-axes `(a, b)`: `a = r0 sqrt(AR)`, `b = r0 / sqrt(AR)`, `r0 = sqrt(area / pi)`.
+    pub fn semi_axes(&self) -> (f64, f64) {
+        let r0 = self.r0();
+        (r0 * self.aspect_ratio.sqrt(), r0 / self.aspect_ratio.sqrt())
+    }
+
+    /// Radius `r0` of the circle of the same area, um.
+    pub fn r0(&self) -> f64 {
+        (self.area_um2 / std::f64::consts::PI).sqrt()
+    }
+
+    /// Cell centres: the origin, or `(-d/2, 0)` and `(d/2, 0)` rotated by `angle_deg`.
+    pub fn centres(&self) -> Vec<[f64; 2]> {
+        if self.count == 2 {
+            let d = self.separation_um.unwrap_or(0.0) / 2.0;
+            let (s, c) = self.angle_deg.to_radians().sin_cos();
+            vec![[-d * c, -d * s], [d * c, d * s]]
+        } else {
+            vec![[0.0, 0.0]]
+        }
+    }
+
+    /// The cells as ellipses (reference geometry).
+    pub fn ellipses(&self) -> Vec<Ellipse> {
+        let (a, b) = self.semi_axes();
+        let angle = self.angle_deg.to_radians();
+        self.centres()
+            .into_iter()
+            .map(|c| Ellipse {
+                centre: c,
+                a,
+                b,
+                angle,
+            })
+            .collect()
+    }
+}
+
+/// A whole cell scene.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CellSceneSpec {
+    /// Scene name (the group name in the result file).
+    #[serde(default)]
+    pub name: Option<String>,
+    /// Domain.
+    pub domain: DomainSpec,
+    /// Network generation.
+    pub network: NetworkGenSpec,
+    /// Fiber material.
+    #[serde(default)]
+    pub material: Material,
+    /// Cells.
+    pub cells: CellsSpec,
+    /// Contraction steps.
+    #[serde(default)]
+    pub contraction: ContractionSpec,
+    /// Solver options.
+    #[serde(default)]
+    pub solver: SolverSpec,
+}
+
+impl CellSceneSpec {
+    /// Parse TOML text; serde's messages name missing and unknown keys.
+    pub fn from_toml(text: &str) -> Result<Self, CoreError> {
+        toml::from_str(text).map_err(|e| CoreError::invalid("scene file", e.to_string()))
+    }
+
+    /// The scene name, or `fallback`.
+    pub fn name_or(&self, fallback: &str) -> String {
+        self.name.clone().unwrap_or_else(|| fallback.to_string())
+    }
+
+    /// Number of contraction steps, `max / step` (validated to be whole).
+    pub fn n_steps(&self) -> usize {
+        self.contraction.n_steps()
+    }
+
+    /// The load path: contraction from 0 to `contraction.max`.
+    pub fn load_path(&self) -> LoadPath {
+        LoadPath {
+            name: CONTRACTION,
+            unit: "",
+            full: self.contraction.max,
+        }
+    }
+
+    /// Check every field and the rules that join them.
+    pub fn validate(&self) -> Result<(), CoreError> {
+        self.domain.validate()?;
+        self.network.validate()?;
+        self.material.validate("material")?;
+        self.solver.validate("solver")?;
+        let c = &self.cells;
+        if !(c.aspect_ratio.is_finite() && c.aspect_ratio >= 1.0) {
+            return Err(CoreError::invalid(
+                "cells.aspect_ratio",
+                format!("must be >= 1, got {}", c.aspect_ratio),
+            ));
+        }
+        positive("cells.area_um2", c.area_um2)?;
+        if !c.angle_deg.is_finite() {
+            return Err(CoreError::invalid(
+                "cells.angle_deg",
+                format!("must be finite, got {}", c.angle_deg),
+            ));
+        }
+        let (a, _) = c.semi_axes();
+        match (c.count, c.separation_um) {
+            (1, None) => {}
+            (1, Some(_)) => {
+                return Err(CoreError::invalid(
+                    "cells.separation_um",
+                    "applies only to count = 2",
+                ));
+            }
+            (2, None) => {
+                return Err(CoreError::invalid(
+                    "cells.separation_um",
+                    "is needed for count = 2",
+                ))
+            }
+            (2, Some(d)) => {
+                positive("cells.separation_um", d)?;
+                if d <= 2.0 * a {
+                    return Err(CoreError::invalid(
+                        "cells.separation_um",
+                        format!("must exceed the cell length 2a = {:.3} um (the cells would overlap), got {d}", 2.0 * a),
+                    ));
+                }
+            }
+            (n, _) => {
+                return Err(CoreError::invalid(
+                    "cells.count",
+                    format!("must be 1 or 2, got {n}"),
+                ))
+            }
+        }
+        self.contraction.validate("contraction", 1.0)?;
+        // The cells and one fiber length around them must lie inside the domain.
+        let l = self.network.fiber_length_um;
+        let (wx, wy) = (self.domain.width_um / 2.0, self.domain.height_um / 2.0);
+        let (sa, ca) = c.angle_deg.to_radians().sin_cos();
+        let (a, b) = c.semi_axes();
+        let ex = ((a * ca).powi(2) + (b * sa).powi(2)).sqrt();
+        let ey = ((a * sa).powi(2) + (b * ca).powi(2)).sqrt();
+        for (k, p) in c.centres().iter().enumerate() {
+            if p[0].abs() + ex + l > wx || p[1].abs() + ey + l > wy {
+                return Err(CoreError::invalid(
+                    "cells",
+                    format!(
+                        "cell {k} (half extents {ex:.2} x {ey:.2} um at ({:.2}, {:.2})) plus one fiber length ({l} um) does not fit in the domain of {} x {} um",
+                        p[0], p[1], self.domain.width_um, self.domain.height_um
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Name of the load quantity of cell scenes (a dataset under `steps/`).
+pub const CONTRACTION: &str = "contraction";
+/// Attribute: aspect ratio of the cells.
+pub const ASPECT_RATIO: &str = "aspect_ratio";
+/// Attribute: number of cells.
+pub const CELL_COUNT: &str = "cell_count";
+/// Attribute: centre separation of two cells, um.
+pub const SEPARATION: &str = "separation_um";
+/// Attribute: radius of the circle of the cell area, um.
+pub const R0: &str = "r0_um";
+/// Attribute: the cells (JSON: centres, semi-axes, angle).
+pub const CELLS: &str = "cells";
+/// Id set: clamped (domain edge) nodes.
+pub const FIXED: &str = "fixed";
+/// Id set: nodes on the cell surfaces.
+pub const CELL_NODES: &str = "cell_nodes";
+/// Id set: the cell of each cell node.
+pub const CELL_OF: &str = "cell_of";
+
+/// The per-step measures of a cell scene: the boundary check.
+pub const MEASURES: [Measure; 2] = [
+    Measure {
+        name: "boundary_energy_share",
+        unit: "",
+        doc: "share of the strain energy in elements within one fiber length of the domain edge",
+    },
+    Measure {
+        name: "boundary_max_strain",
+        unit: "",
+        doc: "largest absolute axial strain within one fiber length of the domain edge",
+    },
+];
 
 /// A built cell scene: the frame model and what the analysis needs to know.
 #[derive(Debug, Clone)]
 pub struct CellScene {
     /// The scene as given.
-    pub spec: SceneSpec,
+    pub spec: CellSceneSpec,
     /// The frame with its boundary conditions (load factor = eps / eps_max).
     pub model: FrameModel,
     /// Fiber of every element.
@@ -64,39 +297,28 @@ pub struct CellScene {
     in_band: Vec<bool>,
 }
 
+/// The refusal of a network with no fiber path from its moving nodes to its
+/// clamps (below rigidity), with the measured `L / l_c`.
+pub(crate) fn below_rigidity(what: &str, stats: &NetworkStats) -> CoreError {
+    CoreError::invalid(
+        "network",
+        format!(
+            "no fiber path joins {what}: the network is below rigidity \
+             (L / l_c = {:.2}, rho = {:.4} 1/um; 2D Mikado networks become rigid near L / l_c = 3.6)",
+            stats.length_over_spacing, stats.line_density_per_um
+        ),
+    )
+}
+
 impl CellScene {
     /// Generate, cut, prune and discretise the network of `spec`.
-    pub fn build(spec: &SceneSpec) -> Result<Self, CoreError> {
+    pub fn build(spec: &CellSceneSpec) -> Result<Self, CoreError> {
         spec.validate()?;
         let (wx, wy) = (spec.domain.width_um, spec.domain.height_um);
         let net = &spec.network;
-        let l = net.fiber_length_um;
-        let rho = net.line_density(spec.material.radius_um);
-        let l_c = std::f64::consts::PI / (2.0 * rho);
-        let fibers = mikado::generate(wx, wy, l, rho, net.seed);
-        let (a, b) = spec.cells.semi_axes();
-        let angle = spec.cells.angle_deg.to_radians();
-        let cells: Vec<Ellipse> = spec
-            .cells
-            .centres()
-            .into_iter()
-            .map(|c| Ellipse {
-                centre: c,
-                a,
-                b,
-                angle,
-            })
-            .collect();
-        let mut g = graph::build(&fibers, &cells, wx, wy, l, net.merge_tolerance * l);
-        let stats = NetworkStats {
-            line_density_per_um: rho,
-            crosslink_spacing_um: l_c,
-            length_over_spacing: l / l_c,
-            fibers_generated: mikado::fiber_count(wx, wy, l, rho),
-            fibers_in_domain: fibers.len(),
-            crossings: g.crossings,
-            merged_points: g.merged,
-        };
+        let cells = spec.cells.ellipses();
+        let (mut g, stats) =
+            crate::network::generate(&spec.domain, net, spec.material.radius_um, &cells);
         let report = prune::prune(
             &mut g,
             net.prune_dangling,
@@ -105,15 +327,12 @@ impl CellScene {
         );
         let touches_edge = g.kind.contains(&NodeKind::Boundary);
         if g.segments.is_empty() || !touches_edge {
-            return Err(CoreError::invalid(
-                "network",
-                format!(
-                    "no fiber path joins the cell{} to the domain edge: the network is below rigidity \
-                     (L / l_c = {:.2}, rho = {rho:.4} 1/um; 2D Mikado networks become rigid near L / l_c = 3.6)",
-                    if cells.len() > 1 { "s" } else { "" },
-                    l / l_c
-                ),
-            ));
+            let what = if cells.len() > 1 {
+                "the cells to the domain edge"
+            } else {
+                "the cell to the domain edge"
+            };
+            return Err(below_rigidity(what, &stats));
         }
         let d = discretize(&g, net.n_el);
         let eps = spec.contraction.max;
@@ -139,6 +358,7 @@ impl CellScene {
                 _ => {}
             }
         }
+        let l = net.fiber_length_um;
         let in_band = band_elements(&d.nodes, &d.elements, wx, wy, l);
         let frame = Frame::uniform(d.nodes, d.elements, spec.material.section());
         let model = FrameModel::new(frame, loads)?;
@@ -168,7 +388,8 @@ impl CellScene {
 
     /// The boundary check of a solved state.
     pub fn boundary_check(&self, fields: &StateFields) -> BoundaryCheck {
-        check(&self.in_band, &fields.energy, &fields.axial_strain)
+        let energy: Vec<f64> = fields.energy.iter().map(|e| e.total()).collect();
+        check(&self.in_band, &energy, 1, &fields.axial_strain)
     }
 
     /// The network with its boundary conditions at contraction `eps`, in the
@@ -209,5 +430,107 @@ impl CellScene {
             steps,
             solver: self.spec.solver,
         }
+    }
+}
+
+impl Scene for CellScene {
+    fn model(&mut self) -> &mut dyn FieldModel {
+        &mut self.model
+    }
+    fn n_steps(&self) -> usize {
+        self.spec.n_steps()
+    }
+    fn load(&self) -> LoadPath {
+        self.spec.load_path()
+    }
+    fn measures(&self) -> &'static [Measure] {
+        &MEASURES
+    }
+    fn measure(&self, fields: &Fields) -> Vec<f64> {
+        let strain = fields.element_field(AXIAL_STRAIN).unwrap_or(&[]);
+        let c = check(&self.in_band, &fields.energy, 3, strain);
+        vec![c.energy_share, c.max_strain]
+    }
+    fn warnings(&self, measured: &[Vec<f64>]) -> Vec<String> {
+        let worst = measured.iter().map(|m| m[0]).fold(0.0, f64::max);
+        let check = BoundaryCheck {
+            energy_share: worst,
+            max_strain: 0.0,
+        };
+        if check.warns() {
+            vec![format!(
+                "boundary check failed: up to {:.1} % of the strain energy lies within one fiber length of the domain edge (limit {:.0} %); enlarge the domain",
+                100.0 * worst,
+                100.0 * super::boundary::BOUNDARY_ENERGY_WARNING
+            )]
+        } else {
+            Vec::new()
+        }
+    }
+    fn describe(&self) -> Description {
+        let c = &self.spec.cells;
+        let mut attrs = vec![
+            (ASPECT_RATIO.to_string(), Meta::F64(c.aspect_ratio)),
+            (SEED.to_string(), Meta::I64(self.spec.network.seed as i64)),
+            (CELL_COUNT.to_string(), Meta::I64(c.count as i64)),
+        ];
+        if let Some(d) = c.separation_um {
+            attrs.push((SEPARATION.to_string(), Meta::F64(d)));
+        }
+        attrs.push((R0.to_string(), Meta::F64(c.r0())));
+        let cells: Vec<_> = self
+            .cells
+            .iter()
+            .map(|c| serde_json::json!({"centre_um": c.centre, "a_um": c.a, "b_um": c.b, "angle_rad": c.angle}))
+            .collect();
+        attrs.push((
+            CELLS.to_string(),
+            Meta::Str(serde_json::Value::Array(cells).to_string()),
+        ));
+        attrs.push((
+            PRUNE_REPORT.to_string(),
+            Meta::Str(serde_json::to_string(&self.prune).expect("serialises")),
+        ));
+        attrs.push((
+            NETWORK_STATS.to_string(),
+            Meta::Str(serde_json::to_string(&self.stats).expect("serialises")),
+        ));
+        let set = |name: &str, doc: &str, values: Vec<u32>| IdSet {
+            name: name.to_string(),
+            doc: doc.to_string(),
+            values,
+        };
+        Description {
+            attrs,
+            sets: vec![
+                set(FIBER, "fiber of each element", self.fiber.clone()),
+                set(
+                    FIXED,
+                    "clamped nodes (domain edge)",
+                    self.fixed_nodes.clone(),
+                ),
+                set(
+                    CELL_NODES,
+                    "nodes on the cell surfaces",
+                    self.cell_nodes.clone(),
+                ),
+                set(
+                    CELL_OF,
+                    "cell of each of cell_nodes",
+                    self.cell_of.iter().map(|&c| c as u32).collect(),
+                ),
+            ],
+        }
+    }
+    fn solver(&self) -> &SolverSpec {
+        &self.spec.solver
+    }
+    fn summary(&self) -> String {
+        format!(
+            "{} elements, {} free DOFs; pruned (exact) {}",
+            self.model.frame.n_elements(),
+            crate::model::EnergyModel::n_free(&self.model),
+            serde_json::to_string(&self.prune).expect("serialises")
+        )
     }
 }

@@ -1,8 +1,296 @@
-//! Scenes: a random network around contracting cells ([`cells`]) and the
-//! boundary check of a solved state ([`boundary`]).
+//! Scene kinds: what a scene file describes and how it becomes an energy
+//! model with a load path.
+//!
+//! A scene file (TOML) names its kind, `kind = "cell" | "stretch" | ...`
+//! (`cell` when omitted); `fibernet run --network` makes a `network` scene
+//! from the JSON network format. Every kind is one module here holding its
+//! parameters and its builder, and provides, through [`Scene`]:
+//! - its energy model ([`FieldModel`]: a frame of beams, a triangulated sheet, ...);
+//! - its load path: what the load factor of an output step means
+//!   ([`LoadPath`]: a contraction, a strain);
+//! - its derived per-step measures (the boundary check of a cell scene,
+//!   the nominal stress of a stretched box), named with units;
+//! - its description for the result file (attributes and node or element sets).
+//!
+//! The runner (`fibernet-sweep`), the file codec (`fibernet-store`) and the
+//! analysis see only these, so adding a kind means one module here and one
+//! variant of [`SceneSpec`].
 
 pub mod boundary;
 pub mod cells;
+pub mod network;
+pub mod network_box;
 
 pub use boundary::BoundaryCheck;
-pub use cells::{CellScene, NetworkStats};
+pub use cells::{CellScene, CellSceneSpec, CellsSpec, NetworkStats};
+pub use network::NetworkScene;
+pub use network_box::{BoxScene, BoxSceneSpec};
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::CoreError;
+use crate::model::{FieldModel, Fields};
+use crate::params::network::NetworkSpec;
+use crate::params::solver::SolverSpec;
+
+/// A scene of any kind, as given in a scene file (`kind` selects the variant).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum SceneSpec {
+    /// A random network around one or two contracting cells.
+    Cell(CellSceneSpec),
+    /// A frame given node by node (the JSON network format).
+    Network(Box<NetworkSpec>),
+    /// A random network box, bottom edge clamped, top edge pulled up.
+    Stretch(BoxSceneSpec),
+}
+
+/// The kind tag of a scene whose file omits `kind`.
+pub const DEFAULT_KIND: &str = "cell";
+
+impl SceneSpec {
+    /// Parse a scene file (TOML). Without a `kind` key it is a cell scene.
+    /// Every kind refuses unknown keys; messages name the key.
+    pub fn from_toml(text: &str) -> Result<Self, CoreError> {
+        let table: toml::Table =
+            toml::from_str(text).map_err(|e| CoreError::invalid("scene file", e.to_string()))?;
+        if !table.contains_key("kind") {
+            // Parsed from the text itself, so messages keep line numbers.
+            return toml::from_str(text)
+                .map(SceneSpec::Cell)
+                .map_err(|e| CoreError::invalid("scene file", e.to_string()));
+        }
+        Self::from_table(table)
+    }
+
+    /// A scene from a parsed TOML table (without `kind`: a cell scene).
+    pub fn from_table(mut table: toml::Table) -> Result<Self, CoreError> {
+        let kind = match table.remove("kind") {
+            None => DEFAULT_KIND.to_string(),
+            Some(toml::Value::String(k)) => k,
+            Some(other) => {
+                return Err(CoreError::invalid(
+                    "kind",
+                    format!("must be a string such as \"cell\", got {other}"),
+                ))
+            }
+        };
+        let value = toml::Value::Table(table);
+        let bad = |e: toml::de::Error| CoreError::invalid("scene file", e.to_string());
+        match kind.as_str() {
+            "cell" => Ok(SceneSpec::Cell(value.try_into().map_err(bad)?)),
+            "stretch" => Ok(SceneSpec::Stretch(value.try_into().map_err(bad)?)),
+            "network" => Err(CoreError::invalid(
+                "kind",
+                "network scenes come from the JSON network format: use `fibernet run --network FILE.json`",
+            )),
+            other => Err(CoreError::invalid(
+                "kind",
+                format!("must be one of {}, got {other:?}", KINDS.join(", ")),
+            )),
+        }
+    }
+
+    /// The kind tag (`cell`, `network`, `stretch`).
+    pub fn kind(&self) -> &'static str {
+        match self {
+            SceneSpec::Cell(_) => "cell",
+            SceneSpec::Network(_) => "network",
+            SceneSpec::Stretch(_) => "stretch",
+        }
+    }
+
+    /// The scene's own name, if it gives one.
+    pub fn name(&self) -> Option<&str> {
+        match self {
+            SceneSpec::Cell(s) => s.name.as_deref(),
+            SceneSpec::Network(_) => None,
+            SceneSpec::Stretch(s) => s.name.as_deref(),
+        }
+    }
+
+    /// Set the scene's name (sweeps name every scene by its id).
+    pub fn set_name(&mut self, name: &str) {
+        match self {
+            SceneSpec::Cell(s) => s.name = Some(name.to_string()),
+            SceneSpec::Network(_) => {}
+            SceneSpec::Stretch(s) => s.name = Some(name.to_string()),
+        }
+    }
+
+    /// The random-network seed, for kinds that have one.
+    pub fn seed(&self) -> Option<u64> {
+        match self {
+            SceneSpec::Cell(s) => Some(s.network.seed),
+            SceneSpec::Network(_) => None,
+            SceneSpec::Stretch(s) => Some(s.network.seed),
+        }
+    }
+
+    /// Set the random-network seed (an error for kinds without one).
+    pub fn set_seed(&mut self, seed: u64) -> Result<(), CoreError> {
+        match self {
+            SceneSpec::Cell(s) => s.network.seed = seed,
+            SceneSpec::Stretch(s) => s.network.seed = seed,
+            SceneSpec::Network(_) => {
+                return Err(CoreError::invalid(
+                    "seeds",
+                    "a network scene has no random network to seed",
+                ))
+            }
+        }
+        Ok(())
+    }
+
+    /// The solver options.
+    pub fn solver(&self) -> &SolverSpec {
+        match self {
+            SceneSpec::Cell(s) => &s.solver,
+            SceneSpec::Network(s) => &s.solver,
+            SceneSpec::Stretch(s) => &s.solver,
+        }
+    }
+
+    /// Number of output steps.
+    pub fn n_steps(&self) -> usize {
+        match self {
+            SceneSpec::Cell(s) => s.n_steps(),
+            SceneSpec::Network(s) => s.steps,
+            SceneSpec::Stretch(s) => s.strain.n_steps(),
+        }
+    }
+
+    /// What the load factor of an output step means.
+    pub fn load_path(&self) -> LoadPath {
+        match self {
+            SceneSpec::Cell(s) => s.load_path(),
+            SceneSpec::Network(_) => network::LOAD_PATH,
+            SceneSpec::Stretch(s) => s.load_path(),
+        }
+    }
+
+    /// A size estimate for scheduling: the domain area (um^2) of random
+    /// networks, the element count of given networks.
+    pub fn size_hint(&self) -> f64 {
+        match self {
+            SceneSpec::Cell(s) => s.domain.width_um * s.domain.height_um,
+            SceneSpec::Network(s) => s.elements.len() as f64,
+            SceneSpec::Stretch(s) => s.domain.width_um * s.domain.height_um,
+        }
+    }
+
+    /// Check every field and the rules that join them.
+    pub fn validate(&self) -> Result<(), CoreError> {
+        match self {
+            SceneSpec::Cell(s) => s.validate(),
+            SceneSpec::Network(s) => s.to_model().map(|_| ()),
+            SceneSpec::Stretch(s) => s.validate(),
+        }
+    }
+
+    /// Build the scene: its network or mesh, its energy model and load path.
+    pub fn build(&self) -> Result<Box<dyn Scene>, CoreError> {
+        Ok(match self {
+            SceneSpec::Cell(s) => Box::new(CellScene::build(s)?),
+            SceneSpec::Network(s) => Box::new(NetworkScene::build(s)?),
+            SceneSpec::Stretch(s) => Box::new(BoxScene::build(s)?),
+        })
+    }
+}
+
+/// Attribute of random-network kinds: the network seed.
+pub const SEED: &str = "seed";
+/// Attribute of random-network kinds: what pruning removed (JSON, [`crate::network::PruneReport`]).
+pub const PRUNE_REPORT: &str = "prune_report";
+/// Attribute of random-network kinds: facts of the generated network (JSON, [`crate::network::NetworkStats`]).
+pub const NETWORK_STATS: &str = "network_stats";
+/// Id set of random-network kinds: the fiber of every element.
+pub const FIBER: &str = "fiber";
+
+/// The kinds a scene file may name.
+pub const KINDS: [&str; 2] = ["cell", "stretch"];
+
+/// What the load factor `lambda` of an output step means: the value
+/// `lambda * full` of a named quantity (a contraction, a strain).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LoadPath {
+    /// Name of the quantity (a dataset under `steps/`).
+    pub name: &'static str,
+    /// Its unit (empty when dimensionless).
+    pub unit: &'static str,
+    /// Its value at full load (`lambda = 1`).
+    pub full: f64,
+}
+
+impl LoadPath {
+    /// The quantity at load factor `lambda`.
+    pub fn at(&self, lambda: f64) -> f64 {
+        lambda * self.full
+    }
+}
+
+/// A named per-step quantity: its name (a dataset under `steps/`), unit
+/// and meaning.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Measure {
+    /// Dataset name.
+    pub name: &'static str,
+    /// Unit (empty when dimensionless).
+    pub unit: &'static str,
+    /// What it is.
+    pub doc: &'static str,
+}
+
+/// A value of a scene attribute.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum Meta {
+    /// Text (JSON included).
+    Str(String),
+    /// Floating point.
+    F64(f64),
+    /// Integer.
+    I64(i64),
+}
+
+/// A named list of node or element ids (or per-element integers), with its meaning.
+#[derive(Debug, Clone, PartialEq)]
+pub struct IdSet {
+    /// Dataset name (under `mesh/`).
+    pub name: String,
+    /// What the values are.
+    pub doc: String,
+    /// The values.
+    pub values: Vec<u32>,
+}
+
+/// What a kind adds to the common record: attributes and id sets.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Description {
+    /// Attributes of the scene group.
+    pub attrs: Vec<(String, Meta)>,
+    /// Id sets stored under `mesh/`.
+    pub sets: Vec<IdSet>,
+}
+
+/// A built scene: an energy model with its load path, measures and description.
+pub trait Scene: Send {
+    /// The energy model the solvers run on.
+    fn model(&mut self) -> &mut dyn FieldModel;
+    /// Number of output steps.
+    fn n_steps(&self) -> usize;
+    /// What the load factor of an output step means.
+    fn load(&self) -> LoadPath;
+    /// The derived per-step measures, in the order [`Scene::measure`] gives them.
+    fn measures(&self) -> &'static [Measure];
+    /// The measures of one solved state.
+    fn measure(&self, fields: &Fields) -> Vec<f64>;
+    /// Warnings about the stored steps (for example a domain too small),
+    /// from their measures (one row per step, in the order of [`Scene::measures`]).
+    fn warnings(&self, measured: &[Vec<f64>]) -> Vec<String>;
+    /// Attributes and id sets for the result file.
+    fn describe(&self) -> Description;
+    /// Solver options.
+    fn solver(&self) -> &SolverSpec;
+    /// One line about the built model for progress output.
+    fn summary(&self) -> String;
+}

@@ -1,17 +1,20 @@
 //! Detection of unrestrained rigid-body modes before any factorisation.
 //!
-//! A connected frame with rigid joints has exactly three zero-energy modes,
-//! the plane rigid-body motions `t_x = (1, 0, 0)`, `t_y = (0, 1, 0)` and the
-//! rotation about the centroid `r = (-(y - y_c) / s, (x - x_c) / s, 1)` at
-//! every node (`s` the component size, for scaling). They are restrained when
-//! the 3 columns restricted to the prescribed DOFs of the component have rank
-//! 3; the rank is read from the eigenvalues of their 3x3 Gram matrix.
+//! A connected frame with rigid joints, and a connected plane continuum, has
+//! exactly three zero-energy modes: the plane rigid-body motions
+//! `t_x = (1, 0, [0])`, `t_y = (0, 1, [0])` and the rotation about the
+//! centroid `r = (-(y - y_c) / s, (x - x_c) / s, [1])` at every node (`s`
+//! the component size, for scaling; the bracketed rotation component exists
+//! for beam nodes only). They are restrained when the 3 columns restricted to
+//! the prescribed DOFs of the component have rank 3; the rank is read from
+//! the eigenvalues of their 3x3 Gram matrix. Connectivity is by elements of
+//! any arity.
 
 use nalgebra::{Matrix3, SymmetricEigen};
 
 use crate::error::CoreError;
-use crate::frame::Frame;
-use crate::loads::Loads;
+use crate::loads::{Loads, THETA, UX, UY};
+use crate::mesh::MeshRef;
 
 fn find(parent: &mut [u32], mut i: u32) -> u32 {
     while parent[i as usize] != i {
@@ -21,28 +24,31 @@ fn find(parent: &mut [u32], mut i: u32) -> u32 {
     i
 }
 
-/// Connected components of the frame's node graph: a component id per node.
-pub fn components(frame: &Frame) -> Vec<u32> {
-    let n = frame.n_nodes();
+/// Connected components of the mesh's node graph: a component id per node.
+pub fn components(mesh: MeshRef<'_>) -> Vec<u32> {
+    let n = mesh.nodes.len();
     let mut parent: Vec<u32> = (0..n as u32).collect();
-    for &[i, j] in &frame.elements {
-        let (a, b) = (find(&mut parent, i), find(&mut parent, j));
-        if a != b {
-            parent[a.max(b) as usize] = a.min(b);
+    for e in 0..mesh.n_elements() {
+        let ids = mesh.element(e);
+        for &j in &ids[1..] {
+            let (a, b) = (find(&mut parent, ids[0]), find(&mut parent, j));
+            if a != b {
+                parent[a.max(b) as usize] = a.min(b);
+            }
         }
     }
     (0..n as u32).map(|i| find(&mut parent, i)).collect()
 }
 
-/// Fail with [`CoreError::Floppy`] when some component of the frame keeps a
+/// Fail with [`CoreError::Floppy`] when some component of the mesh keeps a
 /// rigid-body mode that the prescribed DOFs do not remove.
-pub fn check_restrained(frame: &Frame, loads: &Loads) -> Result<(), CoreError> {
-    let comp = components(frame);
-    let n = frame.n_nodes();
+pub fn check_restrained(mesh: MeshRef<'_>, loads: &Loads) -> Result<(), CoreError> {
+    let comp = components(mesh);
+    let n = mesh.nodes.len();
     // Centroid, size and node count per component root.
     let mut sum = vec![[0.0f64; 3]; n];
     for (i, &c) in comp.iter().enumerate() {
-        let p = frame.nodes[i];
+        let p = mesh.nodes[i];
         sum[c as usize][0] += p[0];
         sum[c as usize][1] += p[1];
         sum[c as usize][2] += 1.0;
@@ -51,22 +57,24 @@ pub fn check_restrained(frame: &Frame, loads: &Loads) -> Result<(), CoreError> {
     for (i, &c) in comp.iter().enumerate() {
         let s = sum[c as usize];
         let (xc, yc) = (s[0] / s[2], s[1] / s[2]);
-        let p = frame.nodes[i];
+        let p = mesh.nodes[i];
         size[c as usize] = size[c as usize].max((p[0] - xc).hypot(p[1] - yc));
     }
     let mut gram = vec![Matrix3::<f64>::zeros(); n];
     let mut n_prescribed = vec![0usize; n];
     for &dof in loads.prescribed.keys() {
-        let node = (dof / 3) as usize;
+        let (node, component) = loads.split(dof);
+        let node = node as usize;
         let c = comp[node] as usize;
         let s = sum[c];
         let (xc, yc) = (s[0] / s[2], s[1] / s[2]);
         let scale = size[c].max(f64::MIN_POSITIVE);
-        let p = frame.nodes[node];
-        let row = match dof % 3 {
-            0 => [1.0, 0.0, -(p[1] - yc) / scale],
-            1 => [0.0, 1.0, (p[0] - xc) / scale],
-            _ => [0.0, 0.0, 1.0],
+        let p = mesh.nodes[node];
+        let row = match component {
+            UX => [1.0, 0.0, -(p[1] - yc) / scale],
+            UY => [0.0, 1.0, (p[0] - xc) / scale],
+            THETA => [0.0, 0.0, 1.0],
+            _ => [0.0, 0.0, 0.0],
         };
         let v = nalgebra::Vector3::from(row);
         gram[c] += v * v.transpose();

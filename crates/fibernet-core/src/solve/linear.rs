@@ -30,6 +30,7 @@ use faer::{Conj, MatMut, Par, Side, Spec};
 
 use crate::assembly::{sym_mul_upper, Pattern};
 use crate::error::CoreError;
+use crate::solve::SingularCause;
 
 /// Which numeric factor is held.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -112,7 +113,7 @@ impl SparseSolver {
                     ..Default::default()
                 },
             )
-            .map_err(|e| CoreError::Singular(format!("symbolic analysis failed: {e:?}")))?
+            .map_err(|e| CoreError::Singular(SingularCause::Symbolic(format!("{e:?}"))))?
         };
         let req = StackReq::any_of(&[
             symbolic.factorize_numeric_ldlt_scratch::<f64>(
@@ -163,7 +164,7 @@ impl SparseSolver {
 
     /// `LDL^T` of `K + mu D` (`D = diag(|K_ii|)`, `mu >= 0`) with `values` the
     /// upper triangle of `K`; returns the inertia. An exact zero pivot is an error.
-    pub fn factor_ldlt(&mut self, values: &[f64], mu: f64) -> Result<Inertia, CoreError> {
+    pub fn factor_ldlt(&mut self, values: &[f64], mu: f64) -> Result<Inertia, SingularCause> {
         self.matrix.copy_from_slice(values);
         if mu != 0.0 {
             for &p in &self.diag_pos {
@@ -190,13 +191,9 @@ impl SparseSolver {
             stack,
             Spec::<LdltParams, f64>::default(),
         );
-        match res {
-            Ok(_) => {}
-            Err(e) => {
-                return Err(CoreError::Singular(format!(
-                    "LDL^T met an exactly zero pivot ({e:?})"
-                )))
-            }
+        if let Err(e) = res {
+            let faer::linalg::cholesky::ldlt::factor::LdltError::ZeroPivot { index } = e;
+            return Err(SingularCause::ZeroPivot { index });
         }
         self.held = Held::Ldlt;
         Ok(self.inertia())

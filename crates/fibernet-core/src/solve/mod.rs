@@ -14,6 +14,7 @@ pub mod newton;
 pub mod stepping;
 
 pub use fire::{Fire, FireOptions};
+pub use linear::Inertia;
 pub use newton::{Newton, NewtonOptions};
 pub use stepping::{solve_path, PathResult, StepOptions, StepRecord};
 
@@ -64,6 +65,76 @@ pub struct LevelStats {
     pub escapes: usize,
     /// Factorisations performed.
     pub factorizations: usize,
+    /// Factorisations that met an exactly zero pivot (a singular tangent).
+    pub zero_pivots: usize,
+}
+
+/// Why a factorisation or a linear solve failed.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SingularCause {
+    /// The symbolic analysis of the pattern failed (faer's reason).
+    Symbolic(String),
+    /// `LDL^T` met an exactly zero pivot at this column of the ordered matrix.
+    ZeroPivot {
+        /// Column of the ordered matrix.
+        index: usize,
+    },
+    /// The tangent kept negative pivots up to the largest shift tried.
+    Indefinite {
+        /// Largest shift `mu` tried.
+        mu_max: f64,
+        /// Negative pivots of the unshifted tangent.
+        negative_pivots: usize,
+    },
+    /// The relative linear residual after refinement is too large.
+    LinearResidual {
+        /// `|K du + R| / |R|`.
+        relative: f64,
+    },
+}
+
+impl std::fmt::Display for SingularCause {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SingularCause::Symbolic(r) => write!(f, "symbolic analysis failed: {r}"),
+            SingularCause::ZeroPivot { index } => {
+                write!(f, "LDL^T met an exactly zero pivot (column {index} after ordering)")
+            }
+            SingularCause::Indefinite {
+                mu_max,
+                negative_pivots,
+            } => write!(
+                f,
+                "tangent stays indefinite up to the shift mu = {mu_max:.1e} ({negative_pivots} negative pivots unshifted)"
+            ),
+            SingularCause::LinearResidual { relative } => {
+                write!(f, "linear residual {relative:.1e} after refinement")
+            }
+        }
+    }
+}
+
+impl SingularCause {
+    /// A short code for files (`symbolic`, `zero_pivot`, `indefinite`, `linear_residual`).
+    pub fn code(&self) -> &'static str {
+        match self {
+            SingularCause::Symbolic(_) => "symbolic",
+            SingularCause::ZeroPivot { .. } => "zero_pivot",
+            SingularCause::Indefinite { .. } => "indefinite",
+            SingularCause::LinearResidual { .. } => "linear_residual",
+        }
+    }
+
+    /// The number that goes with the code: the pivot column, the largest
+    /// shift or the linear residual (NaN for `symbolic`).
+    pub fn detail(&self) -> f64 {
+        match self {
+            SingularCause::Symbolic(_) => f64::NAN,
+            SingularCause::ZeroPivot { index } => *index as f64,
+            SingularCause::Indefinite { mu_max, .. } => *mu_max,
+            SingularCause::LinearResidual { relative } => *relative,
+        }
+    }
 }
 
 /// Why a load level failed.
@@ -77,8 +148,8 @@ pub enum LevelFailure {
     MaxIterations,
     /// The iterate or the energy became non-finite, or the residual blew up.
     Diverged,
-    /// The linear solve failed (zero pivot or residual too large).
-    Singular(String),
+    /// The factorisation or the linear solve failed.
+    Singular(SingularCause),
 }
 
 impl std::fmt::Display for LevelFailure {
@@ -95,6 +166,62 @@ impl std::fmt::Display for LevelFailure {
             LevelFailure::Diverged => write!(f, "iteration diverged"),
             LevelFailure::Singular(s) => write!(f, "linear solve failed: {s}"),
         }
+    }
+}
+
+impl LevelFailure {
+    /// A short code for files (`non_positive_pivot`, `line_search_stalled`,
+    /// `max_iterations`, `diverged`, or the code of the singular cause).
+    pub fn code(&self) -> &'static str {
+        match self {
+            LevelFailure::NonPositivePivot => "non_positive_pivot",
+            LevelFailure::LineSearchStalled => "line_search_stalled",
+            LevelFailure::MaxIterations => "max_iterations",
+            LevelFailure::Diverged => "diverged",
+            LevelFailure::Singular(s) => s.code(),
+        }
+    }
+}
+
+/// One failed attempt at a load level, as recorded in a [`SolveFailure`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Cause {
+    /// Minimiser (`newton`, `fire`).
+    pub method: String,
+    /// What failed.
+    pub failure: LevelFailure,
+    /// Load factor the attempt aimed at.
+    pub load_factor: f64,
+    /// Whether the start was extrapolated from the last two converged states.
+    pub extrapolated: bool,
+    /// Iterations of the attempt.
+    pub iterations: usize,
+    /// Last relative residual of the attempt.
+    pub residual: f64,
+    /// Most negative pivots met in the attempt.
+    pub negative_pivots: usize,
+}
+
+impl std::fmt::Display for Cause {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{}: {} (at load factor {:.6}{}, {} iterations, last residual {:.1e}",
+            self.method,
+            self.failure,
+            self.load_factor,
+            if self.extrapolated {
+                ", extrapolated start"
+            } else {
+                ""
+            },
+            self.iterations,
+            self.residual
+        )?;
+        if self.negative_pivots > 0 {
+            write!(f, ", {} negative pivots", self.negative_pivots)?;
+        }
+        write!(f, ")")
     }
 }
 
@@ -122,7 +249,7 @@ pub trait Minimizer {
 
 /// The load path could not be completed; the converged steps are in the
 /// [`PathResult`] it came with.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct SolveFailure {
     /// The 1-based output step that failed.
     pub step: usize,
@@ -134,8 +261,8 @@ pub struct SolveFailure {
     pub converged_load_factor: f64,
     /// Smallest load increment tried.
     pub smallest_increment: f64,
-    /// What failed last, per method tried.
-    pub causes: Vec<String>,
+    /// The failed attempts at the last load level, in order.
+    pub causes: Vec<Cause>,
     /// Relative residual history of the last attempt.
     pub residual_history: Vec<f64>,
 }
@@ -150,7 +277,11 @@ impl std::fmt::Display for SolveFailure {
             self.load_factor,
             self.converged_load_factor,
             self.smallest_increment,
-            self.causes.join("; "),
+            self.causes
+                .iter()
+                .map(|c| c.to_string())
+                .collect::<Vec<_>>()
+                .join("; "),
         )?;
         for (k, r) in self.residual_history.iter().enumerate() {
             if k > 0 {

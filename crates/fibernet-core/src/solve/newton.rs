@@ -32,7 +32,11 @@
 //! force floor) and the Newton decrement `|R . du|` below `energy_rel * |U|`.
 
 use super::linear::{norm, SparseSolver};
-use super::{converged_residual, dot, LevelError, LevelFailure, LevelStats, Minimizer, Tolerances};
+use super::{
+    converged_residual, dot, LevelError, LevelFailure, LevelStats, Minimizer, SingularCause,
+    Tolerances,
+};
+use crate::error::CoreError;
 use crate::model::EnergyModel;
 
 /// Options of [`Newton`].
@@ -121,10 +125,10 @@ impl Newton {
             None => true,
         };
         if fresh {
-            self.solver = Some(
-                SparseSolver::new(model.pattern())
-                    .map_err(|e| LevelFailure::Singular(e.to_string()))?,
-            );
+            self.solver = Some(SparseSolver::new(model.pattern()).map_err(|e| match e {
+                CoreError::Singular(c) => LevelFailure::Singular(c),
+                other => LevelFailure::Singular(SingularCause::Symbolic(other.to_string())),
+            })?);
         }
         self.g.resize(n, 0.0);
         self.h.resize(nnz, 0.0);
@@ -139,26 +143,38 @@ impl Newton {
         self.solver.as_ref().map(|s| s.factor_nnz())
     }
 
-    /// Factor the tangent in `self.h`; returns the unshifted number of negative pivots.
+    /// Factor the tangent in `self.h`; returns the unshifted number of
+    /// negative pivots and the shift used. An exactly zero pivot (a singular
+    /// tangent, whose inertia `LDL^T` cannot give) is met by refactoring
+    /// `K + mu D` with `mu = 1e-13`: that shift turns zero eigenvalues
+    /// positive and leaves every negative one negative, so its negative
+    /// pivots are those of `K`.
     fn factor(&mut self, stats: &mut LevelStats) -> Result<(usize, f64), LevelFailure> {
+        const ZERO_PIVOT_SHIFT: f64 = 1e-13;
         let solver = self.solver.as_mut().expect("prepared");
+        stats.factorizations += 1;
         if !self.options.regularize {
-            stats.factorizations += 1;
             return if solver.factor_llt(&self.h) {
                 Ok((0, 0.0))
             } else {
                 Err(LevelFailure::NonPositivePivot)
             };
         }
-        stats.factorizations += 1;
-        let inertia = solver
-            .factor_ldlt(&self.h, 0.0)
-            .map_err(|e| LevelFailure::Singular(e.to_string()))
-            .ok();
-        let negative = inertia.map(|i| i.negative).unwrap_or(usize::MAX);
+        let (negative, shift) = match solver.factor_ldlt(&self.h, 0.0) {
+            Ok(i) => (i.negative, 0.0),
+            Err(SingularCause::ZeroPivot { .. }) => {
+                stats.factorizations += 1;
+                stats.zero_pivots += 1;
+                let i = solver
+                    .factor_ldlt(&self.h, ZERO_PIVOT_SHIFT)
+                    .map_err(LevelFailure::Singular)?;
+                (i.negative, ZERO_PIVOT_SHIFT)
+            }
+            Err(c) => return Err(LevelFailure::Singular(c)),
+        };
         if negative == 0 {
             self.last_mu = 0.0;
-            return Ok((0, 0.0));
+            return Ok((0, shift));
         }
         let mut mu = if self.last_mu > 0.0 {
             (self.last_mu * 0.1).max(self.options.mu0)
@@ -177,10 +193,10 @@ impl Newton {
             }
             mu *= 10.0;
             if mu > self.options.mu_max {
-                return Err(LevelFailure::Singular(format!(
-                    "tangent stays indefinite up to the shift mu = {:.1e}",
-                    self.options.mu_max
-                )));
+                return Err(LevelFailure::Singular(SingularCause::Indefinite {
+                    mu_max: self.options.mu_max,
+                    negative_pivots: negative,
+                }));
             }
         }
     }
@@ -324,7 +340,7 @@ impl Minimizer for Newton {
             let lin = solver.solve(&self.rhs, &mut self.du);
             if lin.is_nan() || lin >= 1e-6 {
                 return fail(
-                    LevelFailure::Singular(format!("linear residual {lin:.1e} after refinement")),
+                    LevelFailure::Singular(SingularCause::LinearResidual { relative: lin }),
                     stats,
                 );
             }

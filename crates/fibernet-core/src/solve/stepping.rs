@@ -9,7 +9,7 @@
 //! converged states. Where the primary method fails at the smallest
 //! increment, the fallback (FIRE, typically) is tried before giving up.
 
-use super::{LevelStats, Minimizer, SolveFailure};
+use super::{Cause, LevelError, LevelStats, Minimizer, SolveFailure};
 use crate::model::EnergyModel;
 
 /// Options of the load stepping.
@@ -71,6 +71,8 @@ pub struct StepRecord {
     pub final_negative_pivots: usize,
     /// Saddle escapes in the step.
     pub escapes: usize,
+    /// Factorisations in the step (failed attempts included).
+    pub factorizations: usize,
     /// Method that solved the last sub-level.
     pub method: &'static str,
     /// Relative residual history of the last sub-level.
@@ -129,6 +131,7 @@ pub fn solve_path(
             negative_pivots: 0,
             final_negative_pivots: 0,
             escapes: 0,
+            factorizations: 0,
             method: primary.name(),
             residual_history: Vec::new(),
         };
@@ -139,7 +142,16 @@ pub fn solve_path(
                 lam_c + inc
             };
             model.set_load_factor(lam_t);
-            let mut causes = Vec::new();
+            let mut causes: Vec<Cause> = Vec::new();
+            let cause = |method: &str, e: &LevelError, extrapolated: bool| Cause {
+                method: method.to_string(),
+                failure: e.failure.clone(),
+                load_factor: lam_t,
+                extrapolated,
+                iterations: e.stats.iterations,
+                residual: e.stats.residual,
+                negative_pivots: e.stats.negative_pivots,
+            };
             let mut last_hist = Vec::new();
             let mut solved: Option<(LevelStats, &'static str)> = None;
             // Attempt 1: extrapolated predictor; attempt 2: the last state.
@@ -168,7 +180,8 @@ pub fn solve_path(
                     }
                     Err(e) => {
                         acc.iterations += e.stats.iterations;
-                        causes.push(format!("{}: {}", primary.name(), e.failure));
+                        acc.factorizations += e.stats.factorizations;
+                        causes.push(cause(primary.name(), &e, extrapolate));
                         last_hist = e.stats.residual_history;
                     }
                 }
@@ -182,7 +195,8 @@ pub fn solve_path(
                         Ok(st) => solved = Some((st, fb.name())),
                         Err(e) => {
                             acc.iterations += e.stats.iterations;
-                            causes.push(format!("{}: {}", fb.name(), e.failure));
+                            acc.factorizations += e.stats.factorizations;
+                            causes.push(cause(fb.name(), &e, false));
                             last_hist = e.stats.residual_history;
                         }
                     }
@@ -191,6 +205,7 @@ pub fn solve_path(
             match solved {
                 Some((st, method)) => {
                     acc.iterations += st.iterations;
+                    acc.factorizations += st.factorizations;
                     acc.levels += 1;
                     acc.negative_pivots = acc.negative_pivots.max(st.negative_pivots);
                     acc.final_negative_pivots = st.final_negative_pivots;

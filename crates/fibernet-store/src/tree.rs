@@ -3,10 +3,9 @@
 //! open file through staged edits) and that reading a file gives back (for
 //! merging and comparing).
 //!
-//! Storage rule: datasets under `steps/` whose first dimension is the step
-//! and that have more than one dimension are chunked one step per chunk
-//! (split into at most 32 768 rows of the second dimension) and deflated
-//! (level 4); everything else is contiguous.
+//! Storage rule: the per-step fields (datasets under `fields/<step>/`) are
+//! chunked along their first dimension, at most 32 768 rows a chunk, and
+//! deflated (level 4); everything else is contiguous.
 
 use hdf5_pure::{AttrValue, DatasetBuilder, GroupBuilder};
 
@@ -25,7 +24,7 @@ pub enum Data {
     Str(Vec<String>),
 }
 
-/// A dataset: values, shape, attributes, and whether it is chunked per step.
+/// A dataset: values, shape, attributes, and whether it is chunked and deflated.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Dataset {
     /// Values, row-major.
@@ -34,8 +33,8 @@ pub struct Dataset {
     pub shape: Vec<u64>,
     /// Attributes (string attributes are variable-length).
     pub attrs: Vec<(String, AttrValue)>,
-    /// Chunk one row of the first dimension at a time, deflated.
-    pub per_step: bool,
+    /// Chunked along the first dimension and deflated.
+    pub compressed: bool,
 }
 
 /// A group: attributes, datasets and subgroups, in insertion order.
@@ -72,7 +71,7 @@ impl Tree {
                 data,
                 shape,
                 attrs: Vec::new(),
-                per_step: false,
+                compressed: false,
             },
         ));
         &mut self.datasets.last_mut().expect("just pushed").1
@@ -110,9 +109,9 @@ impl Dataset {
         self
     }
 
-    /// Mark as chunked per step (first dimension) and deflated.
-    pub fn chunked_per_step(&mut self) -> &mut Self {
-        self.per_step = true;
+    /// Mark as chunked along the first dimension and deflated.
+    pub fn compressed(&mut self) -> &mut Self {
+        self.compressed = true;
         self
     }
 
@@ -141,14 +140,13 @@ impl Dataset {
         }
         let rows = self.shape.first().copied().unwrap_or(0);
         let rest: u64 = self.shape.iter().skip(1).product();
-        if self.per_step && rows > 0 && rest > 0 && self.shape.len() > 1 {
-            let mut chunk = vec![1];
-            chunk.extend_from_slice(&self.shape[1..]);
+        if self.compressed && rows > 0 && rest > 0 && !matches!(self.data, Data::Str(_)) {
             // Keep every chunk dimension below 2^16: hdf5-pure 0.47.0 encodes
             // larger chunk dimensions with a width HDF5 (h5py) refuses
             // ("stored chunk dimension encoding length does not match"),
             // measured with 99 729 x 3 chunks.
-            chunk[1] = chunk[1].min(MAX_CHUNK_DIM);
+            let mut chunk = self.shape.clone();
+            chunk[0] = chunk[0].min(MAX_CHUNK_DIM);
             b.with_chunks(&chunk).with_deflate(4);
         }
         for (n, v) in &self.attrs {
@@ -186,8 +184,8 @@ pub fn into_staged(tree: &Tree, g: &mut hdf5_pure::StagedGroup<'_>) {
 }
 
 /// Read the group at `path` of `file` back into a tree (datasets of the
-/// types this layout writes; chunking per step is restored for multi-
-/// dimensional datasets under `steps/`).
+/// types this layout writes; compression is restored for the datasets of
+/// per-step field groups).
 pub fn read_tree(file: &hdf5_pure::File, path: &str) -> Result<Tree, hdf5_pure::Error> {
     use hdf5_pure::DType;
     let g = file.group(path)?;
@@ -197,7 +195,10 @@ pub fn read_tree(file: &hdf5_pure::File, path: &str) -> Result<Tree, hdf5_pure::
     t.attrs = attrs;
     let mut names = g.datasets()?;
     names.sort();
-    let in_steps = path.ends_with("/steps") || path == "steps";
+    let in_fields = path
+        .rsplit('/')
+        .nth(1)
+        .is_some_and(|parent| parent == crate::keys::FIELDS);
     for n in names {
         let d = file.dataset(&format!("{path}/{n}"))?;
         let shape = d.shape()?;
@@ -220,7 +221,7 @@ pub fn read_tree(file: &hdf5_pure::File, path: &str) -> Result<Tree, hdf5_pure::
             n,
             Dataset {
                 data,
-                per_step: in_steps && shape.len() > 1,
+                compressed: in_fields,
                 shape,
                 attrs: da,
             },

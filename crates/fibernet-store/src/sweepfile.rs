@@ -4,20 +4,21 @@
 //! sweep's identity, an empty `/scenes`), then opened for in-place editing;
 //! each finished scene is staged and committed on its own. hdf5-pure appends
 //! new data and repoints the superblock last, so a commit is all or nothing:
-//! a killed sweep loses at most the scenes in flight (measured in
-//! `shared/notes/hdf5.md`: every committed step intact in 38 of 38 killed
-//! files). A failed commit stays queued, so the file is reopened after one.
+//! a killed sweep loses at most the scenes in flight (measured: every
+//! committed step intact in 38 of 38 files killed while writing). A failed
+//! commit stays queued, so the file is reopened after one.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use hdf5_pure::{AttrValue, File};
 
-use super::read::attr_str;
-use super::tree::{into_staged, read_tree, vstr, Tree};
-use super::write::{root_tree, write_tree_file, FileMeta};
-use super::FORMAT;
-use crate::error::SweepError;
+use crate::error::StoreError;
+use crate::file::{check_format, open_read};
+use crate::keys::*;
+use crate::record::attr_str;
+use crate::tree::{into_staged, read_tree, vstr, Tree};
+use crate::write::{root_tree, write_tree_file, FileMeta};
 
 /// Identity of a sweep, stored in `/sweep`: the same sweep (by config) in
 /// every shard, so shards can be merged and runs resumed.
@@ -47,24 +48,24 @@ pub struct SweepFile {
     file: Option<File>,
 }
 
-fn h5(path: &Path, e: impl std::fmt::Display) -> SweepError {
-    SweepError::Hdf5 {
+fn h5(path: &Path, e: impl std::fmt::Display) -> StoreError {
+    StoreError::Hdf5 {
         path: path.display().to_string(),
         message: e.to_string(),
     }
 }
 
 /// Read the identity of a sweep file (its format checked).
-pub fn read_identity(path: &Path) -> Result<(SweepIdentity, String), SweepError> {
-    let rf = super::read::ResultFile::open(path)?;
-    let a = rf.attrs("sweep").map_err(|_| SweepError::NotAResultFile {
+pub fn read_identity(path: &Path) -> Result<(SweepIdentity, String), StoreError> {
+    let rf = crate::file::ResultFile::open(path)?;
+    let a = rf.attrs(SWEEP).map_err(|_| StoreError::NotAResultFile {
         path: path.display().to_string(),
         reason: "it has no /sweep group (a `fibernet run` file, not a sweep)".into(),
     })?;
-    let name = attr_str(&a, "name").unwrap_or_default();
-    let config_hash = attr_str(&a, "config_hash").unwrap_or_default();
-    let total_scenes = a.get("total_scenes").and_then(|v| v.as_i64()).unwrap_or(0) as usize;
-    let config = attr_str(&rf.attrs("config")?, "json").unwrap_or_default();
+    let name = attr_str(&a, SWEEP_NAME).unwrap_or_default();
+    let config_hash = attr_str(&a, CONFIG_HASH).unwrap_or_default();
+    let total_scenes = a.get(TOTAL_SCENES).and_then(|v| v.as_i64()).unwrap_or(0) as usize;
+    let config = attr_str(&rf.attrs(CONFIG)?, JSON).unwrap_or_default();
     Ok((
         SweepIdentity {
             name,
@@ -77,33 +78,27 @@ pub fn read_identity(path: &Path) -> Result<(SweepIdentity, String), SweepError>
 
 impl SweepFile {
     /// Create a new sweep file at `path` (replacing nothing: the caller checks).
-    pub fn create(path: &Path, meta: &FileMeta, id: &SweepIdentity) -> Result<Self, SweepError> {
+    pub fn create(path: &Path, meta: &FileMeta, id: &SweepIdentity) -> Result<Self, StoreError> {
         let mut t: Tree = root_tree(meta);
-        t.group("sweep")
-            .attr("name", vstr(id.name.clone()))
-            .attr("config_hash", vstr(id.config_hash.clone()))
-            .attr("total_scenes", AttrValue::I64(id.total_scenes as i64));
+        t.group(SWEEP)
+            .attr(SWEEP_NAME, vstr(id.name.clone()))
+            .attr(CONFIG_HASH, vstr(id.config_hash.clone()))
+            .attr(TOTAL_SCENES, AttrValue::I64(id.total_scenes as i64));
         write_tree_file(path, &t)?;
         Self::open(path)
     }
 
     /// Open an existing sweep file for appending.
-    pub fn open(path: &Path) -> Result<Self, SweepError> {
+    pub fn open(path: &Path) -> Result<Self, StoreError> {
         let f = File::open_rw(path).map_err(|e| h5(path, e))?;
-        let attrs = f.root().attrs().map_err(|e| h5(path, e))?;
-        if attr_str(&attrs, "format").as_deref() != Some(FORMAT) {
-            return Err(SweepError::NotAResultFile {
-                path: path.display().to_string(),
-                reason: "its root attribute `format` is not \"fibernet\"".into(),
-            });
-        }
+        check_format(&f, &path.display().to_string())?;
         Ok(SweepFile {
             path: path.to_path_buf(),
             file: Some(f),
         })
     }
 
-    fn file(&mut self) -> Result<&File, SweepError> {
+    fn file(&mut self) -> Result<&File, StoreError> {
         if self.file.is_none() {
             self.file = Some(File::open_rw(&self.path).map_err(|e| h5(&self.path, e))?);
         }
@@ -111,24 +106,24 @@ impl SweepFile {
     }
 
     /// Status of every scene in the file (`complete` or `failed`).
-    pub fn statuses(&mut self) -> Result<BTreeMap<String, String>, SweepError> {
+    pub fn statuses(&mut self) -> Result<BTreeMap<String, String>, StoreError> {
         let path = self.path.clone();
         let f = self.file()?;
-        let g = f.group("scenes").map_err(|e| h5(&path, e))?;
+        let g = f.group(SCENES).map_err(|e| h5(&path, e))?;
         let mut out = BTreeMap::new();
         for id in g.groups().map_err(|e| h5(&path, e))? {
             let a = f
-                .group(&format!("scenes/{id}"))
+                .group(&format!("{SCENES}/{id}"))
                 .and_then(|s| s.attrs())
                 .map_err(|e| h5(&path, e))?;
-            out.insert(id, attr_str(&a, "status").unwrap_or_default());
+            out.insert(id, attr_str(&a, STATUS).unwrap_or_default());
         }
         Ok(out)
     }
 
     /// Commit what is staged; on failure drop the handle (the staged batch
     /// with it) so the next operation starts from the file on disk.
-    fn commit(&mut self) -> Result<(), SweepError> {
+    fn commit(&mut self) -> Result<(), StoreError> {
         let res = self.file()?.commit();
         if let Err(e) = res {
             self.file = None;
@@ -138,22 +133,22 @@ impl SweepFile {
     }
 
     /// Remove scene `id` (a failed one about to be redone).
-    pub fn remove_scene(&mut self, id: &str) -> Result<(), SweepError> {
+    pub fn remove_scene(&mut self, id: &str) -> Result<(), StoreError> {
         let path = self.path.clone();
         self.file()?
             .root()
-            .delete(&format!("scenes/{id}"))
+            .delete(&format!("{SCENES}/{id}"))
             .map_err(|e| h5(&path, e))?;
         self.commit()
     }
 
     /// Add scene `id` with the contents `tree`, committed on its own.
-    pub fn add_scene(&mut self, id: &str, tree: &Tree) -> Result<(), SweepError> {
+    pub fn add_scene(&mut self, id: &str, tree: &Tree) -> Result<(), StoreError> {
         let path = self.path.clone();
         let f = self.file()?;
         if let Err(e) = f
             .root()
-            .create_group_with(&format!("scenes/{id}"), |g| into_staged(tree, g))
+            .create_group_with(&format!("{SCENES}/{id}"), |g| into_staged(tree, g))
         {
             self.file = None;
             return Err(h5(&path, e));
@@ -164,7 +159,7 @@ impl SweepFile {
     /// Replace the group at `path` (removed first if present) by `tree`,
     /// committed on its own. `analyze` uses it, so running it twice gives the
     /// same contents.
-    pub fn replace_group(&mut self, path: &str, tree: &Tree) -> Result<(), SweepError> {
+    pub fn replace_group(&mut self, path: &str, tree: &Tree) -> Result<(), StoreError> {
         let p = self.path.clone();
         let exists = self.file()?.group(path).is_ok();
         if exists {
@@ -180,25 +175,21 @@ impl SweepFile {
     }
 
     /// Read scene `id` back as a tree.
-    pub fn read_scene(&mut self, id: &str) -> Result<Tree, SweepError> {
+    pub fn read_scene(&mut self, id: &str) -> Result<Tree, StoreError> {
         let path = self.path.clone();
-        read_tree(self.file()?, &format!("scenes/{id}")).map_err(|e| h5(&path, e))
+        read_tree(self.file()?, &format!("{SCENES}/{id}")).map_err(|e| h5(&path, e))
     }
 }
 
 /// Read the group at `group` of any result file as a tree (read-only, no lock).
-pub fn read_group_tree(path: &Path, group: &str) -> Result<Tree, SweepError> {
-    let props =
-        hdf5_pure::FileAccessProperties::new().with_locking(hdf5_pure::FileLocking::Disabled);
-    let f = File::open_with_options(path, props).map_err(|e| h5(path, e))?;
+pub fn read_group_tree(path: &Path, group: &str) -> Result<Tree, StoreError> {
+    let f = open_read(path)?;
     read_tree(&f, group).map_err(|e| h5(path, e))
 }
 
 /// Read scene `id` of any result file as a tree (opened read-only, without
 /// the OS lock, so a file being written can be read).
-pub fn read_scene_tree(path: &Path, id: &str) -> Result<Tree, SweepError> {
-    let props =
-        hdf5_pure::FileAccessProperties::new().with_locking(hdf5_pure::FileLocking::Disabled);
-    let f = File::open_with_options(path, props).map_err(|e| h5(path, e))?;
-    read_tree(&f, &format!("scenes/{id}")).map_err(|e| h5(path, e))
+pub fn read_scene_tree(path: &Path, id: &str) -> Result<Tree, StoreError> {
+    let f = open_read(path)?;
+    read_tree(&f, &format!("{SCENES}/{id}")).map_err(|e| h5(path, e))
 }

@@ -1,0 +1,677 @@
+//! The stored analysis: `/scenes/<id>/analysis` of every analysed scene and
+//! `/phase_diagrams`, written by `fibernet analyze` and read back by `plot`
+//! and `reproduce` (so figures never recompute the measures).
+//!
+//! Cell scenes (`S` steps, `R` rings; `<p>` is `la`, `sa` or `la_cone`):
+//! attrs `ring_width_um`, `r0_um`, `aspect_ratio`, `seed`, `separation_um`,
+//! `a_um`, `b_um`, `critical_contraction`, `s_la_initial`, `s_sa_initial`,
+//! `aligned_la_initial`, `aligned_sa_initial`; `contraction` (S);
+//! `<p>_r_inner`, `<p>_r_outer` (R); `<p>_er` (ratio of sums), `<p>_er_median`,
+//! `<p>_er_mean`, `<p>_stretch`, `<p>_bend`, `<p>_total`, `<p>_count`, `<p>_sed`
+//! (S, R); `zone_<p>_r_over_r0`, `zone_<p>_from_surface_um`, `zone_<p>_rings` (S);
+//! `s_la`, `s_sa`, `ds_la`, `ds_sa`, `aligned_la`, `aligned_sa` (S);
+//! `histogram_la`, `histogram_sa` (S, 18) and their `_initial` (18);
+//! `displacement_zone_r_over_r0`, `displacement_la_extent_r_over_r0`,
+//! `displacement_sa_extent_r_over_r0` (S); two cells: `strip_er`,
+//! `strip_stretch`, `strip_bend`, `strip_count` (S, bins).
+//!
+//! Network boxes: `strain`, `stress_pa`, `tangent_modulus_pa`,
+//! `energy_density_j_m3`, `stretch_dominated` (S) and `shares` (S, 3).
+//!
+//! The phase diagrams are pure functions of the scene analyses: reading a
+//! file back assembles them again from the stored scene analyses.
+
+use std::path::Path;
+
+use hdf5_pure::AttrValue;
+
+use fibernet_analysis::analysis::{Options, SceneAnalysis};
+use fibernet_analysis::displacement::DisplacementZone;
+use fibernet_analysis::file::{analyze_all, FileAnalysis, SceneHead, Source};
+use fibernet_analysis::network_box::BoxAnalysis;
+use fibernet_analysis::orientation::Orientation;
+use fibernet_analysis::phase::{SingleCellPhase, TwoCellPhase};
+use fibernet_analysis::rings::Ring;
+use fibernet_analysis::zone::Zone;
+use fibernet_analysis::AnalysisError;
+use fibernet_core::record::SceneRecord;
+
+use crate::error::StoreError;
+use crate::file::ResultFile;
+use crate::keys::*;
+use crate::record::attr_str;
+use crate::sweepfile::SweepFile;
+use crate::tree::{vstr, Data, Tree};
+
+/// Attribute: which analysis the group holds (`cell` or `box`).
+const ANALYSIS_KIND: &str = "analysis_kind";
+const RING_WIDTH: &str = "ring_width_um";
+const PROFILES: [&str; 3] = ["la", "sa", "la_cone"];
+
+fn nan(x: Option<f64>) -> f64 {
+    x.unwrap_or(f64::NAN)
+}
+
+fn profile_datasets(t: &mut Tree, prefix: &str, steps: &[Vec<Ring>], sed: &[Vec<f64>]) {
+    let s = steps.len() as u64;
+    let r = steps.first().map(|p| p.len()).unwrap_or(0) as u64;
+    let first = steps.first().cloned().unwrap_or_default();
+    t.dataset(
+        &format!("{prefix}_r_inner"),
+        Data::F64(first.iter().map(|x| x.r_inner).collect()),
+        vec![r],
+    )
+    .attr(UNITS, vstr("um"));
+    t.dataset(
+        &format!("{prefix}_r_outer"),
+        Data::F64(first.iter().map(|x| x.r_outer).collect()),
+        vec![r],
+    )
+    .attr(UNITS, vstr("um"));
+    let flat =
+        |f: &dyn Fn(&Ring) -> f64| Data::F64(steps.iter().flat_map(|p| p.iter().map(f)).collect());
+    t.dataset(&format!("{prefix}_er"), flat(&|x| x.ratio()), vec![s, r])
+        .attr(DEFINITION, vstr("sum E_stretch / sum E_bend per ring"));
+    t.dataset(
+        &format!("{prefix}_er_median"),
+        flat(&|x| x.median),
+        vec![s, r],
+    );
+    t.dataset(&format!("{prefix}_er_mean"), flat(&|x| x.mean), vec![s, r])
+        .attr(
+            DEFINITION,
+            vstr("mean of per-element ratios (the paper's wording)"),
+        );
+    t.dataset(
+        &format!("{prefix}_stretch"),
+        flat(&|x| x.stretch),
+        vec![s, r],
+    )
+    .attr(UNITS, vstr("pN um"));
+    t.dataset(&format!("{prefix}_bend"), flat(&|x| x.bend), vec![s, r])
+        .attr(UNITS, vstr("pN um"));
+    t.dataset(&format!("{prefix}_total"), flat(&|x| x.total), vec![s, r])
+        .attr(UNITS, vstr("pN um"))
+        .attr(
+            DEFINITION,
+            vstr("stretch + bend + shear energy of the ring"),
+        );
+    t.dataset(
+        &format!("{prefix}_count"),
+        Data::U32(
+            steps
+                .iter()
+                .flat_map(|p| p.iter().map(|x| x.count as u32))
+                .collect(),
+        ),
+        vec![s, r],
+    );
+    t.dataset(
+        &format!("{prefix}_sed"),
+        Data::F64(sed.iter().flatten().copied().collect()),
+        vec![s, r],
+    )
+    .attr(UNITS, vstr("J/m^3"));
+}
+
+fn series<'a>(t: &'a mut Tree, name: &str, v: Vec<f64>) -> &'a mut crate::tree::Dataset {
+    let n = v.len() as u64;
+    t.dataset(name, Data::F64(v), vec![n])
+}
+
+/// The `analysis` group of one cell scene.
+pub fn scene_tree(a: &SceneAnalysis, o: &Options) -> Tree {
+    let mut t = Tree::default();
+    let s = a.contraction.len() as u64;
+    t.attr(ANALYSIS_KIND, vstr("cell"))
+        .attr(RING_WIDTH, AttrValue::F64(o.rings.width_um))
+        .attr("r0_um", AttrValue::F64(a.r0_um))
+        .attr("aspect_ratio", AttrValue::F64(a.aspect_ratio))
+        .attr("seed", AttrValue::I64(a.seed as i64))
+        .attr("separation_um", AttrValue::F64(nan(a.separation_um)))
+        .attr("a_um", AttrValue::F64(a.semi_axes_um[0]))
+        .attr("b_um", AttrValue::F64(a.semi_axes_um[1]));
+    t.dataset("contraction", Data::F64(a.contraction.clone()), vec![s]);
+    profile_datasets(&mut t, "la", &a.la, &a.sed_la);
+    profile_datasets(&mut t, "sa", &a.sa, &a.sed_sa);
+    let cone_sed: Vec<Vec<f64>> = a.la_cone.iter().map(|p| vec![f64::NAN; p.len()]).collect();
+    profile_datasets(&mut t, "la_cone", &a.la_cone, &cone_sed);
+    for (name, z) in [
+        ("la", &a.zone_la),
+        ("sa", &a.zone_sa),
+        ("la_cone", &a.zone_la_cone),
+    ] {
+        series(
+            &mut t,
+            &format!("zone_{name}_r_over_r0"),
+            z.iter().map(|z| nan(z.map(|z| z.r_over_r0))).collect(),
+        )
+        .attr(
+            "none",
+            vstr("NaN: the first ring is not stretching dominated"),
+        );
+        series(
+            &mut t,
+            &format!("zone_{name}_from_surface_um"),
+            z.iter()
+                .map(|z| nan(z.map(|z| z.from_surface_um)))
+                .collect(),
+        )
+        .attr(UNITS, vstr("um"));
+        t.dataset(
+            &format!("zone_{name}_rings"),
+            Data::U32(z.iter().map(|z| z.map_or(0, |z| z.rings as u32)).collect()),
+            vec![s],
+        );
+    }
+    if !a.orientation.is_empty() {
+        let (li, si) = &a.orientation_initial;
+        t.attr("s_la_initial", AttrValue::F64(li.s))
+            .attr("s_sa_initial", AttrValue::F64(si.s))
+            .attr("aligned_la_initial", AttrValue::F64(li.aligned_fraction))
+            .attr("aligned_sa_initial", AttrValue::F64(si.aligned_fraction));
+        let o = &a.orientation;
+        series(&mut t, "s_la", o.iter().map(|(l, _)| l.s).collect());
+        series(&mut t, "s_sa", o.iter().map(|(_, x)| x.s).collect());
+        series(&mut t, "ds_la", o.iter().map(|(l, _)| l.s - li.s).collect());
+        series(&mut t, "ds_sa", o.iter().map(|(_, x)| x.s - si.s).collect());
+        series(
+            &mut t,
+            "aligned_la",
+            o.iter().map(|(l, _)| l.aligned_fraction).collect(),
+        );
+        series(
+            &mut t,
+            "aligned_sa",
+            o.iter().map(|(_, x)| x.aligned_fraction).collect(),
+        );
+        let hist = |f: &dyn Fn(&(Orientation, Orientation)) -> Vec<f64>| {
+            Data::F64(o.iter().flat_map(f).collect())
+        };
+        t.dataset(
+            "histogram_la",
+            hist(&|(l, _)| l.histogram.clone()),
+            vec![s, 18],
+        )
+        .attr(
+            "bins",
+            vstr("theta from the long axis, 10 degree bins over [0, 180)"),
+        );
+        t.dataset(
+            "histogram_sa",
+            hist(&|(_, x)| x.histogram.clone()),
+            vec![s, 18],
+        );
+        t.dataset(
+            "histogram_la_initial",
+            Data::F64(li.histogram.clone()),
+            vec![18],
+        );
+        t.dataset(
+            "histogram_sa_initial",
+            Data::F64(si.histogram.clone()),
+            vec![18],
+        );
+    }
+    if !a.displacement_zone.is_empty() {
+        let dz = &a.displacement_zone;
+        series(
+            &mut t,
+            "displacement_zone_r_over_r0",
+            dz.iter().map(|z| z.equivalent_radius_over_r0).collect(),
+        )
+        .attr(
+            DEFINITION,
+            vstr("sqrt(area with |u| > 1 um, cell excluded / pi) / r0"),
+        );
+        series(
+            &mut t,
+            "displacement_la_extent_r_over_r0",
+            dz.iter().map(|z| z.la_extent_over_r0).collect(),
+        );
+        series(
+            &mut t,
+            "displacement_sa_extent_r_over_r0",
+            dz.iter().map(|z| z.sa_extent_over_r0).collect(),
+        );
+    }
+    if let Some(strip) = &a.strip {
+        let bins = strip.first().map(|b| b.len()).unwrap_or(0) as u64;
+        t.attr(
+            "critical_contraction",
+            AttrValue::F64(nan(a.critical_contraction)),
+        );
+        let col = |f: &dyn Fn(&(f64, f64, usize)) -> f64| {
+            Data::F64(strip.iter().flat_map(|b| b.iter().map(f)).collect())
+        };
+        t.dataset(
+            "strip_er",
+            col(&|&(st, be, n)| if n > 0 { st / be } else { f64::NAN }),
+            vec![s, bins],
+        )
+        .attr(
+            DEFINITION,
+            vstr("E_R of the 2 um bins of the 2 um strip joining the cells"),
+        );
+        t.dataset("strip_stretch", col(&|b| b.0), vec![s, bins])
+            .attr(UNITS, vstr("pN um"));
+        t.dataset("strip_bend", col(&|b| b.1), vec![s, bins])
+            .attr(UNITS, vstr("pN um"));
+        t.dataset(
+            "strip_count",
+            Data::U32(
+                strip
+                    .iter()
+                    .flat_map(|b| b.iter().map(|x| x.2 as u32))
+                    .collect(),
+            ),
+            vec![s, bins],
+        );
+    }
+    t
+}
+
+/// The `analysis` group of one network-box scene.
+pub fn box_tree(b: &BoxAnalysis) -> Tree {
+    let mut t = Tree::default();
+    t.attr(ANALYSIS_KIND, vstr("box"));
+    series(&mut t, "strain", b.strain.clone());
+    series(&mut t, "stress_pa", b.stress_pa.clone()).attr(UNITS, vstr("Pa"));
+    series(&mut t, "tangent_modulus_pa", b.tangent_modulus_pa.clone())
+        .attr(UNITS, vstr("Pa"))
+        .attr(DEFINITION, vstr("d stress / d strain, central differences"));
+    series(&mut t, "energy_density_j_m3", b.energy_density_j_m3.clone()).attr(UNITS, vstr("J/m^3"));
+    series(&mut t, "stretch_dominated", b.stretch_dominated.clone()).attr(
+        DEFINITION,
+        vstr("share of elements with E_stretch / E_bend > 1"),
+    );
+    let s = b.shares.len() as u64;
+    t.dataset(
+        "shares",
+        Data::F64(b.shares.iter().flatten().copied().collect()),
+        vec![s, 3],
+    )
+    .attr(COLUMNS, vstr("stretch, bend, shear"));
+    t
+}
+
+/// The `/phase_diagrams` group.
+pub fn phase_tree(fa: &FileAnalysis) -> Tree {
+    let mut t = Tree::default();
+    if let Some(p) = &fa.single {
+        single_tree(t.group("single_cell"), p);
+    }
+    if let Some(p) = &fa.two {
+        two_tree(t.group("two_cell"), p);
+    }
+    t
+}
+
+fn single_tree(g: &mut Tree, p: &SingleCellPhase) {
+    let (na, nc) = (p.aspect_ratios.len() as u64, p.contraction.len() as u64);
+    g.dataset("aspect_ratio", Data::F64(p.aspect_ratios.clone()), vec![na]);
+    g.dataset("contraction", Data::F64(p.contraction.clone()), vec![nc]);
+    g.dataset("zone_la_r_over_r0", Data::F64(p.zone_la.iter().flatten().copied().collect()), vec![na, nc])
+        .attr("axes", vstr("aspect_ratio, contraction"))
+        .attr(DEFINITION, vstr("zone of influence along LA from ring energies pooled over seeds, r / r0 from the centre; NaN: none"));
+    g.dataset(
+        "zone_sa_r_over_r0",
+        Data::F64(p.zone_sa.iter().flatten().copied().collect()),
+        vec![na, nc],
+    );
+    g.dataset("zone_la_cone_r_over_r0", Data::F64(p.zone_la_cone.iter().flatten().copied().collect()), vec![na, nc])
+        .attr(DEFINITION, vstr("as zone_la_r_over_r0, with rings by distance from the surface in the tip cone (nearest-surface normal within 45 degrees of LA); (a + distance) / r0"));
+    let sp = |f: &dyn Fn(&fibernet_analysis::ensemble::Spread) -> f64| {
+        Data::F64(p.spread_la.iter().flatten().map(f).collect())
+    };
+    g.dataset("seed_zone_la_mean", sp(&|s| s.mean), vec![na, nc]);
+    g.dataset("seed_zone_la_min", sp(&|s| s.min), vec![na, nc]);
+    g.dataset("seed_zone_la_max", sp(&|s| s.max), vec![na, nc]);
+    g.dataset("seed_zone_la_std", sp(&|s| s.std), vec![na, nc]);
+    g.dataset(
+        "seed_zone_la_none",
+        Data::U32(
+            p.spread_la
+                .iter()
+                .flatten()
+                .map(|s| s.n_none as u32)
+                .collect(),
+        ),
+        vec![na, nc],
+    );
+    g.dataset(
+        "seeds",
+        Data::U32(p.seeds.iter().map(|&s| s as u32).collect()),
+        vec![na],
+    );
+}
+
+fn two_tree(g: &mut Tree, p: &TwoCellPhase) {
+    let (na, nd) = (p.aspect_ratios.len() as u64, p.separations_um.len() as u64);
+    g.dataset("aspect_ratio", Data::F64(p.aspect_ratios.clone()), vec![na]);
+    g.dataset(
+        "separation_um",
+        Data::F64(p.separations_um.clone()),
+        vec![nd],
+    )
+    .attr(UNITS, vstr("um"));
+    g.dataset("critical_contraction", Data::F64(p.critical.iter().flatten().copied().collect()), vec![na, nd])
+        .attr("axes", vstr("aspect_ratio, separation_um"))
+        .attr(DEFINITION, vstr("first contraction at which every 2 um bin of the strip joining the cells has E_R > 1, strip energies pooled over seeds; NaN: no tract up to max_contraction"));
+    let sp = |f: &dyn Fn(&fibernet_analysis::ensemble::Spread) -> f64| {
+        Data::F64(p.spread.iter().flatten().map(f).collect())
+    };
+    g.dataset("seed_critical_mean", sp(&|s| s.mean), vec![na, nd]);
+    g.dataset("seed_critical_min", sp(&|s| s.min), vec![na, nd]);
+    g.dataset("seed_critical_max", sp(&|s| s.max), vec![na, nd]);
+    g.dataset(
+        "seed_critical_none",
+        Data::U32(p.spread.iter().flatten().map(|s| s.n_none as u32).collect()),
+        vec![na, nd],
+    );
+    g.dataset(
+        "max_contraction",
+        Data::F64(p.max_contraction.iter().flatten().copied().collect()),
+        vec![na, nd],
+    );
+}
+
+/// Store `fa` in the file at `path`, replacing what a previous analysis
+/// stored (so running it twice gives the same contents).
+pub fn store(path: &Path, fa: &FileAnalysis) -> Result<(), StoreError> {
+    let mut f = SweepFile::open(path)?;
+    for a in &fa.scenes {
+        f.replace_group(
+            &format!("{SCENES}/{}/{ANALYSIS}", a.id),
+            &scene_tree(a, &fa.options),
+        )?;
+    }
+    for b in &fa.boxes {
+        f.replace_group(&format!("{SCENES}/{}/{ANALYSIS}", b.id), &box_tree(b))?;
+    }
+    f.replace_group(PHASE_DIAGRAMS, &phase_tree(fa))?;
+    Ok(())
+}
+
+impl Source for ResultFile {
+    fn scene_ids(&self) -> Result<Vec<String>, AnalysisError> {
+        ResultFile::scene_ids(self).map_err(|e| AnalysisError::Source(e.to_string()))
+    }
+    fn head(&self, id: &str) -> Result<SceneHead, AnalysisError> {
+        let a = self
+            .attrs(&format!("{SCENES}/{id}"))
+            .map_err(|e| AnalysisError::Source(e.to_string()))?;
+        Ok(SceneHead {
+            kind: attr_str(&a, KIND).unwrap_or_default(),
+            complete: attr_str(&a, STATUS).as_deref() == Some("complete"),
+            steps: a.get(STEPS_COMPLETED).and_then(|v| v.as_i64()).unwrap_or(0) as usize,
+        })
+    }
+    fn record(&self, id: &str, fields: bool) -> Result<SceneRecord, AnalysisError> {
+        ResultFile::record(self, id, fields).map_err(|e| AnalysisError::Source(e.to_string()))
+    }
+}
+
+/// Analyse every scene of the file at `path` with options `o` and store
+/// the analysis in it; `progress` sees every scene analysed.
+pub fn analyze_file(
+    path: &Path,
+    o: &Options,
+    progress: &mut dyn FnMut(&str),
+) -> Result<FileAnalysis, StoreError> {
+    let fa = {
+        let f = ResultFile::open(path)?;
+        analyze_all(&f, o, progress).map_err(|e| StoreError::Layout {
+            path: path.display().to_string(),
+            scene: String::new(),
+            reason: e.to_string(),
+        })?
+    };
+    store(path, &fa)?;
+    Ok(fa)
+}
+
+fn rows<T: Clone>(v: Vec<T>, width: usize) -> Vec<Vec<T>> {
+    if width == 0 {
+        return Vec::new();
+    }
+    v.chunks(width).map(<[T]>::to_vec).collect()
+}
+
+/// Ring profiles per step and the SED of their rings per step.
+type Profiles = (Vec<Vec<Ring>>, Vec<Vec<f64>>);
+
+fn read_profiles(
+    f: &ResultFile,
+    g: &str,
+    p: &str,
+) -> Result<Profiles, StoreError> {
+    let get = |n: &str| f.f64s(&format!("{g}/{p}_{n}"));
+    let (ri, _) = get("r_inner")?;
+    let (ro, _) = get("r_outer")?;
+    let r = ri.len();
+    let (stretch, _) = get("stretch")?;
+    let (bend, _) = get("bend")?;
+    let (total, _) = get("total")?;
+    let (median, _) = get("er_median")?;
+    let (mean, _) = get("er_mean")?;
+    let (sed, _) = get("sed")?;
+    let (count, _) = f.u32s(&format!("{g}/{p}_count"))?;
+    let s = stretch.len().checked_div(r).unwrap_or(0);
+    let profiles = (0..s)
+        .map(|k| {
+            (0..r)
+                .map(|j| {
+                    let i = k * r + j;
+                    Ring {
+                        r_inner: ri[j],
+                        r_outer: ro[j],
+                        stretch: stretch[i],
+                        bend: bend[i],
+                        total: total[i],
+                        median: median[i],
+                        mean: mean[i],
+                        count: count[i] as usize,
+                    }
+                })
+                .collect()
+        })
+        .collect();
+    Ok((profiles, rows(sed, r)))
+}
+
+fn read_zones(f: &ResultFile, g: &str, p: &str) -> Result<Vec<Option<Zone>>, StoreError> {
+    let (r, _) = f.f64s(&format!("{g}/zone_{p}_r_over_r0"))?;
+    let (d, _) = f.f64s(&format!("{g}/zone_{p}_from_surface_um"))?;
+    let (n, _) = f.u32s(&format!("{g}/zone_{p}_rings"))?;
+    Ok((0..r.len())
+        .map(|k| {
+            (n[k] > 0).then_some(Zone {
+                from_surface_um: d[k],
+                r_over_r0: r[k],
+                rings: n[k] as usize,
+            })
+        })
+        .collect())
+}
+
+fn opt(v: f64) -> Option<f64> {
+    v.is_finite().then_some(v)
+}
+
+/// Read the stored analysis of cell scene `id`.
+fn read_scene_analysis(f: &ResultFile, id: &str) -> Result<SceneAnalysis, StoreError> {
+    let g = format!("{SCENES}/{id}/{ANALYSIS}");
+    let a = f.attrs(&g)?;
+    let num = |k: &str| a.get(k).and_then(|v| v.as_f64()).unwrap_or(f64::NAN);
+    let (contraction, _) = f.f64s(&format!("{g}/contraction"))?;
+    let s = contraction.len();
+    let (la, sed_la) = read_profiles(f, &g, PROFILES[0])?;
+    let (sa, sed_sa) = read_profiles(f, &g, PROFILES[1])?;
+    let (la_cone, _) = read_profiles(f, &g, PROFILES[2])?;
+    let mut orientation = Vec::new();
+    let mut orientation_initial = (empty_orientation(), empty_orientation());
+    if f.exists(&format!("{g}/s_la")) {
+        let get = |n: &str| f.f64s(&format!("{g}/{n}")).map(|x| x.0);
+        let (sl, ss, al, asa) = (
+            get("s_la")?,
+            get("s_sa")?,
+            get("aligned_la")?,
+            get("aligned_sa")?,
+        );
+        let (hl, hs) = (
+            rows(get("histogram_la")?, 18),
+            rows(get("histogram_sa")?, 18),
+        );
+        orientation = (0..s)
+            .map(|k| {
+                (
+                    Orientation {
+                        s: sl[k],
+                        aligned_fraction: al[k],
+                        histogram: hl[k].clone(),
+                    },
+                    Orientation {
+                        s: ss[k],
+                        aligned_fraction: asa[k],
+                        histogram: hs[k].clone(),
+                    },
+                )
+            })
+            .collect();
+        orientation_initial = (
+            Orientation {
+                s: num("s_la_initial"),
+                aligned_fraction: num("aligned_la_initial"),
+                histogram: get("histogram_la_initial")?,
+            },
+            Orientation {
+                s: num("s_sa_initial"),
+                aligned_fraction: num("aligned_sa_initial"),
+                histogram: get("histogram_sa_initial")?,
+            },
+        );
+    }
+    let mut displacement_zone = Vec::new();
+    if f.exists(&format!("{g}/displacement_zone_r_over_r0")) {
+        let get = |n: &str| f.f64s(&format!("{g}/{n}")).map(|x| x.0);
+        let (e, l, sa_) = (
+            get("displacement_zone_r_over_r0")?,
+            get("displacement_la_extent_r_over_r0")?,
+            get("displacement_sa_extent_r_over_r0")?,
+        );
+        displacement_zone = (0..s)
+            .map(|k| DisplacementZone {
+                equivalent_radius_over_r0: e[k],
+                la_extent_over_r0: l[k],
+                sa_extent_over_r0: sa_[k],
+            })
+            .collect();
+    }
+    let strip = if f.exists(&format!("{g}/strip_stretch")) {
+        let (st, shape) = f.f64s(&format!("{g}/strip_stretch"))?;
+        let (be, _) = f.f64s(&format!("{g}/strip_bend"))?;
+        let (n, _) = f.u32s(&format!("{g}/strip_count"))?;
+        let bins = shape.get(1).copied().unwrap_or(0) as usize;
+        Some(
+            (0..s)
+                .map(|k| {
+                    (0..bins)
+                        .map(|j| {
+                            let i = k * bins + j;
+                            (st[i], be[i], n[i] as usize)
+                        })
+                        .collect()
+                })
+                .collect(),
+        )
+    } else {
+        None
+    };
+    Ok(SceneAnalysis {
+        id: id.to_string(),
+        aspect_ratio: num("aspect_ratio"),
+        seed: a.get("seed").and_then(|v| v.as_i64()).unwrap_or(0) as u64,
+        separation_um: opt(num("separation_um")),
+        r0_um: num("r0_um"),
+        semi_axes_um: [num("a_um"), num("b_um")],
+        zone_la: read_zones(f, &g, PROFILES[0])?,
+        zone_sa: read_zones(f, &g, PROFILES[1])?,
+        zone_la_cone: read_zones(f, &g, PROFILES[2])?,
+        contraction,
+        la,
+        sa,
+        la_cone,
+        sed_la,
+        sed_sa,
+        orientation_initial,
+        orientation,
+        displacement_zone,
+        critical_contraction: strip
+            .as_ref()
+            .and_then(|_| opt(num("critical_contraction"))),
+        strip,
+    })
+}
+
+fn empty_orientation() -> Orientation {
+    Orientation {
+        s: f64::NAN,
+        aligned_fraction: f64::NAN,
+        histogram: Vec::new(),
+    }
+}
+
+fn read_box_analysis(f: &ResultFile, id: &str) -> Result<BoxAnalysis, StoreError> {
+    let g = format!("{SCENES}/{id}/{ANALYSIS}");
+    let get = |n: &str| f.f64s(&format!("{g}/{n}")).map(|x| x.0);
+    let head = f.attrs(&format!("{SCENES}/{id}"))?;
+    let rec = f.record(id, false)?;
+    Ok(BoxAnalysis {
+        id: id.to_string(),
+        kind: attr_str(&head, KIND).unwrap_or_default(),
+        seed: rec.spec.seed().unwrap_or(0),
+        strain: get("strain")?,
+        stress_pa: get("stress_pa")?,
+        tangent_modulus_pa: get("tangent_modulus_pa")?,
+        energy_density_j_m3: get("energy_density_j_m3")?,
+        shares: rows(get("shares")?, 3)
+            .into_iter()
+            .map(|r| [r[0], r[1], r[2]])
+            .collect(),
+        stretch_dominated: get("stretch_dominated")?,
+    })
+}
+
+/// Read back what `analyze` stored in the file at `path` (the phase
+/// diagrams assembled again from the stored scene analyses). Fails when the
+/// file has not been analysed.
+pub fn read(path: &Path) -> Result<FileAnalysis, StoreError> {
+    let f = ResultFile::open(path)?;
+    if !f.exists(PHASE_DIAGRAMS) {
+        return Err(StoreError::NotAResultFile {
+            path: path.display().to_string(),
+            reason: "it holds no analysis: run `fibernet analyze` on it first".into(),
+        });
+    }
+    let (mut scenes, mut boxes) = (Vec::new(), Vec::new());
+    let mut options = Options::default();
+    for id in f.scene_ids()? {
+        let g = format!("{SCENES}/{id}/{ANALYSIS}");
+        if !f.exists(&g) {
+            continue;
+        }
+        let a = f.attrs(&g)?;
+        match attr_str(&a, ANALYSIS_KIND).as_deref() {
+            Some("cell") => {
+                if let Some(w) = a.get(RING_WIDTH).and_then(|v| v.as_f64()) {
+                    options.rings.width_um = w;
+                }
+                scenes.push(read_scene_analysis(&f, &id)?);
+            }
+            Some("box") => boxes.push(read_box_analysis(&f, &id)?),
+            _ => {}
+        }
+    }
+    Ok(FileAnalysis::assemble(options, scenes, boxes))
+}

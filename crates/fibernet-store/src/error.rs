@@ -1,0 +1,45 @@
+//! The error type of `fibernet-store`.
+
+use thiserror::Error;
+
+/// Errors of writing and reading result files.
+#[derive(Debug, Error)]
+pub enum StoreError {
+    /// The model or its input is wrong.
+    #[error(transparent)]
+    Core(#[from] fibernet_core::CoreError),
+    /// The HDF5 layer failed.
+    #[error("HDF5 file {path}: {message}")]
+    Hdf5 {
+        /// File concerned.
+        path: String,
+        /// What went wrong.
+        message: String,
+    },
+    /// Plain I/O failed.
+    #[error("{path}: {source}")]
+    Io {
+        /// File concerned.
+        path: String,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// A file does not have the fibernet layout (or another version of it).
+    #[error("{path} is not a fibernet result file: {reason}")]
+    NotAResultFile {
+        /// File concerned.
+        path: String,
+        /// Why.
+        reason: String,
+    },
+    /// A scene group lacks something the layout requires.
+    #[error("{path}: scene {scene}: {reason}")]
+    Layout {
+        /// File concerned.
+        path: String,
+        /// Scene id.
+        scene: String,
+        /// What is missing or wrong.
+        reason: String,
+    },
+}

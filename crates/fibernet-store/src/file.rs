@@ -1,0 +1,149 @@
+//! Reading result files back: scene records, stored analyses, attributes.
+
+use std::path::Path;
+
+use hdf5_pure::{AttrValue, File};
+
+use fibernet_core::record::SceneRecord;
+
+use crate::error::StoreError;
+use crate::keys::*;
+use crate::record::{attr_str, read_record, Reader};
+use crate::{FORMAT, FORMAT_VERSION};
+
+/// An open result file whose `format` and `format_version` have been checked.
+pub struct ResultFile {
+    path: String,
+    file: File,
+}
+
+/// Open `path` read-only without the OS lock (so a file a sweep is still
+/// writing can be inspected).
+pub(crate) fn open_read(path: &Path) -> Result<File, StoreError> {
+    let shown = path.display().to_string();
+    if !path.exists() {
+        return Err(StoreError::Io {
+            path: shown,
+            source: std::io::Error::new(std::io::ErrorKind::NotFound, "no such file"),
+        });
+    }
+    let props =
+        hdf5_pure::FileAccessProperties::new().with_locking(hdf5_pure::FileLocking::Disabled);
+    File::open_with_options(path, props).map_err(|e| StoreError::NotAResultFile {
+        path: shown,
+        reason: format!("it cannot be read as HDF5 ({e})"),
+    })
+}
+
+/// Check the root attributes of an open file: the layout marker and version.
+pub(crate) fn check_format(file: &File, shown: &str) -> Result<(), StoreError> {
+    let bad = |reason: String| StoreError::NotAResultFile {
+        path: shown.to_string(),
+        reason,
+    };
+    let attrs = file.root().attrs().map_err(|e| bad(e.to_string()))?;
+    if attr_str(&attrs, FORMAT_ATTR).as_deref() != Some(FORMAT) {
+        return Err(bad("its root attribute `format` is not \"fibernet\"".into()));
+    }
+    let version = attrs
+        .get(FORMAT_VERSION_ATTR)
+        .and_then(|v| v.as_i64())
+        .unwrap_or(0);
+    if version != FORMAT_VERSION {
+        return Err(bad(format!(
+            "it has layout version {version} (written by fibernet {}), and this fibernet {} reads version {FORMAT_VERSION} only; \
+             rerun the scenes (`fibernet run` or `fibernet sweep` into a new file) to get the current layout",
+            attr_str(&attrs, FIBERNET_VERSION).unwrap_or_else(|| "?".into()),
+            env!("CARGO_PKG_VERSION")
+        )));
+    }
+    Ok(())
+}
+
+impl ResultFile {
+    /// Open and check the layout marker and version.
+    pub fn open(path: &Path) -> Result<Self, StoreError> {
+        let shown = path.display().to_string();
+        let file = open_read(path)?;
+        check_format(&file, &shown)?;
+        Ok(ResultFile { path: shown, file })
+    }
+
+    /// The path as given.
+    pub fn path(&self) -> &str {
+        &self.path
+    }
+
+    pub(crate) fn reader(&self) -> Reader<'_> {
+        Reader {
+            file: &self.file,
+            shown: &self.path,
+        }
+    }
+
+    /// Scene ids in the file, sorted.
+    pub fn scene_ids(&self) -> Result<Vec<String>, StoreError> {
+        self.reader().groups(SCENES)
+    }
+
+    /// Attributes of a group or dataset at `path`.
+    pub fn attrs(
+        &self,
+        path: &str,
+    ) -> Result<std::collections::HashMap<String, AttrValue>, StoreError> {
+        self.reader().attrs(path)
+    }
+
+    /// True when a group or dataset exists at `path`.
+    pub fn exists(&self, path: &str) -> bool {
+        self.reader().exists(path)
+    }
+
+    /// A dataset as f64 values with its shape.
+    pub fn f64s(&self, path: &str) -> Result<(Vec<f64>, Vec<u64>), StoreError> {
+        self.reader().f64s(path)
+    }
+
+    /// A dataset as u32 values with its shape.
+    pub fn u32s(&self, path: &str) -> Result<(Vec<u32>, Vec<u64>), StoreError> {
+        self.reader().u32s(path)
+    }
+
+    /// Shape and element type of the dataset at `path`.
+    pub fn shape_dtype(&self, path: &str) -> Result<(Vec<u64>, hdf5_pure::DType), StoreError> {
+        let r = self.reader();
+        let d = self.file.dataset(path).map_err(|e| r.err(path, e))?;
+        let shape = d.shape().map_err(|e| r.err(path, e))?;
+        let dtype = d.dtype().map_err(|e| r.err(path, e))?;
+        Ok((shape, dtype))
+    }
+
+    /// A string dataset.
+    pub fn strings(&self, path: &str) -> Result<Vec<String>, StoreError> {
+        self.reader().strings(path)
+    }
+
+    /// Datasets of the group at `path`, sorted.
+    pub fn datasets(&self, path: &str) -> Result<Vec<String>, StoreError> {
+        self.reader().datasets(path)
+    }
+
+    /// Subgroups of the group at `path`, sorted.
+    pub fn groups(&self, path: &str) -> Result<Vec<String>, StoreError> {
+        self.reader().groups(path)
+    }
+
+    /// The record of scene `id`; `fields`: with every step's fields.
+    pub fn record(&self, id: &str, fields: bool) -> Result<SceneRecord, StoreError> {
+        read_record(&self.reader(), id, fields)
+    }
+
+    /// The fields of stored step `k` of a record read without them.
+    pub fn step_fields(
+        &self,
+        rec: &SceneRecord,
+        k: usize,
+    ) -> Result<fibernet_core::model::Fields, StoreError> {
+        crate::record::read_fields(&self.reader(), &format!("{SCENES}/{}", rec.id), k, rec)
+    }
+}

@@ -1,0 +1,131 @@
+//! Running one scene of any kind: build it, follow its load path with the
+//! solvers its options ask for, and record every converged step with its
+//! fields and the kind's measures (a [`SceneRecord`]).
+
+use std::time::Instant;
+
+use fibernet_core::mesh::{ElementType, Mesh};
+use fibernet_core::record::{Failure, SceneRecord, Series, StepStats};
+use fibernet_core::scene::{Scene, SceneSpec};
+use fibernet_core::solve::{solve_path, Minimizer, StepRecord};
+use fibernet_core::CoreError;
+
+/// Build and solve `spec` under the id `id`; `on_step` sees each converged
+/// step (for progress). A scene that cannot be built is an error; a solver
+/// failure is a record with the converged steps and the failure.
+pub fn run_scene(
+    id: &str,
+    spec: &SceneSpec,
+    on_step: &mut dyn FnMut(&StepRecord),
+) -> Result<SceneRecord, CoreError> {
+    let start = Instant::now();
+    let mut scene = spec.build()?;
+    let mut rec = solve(id, spec, scene.as_mut(), on_step);
+    rec.wall_time_s = start.elapsed().as_secs_f64();
+    Ok(rec)
+}
+
+/// The record of a scene that could not be built: its parameters and why.
+pub fn build_failed(id: &str, spec: &SceneSpec, error: &CoreError) -> SceneRecord {
+    SceneRecord {
+        id: id.to_string(),
+        spec: spec.clone(),
+        mesh: Mesh {
+            nodes: Vec::new(),
+            element_type: ElementType::Beam2,
+            connectivity: Vec::new(),
+        },
+        dof_names: Vec::new(),
+        energy_parts: Vec::new(),
+        prescribed: Vec::new(),
+        sets: Vec::new(),
+        attrs: Vec::new(),
+        steps_requested: spec.n_steps(),
+        steps: Vec::new(),
+        load: Series {
+            name: String::new(),
+            unit: String::new(),
+            doc: String::new(),
+            values: Vec::new(),
+        },
+        measures: Vec::new(),
+        fields: Vec::new(),
+        failure: Some(Failure::Build(error.to_string())),
+        warnings: Vec::new(),
+        n_free: 0,
+        wall_time_s: 0.0,
+    }
+}
+
+/// Solve a built scene along its load path into a record (wall time not set).
+pub fn solve(
+    id: &str,
+    spec: &SceneSpec,
+    scene: &mut dyn Scene,
+    on_step: &mut dyn FnMut(&StepRecord),
+) -> SceneRecord {
+    let steps = scene.n_steps();
+    let mut solvers = scene.solver().build();
+    let load = scene.load();
+    let model = scene.model();
+    let u0 = vec![0.0; model.n_free()];
+    let path = solve_path(
+        model,
+        steps,
+        &u0,
+        solvers.primary.as_mut(),
+        solvers
+            .fallback
+            .as_mut()
+            .map(|b| b.as_mut() as &mut dyn Minimizer),
+        &solvers.stepping,
+        on_step,
+    );
+    let fields: Vec<_> = path
+        .steps
+        .iter()
+        .map(|r| model.state(&r.u, r.load_factor))
+        .collect();
+    let mesh = model.mesh().to_owned();
+    let dof_names = model.dof_names().iter().map(|s| s.to_string()).collect();
+    let energy_parts = model.energy_parts().iter().map(|s| s.to_string()).collect();
+    let prescribed = model.dofs().prescribed_components();
+    let n_free = model.n_free();
+    let measured: Vec<Vec<f64>> = fields.iter().map(|f| scene.measure(f)).collect();
+    let measures = scene
+        .measures()
+        .iter()
+        .enumerate()
+        .map(|(k, m)| Series {
+            name: m.name.to_string(),
+            unit: m.unit.to_string(),
+            doc: m.doc.to_string(),
+            values: measured.iter().map(|row| row[k]).collect(),
+        })
+        .collect();
+    let description = scene.describe();
+    SceneRecord {
+        id: id.to_string(),
+        spec: spec.clone(),
+        mesh,
+        dof_names,
+        energy_parts,
+        prescribed,
+        sets: description.sets,
+        attrs: description.attrs,
+        steps_requested: steps,
+        steps: path.steps.iter().map(StepStats::from).collect(),
+        load: Series {
+            name: load.name.to_string(),
+            unit: load.unit.to_string(),
+            doc: String::new(),
+            values: path.steps.iter().map(|r| load.at(r.load_factor)).collect(),
+        },
+        measures,
+        fields,
+        warnings: scene.warnings(&measured),
+        failure: path.failure.map(Failure::Solve),
+        n_free,
+        wall_time_s: 0.0,
+    }
+}
