@@ -1,10 +1,13 @@
 #!/usr/bin/env python3
-"""h5py round trip of the result file layout (README, "Result files").
+"""h5py round trip of the result file layout (README, "Result files"), and
+the XDMF description beside every file read by meshio.
 
 Runs `fibernet run --network` on a verification example and checks, in h5py
 alone, that every documented dataset and attribute exists with the stated
 shape and dtype, that strings read as `str`, and that values agree with the
-input and with each other. Usage:
+input and with each other; then a cell scene, a 70 000-element run and a
+sweep file; then reads each file's XDMF with meshio and compares its mesh
+and fields with h5py. Usage:
 
     python tests/h5py_roundtrip.py [path/to/fibernet]
 
@@ -18,6 +21,7 @@ import sys
 import tempfile
 
 import h5py
+import meshio
 import numpy as np
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -46,54 +50,72 @@ def main():
             for a in ["format", "fibernet_version", "created", "command"]:
                 check(f"root attr {a} is str", isinstance(f.attrs[a], str), repr(f.attrs.get(a)))
             check("format", f.attrs["format"] == "fibernet")
-            check("format_version", int(f.attrs["format_version"]) == 1)
+            check("format_version", int(f.attrs["format_version"]) == 2)
             cfg = json.loads(f["config"].attrs["json"])
             check("config round trip", cfg["nodes"] == spec["nodes"] and cfg["steps"] == s)
             g = f["scenes/euler-buckling"]
-            for a in ["kind", "status", "error", "params"]:
+            for a in ["kind", "status", "error", "params", "warnings", "element_type", "dof_names", "energy_parts", "load_name"]:
                 check(f"scene attr {a} is str", isinstance(g.attrs[a], str))
+            check("kind", g.attrs["kind"] == "network")
             check("status", g.attrs["status"] == "complete")
-            check("params is JSON", json.loads(g.attrs["params"])["steps"] == s)
+            check("element type", g.attrs["element_type"] == "beam2")
+            check("dof names", g.attrs["dof_names"] == "ux, uy, theta")
+            check("energy parts", g.attrs["energy_parts"] == "stretch, bend, shear")
+            params = json.loads(g.attrs["params"])
+            check("params is the typed scene", params["kind"] == "network" and params["steps"] == s)
             check("steps_completed", int(g.attrs["steps_completed"]) == s)
             layout = {
-                "network/nodes": ((n, 2), np.float64),
-                "network/elements": ((m, 2), np.uint32),
-                "network/prescribed": (None, np.uint32),
+                "mesh/nodes": ((n, 2), np.float64),
+                "mesh/elements": ((m, 2), np.uint32),
+                "mesh/prescribed": (None, np.uint32),
                 "steps/load_factor": ((s,), np.float64),
-                "steps/displacement": ((s, n, 3), np.float64),
-                "steps/energy": ((s, m, 3), np.float64),
-                "steps/axial_strain": ((s, m), np.float64),
-                "steps/reaction": ((s, n, 3), np.float64),
-                "steps/converged": ((s,), np.uint8),
-                "steps/newton_iterations": ((s,), np.uint32),
+                "steps/load": ((s,), np.float64),
+                "steps/total_energy": ((s,), np.float64),
                 "steps/residual": ((s,), np.float64),
                 "steps/energy_change": ((s,), np.float64),
+                "steps/iterations": ((s,), np.uint32),
+                "steps/levels": ((s,), np.uint32),
                 "steps/cuts": ((s,), np.uint32),
+                "steps/factorizations": ((s,), np.uint32),
                 "steps/negative_pivots": ((s,), np.uint32),
+                "steps/final_negative_pivots": ((s,), np.uint32),
+                "steps/escapes": ((s,), np.uint32),
             }
+            for k in range(s):
+                step = f"fields/{k:04d}"
+                layout[f"{step}/displacement"] = ((n, 2), np.float64)
+                layout[f"{step}/theta"] = ((n,), np.float64)
+                layout[f"{step}/reaction"] = ((n, 3), np.float64)
+                layout[f"{step}/energy"] = ((m, 3), np.float64)
+                layout[f"{step}/axial_strain"] = ((m,), np.float64)
             for name, (shape, dtype) in layout.items():
                 ds = g[name]
                 if shape is not None:
                     check(f"{name} shape", ds.shape == shape, f"{ds.shape} != {shape}")
                 check(f"{name} dtype", ds.dtype == dtype, f"{ds.dtype} != {dtype}")
-            check("displacement chunked per step", g["steps/displacement"].chunks == (1, n, 3))
+            check("field groups", sorted(g["fields"].keys()) == [f"{k:04d}" for k in range(s)])
+            check("displacement chunked", g["fields/0000/displacement"].chunks == (n, 2))
             methods = g["steps/method"].asstr()[:]
             check("method strings", list(methods) == ["newton"] * s, repr(methods[:3]))
-            check("units attr", g["steps/energy"].attrs["units"] == "pN um")
-            np.testing.assert_allclose(g["network/nodes"][:], np.array(spec["nodes"]), rtol=0, atol=0)
-            check("nodes equal input", True)
+            check("units attr", g["fields/0000/energy"].attrs["units"] == "pN um")
+            check("energy columns", g["fields/0000/energy"].attrs["columns"] == "stretch, bend, shear")
+            check("nodes equal input", np.array_equal(g["mesh/nodes"][:], np.array(spec["nodes"])))
             lf = g["steps/load_factor"][:]
             check("load factors", np.allclose(lf, np.arange(1, s + 1) / s, rtol=0, atol=1e-15))
-            disp = g["steps/displacement"][:]
+            disp = np.stack([g[f"fields/{k:04d}/displacement"][:] for k in range(s)])
             # The prescribed tip shortening is reached linearly.
             check("prescribed ux", np.allclose(disp[:, 16, 0], -0.1 * lf, rtol=1e-12, atol=0))
-            check("clamped node", np.all(disp[:, 0, :] == 0.0))
-            e = g["steps/energy"][:]
+            theta = np.stack([g[f"fields/{k:04d}/theta"][:] for k in range(s)])
+            check("clamped node", np.all(disp[:, 0, :] == 0.0) and np.all(theta[:, 0] == 0.0))
+            e = np.stack([g[f"fields/{k:04d}/energy"][:] for k in range(s)])
             check("energies non-negative", np.all(e >= 0))
+            check("total energy is the sum of the element energies",
+                  np.allclose(e.sum(axis=(1, 2)), g["steps/total_energy"][:], rtol=1e-12))
             # Reactions balance: base and tip axial forces are equal and opposite.
-            r = g["steps/reaction"][:]
+            r = np.stack([g[f"fields/{k:04d}/reaction"][:] for k in range(s)])
             check("equilibrium", np.allclose(r[:, 0, 0] + r[:, 16, 0], 0, atol=1e-9 * np.abs(r[:, 0, 0]).max()))
-            check("all converged", np.all(g["steps/converged"][:] == 1))
+            check("no failure group", "failure" not in g)
+        xdmf_checks(out, "euler-buckling")
     scene_checks()
     large_chunk_checks()
     sweep_checks()
@@ -126,8 +148,8 @@ def scene_checks():
         subprocess.run([BIN, "run", toml, "-o", out, "-q"], check=True)
         with h5py.File(out, "r") as f:
             g = f["scenes/small-ar4"]
-            m = g["network/elements"].shape[0]
-            n = g["network/nodes"].shape[0]
+            m = g["mesh/elements"].shape[0]
+            n = g["mesh/nodes"].shape[0]
             check("kind cell", g.attrs["kind"] == "cell")
             check("aspect_ratio attr", float(g.attrs["aspect_ratio"]) == 4.0)
             check("seed attr", int(g.attrs["seed"]) == 3)
@@ -137,22 +159,27 @@ def scene_checks():
             check("network stats", abs(stats["length_over_spacing"] - 7.1) < 0.05)
             cells = json.loads(g.attrs["cells"])
             check("cells attr", len(cells) == 1 and cells[0]["a_um"] > cells[0]["b_um"])
-            check("boundary_warning is str", isinstance(g.attrs["boundary_warning"], str))
-            check("fiber per element", g["network/fiber"].shape == (m,) and g["network/fiber"].dtype == np.uint32)
-            fixed = g["network/fixed"][:]
-            cell = g["network/cell_nodes"][:]
+            w = g.attrs["warnings"]
+            share = g["steps/boundary_energy_share"][:]
+            check("warnings is str", isinstance(w, str))
+            check("boundary warning iff a share exceeds 2 %", ("boundary check failed" in w) == bool(share.max() > 0.02), f"{w!r} {share}")
+            check("fiber per element", g["mesh/fiber"].shape == (m,) and g["mesh/fiber"].dtype == np.uint32)
+            fixed = g["mesh/fixed"][:]
+            cell = g["mesh/cell_nodes"][:]
             check("constrained ids in range", fixed.max() < n and cell.max() < n)
-            check("cell_of", g["network/cell_of"].shape == cell.shape)
+            check("cell_of", g["mesh/cell_of"].shape == cell.shape)
+            check("load name", g.attrs["load_name"] == "contraction")
             c = g["steps/contraction"][:]
             check("contraction", np.allclose(c, [0.05, 0.1, 0.15, 0.2], atol=1e-15))
             check("boundary share", g["steps/boundary_energy_share"].shape == (4,))
-            d = g["steps/displacement"][:]
-            nodes = g["network/nodes"][:]
+            d = np.stack([g[f"fields/{k:04d}/displacement"][:] for k in range(4)])
+            nodes = g["mesh/nodes"][:]
             # Cell nodes move by -eps (p - c), the cell being centred at the origin.
-            check("cell nodes follow the cell", np.allclose(d[-1, cell, :2], -0.2 * nodes[cell], atol=1e-12))
+            check("cell nodes follow the cell", np.allclose(d[-1, cell, :], -0.2 * nodes[cell], atol=1e-12))
             check("clamped edge", np.all(d[:, fixed, :] == 0.0))
-            e = g["steps/energy"][:].sum(axis=(1, 2))
+            e = np.array([g[f"fields/{k:04d}/energy"][:].sum() for k in range(4)])
             check("energy grows", np.all(np.diff(e) > 0))
+        xdmf_checks(out, "small-ar4")
 
 
 def large_chunk_checks():
@@ -173,13 +200,13 @@ def large_chunk_checks():
         subprocess.run([BIN, "run", "--network", path, "-o", out, "-q"], check=True)
         with h5py.File(out, "r") as f:
             g = f["scenes/long-bar"]
-            for name in ["displacement", "energy", "axial_strain", "reaction"]:
+            for name in ["displacement", "theta", "energy", "axial_strain", "reaction"]:
                 try:
-                    v = g["steps/" + name][:]
-                    check(f"large {name} reads", v.shape[1] >= n)
+                    v = g["fields/0001/" + name][:]
+                    check(f"large {name} reads", v.shape[0] >= n)
                 except Exception as e:  # noqa: BLE001
                     check(f"large {name} reads", False, str(e))
-            strain = g["steps/axial_strain"][-1]
+            strain = g["fields/0001/axial_strain"][:]
             check("uniform bar strain", np.allclose(strain, 0.7 / (0.01 * n), rtol=1e-6))
 
 
@@ -224,12 +251,33 @@ def sweep_checks():
             for sid in ids:
                 g = f["scenes/" + sid]
                 check(f"{sid} complete", g.attrs["status"] == "complete")
-                check(f"{sid} f32 fields", g["steps/energy"].dtype == np.float32 and g["steps/displacement"].dtype == np.float32)
-                check(f"{sid} f64 geometry", g["network/nodes"].dtype == np.float64)
+                check(f"{sid} f32 fields", g["fields/0000/energy"].dtype == np.float32 and g["fields/0001/displacement"].dtype == np.float32)
+                check(f"{sid} f64 geometry", g["mesh/nodes"].dtype == np.float64)
                 check(f"{sid} contraction", np.allclose(g["steps/contraction"][:], [0.05, 0.1]))
-                check(f"{sid} iterations attr", int(g.attrs["iterations_total"]) == int(g["steps/newton_iterations"][:].sum()))
+                check(f"{sid} iterations attr", int(g.attrs["iterations_total"]) == int(g["steps/iterations"][:].sum()))
             check("two cells", json.loads(f["scenes/two-ar4-d30-seed1"].attrs["cells"])[1]["centre_um"] == [15.0, 0.0])
             check("separation attr", float(f["scenes/two-ar4-d30-seed1"].attrs["separation_um"]) == 30.0)
+        xdmf_checks(out, ids[-1])
+
+
+def xdmf_checks(h5, last_scene):
+    """The XDMF beside `h5` in meshio: the mesh of the last scene and every
+    step's fields equal the HDF5 datasets read with h5py."""
+    xmf = os.path.splitext(h5)[0] + ".xmf"
+    check(f"{os.path.basename(xmf)} exists", os.path.exists(xmf))
+    with h5py.File(h5, "r") as f, meshio.xdmf.TimeSeriesReader(xmf) as r:
+        g = f["scenes/" + last_scene]
+        points, cells = r.read_points_cells()
+        check("xdmf points", np.array_equal(points, g["mesh/nodes"][:]))
+        check("xdmf cells", len(cells) == 1 and np.array_equal(cells[0].data, g["mesh/elements"][:]))
+        steps = sorted(g["fields"].keys())
+        check("xdmf time steps", r.num_steps == len(steps), f"{r.num_steps} != {len(steps)}")
+        load = g["steps/" + g.attrs["load_name"]][:]
+        for k, step in enumerate(steps):
+            t, point_data, cell_data = r.read_data(k)
+            check(f"xdmf time {k}", abs(t - load[k]) <= 1e-12 * max(1.0, abs(load[k])))
+            check(f"xdmf displacement {k}", np.array_equal(point_data["displacement"], g[f"fields/{step}/displacement"][:]))
+            check(f"xdmf energy {k}", np.array_equal(cell_data["energy"][0], g[f"fields/{step}/energy"][:]))
 
 
 if __name__ == "__main__":

@@ -3,7 +3,7 @@
 
 use fibernet_core::geometry::{Ellipse, P2};
 use fibernet_core::mesh::ElementType;
-use fibernet_core::model::AXIAL_STRAIN;
+use fibernet_core::model::{AXIAL_STRAIN, BEAM_ENERGY_PARTS};
 use fibernet_core::record::SceneRecord;
 use fibernet_core::scene::SceneSpec;
 
@@ -59,7 +59,7 @@ impl SceneData {
         if rec.mesh.element_type != ElementType::Beam2 {
             return Err(bad("its mesh is not made of beams".into()));
         }
-        let parts: Vec<usize> = ["stretch", "bend", "shear"]
+        let parts: Vec<usize> = BEAM_ENERGY_PARTS
             .iter()
             .map(|p| {
                 rec.energy_part(p)

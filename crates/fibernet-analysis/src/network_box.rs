@@ -4,8 +4,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use fibernet_core::record::SceneRecord;
-use fibernet_core::scene::network_box::MEASURES;
+use fibernet_core::record::{SceneRecord, Series};
+use fibernet_core::scene::network_box::{MEASURES, STRAIN};
 
 use crate::error::AnalysisError;
 
@@ -31,6 +31,71 @@ pub struct BoxAnalysis {
     pub shares: Vec<[f64; 3]>,
     /// Share of stretching-dominated elements per step.
     pub stretch_dominated: Vec<f64>,
+}
+
+/// The stored columns: name, unit, meaning (the measures keep the names
+/// the scene stored them under).
+const COLUMNS: [(&str, &str, &str); 8] = [
+    (STRAIN, "", "nominal strain"),
+    ("stress_pa", "Pa", "nominal stress"),
+    (
+        "tangent_modulus_pa",
+        "Pa",
+        "d stress / d strain, central differences",
+    ),
+    (MEASURES[1].name, MEASURES[1].unit, MEASURES[1].doc),
+    (MEASURES[2].name, MEASURES[2].unit, MEASURES[2].doc),
+    (MEASURES[3].name, MEASURES[3].unit, MEASURES[3].doc),
+    (MEASURES[4].name, MEASURES[4].unit, MEASURES[4].doc),
+    (MEASURES[5].name, MEASURES[5].unit, MEASURES[5].doc),
+];
+
+impl BoxAnalysis {
+    /// The analysis as named per-step series (what a file stores).
+    pub fn to_series(&self) -> Vec<Series> {
+        let cols: [Vec<f64>; 8] = [
+            self.strain.clone(),
+            self.stress_pa.clone(),
+            self.tangent_modulus_pa.clone(),
+            self.energy_density_j_m3.clone(),
+            self.shares.iter().map(|s| s[0]).collect(),
+            self.shares.iter().map(|s| s[1]).collect(),
+            self.shares.iter().map(|s| s[2]).collect(),
+            self.stretch_dominated.clone(),
+        ];
+        COLUMNS
+            .iter()
+            .zip(cols)
+            .map(|(&(name, unit, doc), values)| Series {
+                name: name.into(),
+                unit: unit.into(),
+                doc: doc.into(),
+                values,
+            })
+            .collect()
+    }
+
+    /// The analysis from its series (as [`BoxAnalysis::to_series`] gives them).
+    pub fn from_series(id: &str, kind: &str, seed: u64, series: &[Series]) -> Option<Self> {
+        let get = |name: &str| {
+            series
+                .iter()
+                .find(|s| s.name == name)
+                .map(|s| s.values.clone())
+        };
+        let (st, be, sh) = (get(COLUMNS[4].0)?, get(COLUMNS[5].0)?, get(COLUMNS[6].0)?);
+        Some(BoxAnalysis {
+            id: id.to_string(),
+            kind: kind.to_string(),
+            seed,
+            strain: get(COLUMNS[0].0)?,
+            stress_pa: get(COLUMNS[1].0)?,
+            tangent_modulus_pa: get(COLUMNS[2].0)?,
+            energy_density_j_m3: get(COLUMNS[3].0)?,
+            shares: (0..st.len()).map(|k| [st[k], be[k], sh[k]]).collect(),
+            stretch_dominated: get(COLUMNS[7].0)?,
+        })
+    }
 }
 
 /// The tangent of `y(x)` with `(0, 0)` prepended: central differences inside,

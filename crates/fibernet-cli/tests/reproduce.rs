@@ -117,6 +117,20 @@ fn reproduce_smoke_end_to_end() {
         "analyze is not idempotent"
     );
     assert!(after.0.get_group("single_cell").is_some() && after.0.get_group("two_cell").is_some());
+    // plot draws from the stored analysis: the same figures, byte for byte.
+    let figs = dir.join("plotted");
+    let (code, err) = fibernet(&[
+        "plot",
+        results.to_str().unwrap(),
+        "-o",
+        figs.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    for name in FIGURES {
+        let a = std::fs::read(out.join("figures").join(format!("{name}.svg"))).unwrap();
+        let b = std::fs::read(figs.join(format!("{name}.svg"))).unwrap();
+        assert!(a == b, "{name}.svg differs between reproduce and plot");
+    }
     // Rerunning reproduce resumes: nothing is solved again.
     let (code, err) = fibernet(&[
         "reproduce",

@@ -90,6 +90,11 @@ impl std::fmt::Display for Failure {
     }
 }
 
+/// The status of a scene whose every requested step converged.
+pub const COMPLETE: &str = "complete";
+/// The status of a scene that could not be built or whose solver stopped early.
+pub const FAILED: &str = "failed";
+
 /// Everything recorded of one scene.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SceneRecord {
@@ -133,9 +138,9 @@ impl SceneRecord {
     /// `"complete"` or `"failed"`.
     pub fn status(&self) -> &'static str {
         if self.failure.is_none() {
-            "complete"
+            COMPLETE
         } else {
-            "failed"
+            FAILED
         }
     }
 

@@ -15,8 +15,9 @@
 //! `displacement_sa_extent_r_over_r0` (S); two cells: `strip_er`,
 //! `strip_stretch`, `strip_bend`, `strip_count` (S, bins).
 //!
-//! Network boxes: `strain`, `stress_pa`, `tangent_modulus_pa`,
-//! `energy_density_j_m3`, `stretch_dominated` (S) and `shares` (S, 3).
+//! Network boxes: named per-step series (`strain`, `stress_pa`,
+//! `tangent_modulus_pa`, `energy_density_j_m3`, `stretch_share`,
+//! `bend_share`, `shear_share`, `stretch_dominated_share`), each with its unit.
 //!
 //! The phase diagrams are pure functions of the scene analyses: reading a
 //! file back assembles them again from the stored scene analyses.
@@ -34,7 +35,9 @@ use fibernet_analysis::phase::{SingleCellPhase, TwoCellPhase};
 use fibernet_analysis::rings::Ring;
 use fibernet_analysis::zone::Zone;
 use fibernet_analysis::AnalysisError;
-use fibernet_core::record::SceneRecord;
+use fibernet_core::record::{SceneRecord, COMPLETE};
+use fibernet_core::scene::cells::{ASPECT_RATIO, CONTRACTION, R0, SEPARATION};
+use fibernet_core::scene::SEED;
 
 use crate::error::StoreError;
 use crate::file::ResultFile;
@@ -45,7 +48,13 @@ use crate::tree::{vstr, Data, Tree};
 
 /// Attribute: which analysis the group holds (`cell` or `box`).
 const ANALYSIS_KIND: &str = "analysis_kind";
+/// The analysis kind of network boxes.
+const BOX: &str = "box";
 const RING_WIDTH: &str = "ring_width_um";
+/// Attribute: long semi-axis of the cell, um.
+const A_UM: &str = "semi_axis_a_um";
+/// Attribute: short semi-axis of the cell, um.
+const B_UM: &str = "semi_axis_b_um";
 const PROFILES: [&str; 3] = ["la", "sa", "la_cone"];
 
 fn nan(x: Option<f64>) -> f64 {
@@ -125,13 +134,13 @@ pub fn scene_tree(a: &SceneAnalysis, o: &Options) -> Tree {
     let s = a.contraction.len() as u64;
     t.attr(ANALYSIS_KIND, vstr("cell"))
         .attr(RING_WIDTH, AttrValue::F64(o.rings.width_um))
-        .attr("r0_um", AttrValue::F64(a.r0_um))
-        .attr("aspect_ratio", AttrValue::F64(a.aspect_ratio))
-        .attr("seed", AttrValue::I64(a.seed as i64))
-        .attr("separation_um", AttrValue::F64(nan(a.separation_um)))
-        .attr("a_um", AttrValue::F64(a.semi_axes_um[0]))
-        .attr("b_um", AttrValue::F64(a.semi_axes_um[1]));
-    t.dataset("contraction", Data::F64(a.contraction.clone()), vec![s]);
+        .attr(R0, AttrValue::F64(a.r0_um))
+        .attr(ASPECT_RATIO, AttrValue::F64(a.aspect_ratio))
+        .attr(SEED, AttrValue::I64(a.seed as i64))
+        .attr(SEPARATION, AttrValue::F64(nan(a.separation_um)))
+        .attr(A_UM, AttrValue::F64(a.semi_axes_um[0]))
+        .attr(B_UM, AttrValue::F64(a.semi_axes_um[1]));
+    t.dataset(CONTRACTION, Data::F64(a.contraction.clone()), vec![s]);
     profile_datasets(&mut t, "la", &a.la, &a.sed_la);
     profile_datasets(&mut t, "sa", &a.sa, &a.sed_sa);
     let cone_sed: Vec<Vec<f64>> = a.la_cone.iter().map(|p| vec![f64::NAN; p.len()]).collect();
@@ -271,27 +280,20 @@ pub fn scene_tree(a: &SceneAnalysis, o: &Options) -> Tree {
     t
 }
 
-/// The `analysis` group of one network-box scene.
-pub fn box_tree(b: &BoxAnalysis) -> Tree {
+/// The `analysis` group of an analysis given as named per-step series
+/// (network boxes: [`BoxAnalysis::to_series`]).
+pub fn series_tree(kind: &str, columns: &[fibernet_core::record::Series]) -> Tree {
     let mut t = Tree::default();
-    t.attr(ANALYSIS_KIND, vstr("box"));
-    series(&mut t, "strain", b.strain.clone());
-    series(&mut t, "stress_pa", b.stress_pa.clone()).attr(UNITS, vstr("Pa"));
-    series(&mut t, "tangent_modulus_pa", b.tangent_modulus_pa.clone())
-        .attr(UNITS, vstr("Pa"))
-        .attr(DEFINITION, vstr("d stress / d strain, central differences"));
-    series(&mut t, "energy_density_j_m3", b.energy_density_j_m3.clone()).attr(UNITS, vstr("J/m^3"));
-    series(&mut t, "stretch_dominated", b.stretch_dominated.clone()).attr(
-        DEFINITION,
-        vstr("share of elements with E_stretch / E_bend > 1"),
-    );
-    let s = b.shares.len() as u64;
-    t.dataset(
-        "shares",
-        Data::F64(b.shares.iter().flatten().copied().collect()),
-        vec![s, 3],
-    )
-    .attr(COLUMNS, vstr("stretch, bend, shear"));
+    t.attr(ANALYSIS_KIND, vstr(kind));
+    for c in columns {
+        let d = series(&mut t, &c.name, c.values.clone());
+        if !c.unit.is_empty() {
+            d.attr(UNITS, vstr(c.unit.clone()));
+        }
+        if !c.doc.is_empty() {
+            d.attr(DEFINITION, vstr(c.doc.clone()));
+        }
+    }
     t
 }
 
@@ -387,7 +389,10 @@ pub fn store(path: &Path, fa: &FileAnalysis) -> Result<(), StoreError> {
         )?;
     }
     for b in &fa.boxes {
-        f.replace_group(&format!("{SCENES}/{}/{ANALYSIS}", b.id), &box_tree(b))?;
+        f.replace_group(
+            &format!("{SCENES}/{}/{ANALYSIS}", b.id),
+            &series_tree(BOX, &b.to_series()),
+        )?;
     }
     f.replace_group(PHASE_DIAGRAMS, &phase_tree(fa))?;
     Ok(())
@@ -403,7 +408,7 @@ impl Source for ResultFile {
             .map_err(|e| AnalysisError::Source(e.to_string()))?;
         Ok(SceneHead {
             kind: attr_str(&a, KIND).unwrap_or_default(),
-            complete: attr_str(&a, STATUS).as_deref() == Some("complete"),
+            complete: attr_str(&a, STATUS).as_deref() == Some(COMPLETE),
             steps: a.get(STEPS_COMPLETED).and_then(|v| v.as_i64()).unwrap_or(0) as usize,
         })
     }
@@ -441,11 +446,7 @@ fn rows<T: Clone>(v: Vec<T>, width: usize) -> Vec<Vec<T>> {
 /// Ring profiles per step and the SED of their rings per step.
 type Profiles = (Vec<Vec<Ring>>, Vec<Vec<f64>>);
 
-fn read_profiles(
-    f: &ResultFile,
-    g: &str,
-    p: &str,
-) -> Result<Profiles, StoreError> {
+fn read_profiles(f: &ResultFile, g: &str, p: &str) -> Result<Profiles, StoreError> {
     let get = |n: &str| f.f64s(&format!("{g}/{p}_{n}"));
     let (ri, _) = get("r_inner")?;
     let (ro, _) = get("r_outer")?;
@@ -504,7 +505,7 @@ fn read_scene_analysis(f: &ResultFile, id: &str) -> Result<SceneAnalysis, StoreE
     let g = format!("{SCENES}/{id}/{ANALYSIS}");
     let a = f.attrs(&g)?;
     let num = |k: &str| a.get(k).and_then(|v| v.as_f64()).unwrap_or(f64::NAN);
-    let (contraction, _) = f.f64s(&format!("{g}/contraction"))?;
+    let (contraction, _) = f.f64s(&format!("{g}/{CONTRACTION}"))?;
     let s = contraction.len();
     let (la, sed_la) = read_profiles(f, &g, PROFILES[0])?;
     let (sa, sed_sa) = read_profiles(f, &g, PROFILES[1])?;
@@ -590,11 +591,11 @@ fn read_scene_analysis(f: &ResultFile, id: &str) -> Result<SceneAnalysis, StoreE
     };
     Ok(SceneAnalysis {
         id: id.to_string(),
-        aspect_ratio: num("aspect_ratio"),
-        seed: a.get("seed").and_then(|v| v.as_i64()).unwrap_or(0) as u64,
-        separation_um: opt(num("separation_um")),
-        r0_um: num("r0_um"),
-        semi_axes_um: [num("a_um"), num("b_um")],
+        aspect_ratio: num(ASPECT_RATIO),
+        seed: a.get(SEED).and_then(|v| v.as_i64()).unwrap_or(0) as u64,
+        separation_um: opt(num(SEPARATION)),
+        r0_um: num(R0),
+        semi_axes_um: [num(A_UM), num(B_UM)],
         zone_la: read_zones(f, &g, PROFILES[0])?,
         zone_sa: read_zones(f, &g, PROFILES[1])?,
         zone_la_cone: read_zones(f, &g, PROFILES[2])?,
@@ -622,25 +623,21 @@ fn empty_orientation() -> Orientation {
     }
 }
 
-fn read_box_analysis(f: &ResultFile, id: &str) -> Result<BoxAnalysis, StoreError> {
-    let g = format!("{SCENES}/{id}/{ANALYSIS}");
-    let get = |n: &str| f.f64s(&format!("{g}/{n}")).map(|x| x.0);
-    let head = f.attrs(&format!("{SCENES}/{id}"))?;
-    let rec = f.record(id, false)?;
-    Ok(BoxAnalysis {
-        id: id.to_string(),
-        kind: attr_str(&head, KIND).unwrap_or_default(),
-        seed: rec.spec.seed().unwrap_or(0),
-        strain: get("strain")?,
-        stress_pa: get("stress_pa")?,
-        tangent_modulus_pa: get("tangent_modulus_pa")?,
-        energy_density_j_m3: get("energy_density_j_m3")?,
-        shares: rows(get("shares")?, 3)
-            .into_iter()
-            .map(|r| [r[0], r[1], r[2]])
-            .collect(),
-        stretch_dominated: get("stretch_dominated")?,
-    })
+/// Read an analysis stored as named series.
+fn read_series(f: &ResultFile, g: &str) -> Result<Vec<fibernet_core::record::Series>, StoreError> {
+    f.datasets(g)?
+        .into_iter()
+        .map(|name| {
+            let path = format!("{g}/{name}");
+            let a = f.attrs(&path)?;
+            Ok(fibernet_core::record::Series {
+                unit: attr_str(&a, UNITS).unwrap_or_default(),
+                doc: attr_str(&a, DEFINITION).unwrap_or_default(),
+                values: f.f64s(&path)?.0,
+                name,
+            })
+        })
+        .collect()
 }
 
 /// Read back what `analyze` stored in the file at `path` (the phase
@@ -669,7 +666,22 @@ pub fn read(path: &Path) -> Result<FileAnalysis, StoreError> {
                 }
                 scenes.push(read_scene_analysis(&f, &id)?);
             }
-            Some("box") => boxes.push(read_box_analysis(&f, &id)?),
+            Some(BOX) => {
+                let rec = f.record(&id, false)?;
+                let cols = read_series(&f, &g)?;
+                let b = BoxAnalysis::from_series(
+                    &id,
+                    rec.spec.kind(),
+                    rec.spec.seed().unwrap_or(0),
+                    &cols,
+                )
+                .ok_or_else(|| StoreError::Layout {
+                    path: path.display().to_string(),
+                    scene: id.clone(),
+                    reason: "its box analysis lacks a column".into(),
+                })?;
+                boxes.push(b);
+            }
             _ => {}
         }
     }

@@ -376,10 +376,7 @@ fn failure_from(code: &str, detail: f64, text: &str) -> LevelFailure {
         "zero_pivot" => LevelFailure::Singular(SingularCause::ZeroPivot {
             index: detail as usize,
         }),
-        "indefinite" => LevelFailure::Singular(SingularCause::Indefinite {
-            mu_max: detail,
-            negative_pivots: 0,
-        }),
+        "indefinite" => LevelFailure::Singular(SingularCause::Indefinite { mu_max: detail }),
         "linear_residual" => {
             LevelFailure::Singular(SingularCause::LinearResidual { relative: detail })
         }

@@ -31,6 +31,8 @@ use crate::plan::{invalid, sorted_unique, validate_seeds, OutputSpec, Planned};
 pub struct SceneSweep {
     /// Sweep name.
     pub name: String,
+    /// Scene kind.
+    pub kind: String,
     /// Network seeds: one realisation per seed and grid point.
     pub seeds: Vec<u64>,
     /// The base scene.
@@ -75,7 +77,8 @@ fn label(v: &toml::Value) -> String {
 
 impl SceneSweep {
     /// The sweep of `kind` from a parsed file (without `kind`).
-    pub fn from_table(kind: &str, raw: toml::Table) -> Result<Self, SweepError> {
+    pub fn from_table(kind: &str, mut raw: toml::Table) -> Result<Self, SweepError> {
+        raw.insert("kind".into(), toml::Value::String(kind.to_string()));
         let s: SceneSweep = toml::Value::Table(raw)
             .try_into()
             .map_err(|e: toml::de::Error| invalid("sweep file", e.to_string()))?;
@@ -96,8 +99,9 @@ impl SceneSweep {
         Ok(s)
     }
 
-    /// Every scene of the sweep of `kind`, validated, sorted by id.
-    pub fn plan(&self, kind: &str) -> Result<Vec<Planned>, SweepError> {
+    /// Every scene of the sweep, validated, sorted by id.
+    pub fn plan(&self) -> Result<Vec<Planned>, SweepError> {
+        let kind = self.kind.as_str();
         validate_seeds(&self.seeds)?;
         let axes: Vec<(&String, &Vec<toml::Value>)> = self.axes.iter().collect();
         for (k, v) in &axes {

@@ -8,6 +8,7 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+use fibernet_core::record::COMPLETE;
 use fibernet_store::keys::{SCENES, STATUS};
 use fibernet_store::sweepfile::{read_identity, read_scene_tree, SweepFile};
 use fibernet_store::write::FileMeta;
@@ -64,7 +65,7 @@ pub fn merge(inputs: &[PathBuf], output: &Path, command: &str) -> Result<MergeSu
         let rf = ResultFile::open(p)?;
         for sid in rf.scene_ids()? {
             let a = rf.attrs(&format!("{SCENES}/{sid}"))?;
-            let complete = attr_str(&a, STATUS).as_deref() == Some("complete");
+            let complete = attr_str(&a, STATUS).as_deref() == Some(COMPLETE);
             match chosen.get(&sid) {
                 Some((_, true)) => {}
                 Some((_, false)) if !complete => {}

@@ -22,14 +22,15 @@ pub struct OutputSpec {
     pub field_precision: fibernet_store::FieldPrecision,
 }
 
-/// A sweep file of any kind.
+/// A sweep file of any kind (stored as its JSON: a cell sweep as it is,
+/// any other with its `kind`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "kebab-case")]
+#[serde(untagged)]
 pub enum SweepSpec {
     /// Grids of cell scenes.
     Cell(Box<CellSweep>),
-    /// A base scene of another kind crossed with parameter axes.
-    Stretch(SceneSweep),
+    /// A base scene of any other kind crossed with parameter axes.
+    Scenes(SceneSweep),
 }
 
 /// One scene of a sweep.
@@ -114,7 +115,9 @@ impl SweepSpec {
                 };
                 Ok(SweepSpec::Cell(Box::new(spec)))
             }
-            "stretch" => Ok(SweepSpec::Stretch(SceneSweep::from_table(&kind, raw)?)),
+            other if fibernet_core::scene::KINDS.contains(&other) => {
+                Ok(SweepSpec::Scenes(SceneSweep::from_table(other, raw)?))
+            }
             other => Err(invalid(
                 "kind",
                 format!(
@@ -129,7 +132,7 @@ impl SweepSpec {
     pub fn name(&self) -> &str {
         match self {
             SweepSpec::Cell(s) => &s.name,
-            SweepSpec::Stretch(s) => &s.name,
+            SweepSpec::Scenes(s) => &s.name,
         }
     }
 
@@ -137,7 +140,7 @@ impl SweepSpec {
     pub fn seeds(&self) -> &[u64] {
         match self {
             SweepSpec::Cell(s) => &s.seeds,
-            SweepSpec::Stretch(s) => &s.seeds,
+            SweepSpec::Scenes(s) => &s.seeds,
         }
     }
 
@@ -145,7 +148,7 @@ impl SweepSpec {
     pub fn output(&self) -> OutputSpec {
         match self {
             SweepSpec::Cell(s) => s.output,
-            SweepSpec::Stretch(s) => s.output,
+            SweepSpec::Scenes(s) => s.output,
         }
     }
 
@@ -165,7 +168,7 @@ impl SweepSpec {
         }
         match self {
             SweepSpec::Cell(s) => s.plan(),
-            SweepSpec::Stretch(s) => s.plan("stretch"),
+            SweepSpec::Scenes(s) => s.plan(),
         }
     }
 }

@@ -5,7 +5,7 @@
 use std::path::Path;
 use std::sync::mpsc;
 
-use fibernet_core::record::SceneRecord;
+use fibernet_core::record::{SceneRecord, COMPLETE};
 use fibernet_store::record::scene_tree;
 use fibernet_store::sweepfile::{fnv1a_hex, read_identity, SweepFile, SweepIdentity};
 use fibernet_store::write::FileMeta;
@@ -105,7 +105,7 @@ pub fn run_sweep(
     let mut todo = Vec::new();
     for p in selected {
         match status.get(&p.id).map(String::as_str) {
-            Some("complete") => summary.skipped += 1,
+            Some(COMPLETE) => summary.skipped += 1,
             Some(_) => {
                 file.remove_scene(&p.id)?;
                 summary.redone += 1;

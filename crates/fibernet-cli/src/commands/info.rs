@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use clap::Args;
+use fibernet_core::record::COMPLETE;
 use fibernet_store::keys::*;
 use fibernet_store::{attr_str, ResultFile};
 use fibernet_sweep::plan::SweepSpec;
@@ -49,7 +50,7 @@ pub fn run(args: InfoArgs) -> Result<()> {
             .attrs(&format!("{SCENES}/{id}"))
             .with_context(|| format!("scene {id}"))?;
         let status = attr_str(&a, STATUS).unwrap_or_default();
-        if status == "complete" {
+        if status == COMPLETE {
             complete += 1;
         } else {
             failed += 1;
@@ -75,7 +76,7 @@ pub fn run(args: InfoArgs) -> Result<()> {
         for w in warnings.lines() {
             println!("    warning: {w}");
         }
-        if status != "complete" {
+        if status != COMPLETE {
             println!("    error: {}", attr_str(&a, ERROR).unwrap_or_default());
         }
     }

@@ -34,7 +34,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::boundary::{band_elements, check, BoundaryCheck};
-use super::{Description, IdSet, LoadPath, Measure, Meta, Scene};
+use super::{Description, IdSet, KindSpec, LoadPath, Measure, Meta, Scene};
 pub use super::{FIBER, NETWORK_STATS, PRUNE_REPORT, SEED};
 use crate::error::CoreError;
 use crate::frame::Frame;
@@ -237,6 +237,40 @@ impl CellSceneSpec {
             }
         }
         Ok(())
+    }
+}
+
+impl KindSpec for CellSceneSpec {
+    fn name(&self) -> Option<&str> {
+        self.name.as_deref()
+    }
+    fn set_name(&mut self, name: &str) {
+        self.name = Some(name.to_string());
+    }
+    fn seed(&self) -> Option<u64> {
+        Some(self.network.seed)
+    }
+    fn set_seed(&mut self, seed: u64) -> Result<(), CoreError> {
+        self.network.seed = seed;
+        Ok(())
+    }
+    fn solver(&self) -> &SolverSpec {
+        &self.solver
+    }
+    fn n_steps(&self) -> usize {
+        CellSceneSpec::n_steps(self)
+    }
+    fn load_path(&self) -> LoadPath {
+        CellSceneSpec::load_path(self)
+    }
+    fn size_hint(&self) -> f64 {
+        self.domain.width_um * self.domain.height_um
+    }
+    fn validate(&self) -> Result<(), CoreError> {
+        CellSceneSpec::validate(self)
+    }
+    fn build(&self) -> Result<Box<dyn Scene>, CoreError> {
+        Ok(Box::new(CellScene::build(self)?))
     }
 }
 

@@ -100,102 +100,98 @@ impl SceneSpec {
         }
     }
 
+    /// The parameters of the kind, behind the interface every kind provides.
+    pub fn params(&self) -> &dyn KindSpec {
+        match self {
+            SceneSpec::Cell(s) => s,
+            SceneSpec::Network(s) => s.as_ref(),
+            SceneSpec::Stretch(s) => s,
+        }
+    }
+
+    /// The same, mutable.
+    pub fn params_mut(&mut self) -> &mut dyn KindSpec {
+        match self {
+            SceneSpec::Cell(s) => s,
+            SceneSpec::Network(s) => s.as_mut(),
+            SceneSpec::Stretch(s) => s,
+        }
+    }
+
     /// The scene's own name, if it gives one.
     pub fn name(&self) -> Option<&str> {
-        match self {
-            SceneSpec::Cell(s) => s.name.as_deref(),
-            SceneSpec::Network(_) => None,
-            SceneSpec::Stretch(s) => s.name.as_deref(),
-        }
+        self.params().name()
     }
 
     /// Set the scene's name (sweeps name every scene by its id).
     pub fn set_name(&mut self, name: &str) {
-        match self {
-            SceneSpec::Cell(s) => s.name = Some(name.to_string()),
-            SceneSpec::Network(_) => {}
-            SceneSpec::Stretch(s) => s.name = Some(name.to_string()),
-        }
+        self.params_mut().set_name(name)
     }
 
     /// The random-network seed, for kinds that have one.
     pub fn seed(&self) -> Option<u64> {
-        match self {
-            SceneSpec::Cell(s) => Some(s.network.seed),
-            SceneSpec::Network(_) => None,
-            SceneSpec::Stretch(s) => Some(s.network.seed),
-        }
+        self.params().seed()
     }
 
     /// Set the random-network seed (an error for kinds without one).
     pub fn set_seed(&mut self, seed: u64) -> Result<(), CoreError> {
-        match self {
-            SceneSpec::Cell(s) => s.network.seed = seed,
-            SceneSpec::Stretch(s) => s.network.seed = seed,
-            SceneSpec::Network(_) => {
-                return Err(CoreError::invalid(
-                    "seeds",
-                    "a network scene has no random network to seed",
-                ))
-            }
-        }
-        Ok(())
+        self.params_mut().set_seed(seed)
     }
 
     /// The solver options.
     pub fn solver(&self) -> &SolverSpec {
-        match self {
-            SceneSpec::Cell(s) => &s.solver,
-            SceneSpec::Network(s) => &s.solver,
-            SceneSpec::Stretch(s) => &s.solver,
-        }
+        self.params().solver()
     }
 
     /// Number of output steps.
     pub fn n_steps(&self) -> usize {
-        match self {
-            SceneSpec::Cell(s) => s.n_steps(),
-            SceneSpec::Network(s) => s.steps,
-            SceneSpec::Stretch(s) => s.strain.n_steps(),
-        }
+        self.params().n_steps()
     }
 
     /// What the load factor of an output step means.
     pub fn load_path(&self) -> LoadPath {
-        match self {
-            SceneSpec::Cell(s) => s.load_path(),
-            SceneSpec::Network(_) => network::LOAD_PATH,
-            SceneSpec::Stretch(s) => s.load_path(),
-        }
+        self.params().load_path()
     }
 
-    /// A size estimate for scheduling: the domain area (um^2) of random
-    /// networks, the element count of given networks.
+    /// A size estimate for scheduling (larger scenes start first).
     pub fn size_hint(&self) -> f64 {
-        match self {
-            SceneSpec::Cell(s) => s.domain.width_um * s.domain.height_um,
-            SceneSpec::Network(s) => s.elements.len() as f64,
-            SceneSpec::Stretch(s) => s.domain.width_um * s.domain.height_um,
-        }
+        self.params().size_hint()
     }
 
     /// Check every field and the rules that join them.
     pub fn validate(&self) -> Result<(), CoreError> {
-        match self {
-            SceneSpec::Cell(s) => s.validate(),
-            SceneSpec::Network(s) => s.to_model().map(|_| ()),
-            SceneSpec::Stretch(s) => s.validate(),
-        }
+        self.params().validate()
     }
 
     /// Build the scene: its network or mesh, its energy model and load path.
     pub fn build(&self) -> Result<Box<dyn Scene>, CoreError> {
-        Ok(match self {
-            SceneSpec::Cell(s) => Box::new(CellScene::build(s)?),
-            SceneSpec::Network(s) => Box::new(NetworkScene::build(s)?),
-            SceneSpec::Stretch(s) => Box::new(BoxScene::build(s)?),
-        })
+        self.params().build()
     }
+}
+
+/// What the parameters of every scene kind provide.
+pub trait KindSpec {
+    /// The scene's own name, if it gives one.
+    fn name(&self) -> Option<&str>;
+    /// Set the scene's name (sweeps name every scene by its id).
+    fn set_name(&mut self, name: &str);
+    /// The random-network seed, for kinds that have one.
+    fn seed(&self) -> Option<u64>;
+    /// Set the random-network seed (an error for kinds without one).
+    fn set_seed(&mut self, seed: u64) -> Result<(), CoreError>;
+    /// The solver options.
+    fn solver(&self) -> &SolverSpec;
+    /// Number of output steps.
+    fn n_steps(&self) -> usize;
+    /// What the load factor of an output step means.
+    fn load_path(&self) -> LoadPath;
+    /// A size estimate for scheduling: the domain area (um^2) of random
+    /// networks, the element count of given networks.
+    fn size_hint(&self) -> f64;
+    /// Check every field and the rules that join them.
+    fn validate(&self) -> Result<(), CoreError>;
+    /// Build the scene.
+    fn build(&self) -> Result<Box<dyn Scene>, CoreError>;
 }
 
 /// Attribute of random-network kinds: the network seed.

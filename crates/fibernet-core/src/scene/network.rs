@@ -2,7 +2,7 @@
 //! (`fibernet run --network`, [`NetworkSpec`]). Its load path is the load
 //! factor itself; it measures nothing beyond the common record.
 
-use super::{Description, LoadPath, Measure, Scene};
+use super::{Description, KindSpec, LoadPath, Measure, Scene};
 use crate::error::CoreError;
 use crate::model::{EnergyModel, FieldModel, Fields, FrameModel};
 use crate::params::network::NetworkSpec;
@@ -17,6 +17,40 @@ pub const LOAD_PATH: LoadPath = LoadPath {
     unit: "",
     full: 1.0,
 };
+
+impl KindSpec for NetworkSpec {
+    fn name(&self) -> Option<&str> {
+        None
+    }
+    fn set_name(&mut self, _name: &str) {}
+    fn seed(&self) -> Option<u64> {
+        None
+    }
+    fn set_seed(&mut self, _seed: u64) -> Result<(), CoreError> {
+        Err(CoreError::invalid(
+            "seeds",
+            "a network scene has no random network to seed",
+        ))
+    }
+    fn solver(&self) -> &SolverSpec {
+        &self.solver
+    }
+    fn n_steps(&self) -> usize {
+        self.steps
+    }
+    fn load_path(&self) -> LoadPath {
+        LOAD_PATH
+    }
+    fn size_hint(&self) -> f64 {
+        self.elements.len() as f64
+    }
+    fn validate(&self) -> Result<(), CoreError> {
+        self.to_model().map(|_| ())
+    }
+    fn build(&self) -> Result<Box<dyn Scene>, CoreError> {
+        Ok(Box::new(NetworkScene::build(self)?))
+    }
+}
 
 /// A built network scene.
 #[derive(Debug, Clone)]

@@ -30,7 +30,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::cells::below_rigidity;
-use super::{Description, IdSet, LoadPath, Measure, Meta, Scene};
+use super::{Description, IdSet, KindSpec, LoadPath, Measure, Meta, Scene};
 use super::{FIBER, NETWORK_STATS, PRUNE_REPORT, SEED};
 use crate::error::CoreError;
 use crate::frame::Frame;
@@ -79,6 +79,40 @@ impl BoxSceneSpec {
             unit: "",
             full: self.strain.max,
         }
+    }
+}
+
+impl KindSpec for BoxSceneSpec {
+    fn name(&self) -> Option<&str> {
+        self.name.as_deref()
+    }
+    fn set_name(&mut self, name: &str) {
+        self.name = Some(name.to_string());
+    }
+    fn seed(&self) -> Option<u64> {
+        Some(self.network.seed)
+    }
+    fn set_seed(&mut self, seed: u64) -> Result<(), CoreError> {
+        self.network.seed = seed;
+        Ok(())
+    }
+    fn solver(&self) -> &SolverSpec {
+        &self.solver
+    }
+    fn n_steps(&self) -> usize {
+        self.strain.n_steps()
+    }
+    fn load_path(&self) -> LoadPath {
+        BoxSceneSpec::load_path(self)
+    }
+    fn size_hint(&self) -> f64 {
+        self.domain.width_um * self.domain.height_um
+    }
+    fn validate(&self) -> Result<(), CoreError> {
+        BoxSceneSpec::validate(self)
+    }
+    fn build(&self) -> Result<Box<dyn Scene>, CoreError> {
+        Ok(Box::new(BoxScene::build(self)?))
     }
 }
 

@@ -79,12 +79,11 @@ pub enum SingularCause {
         /// Column of the ordered matrix.
         index: usize,
     },
-    /// The tangent kept negative pivots up to the largest shift tried.
+    /// The tangent kept negative pivots up to the largest shift tried
+    /// (how many: the attempt's [`Cause::negative_pivots`]).
     Indefinite {
         /// Largest shift `mu` tried.
         mu_max: f64,
-        /// Negative pivots of the unshifted tangent.
-        negative_pivots: usize,
     },
     /// The relative linear residual after refinement is too large.
     LinearResidual {
@@ -98,14 +97,14 @@ impl std::fmt::Display for SingularCause {
         match self {
             SingularCause::Symbolic(r) => write!(f, "symbolic analysis failed: {r}"),
             SingularCause::ZeroPivot { index } => {
-                write!(f, "LDL^T met an exactly zero pivot (column {index} after ordering)")
+                write!(
+                    f,
+                    "LDL^T met an exactly zero pivot (column {index} after ordering)"
+                )
             }
-            SingularCause::Indefinite {
-                mu_max,
-                negative_pivots,
-            } => write!(
+            SingularCause::Indefinite { mu_max } => write!(
                 f,
-                "tangent stays indefinite up to the shift mu = {mu_max:.1e} ({negative_pivots} negative pivots unshifted)"
+                "tangent stays indefinite up to the shift mu = {mu_max:.1e}"
             ),
             SingularCause::LinearResidual { relative } => {
                 write!(f, "linear residual {relative:.1e} after refinement")
@@ -131,7 +130,7 @@ impl SingularCause {
         match self {
             SingularCause::Symbolic(_) => f64::NAN,
             SingularCause::ZeroPivot { index } => *index as f64,
-            SingularCause::Indefinite { mu_max, .. } => *mu_max,
+            SingularCause::Indefinite { mu_max } => *mu_max,
             SingularCause::LinearResidual { relative } => *relative,
         }
     }

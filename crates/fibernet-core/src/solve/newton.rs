@@ -176,6 +176,7 @@ impl Newton {
             self.last_mu = 0.0;
             return Ok((0, shift));
         }
+        stats.negative_pivots = stats.negative_pivots.max(negative);
         let mut mu = if self.last_mu > 0.0 {
             (self.last_mu * 0.1).max(self.options.mu0)
         } else {
@@ -195,7 +196,6 @@ impl Newton {
             if mu > self.options.mu_max {
                 return Err(LevelFailure::Singular(SingularCause::Indefinite {
                     mu_max: self.options.mu_max,
-                    negative_pivots: negative,
                 }));
             }
         }

@@ -1,0 +1,128 @@
+//! A second scene kind (`stretch`: a network box pulled at its top edge)
+//! through the same commands as cell scenes: `run`, `sweep`, `analyze`,
+//! `info`, with nothing kind-specific in the command files.
+
+mod common;
+use common::{fibernet, field_path, scratch};
+
+use fibernet_store::{attr_str, ResultFile};
+
+const SCENE: &str = r#"
+kind = "stretch"
+name = "box"
+[domain]
+width_um = 40.0
+height_um = 40.0
+[network]
+concentration_mg_ml = 3.0
+seed = 2
+n_el = 2
+[strain]
+max = 0.02
+step = 0.005
+"#;
+
+const SWEEP: &str = r#"
+name = "boxes"
+kind = "stretch"
+seeds = [1, 2]
+[scene]
+domain = { width_um = 40.0, height_um = 40.0 }
+network = { n_el = 2 }
+strain = { max = 0.01, step = 0.005 }
+[axes]
+"network.concentration_mg_ml" = [3.0, 4.0]
+"#;
+
+#[test]
+fn stretch_scene_runs_sweeps_and_analyses() {
+    let dir = scratch("kinds", "stretch");
+    let toml = dir.join("box.toml");
+    std::fs::write(&toml, SCENE).unwrap();
+    let out = dir.join("box.h5");
+    let (code, err) = fibernet(&[
+        "run",
+        toml.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "-q",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(dir.join("box.xmf").exists(), "no XDMF beside the file");
+    let f = ResultFile::open(&out).unwrap();
+    let a = f.attrs("scenes/box").unwrap();
+    assert_eq!(attr_str(&a, "kind").as_deref(), Some("stretch"));
+    assert_eq!(attr_str(&a, "load_name").as_deref(), Some("strain"));
+    assert_eq!(
+        attr_str(&a, "energy_parts").as_deref(),
+        Some("stretch, bend, shear")
+    );
+    let (strain, _) = f.f64s("scenes/box/steps/strain").unwrap();
+    assert_eq!(strain.len(), 4);
+    let (stress, _) = f.f64s("scenes/box/steps/nominal_stress_pa").unwrap();
+    assert!(
+        stress.windows(2).all(|w| w[1] > w[0] && w[0] > 0.0),
+        "{stress:?}"
+    );
+    let top = f.u32s("scenes/box/mesh/top_nodes").unwrap().0;
+    let (reaction, _) = f.f64s(&field_path("box", 3, "reaction")).unwrap();
+    let fy: f64 = top.iter().map(|&i| reaction[3 * i as usize + 1]).sum();
+    assert!((fy / (40.0 * 25.0) / stress[3] - 1.0).abs() < 1e-12);
+
+    let sweep = dir.join("boxes.toml");
+    std::fs::write(&sweep, SWEEP).unwrap();
+    let results = dir.join("boxes.h5");
+    let (code, err) = fibernet(&[
+        "sweep",
+        sweep.to_str().unwrap(),
+        "-o",
+        results.to_str().unwrap(),
+        "-q",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let f = ResultFile::open(&results).unwrap();
+    let ids = f.scene_ids().unwrap();
+    assert_eq!(
+        ids,
+        [
+            "stretch-concentration_mg_ml3-seed1",
+            "stretch-concentration_mg_ml3-seed2",
+            "stretch-concentration_mg_ml4-seed1",
+            "stretch-concentration_mg_ml4-seed2"
+        ]
+    );
+    let (code, err) = fibernet(&["analyze", results.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("0 cell scenes and 4 network boxes"), "{err}");
+    let f = ResultFile::open(&results).unwrap();
+    let g = "scenes/stretch-concentration_mg_ml4-seed1/analysis";
+    let (s, _) = f.f64s(&format!("{g}/stress_pa")).unwrap();
+    let (k, _) = f.f64s(&format!("{g}/tangent_modulus_pa")).unwrap();
+    assert_eq!((s.len(), k.len()), (2, 2));
+    assert_eq!(
+        attr_str(&f.attrs(&format!("{g}/stress_pa")).unwrap(), "units").as_deref(),
+        Some("Pa")
+    );
+    // The denser network is stiffer at the same strain (both seeds).
+    for seed in [1, 2] {
+        let at = |c: u32| {
+            f.f64s(&format!(
+                "scenes/stretch-concentration_mg_ml{c}-seed{seed}/steps/nominal_stress_pa"
+            ))
+            .unwrap()
+            .0[1]
+        };
+        assert!(at(4) > at(3), "seed {seed}: {} vs {}", at(4), at(3));
+    }
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_fibernet"))
+        .args(["info", results.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        o.status.success() && text.contains("4 complete, 0 failed") && text.contains("0 missing"),
+        "{text}"
+    );
+    assert!(text.contains("stretch"), "{text}");
+    std::fs::remove_dir_all(dir).ok();
+}

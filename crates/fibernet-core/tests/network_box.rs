@@ -1,0 +1,136 @@
+//! The `stretch` scene kind (a network box pulled at its top edge), built
+//! and solved through the same interfaces as every kind: `SceneSpec` from
+//! TOML, `Scene` (model, load path, measures), the solver path.
+
+use fibernet_core::scene::{network_box::MEASURES, Scene, SceneSpec};
+use fibernet_core::solve::{solve_path, Newton, NewtonOptions, StepOptions};
+
+const BOX: &str = r#"
+kind = "stretch"
+name = "box"
+[domain]
+width_um = 40.0
+height_um = 40.0
+[network]
+concentration_mg_ml = 3.0
+seed = 4
+n_el = 2
+[strain]
+max = 0.02
+step = 0.002
+"#;
+
+/// Solve a scene: the measures of every step, and the load values.
+fn solve(scene: &mut dyn Scene) -> (Vec<f64>, Vec<Vec<f64>>) {
+    let steps = scene.n_steps();
+    let load = scene.load();
+    let mut newton = Newton::new(NewtonOptions::default());
+    let model = scene.model();
+    let u0 = vec![0.0; model.n_free()];
+    let res = solve_path(
+        model,
+        steps,
+        &u0,
+        &mut newton,
+        None,
+        &StepOptions::default(),
+        &mut |_| {},
+    );
+    assert!(res.complete(), "{:?}", res.failure);
+    let fields: Vec<_> = res
+        .steps
+        .iter()
+        .map(|s| model.state(&s.u, s.load_factor))
+        .collect();
+    let loads = res.steps.iter().map(|s| load.at(s.load_factor)).collect();
+    (loads, fields.iter().map(|f| scene.measure(f)).collect())
+}
+
+/// The nominal stress from the top-edge reactions is the derivative of the
+/// nominal energy density, `sigma = dW / d eps` (energy = work of the top
+/// edge): central differences over 0.2 % strain steps agree within 1 %;
+/// the energy shares sum to one.
+#[test]
+fn stress_from_reactions_is_the_energy_derivative() {
+    let spec = SceneSpec::from_toml(BOX).unwrap();
+    assert_eq!(spec.kind(), "stretch");
+    let mut scene = spec.build().unwrap();
+    assert_eq!(scene.load().name, "strain");
+    assert_eq!(scene.measures().len(), MEASURES.len());
+    let (eps, m) = solve(scene.as_mut());
+    assert!((eps[9] - 0.02).abs() < 1e-15);
+    for k in 1..eps.len() - 1 {
+        let dw = (m[k + 1][1] - m[k - 1][1]) / (eps[k + 1] - eps[k - 1]);
+        let sigma = m[k][0];
+        assert!(sigma > 0.0, "tension at step {k}: {sigma}");
+        assert!(
+            (dw / sigma - 1.0).abs() < 0.01,
+            "step {k}: dW/deps {dw} vs stress {sigma} Pa"
+        );
+        let shares = m[k][2] + m[k][3] + m[k][4];
+        assert!((shares - 1.0).abs() < 1e-12, "shares sum to {shares}");
+        assert!((0.0..=1.0).contains(&m[k][5]));
+    }
+}
+
+/// Pruning is exact for the box load too: with dangling ends kept, the
+/// energy density at every step is the same within 1e-9.
+#[test]
+fn pruning_is_exact_for_boxes() {
+    let pruned = SceneSpec::from_toml(BOX).unwrap();
+    let kept =
+        SceneSpec::from_toml(&BOX.replace("n_el = 2", "n_el = 2\nprune_dangling = false")).unwrap();
+    let (_, a) = solve(pruned.build().unwrap().as_mut());
+    let (_, b) = solve(kept.build().unwrap().as_mut());
+    for k in 0..a.len() {
+        assert!(
+            ((a[k][1] - b[k][1]) / a[k][1]).abs() < 1e-9,
+            "step {k}: {} vs {}",
+            a[k][1],
+            b[k][1]
+        );
+    }
+}
+
+/// A network that does not join the top edge to the bottom is refused with
+/// the measured L / l_c; unknown keys and kinds are named.
+#[test]
+fn bad_boxes_are_refused() {
+    let sparse = BOX.replace("concentration_mg_ml = 3.0", "concentration_mg_ml = 0.3");
+    let e = SceneSpec::from_toml(&sparse)
+        .unwrap()
+        .build()
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(e.contains("below rigidity") && e.contains("L / l_c"), "{e}");
+    let e = SceneSpec::from_toml(&BOX.replace("max = 0.02", "max = 0.02\nmin = 0.0"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("unknown field `min`"), "{e}");
+    let e = SceneSpec::from_toml(&BOX.replace("\"stretch\"", "\"squash\""))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("kind") && e.contains("squash"), "{e}");
+}
+
+/// The typed parameters survive the JSON a result file stores.
+#[test]
+fn scene_specs_round_trip_through_json() {
+    for text in [
+        BOX.to_string(),
+        BOX.replace("kind = \"stretch\"\n", "").replace(
+            "[strain]\nmax = 0.02\nstep = 0.002",
+            "[cells]\naspect_ratio = 2.0\n[contraction]\nmax = 0.1\nstep = 0.05",
+        ),
+    ] {
+        let spec = SceneSpec::from_toml(&text).unwrap();
+        let json = serde_json::to_string(&spec).unwrap();
+        assert!(
+            json.contains(&format!("\"kind\":\"{}\"", spec.kind())),
+            "{json}"
+        );
+        let back: SceneSpec = serde_json::from_str(&json).unwrap();
+        assert_eq!(back, spec);
+    }
+}

@@ -1,0 +1,125 @@
+//! The file codec round trip: a solved scene's record, written and read
+//! back, is the same record (bit for bit at f64 precision), for every kind
+//! and for a solver failure; files of another layout version are refused
+//! with a message that says what to do.
+
+use std::path::PathBuf;
+
+use fibernet_core::params::{NetworkSpec, SolverMethod};
+use fibernet_core::record::{Failure, SceneRecord};
+use fibernet_core::scene::SceneSpec;
+use fibernet_store::tree::{vstr, Tree};
+use fibernet_store::write::{write_file, write_tree_file, FileMeta};
+use fibernet_store::ResultFile;
+use fibernet_sweep::runner::{build_failed, run_scene};
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("fibernet-codec-{}-{name}", std::process::id()));
+    std::fs::remove_dir_all(&d).ok();
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Attributes and id sets come back sorted by name.
+fn normalised(mut r: SceneRecord) -> SceneRecord {
+    r.attrs.sort_by(|a, b| a.0.cmp(&b.0));
+    r.sets.sort_by(|a, b| a.name.cmp(&b.name));
+    r.measures.sort_by(|a, b| a.name.cmp(&b.name));
+    for f in &mut r.fields {
+        f.element.sort_by(|a, b| a.name.cmp(&b.name));
+    }
+    r
+}
+
+fn round_trip(name: &str, records: &[SceneRecord]) {
+    let dir = scratch(name);
+    let path = dir.join("r.h5");
+    let meta = FileMeta {
+        command: "test".into(),
+        config_json: "{}".into(),
+    };
+    write_file(&path, &meta, records).unwrap();
+    let f = ResultFile::open(&path).unwrap();
+    for r in records {
+        let back = f.record(&r.id, true).unwrap();
+        assert_eq!(normalised(back), normalised(r.clone()), "{}", r.id);
+        let head = f.record(&r.id, false).unwrap();
+        assert!(head.fields.is_empty() && head.steps.len() == r.steps.len());
+    }
+    std::fs::remove_dir_all(dir).ok();
+}
+
+const CELL: &str = r#"
+name = "cell"
+[domain]
+width_um = 50.0
+height_um = 50.0
+[network]
+concentration_mg_ml = 3.0
+seed = 5
+n_el = 2
+[cells]
+aspect_ratio = 2.0
+[contraction]
+max = 0.1
+step = 0.05
+"#;
+
+const STRETCH: &str = r#"
+kind = "stretch"
+name = "stretch"
+[domain]
+width_um = 30.0
+height_um = 30.0
+[network]
+concentration_mg_ml = 3.0
+n_el = 2
+[strain]
+max = 0.01
+step = 0.005
+"#;
+
+#[test]
+fn records_of_every_kind_round_trip() {
+    let mut records = Vec::new();
+    for text in [CELL, STRETCH] {
+        let spec = SceneSpec::from_toml(text).unwrap();
+        let id = spec.name().unwrap().to_string();
+        records.push(run_scene(&id, &spec, &mut |_| {}).unwrap());
+    }
+    // A network scene whose solver fails (plain Newton through a snap-through).
+    let arch = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../data/examples/snap-through-arch.json"),
+    )
+    .unwrap();
+    let mut net = NetworkSpec::from_json(&arch).unwrap();
+    net.solver.method = SolverMethod::PlainNewton;
+    let spec = SceneSpec::Network(Box::new(net));
+    let failed = run_scene("arch", &spec, &mut |_| {}).unwrap();
+    assert!(matches!(failed.failure, Some(Failure::Solve(_))));
+    records.push(failed);
+    // A scene that could not be built.
+    let sparse = SceneSpec::from_toml(&CELL.replace("3.0", "0.3")).unwrap();
+    let e = sparse.build().err().unwrap();
+    records.push(build_failed("sparse", &sparse, &e));
+    round_trip("kinds", &records);
+}
+
+#[test]
+fn other_layout_versions_are_refused() {
+    let dir = scratch("version");
+    let path = dir.join("old.h5");
+    let mut t = Tree::default();
+    t.attr("format", vstr("fibernet"))
+        .attr("format_version", hdf5_pure::AttrValue::I64(1))
+        .attr("fibernet_version", vstr("0.1.0"));
+    t.group("scenes");
+    write_tree_file(&path, &t).unwrap();
+    let e = ResultFile::open(&path).err().unwrap().to_string();
+    assert!(
+        e.contains("layout version 1") && e.contains("reads version 2") && e.contains("rerun"),
+        "{e}"
+    );
+    std::fs::remove_dir_all(dir).ok();
+}
