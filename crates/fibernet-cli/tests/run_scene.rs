@@ -79,8 +79,40 @@ fn scene_run_and_export_round_trip() {
             "{name}"
         );
     }
+    // The boundary check, recomputed here from the stored mesh and energies:
+    // the energy share of elements whose midpoint lies within one fiber
+    // length (10 um) of the 60 x 60 um edge.
     let (share, _) = f.f64s(&format!("{g}/steps/boundary_energy_share")).unwrap();
-    assert!(share.iter().all(|s| (0.0..=1.0).contains(s)));
+    let (nodes, _) = f.f64s(&format!("{g}/mesh/nodes")).unwrap();
+    let (elements, _) = f.u32s(&format!("{g}/mesh/elements")).unwrap();
+    let in_band: Vec<bool> = elements
+        .chunks(2)
+        .map(|e| {
+            let (i, j) = (e[0] as usize, e[1] as usize);
+            let m = [
+                (nodes[2 * i] + nodes[2 * j]) / 2.0,
+                (nodes[2 * i + 1] + nodes[2 * j + 1]) / 2.0,
+            ];
+            (30.0 - m[0].abs()).min(30.0 - m[1].abs()) < 10.0
+        })
+        .collect();
+    assert!(in_band.iter().any(|&b| b) && !in_band.iter().all(|&b| b));
+    for (k, &stored) in share.iter().enumerate() {
+        let (e, _) = f.f64s(&field_path("small-ar4", k, "energy")).unwrap();
+        let per: Vec<f64> = e.chunks(3).map(|c| c.iter().sum()).collect();
+        let band: f64 = per
+            .iter()
+            .zip(&in_band)
+            .filter(|(_, &b)| b)
+            .map(|(x, _)| x)
+            .sum();
+        let total: f64 = per.iter().sum();
+        assert!(
+            (band / total - stored).abs() < 1e-12,
+            "step {k}: {stored} vs {}",
+            band / total
+        );
+    }
 
     let json = dir.join("net.json");
     let (code, err) = fibernet(&[

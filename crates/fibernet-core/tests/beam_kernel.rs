@@ -99,37 +99,126 @@ fn energy_split_adds_up() {
     }
 }
 
-/// A whole frame translated and rotated by 90 degrees carries no force and
-/// no energy (to round-off).
+/// A whole frame translated and rotated rigidly carries no force and no
+/// energy (to round-off), at rotations of every quadrant and beyond a full
+/// turn, where the chord angle wraps while the nodal rotations do not.
 #[test]
 fn rigid_body_motion_gives_zero_force_and_energy() {
     let sec = material(0.1, BeamTheory::Timoshenko).section();
     let (frame, _) = random_frame(5, 4, 1.0, sec, 3);
-    // No constraints: use the frame unloaded with every DOF prescribed to the
-    // rigid motion, then evaluate internal forces as reactions.
-    let mut loads = fibernet_core::loads::Loads::default();
-    let rot = std::f64::consts::FRAC_PI_2;
-    let (c, s) = (rot.cos(), rot.sin());
-    let t = [3.0, -2.0];
-    for (i, p) in frame.nodes.iter().enumerate() {
-        let q = [c * p[0] - s * p[1] + t[0], s * p[0] + c * p[1] + t[1]];
-        loads.prescribe(i as u32, 0, q[0] - p[0]);
-        loads.prescribe(i as u32, 1, q[1] - p[1]);
-        loads.prescribe(i as u32, 2, rot);
-    }
     let ea = sec.ea;
-    let mut model = FrameModel::new(frame, loads).unwrap();
-    model.set_load_factor(1.0);
-    let fields = model.fields(&[], 1.0);
-    let e: f64 = fields.energy.iter().map(|e| e.total()).sum();
-    let fmax = fields
-        .reaction
-        .iter()
-        .flatten()
-        .fold(0.0f64, |m, v| m.max(v.abs()));
-    // Round-off scale: EA times machine epsilon times a few.
-    assert!(fmax <= 1e-12 * ea, "max force {fmax:e} (EA = {ea:e})");
-    assert!(e <= 1e-20 * ea, "energy {e:e}");
+    for rot in [
+        0.3,
+        std::f64::consts::FRAC_PI_2,
+        1.7,
+        3.0,
+        std::f64::consts::PI,
+        4.0,
+        5.9,
+        7.0,
+        9.0,
+    ] {
+        // No constraints: every DOF prescribed to the rigid motion, internal
+        // forces read as reactions.
+        let mut loads = fibernet_core::loads::Loads::default();
+        let (c, s) = (rot.cos(), rot.sin());
+        let t = [3.0, -2.0];
+        for (i, p) in frame.nodes.iter().enumerate() {
+            let q = [c * p[0] - s * p[1] + t[0], s * p[0] + c * p[1] + t[1]];
+            loads.prescribe(i as u32, 0, q[0] - p[0]);
+            loads.prescribe(i as u32, 1, q[1] - p[1]);
+            loads.prescribe(i as u32, 2, rot);
+        }
+        let mut model = FrameModel::new(frame.clone(), loads).unwrap();
+        model.set_load_factor(1.0);
+        let fields = model.fields(&[], 1.0);
+        let e: f64 = fields.energy.iter().map(|e| e.total()).sum();
+        let fmax = fields
+            .reaction
+            .iter()
+            .flatten()
+            .fold(0.0f64, |m, v| m.max(v.abs()));
+        // Round-off scale: EA times machine epsilon times a few.
+        assert!(
+            fmax <= 1e-12 * ea,
+            "rotation {rot}: max force {fmax:e} (EA = {ea:e})"
+        );
+        assert!(e <= 1e-20 * ea, "rotation {rot}: energy {e:e}");
+    }
+}
+
+/// A bent and stretched beam spun through three half turns in 24 steps,
+/// each solved from the last (interior nodes free, both ends prescribed to
+/// the rotated state): at every step the energy is that of the unrotated
+/// beam and the free nodes sit where the rotation puts them (1e-9), though
+/// the chords pass through angles beyond pi where `atan2` wraps.
+#[test]
+fn a_beam_spun_through_three_pi_keeps_its_state() {
+    use fibernet_core::solve::{Minimizer, Newton, NewtonOptions};
+    let sec = material(0.1, BeamTheory::Timoshenko).section();
+    let n = 8;
+    let nodes: Vec<[f64; 2]> = (0..=n).map(|k| [k as f64 / n as f64, 0.0]).collect();
+    let elements: Vec<[u32; 2]> = (0..n as u32).map(|k| [k, k + 1]).collect();
+    let frame = fibernet_core::frame::Frame::uniform(nodes.clone(), elements, sec);
+    // End states at angle 0: left end clamped at the origin, right end pulled
+    // by 1 % and turned by 0.3 rad.
+    let (end_u, end_t) = ([0.01, 0.05], 0.3);
+    let solve_at = |phi: f64, start: &[f64]| -> (f64, Vec<f64>) {
+        let (c, s) = (phi.cos(), phi.sin());
+        let rotate = |p: [f64; 2]| [c * p[0] - s * p[1], s * p[0] + c * p[1]];
+        let mut loads = fibernet_core::loads::Loads::default();
+        loads
+            .prescribe(0, 0, 0.0)
+            .prescribe(0, 1, 0.0)
+            .prescribe(0, 2, phi);
+        let tip = rotate([1.0 + end_u[0], end_u[1]]);
+        loads
+            .prescribe(n as u32, 0, tip[0] - 1.0)
+            .prescribe(n as u32, 1, tip[1])
+            .prescribe(n as u32, 2, phi + end_t);
+        let mut model = FrameModel::new(frame.clone(), loads).unwrap();
+        model.set_load_factor(1.0);
+        let mut u = start.to_vec();
+        Newton::new(NewtonOptions::default())
+            .minimize(&mut model, &mut u)
+            .unwrap();
+        let f = model.fields(&u, 1.0);
+        (
+            f.energy.iter().map(|e| e.total()).sum(),
+            f.displacement.iter().flatten().copied().collect(),
+        )
+    };
+    let (e0, d0) = solve_at(0.0, &vec![0.0; 3 * (n - 1)]);
+    assert!(e0 > 0.0);
+    let steps = 24;
+    let mut start = vec![0.0; 3 * (n - 1)];
+    for k in 1..=steps {
+        let phi = 3.0 * std::f64::consts::PI * k as f64 / steps as f64;
+        let (c, s) = (phi.cos(), phi.sin());
+        // Newton starts from the state of the previous angle.
+        let (e, d) = solve_at(phi, &start);
+        assert!(
+            ((e - e0) / e0).abs() < 1e-9,
+            "phi {phi}: energy {e} vs {e0}"
+        );
+        for i in 1..n {
+            let p = nodes[i];
+            let q0 = [p[0] + d0[3 * i], p[1] + d0[3 * i + 1]];
+            let q = [c * q0[0] - s * q0[1], s * q0[0] + c * q0[1]];
+            let got = [p[0] + d[3 * i], p[1] + d[3 * i + 1]];
+            assert!(
+                (got[0] - q[0]).hypot(got[1] - q[1]) < 1e-9,
+                "phi {phi}: node {i} at {got:?}, expected {q:?}"
+            );
+            assert!(
+                (d[3 * i + 2] - (d0[3 * i + 2] + phi)).abs() < 1e-9,
+                "phi {phi}: rotation of node {i}"
+            );
+        }
+        start = (1..n)
+            .flat_map(|i| [d[3 * i], d[3 * i + 1], d[3 * i + 2]])
+            .collect();
+    }
 }
 
 /// The assembled residual is the gradient of the assembled energy and the

@@ -11,11 +11,26 @@ use fibernet_core::params::material::BeamTheory;
 use fibernet_core::solve::{Newton, NewtonOptions};
 use std::f64::consts::PI;
 
-/// Axial bar: force `E A u / L`, energy `E A u^2 / (2 L)` (1e-9 relative).
+/// Section constants computed here, independently of the library's
+/// `Material::section`: `E A`, `E I` and `k_s G A` of a solid circle of
+/// radius `r` (E = 200 MPa, nu = 0.3, Cowper's `k_s = 6 (1 + nu) / (7 + 6 nu)`).
+fn section_by_hand(r: f64) -> (f64, f64, f64) {
+    let (e, nu) = (2.0e8, 0.3);
+    let area = PI * r * r;
+    let inertia = PI * r.powi(4) / 4.0;
+    let g = e / (2.0 * (1.0 + nu));
+    let ks = 6.0 * (1.0 + nu) / (7.0 + 6.0 * nu);
+    (e * area, e * inertia, ks * g * area)
+}
+
+/// Axial bar along two directions: force `E A u / L`, energy
+/// `E A u^2 / (2 L)` (1e-9 relative, `E A` computed in the test), no
+/// bending or shear.
 #[test]
 fn axial_bar() {
     let mat = material(0.25, BeamTheory::Timoshenko);
     let sec = mat.section();
+    let (ea, _, _) = section_by_hand(0.25);
     let (l, u) = (10.0, 0.01);
     for angle in [0.0, 0.7] {
         let frame = line(4, l, angle, sec, |_| 0.0);
@@ -34,22 +49,18 @@ fn axial_bar() {
         );
         let last = res.steps.last().unwrap();
         let f = model.fields(&last.u, 1.0);
-        // The chord shortens by u exactly only to first order; compare with the
-        // corotational measure N = EA (l - l0) / l0 at the tip.
-        let stretched = ((l * angle.cos() + u * angle.cos()).powi(2)
-            + (l * angle.sin() + u * angle.sin()).powi(2))
-        .sqrt()
-            - l;
-        let n_exact = sec.ea * stretched / l;
+        let n_exact = ea * u / l;
         let r = f.reaction[4];
         let n_fe = r[0] * angle.cos() + r[1] * angle.sin();
         assert!(
             (n_fe - n_exact).abs() <= 1e-9 * n_exact,
             "N {n_fe} vs {n_exact}"
         );
-        assert!((n_exact - sec.ea * u / l).abs() <= 1e-12 * n_exact);
+        // No transverse reaction: the bar is pulled along its axis.
+        let t_fe = -r[0] * angle.sin() + r[1] * angle.cos();
+        assert!(t_fe.abs() <= 1e-9 * n_exact, "transverse {t_fe}");
         let e: f64 = f.energy.iter().map(|e| e.stretch).sum();
-        let e_exact = sec.ea * u * u / (2.0 * l);
+        let e_exact = ea * u * u / (2.0 * l);
         assert!(
             (e - e_exact).abs() <= 1e-9 * e_exact,
             "energy {e} vs {e_exact}"
@@ -85,43 +96,52 @@ fn cantilever_tip(
     (tip[0], tip[1], model, u)
 }
 
-/// Small-deflection Euler-Bernoulli cantilever: tip stiffness `3 E I / L^3`
-/// within 0.5 % (deflection 1e-5 L, so geometric nonlinearity is ~1e-10).
+/// Small-deflection Euler-Bernoulli cantilever: the two-node element is
+/// nodally exact, so the tip deflection is `P L^3 / (3 E I)` with one
+/// element and with four, to 1e-9 (deflection 1e-6 L: the geometric
+/// nonlinearity is of order 1e-12); `E I` computed in the test.
 #[test]
 fn cantilever_euler_bernoulli_stiffness() {
     let (l, r): (f64, f64) = (10.0, 0.1);
-    let sec = material(r, BeamTheory::EulerBernoulli).section();
-    let k = 3.0 * sec.ei / l.powi(3);
-    let p = k * 1e-5 * l;
+    let (_, ei, _) = section_by_hand(r);
+    let k = 3.0 * ei / l.powi(3);
+    let p = k * 1e-6 * l;
     for n_el in [1, 4] {
         let (_, v, _, _) = cantilever_tip(n_el, l, r, BeamTheory::EulerBernoulli, p, 1);
         let k_fe = p / v;
         assert!(
-            (k_fe / k - 1.0).abs() < 5e-3,
+            (k_fe / k - 1.0).abs() < 1e-9,
             "n_el {n_el}: stiffness {k_fe} vs {k}"
         );
     }
 }
 
-/// Short, thick Timoshenko cantilever (L / r = 4): tip deflection
-/// `P L^3 / (3 E I) + P L / (k_s G A)` within 0.5 %; the shear term is a
-/// large part of it, and Euler-Bernoulli misses it.
+/// Short, thick Timoshenko cantilever (L / r = 4): the exact two-node
+/// Timoshenko element is nodally exact, tip deflection
+/// `P L^3 / (3 E I) + P L / (k_s G A)` to 1e-9 with one and four elements
+/// (constants computed in the test); the shear term is a large part of it,
+/// and Euler-Bernoulli misses it.
 #[test]
 fn cantilever_timoshenko_short_thick() {
     let (l, r): (f64, f64) = (1.0, 0.25);
-    let mat = material(r, BeamTheory::Timoshenko);
-    let sec = mat.section();
-    let flex = l.powi(3) / (3.0 * sec.ei) + l / sec.ksga;
-    let p = 1e-5 * l / flex;
-    let (_, v, _, _) = cantilever_tip(4, l, r, BeamTheory::Timoshenko, p, 1);
+    let (_, ei, ksga) = section_by_hand(r);
+    let flex = l.powi(3) / (3.0 * ei) + l / ksga;
+    let p = 1e-6 * l / flex;
     let expected = p * flex;
-    assert!((v / expected - 1.0).abs() < 5e-3, "tip {v} vs {expected}");
-    let shear_share = (l / sec.ksga) / flex;
+    for n_el in [1, 4] {
+        let (_, v, _, _) = cantilever_tip(n_el, l, r, BeamTheory::Timoshenko, p, 1);
+        assert!(
+            (v / expected - 1.0).abs() < 1e-9,
+            "n_el {n_el}: tip {v} vs {expected}"
+        );
+    }
+    let shear_share = (l / ksga) / flex;
     assert!(
         shear_share > 0.1,
         "the case must exercise shear: share {shear_share}"
     );
     let (_, v_eb, _, _) = cantilever_tip(4, l, r, BeamTheory::EulerBernoulli, p, 1);
+    assert!((v_eb / (p * l.powi(3) / (3.0 * ei)) - 1.0).abs() < 1e-9);
     assert!(
         (v_eb / expected - 1.0).abs() > 0.1,
         "Euler-Bernoulli should miss the shear term"
@@ -201,7 +221,12 @@ fn elastica_convergence() {
 /// Euler buckling: a clamped-free column with a tip imperfection of 1e-3 L,
 /// compressed by displacement control to 1 % end shortening. The axial force
 /// levels off at `pi^2 E I / (4 L^2)`: within 2 % over the last quarter of
-/// the path, and every step converges.
+/// the path, and every step converges. Before buckling (a second path to
+/// 0.8 times the critical shortening, in 8 steps) the force follows the
+/// imperfect-column closed form: with `p = P / P_cr` and the imperfection
+/// `w0 = a0 (1 - cos(pi x / 2L))` amplified to `a0 / (1 - p)`, the end
+/// shortening is `P L / (E A) + a0^2 ((1 - p)^-2 - 1) pi^2 / (16 L)`
+/// (within 0.1 %; the straight bar's `E A d / L` is 8 to 18 % off).
 #[test]
 fn euler_buckling_clamped_free() {
     let (l, r, n_el) = (10.0, 0.05, 16);
@@ -234,8 +259,48 @@ fn euler_buckling_clamped_free() {
             p / p_cr
         );
     }
-    // Before buckling the force grows (nearly) linearly and stays below P_cr.
-    assert!(forces[0] < p_cr);
+    // Before buckling: the imperfect-column closed form.
+    let a0 = 1e-3 * l;
+    let shortening = |p: f64| {
+        p * l / sec.ea + a0 * a0 * ((1.0 - p / p_cr).powi(-2) - 1.0) * PI * PI / (16.0 * l)
+    };
+    let d_max = 0.8 * shortening(0.5 * p_cr);
+    let frame = line(n_el, l, 0.0, sec, |s| {
+        1e-3 * l * (1.0 - (PI * s / 2.0).cos())
+    });
+    let mut loads = Loads::default();
+    loads.clamp(0);
+    loads.prescribe(n_el as u32, UX, -d_max);
+    let mut model = FrameModel::new(frame, loads).unwrap();
+    let res = run(
+        &mut model,
+        8,
+        &mut Newton::new(NewtonOptions::default()),
+        None,
+    );
+    for s in &res.steps {
+        let p_fe = -model.fields(&s.u, s.load_factor).reaction[n_el][0];
+        // Invert the closed form by bisection on [0, P_cr).
+        let d = s.load_factor * d_max;
+        let (mut lo, mut hi) = (0.0, p_cr * (1.0 - 1e-12));
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if shortening(mid) < d {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        println!(
+            "d {d:.3e}: P {p_fe:.6e}, closed form {lo:.6e}, straight bar {:.6e}",
+            sec.ea * d / l
+        );
+        assert!(p_fe < p_cr, "pre-buckling force above P_cr: {p_fe}");
+        assert!(
+            (p_fe / lo - 1.0).abs() < 1e-3,
+            "shortening {d:e}: P {p_fe} vs closed form {lo}"
+        );
+    }
 }
 
 /// A perfect column has a symmetric path: without an imperfection Newton

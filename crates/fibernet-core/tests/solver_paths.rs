@@ -119,7 +119,9 @@ fn snap_through_plain_newton_fails_safeguarded_and_fire_agree() {
 }
 
 /// Newton and FIRE minimise the same energy: on a small random frame sheared
-/// and compressed far into the nonlinear range they agree to 1e-6 relative.
+/// and compressed far into the nonlinear range they agree on the energy to
+/// 1e-6 relative and on every displacement and rotation to 1e-8 of the
+/// largest (measured: 2.4e-10).
 #[test]
 fn newton_and_fire_agree_on_a_random_frame() {
     let sec = material(0.05, BeamTheory::Timoshenko).section();
@@ -143,10 +145,19 @@ fn newton_and_fire_agree_on_a_random_frame() {
         rf.steps.iter().map(|s| s.iterations).sum::<usize>()
     );
     assert!(((en - ef) / en).abs() < 1e-6, "{en} vs {ef}");
+    let (un, uf) = (&rn.steps.last().unwrap().u, &rf.steps.last().unwrap().u);
+    let scale = un.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let diff = un
+        .iter()
+        .zip(uf)
+        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    println!("largest displacement difference {diff:e} of {scale:e}");
+    assert!(diff <= 1e-8 * scale, "displacements differ by {diff:e}");
 }
 
 /// The strain energy at the end of a large-deformation path equals the work
-/// of the reactions along it (trapezoid rule over 200 steps) within 0.5 %.
+/// of the reactions along it (trapezoid rule over 200 steps) within 1e-4
+/// (measured: 3.6e-6).
 #[test]
 fn energy_equals_boundary_work() {
     let sec = material(0.05, BeamTheory::Timoshenko).section();
@@ -189,7 +200,7 @@ fn energy_equals_boundary_work() {
     println!("strain energy {strain}, boundary work {work}");
     assert!(strain > 0.0);
     assert!(
-        ((strain - work) / strain).abs() < 5e-3,
+        ((strain - work) / strain).abs() < 1e-4,
         "energy {strain} vs work {work}"
     );
 }
