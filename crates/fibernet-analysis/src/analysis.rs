@@ -24,6 +24,9 @@ pub struct Options {
     pub displacement_threshold_um: f64,
     /// Pixel of the displacement map for the zone, um.
     pub pixel_um: f64,
+    /// Pool scenes whose accepted state is a saddle at some step (default:
+    /// left out, and listed).
+    pub include_saddles: bool,
 }
 
 impl Default for Options {
@@ -34,6 +37,7 @@ impl Default for Options {
             orientation_reach_um: 40.0,
             displacement_threshold_um: 1.0,
             pixel_um: 1.0,
+            include_saddles: false,
         }
     }
 }

@@ -120,6 +120,16 @@ impl SceneData {
         })
     }
 
+    /// The centre of the cells (the mean of their centres): where maps are centred.
+    pub fn cells_centre(&self) -> P2 {
+        let n = self.cells.len().max(1) as f64;
+        let (x, y) = self
+            .cells
+            .iter()
+            .fold((0.0, 0.0), |(x, y), c| (x + c.centre[0], y + c.centre[1]));
+        [x / n, y / n]
+    }
+
     /// Reference midpoint of element `e`.
     pub fn midpoint(&self, e: usize) -> P2 {
         let [i, j] = self.elements[e];

@@ -1,7 +1,9 @@
-//! Ensembles over seeds (DESIGN section 3): single realisations are noisy
-//! (10 to 250 elements per ring were measured), so the ring energies of all
-//! seeds are pooled before the ratio is taken; the spread of the per-seed
-//! zones is reported beside the pooled one.
+//! Ensembles over seeds: single realisations are noisy (10 to 250 elements
+//! per ring were measured), so the ring energies of all seeds are pooled
+//! before the ratio is taken; the spread of the per-seed zones is reported
+//! beside the pooled one. A scene whose solver stopped early takes part in
+//! the steps it reached: at step `k` the pool holds the members that have
+//! it, and says how many they are.
 
 use serde::{Deserialize, Serialize};
 
@@ -91,7 +93,8 @@ pub enum Profile {
 }
 
 /// The pooled zone and the per-seed spread of the zones (r / r0) at step `k`
-/// of profile `which`.
+/// of profile `which`, over the members that reached step `k` (their number
+/// is the spread's `n + n_none`).
 pub fn zone_of(members: &[&SceneAnalysis], k: usize, which: Profile) -> (Option<Zone>, Spread) {
     fn pick(m: &SceneAnalysis, k: usize, which: Profile) -> &[Ring] {
         match which {
@@ -100,7 +103,11 @@ pub fn zone_of(members: &[&SceneAnalysis], k: usize, which: Profile) -> (Option<
             Profile::LaCone => &m.la_cone[k],
         }
     }
-    let profiles: Vec<&[Ring]> = members.iter().map(|m| pick(m, k, which)).collect();
+    let profiles: Vec<&[Ring]> = members
+        .iter()
+        .filter(|m| m.contraction.len() > k)
+        .map(|m| pick(m, k, which))
+        .collect();
     let r0 = members.first().map(|m| m.r0_um).unwrap_or(1.0);
     let pooled = zone(&pool_rings(&profiles), r0);
     let per: Vec<Option<f64>> = profiles
@@ -115,27 +122,48 @@ pub fn zone_ensemble(members: &[&SceneAnalysis], k: usize, la: bool) -> (Option<
     zone_of(members, k, if la { Profile::La } else { Profile::Sa })
 }
 
-/// Pooled critical contraction of two-cell members and the per-seed spread.
-pub fn critical_ensemble(members: &[&SceneAnalysis]) -> (Option<f64>, Spread) {
-    let per: Vec<Option<f64>> = members.iter().map(|m| m.critical_contraction).collect();
-    let strips: Vec<&Vec<StripEnergy>> = members.iter().filter_map(|m| m.strip.as_ref()).collect();
-    let Some(first) = strips.first() else {
-        return (None, spread(&per));
+/// The strip energies of two-cell members pooled bin by bin at every step
+/// any of them reached (each step pools the members that have it), with
+/// the contraction of those steps.
+pub fn pooled_strip(members: &[&SceneAnalysis]) -> (Vec<f64>, Vec<StripEnergy>) {
+    let with: Vec<&SceneAnalysis> = members
+        .iter()
+        .copied()
+        .filter(|m| m.strip.is_some())
+        .collect();
+    let Some(longest) = with.iter().max_by_key(|m| m.contraction.len()) else {
+        return (Vec::new(), Vec::new());
     };
-    let steps = strips.iter().map(|s| s.len()).min().unwrap_or(0);
-    let pooled: Vec<StripEnergy> = (0..steps)
+    let steps = longest.contraction.len();
+    let pooled = (0..steps)
         .map(|k| {
-            let mut bins = first[k].clone();
-            for s in &strips[1..] {
-                for (b, o) in bins.iter_mut().zip(&s[k]) {
-                    b.0 += o.0;
-                    b.1 += o.1;
-                    b.2 += o.2;
+            let mut bins: Option<StripEnergy> = None;
+            for m in &with {
+                let Some(s) = m.strip.as_ref().and_then(|s| s.get(k)) else {
+                    continue;
+                };
+                match &mut bins {
+                    None => bins = Some(s.clone()),
+                    Some(b) => {
+                        for (b, o) in b.iter_mut().zip(s) {
+                            b.0 += o.0;
+                            b.1 += o.1;
+                            b.2 += o.2;
+                        }
+                    }
                 }
             }
-            bins
+            bins.unwrap_or_default()
         })
         .collect();
-    let contraction = &members[0].contraction[..steps];
-    (critical_contraction(contraction, &pooled), spread(&per))
+    (longest.contraction.clone(), pooled)
+}
+
+/// Pooled critical contraction of two-cell members (strip energies pooled
+/// over the members at each step, the rule of [`critical_contraction`]) and
+/// the spread of the per-seed critical contractions (same rule, one seed).
+pub fn critical_ensemble(members: &[&SceneAnalysis]) -> (Option<f64>, Spread) {
+    let per: Vec<Option<f64>> = members.iter().map(|m| m.critical_contraction).collect();
+    let (contraction, pooled) = pooled_strip(members);
+    (critical_contraction(&contraction, &pooled), spread(&per))
 }

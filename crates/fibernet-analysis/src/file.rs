@@ -5,7 +5,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use fibernet_core::record::SceneRecord;
+use fibernet_core::record::{Failure, SceneRecord};
 
 use crate::analysis::{analyze_scene, Options, SceneAnalysis};
 use crate::data::SceneData;
@@ -13,25 +13,61 @@ use crate::error::AnalysisError;
 use crate::network_box::{analyze_box, BoxAnalysis};
 use crate::phase::{self, SingleCellPhase, TwoCellPhase};
 
-/// What a source tells of a scene without reading it.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SceneHead {
-    /// Scene kind.
-    pub kind: String,
-    /// Complete (no failure).
-    pub complete: bool,
-    /// Stored steps.
-    pub steps: usize,
-}
-
 /// Where scene records come from.
 pub trait Source {
     /// Scene ids, sorted.
     fn scene_ids(&self) -> Result<Vec<String>, AnalysisError>;
-    /// Kind and status of scene `id`.
-    fn head(&self, id: &str) -> Result<SceneHead, AnalysisError>;
     /// The record of scene `id`; `fields`: with every step's fields.
     fn record(&self, id: &str, fields: bool) -> Result<SceneRecord, AnalysisError>;
+}
+
+/// How a scene entered the pooled measures.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum Use {
+    /// Every requested step, pooled.
+    Pooled,
+    /// The solver stopped early: its converged steps are pooled.
+    Truncated,
+    /// Left out, for this reason.
+    Excluded(String),
+}
+
+impl Use {
+    /// `pooled`, `truncated` or `excluded`.
+    pub fn label(&self) -> &'static str {
+        match self {
+            Use::Pooled => "pooled",
+            Use::Truncated => "truncated",
+            Use::Excluded(_) => "excluded",
+        }
+    }
+}
+
+/// One scene of the file as the analysis saw it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SceneEntry {
+    /// Scene id.
+    pub id: String,
+    /// Kind.
+    pub kind: String,
+    /// Aspect ratio of its cells (NaN for other kinds).
+    pub aspect_ratio: f64,
+    /// Centre separation of two cells, um (NaN otherwise).
+    pub separation_um: f64,
+    /// Seed (0 without one).
+    pub seed: u64,
+    /// Steps stored and requested.
+    pub steps: (usize, usize),
+    /// The load quantity of the last stored step (NaN without one).
+    pub last_load: f64,
+    /// Stored steps whose accepted state is a saddle.
+    pub saddle_steps: usize,
+    /// Largest share of the energy within one fiber length of the edge (NaN when not measured).
+    pub boundary_share: f64,
+    /// Wall time of building and solving it, s.
+    pub wall_time_s: f64,
+    /// How it entered the pooled measures.
+    pub used: Use,
 }
 
 /// Everything `analyze` computes for a file.
@@ -39,7 +75,7 @@ pub trait Source {
 pub struct FileAnalysis {
     /// The options used.
     pub options: Options,
-    /// Per cell scene.
+    /// Per cell scene that was pooled (truncated ones included).
     pub scenes: Vec<SceneAnalysis>,
     /// Per network-box scene.
     pub boxes: Vec<BoxAnalysis>,
@@ -47,18 +83,78 @@ pub struct FileAnalysis {
     pub single: Option<SingleCellPhase>,
     /// Two-cell phase diagram.
     pub two: Option<TwoCellPhase>,
+    /// Every scene of the file and how it was used.
+    pub table: Vec<SceneEntry>,
 }
 
 impl FileAnalysis {
     /// Assemble the phase diagrams from scene analyses.
-    pub fn assemble(options: Options, scenes: Vec<SceneAnalysis>, boxes: Vec<BoxAnalysis>) -> Self {
+    pub fn assemble(
+        options: Options,
+        scenes: Vec<SceneAnalysis>,
+        boxes: Vec<BoxAnalysis>,
+        table: Vec<SceneEntry>,
+    ) -> Self {
         FileAnalysis {
             options,
             single: phase::single_cell(&scenes),
             two: phase::two_cell(&scenes),
             scenes,
             boxes,
+            table,
         }
+    }
+
+    /// The scenes left out or truncated, one line each: id, aspect ratio,
+    /// seed, how far it got and why.
+    pub fn exceptions(&self) -> Vec<String> {
+        self.table
+            .iter()
+            .filter(|e| e.used != Use::Pooled)
+            .map(|e| {
+                let reach = if e.last_load.is_finite() {
+                    format!("last stored load {:.3}", e.last_load)
+                } else {
+                    "no stored step".to_string()
+                };
+                let what = match &e.used {
+                    Use::Excluded(r) => format!("excluded: {r}"),
+                    _ => "truncated: its converged steps are pooled".to_string(),
+                };
+                format!(
+                    "{} (AR {}, seed {}, {} of {} steps, {reach}): {what}",
+                    e.id, e.aspect_ratio, e.seed, e.steps.0, e.steps.1
+                )
+            })
+            .collect()
+    }
+}
+
+/// The entry of a record, before it is used.
+fn entry(rec: &SceneRecord) -> SceneEntry {
+    let (ar, sep) = match &rec.spec {
+        fibernet_core::scene::SceneSpec::Cell(c) => (
+            c.cells.aspect_ratio,
+            c.cells.separation_um.unwrap_or(f64::NAN),
+        ),
+        _ => (f64::NAN, f64::NAN),
+    };
+    let share = rec
+        .measure(fibernet_core::scene::cells::MEASURES[0].name)
+        .map(|v| v.iter().copied().fold(0.0, f64::max))
+        .unwrap_or(f64::NAN);
+    SceneEntry {
+        id: rec.id.clone(),
+        kind: rec.spec.kind().to_string(),
+        aspect_ratio: ar,
+        separation_um: sep,
+        seed: rec.spec.seed().unwrap_or(0),
+        steps: (rec.steps.len(), rec.steps_requested),
+        last_load: rec.load.values.last().copied().unwrap_or(f64::NAN),
+        saddle_steps: rec.saddle_steps(),
+        boundary_share: share,
+        wall_time_s: rec.wall_time_s,
+        used: Use::Pooled,
     }
 }
 
@@ -89,25 +185,45 @@ pub fn analyze_record(
     })
 }
 
-/// Analyse every complete scene of `src`; `progress` sees each id analysed.
+/// Analyse every scene of `src`: complete ones are pooled, failed ones with
+/// their converged steps, and scenes without steps or with a saddle as an
+/// accepted state (unless `o.include_saddles`) are left out; every scene is
+/// in the table with how it was used. `progress` sees each line of news.
 pub fn analyze_all(
     src: &dyn Source,
     o: &Options,
     progress: &mut dyn FnMut(&str),
 ) -> Result<FileAnalysis, AnalysisError> {
-    let (mut scenes, mut boxes) = (Vec::new(), Vec::new());
+    let (mut scenes, mut boxes, mut table) = (Vec::new(), Vec::new(), Vec::new());
     for id in src.scene_ids()? {
-        let head = src.head(&id)?;
-        if !head.complete || head.steps == 0 || head.kind == "network" {
-            continue;
+        let head = src.record(&id, false)?;
+        let mut e = entry(&head);
+        let kind = head.spec.kind();
+        e.used = match &head.failure {
+            _ if kind == "network" => Use::Excluded("a given network: no pooled measure".into()),
+            Some(Failure::Build(reason)) => Use::Excluded(format!("could not be built: {reason}")),
+            _ if head.steps.is_empty() => Use::Excluded("no step converged".into()),
+            _ if e.saddle_steps > 0 && !o.include_saddles => Use::Excluded(format!(
+                "the accepted state is a saddle (negative pivots left) at {} of its steps",
+                e.saddle_steps
+            )),
+            Some(Failure::Solve(_)) => Use::Truncated,
+            None => Use::Pooled,
+        };
+        if !matches!(e.used, Use::Excluded(_)) {
+            let rec = src.record(&id, true)?;
+            match analyze_record(&rec, o)? {
+                Some(KindAnalysis::Cell(a)) => scenes.push(*a),
+                Some(KindAnalysis::Box(b)) => boxes.push(b),
+                None => e.used = Use::Excluded(format!("no analysis for the {kind} kind")),
+            }
         }
-        let rec = src.record(&id, true)?;
-        match analyze_record(&rec, o)? {
-            Some(KindAnalysis::Cell(a)) => scenes.push(*a),
-            Some(KindAnalysis::Box(b)) => boxes.push(b),
-            None => continue,
-        }
-        progress(&id);
+        progress(&match &e.used {
+            Use::Pooled => format!("analyzed {id}"),
+            Use::Truncated => format!("analyzed {id}: truncated at its last converged step"),
+            Use::Excluded(r) => format!("left out {id}: {r}"),
+        });
+        table.push(e);
     }
-    Ok(FileAnalysis::assemble(*o, scenes, boxes))
+    Ok(FileAnalysis::assemble(*o, scenes, boxes, table))
 }

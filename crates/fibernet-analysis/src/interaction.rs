@@ -4,8 +4,11 @@
 //! The tract is the strip of width `w` (default 2 um) centred on the line
 //! joining the cell centres, between the two surfaces (from `a` beyond the
 //! first centre to `a` before the second). It is cut into bins of length
-//! `w`; the cells interact at a step when every bin holds elements and has
-//! `sum E_stretch / sum E_bend > 1`.
+//! `w`. A bin with no element midpoint in it says nothing about the tract:
+//! empty bins are skipped and counted ([`empty_bins`]). The cells interact
+//! at a step when at least half the bins hold elements and every bin that
+//! does has `sum E_stretch / sum E_bend > 1`. The same rule decides a single
+//! network and an ensemble whose strip energies are pooled bin by bin.
 
 use serde::{Deserialize, Serialize};
 
@@ -82,9 +85,18 @@ impl Strip {
     }
 }
 
-/// True when every bin holds elements and is stretching dominated.
+/// Bins that hold no element.
+pub fn empty_bins(bins: &StripEnergy) -> usize {
+    bins.iter().filter(|b| b.2 == 0).count()
+}
+
+/// True when at least half the bins hold elements and every bin that does
+/// is stretching dominated.
 pub fn joined(bins: &StripEnergy) -> bool {
-    !bins.is_empty() && bins.iter().all(|&(s, b, n)| n > 0 && s > b)
+    let filled = bins.len() - empty_bins(bins);
+    filled > 0
+        && 2 * filled >= bins.len()
+        && bins.iter().filter(|b| b.2 > 0).all(|&(s, b, _)| s > b)
 }
 
 /// The critical contraction: the first `contraction[k]` whose strip is joined.

@@ -21,10 +21,12 @@ pub struct SingleCellPhase {
     pub zone_sa: Vec<Vec<f64>>,
     /// Pooled LA zone in the tip cone with rings from the surface, r / r0; NaN for "none".
     pub zone_la_cone: Vec<Vec<f64>>,
-    /// Per-seed spread of the LA zone.
+    /// Per-seed spread of the LA zone (`n + n_none` seeds reached the step).
     pub spread_la: Vec<Vec<Spread>>,
     /// Seeds per aspect ratio.
     pub seeds: Vec<usize>,
+    /// Seeds pooled in each cell (those that reached the step).
+    pub seeds_pooled: Vec<Vec<usize>>,
 }
 
 /// The two-cell phase diagram.
@@ -40,6 +42,8 @@ pub struct TwoCellPhase {
     pub spread: Vec<Vec<Spread>>,
     /// Largest contraction reached per cell (a NaN means: not even there).
     pub max_contraction: Vec<Vec<f64>>,
+    /// Seeds pooled in each cell.
+    pub seeds_pooled: Vec<Vec<usize>>,
 }
 
 fn sorted_unique(mut v: Vec<f64>) -> Vec<f64> {
@@ -48,7 +52,8 @@ fn sorted_unique(mut v: Vec<f64>) -> Vec<f64> {
     v
 }
 
-/// The single-cell diagram from the single-cell analyses (steps common to all members).
+/// The single-cell diagram from the single-cell analyses: the contraction
+/// axis of the longest scene, each cell pooling the seeds that reached it.
 pub fn single_cell(scenes: &[SceneAnalysis]) -> Option<SingleCellPhase> {
     let singles: Vec<&SceneAnalysis> = scenes
         .iter()
@@ -58,12 +63,12 @@ pub fn single_cell(scenes: &[SceneAnalysis]) -> Option<SingleCellPhase> {
         return None;
     }
     let ars = sorted_unique(singles.iter().map(|s| s.aspect_ratio).collect());
-    let steps = singles
+    let contraction = singles
         .iter()
-        .map(|s| s.contraction.len())
-        .min()
-        .unwrap_or(0);
-    let contraction = singles[0].contraction[..steps].to_vec();
+        .max_by_key(|s| s.contraction.len())
+        .map(|s| s.contraction.clone())
+        .unwrap_or_default();
+    let steps = contraction.len();
     let mut p = SingleCellPhase {
         aspect_ratios: ars.clone(),
         contraction,
@@ -72,6 +77,7 @@ pub fn single_cell(scenes: &[SceneAnalysis]) -> Option<SingleCellPhase> {
         zone_la_cone: vec![],
         spread_la: vec![],
         seeds: vec![],
+        seeds_pooled: vec![],
     };
     for ar in ars {
         let members: Vec<&SceneAnalysis> = singles
@@ -80,9 +86,11 @@ pub fn single_cell(scenes: &[SceneAnalysis]) -> Option<SingleCellPhase> {
             .filter(|s| s.aspect_ratio == ar)
             .collect();
         let (mut la, mut sa, mut sp, mut cone) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        let mut pooled = Vec::new();
         for k in 0..steps {
             let (z, s) = zone_ensemble(&members, k, true);
             la.push(z.map_or(f64::NAN, |z| z.r_over_r0));
+            pooled.push(s.n + s.n_none);
             sp.push(s);
             cone.push(
                 zone_of(&members, k, Profile::LaCone)
@@ -100,6 +108,7 @@ pub fn single_cell(scenes: &[SceneAnalysis]) -> Option<SingleCellPhase> {
         p.zone_la_cone.push(cone);
         p.spread_la.push(sp);
         p.seeds.push(members.len());
+        p.seeds_pooled.push(pooled);
     }
     Some(p)
 }
@@ -121,9 +130,11 @@ pub fn two_cell(scenes: &[SceneAnalysis]) -> Option<TwoCellPhase> {
         critical: vec![],
         spread: vec![],
         max_contraction: vec![],
+        seeds_pooled: vec![],
     };
     for &ar in &ars {
-        let (mut row, mut srow, mut mrow) = (Vec::new(), Vec::new(), Vec::new());
+        let (mut row, mut srow, mut mrow, mut nrow) =
+            (Vec::new(), Vec::new(), Vec::new(), Vec::new());
         for &d in &ds {
             let members: Vec<&SceneAnalysis> = twos
                 .iter()
@@ -133,6 +144,7 @@ pub fn two_cell(scenes: &[SceneAnalysis]) -> Option<TwoCellPhase> {
             let (c, s) = critical_ensemble(&members);
             row.push(c.unwrap_or(f64::NAN));
             srow.push(s);
+            nrow.push(members.len());
             mrow.push(
                 members
                     .iter()
@@ -143,6 +155,7 @@ pub fn two_cell(scenes: &[SceneAnalysis]) -> Option<TwoCellPhase> {
         p.critical.push(row);
         p.spread.push(srow);
         p.max_contraction.push(mrow);
+        p.seeds_pooled.push(nrow);
     }
     Some(p)
 }

@@ -1,16 +1,33 @@
-//! The report: every quantitative claim of the paper beside this run's
-//! number and its spread over seeds, with a plain verdict.
+//! The report: every quantitative claim of Nair et al. beside this run's
+//! number, its spread over seeds and a plain verdict; then which scenes
+//! were pooled, which were left out or truncated and why, and each scene's
+//! boundary share.
 //!
-//! Verdict rule: a number "agrees" when it lies within 30 % of the paper's
-//! value (the paper's values are read off figures and text, often as "~");
-//! "none" against a value, or a value against "none", disagrees. Nothing is
-//! tuned to match.
+//! Verdict rule ([`verdict`]): a claim "about" a value agrees when this
+//! run's number lies within 30 % of it (the paper's values are read off
+//! figures and text, often as "~"); a bound ("below") agrees when the
+//! number is under it; a statement ("holds") agrees when it holds here.
+//! "none" (no zone, no tract) against a value disagrees. A claim the run
+//! has no data for (a scene kind, an aspect ratio or a contraction it did
+//! not run) is "not in this run". Nothing is tuned to match.
 
 use serde::{Deserialize, Serialize};
 
 use crate::analysis::SceneAnalysis;
-use crate::ensemble::{spread, zone_ensemble, zone_of, Profile};
-use crate::phase::{SingleCellPhase, TwoCellPhase};
+use crate::ensemble::{pool_rings, spread, zone_ensemble, zone_of, Profile, Spread};
+use crate::file::{FileAnalysis, Use};
+
+/// What the paper claims about a number.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Expect {
+    /// About this value (within 30 %).
+    About(f64),
+    /// Below this value.
+    Below(f64),
+    /// The statement holds (the number is 1 when it holds, 0 when not).
+    Holds,
+}
 
 /// One claim of the paper and this run's answer.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -19,31 +36,93 @@ pub struct Claim {
     pub claim: String,
     /// Where in the paper.
     pub source: String,
-    /// The paper's value.
+    /// The paper's value, as text.
     pub paper: String,
-    /// The paper's value as a number (for the verdict), if it has one.
-    pub paper_value: Option<f64>,
-    /// This run's pooled value (None: "none" or not in this run).
+    /// What the paper's value means for the verdict.
+    pub expect: Expect,
+    /// This run's number (None: "none", or not in this run).
     pub value: Option<f64>,
-    /// This run's value as text, with its spread over seeds.
+    /// This run's answer as text, with its spread over seeds.
     pub this_run: String,
     /// "agrees", "disagrees" or "not in this run".
     pub verdict: String,
 }
 
-fn verdict(paper: Option<f64>, value: Option<f64>, available: bool) -> String {
+/// The verdict on `value` against `expect`; `available`: the run has the
+/// data the claim needs.
+pub fn verdict(expect: Expect, value: Option<f64>, available: bool) -> &'static str {
     if !available {
-        return "not in this run".into();
+        return "not in this run";
     }
-    match (paper, value) {
-        (Some(p), Some(v)) if (v - p).abs() <= 0.3 * p.abs() => "agrees".into(),
-        (None, None) => "agrees".into(),
-        _ => "disagrees".into(),
+    let agrees = match (expect, value) {
+        (_, None) => false,
+        (Expect::About(p), Some(v)) => (v - p).abs() <= 0.3 * p.abs(),
+        (Expect::Below(b), Some(v)) => v < b,
+        (Expect::Holds, Some(v)) => v == 1.0,
+    };
+    if agrees {
+        "agrees"
+    } else {
+        "disagrees"
     }
 }
 
-fn fmt_opt(v: Option<f64>, digits: usize) -> String {
-    v.map_or("none".into(), |x| format!("{x:.digits$}"))
+fn claim(claim: &str, source: &str, paper: &str, expect: Expect) -> Claim {
+    Claim {
+        claim: claim.into(),
+        source: source.into(),
+        paper: paper.into(),
+        expect,
+        value: None,
+        this_run: "not in this run".into(),
+        verdict: verdict(expect, None, false).into(),
+    }
+}
+
+impl Claim {
+    fn answer(mut self, value: Option<f64>, this_run: String) -> Self {
+        self.verdict = verdict(self.expect, value, true).into();
+        self.value = value;
+        self.this_run = this_run;
+        self
+    }
+
+    fn missing(mut self, why: &str) -> Self {
+        self.this_run = format!("not in this run: {why}");
+        self
+    }
+}
+
+/// `x` with `digits` decimals and `unit`, or "none".
+fn fmt_opt(v: Option<f64>, digits: usize, unit: &str) -> String {
+    match v {
+        Some(x) if unit.is_empty() => format!("{x:.digits$}"),
+        Some(x) => format!("{x:.digits$} {unit}"),
+        None => "none".into(),
+    }
+}
+
+/// The spread over seeds in words: "2 seeds, 1.50-2.00 r0" or "no seed has one".
+fn fmt_spread(sp: &Spread, digits: usize, unit: &str, none: &str) -> String {
+    let total = sp.n + sp.n_none;
+    let range = if sp.n == 0 {
+        format!("no seed has {none}")
+    } else if sp.n == 1 {
+        format!("one seed at {}", fmt_opt(Some(sp.min), digits, unit))
+    } else {
+        format!(
+            "{} with {none}, range {}-{}",
+            sp.n,
+            fmt_opt(Some(sp.min), digits, ""),
+            fmt_opt(Some(sp.max), digits, unit)
+        )
+    };
+    let without = if sp.n_none > 0 && sp.n > 0 {
+        format!(", {} without", sp.n_none)
+    } else {
+        String::new()
+    };
+    format!("{total} seeds: {range}{without}")
 }
 
 fn members(scenes: &[SceneAnalysis], ar: f64) -> Vec<&SceneAnalysis> {
@@ -53,224 +132,91 @@ fn members(scenes: &[SceneAnalysis], ar: f64) -> Vec<&SceneAnalysis> {
         .collect()
 }
 
+/// The step of `c` within 0.03 of `eps`, if any.
 fn step_near(c: &[f64], eps: f64) -> Option<usize> {
     (0..c.len())
         .min_by(|&a, &b| (c[a] - eps).abs().total_cmp(&(c[b] - eps).abs()))
         .filter(|&k| (c[k] - eps).abs() < 0.0301)
 }
 
-fn zone_claim(
-    scenes: &[SceneAnalysis],
-    ar: f64,
-    eps: f64,
-    paper: f64,
-    what: &str,
-    source: &str,
-    which: Profile,
-) -> Claim {
+/// The longest contraction list of the members (truncated scenes are shorter).
+fn longest(m: &[&SceneAnalysis]) -> Vec<f64> {
+    m.iter()
+        .max_by_key(|s| s.contraction.len())
+        .map(|s| s.contraction.clone())
+        .unwrap_or_default()
+}
+
+fn zone_claim(scenes: &[SceneAnalysis], ar: f64, eps: f64, c: Claim, which: Profile) -> Claim {
     let m = members(scenes, ar);
-    let k = m.first().and_then(|s| step_near(&s.contraction, eps));
-    let (value, text, ok) = match k {
-        Some(k) => {
-            let (z, sp) = zone_of(&m, k, which);
-            let v = z.map(|z| z.r_over_r0);
-            (
-                v,
-                format!(
-                    "{} r0 at {:.1} % (seeds: {} with a zone, range {:.2}-{:.2} r0, {} none)",
-                    fmt_opt(v, 2),
-                    100.0 * m[0].contraction[k],
-                    sp.n,
-                    sp.min,
-                    sp.max,
-                    sp.n_none
-                ),
-                true,
-            )
-        }
-        None => (None, "-".into(), false),
+    let Some(k) = step_near(&longest(&m), eps) else {
+        return c.missing(&format!("no AR {ar} scene at {:.0} %", 100.0 * eps));
     };
-    Claim {
-        claim: what.into(),
-        source: source.into(),
-        paper: format!("~{paper} r0"),
-        paper_value: Some(paper),
-        value,
-        verdict: verdict(Some(paper), value, ok),
-        this_run: text,
-    }
+    let (z, sp) = zone_of(&m, k, which);
+    let v = z.map(|z| z.r_over_r0);
+    let text = format!(
+        "{} at {:.1} % ({})",
+        fmt_opt(v, 2, "r0"),
+        100.0 * longest(&m)[k],
+        fmt_spread(&sp, 2, "r0", "a zone")
+    );
+    c.answer(v, text)
 }
 
 /// The claims of the paper, answered by this run.
-pub fn claims(
-    scenes: &[SceneAnalysis],
-    single: Option<&SingleCellPhase>,
-    two: Option<&TwoCellPhase>,
-) -> Vec<Claim> {
-    let mut out = Vec::new();
-    out.push(zone_claim(
-        scenes,
-        1.0,
-        0.5,
-        2.5,
-        "Zone of influence of a circular cell (AR 1) at 50 % contraction, along LA",
-        "Sec. 3.2, Fig. 4a",
-        Profile::La,
-    ));
-    out.push(zone_claim(
-        scenes,
-        16.0,
-        0.5,
-        10.0,
-        "Zone of influence of a spindle cell (AR 16) at 50 % contraction, along LA",
-        "Sec. 3.2, Fig. 4b",
-        Profile::La,
-    ));
-    out.push(zone_claim(
-        scenes,
-        16.0,
-        0.5,
-        10.0,
-        "The same AR 16 zone with rings from the surface in the tip cone (DESIGN option)",
-        "Sec. 3.2, Fig. 4b",
-        Profile::LaCone,
-    ));
-    // Onset of stretching around a circular cell.
-    {
-        let m = members(scenes, 1.0);
-        let (value, text, ok) = if let Some(first) = m.first() {
-            let onset = (0..first.contraction.len())
-                .find(|&k| zone_ensemble(&m, k, true).0.is_some())
-                .map(|k| first.contraction[k]);
-            let per: Vec<Option<f64>> = m
-                .iter()
-                .map(|s| {
-                    s.zone_la
-                        .iter()
-                        .position(|z| z.is_some())
-                        .map(|k| s.contraction[k])
-                })
-                .collect();
-            let sp = spread(&per);
-            (onset, format!("first stretching-dominated ring at {} contraction (seeds: range {:.3}-{:.3}, {} never)", fmt_opt(onset, 3), sp.min, sp.max, sp.n_none), true)
-        } else {
-            (None, "-".into(), false)
-        };
-        out.push(Claim {
-            claim: "A circular cell stays bending dominated up to this contraction".into(),
-            source: "Sec. 3.2, Fig. 5".into(),
-            paper: "~0.35".into(),
-            paper_value: Some(0.35),
-            value,
-            verdict: verdict(Some(0.35), value, ok),
-            this_run: text,
-        });
-    }
+pub fn claims(fa: &FileAnalysis) -> Vec<Claim> {
+    let scenes = &fa.scenes;
+    let mut out = vec![
+        zone_claim(
+            scenes,
+            1.0,
+            0.5,
+            claim(
+                "Zone of influence of a circular cell (AR 1) at 50 % contraction, along LA",
+                "Sec. 3.2, Fig. 4a",
+                "~2.5 r0",
+                Expect::About(2.5),
+            ),
+            Profile::La,
+        ),
+        zone_claim(
+            scenes,
+            16.0,
+            0.5,
+            claim(
+                "Zone of influence of a spindle cell (AR 16) at 50 % contraction, along LA",
+                "Sec. 3.2, Fig. 4b",
+                "~10 r0",
+                Expect::About(10.0),
+            ),
+            Profile::La,
+        ),
+        zone_claim(
+            scenes,
+            16.0,
+            0.5,
+            claim(
+                "The same AR 16 zone with rings from the surface in the tip cone (an option of this model)",
+                "Sec. 3.2, Fig. 4b",
+                "~10 r0",
+                Expect::About(10.0),
+            ),
+            Profile::LaCone,
+        ),
+    ];
+    out.push(onset_claim(scenes));
+    out.push(sa_bending_claim(scenes));
     for (ar, paper) in [(16.0, 0.10), (1.0, 0.80)] {
-        let (value, text, ok) = match two {
-            Some(t) => {
-                let i = t.aspect_ratios.iter().position(|&a| (a - ar).abs() < 1e-9);
-                let j = t
-                    .separations_um
-                    .iter()
-                    .position(|&d| (d - 50.0).abs() < 1e-9);
-                match (i, j) {
-                    (Some(i), Some(j)) => {
-                        let c = t.critical[i][j];
-                        let v = c.is_finite().then_some(c);
-                        let s = t.spread[i][j];
-                        (
-                            v,
-                            format!(
-                                "{} (seeds: range {:.3}-{:.3}, {} without a tract up to {:.2})",
-                                fmt_opt(v, 3),
-                                s.min,
-                                s.max,
-                                s.n_none,
-                                t.max_contraction[i][j]
-                            ),
-                            true,
-                        )
-                    }
-                    _ => (None, "-".into(), false),
-                }
-            }
-            None => (None, "-".into(), false),
-        };
-        out.push(Claim {
-            claim: format!("Critical contraction for two AR {ar} cells 50 um apart"),
-            source: "Sec. 3.3, Fig. 6e".into(),
-            paper: format!("~{paper}"),
-            paper_value: Some(paper),
-            value,
-            verdict: verdict(Some(paper), value, ok),
-            this_run: text,
-        });
+        out.push(critical_claim(fa, ar, paper));
     }
-    // Alignment of a spindle cell: dS at the largest contraction.
-    let ars: Vec<f64> = single.map(|p| p.aspect_ratios.clone()).unwrap_or_default();
-    let spindle = ars.iter().copied().fold(f64::NAN, f64::max);
-    for (la, paper) in [(true, 0.10), (false, 0.04)] {
-        let m = members(scenes, spindle);
-        let vals: Vec<Option<f64>> = m
-            .iter()
-            .map(|s| {
-                let (li, si) = &s.orientation_initial;
-                s.orientation
-                    .last()
-                    .map(|(l, x)| if la { l.s - li.s } else { x.s - si.s })
-            })
-            .collect();
-        let sp = spread(&vals);
-        let ok = !m.is_empty() && sp.n > 0;
-        let v = ok.then_some(sp.mean);
-        out.push(Claim {
-            claim: format!("Alignment dS along {} of the most elongated cell (AR {spindle}) at the largest contraction", if la { "LA" } else { "SA" }),
-            source: "App. C, Fig. 11b".into(),
-            paper: format!("~{paper} (AR 16, very large contraction)"),
-            paper_value: Some(paper),
-            value: v,
-            verdict: verdict(Some(paper), v, ok),
-            this_run: if ok { format!("{:.3} (mean of {} seeds, range {:.3}-{:.3}; at {:.2})", sp.mean, sp.n, sp.min, sp.max, m[0].contraction.last().copied().unwrap_or(f64::NAN)) } else { "-".into() },
-        });
+    for la in [true, false] {
+        out.push(alignment_claim(scenes, la));
     }
-    // Displacement zone of a circular cell (Figure 7a: |u| > 1 um out to ~4 r0).
-    {
-        let m = members(scenes, 1.0);
-        let vals: Vec<Option<f64>> = m
-            .iter()
-            .map(|s| {
-                s.displacement_zone
-                    .last()
-                    .map(|z| z.la_extent_over_r0.max(z.sa_extent_over_r0))
-            })
-            .collect();
-        let sp = spread(&vals);
-        let ok = sp.n > 0;
-        let v = ok.then_some(sp.mean);
-        out.push(Claim {
-            claim: "Farthest reach of |u| > 1 um around a circular cell (AR 1), at the largest contraction".into(),
-            source: "Sec. 3.4, Fig. 7a".into(),
-            paper: "~4 r0".into(),
-            paper_value: Some(4.0),
-            value: v,
-            verdict: verdict(Some(4.0), v, ok),
-            this_run: if ok {
-                format!(
-                    "{:.2} r0 (mean of {} seeds, range {:.2}-{:.2}; equivalent radius of the zone {:.2} r0; at {:.2})",
-                    sp.mean,
-                    sp.n,
-                    sp.min,
-                    sp.max,
-                    m[0].displacement_zone.last().map_or(f64::NAN, |z| z.equivalent_radius_over_r0),
-                    m[0].contraction.last().copied().unwrap_or(f64::NAN)
-                )
-            } else {
-                "-".into()
-            },
-        });
+    for la in [true, false] {
+        out.push(aligned_fraction_claim(scenes, la));
     }
-    // SED at the surface at 25 % contraction.
+    out.push(displacement_claim(scenes));
+    out.push(two_cell_displacement_claim(scenes));
     for (ar, la, paper) in [
         (1.0, true, 40.0),
         (4.0, true, 300.0),
@@ -278,97 +224,672 @@ pub fn claims(
         (16.0, true, 400.0),
         (16.0, false, 30.0),
     ] {
-        let m = members(scenes, ar);
-        let k = m.first().and_then(|s| step_near(&s.contraction, 0.25));
-        let vals: Vec<Option<f64>> = match k {
-            Some(k) => m
+        out.push(sed_claim(scenes, ar, la, paper));
+    }
+    out.extend(continuum_and_shear_claims());
+    out
+}
+
+fn onset_claim(scenes: &[SceneAnalysis]) -> Claim {
+    let c = claim(
+        "A circular cell stays bending dominated up to this contraction",
+        "Sec. 3.2, Fig. 5",
+        "~0.35",
+        Expect::About(0.35),
+    );
+    let m = members(scenes, 1.0);
+    if m.is_empty() {
+        return c.missing("no AR 1 scene");
+    }
+    let axis = longest(&m);
+    let onset = (0..axis.len())
+        .find(|&k| zone_ensemble(&m, k, true).0.is_some())
+        .map(|k| axis[k]);
+    let per: Vec<Option<f64>> = m
+        .iter()
+        .map(|s| {
+            s.zone_la
                 .iter()
-                .map(|s| (if la { &s.sed_la } else { &s.sed_sa })[k].first().copied())
-                .collect(),
-            None => Vec::new(),
+                .position(|z| z.is_some())
+                .map(|k| s.contraction[k])
+        })
+        .collect();
+    let text = format!(
+        "first stretching-dominated ring (pooled) at {} up to {:.2} ({})",
+        fmt_opt(onset, 3, "contraction"),
+        axis.last().copied().unwrap_or(f64::NAN),
+        fmt_spread(&spread(&per), 3, "", "an onset")
+    );
+    c.answer(onset, text)
+}
+
+/// Fig. 4d: along SA the deformation is entirely bending dominated at 50 %:
+/// every SA ring of the pooled profile of every aspect ratio has E_R < 1.
+fn sa_bending_claim(scenes: &[SceneAnalysis]) -> Claim {
+    let c = claim(
+        "Along SA the deformation is entirely bending dominated at 50 % contraction (every SA ring E_R < 1, every aspect ratio)",
+        "Sec. 3.2, Fig. 4d",
+        "holds",
+        Expect::Holds,
+    );
+    let mut ars: Vec<f64> = scenes
+        .iter()
+        .filter(|s| s.separation_um.is_none())
+        .map(|s| s.aspect_ratio)
+        .collect();
+    ars.sort_by(f64::total_cmp);
+    ars.dedup();
+    let mut parts = Vec::new();
+    let mut holds = true;
+    for ar in ars {
+        let m = members(scenes, ar);
+        let Some(k) = step_near(&longest(&m), 0.5) else {
+            continue;
         };
-        let sp = spread(&vals);
-        let ok = sp.n > 0;
-        let v = ok.then_some(sp.mean);
-        out.push(Claim {
-            claim: format!(
-                "SED in the first ring at the surface along {}, AR {ar}, 25 % contraction",
-                if la { "LA" } else { "SA" }
-            ),
-            source: "Sec. 3.1, Fig. 3 j-l".into(),
-            paper: format!("~{paper} J/m^3"),
-            paper_value: Some(paper),
-            value: v,
-            verdict: verdict(Some(paper), v, ok),
-            this_run: if ok {
-                format!(
-                    "{:.1} J/m^3 (mean of {} seeds, range {:.1}-{:.1})",
-                    sp.mean, sp.n, sp.min, sp.max
-                )
+        let profiles: Vec<_> = m
+            .iter()
+            .filter(|s| s.sa.len() > k)
+            .map(|s| s.sa[k].as_slice())
+            .collect();
+        let pooled = pool_rings(&profiles);
+        let (worst, at) = pooled
+            .iter()
+            .enumerate()
+            .filter(|(_, r)| r.count > 0)
+            .map(|(j, r)| (r.ratio(), j))
+            .fold((f64::NEG_INFINITY, 0), |a, b| if b.0 > a.0 { b } else { a });
+        holds &= worst < 1.0;
+        parts.push(format!(
+            "AR {ar}: largest SA ring E_R {worst:.2} (ring {}, {} seeds)",
+            at + 1,
+            profiles.len()
+        ));
+    }
+    if parts.is_empty() {
+        return c.missing("no single-cell scene at 50 %");
+    }
+    c.answer(
+        Some(if holds { 1.0 } else { 0.0 }),
+        format!(
+            "{}: {}",
+            if holds { "holds" } else { "does not hold" },
+            parts.join("; ")
+        ),
+    )
+}
+
+fn critical_claim(fa: &FileAnalysis, ar: f64, paper: f64) -> Claim {
+    let c = claim(
+        &format!("Critical contraction for two AR {ar} cells 50 um apart"),
+        "Sec. 3.3, Fig. 6e",
+        &format!("~{paper}"),
+        Expect::About(paper),
+    );
+    let Some(t) = &fa.two else {
+        return c.missing("no two-cell scene");
+    };
+    let i = t.aspect_ratios.iter().position(|&a| (a - ar).abs() < 1e-9);
+    let j = t
+        .separations_um
+        .iter()
+        .position(|&d| (d - 50.0).abs() < 1e-9);
+    let (Some(i), Some(j)) = (i, j) else {
+        return c.missing(&format!("no AR {ar} pair 50 um apart"));
+    };
+    let v = Some(t.critical[i][j]).filter(|x| x.is_finite());
+    let text = format!(
+        "{} up to {:.2} (strip energies pooled; {})",
+        fmt_opt(v, 3, ""),
+        t.max_contraction[i][j],
+        fmt_spread(&t.spread[i][j], 3, "", "a tract")
+    );
+    c.answer(v, text)
+}
+
+/// The AR 16 members at their largest contraction, if it is at least 50 %.
+fn spindle_at_large(scenes: &[SceneAnalysis]) -> Result<(Vec<&SceneAnalysis>, usize, f64), String> {
+    let m = members(scenes, 16.0);
+    let axis = longest(&m);
+    match axis.last() {
+        None => Err("no AR 16 scene".into()),
+        Some(&c) if c < 0.5 => Err(format!("AR 16 scenes reach only {:.0} %", 100.0 * c)),
+        Some(&c) => Ok((m, axis.len() - 1, c)),
+    }
+}
+
+fn alignment_claim(scenes: &[SceneAnalysis], la: bool) -> Claim {
+    let (axis, paper) = if la { ("LA", 0.10) } else { ("SA", 0.04) };
+    let c = claim(
+        &format!("Alignment dS along {axis} of a spindle cell (AR 16) at its largest contraction (at least 50 %)"),
+        "App. C, Fig. 11b",
+        &format!("~{paper} (AR 16, very large contraction)"),
+        Expect::About(paper),
+    );
+    let (m, k, eps) = match spindle_at_large(scenes) {
+        Ok(x) => x,
+        Err(why) => return c.missing(&why),
+    };
+    let vals: Vec<Option<f64>> = m
+        .iter()
+        .filter(|s| s.orientation.len() > k)
+        .map(|s| {
+            let (li, si) = &s.orientation_initial;
+            let (l, x) = &s.orientation[k];
+            Some(if la { l.s - li.s } else { x.s - si.s })
+        })
+        .collect();
+    let sp = spread(&vals);
+    let v = (sp.n > 0).then_some(sp.mean);
+    let text = format!(
+        "{} (mean over seeds) at {:.0} % ({})",
+        fmt_opt(v, 3, ""),
+        100.0 * eps,
+        fmt_spread(&sp, 3, "", "a value")
+    );
+    c.answer(v, text)
+}
+
+/// App. C: "nearly 5 % of the fibers align along LA ... fraction of fibers
+/// aligning to SA is less than 2.5 %": the gain in the length fraction
+/// within 5 degrees of the axis, from the reference state to the largest
+/// contraction, of AR 16.
+fn aligned_fraction_claim(scenes: &[SceneAnalysis], la: bool) -> Claim {
+    let (axis, paper, expect) = if la {
+        ("LA", "~5 %", Expect::About(0.05))
+    } else {
+        ("SA", "< 2.5 %", Expect::Below(0.025))
+    };
+    let c = claim(
+        &format!("Fibers newly aligned along {axis} (gain of the length fraction within 5 degrees of the axis), AR 16, largest contraction"),
+        "App. C, Fig. 10",
+        paper,
+        expect,
+    );
+    let (m, k, eps) = match spindle_at_large(scenes) {
+        Ok(x) => x,
+        Err(why) => return c.missing(&why),
+    };
+    let vals: Vec<Option<f64>> = m
+        .iter()
+        .filter(|s| s.orientation.len() > k)
+        .map(|s| {
+            let (li, si) = &s.orientation_initial;
+            let (l, x) = &s.orientation[k];
+            Some(if la {
+                l.aligned_fraction - li.aligned_fraction
             } else {
-                "-".into()
-            },
-        });
+                x.aligned_fraction - si.aligned_fraction
+            })
+        })
+        .collect();
+    let sp = spread(&vals);
+    let v = (sp.n > 0).then_some(sp.mean);
+    let text = format!(
+        "{} at {:.0} % (mean over seeds; {})",
+        v.map_or("none".into(), |x| format!("{:.2} %", 100.0 * x)),
+        100.0 * eps,
+        fmt_spread(&sp, 4, "", "a value")
+    );
+    c.answer(v, text)
+}
+
+/// Fig. 7a: the connected `|u| > 1 um` region around a circular cell
+/// reaches ~4 r0; the farthest single node above 1 um as a second number.
+fn displacement_claim(scenes: &[SceneAnalysis]) -> Claim {
+    let c = claim(
+        "Extent of the connected |u| > 1 um region around a circular cell (AR 1) along LA, at the largest contraction",
+        "Sec. 3.4, Fig. 7a",
+        "~4 r0",
+        Expect::About(4.0),
+    );
+    let m = members(scenes, 1.0);
+    let axis = longest(&m);
+    let Some(k) = axis.len().checked_sub(1) else {
+        return c.missing("no AR 1 scene");
+    };
+    let pick = |f: &dyn Fn(&crate::displacement::DisplacementZone) -> f64| -> Spread {
+        spread(
+            &m.iter()
+                .filter_map(|s| s.displacement_zone.get(k))
+                .map(|z| Some(f(z)))
+                .collect::<Vec<_>>(),
+        )
+    };
+    let (la, sa, far) = (
+        pick(&|z| z.connected_la_over_r0),
+        pick(&|z| z.connected_sa_over_r0),
+        pick(&|z| z.la_extent_over_r0.max(z.sa_extent_over_r0)),
+    );
+    let v = (la.n > 0).then_some(la.mean);
+    let text = format!(
+        "{} along LA, {:.2} r0 along SA (means over seeds; LA {}); the farthest single node above 1 um at {:.2} r0; at {:.0} %",
+        fmt_opt(v, 2, "r0"),
+        sa.mean,
+        fmt_spread(&la, 2, "r0", "a region"),
+        far.mean,
+        100.0 * axis[k]
+    );
+    c.answer(v, text)
+}
+
+/// Fig. 7c: the displacement fields of two cells 50 um apart overlap in
+/// the network: the connected `|u| > 1 um` region of one cell reaches the
+/// other.
+fn two_cell_displacement_claim(scenes: &[SceneAnalysis]) -> Claim {
+    let c = claim(
+        "The |u| > 1 um regions of two cells 50 um apart join in the network (every pair at its largest contraction)",
+        "Sec. 3.4, Fig. 7c",
+        "holds",
+        Expect::Holds,
+    );
+    let pairs: Vec<&SceneAnalysis> = scenes
+        .iter()
+        .filter(|s| s.separation_um.is_some_and(|d| (d - 50.0).abs() < 1e-9))
+        .collect();
+    if pairs.is_empty() {
+        return c.missing("no pair 50 um apart");
+    }
+    let joined = pairs
+        .iter()
+        .filter(|s| s.displacement_zone.last().is_some_and(|z| z.joins_cells))
+        .count();
+    let holds = joined == pairs.len();
+    c.answer(
+        Some(if holds { 1.0 } else { 0.0 }),
+        format!("{joined} of {} pairs join", pairs.len()),
+    )
+}
+
+fn sed_claim(scenes: &[SceneAnalysis], ar: f64, la: bool, paper: f64) -> Claim {
+    let c = claim(
+        &format!(
+            "SED in the first ring at the surface along {}, AR {ar}, 25 % contraction",
+            if la { "LA" } else { "SA" }
+        ),
+        "Sec. 3.1, Fig. 3 j-l",
+        &format!("~{paper} J/m^3"),
+        Expect::About(paper),
+    );
+    let m = members(scenes, ar);
+    let Some(k) = step_near(&longest(&m), 0.25) else {
+        return c.missing(&format!("no AR {ar} scene at 25 %"));
+    };
+    let vals: Vec<Option<f64>> = m
+        .iter()
+        .filter(|s| s.contraction.len() > k)
+        .map(|s| {
+            (if la { &s.sed_la } else { &s.sed_sa })[k]
+                .first()
+                .copied()
+                .filter(|x| x.is_finite())
+        })
+        .collect();
+    let sp = spread(&vals);
+    let v = (sp.n > 0).then_some(sp.mean);
+    let text = format!(
+        "{} (mean over seeds; {})",
+        fmt_opt(v, 1, "J/m^3"),
+        fmt_spread(&sp, 1, "J/m^3", "a value")
+    );
+    c.answer(v, text)
+}
+
+/// Claims that need scene kinds this report does not run yet.
+fn continuum_and_shear_claims() -> Vec<Claim> {
+    vec![
+        claim(
+            "|u| > 1 um around a circular cell in the neo-Hookean sheet reaches only ~r0",
+            "Sec. 3.4, Fig. 7b",
+            "~1 r0",
+            Expect::About(1.0),
+        )
+        .missing("no neo-Hookean continuum scene"),
+        claim(
+            "Two cells 50 um apart in the neo-Hookean sheet: the |u| > 1 um regions stay apart",
+            "Sec. 3.4, Fig. 7d",
+            "holds",
+            Expect::Holds,
+        )
+        .missing("no neo-Hookean continuum scene"),
+        claim(
+            "Knee of the shear stress-strain curve (bending-to-stretching crossover) at 3 mg/ml",
+            "App. B, Fig. 9b",
+            "~10 % strain",
+            Expect::About(0.10),
+        )
+        .missing("no simple-shear scene"),
+        claim(
+            "Nominal strain energy density of a square sample in simple shear at 10 % strain",
+            "Sec. 3.1, footnote 1",
+            "~50 J/m^3",
+            Expect::About(50.0),
+        )
+        .missing("no simple-shear scene"),
+        claim(
+            "The gel stiffens with concentration (2 to 5 mg/ml) and its knee falls",
+            "App. A, Fig. 8",
+            "holds",
+            Expect::Holds,
+        )
+        .missing("no simple-shear scene"),
+    ]
+}
+
+/// What a report says of the run that made it.
+#[derive(Debug, Clone)]
+pub struct RunFacts {
+    /// Preset or sweep file name.
+    pub preset: String,
+    /// Seeds of the sweep.
+    pub seeds: Vec<u64>,
+    /// The model in one sentence.
+    pub model: String,
+    /// Scenes of the sweep.
+    pub scenes: usize,
+    /// Scenes that failed in this invocation.
+    pub failed_now: usize,
+    /// Wall time of this invocation, s.
+    pub wall_time_s: f64,
+    /// Size of the result file, bytes.
+    pub file_bytes: u64,
+}
+
+/// The paragraphs that open the report: what ran, the model, what was
+/// pooled, and where the results are.
+pub fn preamble(f: &RunFacts, fa: &FileAnalysis) -> Vec<String> {
+    let compute: f64 = fa
+        .table
+        .iter()
+        .map(|e| e.wall_time_s)
+        .filter(|t| t.is_finite())
+        .sum();
+    let warned = fa
+        .table
+        .iter()
+        .filter(|e| e.boundary_share > 0.02)
+        .map(|e| e.id.clone())
+        .collect::<Vec<_>>();
+    let pooled_seeds = {
+        let mut by_ar: Vec<(f64, usize)> = Vec::new();
+        for s in fa.scenes.iter().filter(|s| s.separation_um.is_none()) {
+            match by_ar.iter_mut().find(|(a, _)| *a == s.aspect_ratio) {
+                Some((_, n)) => *n += 1,
+                None => by_ar.push((s.aspect_ratio, 1)),
+            }
+        }
+        by_ar.sort_by(|a, b| a.0.total_cmp(&b.0));
+        by_ar
+            .iter()
+            .map(|(a, n)| format!("AR {a}: {n}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    vec![
+        format!(
+            "Preset `{}`: {} scenes, seeds {:?}, fibernet {}. This invocation took {:.0} s ({} scenes failed in it); solving every scene in the file took {:.0} s in all.",
+            f.preset,
+            f.scenes,
+            f.seeds,
+            env!("CARGO_PKG_VERSION"),
+            f.wall_time_s,
+            f.failed_now,
+            compute
+        ),
+        format!("Model: {}", f.model),
+        format!(
+            "Pooled single-cell seeds per aspect ratio: {}. Each number below states the seeds it pools; scenes left out or truncated are listed under Scenes. Boundary check: {} of the scenes hold more than 2 % of their energy within one fiber length of the domain edge{}.",
+            if pooled_seeds.is_empty() { "none".into() } else { pooled_seeds },
+            warned.len(),
+            if warned.is_empty() {
+                String::new()
+            } else {
+                format!(" ({}): their numbers may be affected by the domain size", warned.join(", "))
+            }
+        ),
+        format!(
+            "Results: `results.h5` ({:.1} MB; h5py), `results.xmf` (ParaView), figures in `figures/`.",
+            f.file_bytes as f64 / 1e6
+        ),
+    ]
+}
+
+/// Inline code: text between backticks.
+fn html_inline(t: &str) -> String {
+    let esc = t
+        .replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;");
+    let mut out = String::new();
+    for (k, part) in esc.split('`').enumerate() {
+        if k % 2 == 1 {
+            out.push_str("<code>");
+            out.push_str(part);
+            out.push_str("</code>");
+        } else {
+            out.push_str(part);
+        }
     }
     out
 }
 
-/// The report as Markdown.
-pub fn markdown(title: &str, preamble: &str, claims: &[Claim], figures: &[String]) -> String {
-    let mut s = format!("# {title}\n\n{preamble}\n\n## The paper's claims beside this run\n\n");
-    s.push_str("| claim | paper | this run | verdict | source |\n|---|---|---|---|---|\n");
-    for c in claims {
-        s.push_str(&format!(
-            "| {} | {} | {} | **{}** | {} |\n",
-            c.claim, c.paper, c.this_run, c.verdict, c.source
-        ));
-    }
-    let dis: Vec<&Claim> = claims.iter().filter(|c| c.verdict == "disagrees").collect();
-    s.push_str(&format!(
-        "\n{} of {} claims agree (within 30 % of the paper's value), {} disagree, {} are not in this run.\n",
-        claims.iter().filter(|c| c.verdict == "agrees").count(),
-        claims.len(),
-        dis.len(),
-        claims.iter().filter(|c| c.verdict == "not in this run").count()
+/// A block of the report, rendered to Markdown and to HTML from one value.
+enum Block {
+    Heading(String),
+    Para(String),
+    Table(Vec<String>, Vec<Vec<String>>),
+    Bullets(Vec<String>),
+    Figure(String),
+}
+
+fn blocks(
+    title: &str,
+    preamble: &[String],
+    claims: &[Claim],
+    fa: &FileAnalysis,
+    figures: &[String],
+) -> Vec<Block> {
+    let mut b = vec![Block::Heading(title.to_string())];
+    b.extend(preamble.iter().cloned().map(Block::Para));
+    b.push(Block::Heading("The paper's claims beside this run".into()));
+    b.push(Block::Table(
+        ["claim", "paper", "this run", "verdict", "source"]
+            .map(String::from)
+            .to_vec(),
+        claims
+            .iter()
+            .map(|c| {
+                vec![
+                    c.claim.clone(),
+                    c.paper.clone(),
+                    c.this_run.clone(),
+                    c.verdict.clone(),
+                    c.source.clone(),
+                ]
+            })
+            .collect(),
     ));
-    if !dis.is_empty() {
-        s.push_str("\nWhere this model disagrees with the paper it is reported as it is; no parameter was tuned to a number of the paper.\n");
+    let count = |v: &str| claims.iter().filter(|c| c.verdict == v).count();
+    b.push(Block::Para(format!(
+        "{} of {} claims agree (within 30 % of the paper's value, or as stated), {} disagree, {} are not in this run.",
+        count("agrees"),
+        claims.len(),
+        count("disagrees"),
+        count("not in this run")
+    )));
+    b.push(Block::Para(
+        "Where this model disagrees with the paper it is reported as it is; no parameter was tuned to a number of the paper.".into(),
+    ));
+    b.push(Block::Heading("Scenes".into()));
+    let exceptions = fa.exceptions();
+    b.push(Block::Para(format!(
+        "{} scenes in the file: {} pooled whole, {} truncated (their converged steps pooled), {} left out. \
+         Scenes whose accepted state is a saddle are left out{}. Boundary share: the largest share of a scene's \
+         strain energy within one fiber length of the domain edge over its steps (above 2 % the domain may be too small).",
+        fa.table.len(),
+        fa.table.iter().filter(|e| e.used == Use::Pooled).count(),
+        fa.table.iter().filter(|e| e.used == Use::Truncated).count(),
+        fa.table.iter().filter(|e| matches!(e.used, Use::Excluded(_))).count(),
+        if fa.options.include_saddles { " unless asked (they were included in this analysis)" } else { " by default" }
+    )));
+    if !exceptions.is_empty() {
+        b.push(Block::Bullets(exceptions));
     }
-    s.push_str("\n## Figures\n\n");
-    for f in figures {
-        s.push_str(&format!("![{f}](figures/{f}.png)\n\n"));
+    b.push(Block::Table(
+        [
+            "scene",
+            "kind",
+            "AR",
+            "seed",
+            "steps",
+            "last load",
+            "boundary share",
+            "saddle steps",
+            "use",
+        ]
+        .map(String::from)
+        .to_vec(),
+        fa.table
+            .iter()
+            .map(|e| {
+                let num = |x: f64, d: usize| {
+                    if x.is_finite() {
+                        format!("{x:.d$}")
+                    } else {
+                        "-".into()
+                    }
+                };
+                vec![
+                    e.id.clone(),
+                    e.kind.clone(),
+                    num(e.aspect_ratio, 0),
+                    e.seed.to_string(),
+                    format!("{}/{}", e.steps.0, e.steps.1),
+                    num(e.last_load, 3),
+                    if e.boundary_share.is_finite() {
+                        format!(
+                            "{:.1} %{}",
+                            100.0 * e.boundary_share,
+                            if e.boundary_share > 0.02 { " (!)" } else { "" }
+                        )
+                    } else {
+                        "-".into()
+                    },
+                    e.saddle_steps.to_string(),
+                    e.used.label().into(),
+                ]
+            })
+            .collect(),
+    ));
+    b.push(Block::Heading("Figures".into()));
+    b.extend(figures.iter().cloned().map(Block::Figure));
+    b
+}
+
+/// The report as Markdown: the preamble paragraphs, the claims, the summary
+/// of verdicts, the scenes (pooled, truncated, left out, boundary shares)
+/// and the figures.
+pub fn markdown(
+    title: &str,
+    preamble: &[String],
+    claims: &[Claim],
+    fa: &FileAnalysis,
+    figures: &[String],
+) -> String {
+    let cell = |t: &str| t.replace('|', "\\|");
+    let mut s = String::new();
+    for (k, block) in blocks(title, preamble, claims, fa, figures)
+        .into_iter()
+        .enumerate()
+    {
+        match block {
+            Block::Heading(h) => {
+                s.push_str(if k == 0 { "# " } else { "## " });
+                s.push_str(&h);
+                s.push_str("\n\n");
+            }
+            Block::Para(p) => {
+                s.push_str(&p);
+                s.push_str("\n\n");
+            }
+            Block::Table(head, rows) => {
+                s.push_str(&format!("| {} |\n", head.join(" | ")));
+                s.push_str(&format!("|{}\n", "---|".repeat(head.len())));
+                for r in rows {
+                    let r: Vec<String> = r.iter().map(|c| cell(c)).collect();
+                    s.push_str(&format!("| {} |\n", r.join(" | ")));
+                }
+                s.push('\n');
+            }
+            Block::Bullets(items) => {
+                for i in items {
+                    s.push_str(&format!("- {i}\n"));
+                }
+                s.push('\n');
+            }
+            Block::Figure(f) => s.push_str(&format!("![{f}](figures/{f}.png)\n\n")),
+        }
     }
     s
 }
 
-/// The report as a self-contained HTML page (figures referenced beside it).
-pub fn html(title: &str, preamble: &str, claims: &[Claim], figures: &[String]) -> String {
-    let esc = |t: &str| {
-        t.replace('&', "&amp;")
-            .replace('<', "&lt;")
-            .replace('>', "&gt;")
-    };
+/// The same report as a self-contained HTML page (figures referenced beside
+/// it): every sentence of the Markdown one, inline code rendered.
+pub fn html(
+    title: &str,
+    preamble: &[String],
+    claims: &[Claim],
+    fa: &FileAnalysis,
+    figures: &[String],
+) -> String {
     let mut s = format!(
-        "<!doctype html><html><head><meta charset=\"utf-8\"><title>{t}</title><style>body{{font-family:sans-serif;max-width:1100px;margin:auto}}table{{border-collapse:collapse}}td,th{{border:1px solid #ccc;padding:4px 8px}}.agrees{{color:#070}}.disagrees{{color:#b00}}img{{max-width:100%}}</style></head><body><h1>{t}</h1><p>{p}</p><h2>The paper's claims beside this run</h2><table><tr><th>claim</th><th>paper</th><th>this run</th><th>verdict</th><th>source</th></tr>",
-        t = esc(title),
-        p = esc(preamble)
+        "<!doctype html><html><head><meta charset=\"utf-8\"><title>{}</title><style>body{{font-family:sans-serif;max-width:1100px;margin:auto}}table{{border-collapse:collapse}}td,th{{border:1px solid #ccc;padding:4px 8px}}.agrees{{color:#070}}.disagrees{{color:#b00}}img{{max-width:100%}}code{{background:#f3f3f3}}</style></head><body>",
+        html_inline(title)
     );
-    for c in claims {
-        s.push_str(&format!(
-            "<tr><td>{}</td><td>{}</td><td>{}</td><td class=\"{}\"><b>{}</b></td><td>{}</td></tr>",
-            esc(&c.claim),
-            esc(&c.paper),
-            esc(&c.this_run),
-            c.verdict.replace(' ', "-"),
-            esc(&c.verdict),
-            esc(&c.source)
-        ));
-    }
-    s.push_str("</table><h2>Figures</h2>");
-    for f in figures {
-        s.push_str(&format!(
-            "<h3>{f}</h3><img src=\"figures/{f}.png\" alt=\"{f}\">"
-        ));
+    for (k, block) in blocks(title, preamble, claims, fa, figures)
+        .into_iter()
+        .enumerate()
+    {
+        match block {
+            Block::Heading(h) => {
+                let tag = if k == 0 { "h1" } else { "h2" };
+                s.push_str(&format!("<{tag}>{}</{tag}>", html_inline(&h)));
+            }
+            Block::Para(p) => s.push_str(&format!("<p>{}</p>", html_inline(&p))),
+            Block::Table(head, rows) => {
+                s.push_str("<table><tr>");
+                for h in &head {
+                    s.push_str(&format!("<th>{}</th>", html_inline(h)));
+                }
+                s.push_str("</tr>");
+                let verdict_col = head.iter().position(|h| h == "verdict");
+                for r in rows {
+                    s.push_str("<tr>");
+                    for (j, c) in r.iter().enumerate() {
+                        if Some(j) == verdict_col {
+                            s.push_str(&format!(
+                                "<td class=\"{}\"><b>{}</b></td>",
+                                c.replace(' ', "-"),
+                                html_inline(c)
+                            ));
+                        } else {
+                            s.push_str(&format!("<td>{}</td>", html_inline(c)));
+                        }
+                    }
+                    s.push_str("</tr>");
+                }
+                s.push_str("</table>");
+            }
+            Block::Bullets(items) => {
+                s.push_str("<ul>");
+                for i in items {
+                    s.push_str(&format!("<li>{}</li>", html_inline(&i)));
+                }
+                s.push_str("</ul>");
+            }
+            Block::Figure(f) => s.push_str(&format!(
+                "<h3>{f}</h3><img src=\"figures/{f}.png\" alt=\"{f}\">"
+            )),
+        }
     }
     s.push_str("</body></html>\n");
     s

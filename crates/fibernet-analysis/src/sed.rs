@@ -84,17 +84,22 @@ impl Raster {
     }
 }
 
-/// The SED map of one step on pixels of `pixel` um over a window of half
-/// widths `half` around the first cell.
+/// The SED map of one step (pixels without an element midpoint hold no
+/// data, NaN) on pixels of `pixel` um over a window of half
+/// widths `half` around the centre of the cells.
 pub fn map(scene: &SceneData, energy: &[[f64; 3]], pixel: f64, half: [f64; 2]) -> Raster {
-    let mut r = Raster::around(scene.cells[0].centre, pixel, half);
+    let mut r = Raster::around(scene.cells_centre(), pixel, half);
+    let mut filled = vec![false; r.values.len()];
     for e in 0..scene.elements.len() {
         if let Some(k) = r.index(scene.midpoint(e)) {
             let [s, b, sh] = energy[e];
             r.values[k] += s + b + sh;
+            filled[k] = true;
         }
     }
     let vol = pixel * pixel * scene.h_ref_um;
-    r.values.iter_mut().for_each(|v| *v /= vol);
+    for (v, f) in r.values.iter_mut().zip(filled) {
+        *v = if f { *v / vol } else { f64::NAN };
+    }
     r
 }

@@ -265,8 +265,10 @@ fn rasters() {
     let mut s = radial(&[10.0]);
     let energy = vec![[2.0, 1.0, 0.5], [0.0, 0.0, 0.0]];
     let m = fibernet_analysis::sed::map(&s, &energy, 1.0, [20.0, 20.0]);
-    let total: f64 = m.values.iter().sum();
+    let total: f64 = m.values.iter().filter(|v| v.is_finite()).sum();
     assert!((total - 3.5 / 25.0).abs() < 1e-15);
+    // Pixels without an element hold no data.
+    assert_eq!(m.values.iter().filter(|v| v.is_finite()).count(), 2);
     let k = m.index([10.0, 0.0]).unwrap();
     assert!((m.values[k] - 3.5 / 25.0).abs() < 1e-15);
     s.displacement = vec![vec![

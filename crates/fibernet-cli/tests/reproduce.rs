@@ -74,23 +74,61 @@ fn reproduce_smoke_end_to_end() {
         );
     }
     let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    let claims: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("claims.json")).unwrap()).unwrap();
+    let claims = claims.as_array().unwrap();
+    // Every claim of the paper has a row, covered by this run or not.
     for claim in [
         "Zone of influence of a circular cell (AR 1) at 50 % contraction",
         "Zone of influence of a spindle cell (AR 16) at 50 % contraction",
+        "The same AR 16 zone with rings from the surface in the tip cone",
         "A circular cell stays bending dominated up to this contraction",
+        "Along SA the deformation is entirely bending dominated",
         "Critical contraction for two AR 16 cells 50 um apart",
         "Critical contraction for two AR 1 cells 50 um apart",
         "Alignment dS along LA",
         "Alignment dS along SA",
-        "Farthest reach of |u| > 1 um around a circular cell",
-        "The same AR 16 zone with rings from the surface in the tip cone",
+        "Fibers newly aligned along LA",
+        "Fibers newly aligned along SA",
+        "Extent of the connected |u| > 1 um region around a circular cell",
+        "The |u| > 1 um regions of two cells 50 um apart join in the network",
         "SED in the first ring at the surface along LA, AR 1, 25 % contraction",
         "SED in the first ring at the surface along LA, AR 4, 25 % contraction",
         "SED in the first ring at the surface along SA, AR 4, 25 % contraction",
         "SED in the first ring at the surface along LA, AR 16, 25 % contraction",
         "SED in the first ring at the surface along SA, AR 16, 25 % contraction",
+        "in the neo-Hookean sheet reaches only",
+        "Two cells 50 um apart in the neo-Hookean sheet",
+        "Knee of the shear stress-strain curve",
+        "strain energy density of a square sample in simple shear",
+        "The gel stiffens with concentration",
     ] {
-        assert!(md.contains(claim), "report.md lacks: {claim}");
+        let row = claims
+            .iter()
+            .find(|c| c["claim"].as_str().unwrap().contains(claim))
+            .unwrap_or_else(|| panic!("claims.json lacks: {claim}"));
+        let verdict = row["verdict"].as_str().unwrap();
+        assert!(
+            ["agrees", "disagrees", "not in this run"].contains(&verdict),
+            "{claim}: {verdict}"
+        );
+        assert!(
+            md.contains(&claim.replace('|', "\\|")),
+            "report.md lacks: {claim}"
+        );
+        // A number printed as "none" carries no unit, and no range of NaN.
+        let text = row["this_run"].as_str().unwrap();
+        assert!(
+            !text.contains("none r0") && !text.contains("NaN"),
+            "{claim}: {text}"
+        );
+    }
+    for sentence in [
+        "no parameter was tuned",
+        "claims agree",
+        "scenes in the file",
+    ] {
+        assert!(md.contains(sentence), "report.md lacks: {sentence}");
     }
     for f in FIGURES {
         assert!(
@@ -100,6 +138,19 @@ fn reproduce_smoke_end_to_end() {
     }
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
     assert!(html.contains("<table>") && html.contains("fig5_zone_of_influence.png"));
+    // The HTML carries every sentence of the Markdown, inline code rendered.
+    for sentence in [
+        "no parameter was tuned",
+        "claims agree",
+        "scenes in the file",
+        "Model: ",
+    ] {
+        assert!(html.contains(sentence), "report.html lacks: {sentence}");
+    }
+    assert!(
+        html.contains("<code>results.h5</code>"),
+        "inline code not rendered"
+    );
     // analyze again: the stored analysis is the same.
     let results = out.join("results.h5");
     let before = (

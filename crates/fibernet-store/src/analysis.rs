@@ -19,8 +19,11 @@
 //! `tangent_modulus_pa`, `energy_density_j_m3`, `stretch_share`,
 //! `bend_share`, `shear_share`, `stretch_dominated_share`), each with its unit.
 //!
-//! The phase diagrams are pure functions of the scene analyses: reading a
-//! file back assembles them again from the stored scene analyses.
+//! `/phase_diagrams/single_cell` and `two_cell` hold the assembled
+//! diagrams (with the seeds each cell pools), `/phase_diagrams/scenes` the
+//! table of every scene and how it was used. The diagrams are pure
+//! functions of the scene analyses: reading a file back assembles them
+//! again from the stored scene analyses.
 
 use std::path::Path;
 
@@ -28,14 +31,14 @@ use hdf5_pure::AttrValue;
 
 use fibernet_analysis::analysis::{Options, SceneAnalysis};
 use fibernet_analysis::displacement::DisplacementZone;
-use fibernet_analysis::file::{analyze_all, FileAnalysis, SceneHead, Source};
+use fibernet_analysis::file::{analyze_all, FileAnalysis, SceneEntry, Source, Use};
 use fibernet_analysis::network_box::BoxAnalysis;
 use fibernet_analysis::orientation::Orientation;
 use fibernet_analysis::phase::{SingleCellPhase, TwoCellPhase};
 use fibernet_analysis::rings::Ring;
 use fibernet_analysis::zone::Zone;
 use fibernet_analysis::AnalysisError;
-use fibernet_core::record::{SceneRecord, COMPLETE};
+use fibernet_core::record::SceneRecord;
 use fibernet_core::scene::cells::{ASPECT_RATIO, CONTRACTION, R0, SEPARATION};
 use fibernet_core::scene::SEED;
 
@@ -243,6 +246,29 @@ pub fn scene_tree(a: &SceneAnalysis, o: &Options) -> Tree {
             "displacement_sa_extent_r_over_r0",
             dz.iter().map(|z| z.sa_extent_over_r0).collect(),
         );
+        series(
+            &mut t,
+            "displacement_connected_la_r_over_r0",
+            dz.iter().map(|z| z.connected_la_over_r0).collect(),
+        )
+        .attr(
+            DEFINITION,
+            vstr("extent along LA of the connected |u| > 1 um region touching the cell: farthest pixel centre from the centre over r0"),
+        );
+        series(
+            &mut t,
+            "displacement_connected_sa_r_over_r0",
+            dz.iter().map(|z| z.connected_sa_over_r0).collect(),
+        );
+        t.dataset(
+            "displacement_joins_cells",
+            Data::U32(dz.iter().map(|z| u32::from(z.joins_cells)).collect()),
+            vec![s],
+        )
+        .attr(
+            DEFINITION,
+            vstr("two cells: 1 when the connected |u| > 1 um region of the first cell reaches the second"),
+        );
     }
     if let Some(strip) = &a.strip {
         let bins = strip.first().map(|b| b.len()).unwrap_or(0) as u64;
@@ -306,6 +332,7 @@ pub fn phase_tree(fa: &FileAnalysis) -> Tree {
     if let Some(p) = &fa.two {
         two_tree(t.group("two_cell"), p);
     }
+    table_tree(t.group(TABLE), &fa.table);
     t
 }
 
@@ -346,6 +373,17 @@ fn single_tree(g: &mut Tree, p: &SingleCellPhase) {
         Data::U32(p.seeds.iter().map(|&s| s as u32).collect()),
         vec![na],
     );
+    g.dataset(
+        "seeds_pooled",
+        Data::U32(p.seeds_pooled.iter().flatten().map(|&s| s as u32).collect()),
+        vec![na, nc],
+    )
+    .attr(
+        DEFINITION,
+        vstr(
+            "seeds whose scene reached the contraction (truncated scenes drop out of later steps)",
+        ),
+    );
 }
 
 fn two_tree(g: &mut Tree, p: &TwoCellPhase) {
@@ -376,6 +414,89 @@ fn two_tree(g: &mut Tree, p: &TwoCellPhase) {
         Data::F64(p.max_contraction.iter().flatten().copied().collect()),
         vec![na, nd],
     );
+    g.dataset(
+        "seeds_pooled",
+        Data::U32(p.seeds_pooled.iter().flatten().map(|&s| s as u32).collect()),
+        vec![na, nd],
+    );
+}
+
+const TABLE: &str = "scenes";
+
+fn table_tree(g: &mut Tree, rows: &[SceneEntry]) {
+    let n = rows.len() as u64;
+    let strs = |f: &dyn Fn(&SceneEntry) -> String| Data::Str(rows.iter().map(f).collect());
+    let f64s = |f: &dyn Fn(&SceneEntry) -> f64| Data::F64(rows.iter().map(f).collect());
+    let u32s =
+        |f: &dyn Fn(&SceneEntry) -> usize| Data::U32(rows.iter().map(|r| f(r) as u32).collect());
+    g.attr(
+        DEFINITION,
+        vstr("every scene of the file and how the analysis used it: pooled, truncated (its converged steps pooled) or excluded (reason)"),
+    );
+    g.dataset("id", strs(&|r| r.id.clone()), vec![n]);
+    g.dataset(KIND, strs(&|r| r.kind.clone()), vec![n]);
+    g.dataset(ASPECT_RATIO, f64s(&|r| r.aspect_ratio), vec![n]);
+    g.dataset(SEPARATION, f64s(&|r| r.separation_um), vec![n]);
+    g.dataset(SEED, u32s(&|r| r.seed as usize), vec![n]);
+    g.dataset("steps_stored", u32s(&|r| r.steps.0), vec![n]);
+    g.dataset("steps_requested", u32s(&|r| r.steps.1), vec![n]);
+    g.dataset("last_load", f64s(&|r| r.last_load), vec![n]);
+    g.dataset("saddle_steps", u32s(&|r| r.saddle_steps), vec![n]);
+    g.dataset("boundary_share", f64s(&|r| r.boundary_share), vec![n]);
+    g.dataset("wall_time_s", f64s(&|r| r.wall_time_s), vec![n])
+        .attr(UNITS, vstr("s"));
+    g.dataset("use", strs(&|r| r.used.label().to_string()), vec![n]);
+    g.dataset(
+        "reason",
+        strs(&|r| match &r.used {
+            Use::Excluded(why) => why.clone(),
+            _ => String::new(),
+        }),
+        vec![n],
+    );
+}
+
+fn read_table(f: &ResultFile) -> Result<Vec<SceneEntry>, StoreError> {
+    let g = format!("{PHASE_DIAGRAMS}/{TABLE}");
+    if !f.exists(&g) {
+        return Ok(Vec::new());
+    }
+    let strs = |n: &str| f.strings(&format!("{g}/{n}"));
+    let f64s = |n: &str| f.f64s(&format!("{g}/{n}")).map(|x| x.0);
+    let u32s = |n: &str| f.u32s(&format!("{g}/{n}")).map(|x| x.0);
+    let (id, kind, usage, reason) = (strs("id")?, strs(KIND)?, strs("use")?, strs("reason")?);
+    let (ar, sep, last, share, wall) = (
+        f64s(ASPECT_RATIO)?,
+        f64s(SEPARATION)?,
+        f64s("last_load")?,
+        f64s("boundary_share")?,
+        f64s("wall_time_s")?,
+    );
+    let (seed, stored, requested, saddles) = (
+        u32s(SEED)?,
+        u32s("steps_stored")?,
+        u32s("steps_requested")?,
+        u32s("saddle_steps")?,
+    );
+    Ok((0..id.len())
+        .map(|k| SceneEntry {
+            id: id[k].clone(),
+            kind: kind[k].clone(),
+            aspect_ratio: ar[k],
+            separation_um: sep[k],
+            seed: seed[k] as u64,
+            steps: (stored[k] as usize, requested[k] as usize),
+            last_load: last[k],
+            saddle_steps: saddles[k] as usize,
+            boundary_share: share[k],
+            wall_time_s: wall[k],
+            used: match usage[k].as_str() {
+                "pooled" => Use::Pooled,
+                "truncated" => Use::Truncated,
+                _ => Use::Excluded(reason[k].clone()),
+            },
+        })
+        .collect())
 }
 
 /// Store `fa` in the file at `path`, replacing what a previous analysis
@@ -394,6 +515,13 @@ pub fn store(path: &Path, fa: &FileAnalysis) -> Result<(), StoreError> {
             &series_tree(BOX, &b.to_series()),
         )?;
     }
+    for e in fa
+        .table
+        .iter()
+        .filter(|e| matches!(e.used, Use::Excluded(_)))
+    {
+        f.remove_group(&format!("{SCENES}/{}/{ANALYSIS}", e.id))?;
+    }
     f.replace_group(PHASE_DIAGRAMS, &phase_tree(fa))?;
     Ok(())
 }
@@ -401,16 +529,6 @@ pub fn store(path: &Path, fa: &FileAnalysis) -> Result<(), StoreError> {
 impl Source for ResultFile {
     fn scene_ids(&self) -> Result<Vec<String>, AnalysisError> {
         ResultFile::scene_ids(self).map_err(|e| AnalysisError::Source(e.to_string()))
-    }
-    fn head(&self, id: &str) -> Result<SceneHead, AnalysisError> {
-        let a = self
-            .attrs(&format!("{SCENES}/{id}"))
-            .map_err(|e| AnalysisError::Source(e.to_string()))?;
-        Ok(SceneHead {
-            kind: attr_str(&a, KIND).unwrap_or_default(),
-            complete: attr_str(&a, STATUS).as_deref() == Some(COMPLETE),
-            steps: a.get(STEPS_COMPLETED).and_then(|v| v.as_i64()).unwrap_or(0) as usize,
-        })
     }
     fn record(&self, id: &str, fields: bool) -> Result<SceneRecord, AnalysisError> {
         ResultFile::record(self, id, fields).map_err(|e| AnalysisError::Source(e.to_string()))
@@ -561,11 +679,19 @@ fn read_scene_analysis(f: &ResultFile, id: &str) -> Result<SceneAnalysis, StoreE
             get("displacement_la_extent_r_over_r0")?,
             get("displacement_sa_extent_r_over_r0")?,
         );
+        let (cl, cs) = (
+            get("displacement_connected_la_r_over_r0")?,
+            get("displacement_connected_sa_r_over_r0")?,
+        );
+        let (joins, _) = f.u32s(&format!("{g}/displacement_joins_cells"))?;
         displacement_zone = (0..s)
             .map(|k| DisplacementZone {
                 equivalent_radius_over_r0: e[k],
                 la_extent_over_r0: l[k],
                 sa_extent_over_r0: sa_[k],
+                connected_la_over_r0: cl[k],
+                connected_sa_over_r0: cs[k],
+                joins_cells: joins[k] != 0,
             })
             .collect();
     }
@@ -653,7 +779,9 @@ pub fn read(path: &Path) -> Result<FileAnalysis, StoreError> {
     }
     let (mut scenes, mut boxes) = (Vec::new(), Vec::new());
     let mut options = Options::default();
-    for id in f.scene_ids()? {
+    let table = read_table(&f)?;
+    for e in table.iter().filter(|e| !matches!(e.used, Use::Excluded(_))) {
+        let id = e.id.clone();
         let g = format!("{SCENES}/{id}/{ANALYSIS}");
         if !f.exists(&g) {
             continue;
@@ -685,5 +813,5 @@ pub fn read(path: &Path) -> Result<FileAnalysis, StoreError> {
             _ => {}
         }
     }
-    Ok(FileAnalysis::assemble(options, scenes, boxes))
+    Ok(FileAnalysis::assemble(options, scenes, boxes, table))
 }

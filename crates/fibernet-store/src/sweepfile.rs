@@ -174,6 +174,16 @@ impl SweepFile {
         self.commit()
     }
 
+    /// Remove the group at `path` if there is one, committed on its own.
+    pub fn remove_group(&mut self, path: &str) -> Result<(), StoreError> {
+        let p = self.path.clone();
+        if self.file()?.group(path).is_ok() {
+            self.file()?.root().delete(path).map_err(|e| h5(&p, e))?;
+            self.commit()?;
+        }
+        Ok(())
+    }
+
     /// Read scene `id` back as a tree.
     pub fn read_scene(&mut self, id: &str) -> Result<Tree, StoreError> {
         let path = self.path.clone();

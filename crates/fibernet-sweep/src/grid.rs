@@ -174,12 +174,12 @@ impl CellSweep {
             (None, None) => "no density".into(),
         };
         format!(
-            "2D Mikado network, L = {} um, {density}, fiber radius {} um, E = {} Pa, {} elements per segment, \
+            "2D Mikado network, L = {} um, {density}, fiber radius {} um, E = {} MPa, {} elements per segment, \
              {beam} corotational beams; cells of area {} um^2 contracting isotropically, domain edge clamped. \
              E_R is the ratio of summed stretching to summed bending energy in {} um rings (seeds pooled).",
             self.network.fiber_length_um,
             self.material.radius_um,
-            self.material.young_modulus_pa,
+            self.material.young_modulus_pa / 1e6,
             self.network.n_el,
             self.cells.area_um2,
             ring_width_um

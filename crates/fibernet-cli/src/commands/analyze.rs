@@ -14,12 +14,19 @@ pub struct AnalyzeArgs {
     /// A result file of `run`, `sweep` or `merge`.
     #[arg(value_name = "RESULTS.h5")]
     file: PathBuf,
+    /// Pool scenes whose accepted state is a saddle at some step (left out by default).
+    #[arg(long)]
+    include_saddles: bool,
 }
 
 /// Run the command.
 pub fn run(args: AnalyzeArgs) -> Result<()> {
-    let fa = fibernet_store::analysis::analyze_file(&args.file, &Options::default(), &mut |id| {
-        eprintln!("analyzed {id}")
+    let options = Options {
+        include_saddles: args.include_saddles,
+        ..Options::default()
+    };
+    let fa = fibernet_store::analysis::analyze_file(&args.file, &options, &mut |line| {
+        eprintln!("{line}")
     })?;
     let written = |b: bool| if b { "written" } else { "none" };
     eprintln!(
@@ -30,5 +37,12 @@ pub fn run(args: AnalyzeArgs) -> Result<()> {
         written(fa.single.is_some()),
         written(fa.two.is_some())
     );
+    let left = fa.exceptions();
+    if !left.is_empty() {
+        eprintln!("{} scenes left out or truncated:", left.len());
+        for line in left {
+            eprintln!("  {line}");
+        }
+    }
     Ok(())
 }

@@ -41,10 +41,10 @@ pub fn run(args: InfoArgs) -> Result<()> {
     }
     let ids = f.scene_ids()?;
     println!(
-        "{:<34} {:<8} {:<9} {:>9} {:>7} {:>8} {:>10}  warnings",
-        "scene", "kind", "status", "DOF", "steps", "iters", "wall (s)"
+        "{:<34} {:<8} {:<9} {:>9} {:>7} {:>8} {:>10} {:>7}  warnings",
+        "scene", "kind", "status", "DOF", "steps", "iters", "wall (s)", "saddles"
     );
-    let (mut complete, mut failed) = (0, 0);
+    let (mut complete, mut failed, mut saddled) = (0, 0, 0);
     for id in &ids {
         let a = f
             .attrs(&format!("{SCENES}/{id}"))
@@ -61,8 +61,10 @@ pub fn run(args: InfoArgs) -> Result<()> {
             .and_then(|v| v.as_f64())
             .unwrap_or(f64::NAN);
         let warnings = attr_str(&a, WARNINGS).unwrap_or_default();
+        let saddles = int(SADDLE_STEPS);
+        saddled += usize::from(saddles > 0);
         println!(
-            "{:<34} {:<8} {:<9} {:>9} {:>3}/{:<3} {:>8} {:>10.2}  {}",
+            "{:<34} {:<8} {:<9} {:>9} {:>3}/{:<3} {:>8} {:>10.2} {:>7}  {}",
             id,
             attr_str(&a, KIND).unwrap_or_default(),
             status,
@@ -71,6 +73,7 @@ pub fn run(args: InfoArgs) -> Result<()> {
             int(STEPS_REQUESTED),
             int(ITERATIONS_TOTAL),
             wall,
+            saddles,
             if warnings.is_empty() { "-" } else { "WARNING" }
         );
         for w in warnings.lines() {
@@ -80,7 +83,10 @@ pub fn run(args: InfoArgs) -> Result<()> {
             println!("    error: {}", attr_str(&a, ERROR).unwrap_or_default());
         }
     }
-    println!("{complete} complete, {failed} failed");
+    println!(
+        "{complete} complete, {failed} failed, {saddled} with an accepted state that is a saddle \
+         (left out of pooled measures unless `analyze --include-saddles`)"
+    );
     if sweep.is_some() {
         if let Ok(spec) = serde_json::from_str::<SweepSpec>(&config) {
             if let Ok(plan) = spec.plan() {

@@ -11,9 +11,7 @@ use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 use fibernet_analysis::analysis::Options;
 use fibernet_analysis::report;
-use fibernet_store::keys::{SCENES, WARNINGS};
 use fibernet_store::write::FileMeta;
-use fibernet_store::{attr_str, ResultFile};
 use fibernet_sweep::plan::SweepSpec;
 use fibernet_sweep::schedule::{run_sweep, RunOptions};
 
@@ -62,6 +60,9 @@ pub struct ReproduceArgs {
     /// Run this sweep file instead of a preset (for example data/sweeps/paper-single-cell.toml).
     #[arg(long, value_name = "SWEEP.toml", conflicts_with = "preset")]
     sweep: Option<PathBuf>,
+    /// Pool scenes whose accepted state is a saddle at some step (left out by default).
+    #[arg(long)]
+    include_saddles: bool,
 }
 
 /// Run the command.
@@ -112,55 +113,43 @@ pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
         summary.skipped,
         summary.failed.len()
     );
-    let options = Options::default();
+    let options = Options {
+        include_saddles: args.include_saddles,
+        ..Options::default()
+    };
     let fa = fibernet_store::analysis::analyze_file(&results, &options, &mut |_| {})?;
     let figures = plot::plot_all(&results, &fa, &out.join("figures"))?;
-    let claims = report::claims(&fa.scenes, fa.single.as_ref(), fa.two.as_ref());
-    let warned: Vec<String> = {
-        let f = ResultFile::open(&results)?;
-        let mut w = Vec::new();
-        for id in f.scene_ids()? {
-            let a = f.attrs(&format!("{SCENES}/{id}"))?;
-            if attr_str(&a, WARNINGS).is_some_and(|t| !t.is_empty()) {
-                w.push(id);
-            }
-        }
-        w
+    let claims = report::claims(&fa);
+    let facts = report::RunFacts {
+        preset: spec.name().to_string(),
+        seeds: spec.seeds().to_vec(),
+        model: match &spec {
+            SweepSpec::Cell(c) => c.describe_model(options.rings.width_um),
+            SweepSpec::Scenes(s) => format!("scenes of kind {}.", s.kind),
+        },
+        scenes: summary.total,
+        failed_now: summary.failed.len(),
+        wall_time_s: start.elapsed().as_secs_f64(),
+        file_bytes: std::fs::metadata(&results).map(|m| m.len()).unwrap_or(0),
     };
-    let model = match &spec {
-        SweepSpec::Cell(c) => c.describe_model(options.rings.width_um),
-        other => format!("scenes of kind {}", other.plan()?[0].spec.kind()),
-    };
-    let preamble = format!(
-        "Preset `{}` ({} scenes: {} complete in this file, {} failed in this run), seeds {:?}, fibernet {}. \
-         Model: {model} Boundary check: {} of the scenes hold more than 2 % of their energy \
-         within one fiber length of the edge{}. Results: `results.h5` (h5py), figures in `figures/`. Wall time {:.0} s.",
-        spec.name(),
-        summary.total,
-        fa.scenes.len(),
-        summary.failed.len(),
-        spec.seeds(),
-        env!("CARGO_PKG_VERSION"),
-        warned.len(),
-        if warned.is_empty() { String::new() } else { format!(" ({}): their numbers may be affected by the domain size", warned.join(", ")) },
-        start.elapsed().as_secs_f64()
-    );
+    let preamble = report::preamble(&facts, &fa);
     let title = format!("fibernet reproduce: Nair et al., preset {}", spec.name());
-    std::fs::write(
-        out.join("report.md"),
-        report::markdown(&title, &preamble, &claims, &figures),
-    )
-    .context("report.md")?;
-    std::fs::write(
-        out.join("report.html"),
-        report::html(&title, &preamble, &claims, &figures),
-    )
-    .context("report.html")?;
-    std::fs::write(
-        out.join("claims.json"),
-        serde_json::to_string_pretty(&claims)?,
-    )
-    .context("claims.json")?;
+    for (name, text) in [
+        (
+            "report.md",
+            report::markdown(&title, &preamble, &claims, &fa, &figures),
+        ),
+        (
+            "report.html",
+            report::html(&title, &preamble, &claims, &fa, &figures),
+        ),
+        ("claims.json", serde_json::to_string_pretty(&claims)?),
+    ] {
+        std::fs::write(out.join(name), text).with_context(|| format!("cannot write {name}"))?;
+    }
+    for line in fa.exceptions() {
+        eprintln!("reproduce: {line}");
+    }
     eprintln!(
         "reproduce: wrote {}/report.md, report.html, claims.json and {} figures in {:.0} s",
         out.display(),
@@ -169,7 +158,7 @@ pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
     );
     for c in &claims {
         eprintln!(
-            "  {:<11} {} | paper {} | this run {}",
+            "  {:<15} {} | paper {} | {}",
             c.verdict, c.claim, c.paper, c.this_run
         );
     }

@@ -1,0 +1,192 @@
+//! The report's verdicts, what enters the pooled measures and what is left
+//! out, on constructed cases.
+
+use fibernet_analysis::analysis::{analyze_scene, Options};
+use fibernet_analysis::file::{analyze_all, FileAnalysis, Source, Use};
+use fibernet_analysis::interaction::{empty_bins, joined};
+use fibernet_analysis::report::{verdict, Expect};
+use fibernet_analysis::{AnalysisError, SceneData};
+use fibernet_core::geometry::Ellipse;
+use fibernet_core::mesh::{ElementType, Mesh};
+use fibernet_core::record::{Failure, SceneRecord, Series, StepStats};
+use fibernet_core::scene::SceneSpec;
+
+#[test]
+fn verdicts_on_constructed_cases() {
+    assert_eq!(verdict(Expect::About(10.0), Some(7.0), true), "agrees");
+    assert_eq!(verdict(Expect::About(10.0), Some(13.0), true), "agrees");
+    assert_eq!(verdict(Expect::About(10.0), Some(6.9), true), "disagrees");
+    assert_eq!(verdict(Expect::About(10.0), Some(13.1), true), "disagrees");
+    assert_eq!(verdict(Expect::About(2.5), None, true), "disagrees");
+    assert_eq!(
+        verdict(Expect::About(2.5), Some(2.5), false),
+        "not in this run"
+    );
+    assert_eq!(verdict(Expect::Below(0.025), Some(0.02), true), "agrees");
+    assert_eq!(
+        verdict(Expect::Below(0.025), Some(0.025), true),
+        "disagrees"
+    );
+    assert_eq!(verdict(Expect::Holds, Some(1.0), true), "agrees");
+    assert_eq!(verdict(Expect::Holds, Some(0.0), true), "disagrees");
+    assert_eq!(verdict(Expect::Holds, None, false), "not in this run");
+}
+
+/// Empty strip bins are skipped and counted: one empty bin among stretched
+/// ones still joins; more than half empty, or one bending bin, does not.
+#[test]
+fn empty_strip_bins_are_skipped() {
+    let s = (2.0, 1.0, 3);
+    let e = (0.0, 0.0, 0);
+    let b = (0.5, 1.0, 2);
+    assert!(joined(&vec![s, e, s, s]));
+    assert_eq!(empty_bins(&vec![s, e, s, s]), 1);
+    assert!(!joined(&vec![s, e, e, e]));
+    assert!(!joined(&vec![s, b, s, s]));
+    assert!(!joined(&vec![e, e]));
+}
+
+const CELL: &str = r#"
+[domain]
+width_um = 60.0
+height_um = 60.0
+[network]
+concentration_mg_ml = 3.0
+seed = 7
+[cells]
+aspect_ratio = 4.0
+[contraction]
+max = 0.2
+step = 0.1
+"#;
+
+fn record(id: &str, spec: SceneSpec, saddles: usize, failure: Option<Failure>) -> SceneRecord {
+    let steps = if matches!(failure, Some(Failure::Build(_))) {
+        0
+    } else {
+        2
+    };
+    SceneRecord {
+        id: id.into(),
+        spec,
+        mesh: Mesh {
+            nodes: vec![],
+            element_type: ElementType::Beam2,
+            connectivity: vec![],
+        },
+        dof_names: vec![],
+        energy_parts: vec![],
+        prescribed: vec![],
+        sets: vec![],
+        attrs: vec![],
+        steps_requested: 2,
+        steps: (0..steps)
+            .map(|k| StepStats {
+                final_negative_pivots: usize::from(k < saddles),
+                ..Default::default()
+            })
+            .collect(),
+        load: Series {
+            name: "contraction".into(),
+            unit: String::new(),
+            doc: String::new(),
+            values: (0..steps).map(|k| 0.1 * (k + 1) as f64).collect(),
+        },
+        measures: vec![],
+        fields: vec![],
+        failure,
+        warnings: vec![],
+        n_free: 0,
+        wall_time_s: 1.0,
+    }
+}
+
+struct Fake(Vec<SceneRecord>);
+
+impl Source for Fake {
+    fn scene_ids(&self) -> Result<Vec<String>, AnalysisError> {
+        Ok(self.0.iter().map(|r| r.id.clone()).collect())
+    }
+    fn record(&self, id: &str, fields: bool) -> Result<SceneRecord, AnalysisError> {
+        assert!(!fields, "{id}: a left-out scene's fields are never read");
+        Ok(self.0.iter().find(|r| r.id == id).unwrap().clone())
+    }
+}
+
+/// Scenes that could not be built, whose accepted state is a saddle, or
+/// that are given networks are left out and named with why.
+#[test]
+fn left_out_scenes_are_named() {
+    let cell = SceneSpec::from_toml(CELL).unwrap();
+    let net = fibernet_core::params::NetworkSpec::from_json(
+        &std::fs::read_to_string(
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("../../data/examples/axial-bar.json"),
+        )
+        .unwrap(),
+    )
+    .unwrap();
+    let src = Fake(vec![
+        record(
+            "broken",
+            cell.clone(),
+            0,
+            Some(Failure::Build("below rigidity".into())),
+        ),
+        record("saddle", cell, 1, None),
+        record("net", SceneSpec::Network(Box::new(net)), 0, None),
+    ]);
+    let fa = analyze_all(&src, &Options::default(), &mut |_| {}).unwrap();
+    assert!(fa.scenes.is_empty() && fa.single.is_none());
+    assert_eq!(fa.table.len(), 3);
+    assert!(fa.table.iter().all(|e| matches!(e.used, Use::Excluded(_))));
+    let lines = fa.exceptions();
+    assert!(lines[0].contains("broken (AR 4, seed 7, 0 of 2 steps, no stored step): excluded: could not be built: below rigidity"), "{}", lines[0]);
+    assert!(
+        lines[1].contains("saddle") && lines[1].contains("a saddle"),
+        "{}",
+        lines[1]
+    );
+    assert!(lines[2].contains("given network"), "{}", lines[2]);
+}
+
+/// A truncated scene takes part in the steps it reached: the phase diagram
+/// keeps the longest contraction axis and says how many seeds each cell pools.
+#[test]
+fn truncated_scenes_pool_the_steps_they_reached() {
+    let mut s = SceneData {
+        id: "a".into(),
+        aspect_ratio: 1.0,
+        r0_um: 4.0,
+        h_ref_um: 25.0,
+        domain_um: [100.0, 100.0],
+        cells: vec![Ellipse {
+            centre: [0.0, 0.0],
+            a: 4.0,
+            b: 4.0,
+            angle: 0.0,
+        }],
+        ..Default::default()
+    };
+    s.nodes = vec![[4.9, 0.0], [5.1, 0.0]];
+    s.elements = vec![[0, 1]];
+    s.contraction = vec![0.1, 0.2];
+    s.energy = vec![vec![[2.0, 1.0, 0.0]], vec![[3.0, 1.0, 0.0]]];
+    let mut t = s.clone();
+    t.id = "b".into();
+    t.seed = 2;
+    t.contraction.truncate(1);
+    t.energy.truncate(1);
+    let o = Options::default();
+    let fa = FileAnalysis::assemble(
+        o,
+        vec![analyze_scene(&s, &o), analyze_scene(&t, &o)],
+        vec![],
+        vec![],
+    );
+    let p = fa.single.unwrap();
+    assert_eq!(p.contraction, vec![0.1, 0.2]);
+    assert_eq!(p.seeds_pooled, vec![vec![2, 1]]);
+    assert_eq!(p.spread_la[0][1].n + p.spread_la[0][1].n_none, 1);
+    assert!(p.zone_la[0][1].is_finite());
+}
