@@ -79,7 +79,7 @@ fn main() -> ExitCode {
         Ok(code) => code,
         Err(e) => {
             eprintln!("error: {e:#}");
-            ExitCode::from(1)
+            ExitCode::from(commands::EXIT_INPUT)
         }
     }
 }

@@ -223,7 +223,7 @@ fn file_layout_has_the_documented_shapes() {
     std::fs::remove_dir_all(dir).ok();
 }
 
-/// A solver failure exits with code 2, names the step, the load factor and the
+/// A solver failure exits with code 3, names the step, the load factor and the
 /// residual history, and the file keeps the converged steps with status failed.
 #[test]
 fn solver_failure_keeps_converged_steps() {
@@ -241,7 +241,7 @@ fn solver_failure_keeps_converged_steps() {
         out.to_str().unwrap(),
         "-q",
     ]);
-    assert_eq!(o.code, 2, "{}", o.stderr);
+    assert_eq!(o.code, 3, "{}", o.stderr);
     assert!(
         o.stderr.contains("step 7 of 10") && o.stderr.contains("residual history"),
         "{}",

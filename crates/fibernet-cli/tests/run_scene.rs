@@ -171,7 +171,7 @@ fn bad_scenes_are_refused() {
         (
             "concentration_mg_ml = 3.0",
             "concentration_mg_ml = 0.3",
-            "below rigidity",
+            "below the rigidity threshold",
         ),
     ];
     for (from, to, expected) in cases {

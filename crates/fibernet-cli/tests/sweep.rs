@@ -284,3 +284,53 @@ fn bad_sweep_input() {
     }
     std::fs::remove_dir_all(dir).ok();
 }
+
+/// A failed scene's converged steps are pooled and it is named as
+/// truncated; a scene with no converged step is named as left out; the
+/// phase diagram says how many seeds each cell pools (Newton capped at 10
+/// iterations, no step cuts and no fallback: seed 1 fails at its first
+/// step, seed 2 at its second).
+#[test]
+fn failed_scenes_are_truncated_or_left_out_and_named() {
+    let dir = scratch("sweep", "truncated");
+    let text = r#"
+name = "truncated"
+seeds = [1, 2]
+[network]
+concentration_mg_ml = 3.0
+n_el = 2
+[contraction]
+max = 0.3
+step = 0.05
+[domain]
+margin_um = 16.0
+margin_per_semi_axis = 0.0
+[single_cell]
+aspect_ratios = [4.0]
+[solver]
+fallback = false
+stepping = { max_cuts = 0 }
+newton = { max_iterations = 10 }
+"#;
+    let spec = write_sweep(&dir, "t.toml", text);
+    let out = dir.join("t.h5");
+    let (code, err) = sweep(&spec, &out, &[]);
+    assert_eq!(code, 3, "{err}");
+    let (code, err) = fibernet(&["analyze", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("left out single-ar4-seed1: no step converged")
+            && err.contains(
+                "single-ar4-seed2 (AR 4, seed 2, 1 of 6 steps, last stored load 0.050): truncated"
+            ),
+        "{err}"
+    );
+    let f = ResultFile::open(&out).unwrap();
+    assert_eq!(
+        f.strings("phase_diagrams/scenes/use").unwrap(),
+        ["excluded", "truncated"]
+    );
+    let (pooled, shape) = f.u32s("phase_diagrams/single_cell/seeds_pooled").unwrap();
+    assert_eq!((pooled, shape), (vec![1], vec![1, 1]));
+    std::fs::remove_dir_all(dir).ok();
+}

@@ -103,7 +103,10 @@ fn bad_boxes_are_refused() {
         .err()
         .unwrap()
         .to_string();
-    assert!(e.contains("below rigidity") && e.contains("L / l_c"), "{e}");
+    assert!(
+        e.contains("below the rigidity threshold") && e.contains("L / l_c"),
+        "{e}"
+    );
     let e = SceneSpec::from_toml(&BOX.replace("max = 0.02", "max = 0.02\nmin = 0.0"))
         .unwrap_err()
         .to_string();

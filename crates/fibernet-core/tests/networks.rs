@@ -114,7 +114,7 @@ fn rigidity_threshold() {
         Err(CoreError::Invalid { field, rule }) => {
             assert_eq!(field, "network");
             assert!(
-                rule.contains("below rigidity") && rule.contains("L / l_c = 2.00"),
+                rule.contains("below the rigidity threshold") && rule.contains("L / l_c = 2.00"),
                 "{rule}"
             );
         }

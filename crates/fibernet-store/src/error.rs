@@ -43,3 +43,16 @@ pub enum StoreError {
         reason: String,
     },
 }
+
+/// An HDF5 error in words for people: the file lock held by another
+/// process gets its own message (the library's names its own API).
+pub fn hdf5_message(e: &hdf5_pure::Error) -> String {
+    match e {
+        hdf5_pure::Error::FileLocked(_) => {
+            "the file is in use by another process (a sweep or an analysis still writing it): \
+             wait for it to finish, or write to another file"
+                .to_string()
+        }
+        other => other.to_string(),
+    }
+}

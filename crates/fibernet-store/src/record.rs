@@ -351,6 +351,12 @@ fn failure_tree(f: &Failure) -> Tree {
                 vec![nc],
             );
             t.dataset(
+                &name("energy_change"),
+                Data::F64(c.iter().map(|x| x.energy_change).collect()),
+                vec![nc],
+            )
+            .attr(UNITS, vstr("pN um"));
+            t.dataset(
                 &name("negative_pivots"),
                 Data::U32(c.iter().map(|x| x.negative_pivots as u32).collect()),
                 vec![nc],
@@ -734,6 +740,7 @@ fn read_failure(r: &Reader<'_>, g: &str) -> Result<Option<Failure>, StoreError> 
     let ex = r.u32s(&col("extrapolated"))?.0;
     let it = r.u32s(&col("iterations"))?.0;
     let res = r.f64s(&col("residual"))?.0;
+    let de = r.f64s(&col("energy_change"))?.0;
     let np = r.u32s(&col("negative_pivots"))?.0;
     let causes = (0..methods.len())
         .map(|k| Cause {
@@ -743,6 +750,7 @@ fn read_failure(r: &Reader<'_>, g: &str) -> Result<Option<Failure>, StoreError> 
             extrapolated: ex[k] != 0,
             iterations: it[k] as usize,
             residual: res[k],
+            energy_change: de[k],
             negative_pivots: np[k] as usize,
         })
         .collect();

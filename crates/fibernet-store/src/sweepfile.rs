@@ -48,10 +48,10 @@ pub struct SweepFile {
     file: Option<File>,
 }
 
-fn h5(path: &Path, e: impl std::fmt::Display) -> StoreError {
+fn h5(path: &Path, e: hdf5_pure::Error) -> StoreError {
     StoreError::Hdf5 {
         path: path.display().to_string(),
-        message: e.to_string(),
+        message: crate::error::hdf5_message(&e),
     }
 }
 

@@ -11,8 +11,14 @@ pub mod sweep;
 
 use std::path::Path;
 
-/// Exit code of a run or sweep in which a solver failed (converged steps are written).
-pub const EXIT_SOLVER: u8 = 2;
+/// Exit codes: 0 success; 1 bad input or a file that cannot be read or
+/// written (the message names the field or the file); 2 a usage error (an
+/// unknown option, a missing argument: clap's code); 3 a solver failure in a
+/// run or a sweep (the converged steps are written, the message names the
+/// scene, the step and the residual history).
+pub const EXIT_INPUT: u8 = 1;
+/// See [`EXIT_INPUT`].
+pub const EXIT_SOLVER: u8 = 3;
 
 /// The number of scenes to solve at once: `-j` if given (>= 1), else the cores.
 pub fn jobs(j: Option<usize>) -> anyhow::Result<usize> {

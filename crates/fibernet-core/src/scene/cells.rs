@@ -332,14 +332,22 @@ pub struct CellScene {
 }
 
 /// The refusal of a network with no fiber path from its moving nodes to its
-/// clamps (below rigidity), with the measured `L / l_c`.
-pub(crate) fn below_rigidity(what: &str, stats: &NetworkStats) -> CoreError {
+/// clamps, with the measured `L / l_c` and what to change.
+pub(crate) fn below_rigidity(what: &str, seed: u64, stats: &NetworkStats) -> CoreError {
+    let r = stats.length_over_spacing;
+    let why = if r < 3.6 {
+        "below the rigidity threshold of 2D Mikado networks (L / l_c near 3.6)".to_string()
+    } else {
+        "above the rigidity threshold of large 2D Mikado networks (L / l_c near 3.6), but so close to it \
+         that this finite box has no spanning path"
+            .to_string()
+    };
     CoreError::invalid(
         "network",
         format!(
-            "no fiber path joins {what}: the network is below rigidity \
-             (L / l_c = {:.2}, rho = {:.4} 1/um; 2D Mikado networks become rigid near L / l_c = 3.6)",
-            stats.length_over_spacing, stats.line_density_per_um
+            "no fiber path joins {what} in this network (seed {seed}): L / l_c = {r:.2} (rho = {:.4} 1/um), {why}; \
+             raise the concentration or the fiber length",
+            stats.line_density_per_um
         ),
     )
 }
@@ -366,7 +374,7 @@ impl CellScene {
             } else {
                 "the cell to the domain edge"
             };
-            return Err(below_rigidity(what, &stats));
+            return Err(below_rigidity(what, net.seed, &stats));
         }
         let d = discretize(&g, net.n_el);
         let eps = spec.contraction.max;

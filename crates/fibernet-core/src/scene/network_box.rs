@@ -215,7 +215,11 @@ impl BoxScene {
         let held = g.kind.contains(&NodeKind::Boundary);
         let pulled = g.kind.contains(&NodeKind::Cell(0));
         if g.segments.is_empty() || !held || !pulled {
-            return Err(below_rigidity("the top edge to the bottom edge", &stats));
+            return Err(below_rigidity(
+                "the top edge to the bottom edge",
+                net.seed,
+                &stats,
+            ));
         }
         let d = discretize(&g, net.n_el);
         let eps = spec.strain.max;

@@ -197,6 +197,8 @@ pub struct Cause {
     pub iterations: usize,
     /// Last relative residual of the attempt.
     pub residual: f64,
+    /// Last energy change measure of the attempt (Newton decrement or FIRE's change), pN um.
+    pub energy_change: f64,
     /// Most negative pivots met in the attempt.
     pub negative_pivots: usize,
 }

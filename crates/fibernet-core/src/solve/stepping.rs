@@ -150,6 +150,7 @@ pub fn solve_path(
                 extrapolated,
                 iterations: e.stats.iterations,
                 residual: e.stats.residual,
+                energy_change: e.stats.energy_change,
                 negative_pivots: e.stats.negative_pivots,
             };
             let mut last_hist = Vec::new();
