@@ -1,5 +1,5 @@
 //! Two-cell interaction: the critical contraction, the first step at which a
-//! stretching-dominated tract joins the two cell surfaces (DESIGN section 3).
+//! stretching-dominated tract joins the two cell surfaces (`docs/model.md`).
 //!
 //! The tract is the strip of width `w` (default 2 um) centred on the line
 //! joining the cell centres, between the two surfaces (from `a` beyond the

@@ -1,5 +1,5 @@
 //! Ring profiles of the energy ratio `E_R = E_stretch / E_bend` along the
-//! long (LA) and short (SA) axes of a cell (DESIGN section 3).
+//! long (LA) and short (SA) axes of a cell (`docs/model.md`).
 //!
 //! An element belongs to the LA sector when the polar angle of its reference
 //! midpoint about the cell centre is within 45 degrees of the long axis
@@ -11,7 +11,7 @@
 //! by elements with almost no bending), and the element count. Shear energy
 //! is in neither sum.
 //!
-//! Option ([`RingMode::Surface`], DESIGN section 3): rings by distance from
+//! Option ([`RingMode::Surface`]): rings by distance from
 //! the ellipse surface, with the sector chosen by the normal at the nearest
 //! surface point (LA: within 45 degrees of the long axis, the "tip cone"),
 //! which isolates the material in front of the poles from the compressed

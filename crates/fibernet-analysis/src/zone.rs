@@ -1,5 +1,5 @@
 //! The zone of influence: the largest distance `r` such that every ring from
-//! the cell surface out to `r` has `E_R > 1` (DESIGN section 3). Reported as
+//! the cell surface out to `r` has `E_R > 1` (`docs/model.md`). Reported as
 //! the distance from the surface and as `r / r0` from the centre; "none"
 //! (`None`) where the first ring is already at or below 1, never 0.
 

@@ -334,3 +334,32 @@ newton = { max_iterations = 10 }
     assert_eq!((pooled, shape), (vec![1], vec![1, 1]));
     std::fs::remove_dir_all(dir).ok();
 }
+
+/// A file another process holds open for writing is refused with a plain
+/// message (no library API names), and left as it was.
+#[test]
+fn a_file_in_use_is_refused_in_plain_words() {
+    let dir = scratch("sweep", "locked");
+    let spec = write_sweep(&dir, "s.toml", SWEEP);
+    let out = dir.join("r.h5");
+    assert_eq!(sweep(&spec, &out, &["--shard", "1/3"]).0, 0);
+    let bytes = std::fs::read(&out).unwrap();
+    let held = fibernet_store::sweepfile::SweepFile::open(&out).unwrap();
+    for args in [vec!["analyze", out.to_str().unwrap()]] {
+        let (code, err) = fibernet(&args);
+        assert_eq!(code, 1, "{err}");
+        assert!(
+            err.contains("in use by another process") && !err.contains("::"),
+            "{err}"
+        );
+    }
+    let (code, err) = sweep(&spec, &out, &[]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("in use by another process") && !err.contains("::"),
+        "{err}"
+    );
+    drop(held);
+    assert_eq!(std::fs::read(&out).unwrap(), bytes);
+    std::fs::remove_dir_all(dir).ok();
+}

@@ -373,3 +373,37 @@ step = 0.05
         );
     }
 }
+
+/// The size estimate made before building (expected fibers, crossings and
+/// segments of a Mikado network) is within 5 % of the elements the built
+/// scene had before pruning, for three domains and two concentrations; a
+/// scene far above the memory limit is refused before it is built, naming
+/// its size.
+#[test]
+fn size_estimate_before_building() {
+    use fibernet_core::scene::KindSpec;
+    for (w, c) in [(60.0, 3.0), (100.0, 3.0), (100.0, 5.0)] {
+        let text = format!(
+            "[domain]\nwidth_um = {w}\nheight_um = {w}\n[network]\nconcentration_mg_ml = {c}\nseed = 3\n[cells]\naspect_ratio = 2.0\n"
+        );
+        let spec = SceneSpec::from_toml(&text).unwrap();
+        let est = spec.estimate().unwrap();
+        let s = CellScene::build(&spec).unwrap();
+        let before = (s.model.frame.n_elements() + s.prune.elements_removed) as f64;
+        assert!(
+            (est.elements / before - 1.0).abs() < 0.05,
+            "{w} um, {c} mg/ml: estimate {} vs {before} elements",
+            est.elements
+        );
+    }
+    let thin = fibernet_core::scene::SceneSpec::from_toml(
+        "[domain]\nwidth_um = 100.0\nheight_um = 100.0\n[network]\nconcentration_mg_ml = 3.0\n[material]\nradius_um = 0.02\n[cells]\naspect_ratio = 1.0\n",
+    )
+    .unwrap();
+    let e = thin.check_size(8.0).unwrap_err().to_string();
+    assert!(
+        e.contains("above the limit of 8 GB") && e.contains("--max-memory-gb"),
+        "{e}"
+    );
+    thin.check_size(1e4).unwrap();
+}

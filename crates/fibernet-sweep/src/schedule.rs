@@ -25,6 +25,8 @@ pub struct RunOptions {
     pub shard: Option<Shard>,
     /// No progress output.
     pub quiet: bool,
+    /// Refuse the sweep when a scene's estimated memory exceeds this, GB.
+    pub max_memory_gb: f64,
 }
 
 /// What a sweep run did.
@@ -95,6 +97,11 @@ pub fn run_sweep(
         Some(s) => s.select(&plan),
         None => plan.clone(),
     };
+    for p in &selected {
+        p.spec.check_size(opts.max_memory_gb).map_err(|e| {
+            fibernet_core::CoreError::invalid(&format!("scene {}", p.id), e.to_string())
+        })?;
+    }
     let mut file = open_for(path, spec, &id, meta)?;
     let status = file.statuses()?;
     let mut summary = Summary {
@@ -121,7 +128,7 @@ pub fn run_sweep(
         .num_threads(opts.jobs)
         .build()
         .map_err(|e| SweepError::Core(fibernet_core::CoreError::invalid("jobs", e.to_string())))?;
-    let (tx, rx) = mpsc::channel::<(Planned, SceneRecord, crate::progress::SceneProgress)>();
+    let (tx, rx) = mpsc::channel::<(Planned, SceneRecord, crate::progress::SceneProgress<'_>)>();
     let mut write_error = None;
     std::thread::scope(|scope| {
         let progress = &progress;
@@ -140,7 +147,7 @@ pub fn run_sweep(
                         let sp = progress.start(&p.id, p.spec.n_steps());
                         let load = p.spec.load_path();
                         let res = run_scene(&p.id, &p.spec, &mut |r| {
-                            sp.step(r.step, load.name, load.at(r.load_factor))
+                            sp.step(r.step, load.name, load.at(r.load_factor), r.iterations)
                         })
                         .unwrap_or_else(|e| build_failed(&p.id, &p.spec, &e));
                         if tx.send((p.clone(), res, sp)).is_err() {
@@ -151,9 +158,7 @@ pub fn run_sweep(
             });
             drop(tx);
         });
-        let mut done = 0;
         for (p, res, sp) in rx {
-            done += 1;
             let sc = &res;
             let line = match &sc.failure {
                 Some(fibernet_core::record::Failure::Build(e)) => format!("{}: failed: {e}", p.id),
@@ -178,7 +183,7 @@ pub fn run_sweep(
                     write_error = Some(e);
                 }
             }
-            progress.finish(sp, done, &line);
+            progress.finish(sp, &line);
         }
     });
     progress.close();

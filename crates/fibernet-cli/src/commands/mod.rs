@@ -20,6 +20,9 @@ pub const EXIT_INPUT: u8 = 1;
 /// See [`EXIT_INPUT`].
 pub const EXIT_SOLVER: u8 = 3;
 
+/// Default limit of the estimated memory of one scene, GB.
+pub const MAX_MEMORY_GB: f64 = 8.0;
+
 /// The number of scenes to solve at once: `-j` if given (>= 1), else the cores.
 pub fn jobs(j: Option<usize>) -> anyhow::Result<usize> {
     match j {

@@ -57,6 +57,9 @@ pub struct ReproduceArgs {
     /// Scenes solved at once (default: the number of cores).
     #[arg(short, long)]
     jobs: Option<usize>,
+    /// Refuse the sweep when a scene's estimated memory exceeds this, GB.
+    #[arg(long, default_value_t = super::MAX_MEMORY_GB, value_name = "GB")]
+    max_memory_gb: f64,
     /// Run this sweep file instead of a preset (for example data/sweeps/paper-single-cell.toml).
     #[arg(long, value_name = "SWEEP.toml", conflicts_with = "preset")]
     sweep: Option<PathBuf>,
@@ -104,6 +107,7 @@ pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
             jobs,
             shard: None,
             quiet: false,
+            max_memory_gb: args.max_memory_gb,
         },
         &meta,
     )?;

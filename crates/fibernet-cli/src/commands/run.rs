@@ -28,6 +28,9 @@ pub struct RunArgs {
     /// Print only the summary, not a line per step.
     #[arg(short, long)]
     quiet: bool,
+    /// Refuse scenes whose estimated memory exceeds this, GB.
+    #[arg(long, default_value_t = super::MAX_MEMORY_GB, value_name = "GB")]
+    max_memory_gb: f64,
 }
 
 fn stem(p: &Path, fallback: &str) -> String {
@@ -92,6 +95,8 @@ fn read_input(args: &RunArgs) -> Result<(PathBuf, SceneSpec, String, String)> {
 pub fn run(args: RunArgs) -> Result<ExitCode> {
     let (input, spec, id, config_json) = read_input(&args)?;
     spec.validate()
+        .with_context(|| format!("in {}", input.display()))?;
+    spec.check_size(args.max_memory_gb)
         .with_context(|| format!("in {}", input.display()))?;
     super::check_output(&args.output)?;
     eprintln!("{id}: building the {} scene", spec.kind());

@@ -23,6 +23,9 @@ pub struct SweepArgs {
     /// Scenes solved at once (default: the number of cores).
     #[arg(short, long)]
     jobs: Option<usize>,
+    /// Refuse the sweep when a scene's estimated memory exceeds this, GB.
+    #[arg(long, default_value_t = super::MAX_MEMORY_GB, value_name = "GB")]
+    max_memory_gb: f64,
     /// Run only shard K of N (1-based), e.g. one task of a job array.
     #[arg(long, value_name = "K/N")]
     shard: Option<String>,
@@ -99,6 +102,7 @@ pub fn run(args: SweepArgs) -> Result<ExitCode> {
         jobs,
         shard,
         quiet: args.quiet,
+        max_memory_gb: args.max_memory_gb,
     };
     let s = run_sweep(&spec, &args.output, opts, &meta)
         .with_context(|| format!("sweep {}", spec.name()))?;

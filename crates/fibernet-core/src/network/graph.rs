@@ -13,7 +13,8 @@
 //!    across fibers). A merged node takes the position of its constrained
 //!    member (domain edge or cell surface) if it has one, else the mean.
 //!    Without this, near-coincident crossings make segments of 1e-6 um and
-//!    ruin the conditioning of the tangent (`shared/notes/faer-sparse.md`).
+//!    ruin the conditioning of the tangent (measured: every direct solver
+//!    returned relative residuals near 0.1 with a shortest element of 2.7e-6 L).
 //! 4. Segments join consecutive distinct nodes along each piece.
 
 use std::collections::HashSet;

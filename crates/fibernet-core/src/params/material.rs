@@ -22,9 +22,12 @@ pub enum BeamTheory {
     EulerBernoulli,
 }
 
-/// Linear elastic isotropic fiber material with a circular section.
+/// Linear elastic isotropic fiber material with a circular section. In a
+/// scene file every key is optional (a partial `[material]` table takes
+/// the defaults for the rest); the JSON network format asks for all of
+/// them ([`deserialize_strict`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, default)]
 pub struct Material {
     /// Young's modulus `E`, Pa (= pN/um^2).
     pub young_modulus_pa: f64,
@@ -38,7 +41,7 @@ pub struct Material {
 }
 
 impl Default for Material {
-    /// Collagen defaults of DESIGN section 1: `E = 200 MPa`, `nu = 0.3`, `r_f = 0.125 um`.
+    /// Collagen defaults (`docs/model.md`): `E = 200 MPa`, `nu = 0.3`, `r_f = 0.125 um`.
     fn default() -> Self {
         Material {
             young_modulus_pa: 2.0e8,
@@ -47,6 +50,29 @@ impl Default for Material {
             beam: BeamTheory::Timoshenko,
         }
     }
+}
+
+/// The material of the JSON network format: every key but `beam` required.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct StrictMaterial {
+    young_modulus_pa: f64,
+    poisson_ratio: f64,
+    radius_um: f64,
+    #[serde(default)]
+    beam: BeamTheory,
+}
+
+/// Deserialize a [`Material`] that names every property (serde's
+/// `deserialize_with` for the JSON network format).
+pub fn deserialize_strict<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Material, D::Error> {
+    let m = StrictMaterial::deserialize(d)?;
+    Ok(Material {
+        young_modulus_pa: m.young_modulus_pa,
+        poisson_ratio: m.poisson_ratio,
+        radius_um: m.radius_um,
+        beam: m.beam,
+    })
 }
 
 /// Section stiffnesses of a beam, in pN and pN um^2.

@@ -73,7 +73,8 @@ pub struct NetworkSpec {
     pub nodes: Vec<[f64; 2]>,
     /// Elements as node-id pairs.
     pub elements: Vec<[u32; 2]>,
-    /// Fiber material (one for all elements).
+    /// Fiber material (one for all elements), every property given.
+    #[serde(deserialize_with = "super::material::deserialize_strict")]
     pub material: Material,
     /// Clamped nodes.
     #[serde(default)]

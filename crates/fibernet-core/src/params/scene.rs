@@ -135,6 +135,60 @@ impl ContractionSpec {
     }
 }
 
+/// The size of a scene before it is built (random networks: the expected
+/// counts before pruning, which removes about a third; an upper bound).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SizeEstimate {
+    /// Nodes.
+    pub nodes: f64,
+    /// Beam elements.
+    pub elements: f64,
+    /// Degrees of freedom (three per node).
+    pub dofs: f64,
+    /// Memory of building and solving it with every step's fields kept, bytes.
+    pub bytes: f64,
+}
+
+/// Memory per DOF of a solved scene (the factor, the model and its
+/// workspaces), bytes: measured 2.7 kB from the peak resident memory of
+/// `fibernet run` on 74 000 and 300 000 DOF cell scenes (3.3 and 3.2 kB per
+/// DOF with 22 steps of fields).
+pub const BYTES_PER_DOF: f64 = 2700.0;
+/// Memory per DOF and stored step (displacements, reactions, energies, strains), bytes.
+pub const BYTES_PER_DOF_STEP: f64 = 30.0;
+
+impl SizeEstimate {
+    /// Memory in GB.
+    pub fn gigabytes(&self) -> f64 {
+        self.bytes / 1e9
+    }
+}
+
+impl NetworkGenSpec {
+    /// The expected size of this network in `domain` with fibers of radius
+    /// `radius_um`, for `steps` stored steps: fibers `rho (W + L)(H + L) / L`,
+    /// crossings `rho^2 W H / pi` (isotropic lines of length density `rho`),
+    /// segments two per crossing plus one per fiber, `n_el` elements per
+    /// segment, nodes at crossings, fiber ends and inside segments.
+    pub fn estimate(&self, domain: &DomainSpec, radius_um: f64, steps: usize) -> SizeEstimate {
+        let (w, h, l) = (domain.width_um, domain.height_um, self.fiber_length_um);
+        let rho = self.line_density(radius_um);
+        let fibers = rho * (w + l) * (h + l) / l;
+        let crossings = rho * rho * w * h / std::f64::consts::PI;
+        let segments = 2.0 * crossings + fibers;
+        let n_el = self.n_el as f64;
+        let elements = segments * n_el;
+        let nodes = crossings + 2.0 * fibers + segments * (n_el - 1.0);
+        let dofs = 3.0 * nodes;
+        SizeEstimate {
+            nodes,
+            elements,
+            dofs,
+            bytes: dofs * (BYTES_PER_DOF + BYTES_PER_DOF_STEP * steps as f64),
+        }
+    }
+}
+
 impl DomainSpec {
     /// Check both sides.
     pub fn validate(&self) -> Result<(), CoreError> {

@@ -272,6 +272,12 @@ impl KindSpec for CellSceneSpec {
     fn build(&self) -> Result<Box<dyn Scene>, CoreError> {
         Ok(Box::new(CellScene::build(self)?))
     }
+    fn estimate(&self) -> Option<crate::params::scene::SizeEstimate> {
+        Some(
+            self.network
+                .estimate(&self.domain, self.material.radius_um, self.n_steps()),
+        )
+    }
 }
 
 /// Name of the load quantity of cell scenes (a dataset under `steps/`).

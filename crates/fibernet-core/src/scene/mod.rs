@@ -167,6 +167,29 @@ impl SceneSpec {
     pub fn build(&self) -> Result<Box<dyn Scene>, CoreError> {
         self.params().build()
     }
+
+    /// Refuse a scene whose estimated memory exceeds `limit_gb` before it is
+    /// built, naming its size and what makes it large.
+    pub fn check_size(&self, limit_gb: f64) -> Result<(), CoreError> {
+        let Some(e) = self.params().estimate() else {
+            return Ok(());
+        };
+        if e.gigabytes() <= limit_gb {
+            return Ok(());
+        }
+        Err(CoreError::invalid(
+            "scene size",
+            format!(
+                "about {:.2e} nodes, {:.2e} elements and {:.2e} DOFs before pruning would need about {:.1} GB, \
+                 above the limit of {limit_gb} GB (raise it with --max-memory-gb); thin fibers at a fixed \
+                 concentration make dense networks (the line density grows as 1 / r^2), as do large domains",
+                e.nodes,
+                e.elements,
+                e.dofs,
+                e.gigabytes()
+            ),
+        ))
+    }
 }
 
 /// What the parameters of every scene kind provide.
@@ -192,6 +215,8 @@ pub trait KindSpec {
     fn validate(&self) -> Result<(), CoreError>;
     /// Build the scene.
     fn build(&self) -> Result<Box<dyn Scene>, CoreError>;
+    /// Its size before it is built, where it can be known.
+    fn estimate(&self) -> Option<crate::params::scene::SizeEstimate>;
 }
 
 /// Attribute of random-network kinds: the network seed.

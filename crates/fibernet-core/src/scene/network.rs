@@ -50,6 +50,9 @@ impl KindSpec for NetworkSpec {
     fn build(&self) -> Result<Box<dyn Scene>, CoreError> {
         Ok(Box::new(NetworkScene::build(self)?))
     }
+    fn estimate(&self) -> Option<crate::params::scene::SizeEstimate> {
+        None
+    }
 }
 
 /// A built network scene.

@@ -114,6 +114,12 @@ impl KindSpec for BoxSceneSpec {
     fn build(&self) -> Result<Box<dyn Scene>, CoreError> {
         Ok(Box::new(BoxScene::build(self)?))
     }
+    fn estimate(&self) -> Option<crate::params::scene::SizeEstimate> {
+        Some(
+            self.network
+                .estimate(&self.domain, self.material.radius_um, self.strain.n_steps()),
+        )
+    }
 }
 
 /// How the top edge moves.

@@ -5,7 +5,7 @@
 //! computed once in [`SparseSolver::new`]; every Newton iteration refills the
 //! values and runs only the numeric factorisation.
 //!
-//! Two numeric paths (measured facts in `shared/notes/faer-sparse.md`):
+//! Two numeric paths (both measured on fiber-network tangents):
 //! - `LDL^T` without pivoting: costs what `LL^T` costs and its negative pivots
 //!   count the negative eigenvalues (Sylvester's law of inertia), so it tells
 //!   whether the tangent is positive definite. It fails only on an exact zero
