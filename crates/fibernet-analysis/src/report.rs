@@ -16,6 +16,7 @@ use serde::{Deserialize, Serialize};
 use crate::analysis::SceneAnalysis;
 use crate::ensemble::{pool_rings, spread, zone_ensemble, zone_of, Profile, Spread};
 use crate::file::{FileAnalysis, Use};
+use crate::orientation::Orientation;
 
 /// What the paper claims about a number.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -338,7 +339,7 @@ fn critical_claim(fa: &FileAnalysis, ar: f64, paper: f64) -> Claim {
     };
     let v = Some(t.critical[i][j]).filter(|x| x.is_finite());
     let text = format!(
-        "{} up to {:.2} (strip energies pooled; {})",
+        "{} up to {:.2} (strip energies pooled bin by bin, so the pool can join before any single seed does; {})",
         fmt_opt(v, 3, ""),
         t.max_contraction[i][j],
         fmt_spread(&t.spread[i][j], 3, "", "a tract")
@@ -357,6 +358,28 @@ fn spindle_at_large(scenes: &[SceneAnalysis]) -> Result<(Vec<&SceneAnalysis>, us
     }
 }
 
+/// The change of an orientation measure of AR 16 from the reference state
+/// to its largest contraction (at least 50 %), per seed: `change(initial, final)`
+/// of the LA (`la`) or SA sector. The values, their spread and the contraction.
+fn spindle_orientation_change(
+    scenes: &[SceneAnalysis],
+    la: bool,
+    change: &dyn Fn(&Orientation, &Orientation) -> f64,
+) -> Result<(Option<f64>, Spread, f64), String> {
+    let (m, k, eps) = spindle_at_large(scenes)?;
+    let vals: Vec<Option<f64>> = m
+        .iter()
+        .filter(|s| s.orientation.len() > k)
+        .map(|s| {
+            let (li, si) = &s.orientation_initial;
+            let (l, x) = &s.orientation[k];
+            Some(if la { change(li, l) } else { change(si, x) })
+        })
+        .collect();
+    let sp = spread(&vals);
+    Ok(((sp.n > 0).then_some(sp.mean), sp, eps))
+}
+
 fn alignment_claim(scenes: &[SceneAnalysis], la: bool) -> Claim {
     let (axis, paper) = if la { ("LA", 0.10) } else { ("SA", 0.04) };
     let c = claim(
@@ -365,28 +388,18 @@ fn alignment_claim(scenes: &[SceneAnalysis], la: bool) -> Claim {
         &format!("~{paper} (AR 16, very large contraction)"),
         Expect::About(paper),
     );
-    let (m, k, eps) = match spindle_at_large(scenes) {
-        Ok(x) => x,
-        Err(why) => return c.missing(&why),
-    };
-    let vals: Vec<Option<f64>> = m
-        .iter()
-        .filter(|s| s.orientation.len() > k)
-        .map(|s| {
-            let (li, si) = &s.orientation_initial;
-            let (l, x) = &s.orientation[k];
-            Some(if la { l.s - li.s } else { x.s - si.s })
-        })
-        .collect();
-    let sp = spread(&vals);
-    let v = (sp.n > 0).then_some(sp.mean);
-    let text = format!(
-        "{} (mean over seeds) at {:.0} % ({})",
-        fmt_opt(v, 3, ""),
-        100.0 * eps,
-        fmt_spread(&sp, 3, "", "a value")
-    );
-    c.answer(v, text)
+    match spindle_orientation_change(scenes, la, &|i, f| f.s - i.s) {
+        Err(why) => c.missing(&why),
+        Ok((v, sp, eps)) => {
+            let text = format!(
+                "{} (mean over seeds) at {:.0} % ({})",
+                fmt_opt(v, 3, ""),
+                100.0 * eps,
+                fmt_spread(&sp, 3, "", "a value")
+            );
+            c.answer(v, text)
+        }
+    }
 }
 
 /// App. C: "nearly 5 % of the fibers align along LA ... fraction of fibers
@@ -405,32 +418,18 @@ fn aligned_fraction_claim(scenes: &[SceneAnalysis], la: bool) -> Claim {
         paper,
         expect,
     );
-    let (m, k, eps) = match spindle_at_large(scenes) {
-        Ok(x) => x,
-        Err(why) => return c.missing(&why),
-    };
-    let vals: Vec<Option<f64>> = m
-        .iter()
-        .filter(|s| s.orientation.len() > k)
-        .map(|s| {
-            let (li, si) = &s.orientation_initial;
-            let (l, x) = &s.orientation[k];
-            Some(if la {
-                l.aligned_fraction - li.aligned_fraction
-            } else {
-                x.aligned_fraction - si.aligned_fraction
-            })
-        })
-        .collect();
-    let sp = spread(&vals);
-    let v = (sp.n > 0).then_some(sp.mean);
-    let text = format!(
-        "{} at {:.0} % (mean over seeds; {})",
-        v.map_or("none".into(), |x| format!("{:.2} %", 100.0 * x)),
-        100.0 * eps,
-        fmt_spread(&sp, 4, "", "a value")
-    );
-    c.answer(v, text)
+    match spindle_orientation_change(scenes, la, &|i, f| f.aligned_fraction - i.aligned_fraction) {
+        Err(why) => c.missing(&why),
+        Ok((v, sp, eps)) => {
+            let text = format!(
+                "{} at {:.0} % (mean over seeds; {})",
+                v.map_or("none".into(), |x| format!("{:.2} %", 100.0 * x)),
+                100.0 * eps,
+                fmt_spread(&sp, 4, "", "a value")
+            );
+            c.answer(v, text)
+        }
+    }
 }
 
 /// Fig. 7a: the connected `|u| > 1 um` region around a circular cell

@@ -73,6 +73,38 @@ impl Raster {
         }
     }
 
+    /// The raster with each pixel without data given the mean of its
+    /// neighbours that have data (one pass; for display: the mesh of a
+    /// fiber network leaves pixels between fibers empty).
+    pub fn filled(&self) -> Raster {
+        let mut out = self.clone();
+        for j in 0..self.ny {
+            for i in 0..self.nx {
+                if self.values[j * self.nx + i].is_finite() {
+                    continue;
+                }
+                let (mut sum, mut n) = (0.0, 0);
+                for dj in -1i64..=1 {
+                    for di in -1i64..=1 {
+                        let (a, b) = (i as i64 + di, j as i64 + dj);
+                        if a < 0 || b < 0 || a as usize >= self.nx || b as usize >= self.ny {
+                            continue;
+                        }
+                        let v = self.values[b as usize * self.nx + a as usize];
+                        if v.is_finite() {
+                            sum += v;
+                            n += 1;
+                        }
+                    }
+                }
+                if n > 0 {
+                    out.values[j * self.nx + i] = sum / n as f64;
+                }
+            }
+        }
+        out
+    }
+
     /// Index of the pixel holding `p`, if inside.
     pub fn index(&self, p: [f64; 2]) -> Option<usize> {
         let (i, j) = (

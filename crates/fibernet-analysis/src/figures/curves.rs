@@ -1,10 +1,12 @@
 //! Line plots: E_R profiles with the `E_R = 1` line and the stretching zone
 //! shaded (Figure 4), SED profiles (Figure 3 j-l), dS against contraction
-//! (Figure 11) and orientation histograms (Figure 10).
+//! (Figure 11) and orientation histograms (Figure 10). The legend stands in
+//! a column beside the data, never over it.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+use super::layout::{legend, Mark};
 use super::{err, FONT};
 
 /// One curve.
@@ -77,9 +79,11 @@ fn bounds(p: &Plot) -> (f64, f64, f64, f64) {
 /// Draw a line plot into `area`.
 pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Plot) -> Result<(), String> {
     let (x0, x1, y0, y1) = bounds(p);
-    let mut cb = ChartBuilder::on(area);
-    cb.caption(&p.title, (FONT, 24))
-        .margin(20)
+    let body = area.titled(&p.title, (FONT, 21)).map_err(err)?;
+    let (w, _) = body.dim_in_pixel();
+    let (main, side) = body.split_horizontally((w as f64 * 0.76) as u32);
+    let mut cb = ChartBuilder::on(&main);
+    cb.margin(20)
         .x_label_area_size(55)
         .y_label_area_size(75);
     macro_rules! body {
@@ -100,14 +104,7 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Plot) -> Resu
                         [(x0, 1.0), (x1, y1)],
                         RGBColor(255, 220, 200).mix(0.5).filled(),
                     )))
-                    .map_err(err)?
-                    .label("stretching dominated (E_R > 1)")
-                    .legend(|(x, y)| {
-                        Rectangle::new(
-                            [(x, y - 6), (x + 20, y + 6)],
-                            RGBColor(255, 220, 200).filled(),
-                        )
-                    });
+                    .map_err(err)?;
                 chart
                     .draw_series(LineSeries::new(
                         vec![(x0, 1.0), (x1, 1.0)],
@@ -129,27 +126,13 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Plot) -> Resu
                         .map_err(err)?;
                     chart
                         .draw_series(pts.iter().map(|&q| Circle::new(q, 3, c.filled())))
-                        .map_err(err)?
-                        .label(s.label.clone())
-                        .legend(move |(x, y)| Circle::new((x + 10, y), 4, c.filled()));
+                        .map_err(err)?;
                 } else {
                     chart
                         .draw_series(LineSeries::new(pts, c.stroke_width(3)))
-                        .map_err(err)?
-                        .label(s.label.clone())
-                        .legend(move |(x, y)| {
-                            PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(3))
-                        });
+                        .map_err(err)?;
                 }
             }
-            chart
-                .configure_series_labels()
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .label_font((FONT, 15))
-                .position(SeriesLabelPosition::UpperRight)
-                .draw()
-                .map_err(err)?;
         }};
     }
     if p.log_y {
@@ -159,7 +142,27 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Plot) -> Resu
     } else {
         body!(cb.build_cartesian_2d(x0..x1, y0..y1).map_err(err)?);
     }
-    Ok(())
+    let mut entries: Vec<(Mark, String)> = p
+        .series
+        .iter()
+        .map(|s| {
+            (
+                if s.dashed {
+                    Mark::Dots(s.color)
+                } else {
+                    Mark::Line(s.color)
+                },
+                s.label.clone(),
+            )
+        })
+        .collect();
+    if p.unit_line {
+        entries.push((
+            Mark::Fill(RGBColor(255, 220, 200)),
+            "E_R > 1: stretching".into(),
+        ));
+    }
+    legend(&side, 40, &entries)
 }
 
 /// Colours for a family of curves.

@@ -1,12 +1,15 @@
-//! Heat maps over two categorical axes with a colour bar and a separate
-//! colour for "none" (NaN), e.g. the zone of influence over aspect ratio x
-//! contraction (Figure 5) and the critical contraction over aspect ratio x
-//! separation (Figure 6e).
+//! Heat maps over two categorical axes with a colour bar over the values
+//! shown and a separate colour for "none" (NaN), e.g. the zone of influence
+//! over aspect ratio x contraction (Figure 5) and the critical contraction
+//! over aspect ratio x separation (Figure 6e). Each cell may carry a note
+//! under its value (how many seeds agree); what "none" means is written in
+//! the colour-bar column, clear of the axes.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{colour_bar, err, viridis, FONT};
+use super::layout::{colour_bar, value_range};
+use super::{err, viridis, FONT};
 
 /// What a heat map shows.
 #[derive(Debug, Clone)]
@@ -23,39 +26,57 @@ pub struct Heatmap {
     pub y_desc: String,
     /// Values `[row][column]`; NaN is "none".
     pub values: Vec<Vec<f64>>,
+    /// A second line per cell `[row][column]` (e.g. "1/2 seeds"), empty for none.
+    pub notes: Vec<Vec<String>>,
     /// Colour bar description.
     pub bar_desc: String,
     /// What NaN means.
     pub none_label: String,
     /// Print the value in each cell.
     pub annotate: bool,
+    /// The quantity cannot be negative (its colour bar starts at zero or above).
+    pub nonnegative: bool,
+}
+
+/// Colour of "none".
+const NONE: RGBColor = RGBColor(40, 40, 40);
+
+impl Heatmap {
+    /// The colour range: the finite values shown, widened when they are all
+    /// equal, never below zero for a non-negative quantity.
+    pub fn colour_range(&self) -> (f64, f64) {
+        value_range(
+            self.values.iter().flatten().copied(),
+            if self.nonnegative { 0.0 } else { f64::NEG_INFINITY },
+        )
+    }
+}
+
+/// Split `text` into lines of at most `width` characters at spaces.
+fn wrap(text: &str, width: usize) -> Vec<String> {
+    let mut lines = vec![String::new()];
+    for word in text.split_whitespace() {
+        let last = lines.last_mut().expect("one line");
+        if !last.is_empty() && last.len() + 1 + word.len() > width {
+            lines.push(word.to_string());
+        } else {
+            if !last.is_empty() {
+                last.push(' ');
+            }
+            last.push_str(word);
+        }
+    }
+    lines
 }
 
 /// Draw a heat map into `area`.
 pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, h: &Heatmap) -> Result<(), String> {
     let (nx, ny) = (h.x_labels.len(), h.y_labels.len());
-    let finite: Vec<f64> = h
-        .values
-        .iter()
-        .flatten()
-        .copied()
-        .filter(|v| v.is_finite())
-        .collect();
-    let (lo, hi) = finite
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
-            (a.min(v), b.max(v))
-        });
-    let (lo, hi) = if finite.is_empty() {
-        (0.0, 1.0)
-    } else if hi > lo {
-        (lo, hi)
-    } else {
-        (lo - 0.5, hi + 0.5)
-    };
-    let (main, bar) = area.split_horizontally((area.dim_in_pixel().0 as f64 * 0.82) as u32);
+    let (lo, hi) = h.colour_range();
+    let body = area.titled(&h.title, (FONT, 21)).map_err(err)?;
+    let (w, bh) = body.dim_in_pixel();
+    let (main, side) = body.split_horizontally((w as f64 * 0.78) as u32);
     let mut chart = ChartBuilder::on(&main)
-        .caption(&h.title, (FONT, 24))
         .margin(15)
         .x_label_area_size(55)
         .y_label_area_size(70)
@@ -90,12 +111,17 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, h: &Heatmap) -> R
         .axis_desc_style((FONT, 18))
         .draw()
         .map_err(err)?;
+    let (pw, ph) = chart.plotting_area().dim_in_pixel();
+    // Text sized to the cells, so values never run into their neighbours.
+    let cell_h = ph as f64 / ny.max(1) as f64;
+    let cell_w = pw as f64 / nx.max(1) as f64;
+    let size = (cell_h * 0.32).min(cell_w / 4.0).clamp(8.0, 16.0) as u32;
     for (j, row) in h.values.iter().enumerate() {
         for (i, &v) in row.iter().enumerate() {
             let color = if v.is_finite() {
-                viridis((v - lo) / (hi - lo))
+                viridis(((v - lo) / (hi - lo)).clamp(0.0, 1.0))
             } else {
-                RGBColor(40, 40, 40)
+                NONE
             };
             chart
                 .draw_series(std::iter::once(Rectangle::new(
@@ -103,45 +129,63 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, h: &Heatmap) -> R
                     color.filled(),
                 )))
                 .map_err(err)?;
-            if h.annotate {
-                let text = if v.is_finite() {
-                    format!("{v:.2}")
-                } else {
-                    "none".into()
-                };
-                let c = if v.is_finite() && (v - lo) / (hi - lo) > 0.6 {
-                    BLACK
-                } else {
-                    WHITE
-                };
+            if !h.annotate {
+                continue;
+            }
+            let text = if v.is_finite() {
+                format!("{v:.2}")
+            } else {
+                "none".into()
+            };
+            let c = if v.is_finite() && (v - lo) / (hi - lo) > 0.6 {
+                BLACK
+            } else {
+                WHITE
+            };
+            let note = h.notes.get(j).and_then(|r| r.get(i)).filter(|n| !n.is_empty());
+            let style = (FONT, size).into_font().color(&c).pos(plotters::style::text_anchor::Pos::new(
+                plotters::style::text_anchor::HPos::Center,
+                plotters::style::text_anchor::VPos::Center,
+            ));
+            // Value and note a line apart about the cell's middle.
+            let gap = 0.6 * size as f64 / cell_h.max(1.0);
+            let y_text = if note.is_some() { 0.5 + gap } else { 0.5 };
+            chart
+                .draw_series(std::iter::once(Text::new(
+                    text,
+                    (i as f64 + 0.5, j as f64 + y_text),
+                    style.clone(),
+                )))
+                .map_err(err)?;
+            if let Some(n) = note {
+                let small = (FONT, (size * 4 / 5).max(8))
+                    .into_font()
+                    .color(&c)
+                    .pos(plotters::style::text_anchor::Pos::new(
+                        plotters::style::text_anchor::HPos::Center,
+                        plotters::style::text_anchor::VPos::Center,
+                    ));
                 chart
                     .draw_series(std::iter::once(Text::new(
-                        text,
-                        (i as f64 + 0.3, j as f64 + 0.55),
-                        (FONT, 14).into_font().color(&c),
+                        n.clone(),
+                        (i as f64 + 0.5, j as f64 + 0.5 - gap),
+                        small,
                     )))
                     .map_err(err)?;
             }
         }
     }
-    // Colour bar with the "none" swatch below it.
-    colour_bar(&bar, lo, hi, &h.bar_desc, 70)?;
-    let (w, hgt) = bar.dim_in_pixel();
-    bar.draw(&Rectangle::new(
-        [(10, hgt as i32 - 55), (30, hgt as i32 - 35)],
-        RGBColor(40, 40, 40).filled(),
-    ))
-    .map_err(err)?;
-    bar.draw(&Text::new("none", (35, hgt as i32 - 52), (FONT, 14)))
+    // Colour bar, then the "none" swatch and its meaning below it.
+    let (bar, key) = side.split_vertically((bh as f64 * 0.72) as u32);
+    colour_bar(&bar, lo, hi, &h.bar_desc, 20, &viridis)?;
+    key.draw(&Rectangle::new([(10, 5), (28, 21)], NONE.filled()))
         .map_err(err)?;
-    // What "none" means, under the map.
-    let (mw, mh) = main.dim_in_pixel();
-    main.draw(&Text::new(
-        format!("dark grey: {}", h.none_label),
-        (mw as i32 / 2 - 150, mh as i32 - 18),
-        (FONT, 14),
-    ))
-    .map_err(err)?;
-    let _ = w;
+    for (k, line) in std::iter::once("none:".to_string())
+        .chain(wrap(&h.none_label, 24))
+        .enumerate()
+    {
+        key.draw(&Text::new(line, (34, 5 + 18 * k as i32), (FONT, 14)))
+            .map_err(err)?;
+    }
     Ok(())
 }

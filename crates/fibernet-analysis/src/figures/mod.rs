@@ -11,6 +11,7 @@
 
 pub mod curves;
 pub mod heatmap;
+pub mod layout;
 pub mod paper;
 pub mod raster;
 pub mod strain_map;
@@ -133,42 +134,4 @@ pub fn ellipse_outline(c: &fibernet_core::geometry::Ellipse) -> Vec<(f64, f64)> 
             (c.centre[0] + co * x - s * y, c.centre[1] + s * x + co * y)
         })
         .collect()
-}
-
-/// A vertical viridis colour bar over `[lo, hi]` in `area`, with its description.
-pub fn colour_bar<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    lo: f64,
-    hi: f64,
-    desc: &str,
-    margin_bottom: u32,
-) -> Result<(), String> {
-    let mut cb = ChartBuilder::on(area)
-        .margin_top(60)
-        .margin_bottom(margin_bottom)
-        .margin_right(10)
-        .y_label_area_size(60)
-        .build_cartesian_2d(0.0..1.0, lo..hi)
-        .map_err(err)?;
-    cb.configure_mesh()
-        .disable_mesh()
-        .disable_x_axis()
-        .y_desc(desc)
-        .label_style((FONT, 14))
-        .axis_desc_style((FONT, 16))
-        .draw()
-        .map_err(err)?;
-    let n = 100;
-    for k in 0..n {
-        let (a, b) = (
-            lo + (hi - lo) * k as f64 / n as f64,
-            lo + (hi - lo) * (k + 1) as f64 / n as f64,
-        );
-        cb.draw_series(std::iter::once(Rectangle::new(
-            [(0.0, a), (1.0, b)],
-            viridis((k as f64 + 0.5) / n as f64).filled(),
-        )))
-        .map_err(err)?;
-    }
-    Ok(())
 }

@@ -64,16 +64,30 @@ fn fig5(fa: &FileAnalysis, out: &mut Vec<Figure>) {
             .map(|k| m.iter().map(|row| row[k]).collect())
             .collect()
     };
+    // Under each value: the seeds with a zone of the seeds pooled there.
+    let notes: Vec<Vec<String>> = (0..p.contraction.len())
+        .map(|k| {
+            p.spread_la
+                .iter()
+                .map(|row| {
+                    let s = row[k];
+                    format!("{}/{} seeds", s.n, s.n + s.n_none)
+                })
+                .collect()
+        })
+        .collect();
     let z = Heatmap {
-        title: "Fig. 5: zone of influence along LA (pooled over seeds)".into(),
+        title: "Fig. 5: zone of influence along LA (ring energies pooled over seeds)".into(),
         x_labels: xl,
         x_desc: "cell aspect ratio a/b".into(),
         y_labels: yl,
         y_desc: "contraction (%)".into(),
         values: t(&p.zone_la),
+        notes,
         bar_desc: "zone r / r0 (from the centre)".into(),
-        none_label: "none (E_R < 1 at the surface)".into(),
+        none_label: "E_R < 1 in the first ring at the surface".into(),
         annotate: p.aspect_ratios.len() * p.contraction.len() <= 120,
+        nonnegative: true,
     };
     let spread: Vec<Vec<f64>> = p
         .spread_la
@@ -89,6 +103,7 @@ fn fig5(fa: &FileAnalysis, out: &mut Vec<Figure>) {
         values: t(&spread),
         bar_desc: "spread of r / r0".into(),
         none_label: "no seed has a zone".into(),
+        notes: Vec::new(),
         ..z.clone()
     };
     out.push(figure("fig5_zone_of_influence", Chart::Heatmap(z)));
@@ -275,7 +290,10 @@ fn fig10_11(fa: &FileAnalysis, out: &mut Vec<Figure>) {
             dashed: true,
         },
         Series {
-            label: "SA sector, after".into(),
+            label: format!(
+                "SA sector, at {:.0} %",
+                100.0 * m[0].contraction.last().copied().unwrap_or(0.0)
+            ),
             points: hist(&last.1.histogram),
             color: palette(0),
             dashed: false,
@@ -298,16 +316,30 @@ fn fig10_11(fa: &FileAnalysis, out: &mut Vec<Figure>) {
 /// Figure 6e: the critical contraction over aspect ratio x separation.
 fn fig6e(fa: &FileAnalysis, out: &mut Vec<Figure>) {
     let Some(p) = &fa.two else { return };
+    let notes = p
+        .spread
+        .iter()
+        .zip(&p.seeds_pooled)
+        .map(|(row, n)| {
+            row.iter()
+                .zip(n)
+                .map(|(s, n)| format!("{}/{n} seeds", s.n))
+                .collect()
+        })
+        .collect();
     let z = Heatmap {
-        title: "Fig. 6e: critical contraction for two cells to interact".into(),
+        title: "Fig. 6e: critical contraction for two cells to interact (strips pooled over seeds)"
+            .into(),
         x_labels: p.separations_um.iter().map(|d| format!("{d}")).collect(),
         x_desc: "centre separation (um)".into(),
         y_labels: p.aspect_ratios.iter().map(|a| format!("{a}")).collect(),
         y_desc: "cell aspect ratio a/b".into(),
         values: p.critical.clone(),
+        notes,
         bar_desc: "critical contraction".into(),
-        none_label: "no tract (non-interacting)".into(),
+        none_label: "no tract up to the largest contraction reached".into(),
         annotate: true,
+        nonnegative: true,
     };
     out.push(figure("fig6e_critical_contraction", Chart::Heatmap(z)));
 }
@@ -345,7 +377,7 @@ fn maps(fa: &FileAnalysis, src: &dyn Source, out: &mut Vec<Figure>) -> Result<()
             format!("fig3_strain_ar{}", s.aspect_ratio),
             Chart::Strain(StrainMap::of(&data, k, half, title)),
         ));
-        let sed = crate::sed::map(&data, &data.energy[k], 1.0, half);
+        let sed = crate::sed::map(&data, &data.energy[k], 1.0, half).filled();
         out.push(figure(
             format!("fig3_sed_map_ar{}", s.aspect_ratio),
             Chart::Raster(RasterMap {
@@ -360,23 +392,27 @@ fn maps(fa: &FileAnalysis, src: &dyn Source, out: &mut Vec<Figure>) -> Result<()
                 bar_desc: "log10 SED (J/m^3)".into(),
                 cells: data.cells.clone(),
                 threshold: None,
+                threshold_label: String::new(),
             }),
         ));
         let last = data.contraction.len() - 1;
-        let u = crate::displacement::magnitude_map(&data, &data.displacement[last], 1.0, half);
+        let u =
+            crate::displacement::magnitude_map(&data, &data.displacement[last], 1.0, half).filled();
         out.push(figure(
             format!("fig7_displacement_ar{}", s.aspect_ratio),
             Chart::Raster(RasterMap {
                 title: format!(
-                    "Fig. 7: displacement |u|, AR {} at {:.0} % (red: |u| > 1 um)",
+                    "Fig. 7: displacement |u|, AR {} at {:.0} % ({})",
                     s.aspect_ratio,
-                    100.0 * data.contraction[last]
+                    100.0 * data.contraction[last],
+                    s.id
                 ),
                 raster: u,
                 log: false,
                 bar_desc: "|u| (um)".into(),
                 cells: data.cells.clone(),
                 threshold: Some(1.0),
+                threshold_label: "|u| = 1 um".into(),
             }),
         ));
     }

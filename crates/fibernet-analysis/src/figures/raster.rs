@@ -1,11 +1,14 @@
-//! Raster maps (SED maps, Figure 3 g-i; displacement maps, Figure 7): pixel
-//! values on a log or linear colour scale with a colour bar, the cells'
-//! reference outlines drawn on top.
+//! Raster maps (SED maps, Figure 3 g-i; displacement maps, Figure 7):
+//! pixel values on a log or linear viridis scale with a colour bar over the
+//! values shown, pixels without data left white, an optional threshold
+//! drawn as a contour over the field (the field stays visible), the cells'
+//! reference outlines on top; equal scales on both axes.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{colour_bar, ellipse_outline, err, viridis, FONT};
+use super::layout::{colour_bar, equal_aspect, legend, Mark, MAP_MARGIN, MAP_X_LABELS, MAP_Y_LABELS};
+use super::{ellipse_outline, err, viridis, FONT};
 use crate::sed::Raster;
 use fibernet_core::geometry::Ellipse;
 
@@ -14,26 +17,26 @@ use fibernet_core::geometry::Ellipse;
 pub struct RasterMap {
     /// Title.
     pub title: String,
-    /// The pixels.
+    /// The pixels (NaN: no data).
     pub raster: Raster,
-    /// Colour scale on log10 of the values (zeros drawn as the lowest colour).
+    /// Colour scale on log10 of the values (zeros and no data left white).
     pub log: bool,
     /// Colour bar description.
     pub bar_desc: String,
     /// Cells to outline.
     pub cells: Vec<Ellipse>,
-    /// Values at or above this are drawn in red over the map (e.g. |u| > 1 um), if set.
+    /// Draw the contour of the pixels at or above this value (e.g. |u| = 1 um), if set.
     pub threshold: Option<f64>,
+    /// Legend text of the contour.
+    pub threshold_label: String,
 }
 
-/// Draw a raster map into `area`.
-pub fn draw<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    m: &RasterMap,
-) -> Result<(), String> {
-    let r = &m.raster;
-    let tr = |v: f64| {
-        if m.log {
+/// Contour colour.
+const CONTOUR: RGBColor = RGBColor(230, 20, 20);
+
+impl RasterMap {
+    fn scaled(&self, v: f64) -> f64 {
+        if self.log {
             if v > 0.0 {
                 v.log10()
             } else {
@@ -42,36 +45,38 @@ pub fn draw<DB: DrawingBackend>(
         } else {
             v
         }
-    };
-    let vals: Vec<f64> = r
-        .values
-        .iter()
-        .map(|&v| tr(v))
-        .filter(|v| v.is_finite())
-        .collect();
-    let (mut lo, mut hi) = vals
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
-            (a.min(v), b.max(v))
-        });
-    if vals.is_empty() {
-        (lo, hi) = (0.0, 1.0);
     }
-    if m.log {
-        // Five decades below the maximum are enough to see the structure.
-        lo = lo.max(hi - 5.0);
+
+    /// The colour range (in the scale drawn: log10 for log maps) of the
+    /// values shown: their minimum and maximum, at most five decades below
+    /// the maximum on a log scale.
+    pub fn colour_range(&self) -> (f64, f64) {
+        let (lo, hi) = super::layout::value_range(
+            self.raster.values.iter().map(|&v| self.scaled(v)),
+            f64::NEG_INFINITY,
+        );
+        if self.log {
+            (lo.max(hi - 5.0), hi)
+        } else {
+            (lo, hi)
+        }
     }
-    if hi <= lo {
-        hi = lo + 1.0;
-    }
+}
+
+/// Draw a raster map into `area`.
+pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, m: &RasterMap) -> Result<(), String> {
+    let r = &m.raster;
+    let (lo, hi) = m.colour_range();
+    let body = area.titled(&m.title, (FONT, 21)).map_err(err)?;
+    let (w, _) = body.dim_in_pixel();
+    let (main, side) = body.split_horizontally((w as f64 * 0.8) as u32);
     let (x0, y0) = (r.origin[0], r.origin[1]);
     let (x1, y1) = (x0 + r.nx as f64 * r.pixel, y0 + r.ny as f64 * r.pixel);
-    let (main, bar) = area.split_horizontally((area.dim_in_pixel().0 as f64 * 0.84) as u32);
-    let mut chart = ChartBuilder::on(&main)
-        .caption(&m.title, (FONT, 22))
-        .margin(15)
-        .x_label_area_size(45)
-        .y_label_area_size(55)
+    let plot = equal_aspect(&main, (x0, x1), (y0, y1), MAP_X_LABELS, MAP_Y_LABELS, MAP_MARGIN);
+    let mut chart = ChartBuilder::on(&plot)
+        .margin(MAP_MARGIN)
+        .x_label_area_size(MAP_X_LABELS)
+        .y_label_area_size(MAP_Y_LABELS)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(err)?;
     chart
@@ -84,32 +89,82 @@ pub fn draw<DB: DrawingBackend>(
         .draw()
         .map_err(err)?;
     let px = r.pixel;
+    let at = |i: usize, j: usize| r.values[j * r.nx + i];
     chart
         .draw_series(
             (0..r.ny)
                 .flat_map(|j| (0..r.nx).map(move |i| (i, j)))
-                .map(|(i, j)| {
-                    let v = r.values[j * r.nx + i];
-                    let t = tr(v);
-                    let c = match m.threshold {
-                        Some(th) if v >= th => RGBColor(220, 30, 30),
-                        _ if t.is_finite() => viridis((t - lo) / (hi - lo)),
-                        _ => viridis(0.0),
-                    };
+                .filter_map(|(i, j)| {
+                    let t = m.scaled(at(i, j));
+                    if !t.is_finite() {
+                        return None;
+                    }
                     let (xa, ya) = (x0 + i as f64 * px, y0 + j as f64 * px);
-                    Rectangle::new([(xa, ya), (xa + px, ya + px)], c.filled())
+                    let c = viridis(((t - lo) / (hi - lo)).clamp(0.0, 1.0));
+                    Some(Rectangle::new([(xa, ya), (xa + px, ya + px)], c.filled()))
                 }),
         )
         .map_err(err)?;
-    for c in &m.cells {
-        let pts = ellipse_outline(c);
+    if let Some(th) = m.threshold {
+        // Pixel edges between a pixel at or above the threshold and one with
+        // data below it (pixels without data carry no boundary).
+        let value = |i: i64, j: i64| {
+            if i >= 0 && j >= 0 && (i as usize) < r.nx && (j as usize) < r.ny {
+                at(i as usize, j as usize)
+            } else {
+                f64::NAN
+            }
+        };
+        let above = |i: i64, j: i64| value(i, j) >= th;
+        let below = |i: i64, j: i64| value(i, j) < th;
+        let mut edges = Vec::new();
+        for j in 0..r.ny as i64 {
+            for i in 0..r.nx as i64 {
+                if !above(i, j) {
+                    continue;
+                }
+                let (xa, ya) = (x0 + i as f64 * px, y0 + j as f64 * px);
+                let (xb, yb) = (xa + px, ya + px);
+                if below(i - 1, j) {
+                    edges.push([(xa, ya), (xa, yb)]);
+                }
+                if below(i + 1, j) {
+                    edges.push([(xb, ya), (xb, yb)]);
+                }
+                if below(i, j - 1) {
+                    edges.push([(xa, ya), (xb, ya)]);
+                }
+                if below(i, j + 1) {
+                    edges.push([(xa, yb), (xb, yb)]);
+                }
+            }
+        }
         chart
-            .draw_series(std::iter::once(PathElement::new(
-                pts,
-                WHITE.stroke_width(2),
-            )))
+            .draw_series(
+                edges
+                    .into_iter()
+                    .map(|e| PathElement::new(e.to_vec(), CONTOUR.stroke_width(2))),
+            )
             .map_err(err)?;
     }
-    colour_bar(&bar, lo, hi, &m.bar_desc, 60)?;
-    Ok(())
+    for c in &m.cells {
+        // White on a black halo: visible on dark and light pixels.
+        for (colour, width) in [(BLACK, 5), (WHITE, 2)] {
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    ellipse_outline(c),
+                    colour.stroke_width(width),
+                )))
+                .map_err(err)?;
+        }
+    }
+    let (_, sh) = side.dim_in_pixel();
+    let (bar, key) = side.split_vertically((sh as f64 * 0.78) as u32);
+    colour_bar(&bar, lo, hi, &m.bar_desc, 20, &viridis)?;
+    let mut entries = vec![(Mark::Halo(WHITE), "cell (reference)".to_string())];
+    if m.threshold.is_some() {
+        entries.push((Mark::Line(CONTOUR), m.threshold_label.clone()));
+    }
+    entries.push((Mark::Fill(WHITE), "no fibers within 1 pixel".to_string()));
+    legend(&key, 5, &entries)
 }

@@ -1,11 +1,13 @@
 //! Fiber strain maps (Figures 3 d-f and 6 a-d): every element in a window,
-//! drawn in its deformed position, red where the axial strain exceeds +1 %,
-//! blue in compression, and black to white for strains from 0 to 1 %; the
-//! cells' reference outlines dashed.
+//! drawn in its deformed position on white, coloured by its axial strain on
+//! a diverging scale centred on zero (compression blue, tension red, both
+//! graded, near zero light grey) with a colour bar; the cells' reference
+//! outlines in black; equal scales on both axes.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+use super::layout::{colour_bar, equal_aspect, legend, Mark, MAP_MARGIN, MAP_X_LABELS, MAP_Y_LABELS};
 use super::{ellipse_outline, err, FONT};
 use crate::data::SceneData;
 use fibernet_core::geometry::{Ellipse, P2};
@@ -16,20 +18,45 @@ use fibernet_core::geometry::{Ellipse, P2};
 pub struct StrainMap {
     /// Title.
     pub title: String,
-    /// Half widths of the window around the origin, um.
+    /// Half widths of the window around its centre, um.
     pub half: [f64; 2],
+    /// Centre of the window, um.
+    pub centre: P2,
     /// Deformed end points and axial strain of every element with an end in the window.
     pub segments: Vec<(P2, P2, f64)>,
     /// Cells to outline.
     pub cells: Vec<Ellipse>,
 }
 
+const COMPRESSION: (f64, f64, f64) = (30.0, 70.0, 220.0);
+const NEUTRAL: (f64, f64, f64) = (205.0, 205.0, 205.0);
+const TENSION: (f64, f64, f64) = (215.0, 25.0, 25.0);
+
+/// The diverging colour of `t` in `[0, 1]` (0.5 is zero strain).
+pub fn strain_cmap(t: f64) -> RGBColor {
+    let t = t.clamp(0.0, 1.0);
+    let mix = |a: (f64, f64, f64), b: (f64, f64, f64), u: f64| {
+        RGBColor(
+            (a.0 + (b.0 - a.0) * u) as u8,
+            (a.1 + (b.1 - a.1) * u) as u8,
+            (a.2 + (b.2 - a.2) * u) as u8,
+        )
+    };
+    if t < 0.5 {
+        mix(COMPRESSION, NEUTRAL, t / 0.5)
+    } else {
+        mix(NEUTRAL, TENSION, (t - 0.5) / 0.5)
+    }
+}
+
 impl StrainMap {
-    /// The map of stored step `step` of `scene` over the window `half`.
+    /// The map of stored step `step` of `scene` over the window `half`
+    /// around the centre of the cells.
     pub fn of(scene: &SceneData, step: usize, half: [f64; 2], title: String) -> Self {
         let disp = &scene.displacement[step];
         let strain = &scene.axial_strain[step];
-        let inside = |p: [f64; 2]| p[0].abs() <= half[0] && p[1].abs() <= half[1];
+        let c = scene.cells_centre();
+        let inside = |p: [f64; 2]| (p[0] - c[0]).abs() <= half[0] && (p[1] - c[1]).abs() <= half[1];
         let segments = scene
             .elements
             .iter()
@@ -50,36 +77,46 @@ impl StrainMap {
         StrainMap {
             title,
             half,
+            centre: c,
             segments,
             cells: scene.cells.clone(),
         }
     }
-}
 
-/// The colour of an element with axial strain `e`.
-pub fn strain_color(e: f64) -> RGBColor {
-    if e > 0.01 {
-        RGBColor(220, 30, 30)
-    } else if e < 0.0 {
-        RGBColor(40, 80, 230)
-    } else {
-        let g = (255.0 * e / 0.01) as u8;
-        RGBColor(g, g, g)
+    /// The symmetric strain range of the colour scale: the 90th percentile
+    /// of `|strain|` in the window, at least 0.5 % (larger strains saturate).
+    pub fn colour_range(&self) -> (f64, f64) {
+        let mut a: Vec<f64> = self
+            .segments
+            .iter()
+            .map(|s| s.2.abs())
+            .filter(|x| x.is_finite())
+            .collect();
+        a.sort_by(f64::total_cmp);
+        let p90 = a
+            .get(((a.len() as f64 * 0.9) as usize).min(a.len().saturating_sub(1)))
+            .copied()
+            .unwrap_or(0.0);
+        let s = p90.max(0.005);
+        (-s, s)
     }
 }
 
 /// Draw a strain map into `area`.
-pub fn draw<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    m: &StrainMap,
-) -> Result<(), String> {
-    let half = m.half;
-    let mut chart = ChartBuilder::on(area)
-        .caption(&m.title, (FONT, 22))
-        .margin(15)
-        .x_label_area_size(45)
-        .y_label_area_size(55)
-        .build_cartesian_2d(-half[0]..half[0], -half[1]..half[1])
+pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, m: &StrainMap) -> Result<(), String> {
+    let body = area.titled(&m.title, (FONT, 21)).map_err(err)?;
+    let (w, _) = body.dim_in_pixel();
+    let (main, side) = body.split_horizontally((w as f64 * 0.8) as u32);
+    let (x, y) = (
+        (m.centre[0] - m.half[0], m.centre[0] + m.half[0]),
+        (m.centre[1] - m.half[1], m.centre[1] + m.half[1]),
+    );
+    let plot = equal_aspect(&main, x, y, MAP_X_LABELS, MAP_Y_LABELS, MAP_MARGIN);
+    let mut chart = ChartBuilder::on(&plot)
+        .margin(MAP_MARGIN)
+        .x_label_area_size(MAP_X_LABELS)
+        .y_label_area_size(MAP_Y_LABELS)
+        .build_cartesian_2d(x.0..x.1, y.0..y.1)
         .map_err(err)?;
     chart
         .configure_mesh()
@@ -90,52 +127,44 @@ pub fn draw<DB: DrawingBackend>(
         .axis_desc_style((FONT, 17))
         .draw()
         .map_err(err)?;
+    let (lo, hi) = m.colour_range();
+    let t = |e: f64| ((e - lo) / (hi - lo)).clamp(0.0, 1.0);
+    // Compressed and stretched fibers last, so they are not hidden by the grey ones.
+    let mut order: Vec<&(P2, P2, f64)> = m.segments.iter().collect();
+    order.sort_by(|a, b| a.2.abs().total_cmp(&b.2.abs()));
     chart
-        .draw_series(std::iter::once(Rectangle::new(
-            [(-half[0], -half[1]), (half[0], half[1])],
-            RGBColor(150, 150, 150).filled(),
-        )))
+        .draw_series(order.into_iter().map(|&(a, b, e)| {
+            PathElement::new(
+                vec![(a[0], a[1]), (b[0], b[1])],
+                strain_cmap(t(e)).stroke_width(2),
+            )
+        }))
         .map_err(err)?;
-    let lines = m.segments.iter().map(|&(a, b, e)| {
-        PathElement::new(
-            vec![(a[0], a[1]), (b[0], b[1])],
-            strain_color(e).stroke_width(1),
-        )
-    });
-    chart.draw_series(lines).map_err(err)?;
     for c in &m.cells {
-        let pts = ellipse_outline(c);
         chart
             .draw_series(std::iter::once(PathElement::new(
-                pts,
-                RGBColor(255, 200, 0).stroke_width(2),
+                ellipse_outline(c),
+                BLACK.stroke_width(2),
             )))
             .map_err(err)?;
     }
-    // Legend.
-    let legend = [
-        (RGBColor(220, 30, 30), "strain > 1 %"),
-        (RGBColor(255, 255, 255), "1 %"),
-        (RGBColor(0, 0, 0), "0 %"),
-        (RGBColor(40, 80, 230), "compression"),
-        (RGBColor(255, 200, 0), "cell (reference)"),
-    ];
-    for (k, (c, label)) in legend.iter().enumerate() {
-        let y = 50 + 22 * k as i32;
-        area.draw(&Rectangle::new(
-            [
-                (area.dim_in_pixel().0 as i32 - 190, y),
-                (area.dim_in_pixel().0 as i32 - 172, y + 14),
-            ],
-            c.filled(),
-        ))
-        .map_err(err)?;
-        area.draw(&Text::new(
-            *label,
-            (area.dim_in_pixel().0 as i32 - 165, y),
-            (FONT, 14).into_font().color(&BLACK),
-        ))
-        .map_err(err)?;
-    }
-    Ok(())
+    let (_, sh) = side.dim_in_pixel();
+    let (bar, key) = side.split_vertically((sh as f64 * 0.78) as u32);
+    colour_bar(
+        &bar,
+        lo,
+        hi,
+        "axial strain (l - l0) / l0, saturating beyond",
+        20,
+        &strain_cmap,
+    )?;
+    legend(
+        &key,
+        5,
+        &[
+            (Mark::Line(strain_cmap(1.0)), "tension".into()),
+            (Mark::Line(strain_cmap(0.0)), "compression".into()),
+            (Mark::Line(BLACK), "cell (reference)".into()),
+        ],
+    )
 }

@@ -1,0 +1,160 @@
+//! Layout shared by the figures: maps with equal scales on both axes, a
+//! legend column beside the data, colour bars over the range shown.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use super::{err, FONT};
+
+/// Pixels of the label areas and margins of every map.
+pub const MAP_X_LABELS: u32 = 45;
+/// See [`MAP_X_LABELS`].
+pub const MAP_Y_LABELS: u32 = 55;
+/// See [`MAP_X_LABELS`].
+pub const MAP_MARGIN: u32 = 15;
+
+/// The part of `area` on which a chart with label areas `x_labels`
+/// (bottom) and `y_labels` (left) and margin `margin` has a plotting area
+/// of the aspect of the data `x x y` (equal scales on both axes), centred.
+pub fn equal_aspect<'a, DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    x: (f64, f64),
+    y: (f64, f64),
+    x_labels: u32,
+    y_labels: u32,
+    margin: u32,
+) -> DrawingArea<DB, Shift> {
+    let (w, h) = area.dim_in_pixel();
+    let pw = w.saturating_sub(2 * margin + y_labels) as f64;
+    let ph = h.saturating_sub(2 * margin + x_labels) as f64;
+    let aspect = (x.1 - x.0) / (y.1 - y.0);
+    if !(aspect.is_finite() && aspect > 0.0 && pw > 0.0 && ph > 0.0) {
+        return area.clone();
+    }
+    if pw / ph > aspect {
+        let extra = (pw - ph * aspect).round() as i32;
+        area.margin(0, 0, extra / 2, extra - extra / 2)
+    } else {
+        let extra = (ph - pw / aspect).round() as i32;
+        area.margin(extra / 2, extra - extra / 2, 0, 0)
+    }
+}
+
+/// How a legend entry is drawn.
+#[derive(Debug, Clone, Copy)]
+pub enum Mark {
+    /// A line.
+    Line(RGBColor),
+    /// A line with dots.
+    Dots(RGBColor),
+    /// A filled square.
+    Fill(RGBColor),
+    /// A line on a black halo.
+    Halo(RGBColor),
+}
+
+/// A legend as a column of entries in `area` (beside the data, never over it).
+pub fn legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    top: i32,
+    entries: &[(Mark, String)],
+) -> Result<(), String> {
+    for (k, (mark, label)) in entries.iter().enumerate() {
+        let y = top + 24 * k as i32;
+        match *mark {
+            Mark::Line(c) => area
+                .draw(&PathElement::new(
+                    vec![(5, y + 7), (30, y + 7)],
+                    c.stroke_width(3),
+                ))
+                .map_err(err)?,
+            Mark::Dots(c) => {
+                area.draw(&PathElement::new(
+                    vec![(5, y + 7), (30, y + 7)],
+                    c.stroke_width(1),
+                ))
+                .map_err(err)?;
+                area.draw(&Circle::new((17, y + 7), 4, c.filled()))
+                    .map_err(err)?;
+            }
+            Mark::Halo(c) => {
+                area.draw(&PathElement::new(
+                    vec![(5, y + 7), (30, y + 7)],
+                    BLACK.stroke_width(5),
+                ))
+                .map_err(err)?;
+                area.draw(&PathElement::new(
+                    vec![(5, y + 7), (30, y + 7)],
+                    c.stroke_width(2),
+                ))
+                .map_err(err)?;
+            }
+            Mark::Fill(c) => {
+                area.draw(&Rectangle::new([(8, y), (26, y + 14)], c.filled()))
+                    .map_err(err)?;
+                area.draw(&Rectangle::new([(8, y), (26, y + 14)], BLACK.stroke_width(1)))
+                    .map_err(err)?;
+            }
+        }
+        area.draw(&Text::new(label.clone(), (36, y), (FONT, 14)))
+            .map_err(err)?;
+    }
+    Ok(())
+}
+
+/// A vertical colour bar of `cmap` over `[lo, hi]` in `area`, with its description.
+pub fn colour_bar<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    lo: f64,
+    hi: f64,
+    desc: &str,
+    margin_bottom: u32,
+    cmap: &dyn Fn(f64) -> RGBColor,
+) -> Result<(), String> {
+    let mut cb = ChartBuilder::on(area)
+        .margin_top(60)
+        .margin_bottom(margin_bottom)
+        .margin_right(10)
+        .y_label_area_size(70)
+        .build_cartesian_2d(0.0..1.0, lo..hi)
+        .map_err(err)?;
+    cb.configure_mesh()
+        .disable_mesh()
+        .disable_x_axis()
+        .y_desc(desc)
+        .label_style((FONT, 14))
+        .axis_desc_style((FONT, 16))
+        .draw()
+        .map_err(err)?;
+    let n = 100;
+    for k in 0..n {
+        let (a, b) = (
+            lo + (hi - lo) * k as f64 / n as f64,
+            lo + (hi - lo) * (k + 1) as f64 / n as f64,
+        );
+        cb.draw_series(std::iter::once(Rectangle::new(
+            [(0.0, a), (1.0, b)],
+            cmap((k as f64 + 0.5) / n as f64).filled(),
+        )))
+        .map_err(err)?;
+    }
+    Ok(())
+}
+
+/// The range `[lo, hi]` of the finite values, widened to a visible span when
+/// they are all equal (by 5 % of their size, and never below `floor`).
+pub fn value_range(values: impl Iterator<Item = f64>, floor: f64) -> (f64, f64) {
+    let (lo, hi) = values
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(v), b.max(v))
+        });
+    if !lo.is_finite() {
+        return (floor.max(0.0), floor.max(0.0) + 1.0);
+    }
+    if hi > lo {
+        return (lo, hi);
+    }
+    let d = 0.05 * lo.abs().max(1e-3);
+    ((lo - d).max(floor), hi + d)
+}
