@@ -7,7 +7,7 @@ use std::time::Instant;
 use fibernet_core::mesh::{ElementType, Mesh};
 use fibernet_core::record::{Failure, SceneRecord, Series, StepStats};
 use fibernet_core::scene::{Scene, SceneSpec};
-use fibernet_core::solve::{solve_path, Minimizer, StepRecord};
+use fibernet_core::solve::{solve_path, solve_path_at, Minimizer, StepRecord};
 use fibernet_core::CoreError;
 
 /// Build and solve `spec` under the id `id`; `on_step` sees each converged
@@ -67,20 +67,33 @@ pub fn solve(
     let steps = scene.n_steps();
     let mut solvers = scene.solver().build();
     let load = scene.load();
+    let targets = scene.load_factors();
     let model = scene.model();
     let u0 = vec![0.0; model.n_free()];
-    let path = solve_path(
-        model,
-        steps,
-        &u0,
-        solvers.primary.as_mut(),
-        solvers
-            .fallback
-            .as_mut()
-            .map(|b| b.as_mut() as &mut dyn Minimizer),
-        &solvers.stepping,
-        on_step,
-    );
+    let fallback = solvers
+        .fallback
+        .as_mut()
+        .map(|b| b.as_mut() as &mut dyn Minimizer);
+    let path = match &targets {
+        None => solve_path(
+            model,
+            steps,
+            &u0,
+            solvers.primary.as_mut(),
+            fallback,
+            &solvers.stepping,
+            on_step,
+        ),
+        Some(t) => solve_path_at(
+            model,
+            t,
+            &u0,
+            solvers.primary.as_mut(),
+            fallback,
+            &solvers.stepping,
+            on_step,
+        ),
+    };
     let fields: Vec<_> = path
         .steps
         .iter()

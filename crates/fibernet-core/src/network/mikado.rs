@@ -46,12 +46,21 @@ pub fn fiber_count(wx: f64, wy: f64, l: f64, rho: f64) -> usize {
 
 /// Generate and clip the fibers of a Mikado network.
 pub fn generate(wx: f64, wy: f64, l: f64, rho: f64, seed: u64) -> Vec<Fiber> {
-    let n = fiber_count(wx, wy, l, rho);
+    generate_in(wx, wy, [wx, wy], l, rho, seed)
+}
+
+/// The fibers of the network generated over the box `gen` (centred, at
+/// least the domain), clipped to the `wx x wy` domain: domains of several
+/// sizes inside one `gen` share the fibers of their common part (for
+/// checking that a result does not depend on the domain size).
+pub fn generate_in(wx: f64, wy: f64, gen: [f64; 2], l: f64, rho: f64, seed: u64) -> Vec<Fiber> {
+    let (gx, gy) = (gen[0].max(wx), gen[1].max(wy));
+    let n = fiber_count(gx, gy, l, rho);
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut out = Vec::with_capacity(n);
     for id in 0..n {
-        let cx = (unit(&mut rng) - 0.5) * (wx + l);
-        let cy = (unit(&mut rng) - 0.5) * (wy + l);
+        let cx = (unit(&mut rng) - 0.5) * (gx + l);
+        let cy = (unit(&mut rng) - 0.5) * (gy + l);
         let th = unit(&mut rng) * std::f64::consts::PI;
         let (s, c) = th.sin_cos();
         let h = 0.5 * l;

@@ -46,13 +46,14 @@ pub fn generate(
     let l = net.fiber_length_um;
     let rho = net.line_density(radius_um);
     let l_c = std::f64::consts::PI / (2.0 * rho);
-    let fibers = mikado::generate(wx, wy, l, rho, net.seed);
+    let gen = net.generation_box_um.unwrap_or([wx, wy]);
+    let fibers = mikado::generate_in(wx, wy, gen, l, rho, net.seed);
     let g = graph::build(&fibers, cells, wx, wy, l, net.merge_tolerance * l);
     let stats = NetworkStats {
         line_density_per_um: rho,
         crosslink_spacing_um: l_c,
         length_over_spacing: l / l_c,
-        fibers_generated: mikado::fiber_count(wx, wy, l, rho),
+        fibers_generated: mikado::fiber_count(gen[0].max(wx), gen[1].max(wy), l, rho),
         fibers_in_domain: fibers.len(),
         crossings: g.crossings,
         merged_points: g.merged,

@@ -47,6 +47,11 @@ pub struct NetworkGenSpec {
     /// Remove dangling ends (exact: they carry no load).
     #[serde(default = "yes")]
     pub prune_dangling: bool,
+    /// Generate the fibers over this box (um, centred, at least the domain)
+    /// and clip them to the domain, so domains of several sizes share their
+    /// common part (the domain-size check); default: the domain itself.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub generation_box_um: Option<[f64; 2]>,
 }
 
 fn default_fiber_length() -> f64 {
@@ -96,6 +101,107 @@ pub(crate) fn positive(field: &str, v: f64) -> Result<(), CoreError> {
             field,
             format!("must be a positive finite number, got {v}"),
         ))
+    }
+}
+
+/// Strain steps of a load ramp from 0 to `max`: equal steps of `step`, or
+/// `steps` steps graded geometrically from `first` to `max` (finer at small
+/// strain, where the knee of a dense network lies).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StrainSpec {
+    /// Largest strain.
+    pub max: f64,
+    /// Equal steps of this size.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub step: Option<f64>,
+    /// Graded steps: the first strain.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub first: Option<f64>,
+    /// Graded steps: how many.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub steps: Option<usize>,
+}
+
+impl Default for StrainSpec {
+    /// 30 steps graded from 0.1 % to 50 %.
+    fn default() -> Self {
+        StrainSpec {
+            max: 0.5,
+            step: None,
+            first: Some(0.001),
+            steps: Some(30),
+        }
+    }
+}
+
+impl StrainSpec {
+    /// The strain of every output step.
+    pub fn values(&self) -> Vec<f64> {
+        match (self.step, self.first, self.steps) {
+            (Some(step), _, _) => {
+                let n = (self.max / step).round() as usize;
+                (1..=n).map(|k| self.max * k as f64 / n as f64).collect()
+            }
+            (None, Some(first), Some(n)) if n >= 2 => (0..n)
+                .map(|k| {
+                    if k + 1 == n {
+                        self.max
+                    } else {
+                        first * (self.max / first).powf(k as f64 / (n - 1) as f64)
+                    }
+                })
+                .collect(),
+            _ => vec![self.max],
+        }
+    }
+
+    /// Number of output steps.
+    pub fn n_steps(&self) -> usize {
+        self.values().len()
+    }
+
+    /// The load factors of graded steps (`None` for equal steps).
+    pub fn load_factors(&self) -> Option<Vec<f64>> {
+        self.step
+            .is_none()
+            .then(|| self.values().iter().map(|s| s / self.max).collect())
+    }
+
+    /// Check `0 < max < upper` and one complete form of steps; `path` names the table.
+    pub fn validate(&self, path: &str, upper: f64) -> Result<(), CoreError> {
+        if !(self.max.is_finite() && self.max > 0.0 && self.max < upper) {
+            return Err(CoreError::invalid(
+                format!("{path}.max"),
+                format!("must lie in (0, {upper}), got {}", self.max),
+            ));
+        }
+        match (self.step, self.first, self.steps) {
+            (Some(step), None, None) => ContractionSpec {
+                max: self.max,
+                step,
+            }
+            .validate(path, upper),
+            (None, Some(first), Some(n)) => {
+                if !(first.is_finite() && first > 0.0 && first < self.max) {
+                    return Err(CoreError::invalid(
+                        format!("{path}.first"),
+                        format!("must lie in (0, {path}.max = {}), got {first}", self.max),
+                    ));
+                }
+                if !(2..=1000).contains(&n) {
+                    return Err(CoreError::invalid(
+                        format!("{path}.steps"),
+                        format!("must lie in [2, 1000], got {n}"),
+                    ));
+                }
+                Ok(())
+            }
+            _ => Err(CoreError::invalid(
+                path,
+                "give either `step` (equal steps) or `first` and `steps` (graded steps)",
+            )),
+        }
     }
 }
 
@@ -233,6 +339,10 @@ impl NetworkGenSpec {
             }
             (Some(c), None) => positive("network.concentration_mg_ml", c)?,
             (None, Some(r)) => positive("network.line_density_per_um", r)?,
+        }
+        if let Some([gx, gy]) = self.generation_box_um {
+            positive("network.generation_box_um[0]", gx)?;
+            positive("network.generation_box_um[1]", gy)?;
         }
         if self.n_el < 2 {
             return Err(CoreError::invalid(

@@ -18,13 +18,15 @@
 
 pub mod boundary;
 pub mod cells;
+pub mod fiber;
 pub mod network;
 pub mod network_box;
 
 pub use boundary::BoundaryCheck;
 pub use cells::{CellScene, CellSceneSpec, CellsSpec, NetworkStats};
 pub use network::NetworkScene;
-pub use network_box::{BoxScene, BoxSceneSpec};
+pub use fiber::{FiberScene, FiberSceneSpec};
+pub use network_box::{BoxScene, BoxSceneSpec, ShearSceneSpec};
 
 use serde::{Deserialize, Serialize};
 
@@ -43,6 +45,10 @@ pub enum SceneSpec {
     Network(Box<NetworkSpec>),
     /// A random network box, bottom edge clamped, top edge pulled up.
     Stretch(BoxSceneSpec),
+    /// A square random network box, bottom edge clamped, top edge sheared.
+    Shear(ShearSceneSpec),
+    /// One fiber, clamped at its base, its top moved sideways with its rotation held.
+    Fiber(FiberSceneSpec),
 }
 
 /// The kind tag of a scene whose file omits `kind`.
@@ -80,6 +86,8 @@ impl SceneSpec {
         match kind.as_str() {
             "cell" => Ok(SceneSpec::Cell(value.try_into().map_err(bad)?)),
             "stretch" => Ok(SceneSpec::Stretch(value.try_into().map_err(bad)?)),
+            "shear" => Ok(SceneSpec::Shear(value.try_into().map_err(bad)?)),
+            "fiber" => Ok(SceneSpec::Fiber(value.try_into().map_err(bad)?)),
             "network" => Err(CoreError::invalid(
                 "kind",
                 "network scenes come from the JSON network format: use `fibernet run --network FILE.json`",
@@ -97,6 +105,8 @@ impl SceneSpec {
             SceneSpec::Cell(_) => "cell",
             SceneSpec::Network(_) => "network",
             SceneSpec::Stretch(_) => "stretch",
+            SceneSpec::Shear(_) => "shear",
+            SceneSpec::Fiber(_) => "fiber",
         }
     }
 
@@ -106,6 +116,8 @@ impl SceneSpec {
             SceneSpec::Cell(s) => s,
             SceneSpec::Network(s) => s.as_ref(),
             SceneSpec::Stretch(s) => s,
+            SceneSpec::Shear(s) => s,
+            SceneSpec::Fiber(s) => s,
         }
     }
 
@@ -115,6 +127,8 @@ impl SceneSpec {
             SceneSpec::Cell(s) => s,
             SceneSpec::Network(s) => s.as_mut(),
             SceneSpec::Stretch(s) => s,
+            SceneSpec::Shear(s) => s,
+            SceneSpec::Fiber(s) => s,
         }
     }
 
@@ -229,7 +243,7 @@ pub const NETWORK_STATS: &str = "network_stats";
 pub const FIBER: &str = "fiber";
 
 /// The kinds a scene file may name.
-pub const KINDS: [&str; 2] = ["cell", "stretch"];
+pub const KINDS: [&str; 4] = ["cell", "stretch", "shear", "fiber"];
 
 /// What the load factor `lambda` of an output step means: the value
 /// `lambda * full` of a named quantity (a contraction, a strain).
@@ -299,6 +313,11 @@ pub trait Scene: Send {
     fn model(&mut self) -> &mut dyn FieldModel;
     /// Number of output steps.
     fn n_steps(&self) -> usize;
+    /// The load factors of the output steps when they are not equally
+    /// spaced (`None`: `k / n_steps`).
+    fn load_factors(&self) -> Option<Vec<f64>> {
+        None
+    }
     /// What the load factor of an output step means.
     fn load(&self) -> LoadPath;
     /// The derived per-step measures, in the order [`Scene::measure`] gives them.

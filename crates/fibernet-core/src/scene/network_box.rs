@@ -1,6 +1,12 @@
-//! Network boxes: a random network in a rectangle, the bottom edge clamped,
-//! the top edge moved as one with its rotations held, the side edges free.
-//! The `stretch` kind pulls the top edge up by `eps H` (uniaxial tension).
+//! Network boxes: a random network in a rectangle, one edge clamped, the
+//! opposite edge moved as one with its rotations held, the other two edges
+//! free. With `loaded_edge = "top"` (the default) the bottom edge is clamped
+//! and the top edge moves; with `"right"` the left edge is clamped and the
+//! right edge moves (the same box turned by 90 degrees with its load). The
+//! `stretch` kind moves the loaded edge away by `eps` times the distance `D`
+//! between the two edges (uniaxial tension); the `shear` kind moves it along
+//! itself by `gamma D` in a square box at least ten fiber lengths wide
+//! (simple shear, the paper's Appendix A and B).
 //!
 //! ```toml
 //! kind = "stretch"
@@ -11,9 +17,9 @@
 //! [network]                # as in a cell scene
 //! concentration_mg_ml = 3.0
 //! n_el = 2
-//! [strain]                 # nominal strain of the box, 0 to max in steps
-//! max = 0.1
-//! step = 0.02
+//! [strain]                 # nominal strain of the box: equal steps, or
+//! max = 0.1                # `first` and `steps` graded geometrically
+//! step = 0.02              # (default: 30 steps from 0.1 % to 50 %)
 //! ```
 //!
 //! Pruning is exact for this load too: fiber ends on the free side edges are
@@ -22,7 +28,8 @@
 //!
 //! Per step it measures, with `U` the strain energy, `W x H` the box and
 //! `h_ref` the slab depth of the concentration mapping:
-//! - the nominal stress `sum of the top-edge reactions along the pull / (W h_ref)`, Pa;
+//! - the nominal stress `sum of the loaded-edge reactions along its motion /
+//!   (edge length h_ref)` (the shear stress `tau` in shear), Pa;
 //! - the nominal strain energy density `U / (W H h_ref)`, J/m^3;
 //! - the stretching, bending and shear shares of `U`;
 //! - the share of elements whose `E_stretch / E_bend > 1`.
@@ -38,7 +45,7 @@ use crate::loads::{Loads, THETA, UX, UY};
 use crate::model::{EnergyModel, FieldModel, Fields, FrameModel};
 use crate::network::{discretize, prune, NetworkStats, NodeKind, PruneReport};
 use crate::params::material::Material;
-use crate::params::scene::{ContractionSpec, DomainSpec, NetworkGenSpec};
+use crate::params::scene::{DomainSpec, NetworkGenSpec, StrainSpec};
 use crate::params::solver::SolverSpec;
 
 /// A network box scene (the `stretch` kind).
@@ -55,8 +62,12 @@ pub struct BoxSceneSpec {
     /// Fiber material.
     #[serde(default)]
     pub material: Material,
-    /// Nominal strain steps: 0 to `max` by `step` (`max` below 2).
-    pub strain: ContractionSpec,
+    /// The moving edge (the opposite one is clamped).
+    #[serde(default, skip_serializing_if = "Edge::is_top")]
+    pub loaded_edge: Edge,
+    /// Nominal strain steps (`max` below 2).
+    #[serde(default)]
+    pub strain: StrainSpec,
     /// Solver options.
     #[serde(default)]
     pub solver: SolverSpec,
@@ -79,6 +90,71 @@ impl BoxSceneSpec {
             unit: "",
             full: self.strain.max,
         }
+    }
+}
+
+/// A shear box: the parameters of a network box, sheared.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(transparent)]
+pub struct ShearSceneSpec(pub BoxSceneSpec);
+
+impl ShearSceneSpec {
+    /// Check every field, the square box and its width of at least ten fiber lengths.
+    pub fn validate(&self) -> Result<(), CoreError> {
+        let s = &self.0;
+        s.validate()?;
+        let (w, h) = (s.domain.width_um, s.domain.height_um);
+        if (w - h).abs() > 1e-9 * w {
+            return Err(CoreError::invalid(
+                "domain",
+                format!("a shear box is square, got {w} x {h} um"),
+            ));
+        }
+        let l = s.network.fiber_length_um;
+        if w < 10.0 * l {
+            return Err(CoreError::invalid(
+                "domain.width_um",
+                format!("must be at least ten fiber lengths ({} um) for a shear box, got {w}", 10.0 * l),
+            ));
+        }
+        Ok(())
+    }
+}
+
+impl KindSpec for ShearSceneSpec {
+    fn name(&self) -> Option<&str> {
+        self.0.name()
+    }
+    fn set_name(&mut self, name: &str) {
+        self.0.set_name(name)
+    }
+    fn seed(&self) -> Option<u64> {
+        self.0.seed()
+    }
+    fn set_seed(&mut self, seed: u64) -> Result<(), CoreError> {
+        self.0.set_seed(seed)
+    }
+    fn solver(&self) -> &SolverSpec {
+        &self.0.solver
+    }
+    fn n_steps(&self) -> usize {
+        self.0.strain.n_steps()
+    }
+    fn load_path(&self) -> LoadPath {
+        self.0.load_path()
+    }
+    fn size_hint(&self) -> f64 {
+        self.0.size_hint()
+    }
+    fn validate(&self) -> Result<(), CoreError> {
+        ShearSceneSpec::validate(self)
+    }
+    fn build(&self) -> Result<Box<dyn Scene>, CoreError> {
+        self.validate()?;
+        Ok(Box::new(BoxScene::build_with(&self.0, BoxLoad::Shear)?))
+    }
+    fn estimate(&self) -> Option<crate::params::scene::SizeEstimate> {
+        self.0.estimate()
     }
 }
 
@@ -122,18 +198,37 @@ impl KindSpec for BoxSceneSpec {
     }
 }
 
-/// How the top edge moves.
+/// The moving edge of a box.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Edge {
+    /// The top edge moves, the bottom edge is clamped.
+    #[default]
+    Top,
+    /// The right edge moves, the left edge is clamped.
+    Right,
+}
+
+impl Edge {
+    fn is_top(&self) -> bool {
+        *self == Edge::Top
+    }
+}
+
+/// How the loaded edge moves.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum BoxLoad {
-    /// Up by `eps H`: uniaxial tension.
+    /// Away from the clamped edge by `eps D`: uniaxial tension.
     Stretch,
+    /// Along itself by `gamma D`: simple shear.
+    Shear,
 }
 
 /// Name of the load quantity of box scenes (a dataset under `steps/`).
 pub const STRAIN: &str = "strain";
-/// Id set: clamped bottom-edge nodes.
+/// Id set: clamped-edge nodes (the bottom edge unless `loaded_edge = "right"`).
 pub const BOTTOM: &str = "bottom_nodes";
-/// Id set: moving top-edge nodes.
+/// Id set: moving-edge nodes (the top edge unless `loaded_edge = "right"`).
 pub const TOP: &str = "top_nodes";
 
 /// The per-step measures of a box scene.
@@ -141,7 +236,7 @@ pub const MEASURES: [Measure; 6] = [
     Measure {
         name: "nominal_stress_pa",
         unit: "Pa",
-        doc: "sum of the top-edge reactions along the pull / (W h_ref)",
+        doc: "sum of the loaded-edge reactions along its motion / (edge length h_ref)",
     },
     Measure {
         name: "energy_density_j_m3",
@@ -175,15 +270,15 @@ pub const MEASURES: [Measure; 6] = [
 pub struct BoxScene {
     /// The scene as given.
     pub spec: BoxSceneSpec,
-    /// How the top edge moves.
+    /// How the loaded edge moves.
     pub load: BoxLoad,
     /// The frame with its boundary conditions.
     pub model: FrameModel,
     /// Fiber of every element.
     pub fiber: Vec<u32>,
-    /// Clamped bottom-edge nodes.
+    /// Clamped-edge nodes.
     pub bottom: Vec<u32>,
-    /// Moving top-edge nodes.
+    /// Moving-edge nodes.
     pub top: Vec<u32>,
     /// What pruning removed.
     pub prune: PruneReport,
@@ -203,14 +298,19 @@ impl BoxScene {
         let net = &spec.network;
         let (mut g, stats) =
             crate::network::generate(&spec.domain, net, spec.material.radius_um, &[]);
-        // Edge nodes: bottom clamped, top moving (as cell nodes), sides free.
-        let hy = spec.domain.height_um / 2.0;
-        let tol = 1e-9 * (spec.domain.width_um + spec.domain.height_um);
+        // Edge nodes: one edge clamped, the opposite one moving (as cell
+        // nodes), the other two free.
+        let (w, h) = (spec.domain.width_um, spec.domain.height_um);
+        let (axis, half, dist) = match spec.loaded_edge {
+            Edge::Top => (1, h / 2.0, h),
+            Edge::Right => (0, w / 2.0, w),
+        };
+        let tol = 1e-9 * (w + h);
         for (k, p) in g.kind.iter_mut().zip(&g.nodes) {
             if *k == NodeKind::Boundary {
-                *k = if p[1] <= -hy + tol {
+                *k = if p[axis] <= -half + tol {
                     NodeKind::Boundary
-                } else if p[1] >= hy - tol {
+                } else if p[axis] >= half - tol {
                     NodeKind::Cell(0)
                 } else {
                     NodeKind::FreeEnd
@@ -222,14 +322,17 @@ impl BoxScene {
         let pulled = g.kind.contains(&NodeKind::Cell(0));
         if g.segments.is_empty() || !held || !pulled {
             return Err(below_rigidity(
-                "the top edge to the bottom edge",
+                "the loaded edge to the clamped edge",
                 net.seed,
                 &stats,
             ));
         }
         let d = discretize(&g, net.n_el);
-        let eps = spec.strain.max;
-        let h = spec.domain.height_um;
+        let d_max = spec.strain.max * dist;
+        let motion = match (load, spec.loaded_edge) {
+            (BoxLoad::Stretch, Edge::Top) | (BoxLoad::Shear, Edge::Right) => (0.0, d_max),
+            (BoxLoad::Stretch, Edge::Right) | (BoxLoad::Shear, Edge::Top) => (d_max, 0.0),
+        };
         let mut loads = Loads::default();
         let (mut bottom, mut top) = (Vec::new(), Vec::new());
         for (i, k) in d.kind.iter().enumerate() {
@@ -239,9 +342,7 @@ impl BoxScene {
                     bottom.push(i as u32);
                 }
                 NodeKind::Cell(_) => {
-                    let (ux, uy) = match load {
-                        BoxLoad::Stretch => (0.0, eps * h),
-                    };
+                    let (ux, uy) = motion;
                     loads
                         .prescribe(i as u32, UX, ux)
                         .prescribe(i as u32, UY, uy)
@@ -265,10 +366,19 @@ impl BoxScene {
         })
     }
 
-    /// The component of the top-edge motion (`UY` for stretch).
+    /// The component of the loaded edge's motion.
     fn pull_component(&self) -> usize {
-        match self.load {
-            BoxLoad::Stretch => UY,
+        match (self.load, self.spec.loaded_edge) {
+            (BoxLoad::Stretch, Edge::Top) | (BoxLoad::Shear, Edge::Right) => UY,
+            (BoxLoad::Stretch, Edge::Right) | (BoxLoad::Shear, Edge::Top) => UX,
+        }
+    }
+
+    /// The length of the loaded edge, um.
+    fn edge_length(&self) -> f64 {
+        match self.spec.loaded_edge {
+            Edge::Top => self.spec.domain.width_um,
+            Edge::Right => self.spec.domain.height_um,
         }
     }
 }
@@ -306,6 +416,9 @@ impl Scene for BoxScene {
     fn n_steps(&self) -> usize {
         self.spec.strain.n_steps()
     }
+    fn load_factors(&self) -> Option<Vec<f64>> {
+        self.spec.strain.load_factors()
+    }
     fn load(&self) -> LoadPath {
         self.spec.load_path()
     }
@@ -324,7 +437,7 @@ impl Scene for BoxScene {
         let energy: f64 = fields.energy.iter().sum();
         let (shares, dominated) = energy_shares(&fields.energy);
         vec![
-            force / (w * h_ref),
+            force / (self.edge_length() * h_ref),
             energy / (w * h * h_ref),
             shares[0],
             shares[1],
@@ -355,8 +468,8 @@ impl Scene for BoxScene {
             ],
             sets: vec![
                 set(FIBER, "fiber of each element", self.fiber.clone()),
-                set(BOTTOM, "clamped bottom-edge nodes", self.bottom.clone()),
-                set(TOP, "moving top-edge nodes", self.top.clone()),
+                set(BOTTOM, "clamped-edge nodes", self.bottom.clone()),
+                set(TOP, "moving-edge nodes", self.top.clone()),
             ],
         }
     }
@@ -365,7 +478,7 @@ impl Scene for BoxScene {
     }
     fn summary(&self) -> String {
         format!(
-            "{} elements, {} free DOFs, {} top and {} bottom nodes",
+            "{} elements, {} free DOFs, {} moving and {} clamped edge nodes",
             self.model.frame.n_elements(),
             self.model.n_free(),
             self.top.len(),

@@ -16,7 +16,7 @@ pub mod stepping;
 pub use fire::{Fire, FireOptions};
 pub use linear::Inertia;
 pub use newton::{Newton, NewtonOptions};
-pub use stepping::{solve_path, PathResult, StepOptions, StepRecord};
+pub use stepping::{solve_path, solve_path_at, PathResult, StepOptions, StepRecord};
 
 use crate::model::EnergyModel;
 

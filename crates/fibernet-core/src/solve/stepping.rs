@@ -1,7 +1,8 @@
 //! The load path: load factor `lambda` from 0 to 1 in output steps.
 //!
-//! Output step `k` of `S` ends at `lambda_k = k / S`; every converged output
-//! step is kept. Between outputs the increment adapts: a level that fails is
+//! Output step `k` of `S` ends at `lambda_k = k / S` ([`solve_path`]) or at
+//! a given increasing `lambda_k` ([`solve_path_at`], graded steps); every
+//! converged output step is kept. Between outputs the increment adapts: a level that fails is
 //! retried from the last converged state without extrapolation, then with the
 //! increment halved (up to `max_cuts` times); after a level that converged in
 //! at most `easy_iterations` iterations the increment doubles again, up to the
@@ -95,13 +96,57 @@ impl PathResult {
     }
 }
 
-/// Follow the load path of `model` in `n_steps` output steps from `u0` (the
-/// state at `lambda = 0`, usually zeros), with `primary` and an optional
-/// `fallback` minimiser. `on_step` sees every converged output step as it
-/// comes (for progress or streaming output).
+/// Follow the load path of `model` in `n_steps` equal output steps from
+/// `u0` (the state at `lambda = 0`, usually zeros), with `primary` and an
+/// optional `fallback` minimiser. `on_step` sees every converged output
+/// step as it comes (for progress or streaming output).
 pub fn solve_path(
     model: &mut dyn EnergyModel,
     n_steps: usize,
+    u0: &[f64],
+    primary: &mut dyn Minimizer,
+    fallback: Option<&mut dyn Minimizer>,
+    options: &StepOptions,
+    on_step: &mut dyn FnMut(&StepRecord),
+) -> PathResult {
+    let targets: Vec<f64> = (1..=n_steps).map(|k| k as f64 / n_steps as f64).collect();
+    let spacing = 1.0 / n_steps as f64;
+    follow(
+        model,
+        &targets,
+        &|_| spacing,
+        u0,
+        primary,
+        fallback,
+        options,
+        on_step,
+    )
+}
+
+/// [`solve_path`] through output load factors `targets` (increasing, in
+/// `(0, 1]`, the last usually 1): graded steps, finer where the response
+/// changes fast. Each step's increment starts at, and grows back to, its
+/// own spacing.
+pub fn solve_path_at(
+    model: &mut dyn EnergyModel,
+    targets: &[f64],
+    u0: &[f64],
+    primary: &mut dyn Minimizer,
+    fallback: Option<&mut dyn Minimizer>,
+    options: &StepOptions,
+    on_step: &mut dyn FnMut(&StepRecord),
+) -> PathResult {
+    let spacing = |k: usize| targets[k - 1] - if k > 1 { targets[k - 2] } else { 0.0 };
+    follow(
+        model, targets, &spacing, u0, primary, fallback, options, on_step,
+    )
+}
+
+#[allow(clippy::too_many_arguments)]
+fn follow(
+    model: &mut dyn EnergyModel,
+    targets: &[f64],
+    spacing_of: &dyn Fn(usize) -> f64,
     u0: &[f64],
     primary: &mut dyn Minimizer,
     mut fallback: Option<&mut dyn Minimizer>,
@@ -109,15 +154,17 @@ pub fn solve_path(
     on_step: &mut dyn FnMut(&StepRecord),
 ) -> PathResult {
     let n = model.n_free();
-    let spacing = 1.0 / n_steps as f64;
+    let n_steps = targets.len();
     let mut steps = Vec::with_capacity(n_steps);
     let mut u_c = u0.to_vec();
     let mut lam_c = 0.0;
     let mut prev: Option<(Vec<f64>, f64)> = None;
-    let mut inc = spacing;
+    let mut inc = spacing_of(1);
     let mut u = vec![0.0; n];
     for k in 1..=n_steps {
-        let target = k as f64 / n_steps as f64;
+        let target = targets[k - 1];
+        let spacing = spacing_of(k);
+        inc = inc.min(spacing);
         let mut acc = StepRecord {
             step: k,
             load_factor: target,

@@ -119,3 +119,38 @@ pub fn random_frame(
     }
     (Frame::uniform(nodes, elements, section), loads)
 }
+
+pub mod reissner;
+
+/// Solve a scene along its own load path (graded or equal steps) with
+/// Newton: its load values and the measures of every step.
+pub fn solve_scene(scene: &mut dyn fibernet_core::scene::Scene) -> (Vec<f64>, Vec<Vec<f64>>) {
+    use fibernet_core::solve::{solve_path_at, Newton, NewtonOptions};
+    let n = scene.n_steps();
+    let targets = scene
+        .load_factors()
+        .unwrap_or_else(|| (1..=n).map(|k| k as f64 / n as f64).collect());
+    let load = scene.load();
+    let mut newton = Newton::new(NewtonOptions::default());
+    let model = scene.model();
+    let u0 = vec![0.0; model.n_free()];
+    let res = solve_path_at(
+        model,
+        &targets,
+        &u0,
+        &mut newton,
+        None,
+        &StepOptions::default(),
+        &mut |_| {},
+    );
+    if let Some(f) = &res.failure {
+        panic!("{f}");
+    }
+    let fields: Vec<_> = res
+        .steps
+        .iter()
+        .map(|s| model.state(&s.u, s.load_factor))
+        .collect();
+    let loads = res.steps.iter().map(|s| load.at(s.load_factor)).collect();
+    (loads, fields.iter().map(|f| scene.measure(f)).collect())
+}

@@ -1,0 +1,192 @@
+//! The `shear` scene kind (a square network box, bottom edge clamped, top
+//! edge moved sideways): stress from reactions against the energy
+//! derivative, energy = work, the small-strain modulus below the affine
+//! bound and rising with concentration, and isotropy (x against y shear).
+
+mod common;
+
+use common::solve_scene;
+use fibernet_core::scene::network_box::MEASURES;
+use fibernet_core::scene::SceneSpec;
+use fibernet_core::solve::{solve_path_at, Newton, NewtonOptions, StepOptions};
+
+/// A 100 um box of 10 um fibers (the paper's), two elements per segment.
+fn shear(concentration: f64, seed: u64, edge: &str, strain: &str) -> String {
+    format!(
+        r#"
+kind = "shear"
+name = "shear"
+loaded_edge = "{edge}"
+[domain]
+width_um = 100.0
+height_um = 100.0
+[network]
+concentration_mg_ml = {concentration}
+seed = {seed}
+n_el = 2
+[strain]
+{strain}
+"#
+    )
+}
+
+/// Stress from the top-edge reactions against `dU/d gamma / (W^2 h_ref)`
+/// at every output step of a graded sweep (10 steps, 0.2 % to 30 %), the
+/// derivative by central differences over `+-0.1 %` of the step's strain:
+/// within 1 %. Energy = work: the energy density at every step against the
+/// integral of the stress (Hermite cubic between steps, from the stress and
+/// its derivative at both ends), within 1 %.
+#[test]
+fn shear_stress_is_the_energy_derivative_and_energy_is_work() {
+    let spec = SceneSpec::from_toml(&shear(
+        3.0,
+        2,
+        "top",
+        "max = 0.3\nfirst = 0.002\nsteps = 10",
+    ))
+    .unwrap();
+    assert_eq!(spec.kind(), "shear");
+    let mut scene = spec.build().unwrap();
+    let outputs = scene.load_factors().unwrap();
+    let h = 1e-3;
+    let targets: Vec<f64> = outputs
+        .iter()
+        .flat_map(|&t| [t * (1.0 - h), t, t * (1.0 + h)])
+        .collect();
+    let load = scene.load();
+    let mut newton = Newton::new(NewtonOptions::default());
+    let model = scene.model();
+    let u0 = vec![0.0; model.n_free()];
+    let res = solve_path_at(
+        model,
+        &targets,
+        &u0,
+        &mut newton,
+        None,
+        &StepOptions::default(),
+        &mut |_| {},
+    );
+    assert!(res.complete(), "{:?}", res.failure);
+    let fields: Vec<_> = res
+        .steps
+        .iter()
+        .map(|s| model.state(&s.u, s.load_factor))
+        .collect();
+    let m: Vec<Vec<f64>> = fields.iter().map(|f| scene.measure(f)).collect();
+    let g: Vec<f64> = res.steps.iter().map(|s| load.at(s.load_factor)).collect();
+    let (mut tau, mut dtau, mut w, mut gam) = (vec![], vec![], vec![], vec![]);
+    for k in 0..outputs.len() {
+        let (a, b, c) = (3 * k, 3 * k + 1, 3 * k + 2);
+        let dw = (m[c][1] - m[a][1]) / (g[c] - g[a]);
+        assert!(m[b][0] > 0.0, "step {k}: shear stress {}", m[b][0]);
+        assert!(
+            (dw / m[b][0] - 1.0).abs() < 0.01,
+            "step {k}, strain {:.4}: dW/dgamma {dw} vs stress {} Pa",
+            g[b],
+            m[b][0]
+        );
+        let shares = m[b][2] + m[b][3] + m[b][4];
+        assert!((shares - 1.0).abs() < 1e-12, "shares sum to {shares}");
+        tau.push(m[b][0]);
+        dtau.push((m[c][0] - m[a][0]) / (g[c] - g[a]));
+        w.push(m[b][1]);
+        gam.push(g[b]);
+    }
+    // The first interval from the unloaded state: tau linear there.
+    let mut work = 0.5 * gam[0] * tau[0];
+    for k in 1..gam.len() {
+        let d = gam[k] - gam[k - 1];
+        work += d / 2.0 * (tau[k - 1] + tau[k]) + d * d / 12.0 * (dtau[k - 1] - dtau[k]);
+        assert!(
+            (work / w[k] - 1.0).abs() < 0.01,
+            "strain {:.4}: work {work} vs energy density {} J/m^3",
+            gam[k],
+            w[k]
+        );
+    }
+}
+
+/// The small-strain modulus `G0 = tau / gamma` at 0.05 % strain.
+fn g0(concentration: f64, seed: u64, edge: &str) -> (f64, f64) {
+    let spec = SceneSpec::from_toml(&shear(
+        concentration,
+        seed,
+        edge,
+        "max = 0.0005\nstep = 0.0005",
+    ))
+    .unwrap();
+    let mut scene = spec.build().unwrap();
+    assert_eq!(scene.measures()[0].name, MEASURES[0].name);
+    let (gamma, m) = solve_scene(scene.as_mut());
+    let SceneSpec::Shear(s) = &spec else {
+        unreachable!()
+    };
+    let net = &s.0.network;
+    let rho = net.line_density(s.0.material.radius_um);
+    let affine = rho * s.0.material.section().ea / (8.0 * net.h_ref_um);
+    (m[0][0] / gamma[0], affine)
+}
+
+fn mean_std(x: &[f64]) -> (f64, f64) {
+    let n = x.len() as f64;
+    let m = x.iter().sum::<f64>() / n;
+    let v = x.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (n - 1.0);
+    (m, v.sqrt())
+}
+
+/// `G0` below the affine bound `rho E A / (8 h_ref)` for every network, and
+/// its mean over 4 seeds rising from 2 to 5 mg/ml by more than its spread.
+#[test]
+fn small_strain_modulus_is_below_affine_and_rises_with_concentration() {
+    let mut means = Vec::new();
+    for c in [2.0, 3.0, 4.0, 5.0] {
+        let g: Vec<f64> = (1..=4)
+            .map(|seed| {
+                let (g, affine) = g0(c, seed, "top");
+                assert!(
+                    g > 0.0 && g < affine,
+                    "{c} mg/ml seed {seed}: G0 {g} Pa vs affine {affine} Pa"
+                );
+                g
+            })
+            .collect();
+        means.push((c, mean_std(&g)));
+    }
+    for w in means.windows(2) {
+        let ((c0, (m0, s0)), (c1, (m1, s1))) = (w[0], w[1]);
+        assert!(
+            m1 - m0 > s0.max(s1),
+            "G0 {m0} +- {s0} Pa at {c0} mg/ml, {m1} +- {s1} Pa at {c1} mg/ml"
+        );
+    }
+}
+
+/// Isotropy: each of 8 networks sheared along x (top edge moving) and
+/// along y (right edge moving, the box turned by 90 degrees with its
+/// load): the two means of `G0` within the standard error of the 8-seed
+/// spread (times 2.5), and each network's two moduli within twice the
+/// spread (measured: means 1075 and 1052 Pa, spread 320 Pa, the largest
+/// difference of one network 580 Pa).
+#[test]
+fn shear_along_x_and_y_gives_the_same_modulus() {
+    let (gx, gy): (Vec<f64>, Vec<f64>) = (1..=8)
+        .map(|seed| (g0(3.0, seed, "top").0, g0(3.0, seed, "right").0))
+        .unzip();
+    let both: Vec<f64> = gx.iter().chain(&gy).copied().collect();
+    let (_, spread) = mean_std(&both);
+    let (mx, _) = mean_std(&gx);
+    let (my, _) = mean_std(&gy);
+    assert!(
+        (mx - my).abs() < 2.5 * spread / 8f64.sqrt(),
+        "mean G0 along x {mx} Pa, along y {my} Pa, seed spread {spread} Pa"
+    );
+    for k in 0..8 {
+        assert!(
+            (gx[k] - gy[k]).abs() < 2.0 * spread,
+            "seed {}: G0 {} (x) vs {} (y), seed spread {spread} Pa",
+            k + 1,
+            gx[k],
+            gy[k]
+        );
+    }
+}
