@@ -10,8 +10,10 @@ use fibernet_core::record::{Failure, SceneRecord};
 use crate::analysis::{analyze_scene, Options, SceneAnalysis};
 use crate::data::SceneData;
 use crate::error::AnalysisError;
+use crate::fiber::{analyze_fiber, FiberAnalysis};
 use crate::network_box::{analyze_box, BoxAnalysis};
 use crate::phase::{self, SingleCellPhase, TwoCellPhase};
+use crate::rheology::{self, RheologyGroup};
 
 /// Where scene records come from.
 pub trait Source {
@@ -70,6 +72,28 @@ pub struct SceneEntry {
     pub used: Use,
 }
 
+/// The per-scene analyses of a file, by kind.
+#[derive(Debug, Clone, Default)]
+pub struct Parts {
+    /// Cell scenes.
+    pub scenes: Vec<SceneAnalysis>,
+    /// Network boxes.
+    pub boxes: Vec<BoxAnalysis>,
+    /// Single fibers.
+    pub fibers: Vec<FiberAnalysis>,
+}
+
+impl Parts {
+    /// Add one analysis by its kind.
+    pub fn push(&mut self, a: KindAnalysis) {
+        match a {
+            KindAnalysis::Cell(a) => self.scenes.push(*a),
+            KindAnalysis::Box(b) => self.boxes.push(b),
+            KindAnalysis::Fiber(f) => self.fibers.push(f),
+        }
+    }
+}
+
 /// Everything `analyze` computes for a file.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct FileAnalysis {
@@ -79,6 +103,12 @@ pub struct FileAnalysis {
     pub scenes: Vec<SceneAnalysis>,
     /// Per network-box scene.
     pub boxes: Vec<BoxAnalysis>,
+    /// Per single-fiber scene.
+    pub fibers: Vec<FiberAnalysis>,
+    /// Shear ensembles, one per network.
+    pub rheology: Vec<RheologyGroup>,
+    /// The calibration map over the ensembles given by line density.
+    pub calibration: Option<crate::calibration::CalibrationMap>,
     /// Single-cell phase diagram.
     pub single: Option<SingleCellPhase>,
     /// Two-cell phase diagram.
@@ -88,19 +118,18 @@ pub struct FileAnalysis {
 }
 
 impl FileAnalysis {
-    /// Assemble the phase diagrams from scene analyses.
-    pub fn assemble(
-        options: Options,
-        scenes: Vec<SceneAnalysis>,
-        boxes: Vec<BoxAnalysis>,
-        table: Vec<SceneEntry>,
-    ) -> Self {
+    /// Assemble the phase diagrams and shear ensembles from scene analyses.
+    pub fn assemble(options: Options, parts: Parts, table: Vec<SceneEntry>) -> Self {
+        let rheology = rheology::ensembles(&parts.boxes);
         FileAnalysis {
             options,
-            single: phase::single_cell(&scenes),
-            two: phase::two_cell(&scenes),
-            scenes,
-            boxes,
+            single: phase::single_cell(&parts.scenes),
+            two: phase::two_cell(&parts.scenes),
+            calibration: crate::calibration::map(&rheology),
+            rheology,
+            scenes: parts.scenes,
+            boxes: parts.boxes,
+            fibers: parts.fibers,
             table,
         }
     }
@@ -165,6 +194,8 @@ pub enum KindAnalysis {
     Cell(Box<SceneAnalysis>),
     /// A network box.
     Box(BoxAnalysis),
+    /// A single fiber.
+    Fiber(FiberAnalysis),
 }
 
 /// Analyse one record.
@@ -180,7 +211,8 @@ pub fn analyze_record(
             &SceneData::from_record(rec)?,
             o,
         )))),
-        "stretch" => Some(KindAnalysis::Box(analyze_box(rec)?)),
+        "stretch" | "shear" => Some(KindAnalysis::Box(analyze_box(rec)?)),
+        "fiber" => Some(KindAnalysis::Fiber(analyze_fiber(rec)?)),
         _ => None,
     })
 }
@@ -194,7 +226,7 @@ pub fn analyze_all(
     o: &Options,
     progress: &mut dyn FnMut(&str),
 ) -> Result<FileAnalysis, AnalysisError> {
-    let (mut scenes, mut boxes, mut table) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut parts, mut table) = (Parts::default(), Vec::new());
     for id in src.scene_ids()? {
         let head = src.record(&id, false)?;
         let mut e = entry(&head);
@@ -213,8 +245,7 @@ pub fn analyze_all(
         if !matches!(e.used, Use::Excluded(_)) {
             let rec = src.record(&id, true)?;
             match analyze_record(&rec, o)? {
-                Some(KindAnalysis::Cell(a)) => scenes.push(*a),
-                Some(KindAnalysis::Box(b)) => boxes.push(b),
+                Some(a) => parts.push(a),
                 None => e.used = Use::Excluded(format!("no analysis for the {kind} kind")),
             }
         }
@@ -225,5 +256,5 @@ pub fn analyze_all(
         });
         table.push(e);
     }
-    Ok(FileAnalysis::assemble(*o, scenes, boxes, table))
+    Ok(FileAnalysis::assemble(*o, parts, table))
 }

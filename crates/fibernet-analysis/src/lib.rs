@@ -7,14 +7,17 @@
 //! ([`interaction`]), fiber orientation ([`orientation`]), strain energy
 //! density ([`sed`]), displacement zones ([`displacement`]), ensembles over
 //! seeds ([`ensemble`]) and phase diagrams ([`phase`]); network boxes
-//! ([`network_box`]); the analysis of a whole file ([`file`]); figures as
+//! ([`network_box`]), single fibers ([`fiber`]), shear ensembles
+//! ([`rheology`]) and the calibration map over them ([`calibration`]); the analysis of a whole file ([`file`]); figures as
 //! values drawn with plotters ([`figures`]) and the report ([`report`]).
 
 pub mod analysis;
+pub mod calibration;
 pub mod data;
 pub mod displacement;
 pub mod ensemble;
 pub mod error;
+pub mod fiber;
 pub mod figures;
 pub mod file;
 pub mod interaction;
@@ -22,6 +25,7 @@ pub mod network_box;
 pub mod orientation;
 pub mod phase;
 pub mod report;
+pub mod rheology;
 pub mod rings;
 pub mod sed;
 pub mod zone;

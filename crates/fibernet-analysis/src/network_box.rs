@@ -1,23 +1,29 @@
-//! The analysis of network-box scenes (`stretch`): the stress-strain curve,
-//! its tangent modulus, the energy density and the energy shares per step,
-//! from the measures the scene stored (`fibernet_core::scene::network_box`).
+//! The analysis of network-box scenes (`stretch`, `shear`): the
+//! stress-strain curve, its tangent modulus, the energy density and the
+//! energy shares per step, from the measures the scene stored
+//! (`fibernet_core::scene::network_box`), and its summary (small-strain
+//! modulus, knees, `W(10 %)`: [`crate::rheology`]).
 
 use serde::{Deserialize, Serialize};
 
 use fibernet_core::record::{SceneRecord, Series};
 use fibernet_core::scene::network_box::{MEASURES, STRAIN};
+use fibernet_core::scene::SceneSpec;
 
 use crate::error::AnalysisError;
+use crate::rheology::{summarize, BoxNetwork, CurveSummary};
 
 /// The measures of one box scene.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct BoxAnalysis {
     /// Scene id.
     pub id: String,
-    /// Scene kind (`stretch`).
+    /// Scene kind (`stretch` or `shear`).
     pub kind: String,
     /// Network seed.
     pub seed: u64,
+    /// The network.
+    pub network: BoxNetwork,
     /// Nominal strain per step.
     pub strain: Vec<f64>,
     /// Nominal stress per step, Pa.
@@ -31,6 +37,43 @@ pub struct BoxAnalysis {
     pub shares: Vec<[f64; 3]>,
     /// Share of stretching-dominated elements per step.
     pub stretch_dominated: Vec<f64>,
+    /// Small-strain modulus, knees and `W(10 %)`.
+    pub summary: CurveSummary,
+}
+
+/// The network of a box scene (`None` for other kinds).
+pub fn box_network(spec: &SceneSpec) -> Option<BoxNetwork> {
+    let b = spec.network_box()?;
+    let mut v = serde_json::to_value(spec).ok()?;
+    if let Some(o) = v.as_object_mut() {
+        o.remove("name");
+        if let Some(n) = o.get_mut("network").and_then(|n| n.as_object_mut()) {
+            n.remove("seed");
+        }
+    }
+    let rho = b.network.line_density(b.material.radius_um);
+    Some(BoxNetwork {
+        key: v.to_string(),
+        concentration_mg_ml: b.network.concentration_mg_ml,
+        line_density_per_um: rho,
+        fiber_length_um: b.network.fiber_length_um,
+        radius_um: b.material.radius_um,
+        young_modulus_pa: b.material.young_modulus_pa,
+        crosslink_spacing_um: std::f64::consts::PI / (2.0 * rho),
+        h_ref_um: b.network.h_ref_um,
+        width_um: b.domain.width_um,
+    })
+}
+
+fn summary_of(
+    strain: &[f64],
+    stress: &[f64],
+    tangent: &[f64],
+    shares: &[[f64; 3]],
+    w: &[f64],
+) -> CurveSummary {
+    let col = |i: usize| shares.iter().map(|s| s[i]).collect::<Vec<_>>();
+    summarize(strain, stress, tangent, &col(0), &col(1), w)
 }
 
 /// The stored columns: name, unit, meaning (the measures keep the names
@@ -75,8 +118,9 @@ impl BoxAnalysis {
             .collect()
     }
 
-    /// The analysis from its series (as [`BoxAnalysis::to_series`] gives them).
-    pub fn from_series(id: &str, kind: &str, seed: u64, series: &[Series]) -> Option<Self> {
+    /// The analysis from its series (as [`BoxAnalysis::to_series`] gives
+    /// them) and the scene's record (without fields).
+    pub fn from_series(rec: &SceneRecord, series: &[Series]) -> Option<Self> {
         let get = |name: &str| {
             series
                 .iter()
@@ -84,15 +128,24 @@ impl BoxAnalysis {
                 .map(|s| s.values.clone())
         };
         let (st, be, sh) = (get(COLUMNS[4].0)?, get(COLUMNS[5].0)?, get(COLUMNS[6].0)?);
+        let shares: Vec<[f64; 3]> = (0..st.len()).map(|k| [st[k], be[k], sh[k]]).collect();
+        let (strain, stress, tangent, w) = (
+            get(COLUMNS[0].0)?,
+            get(COLUMNS[1].0)?,
+            get(COLUMNS[2].0)?,
+            get(COLUMNS[3].0)?,
+        );
         Some(BoxAnalysis {
-            id: id.to_string(),
-            kind: kind.to_string(),
-            seed,
-            strain: get(COLUMNS[0].0)?,
-            stress_pa: get(COLUMNS[1].0)?,
-            tangent_modulus_pa: get(COLUMNS[2].0)?,
-            energy_density_j_m3: get(COLUMNS[3].0)?,
-            shares: (0..st.len()).map(|k| [st[k], be[k], sh[k]]).collect(),
+            id: rec.id.clone(),
+            kind: rec.spec.kind().to_string(),
+            seed: rec.spec.seed().unwrap_or(0),
+            network: box_network(&rec.spec)?,
+            summary: summary_of(&strain, &stress, &tangent, &shares, &w),
+            strain,
+            stress_pa: stress,
+            tangent_modulus_pa: tangent,
+            energy_density_j_m3: w,
+            shares,
             stretch_dominated: get(COLUMNS[7].0)?,
         })
     }
@@ -129,15 +182,23 @@ pub fn analyze_box(rec: &SceneRecord) -> Result<BoxAnalysis, AnalysisError> {
     let stress = get(0)?;
     let (st, be, sh) = (get(2)?, get(3)?, get(4)?);
     let strain = rec.load.values.clone();
+    let shares: Vec<[f64; 3]> = (0..st.len()).map(|k| [st[k], be[k], sh[k]]).collect();
+    let tangent = tangent(&strain, &stress);
+    let w = get(1)?;
     Ok(BoxAnalysis {
         id: rec.id.clone(),
         kind: rec.spec.kind().to_string(),
         seed: rec.spec.seed().unwrap_or(0),
-        tangent_modulus_pa: tangent(&strain, &stress),
+        network: box_network(&rec.spec).ok_or_else(|| AnalysisError::Data {
+            scene: rec.id.clone(),
+            reason: "is not a network box".into(),
+        })?,
+        summary: summary_of(&strain, &stress, &tangent, &shares, &w),
+        tangent_modulus_pa: tangent,
         strain,
         stress_pa: stress,
-        energy_density_j_m3: get(1)?,
-        shares: (0..st.len()).map(|k| [st[k], be[k], sh[k]]).collect(),
+        energy_density_j_m3: w,
+        shares,
         stretch_dominated: get(5)?,
     })
 }

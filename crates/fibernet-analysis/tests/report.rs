@@ -2,7 +2,7 @@
 //! out, on constructed cases.
 
 use fibernet_analysis::analysis::{analyze_scene, Options};
-use fibernet_analysis::file::{analyze_all, FileAnalysis, Source, Use};
+use fibernet_analysis::file::{analyze_all, FileAnalysis, Parts, Source, Use};
 use fibernet_analysis::interaction::{empty_bins, joined};
 use fibernet_analysis::report::{verdict, Expect};
 use fibernet_analysis::{AnalysisError, SceneData};
@@ -178,12 +178,11 @@ fn truncated_scenes_pool_the_steps_they_reached() {
     t.contraction.truncate(1);
     t.energy.truncate(1);
     let o = Options::default();
-    let fa = FileAnalysis::assemble(
-        o,
-        vec![analyze_scene(&s, &o), analyze_scene(&t, &o)],
-        vec![],
-        vec![],
-    );
+    let parts = Parts {
+        scenes: vec![analyze_scene(&s, &o), analyze_scene(&t, &o)],
+        ..Parts::default()
+    };
+    let fa = FileAnalysis::assemble(o, parts, vec![]);
     let p = fa.single.unwrap();
     assert_eq!(p.contraction, vec![0.1, 0.2]);
     assert_eq!(p.seeds_pooled, vec![vec![2, 1]]);

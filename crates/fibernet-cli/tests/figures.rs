@@ -6,8 +6,6 @@
 mod common;
 use common::{fibernet, scratch};
 
-
-
 use fibernet_analysis::figures::{paper, Chart};
 use fibernet_store::ResultFile;
 
@@ -39,7 +37,11 @@ fn text_boxes(svg: &str) -> Vec<TextBox> {
         let close = rest[end..].find("</text>").unwrap() + end;
         let text = rest[end + 1..close].trim().to_string();
         rest = &rest[close..];
-        let num = |n: &str| attr(tag, n).and_then(|v| v.parse::<f64>().ok()).unwrap_or(0.0);
+        let num = |n: &str| {
+            attr(tag, n)
+                .and_then(|v| v.parse::<f64>().ok())
+                .unwrap_or(0.0)
+        };
         let (x, y, size) = (num("x"), num("y"), num("font-size"));
         let width = 0.6 * size * text.chars().count() as f64;
         let (mut x0, mut x1) = match attr(tag, "text-anchor").as_deref() {
@@ -58,7 +60,13 @@ fn text_boxes(svg: &str) -> Vec<TextBox> {
             (x0, x1, y0, y1) = (x - h / 2.0, x + h / 2.0, y - w / 2.0, y + w / 2.0);
         }
         if !text.is_empty() {
-            out.push(TextBox { x0, y0, x1, y1, text });
+            out.push(TextBox {
+                x0,
+                y0,
+                x1,
+                y1,
+                text,
+            });
         }
     }
     out
@@ -76,7 +84,9 @@ fn outlines(svg: &str) -> Vec<(f64, f64)> {
     let mut out = Vec::new();
     for part in svg.split("<polyline").skip(1) {
         let tag = &part[..part.find('>').unwrap()];
-        let Some(points) = attr(tag, "points") else { continue };
+        let Some(points) = attr(tag, "points") else {
+            continue;
+        };
         let pts: Vec<(f64, f64)> = points
             .split_whitespace()
             .filter_map(|p| {
@@ -102,16 +112,29 @@ fn outlines(svg: &str) -> Vec<(f64, f64)> {
 fn smoke_figures_are_fit_to_print() {
     let dir = scratch("figures", "smoke");
     let out = dir.join("out");
-    let (code, err) = fibernet(&["reproduce", "--preset", "smoke", "-o", out.to_str().unwrap()]);
+    let (code, err) = fibernet(&[
+        "reproduce",
+        "--preset",
+        "smoke",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
     assert_eq!(code, 0, "{err}");
     let figs = out.join("figures");
     // Equal scales: the circular cell's outline is round on every map of AR 1.
-    for name in ["fig3_strain_ar1", "fig3_sed_map_ar1", "fig7_displacement_ar1"] {
+    for name in [
+        "fig3_strain_ar1",
+        "fig3_sed_map_ar1",
+        "fig7_displacement_ar1",
+    ] {
         let svg = std::fs::read_to_string(figs.join(format!("{name}.svg"))).unwrap();
         let o = outlines(&svg);
         assert!(!o.is_empty(), "{name}: no cell outline found");
         for (w, h) in o {
-            assert!((w / h - 1.0).abs() < 0.02, "{name}: circle drawn {w} x {h} px");
+            assert!(
+                (w / h - 1.0).abs() < 0.02,
+                "{name}: circle drawn {w} x {h} px"
+            );
         }
     }
     // No text over other text, in any figure.
@@ -128,10 +151,12 @@ fn smoke_figures_are_fit_to_print() {
                 let area = ((a.x1 - a.x0) * (a.y1 - a.y0)).min((b.x1 - b.x0) * (b.y1 - b.y0));
                 assert!(
                     overlap(a, b) <= 0.1 * area,
-                    "{}: {:?} overlaps {:?}",
+                    "{}: {:?} at {:?} overlaps {:?} at {:?}",
                     p.display(),
-                    a,
-                    b
+                    a.text,
+                    (a.x0, a.y0),
+                    b.text,
+                    (b.x0, b.y0)
                 );
             }
         }
@@ -144,7 +169,13 @@ fn smoke_figures_are_fit_to_print() {
         match &f.chart {
             Chart::Heatmap(h) => {
                 let (lo, hi) = h.colour_range();
-                let v: Vec<f64> = h.values.iter().flatten().copied().filter(|x| x.is_finite()).collect();
+                let v: Vec<f64> = h
+                    .values
+                    .iter()
+                    .flatten()
+                    .copied()
+                    .filter(|x| x.is_finite())
+                    .collect();
                 if h.nonnegative {
                     assert!(lo >= 0.0, "{}: colour bar from {lo}", f.name);
                 }
@@ -152,9 +183,17 @@ fn smoke_figures_are_fit_to_print() {
                     v.iter().copied().reduce(f64::min),
                     v.iter().copied().reduce(f64::max),
                 ) {
-                    assert!(lo <= min && hi >= max, "{}: [{lo}, {hi}] misses [{min}, {max}]", f.name);
+                    assert!(
+                        lo <= min && hi >= max,
+                        "{}: [{lo}, {hi}] misses [{min}, {max}]",
+                        f.name
+                    );
                     if max > min {
-                        assert!(lo == min && hi == max, "{}: [{lo}, {hi}] wider than [{min}, {max}]", f.name);
+                        assert!(
+                            lo == min && hi == max,
+                            "{}: [{lo}, {hi}] wider than [{min}, {max}]",
+                            f.name
+                        );
                     }
                 }
             }
@@ -169,18 +208,25 @@ fn smoke_figures_are_fit_to_print() {
                     .collect();
                 let max = shown.iter().copied().fold(f64::MIN, f64::max);
                 let min = shown.iter().copied().fold(f64::MAX, f64::min);
-                assert!(hi == max && lo >= min, "{}: [{lo}, {hi}] vs data [{min}, {max}]", f.name);
+                assert!(
+                    hi == max && lo >= min,
+                    "{}: [{lo}, {hi}] vs data [{min}, {max}]",
+                    f.name
+                );
                 if !r.log {
                     assert!(lo >= 0.0, "{}: |u| bar from {lo}", f.name);
                 }
             }
             Chart::Strain(s) => {
                 let (lo, hi) = s.colour_range();
-                assert!(lo == -hi && hi >= 0.005, "{}: strain bar [{lo}, {hi}]", f.name);
+                assert!(
+                    lo == -hi && hi >= 0.005,
+                    "{}: strain bar [{lo}, {hi}]",
+                    f.name
+                );
             }
             Chart::Curves(_) => {}
         }
     }
     std::fs::remove_dir_all(dir).ok();
-
 }

@@ -126,3 +126,86 @@ fn stretch_scene_runs_sweeps_and_analyses() {
     assert!(text.contains("stretch"), "{text}");
     std::fs::remove_dir_all(dir).ok();
 }
+
+const SHEAR_POINTS: &str = r#"
+name = "points"
+kind = "shear"
+seeds = [1, 2]
+[scene]
+domain = { width_um = 40.0, height_um = 40.0 }
+network = { fiber_length_um = 4.0, n_el = 2 }
+strain = { max = 0.02, first = 0.002, steps = 4 }
+[[points]]
+"network.concentration_mg_ml" = 5.0
+[[points]]
+"network.concentration_mg_ml" = 6.0
+"material.radius_um" = 0.1
+"#;
+
+/// A shear sweep over zipped points (a calibration map's realisations):
+/// one ensemble per network under `/phase_diagrams/rheology`, with its
+/// members, `G0` (below the affine bound) and dimensionless numbers; a
+/// fiber sweep takes no seeds.
+#[test]
+fn shear_points_make_one_ensemble_per_network() {
+    let dir = scratch("kinds", "shear-points");
+    let sweep = dir.join("points.toml");
+    std::fs::write(&sweep, SHEAR_POINTS).unwrap();
+    let results = dir.join("points.h5");
+    let (code, err) = fibernet(&[
+        "sweep",
+        sweep.to_str().unwrap(),
+        "-o",
+        results.to_str().unwrap(),
+        "-q",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let f = ResultFile::open(&results).unwrap();
+    assert_eq!(
+        f.scene_ids().unwrap(),
+        [
+            "shear-concentration_mg_ml5-seed1",
+            "shear-concentration_mg_ml5-seed2",
+            "shear-radius_um0.1-concentration_mg_ml6-seed1",
+            "shear-radius_um0.1-concentration_mg_ml6-seed2",
+        ]
+    );
+    let (code, err) = fibernet(&["analyze", results.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let f = ResultFile::open(&results).unwrap();
+    for (g, c, r) in [("g00", 5.0, 0.125), ("g01", 6.0, 0.1)] {
+        let a = f.attrs(&format!("phase_diagrams/rheology/{g}")).unwrap();
+        let num = |k: &str| a.get(k).and_then(|v| v.as_f64()).unwrap();
+        assert_eq!(num("concentration_mg_ml"), c);
+        assert_eq!(num("radius_um"), r);
+        assert_eq!(a.get("members").and_then(|v| v.as_i64()), Some(2));
+        let (g0, affine) = (num("g0_pa"), num("affine_modulus_pa"));
+        assert!(g0 > 0.0 && g0 < affine, "{g}: G0 {g0} vs affine {affine}");
+        let kappa = num("kappa");
+        let lc = num("crosslink_spacing_um");
+        assert!((kappa - (r / (2.0 * lc)).powi(2)).abs() < 1e-15);
+        assert!((num("length_over_spacing") - 4.0 / lc).abs() < 1e-12);
+        let (count, _) = f
+            .u32s(&format!("phase_diagrams/rheology/{g}/count"))
+            .unwrap();
+        assert_eq!(count, [2, 2, 2, 2]);
+    }
+    let fiber = dir.join("fiber.toml");
+    std::fs::write(
+        &fiber,
+        "name = \"f\"\nkind = \"fiber\"\nseeds = [1]\n[scene]\n",
+    )
+    .unwrap();
+    let (code, err) = fibernet(&[
+        "sweep",
+        fiber.to_str().unwrap(),
+        "-o",
+        dir.join("f.h5").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("seeds") && err.contains("no random network"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(dir).ok();
+}

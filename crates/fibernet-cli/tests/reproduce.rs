@@ -23,7 +23,7 @@ fn png_stats(p: &Path) -> (u32, u32, f64) {
     (info.width, info.height, coloured as f64 / n as f64)
 }
 
-const FIGURES: [&str; 15] = [
+const FIGURES: [&str; 19] = [
     "fig3_sed_profiles",
     "fig3_sed_map_ar1",
     "fig3_sed_map_ar4",
@@ -39,6 +39,10 @@ const FIGURES: [&str; 15] = [
     "fig6e_critical_contraction",
     "fig10_orientation",
     "fig11_alignment",
+    "fig8_shear_stress",
+    "fig8_shear_stress_loglog",
+    "fig9a_fiber_energy",
+    "fig9b_network_energy",
 ];
 
 /// The smoke preset runs end to end: results, every figure (PNG of the
@@ -99,9 +103,13 @@ fn reproduce_smoke_end_to_end() {
         "SED in the first ring at the surface along SA, AR 16, 25 % contraction",
         "in the neo-Hookean sheet reaches only",
         "Two cells 50 um apart in the neo-Hookean sheet",
-        "Knee of the shear stress-strain curve",
+        "Knee at 3 mg/ml, energy definition",
+        "Knee at 3 mg/ml, stiffening definition",
         "strain energy density of a square sample in simple shear",
         "The gel stiffens with concentration",
+        "The knee falls with concentration (energy definition)",
+        "The knee falls with concentration (stiffening definition)",
+        "One fiber, top moved sideways",
     ] {
         let row = claims
             .iter()
@@ -168,6 +176,26 @@ fn reproduce_smoke_end_to_end() {
         "analyze is not idempotent"
     );
     assert!(after.0.get_group("single_cell").is_some() && after.0.get_group("two_cell").is_some());
+    // The smoke preset's shear ensembles (3 and 4 mg/ml) and fiber answer
+    // every rheology claim.
+    let rheology = after
+        .0
+        .get_group("rheology")
+        .expect("shear ensembles stored");
+    assert!(rheology.get_group("g00").is_some() && rheology.get_group("g01").is_some());
+    for row in claims.iter().filter(|c| {
+        let t = c["claim"].as_str().unwrap();
+        (t.contains("mg/ml") || t.contains("One fiber") || t.contains("simple shear"))
+            && !t.contains("Calibration")
+            && !t.contains("Fiber modulus")
+    }) {
+        let verdict = row["verdict"].as_str().unwrap();
+        assert!(
+            verdict == "agrees" || verdict == "disagrees",
+            "{}: {verdict}",
+            row["claim"]
+        );
+    }
     // plot draws from the stored analysis: the same figures, byte for byte.
     let figs = dir.join("plotted");
     let (code, err) = fibernet(&[
@@ -191,7 +219,7 @@ fn reproduce_smoke_end_to_end() {
         out.to_str().unwrap(),
     ]);
     assert_eq!(code, 0, "{err}");
-    assert!(err.contains("0 scenes complete now, 8 already"), "{err}");
+    assert!(err.contains("0 scenes complete now, 11 already"), "{err}");
     // A sweep file that is not there is a clear error.
     let (code, err) = fibernet(&[
         "reproduce",

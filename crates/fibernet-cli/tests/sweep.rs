@@ -345,14 +345,12 @@ fn a_file_in_use_is_refused_in_plain_words() {
     assert_eq!(sweep(&spec, &out, &["--shard", "1/3"]).0, 0);
     let bytes = std::fs::read(&out).unwrap();
     let held = fibernet_store::sweepfile::SweepFile::open(&out).unwrap();
-    for args in [vec!["analyze", out.to_str().unwrap()]] {
-        let (code, err) = fibernet(&args);
-        assert_eq!(code, 1, "{err}");
-        assert!(
-            err.contains("in use by another process") && !err.contains("::"),
-            "{err}"
-        );
-    }
+    let (code, err) = fibernet(&["analyze", out.to_str().unwrap()]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("in use by another process") && !err.contains("::"),
+        "{err}"
+    );
     let (code, err) = sweep(&spec, &out, &[]);
     assert_eq!(code, 1, "{err}");
     assert!(

@@ -129,7 +129,11 @@ fn fiber_knee_matches_the_elastica_and_the_estimate() {
         .expect("the elastica stretches more than it bends by 50 %");
     assert!(k > 0);
     let (mut lo, mut hi) = (fine[k - 1], fine[k]);
-    let seed = [path[k - 1].force[0], path[k - 1].force[1], path[k - 1].base_moment];
+    let seed = [
+        path[k - 1].force[0],
+        path[k - 1].force[1],
+        path[k - 1].base_moment,
+    ];
     let ratio = |g: f64| {
         let e = reissner::solve([g * l, l], l, std::f64::consts::FRAC_PI_2, &sec, seed);
         e.energy[0] / e.energy[1]

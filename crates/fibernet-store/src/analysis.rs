@@ -17,7 +17,29 @@
 //!
 //! Network boxes: named per-step series (`strain`, `stress_pa`,
 //! `tangent_modulus_pa`, `energy_density_j_m3`, `stretch_share`,
-//! `bend_share`, `shear_share`, `stretch_dominated_share`), each with its unit.
+//! `bend_share`, `shear_share`, `stretch_dominated_share`), each with its
+//! unit, and the summary as attributes (`g0_pa`, `g0_fit_max_strain`,
+//! `knee_energy_strain`, `knee_modulus_strain`, `w10_j_m3`; NaN: none).
+//! Single fibers: `strain`, `top_force_x_pn`, `energy_pn_um` and the shares,
+//! with `g0_pn`, the knees and `knee_estimate`.
+//!
+//! `/phase_diagrams/calibration` (when the file holds shear ensembles of
+//! networks given by line density over at least two `L / l_c` and two
+//! `kappa`): axes `length_over_spacing`, `kappa`; maps (kappa x L/l_c)
+//! `knee_energy_strain`, `knee_modulus_strain`, `w10_sim_j_m3`,
+//! `w10_3mg_j_m3`, `young_for_50_pa`, `spacing_3mg_um`, `radius_3mg_um`,
+//! `length_3mg_um`, `seeds` (`fibernet_analysis::calibration`).
+//!
+//! `/phase_diagrams/rheology/<gNN>`: one shear ensemble per network (sorted
+//! by concentration): attrs `label`, `concentration_mg_ml`,
+//! `line_density_per_um`, `fiber_length_um`, `radius_um`,
+//! `young_modulus_pa`, `crosslink_spacing_um`, `length_over_spacing`,
+//! `kappa`, `affine_modulus_pa`, `members`; the pooled curve's `g0_pa`
+//! (the neo-Hookean twin reads it as its `mu`), knees and `w10_j_m3`, and
+//! the per-seed spread of each (`<name>_seed_mean`, `_seed_std`, `_seed_min`,
+//! `_seed_max`, `_seed_none`); datasets `strain`, `count`, `stress_mean_pa`,
+//! `stress_std_pa`, `energy_density_mean_j_m3`, `stretch_share`,
+//! `bend_share`, `shear_share` (per step), `seeds`, `ids`.
 //!
 //! `/phase_diagrams/single_cell` and `two_cell` hold the assembled
 //! diagrams (with the seeds each cell pools), `/phase_diagrams/scenes` the
@@ -31,10 +53,13 @@ use hdf5_pure::AttrValue;
 
 use fibernet_analysis::analysis::{Options, SceneAnalysis};
 use fibernet_analysis::displacement::DisplacementZone;
-use fibernet_analysis::file::{analyze_all, FileAnalysis, SceneEntry, Source, Use};
+use fibernet_analysis::ensemble::Spread;
+use fibernet_analysis::fiber::FiberAnalysis;
+use fibernet_analysis::file::{analyze_all, FileAnalysis, Parts, SceneEntry, Source, Use};
 use fibernet_analysis::network_box::BoxAnalysis;
 use fibernet_analysis::orientation::Orientation;
 use fibernet_analysis::phase::{SingleCellPhase, TwoCellPhase};
+use fibernet_analysis::rheology::{CurveSummary, RheologyGroup};
 use fibernet_analysis::rings::Ring;
 use fibernet_analysis::zone::Zone;
 use fibernet_analysis::AnalysisError;
@@ -53,6 +78,10 @@ use crate::tree::{vstr, Data, Tree};
 const ANALYSIS_KIND: &str = "analysis_kind";
 /// The analysis kind of network boxes.
 const BOX: &str = "box";
+/// The analysis kind of single fibers.
+const FIBER_ANALYSIS: &str = "fiber";
+/// The group of shear ensembles under `/phase_diagrams`.
+pub const RHEOLOGY: &str = "rheology";
 const RING_WIDTH: &str = "ring_width_um";
 /// Attribute: long semi-axis of the cell, um.
 const A_UM: &str = "semi_axis_a_um";
@@ -323,6 +352,170 @@ pub fn series_tree(kind: &str, columns: &[fibernet_core::record::Series]) -> Tre
     t
 }
 
+/// The summary of a curve as attributes; `unit` names the modulus (`pa`
+/// for boxes, `pn` for fibers).
+fn summary_attrs(t: &mut Tree, s: &CurveSummary, unit: &str) {
+    let o = |v: Option<f64>| AttrValue::F64(nan(v));
+    t.attr(&format!("g0_{unit}"), AttrValue::F64(s.g0))
+        .attr("g0_fit_max_strain", AttrValue::F64(s.g0_fit_max_strain))
+        .attr("g0_fit_steps", AttrValue::I64(s.g0_fit_steps as i64))
+        .attr("knee_energy_strain", o(s.knee_energy_strain))
+        .attr(
+            "stretch_dominated_from_start",
+            AttrValue::I64(s.stretch_dominated_from_start as i64),
+        )
+        .attr("knee_modulus_strain", o(s.knee_modulus_strain))
+        .attr(
+            if unit == "pa" {
+                "w10_j_m3"
+            } else {
+                "w10_pn_um"
+            },
+            o(s.w10),
+        );
+}
+
+fn spread_attrs(t: &mut Tree, name: &str, s: &Spread) {
+    t.attr(&format!("{name}_seed_mean"), AttrValue::F64(s.mean))
+        .attr(&format!("{name}_seed_std"), AttrValue::F64(s.std))
+        .attr(&format!("{name}_seed_min"), AttrValue::F64(s.min))
+        .attr(&format!("{name}_seed_max"), AttrValue::F64(s.max))
+        .attr(
+            &format!("{name}_seed_none"),
+            AttrValue::I64(s.n_none as i64),
+        );
+}
+
+fn rheology_tree(t: &mut Tree, g: &RheologyGroup) {
+    let n = &g.network;
+    t.attr("label", vstr(n.label()))
+        .attr(
+            "concentration_mg_ml",
+            AttrValue::F64(nan(n.concentration_mg_ml)),
+        )
+        .attr("line_density_per_um", AttrValue::F64(n.line_density_per_um))
+        .attr("fiber_length_um", AttrValue::F64(n.fiber_length_um))
+        .attr("radius_um", AttrValue::F64(n.radius_um))
+        .attr("young_modulus_pa", AttrValue::F64(n.young_modulus_pa))
+        .attr(
+            "crosslink_spacing_um",
+            AttrValue::F64(n.crosslink_spacing_um),
+        )
+        .attr(
+            "length_over_spacing",
+            AttrValue::F64(n.length_over_spacing()),
+        )
+        .attr("kappa", AttrValue::F64(n.kappa()))
+        .attr("affine_modulus_pa", AttrValue::F64(n.affine_modulus_pa()))
+        .attr("members", AttrValue::I64(g.ids.len() as i64))
+        .attr("network", vstr(n.key.clone()));
+    summary_attrs(t, &g.pooled, "pa");
+    spread_attrs(t, "g0_pa", &g.g0_pa);
+    spread_attrs(t, "knee_energy_strain", &g.knee_energy);
+    spread_attrs(t, "knee_modulus_strain", &g.knee_modulus);
+    spread_attrs(t, "w10_j_m3", &g.w10_j_m3);
+    series(t, "strain", g.strain.clone());
+    let k = g.count.len() as u64;
+    t.dataset(
+        "count",
+        Data::U32(g.count.iter().map(|&c| c as u32).collect()),
+        vec![k],
+    )
+    .attr(DEFINITION, vstr("members that reached the step"));
+    series(t, "stress_mean_pa", g.stress_mean_pa.clone()).attr(UNITS, vstr("Pa"));
+    series(t, "stress_std_pa", g.stress_std_pa.clone()).attr(UNITS, vstr("Pa"));
+    series(
+        t,
+        "energy_density_mean_j_m3",
+        g.energy_density_mean_j_m3.clone(),
+    )
+    .attr(UNITS, vstr("J/m^3"));
+    for (i, name) in ["stretch_share", "bend_share", "shear_share"]
+        .iter()
+        .enumerate()
+    {
+        series(t, name, g.shares.iter().map(|s| s[i]).collect()).attr(
+            DEFINITION,
+            vstr("share of the energy pooled over the members"),
+        );
+    }
+    let m = g.seeds.len() as u64;
+    t.dataset(
+        "seeds",
+        Data::U32(g.seeds.iter().map(|&s| s as u32).collect()),
+        vec![m],
+    );
+    t.dataset("ids", Data::Str(g.ids.clone()), vec![m]);
+}
+
+/// A stored map of the calibration: name, unit, meaning, value per point.
+type PointMap = (
+    &'static str,
+    &'static str,
+    &'static str,
+    fn(&fibernet_analysis::calibration::CalibrationPoint) -> f64,
+);
+
+fn calibration_tree(t: &mut Tree, m: &fibernet_analysis::calibration::CalibrationMap) {
+    let (nx, ny) = (m.length_over_spacing.len() as u64, m.kappa.len() as u64);
+    series(t, "length_over_spacing", m.length_over_spacing.clone());
+    series(t, "kappa", m.kappa.clone());
+    let maps: [PointMap; 9] = [
+        (
+            "knee_energy_strain",
+            "",
+            "stretching overtakes bending (mean curve); NaN: none",
+            |p| p.knee_energy,
+        ),
+        (
+            "knee_modulus_strain",
+            "",
+            "tangent modulus reaches 2 G0 (mean curve); NaN: none",
+            |p| p.knee_modulus,
+        ),
+        ("w10_sim_j_m3", "J/m^3", "W(10 %) as simulated", |p| {
+            p.w10_sim_j_m3
+        }),
+        (
+            "w10_3mg_j_m3",
+            "J/m^3",
+            "W(10 %) of the same network at 3 mg/ml and the simulated E",
+            |p| p.w10_3mg_j_m3(),
+        ),
+        (
+            "young_for_50_pa",
+            "Pa",
+            "fiber modulus giving W(10 %) = 50 J/m^3 at 3 mg/ml",
+            |p| p.young_for_paper_w10_pa(),
+        ),
+        (
+            "spacing_3mg_um",
+            "um",
+            "crosslink spacing at 3 mg/ml",
+            |p| p.spacing_3mg_um(),
+        ),
+        ("radius_3mg_um", "um", "fiber radius at 3 mg/ml", |p| {
+            p.radius_3mg_um()
+        }),
+        ("length_3mg_um", "um", "fiber length at 3 mg/ml", |p| {
+            p.length_3mg_um()
+        }),
+        ("seeds", "", "members of the ensemble", |p| p.seeds as f64),
+    ];
+    for (name, unit, doc, f) in maps {
+        let d = t.dataset(
+            name,
+            Data::F64(m.values(f).into_iter().flatten().collect()),
+            vec![ny, nx],
+        );
+        d.attr("axes", vstr("kappa, length_over_spacing"))
+            .attr(DEFINITION, vstr(doc));
+        if !unit.is_empty() {
+            d.attr(UNITS, vstr(unit));
+        }
+    }
+}
+
 /// The `/phase_diagrams` group.
 pub fn phase_tree(fa: &FileAnalysis) -> Tree {
     let mut t = Tree::default();
@@ -331,6 +524,15 @@ pub fn phase_tree(fa: &FileAnalysis) -> Tree {
     }
     if let Some(p) = &fa.two {
         two_tree(t.group("two_cell"), p);
+    }
+    if let Some(m) = &fa.calibration {
+        calibration_tree(t.group("calibration"), m);
+    }
+    if !fa.rheology.is_empty() {
+        let r = t.group(RHEOLOGY);
+        for (k, g) in fa.rheology.iter().enumerate() {
+            rheology_tree(r.group(&format!("g{k:02}")), g);
+        }
     }
     table_tree(t.group(TABLE), &fa.table);
     t
@@ -510,10 +712,15 @@ pub fn store(path: &Path, fa: &FileAnalysis) -> Result<(), StoreError> {
         )?;
     }
     for b in &fa.boxes {
-        f.replace_group(
-            &format!("{SCENES}/{}/{ANALYSIS}", b.id),
-            &series_tree(BOX, &b.to_series()),
-        )?;
+        let mut t = series_tree(BOX, &b.to_series());
+        summary_attrs(&mut t, &b.summary, "pa");
+        f.replace_group(&format!("{SCENES}/{}/{ANALYSIS}", b.id), &t)?;
+    }
+    for a in &fa.fibers {
+        let mut t = series_tree(FIBER_ANALYSIS, &a.to_series());
+        summary_attrs(&mut t, &a.summary, "pn");
+        t.attr("knee_estimate", AttrValue::F64(a.knee_estimate));
+        f.replace_group(&format!("{SCENES}/{}/{ANALYSIS}", a.id), &t)?;
     }
     for e in fa
         .table
@@ -777,9 +984,14 @@ pub fn read(path: &Path) -> Result<FileAnalysis, StoreError> {
             reason: "it holds no analysis: run `fibernet analyze` on it first".into(),
         });
     }
-    let (mut scenes, mut boxes) = (Vec::new(), Vec::new());
+    let mut parts = Parts::default();
     let mut options = Options::default();
     let table = read_table(&f)?;
+    let lacks = |id: &str, what: &str| StoreError::Layout {
+        path: path.display().to_string(),
+        scene: id.to_string(),
+        reason: format!("its {what} analysis lacks a column"),
+    };
     for e in table.iter().filter(|e| !matches!(e.used, Use::Excluded(_))) {
         let id = e.id.clone();
         let g = format!("{SCENES}/{id}/{ANALYSIS}");
@@ -792,26 +1004,23 @@ pub fn read(path: &Path) -> Result<FileAnalysis, StoreError> {
                 if let Some(w) = a.get(RING_WIDTH).and_then(|v| v.as_f64()) {
                     options.rings.width_um = w;
                 }
-                scenes.push(read_scene_analysis(&f, &id)?);
+                parts.scenes.push(read_scene_analysis(&f, &id)?);
             }
             Some(BOX) => {
                 let rec = f.record(&id, false)?;
                 let cols = read_series(&f, &g)?;
-                let b = BoxAnalysis::from_series(
-                    &id,
-                    rec.spec.kind(),
-                    rec.spec.seed().unwrap_or(0),
-                    &cols,
-                )
-                .ok_or_else(|| StoreError::Layout {
-                    path: path.display().to_string(),
-                    scene: id.clone(),
-                    reason: "its box analysis lacks a column".into(),
-                })?;
-                boxes.push(b);
+                let b = BoxAnalysis::from_series(&rec, &cols).ok_or_else(|| lacks(&id, "box"))?;
+                parts.boxes.push(b);
+            }
+            Some(FIBER_ANALYSIS) => {
+                let rec = f.record(&id, false)?;
+                let cols = read_series(&f, &g)?;
+                let b =
+                    FiberAnalysis::from_series(&rec, &cols).ok_or_else(|| lacks(&id, "fiber"))?;
+                parts.fibers.push(b);
             }
             _ => {}
         }
     }
-    Ok(FileAnalysis::assemble(options, scenes, boxes, table))
+    Ok(FileAnalysis::assemble(options, parts, table))
 }

@@ -88,11 +88,18 @@ fn main() {
         }
     }
     // Largest first, two at a time.
-    jobs.sort_by(|x, y| (y.3[0] * y.3[1] * (y.4 as u8 as f64 + 1.0)).total_cmp(&(x.3[0] * x.3[1] * (x.4 as u8 as f64 + 1.0))));
+    jobs.sort_by(|x, y| {
+        (y.3[0] * y.3[1] * (y.4 as u8 as f64 + 1.0))
+            .total_cmp(&(x.3[0] * x.3[1] * (x.4 as u8 as f64 + 1.0)))
+    });
     let outcomes: Vec<_> = jobs
         .par_iter()
         .map(|&(ar, seed, d, big, large)| {
-            let (w, h) = if large { (big[0], big[1]) } else { (d[0], d[1]) };
+            let (w, h) = if large {
+                (big[0], big[1])
+            } else {
+                (d[0], d[1])
+            };
             ((ar, seed, large), solve(&scene(ar, seed, w, h, big)))
         })
         .collect();
@@ -147,5 +154,8 @@ fn main() {
             l.seconds
         );
     }
-    println!("\n{} of {} steps within 2 % or one ring ({ring:.2} r0)", all.0, all.1);
+    println!(
+        "\n{} of {} steps within 2 % or one ring ({ring:.2} r0)",
+        all.0, all.1
+    );
 }

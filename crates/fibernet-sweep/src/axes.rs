@@ -13,8 +13,19 @@
 //! "network.concentration_mg_ml" = [2.0, 3.0, 4.0, 5.0]
 //! ```
 //!
-//! Scene ids are `<kind>-<last key><value>-...-seed<S>` (axes in key
-//! order), e.g. `stretch-concentration_mg_ml3-seed1`.
+//! `points` (optional) lists tables of dotted paths set together (zipped,
+//! not crossed: a calibration map's realisations), each point crossed with
+//! the axes:
+//!
+//! ```toml
+//! [[points]]
+//! "network.fiber_length_um" = 10.0
+//! "material.radius_um" = 0.125
+//! ```
+//!
+//! Scene ids are `<kind>-<last key><value>-...-seed<S>` (point keys, then
+//! axes, in key order), e.g. `stretch-concentration_mg_ml3-seed1`. Kinds
+//! without a random network (`fiber`) take no seeds: one scene per point.
 
 use std::collections::BTreeMap;
 
@@ -33,10 +44,16 @@ pub struct SceneSweep {
     pub name: String,
     /// Scene kind.
     pub kind: String,
-    /// Network seeds: one realisation per seed and grid point.
+    /// Network seeds: one realisation per seed and grid point (none for
+    /// kinds without a random network).
+    #[serde(default)]
     pub seeds: Vec<u64>,
-    /// The base scene.
+    /// The base scene (empty: the kind's defaults).
+    #[serde(default)]
     pub scene: toml::Table,
+    /// Points: dotted paths set together, each point crossed with the axes.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub points: Vec<BTreeMap<String, toml::Value>>,
     /// Parameter axes: dotted key paths into the scene and their values.
     #[serde(default)]
     pub axes: BTreeMap<String, Vec<toml::Value>>,
@@ -82,27 +99,60 @@ impl SceneSweep {
         let s: SceneSweep = toml::Value::Table(raw)
             .try_into()
             .map_err(|e: toml::de::Error| invalid("sweep file", e.to_string()))?;
+        s.check()?;
+        Ok(s)
+    }
+
+    /// Refuse what the sweep sets itself: the scene's kind, name and seed.
+    pub fn check(&self) -> Result<(), SweepError> {
+        let kind = &self.kind;
         for key in ["kind", "name"] {
-            if s.scene.contains_key(key) {
+            if self.scene.contains_key(key) {
                 return Err(invalid(
                     &format!("scene.{key}"),
                     format!("is set by the sweep (kind {kind:?}, names from scene ids); remove it"),
                 ));
             }
         }
-        if s.scene.get("network").and_then(|n| n.get("seed")).is_some() {
+        if self
+            .scene
+            .get("network")
+            .and_then(|n| n.get("seed"))
+            .is_some()
+        {
             return Err(invalid(
                 "scene.network.seed",
                 "is set per scene from `seeds` in a sweep; remove it",
             ));
         }
-        Ok(s)
+        Ok(())
     }
 
     /// Every scene of the sweep, validated, sorted by id.
     pub fn plan(&self) -> Result<Vec<Planned>, SweepError> {
         let kind = self.kind.as_str();
-        validate_seeds(&self.seeds)?;
+        self.check()?;
+        let seeded = {
+            let mut t = self.scene.clone();
+            t.insert("kind".into(), toml::Value::String(kind.to_string()));
+            SceneSpec::from_table(t)
+                .map_err(|e| invalid("scene", e.to_string()))?
+                .seed()
+                .is_some()
+        };
+        if seeded {
+            validate_seeds(&self.seeds)?;
+        } else if !self.seeds.is_empty() {
+            return Err(invalid(
+                "seeds",
+                format!("a {kind} scene has no random network: give no seeds"),
+            ));
+        }
+        let points: Vec<BTreeMap<String, toml::Value>> = if self.points.is_empty() {
+            vec![BTreeMap::new()]
+        } else {
+            self.points.clone()
+        };
         let axes: Vec<(&String, &Vec<toml::Value>)> = self.axes.iter().collect();
         for (k, v) in &axes {
             if v.is_empty() {
@@ -124,21 +174,41 @@ impl SceneSweep {
                 .collect();
         }
         let mut out = Vec::new();
-        for combo in combos {
+        for (point, combo) in points
+            .iter()
+            .flat_map(|p| combos.iter().map(move |c| (p, c)))
+        {
             let mut table = self.scene.clone();
             let mut labels = vec![kind.to_string()];
-            for ((key, values), &i) in axes.iter().zip(&combo) {
+            for (key, value) in point {
+                set_path(&mut table, key, value.clone())
+                    .map_err(|e| invalid(&format!("points.{key}"), e))?;
+                let last = key.rsplit('.').next().unwrap_or(key);
+                labels.push(format!("{last}{}", label(value)));
+            }
+            for ((key, values), &i) in axes.iter().zip(combo) {
                 set_path(&mut table, key, values[i].clone())
                     .map_err(|e| invalid(&format!("axes.{key}"), e))?;
                 let last = key.rsplit('.').next().unwrap_or(key);
                 labels.push(format!("{last}{}", label(&values[i])));
             }
             table.insert("kind".into(), toml::Value::String(kind.to_string()));
-            for &seed in &self.seeds {
-                let id = format!("{}-seed{seed}", labels.join("-"));
+            let seeds: Vec<Option<u64>> = if seeded {
+                self.seeds.iter().map(|&s| Some(s)).collect()
+            } else {
+                vec![None]
+            };
+            for seed in seeds {
+                let id = match seed {
+                    Some(seed) => format!("{}-seed{seed}", labels.join("-")),
+                    None => labels.join("-"),
+                };
                 let mut spec = SceneSpec::from_table(table.clone())
                     .map_err(|e| invalid(&format!("scene {id}"), e.to_string()))?;
-                spec.set_seed(seed)?;
+                if let Some(seed) = seed {
+                    spec.set_seed(seed)?;
+                }
+                let seed = seed.unwrap_or(0);
                 spec.set_name(&id);
                 spec.validate()
                     .map_err(|e| invalid(&format!("scene {id}"), e.to_string()))?;

@@ -20,6 +20,12 @@
 //! [two_cell]
 //! aspect_ratios = [1.0, 2.0, 4.0, 8.0, 16.0]
 //! separations_um = [50.0, 62.5, 75.0, 87.5, 100.0]
+//! [[sweeps]]                          # further sweeps into the same file
+//! name = "rheology"                   # (any scene sweep, with its kind)
+//! kind = "shear"
+//! seeds = [1, 2, 3, 4]
+//! scene = { domain = { width_um = 100.0, height_um = 100.0 }, network = { n_el = 2 } }
+//! axes = { "network.concentration_mg_ml" = [2.0, 3.0, 4.0, 5.0] }
 //! ```
 
 use serde::{Deserialize, Serialize};
@@ -139,6 +145,11 @@ pub struct CellSweep {
     /// What is stored.
     #[serde(default)]
     pub output: OutputSpec,
+    /// Further sweeps of other kinds into the same file (`[[sweeps]]`, each
+    /// a sweep file of its kind with its `kind`): the rheology of the
+    /// network, a single fiber.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub sweeps: Vec<crate::axes::SceneSweep>,
 }
 
 impl CellSweep {
@@ -227,13 +238,28 @@ impl CellSweep {
                 points.extend(g.separations_um.iter().map(|&d| (ar, Some(d), c)));
             }
         }
-        if points.is_empty() {
+        if points.is_empty() && self.sweeps.is_empty() {
             return Err(invalid(
                 "sweep",
                 "the grid is empty: give [single_cell] or [two_cell] with values",
             ));
         }
         let mut out = Vec::new();
+        for (k, s) in self.sweeps.iter().enumerate() {
+            if s.kind == "cell" || s.kind == "network" {
+                return Err(invalid(
+                    &format!("sweeps[{k}].kind"),
+                    format!(
+                        "must be a kind of scene sweep ({}), got {:?}",
+                        "stretch, shear, fiber", s.kind
+                    ),
+                ));
+            }
+            out.extend(s.plan().map_err(|e| match e {
+                SweepError::Core(c) => invalid(&format!("sweeps[{k}] ({})", s.name), c.to_string()),
+                other => other,
+            })?);
+        }
         for (ar, d, contraction) in points {
             for &seed in &self.seeds {
                 let id = match d {

@@ -99,7 +99,7 @@ pub fn run_sweep(
     };
     for p in &selected {
         p.spec.check_size(opts.max_memory_gb).map_err(|e| {
-            fibernet_core::CoreError::invalid(&format!("scene {}", p.id), e.to_string())
+            fibernet_core::CoreError::invalid(format!("scene {}", p.id), e.to_string())
         })?;
     }
     let mut file = open_for(path, spec, &id, meta)?;

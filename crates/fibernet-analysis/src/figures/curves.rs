@@ -22,6 +22,15 @@ pub struct Series {
     pub dashed: bool,
 }
 
+/// A shaded band between two curves (a spread over seeds).
+#[derive(Debug, Clone)]
+pub struct Band {
+    /// Points `(x, lower, upper)`.
+    pub points: Vec<(f64, f64, f64)>,
+    /// Colour (drawn light).
+    pub color: RGBColor,
+}
+
 /// What a line plot shows.
 #[derive(Debug, Clone)]
 pub struct Plot {
@@ -31,12 +40,16 @@ pub struct Plot {
     pub x_desc: String,
     /// y axis description.
     pub y_desc: String,
+    /// Log-scaled x.
+    pub log_x: bool,
     /// Log-scaled y.
     pub log_y: bool,
     /// Draw `y = 1` and shade `y > 1` (the stretching-dominated zone).
     pub unit_line: bool,
     /// Curves.
     pub series: Vec<Series>,
+    /// Shaded bands, drawn under the curves.
+    pub bands: Vec<Band>,
 }
 
 fn bounds(p: &Plot) -> (f64, f64, f64, f64) {
@@ -44,7 +57,7 @@ fn bounds(p: &Plot) -> (f64, f64, f64, f64) {
         .series
         .iter()
         .flat_map(|s| s.points.iter().copied())
-        .filter(|(x, y)| x.is_finite() && y.is_finite() && (!p.log_y || *y > 0.0))
+        .filter(|&(x, y)| visible(p, x, y))
         .collect();
     let (mut x0, mut x1, mut y0, mut y1) = pts.iter().fold(
         (
@@ -68,12 +81,36 @@ fn bounds(p: &Plot) -> (f64, f64, f64, f64) {
     if y1 <= y0 {
         y1 = y0 + 1.0;
     }
+    let (x0, x1) = if p.log_x {
+        (x0 / 1.2, x1 * 1.2)
+    } else {
+        (x0, x1)
+    };
     if p.log_y {
         (x0, x1, y0 / 1.5, y1 * 1.5)
     } else {
         let pad = 0.05 * (y1 - y0);
         (x0, x1, y0 - pad, y1 + pad)
     }
+}
+
+/// A tick label: no trailing zeros ("10000", "0.5", "0.001").
+pub fn tick(v: f64) -> String {
+    if v == 0.0 {
+        return "0".into();
+    }
+    let digits = (3 - v.abs().log10().floor() as i32).clamp(0, 8) as usize;
+    let t = format!("{v:.digits$}");
+    if t.contains('.') {
+        t.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        t
+    }
+}
+
+/// A point that can be drawn on the plot's axes.
+fn visible(p: &Plot, x: f64, y: f64) -> bool {
+    x.is_finite() && y.is_finite() && (!p.log_y || y > 0.0) && (!p.log_x || x > 0.0)
 }
 
 /// Draw a line plot into `area`.
@@ -83,9 +120,7 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Plot) -> Resu
     let (w, _) = body.dim_in_pixel();
     let (main, side) = body.split_horizontally((w as f64 * 0.76) as u32);
     let mut cb = ChartBuilder::on(&main);
-    cb.margin(20)
-        .x_label_area_size(55)
-        .y_label_area_size(75);
+    cb.margin(20).x_label_area_size(55).y_label_area_size(75);
     macro_rules! body {
         ($chart:expr) => {{
             let mut chart = $chart;
@@ -93,6 +128,8 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Plot) -> Resu
                 .configure_mesh()
                 .x_desc(&p.x_desc)
                 .y_desc(&p.y_desc)
+                .x_label_formatter(&|v| tick(*v))
+                .y_label_formatter(&|v| tick(*v))
                 .label_style((FONT, 16))
                 .axis_desc_style((FONT, 18))
                 .light_line_style(RGBColor(235, 235, 235))
@@ -112,12 +149,26 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Plot) -> Resu
                     ))
                     .map_err(err)?;
             }
+            for b in &p.bands {
+                let lo = b.points.iter().map(|&(x, l, _)| (x, l));
+                let hi = b.points.iter().rev().map(|&(x, _, h)| (x, h));
+                let ring: Vec<(f64, f64)> =
+                    lo.chain(hi).filter(|&(x, y)| visible(p, x, y)).collect();
+                if ring.len() > 2 {
+                    chart
+                        .draw_series(std::iter::once(Polygon::new(
+                            ring,
+                            b.color.mix(0.2).filled(),
+                        )))
+                        .map_err(err)?;
+                }
+            }
             for s in &p.series {
                 let pts: Vec<(f64, f64)> = s
                     .points
                     .iter()
                     .copied()
-                    .filter(|(x, y)| x.is_finite() && y.is_finite() && (!p.log_y || *y > 0.0))
+                    .filter(|&(x, y)| visible(p, x, y))
                     .collect();
                 let c = s.color;
                 if s.dashed {
@@ -135,12 +186,17 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Plot) -> Resu
             }
         }};
     }
-    if p.log_y {
-        body!(cb
+    match (p.log_x, p.log_y) {
+        (false, false) => body!(cb.build_cartesian_2d(x0..x1, y0..y1).map_err(err)?),
+        (false, true) => body!(cb
             .build_cartesian_2d(x0..x1, (y0..y1).log_scale())
-            .map_err(err)?);
-    } else {
-        body!(cb.build_cartesian_2d(x0..x1, y0..y1).map_err(err)?);
+            .map_err(err)?),
+        (true, false) => body!(cb
+            .build_cartesian_2d((x0..x1).log_scale(), y0..y1)
+            .map_err(err)?),
+        (true, true) => body!(cb
+            .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
+            .map_err(err)?),
     }
     let mut entries: Vec<(Mark, String)> = p
         .series

@@ -3,7 +3,8 @@
 //! over aspect ratio x contraction (Figure 5) and the critical contraction
 //! over aspect ratio x separation (Figure 6e). Each cell may carry a note
 //! under its value (how many seeds agree); what "none" means is written in
-//! the colour-bar column, clear of the axes.
+//! the colour-bar column, clear of the axes. A reference level (a paper's
+//! value) may be drawn as a contour through the cell centres.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -36,6 +37,9 @@ pub struct Heatmap {
     pub annotate: bool,
     /// The quantity cannot be negative (its colour bar starts at zero or above).
     pub nonnegative: bool,
+    /// A level drawn as a contour through the cell centres (linear between
+    /// neighbouring cells), with its legend text: a reference value.
+    pub contour: Option<(f64, String)>,
 }
 
 /// Colour of "none".
@@ -47,7 +51,11 @@ impl Heatmap {
     pub fn colour_range(&self) -> (f64, f64) {
         value_range(
             self.values.iter().flatten().copied(),
-            if self.nonnegative { 0.0 } else { f64::NEG_INFINITY },
+            if self.nonnegative {
+                0.0
+            } else {
+                f64::NEG_INFINITY
+            },
         )
     }
 }
@@ -142,11 +150,19 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, h: &Heatmap) -> R
             } else {
                 WHITE
             };
-            let note = h.notes.get(j).and_then(|r| r.get(i)).filter(|n| !n.is_empty());
-            let style = (FONT, size).into_font().color(&c).pos(plotters::style::text_anchor::Pos::new(
-                plotters::style::text_anchor::HPos::Center,
-                plotters::style::text_anchor::VPos::Center,
-            ));
+            let note = h
+                .notes
+                .get(j)
+                .and_then(|r| r.get(i))
+                .filter(|n| !n.is_empty());
+            let style =
+                (FONT, size)
+                    .into_font()
+                    .color(&c)
+                    .pos(plotters::style::text_anchor::Pos::new(
+                        plotters::style::text_anchor::HPos::Center,
+                        plotters::style::text_anchor::VPos::Center,
+                    ));
             // Value and note a line apart about the cell's middle.
             let gap = 0.6 * size as f64 / cell_h.max(1.0);
             let y_text = if note.is_some() { 0.5 + gap } else { 0.5 };
@@ -158,13 +174,12 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, h: &Heatmap) -> R
                 )))
                 .map_err(err)?;
             if let Some(n) = note {
-                let small = (FONT, (size * 4 / 5).max(8))
-                    .into_font()
-                    .color(&c)
-                    .pos(plotters::style::text_anchor::Pos::new(
+                let small = (FONT, (size * 4 / 5).max(8)).into_font().color(&c).pos(
+                    plotters::style::text_anchor::Pos::new(
                         plotters::style::text_anchor::HPos::Center,
                         plotters::style::text_anchor::VPos::Center,
-                    ));
+                    ),
+                );
                 chart
                     .draw_series(std::iter::once(Text::new(
                         n.clone(),
@@ -175,17 +190,126 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, h: &Heatmap) -> R
             }
         }
     }
+    if let Some((level, _)) = &h.contour {
+        for seg in contour_segments(&h.values, *level) {
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    seg.to_vec(),
+                    WHITE.stroke_width(7),
+                )))
+                .map_err(err)?;
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    seg.to_vec(),
+                    RGBColor(214, 39, 40).stroke_width(4),
+                )))
+                .map_err(err)?;
+        }
+    }
     // Colour bar, then the "none" swatch and its meaning below it.
     let (bar, key) = side.split_vertically((bh as f64 * 0.72) as u32);
     colour_bar(&bar, lo, hi, &h.bar_desc, 20, &viridis)?;
     key.draw(&Rectangle::new([(10, 5), (28, 21)], NONE.filled()))
         .map_err(err)?;
-    for (k, line) in std::iter::once("none:".to_string())
+    let none_lines: Vec<String> = std::iter::once("none:".to_string())
         .chain(wrap(&h.none_label, 24))
-        .enumerate()
-    {
-        key.draw(&Text::new(line, (34, 5 + 18 * k as i32), (FONT, 14)))
+        .collect();
+    for (k, line) in none_lines.iter().enumerate() {
+        key.draw(&Text::new(
+            line.clone(),
+            (34, 5 + 18 * k as i32),
+            (FONT, 14),
+        ))
+        .map_err(err)?;
+    }
+    if let Some((_, label)) = &h.contour {
+        let y = 15 + 18 * none_lines.len() as i32;
+        key.draw(&PathElement::new(
+            vec![(8, y + 8), (30, y + 8)],
+            RGBColor(214, 39, 40).stroke_width(4),
+        ))
+        .map_err(err)?;
+        for (k, line) in wrap(label, 24).iter().enumerate() {
+            key.draw(&Text::new(
+                line.clone(),
+                (34, y + 18 * k as i32),
+                (FONT, 14),
+            ))
             .map_err(err)?;
+        }
     }
     Ok(())
+}
+
+/// The segments of the contour `level` of `values[row][column]` sampled at
+/// the cell centres `(column + 0.5, row + 0.5)`: marching squares with
+/// linear interpolation along the edges of each square of four finite
+/// centres (squares with a "none" corner are skipped; a saddle square is
+/// split by its mean).
+pub fn contour_segments(values: &[Vec<f64>], level: f64) -> Vec<[(f64, f64); 2]> {
+    let mut out = Vec::new();
+    let ny = values.len();
+    for j in 0..ny.saturating_sub(1) {
+        let nx = values[j].len().min(values[j + 1].len());
+        for i in 0..nx.saturating_sub(1) {
+            // Corners counter-clockwise from the lower left.
+            let c = [
+                (i as f64 + 0.5, j as f64 + 0.5, values[j][i]),
+                (i as f64 + 1.5, j as f64 + 0.5, values[j][i + 1]),
+                (i as f64 + 1.5, j as f64 + 1.5, values[j + 1][i + 1]),
+                (i as f64 + 0.5, j as f64 + 1.5, values[j + 1][i]),
+            ];
+            if c.iter().any(|p| !p.2.is_finite()) {
+                continue;
+            }
+            let cross = |a: (f64, f64, f64), b: (f64, f64, f64)| -> Option<(f64, f64)> {
+                let (da, db) = (a.2 - level, b.2 - level);
+                if (da < 0.0) == (db < 0.0) {
+                    return None;
+                }
+                let t = da / (da - db);
+                Some((a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1)))
+            };
+            let pts: Vec<(f64, f64)> = (0..4).filter_map(|k| cross(c[k], c[(k + 1) % 4])).collect();
+            match pts.len() {
+                2 => out.push([pts[0], pts[1]]),
+                4 => {
+                    // Saddle: join by the side of the centre value.
+                    let mean = c.iter().map(|p| p.2).sum::<f64>() / 4.0;
+                    if (mean < level) == (c[0].2 < level) {
+                        out.push([pts[0], pts[1]]);
+                        out.push([pts[2], pts[3]]);
+                    } else {
+                        out.push([pts[0], pts[3]]);
+                        out.push([pts[1], pts[2]]);
+                    }
+                }
+                _ => {}
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::contour_segments;
+
+    /// A linear ramp `v = column`: the contour 0.5 is the vertical line
+    /// halfway between the first two column centres.
+    #[test]
+    fn contour_of_a_ramp_is_a_straight_line() {
+        let values = vec![vec![0.0, 1.0, 2.0]; 3];
+        let segs = contour_segments(&values, 0.5);
+        assert_eq!(segs.len(), 2);
+        for s in segs {
+            for p in s {
+                assert!((p.0 - 1.0).abs() < 1e-12, "{p:?}");
+            }
+        }
+        assert!(contour_segments(&values, 5.0).is_empty());
+        let mut holes = values.clone();
+        holes[1][1] = f64::NAN;
+        assert!(contour_segments(&holes, 0.5).is_empty());
+    }
 }

@@ -16,7 +16,7 @@ pub const MAP_MARGIN: u32 = 15;
 /// The part of `area` on which a chart with label areas `x_labels`
 /// (bottom) and `y_labels` (left) and margin `margin` has a plotting area
 /// of the aspect of the data `x x y` (equal scales on both axes), centred.
-pub fn equal_aspect<'a, DB: DrawingBackend>(
+pub fn equal_aspect<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     x: (f64, f64),
     y: (f64, f64),
@@ -92,8 +92,11 @@ pub fn legend<DB: DrawingBackend>(
             Mark::Fill(c) => {
                 area.draw(&Rectangle::new([(8, y), (26, y + 14)], c.filled()))
                     .map_err(err)?;
-                area.draw(&Rectangle::new([(8, y), (26, y + 14)], BLACK.stroke_width(1)))
-                    .map_err(err)?;
+                area.draw(&Rectangle::new(
+                    [(8, y), (26, y + 14)],
+                    BLACK.stroke_width(1),
+                ))
+                .map_err(err)?;
             }
         }
         area.draw(&Text::new(label.clone(), (36, y), (FONT, 14)))

@@ -9,11 +9,13 @@
 //! render on machines without fonts or fontconfig (plotters' `ttf` feature
 //! would link fontconfig and freetype).
 
+pub mod calibration;
 pub mod curves;
 pub mod heatmap;
 pub mod layout;
 pub mod paper;
 pub mod raster;
+pub mod rheology;
 pub mod strain_map;
 
 pub use plotters::style::RGBColor;

@@ -88,6 +88,7 @@ fn fig5(fa: &FileAnalysis, out: &mut Vec<Figure>) {
         none_label: "E_R < 1 in the first ring at the surface".into(),
         annotate: p.aspect_ratios.len() * p.contraction.len() <= 120,
         nonnegative: true,
+        contour: None,
     };
     let spread: Vec<Vec<f64>> = p
         .spread_la
@@ -149,9 +150,11 @@ fn fig4(fa: &FileAnalysis, out: &mut Vec<Figure>) {
             ),
             x_desc: "distance from the cell surface (um)".into(),
             y_desc: "E_R".into(),
+            log_x: false,
             log_y: true,
             unit_line: true,
             series,
+            bands: Vec::new(),
         };
         out.push(figure(
             format!("fig4_energy_ratio_ar{ar}"),
@@ -199,9 +202,11 @@ fn fig3_profiles(fa: &FileAnalysis, out: &mut Vec<Figure>) {
         title: "Fig. 3 j-l: strain energy density at 25 % contraction".into(),
         x_desc: "distance from the cell surface (um)".into(),
         y_desc: "SED (J/m^3)".into(),
+        log_x: false,
         log_y: true,
         unit_line: false,
         series,
+        bands: Vec::new(),
     };
     out.push(figure("fig3_sed_profiles", Chart::Curves(plot)));
 }
@@ -253,9 +258,11 @@ fn fig10_11(fa: &FileAnalysis, out: &mut Vec<Figure>) {
         title: "Fig. 11: alignment dS = S - S_initial (mean over seeds)".into(),
         x_desc: "contraction (%)".into(),
         y_desc: "dS".into(),
+        log_x: false,
         log_y: false,
         unit_line: false,
         series,
+        bands: Vec::new(),
     };
     out.push(figure("fig11_alignment", Chart::Curves(plot)));
     let hi = *p.aspect_ratios.last().expect("non-empty");
@@ -306,9 +313,11 @@ fn fig10_11(fa: &FileAnalysis, out: &mut Vec<Figure>) {
         ),
         x_desc: "angle from the sector's axis (degrees)".into(),
         y_desc: "length fraction (%)".into(),
+        log_x: false,
         log_y: false,
         unit_line: false,
         series,
+        bands: Vec::new(),
     };
     out.push(figure("fig10_orientation", Chart::Curves(plot)));
 }
@@ -340,6 +349,7 @@ fn fig6e(fa: &FileAnalysis, out: &mut Vec<Figure>) {
         none_label: "no tract up to the largest contraction reached".into(),
         annotate: true,
         nonnegative: true,
+        contour: None,
     };
     out.push(figure("fig6e_critical_contraction", Chart::Heatmap(z)));
 }
@@ -457,5 +467,7 @@ pub fn figures(fa: &FileAnalysis, src: &dyn Source) -> Result<Vec<Figure>, Analy
     fig10_11(fa, &mut out);
     fig6e(fa, &mut out);
     maps(fa, src, &mut out)?;
+    super::rheology::figures(fa, &mut out);
+    super::calibration::figures(fa, &mut out);
     Ok(out)
 }

@@ -7,7 +7,9 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::layout::{colour_bar, equal_aspect, legend, Mark, MAP_MARGIN, MAP_X_LABELS, MAP_Y_LABELS};
+use super::layout::{
+    colour_bar, equal_aspect, legend, Mark, MAP_MARGIN, MAP_X_LABELS, MAP_Y_LABELS,
+};
 use super::{ellipse_outline, err, viridis, FONT};
 use crate::sed::Raster;
 use fibernet_core::geometry::Ellipse;
@@ -64,7 +66,10 @@ impl RasterMap {
 }
 
 /// Draw a raster map into `area`.
-pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, m: &RasterMap) -> Result<(), String> {
+pub fn draw<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    m: &RasterMap,
+) -> Result<(), String> {
     let r = &m.raster;
     let (lo, hi) = m.colour_range();
     let body = area.titled(&m.title, (FONT, 21)).map_err(err)?;
@@ -72,7 +77,14 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, m: &RasterMap) ->
     let (main, side) = body.split_horizontally((w as f64 * 0.8) as u32);
     let (x0, y0) = (r.origin[0], r.origin[1]);
     let (x1, y1) = (x0 + r.nx as f64 * r.pixel, y0 + r.ny as f64 * r.pixel);
-    let plot = equal_aspect(&main, (x0, x1), (y0, y1), MAP_X_LABELS, MAP_Y_LABELS, MAP_MARGIN);
+    let plot = equal_aspect(
+        &main,
+        (x0, x1),
+        (y0, y1),
+        MAP_X_LABELS,
+        MAP_Y_LABELS,
+        MAP_MARGIN,
+    );
     let mut chart = ChartBuilder::on(&plot)
         .margin(MAP_MARGIN)
         .x_label_area_size(MAP_X_LABELS)

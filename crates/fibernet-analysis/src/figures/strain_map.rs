@@ -7,7 +7,9 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::layout::{colour_bar, equal_aspect, legend, Mark, MAP_MARGIN, MAP_X_LABELS, MAP_Y_LABELS};
+use super::layout::{
+    colour_bar, equal_aspect, legend, Mark, MAP_MARGIN, MAP_X_LABELS, MAP_Y_LABELS,
+};
 use super::{ellipse_outline, err, FONT};
 use crate::data::SceneData;
 use fibernet_core::geometry::{Ellipse, P2};
@@ -103,7 +105,10 @@ impl StrainMap {
 }
 
 /// Draw a strain map into `area`.
-pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, m: &StrainMap) -> Result<(), String> {
+pub fn draw<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    m: &StrainMap,
+) -> Result<(), String> {
     let body = area.titled(&m.title, (FONT, 21)).map_err(err)?;
     let (w, _) = body.dim_in_pixel();
     let (main, side) = body.split_horizontally((w as f64 * 0.8) as u32);

@@ -24,8 +24,8 @@ pub mod network_box;
 
 pub use boundary::BoundaryCheck;
 pub use cells::{CellScene, CellSceneSpec, CellsSpec, NetworkStats};
-pub use network::NetworkScene;
 pub use fiber::{FiberScene, FiberSceneSpec};
+pub use network::NetworkScene;
 pub use network_box::{BoxScene, BoxSceneSpec, ShearSceneSpec};
 
 use serde::{Deserialize, Serialize};
@@ -96,6 +96,15 @@ impl SceneSpec {
                 "kind",
                 format!("must be one of {}, got {other:?}", KINDS.join(", ")),
             )),
+        }
+    }
+
+    /// The network box of a `stretch` or `shear` scene.
+    pub fn network_box(&self) -> Option<&BoxSceneSpec> {
+        match self {
+            SceneSpec::Stretch(s) => Some(s),
+            SceneSpec::Shear(s) => Some(&s.0),
+            _ => None,
         }
     }
 

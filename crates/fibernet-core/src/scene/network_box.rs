@@ -114,7 +114,10 @@ impl ShearSceneSpec {
         if w < 10.0 * l {
             return Err(CoreError::invalid(
                 "domain.width_um",
-                format!("must be at least ten fiber lengths ({} um) for a shear box, got {w}", 10.0 * l),
+                format!(
+                    "must be at least ten fiber lengths ({} um) for a shear box, got {w}",
+                    10.0 * l
+                ),
             ));
         }
         Ok(())

@@ -40,7 +40,11 @@ fn rhs(s: &State, f: [f64; 2], sec: &Section) -> State {
     let n = f[0] * cs + f[1] * sn;
     let v = -f[0] * sn + f[1] * cs;
     let eps = n / sec.ea;
-    let g = if sec.ksga.is_finite() { v / sec.ksga } else { 0.0 };
+    let g = if sec.ksga.is_finite() {
+        v / sec.ksga
+    } else {
+        0.0
+    };
     let rx = (1.0 + eps) * cs - g * sn;
     let ry = (1.0 + eps) * sn + g * cs;
     let m = s[3];
@@ -87,13 +91,7 @@ fn shoot(p: [f64; 3], length: f64, phi0: f64, sec: &Section, n: usize) -> State 
 /// Solve for the end at `target` (rotation held at `phi0`) from the guess
 /// `p` (`(F_x, F_y, M0)`, a previous solution along a path): Newton with a
 /// finite-difference Jacobian, to end errors below `1e-9 L` (near the round-off of the shooting).
-pub fn solve(
-    target: [f64; 2],
-    length: f64,
-    phi0: f64,
-    sec: &Section,
-    guess: [f64; 3],
-) -> Elastica {
+pub fn solve(target: [f64; 2], length: f64, phi0: f64, sec: &Section, guess: [f64; 3]) -> Elastica {
     // The solution is point-symmetric about the middle of the chord (a
     // half turn maps the clamped base onto the held top): shoot over the
     // first half, to the middle of the chord with no moment there.
@@ -109,7 +107,11 @@ pub fn solve(
     };
     let mut p = guess;
     let mut history = Vec::new();
-    let scale = [sec.ei / (length * length), sec.ei / (length * length), sec.ei / length];
+    let scale = [
+        sec.ei / (length * length),
+        sec.ei / (length * length),
+        sec.ei / length,
+    ];
     for _ in 0..100 {
         let r = res(p);
         history.push(r.iter().map(|x| x.abs()).fold(0.0, f64::max));

@@ -11,6 +11,8 @@
 //! has no data for (a scene kind, an aspect ratio or a contraction it did
 //! not run) is "not in this run". Nothing is tuned to match.
 
+mod rheology;
+
 use serde::{Deserialize, Serialize};
 
 use crate::analysis::SceneAnalysis;
@@ -123,7 +125,8 @@ fn fmt_spread(sp: &Spread, digits: usize, unit: &str, none: &str) -> String {
     } else {
         String::new()
     };
-    format!("{total} seeds: {range}{without}")
+    let seeds = if total == 1 { "seed" } else { "seeds" };
+    format!("{total} {seeds}: {range}{without}")
 }
 
 fn members(scenes: &[SceneAnalysis], ar: f64) -> Vec<&SceneAnalysis> {
@@ -227,7 +230,8 @@ pub fn claims(fa: &FileAnalysis) -> Vec<Claim> {
     ] {
         out.push(sed_claim(scenes, ar, la, paper));
     }
-    out.extend(continuum_and_shear_claims());
+    out.extend(continuum_claims());
+    out.extend(rheology::claims(fa));
     out
 }
 
@@ -534,7 +538,7 @@ fn sed_claim(scenes: &[SceneAnalysis], ar: f64, la: bool, paper: f64) -> Claim {
 }
 
 /// Claims that need scene kinds this report does not run yet.
-fn continuum_and_shear_claims() -> Vec<Claim> {
+fn continuum_claims() -> Vec<Claim> {
     vec![
         claim(
             "|u| > 1 um around a circular cell in the neo-Hookean sheet reaches only ~r0",
@@ -550,27 +554,6 @@ fn continuum_and_shear_claims() -> Vec<Claim> {
             Expect::Holds,
         )
         .missing("no neo-Hookean continuum scene"),
-        claim(
-            "Knee of the shear stress-strain curve (bending-to-stretching crossover) at 3 mg/ml",
-            "App. B, Fig. 9b",
-            "~10 % strain",
-            Expect::About(0.10),
-        )
-        .missing("no simple-shear scene"),
-        claim(
-            "Nominal strain energy density of a square sample in simple shear at 10 % strain",
-            "Sec. 3.1, footnote 1",
-            "~50 J/m^3",
-            Expect::About(50.0),
-        )
-        .missing("no simple-shear scene"),
-        claim(
-            "The gel stiffens with concentration (2 to 5 mg/ml) and its knee falls",
-            "App. A, Fig. 8",
-            "holds",
-            Expect::Holds,
-        )
-        .missing("no simple-shear scene"),
     ]
 }
 
@@ -623,7 +606,7 @@ pub fn preamble(f: &RunFacts, fa: &FileAnalysis) -> Vec<String> {
             .collect::<Vec<_>>()
             .join(", ")
     };
-    vec![
+    let mut lines = vec![
         format!(
             "Preset `{}`: {} scenes, seeds {:?}, fibernet {}. This invocation took {:.0} s ({} scenes failed in it); solving every scene in the file took {:.0} s in all.",
             f.preset,
@@ -649,7 +632,25 @@ pub fn preamble(f: &RunFacts, fa: &FileAnalysis) -> Vec<String> {
             "Results: `results.h5` ({:.1} MB; h5py), `results.xmf` (ParaView), figures in `figures/`.",
             f.file_bytes as f64 / 1e6
         ),
-    ]
+    ];
+    if !fa.rheology.is_empty() {
+        lines.push(format!(
+            "Shear ensembles (simple shear of square boxes, `/phase_diagrams/rheology`, whose `g0_pa` a neo-Hookean sheet reads as its `mu`): {}.",
+            fa.rheology
+                .iter()
+                .map(|g| format!(
+                    "{} in {} um boxes, L/l_c {:.1}, kappa {:.1e}, {} seeds",
+                    g.network.label(),
+                    g.network.width_um,
+                    g.network.length_over_spacing(),
+                    g.network.kappa(),
+                    g.ids.len()
+                ))
+                .collect::<Vec<_>>()
+                .join("; ")
+        ));
+    }
+    lines
 }
 
 /// Inline code: text between backticks.

@@ -1,0 +1,180 @@
+//! Figures of the gel rheology: Figure 8 (shear stress against strain per
+//! concentration, mean over seeds with the seed spread shaded, on linear
+//! and on log-log axes) and Figure 9 (stretching and bending shares of the
+//! energy against strain, (a) for one fiber, (b) for a network, with the
+//! knee where they cross).
+
+use plotters::style::RGBColor;
+
+use super::curves::{palette, Band, Plot, Series};
+use super::{Chart, Figure};
+use crate::file::FileAnalysis;
+use crate::rheology::RheologyGroup;
+
+fn figure(name: &str, plot: Plot) -> Figure {
+    Figure {
+        name: name.to_string(),
+        chart: Chart::Curves(plot),
+    }
+}
+
+/// The label of a group: its concentration, with `L / l_c` and `kappa`
+/// when several groups share it.
+fn label(g: &RheologyGroup, all: &[RheologyGroup]) -> String {
+    let same = all
+        .iter()
+        .filter(|o| o.network.concentration_mg_ml == g.network.concentration_mg_ml)
+        .count();
+    let base = g.network.label();
+    let base = if same > 1 {
+        format!(
+            "{base}, L/l_c {:.1}, kappa {:.1e}",
+            g.network.length_over_spacing(),
+            g.network.kappa()
+        )
+    } else {
+        base
+    };
+    let n = g.ids.len();
+    format!("{base} ({n} seed{})", if n == 1 { "" } else { "s" })
+}
+
+fn stress_plot(groups: &[RheologyGroup], log: bool) -> Plot {
+    let mut series = Vec::new();
+    let mut bands = Vec::new();
+    for (k, g) in groups.iter().enumerate() {
+        let color = palette(k);
+        let pct = |i: usize| 100.0 * g.strain[i];
+        series.push(Series {
+            label: label(g, groups),
+            points: (0..g.strain.len())
+                .map(|i| (pct(i), g.stress_mean_pa[i]))
+                .collect(),
+            color,
+            dashed: false,
+        });
+        let band: Vec<(f64, f64, f64)> = (0..g.strain.len())
+            .filter(|&i| g.stress_std_pa[i].is_finite())
+            .map(|i| {
+                let (m, s) = (g.stress_mean_pa[i], g.stress_std_pa[i]);
+                (pct(i), m - s, m + s)
+            })
+            .collect();
+        if !band.is_empty() {
+            bands.push(Band {
+                points: band,
+                color,
+            });
+        }
+    }
+    Plot {
+        title: format!(
+            "Fig. 8: simple shear{}, mean +- one seed s.d.",
+            if log { " (log-log)" } else { "" }
+        ),
+        x_desc: "shear strain (%)".into(),
+        y_desc: "shear stress (Pa)".into(),
+        log_x: log,
+        log_y: log,
+        unit_line: false,
+        series,
+        bands,
+    }
+}
+
+/// Stretching and bending share against strain (%), with the knee.
+fn shares_plot(title: String, strain: &[f64], shares: &[[f64; 3]], knee: Option<f64>) -> Plot {
+    let pts = |i: usize| -> Vec<(f64, f64)> {
+        strain
+            .iter()
+            .zip(shares)
+            .map(|(g, s)| (100.0 * g, s[i]))
+            .collect()
+    };
+    let mut series = vec![
+        Series {
+            label: "stretching".into(),
+            points: pts(0),
+            color: RGBColor(214, 39, 40),
+            dashed: false,
+        },
+        Series {
+            label: "bending".into(),
+            points: pts(1),
+            color: RGBColor(31, 119, 180),
+            dashed: false,
+        },
+        Series {
+            label: "shear".into(),
+            points: pts(2),
+            color: RGBColor(127, 127, 127),
+            dashed: false,
+        },
+    ];
+    if let Some(k) = knee {
+        series.push(Series {
+            label: format!("knee (E_R = 1) {:.1} %", 100.0 * k),
+            points: vec![(100.0 * k, 0.0), (100.0 * k, 1.0)],
+            color: RGBColor(0, 0, 0),
+            dashed: true,
+        });
+    }
+    Plot {
+        title,
+        x_desc: "strain (%)".into(),
+        y_desc: "share of the strain energy".into(),
+        log_x: true,
+        log_y: false,
+        unit_line: false,
+        series,
+        bands: Vec::new(),
+    }
+}
+
+/// The group Figure 9b shows: 3 mg/ml when present, else the middle one.
+pub fn network_group(groups: &[RheologyGroup]) -> Option<&RheologyGroup> {
+    groups
+        .iter()
+        .find(|g| g.network.concentration_mg_ml == Some(3.0))
+        .or_else(|| groups.get(groups.len() / 2))
+}
+
+/// Figures 8 and 9, when the file has shear ensembles or a fiber.
+pub fn figures(fa: &FileAnalysis, out: &mut Vec<Figure>) {
+    let groups = &fa.rheology;
+    if !groups.is_empty() {
+        out.push(figure("fig8_shear_stress", stress_plot(groups, false)));
+        out.push(figure(
+            "fig8_shear_stress_loglog",
+            stress_plot(groups, true),
+        ));
+    }
+    if let Some(f) = fa.fibers.first() {
+        out.push(figure(
+            "fig9a_fiber_energy",
+            shares_plot(
+                format!(
+                    "Fig. 9a: one fiber, L = {} um at {} deg, top moved sideways",
+                    f.length_um, f.angle_deg
+                ),
+                &f.strain,
+                &f.shares,
+                f.summary.knee_energy_strain,
+            ),
+        ));
+    }
+    if let Some(g) = network_group(groups) {
+        out.push(figure(
+            "fig9b_network_energy",
+            shares_plot(
+                format!(
+                    "Fig. 9b: network in shear, {} (energy pooled)",
+                    label(g, groups)
+                ),
+                &g.strain,
+                &g.shares,
+                g.pooled.knee_energy_strain,
+            ),
+        ));
+    }
+}
