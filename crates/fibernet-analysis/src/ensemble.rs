@@ -12,7 +12,8 @@ use crate::interaction::{critical_contraction, StripEnergy};
 use crate::rings::Ring;
 use crate::zone::{zone, Zone};
 
-/// Ring profiles summed over realisations (same rings in each).
+/// Ring profiles summed over realisations (same rings in each); the mean
+/// and median of per-element ratios are count-weighted over them.
 pub fn pool_rings(profiles: &[&[Ring]]) -> Vec<Ring> {
     let Some(first) = profiles.first() else {
         return Vec::new();
@@ -29,13 +30,30 @@ pub fn pool_rings(profiles: &[&[Ring]]) -> Vec<Ring> {
             ..*r
         })
         .collect();
+    let mut weights = vec![(0.0, 0.0, 0.0, 0.0); out.len()];
     for p in profiles {
-        for (o, r) in out.iter_mut().zip(p.iter()) {
+        for ((o, r), w) in out.iter_mut().zip(p.iter()).zip(weights.iter_mut()) {
             o.stretch += r.stretch;
             o.bend += r.bend;
             o.total += r.total;
             o.count += r.count;
+            let c = r.count as f64;
+            if r.mean.is_finite() && c > 0.0 {
+                w.0 += c * r.mean;
+                w.1 += c;
+            }
+            if r.median.is_finite() && c > 0.0 {
+                w.2 += c * r.median;
+                w.3 += c;
+            }
         }
+    }
+    // The pooled mean is the mean over all seeds' elements; the pooled
+    // median is approximated by the count-weighted mean of the seeds'
+    // medians (the per-element values are not kept).
+    for (o, w) in out.iter_mut().zip(weights) {
+        o.mean = if w.1 > 0.0 { w.0 / w.1 } else { f64::NAN };
+        o.median = if w.3 > 0.0 { w.2 / w.3 } else { f64::NAN };
     }
     out
 }

@@ -121,10 +121,23 @@ impl FileAnalysis {
     /// Assemble the phase diagrams and shear ensembles from scene analyses.
     pub fn assemble(options: Options, parts: Parts, table: Vec<SceneEntry>) -> Self {
         let rheology = rheology::ensembles(&parts.boxes);
+        // A study's variants are not pooled with its base point.
+        let variants = parts.scenes.iter().any(|s| !crate::study::is_base(&s.id));
+        let base: Vec<SceneAnalysis> = if variants {
+            parts
+                .scenes
+                .iter()
+                .filter(|s| crate::study::is_base(&s.id))
+                .cloned()
+                .collect()
+        } else {
+            Vec::new()
+        };
+        let base = if variants { &base } else { &parts.scenes };
         FileAnalysis {
             options,
-            single: phase::single_cell(&parts.scenes),
-            two: phase::two_cell(&parts.scenes),
+            single: phase::single_cell(base),
+            two: phase::two_cell(base),
             calibration: crate::calibration::map(&rheology),
             rheology,
             scenes: parts.scenes,

@@ -61,6 +61,14 @@ enum Command {
   fibernet reproduce --preset smoke -o ci
   fibernet reproduce --preset paper -j 2  # the full grids: hours")]
     Reproduce(commands::reproduce::ReproduceArgs),
+    /// A study of model choices: every headline number of the paper against
+    /// each choice, with seed spread (tables, figures, study.md).
+    #[command(after_help = "Examples:
+  fibernet study data/studies/smoke.toml -o study-smoke
+  fibernet study data/studies/atlas.toml -o atlas -j 2
+  fibernet sweep data/studies/atlas.toml -o atlas.h5 --slurm --shards 16   # on a cluster,
+  fibernet study data/studies/atlas.toml --from atlas.h5 -o atlas         # then the atlas")]
+    Study(commands::study::StudyArgs),
 }
 
 fn main() -> ExitCode {
@@ -74,6 +82,7 @@ fn main() -> ExitCode {
         Command::Analyze(args) => commands::analyze::run(args).map(|()| ExitCode::SUCCESS),
         Command::Plot(args) => commands::plot::run(args).map(|()| ExitCode::SUCCESS),
         Command::Reproduce(args) => commands::reproduce::run(args),
+        Command::Study(args) => commands::study::run(args),
     };
     match result {
         Ok(code) => code,

@@ -225,7 +225,7 @@ fn smoke_figures_are_fit_to_print() {
                     f.name
                 );
             }
-            Chart::Curves(_) => {}
+            Chart::Curves(_) | Chart::Dots(_) => {}
         }
     }
     std::fs::remove_dir_all(dir).ok();

@@ -3,7 +3,9 @@
 //! Any mesh (elements of `arity` nodes) with `d` DOFs per node: the element
 //! vector of element `e` holds the `d` DOFs of each of its nodes in order, so
 //! it has `k = arity * d` entries. Prescribed DOFs are eliminated: the
-//! unknowns are the free DOFs only, in increasing global order. The tangent
+//! unknowns are the free DOFs only, in increasing global order; a tied DOF
+//! (a pinned crosslink's shared translation) takes its master's free index,
+//! so its element entries add into the master's rows. The tangent
 //! is stored as the upper triangle of a compressed-sparse-column matrix over
 //! the free DOFs; the pattern is built once per structure and every element
 //! keeps, for each of its `k^2` local entries, the position of that entry in
@@ -28,6 +30,8 @@ pub struct DofMap {
     pub free_dofs: Vec<u32>,
     /// Prescribed global DOFs and their targets at full load.
     pub prescribed: Vec<(u32, f64)>,
+    /// Tied global DOFs and their masters (a tied DOF shares its master's free index).
+    pub tied: Vec<(u32, u32)>,
 }
 
 impl DofMap {
@@ -36,7 +40,7 @@ impl DofMap {
         let n_dof = loads.dofs_per_node * n_nodes;
         let mut free_of = vec![0u32; n_dof];
         let mut free_dofs = Vec::with_capacity(n_dof.saturating_sub(loads.prescribed.len()));
-        for &dof in loads.prescribed.keys() {
+        for &dof in loads.prescribed.keys().chain(loads.ties.keys()) {
             free_of[dof as usize] = NONE;
         }
         for (dof, slot) in free_of.iter_mut().enumerate() {
@@ -45,11 +49,15 @@ impl DofMap {
                 free_dofs.push(dof as u32);
             }
         }
+        for (&dof, &master) in &loads.ties {
+            free_of[dof as usize] = free_of[master as usize];
+        }
         DofMap {
             dofs_per_node: loads.dofs_per_node,
             free_of,
             free_dofs,
             prescribed: loads.prescribed.iter().map(|(&d, &v)| (d, v)).collect(),
+            tied: loads.ties.iter().map(|(&d, &m)| (d, m)).collect(),
         }
     }
 
@@ -79,6 +87,20 @@ impl DofMap {
         }
         for &(dof, v) in &self.prescribed {
             full[dof as usize] = lambda * v;
+        }
+        for &(dof, master) in &self.tied {
+            full[dof as usize] = full[master as usize];
+        }
+    }
+
+    /// The gradient on the free DOFs from a full per-DOF vector `f` (tied
+    /// DOFs add into their master's entry).
+    pub fn gather(&self, f: &[f64], g: &mut [f64]) {
+        for (k, &dof) in self.free_dofs.iter().enumerate() {
+            g[k] = f[dof as usize];
+        }
+        for &(dof, master) in &self.tied {
+            g[self.free_of[master as usize] as usize] += f[dof as usize];
         }
     }
 

@@ -2,7 +2,10 @@
 //!
 //! Every node carries the same number of degrees of freedom `d` (three for
 //! beam frames: `ux, uy, theta`; two for plane continua: `ux, uy`). The DOF
-//! `d * node + k` (component `k < d`) is either free or prescribed.
+//! `d * node + k` (component `k < d`) is either free or prescribed, or tied
+//! to a free DOF of another node (it takes that DOF's value: a pinned
+//! crosslink shares the translations of two fibers' nodes and keeps their
+//! rotations apart).
 //! Prescribed values are reached linearly with the load factor `lambda`
 //! (`u = lambda * target`), and nodal forces and moments are scaled by
 //! `lambda` too: the load path is `lambda` from 0 to 1.
@@ -32,6 +35,8 @@ pub struct Loads {
     pub prescribed: BTreeMap<u32, f64>,
     /// Nodal forces (pN) and moments (pN um) at full load, by DOF.
     pub forces: BTreeMap<u32, f64>,
+    /// Tied DOFs: each takes the value of its master DOF (free, not tied itself).
+    pub ties: BTreeMap<u32, u32>,
 }
 
 impl Default for Loads {
@@ -48,6 +53,7 @@ impl Loads {
             dofs_per_node,
             prescribed: BTreeMap::new(),
             forces: BTreeMap::new(),
+            ties: BTreeMap::new(),
         }
     }
 
@@ -76,6 +82,13 @@ impl Loads {
     pub fn force(&mut self, node: u32, component: usize, value: f64) -> &mut Self {
         let d = self.dof(node, component);
         *self.forces.entry(d).or_insert(0.0) += value;
+        self
+    }
+
+    /// Tie one component of `node` to the same component of `master`.
+    pub fn tie(&mut self, node: u32, component: usize, master: u32) -> &mut Self {
+        let (d, m) = (self.dof(node, component), self.dof(master, component));
+        self.ties.insert(d, m);
         self
     }
 
@@ -140,6 +153,34 @@ impl Loads {
                     at,
                     "a load may not act on a prescribed or fixed DOF".to_string(),
                 ));
+            }
+        }
+        for (&dof, &master) in &self.ties {
+            let at = format!(
+                "ties (node {}, {})",
+                self.split(dof).0,
+                self.component_name(dof)
+            );
+            if dof as u64 >= n_dof || master as u64 >= n_dof {
+                return Err(CoreError::invalid(
+                    at,
+                    format!("node ids must be < {n_nodes}"),
+                ));
+            }
+            if dof == master || self.split(dof).1 != self.split(master).1 {
+                return Err(CoreError::invalid(
+                    at,
+                    "must tie to the same component of another node",
+                ));
+            }
+            if self.prescribed.contains_key(&dof) || self.prescribed.contains_key(&master) {
+                return Err(CoreError::invalid(
+                    at,
+                    "a tied DOF must be free, as must its master",
+                ));
+            }
+            if self.ties.contains_key(&master) {
+                return Err(CoreError::invalid(at, "its master is tied itself"));
             }
         }
         Ok(())

@@ -123,6 +123,7 @@ pub struct FrameModel {
     fint: Vec<f64>,
     fabs: Vec<f64>,
     fext: Vec<f64>,
+    net: Vec<f64>,
     force_floor: f64,
     length_scale: f64,
 }
@@ -178,6 +179,7 @@ impl FrameModel {
             fint: vec![0.0; n_dof],
             fabs: vec![0.0; n_dof],
             fext,
+            net: vec![0.0; n_dof],
             force_floor: 1e-13 * max_ea,
             length_scale: mean_len,
         })
@@ -246,9 +248,10 @@ impl FrameModel {
         let mut scale = 0.0;
         let mut noise = 0.0;
         if let Some(g) = g {
-            for (k, &dof) in self.dofs.free_dofs.iter().enumerate() {
-                g[k] = self.fint[dof as usize] - self.lambda * self.fext[dof as usize];
+            for (r, (&fi, &fe)) in self.net.iter_mut().zip(self.fint.iter().zip(&self.fext)) {
+                *r = fi - self.lambda * fe;
             }
+            self.dofs.gather(&self.net, g);
             let fi: f64 = self.fint.iter().map(|v| v * v).sum::<f64>().sqrt();
             let fe: f64 = self.fext.iter().map(|v| v * v).sum::<f64>().sqrt();
             scale = fi + self.lambda.abs() * fe;

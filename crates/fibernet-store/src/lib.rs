@@ -45,6 +45,7 @@ pub mod error;
 pub mod file;
 pub mod keys;
 pub mod record;
+pub mod study;
 pub mod sweepfile;
 pub mod tree;
 pub mod write;

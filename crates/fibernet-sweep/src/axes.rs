@@ -132,22 +132,6 @@ impl SceneSweep {
     pub fn plan(&self) -> Result<Vec<Planned>, SweepError> {
         let kind = self.kind.as_str();
         self.check()?;
-        let seeded = {
-            let mut t = self.scene.clone();
-            t.insert("kind".into(), toml::Value::String(kind.to_string()));
-            SceneSpec::from_table(t)
-                .map_err(|e| invalid("scene", e.to_string()))?
-                .seed()
-                .is_some()
-        };
-        if seeded {
-            validate_seeds(&self.seeds)?;
-        } else if !self.seeds.is_empty() {
-            return Err(invalid(
-                "seeds",
-                format!("a {kind} scene has no random network: give no seeds"),
-            ));
-        }
         let points: Vec<BTreeMap<String, toml::Value>> = if self.points.is_empty() {
             vec![BTreeMap::new()]
         } else {
@@ -193,6 +177,18 @@ impl SceneSweep {
                 labels.push(format!("{last}{}", label(&values[i])));
             }
             table.insert("kind".into(), toml::Value::String(kind.to_string()));
+            let seeded = SceneSpec::from_table(table.clone())
+                .map_err(|e| invalid(&format!("scene {}", labels.join("-")), e.to_string()))?
+                .seed()
+                .is_some();
+            if seeded {
+                validate_seeds(&self.seeds)?;
+            } else if !self.seeds.is_empty() {
+                return Err(invalid(
+                    "seeds",
+                    format!("a {kind} scene has no random network: give no seeds"),
+                ));
+            }
             let seeds: Vec<Option<u64>> = if seeded {
                 self.seeds.iter().map(|&s| Some(s)).collect()
             } else {

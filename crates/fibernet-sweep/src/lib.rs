@@ -3,7 +3,7 @@
 //! Running scenes of any kind and grids of scenes into result files
 //! (written by `fibernet-store`): one scene ([`runner`]), sweep files and
 //! their plans ([`plan`]: cell grids in [`grid`], parameter axes of any
-//! kind in [`axes`]), parallel runs with resume ([`schedule`]), shards and
+//! kind in [`axes`], studies of model choices in [`study`]), parallel runs with resume ([`schedule`]), shards and
 //! merging ([`merge`]), Slurm job arrays ([`slurm`]) and progress
 //! ([`progress`]).
 
@@ -16,5 +16,6 @@ pub mod progress;
 pub mod runner;
 pub mod schedule;
 pub mod slurm;
+pub mod study;
 
 pub use error::SweepError;

@@ -31,6 +31,8 @@ pub enum SweepSpec {
     Cell(Box<CellSweep>),
     /// A base scene of any other kind crossed with parameter axes.
     Scenes(SceneSweep),
+    /// A study: a cell sweep and model axes varied one at a time around it.
+    Study(Box<crate::study::StudySpec>),
 }
 
 /// One scene of a sweep.
@@ -115,13 +117,16 @@ impl SweepSpec {
                 };
                 Ok(SweepSpec::Cell(Box::new(spec)))
             }
+            "study" => Ok(SweepSpec::Study(Box::new(
+                crate::study::StudySpec::from_table(raw)?,
+            ))),
             other if fibernet_core::scene::KINDS.contains(&other) => {
                 Ok(SweepSpec::Scenes(SceneSweep::from_table(other, raw)?))
             }
             other => Err(invalid(
                 "kind",
                 format!(
-                    "must be one of {}, got {other:?}",
+                    "must be one of {}, study, got {other:?}",
                     fibernet_core::scene::KINDS.join(", ")
                 ),
             )),
@@ -133,6 +138,7 @@ impl SweepSpec {
         match self {
             SweepSpec::Cell(s) => &s.name,
             SweepSpec::Scenes(s) => &s.name,
+            SweepSpec::Study(s) => &s.name,
         }
     }
 
@@ -141,6 +147,7 @@ impl SweepSpec {
         match self {
             SweepSpec::Cell(s) => &s.seeds,
             SweepSpec::Scenes(s) => &s.seeds,
+            SweepSpec::Study(s) => &s.seeds,
         }
     }
 
@@ -149,6 +156,7 @@ impl SweepSpec {
         match self {
             SweepSpec::Cell(s) => s.output,
             SweepSpec::Scenes(s) => s.output,
+            SweepSpec::Study(s) => s.output,
         }
     }
 
@@ -169,6 +177,7 @@ impl SweepSpec {
         match self {
             SweepSpec::Cell(s) => s.plan(),
             SweepSpec::Scenes(s) => s.plan(),
+            SweepSpec::Study(s) => s.plan(),
         }
     }
 }

@@ -56,3 +56,20 @@ fn every_scene_preset_validates() {
     }
     assert!(n >= 8, "only {n} scene presets");
 }
+
+/// Every study of `data/studies/` plans, with its variants.
+#[test]
+fn every_study_plans() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/studies");
+    let expected = [("smoke.toml", 24), ("atlas.toml", 112)];
+    for (name, n) in expected {
+        let text = std::fs::read_to_string(format!("{dir}/{name}")).unwrap();
+        let spec = SweepSpec::from_toml(&text).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let plan = spec.plan().unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(plan.len(), n, "{name}");
+        assert!(
+            plan.iter().all(|p| p.id.contains("--")),
+            "{name}: ids carry the variant"
+        );
+    }
+}

@@ -11,12 +11,14 @@
 
 pub mod calibration;
 pub mod curves;
+pub mod dots;
 pub mod heatmap;
 pub mod layout;
 pub mod paper;
 pub mod raster;
 pub mod rheology;
 pub mod strain_map;
+pub mod study;
 
 pub use plotters::style::RGBColor;
 
@@ -60,6 +62,8 @@ pub enum Chart {
     Raster(raster::RasterMap),
     /// A fiber strain map.
     Strain(strain_map::StrainMap),
+    /// A dot plot over categories.
+    Dots(dots::Dots),
 }
 
 /// A figure: its file name (without extension) and what it draws.
@@ -79,6 +83,7 @@ impl Figure {
             Chart::Heatmap(h) => heatmap::draw(area, h),
             Chart::Raster(r) => raster::draw(area, r),
             Chart::Strain(m) => strain_map::draw(area, m),
+            Chart::Dots(d) => dots::draw(area, d),
         }
     }
 }

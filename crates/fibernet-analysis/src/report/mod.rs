@@ -12,6 +12,7 @@
 //! not run) is "not in this run". Nothing is tuned to match.
 
 mod rheology;
+pub mod study;
 
 use serde::{Deserialize, Serialize};
 

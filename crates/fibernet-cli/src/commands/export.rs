@@ -38,6 +38,13 @@ pub fn run(args: ExportArgs) -> Result<()> {
                 other.kind()
             ),
         };
+    if spec.network.crosslinks != fibernet_core::params::scene::Crosslink::Welded {
+        anyhow::bail!(
+            "in {}: network.crosslinks: the JSON network format shares every node's rotation, so only welded networks export, got {:?}",
+            path.display(),
+            spec.network.crosslinks
+        );
+    }
     let scene = CellScene::build(&spec).with_context(|| format!("in {}", path.display()))?;
     let net = scene.to_network_spec(args.contraction);
     let json = serde_json::to_string(&net)?;

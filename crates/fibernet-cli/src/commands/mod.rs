@@ -7,6 +7,7 @@ pub mod merge;
 pub mod plot;
 pub mod reproduce;
 pub mod run;
+pub mod study;
 pub mod sweep;
 
 use std::path::Path;

@@ -130,6 +130,10 @@ pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
         model: match &spec {
             SweepSpec::Cell(c) => c.describe_model(options.rings.width_um),
             SweepSpec::Scenes(s) => format!("scenes of kind {}.", s.kind),
+            SweepSpec::Study(s) => format!(
+                "study {}: model choices varied one at a time around a base cell sweep (phase diagrams from the base point).",
+                s.name
+            ),
         },
         scenes: summary.total,
         failed_now: summary.failed.len(),

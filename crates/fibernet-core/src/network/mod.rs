@@ -13,7 +13,7 @@ pub use prune::PruneReport;
 use serde::{Deserialize, Serialize};
 
 use crate::geometry::{Ellipse, P2};
-use crate::params::scene::{DomainSpec, NetworkGenSpec};
+use crate::params::scene::{Crosslink, DomainSpec, NetworkGenSpec};
 
 /// Facts about a generated network.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
@@ -74,14 +74,41 @@ pub struct Discrete {
     pub fiber: Vec<u32>,
     /// Segment of every element.
     pub segment: Vec<u32>,
+    /// Pinned crosslinks: `(node, master)` pairs of nodes at one crossing,
+    /// one per fiber, that share their translations (empty when welded).
+    pub ties: Vec<(u32, u32)>,
 }
 
-/// Split every segment of `g` into `n_el` equal elements.
-pub fn discretize(g: &Graph, n_el: usize) -> Discrete {
+/// Split every segment of `g` into `n_el` equal elements. With pinned
+/// crosslinks every fiber through a crossing gets its own node there (the
+/// first fiber keeps the graph's node), tied to it in translation.
+pub fn discretize(g: &Graph, n_el: usize, crosslinks: Crosslink) -> Discrete {
     let mut d = Discrete {
         nodes: g.nodes.clone(),
         kind: g.kind.clone(),
         ..Default::default()
+    };
+    // The node of (graph node, fiber): the graph node for its first fiber.
+    let mut owner: Vec<Option<u32>> = vec![None; g.nodes.len()];
+    let mut copies: std::collections::HashMap<(u32, u32), u32> = Default::default();
+    let mut node_of = |d: &mut Discrete, n: u32, fiber: u32| -> u32 {
+        if crosslinks == Crosslink::Welded || g.kind[n as usize] != NodeKind::Crosslink {
+            return n;
+        }
+        match owner[n as usize] {
+            None => {
+                owner[n as usize] = Some(fiber);
+                n
+            }
+            Some(f) if f == fiber => n,
+            Some(_) => *copies.entry((n, fiber)).or_insert_with(|| {
+                d.nodes.push(g.nodes[n as usize]);
+                d.kind.push(NodeKind::Crosslink);
+                let id = (d.nodes.len() - 1) as u32;
+                d.ties.push((id, n));
+                id
+            }),
+        }
     };
     let cap = g.segments.len() * n_el;
     d.elements.reserve(cap);
@@ -89,6 +116,7 @@ pub fn discretize(g: &Graph, n_el: usize) -> Discrete {
     d.segment.reserve(cap);
     for (s, &([a, b], f)) in g.segments.iter().enumerate() {
         let (pa, pb) = (g.nodes[a as usize], g.nodes[b as usize]);
+        let (a, b) = (node_of(&mut d, a, f), node_of(&mut d, b, f));
         let mut prev = a;
         for k in 1..=n_el {
             let next = if k == n_el {

@@ -52,6 +52,27 @@ pub struct NetworkGenSpec {
     /// common part (the domain-size check); default: the domain itself.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub generation_box_um: Option<[f64; 2]>,
+    /// How fibers join at a crossing.
+    #[serde(default, skip_serializing_if = "Crosslink::is_welded")]
+    pub crosslinks: Crosslink,
+}
+
+/// The crosslink model.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Crosslink {
+    /// Rigid: the fibers share position and rotation (the paper's).
+    #[default]
+    Welded,
+    /// Pinned: the fibers share the position, each keeps its own rotation
+    /// (the crosslink transmits no moment).
+    Pinned,
+}
+
+impl Crosslink {
+    fn is_welded(&self) -> bool {
+        *self == Crosslink::Welded
+    }
 }
 
 fn default_fiber_length() -> f64 {

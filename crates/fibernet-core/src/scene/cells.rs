@@ -382,7 +382,7 @@ impl CellScene {
             };
             return Err(below_rigidity(what, net.seed, &stats));
         }
-        let d = discretize(&g, net.n_el);
+        let d = discretize(&g, net.n_el, net.crosslinks);
         let eps = spec.contraction.max;
         let mut loads = Loads::default();
         let (mut fixed_nodes, mut cell_nodes, mut cell_of) = (Vec::new(), Vec::new(), Vec::new());
@@ -405,6 +405,9 @@ impl CellScene {
                 }
                 _ => {}
             }
+        }
+        for &(node, master) in &d.ties {
+            loads.tie(node, UX, master).tie(node, UY, master);
         }
         let l = net.fiber_length_um;
         let in_band = band_elements(&d.nodes, &d.elements, wx, wy, l);

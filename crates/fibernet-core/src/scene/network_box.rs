@@ -330,7 +330,7 @@ impl BoxScene {
                 &stats,
             ));
         }
-        let d = discretize(&g, net.n_el);
+        let d = discretize(&g, net.n_el, net.crosslinks);
         let d_max = spec.strain.max * dist;
         let motion = match (load, spec.loaded_edge) {
             (BoxLoad::Stretch, Edge::Top) | (BoxLoad::Shear, Edge::Right) => (0.0, d_max),
@@ -354,6 +354,9 @@ impl BoxScene {
                 }
                 _ => {}
             }
+        }
+        for &(node, master) in &d.ties {
+            loads.tie(node, UX, master).tie(node, UY, master);
         }
         let frame = Frame::uniform(d.nodes, d.elements, spec.material.section());
         let model = FrameModel::new(frame, loads)?;

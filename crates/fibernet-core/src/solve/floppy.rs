@@ -26,16 +26,28 @@ fn find(parent: &mut [u32], mut i: u32) -> u32 {
 
 /// Connected components of the mesh's node graph: a component id per node.
 pub fn components(mesh: MeshRef<'_>) -> Vec<u32> {
+    components_with(mesh, std::iter::empty())
+}
+
+/// Connected components of the node graph of the elements and of the
+/// node pairs `joined` (tied nodes move together under a rigid motion).
+pub fn components_with(mesh: MeshRef<'_>, joined: impl Iterator<Item = (u32, u32)>) -> Vec<u32> {
     let n = mesh.nodes.len();
     let mut parent: Vec<u32> = (0..n as u32).collect();
+    let join = |parent: &mut Vec<u32>, i: u32, j: u32| {
+        let (a, b) = (find(parent, i), find(parent, j));
+        if a != b {
+            parent[a.max(b) as usize] = a.min(b);
+        }
+    };
     for e in 0..mesh.n_elements() {
         let ids = mesh.element(e);
         for &j in &ids[1..] {
-            let (a, b) = (find(&mut parent, ids[0]), find(&mut parent, j));
-            if a != b {
-                parent[a.max(b) as usize] = a.min(b);
-            }
+            join(&mut parent, ids[0], j);
         }
+    }
+    for (i, j) in joined {
+        join(&mut parent, i, j);
     }
     (0..n as u32).map(|i| find(&mut parent, i)).collect()
 }
@@ -43,7 +55,8 @@ pub fn components(mesh: MeshRef<'_>) -> Vec<u32> {
 /// Fail with [`CoreError::Floppy`] when some component of the mesh keeps a
 /// rigid-body mode that the prescribed DOFs do not remove.
 pub fn check_restrained(mesh: MeshRef<'_>, loads: &Loads) -> Result<(), CoreError> {
-    let comp = components(mesh);
+    let d = loads.dofs_per_node as u32;
+    let comp = components_with(mesh, loads.ties.iter().map(|(&s, &m)| (s / d, m / d)));
     let n = mesh.nodes.len();
     // Centroid, size and node count per component root.
     let mut sum = vec![[0.0f64; 3]; n];

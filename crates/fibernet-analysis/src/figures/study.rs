@@ -1,0 +1,84 @@
+//! The figures of a study: per headline quantity, its value for every
+//! variant with the seeds' range, the base and the paper's value (a dot
+//! plot); and a heat map of how much each axis moves each quantity (the
+//! tornado of the atlas, relative to the base value).
+
+use super::dots::{DotRow, Dots};
+use super::heatmap::Heatmap;
+use super::{Chart, Figure};
+use crate::study::{Atlas, BASE, QUANTITIES};
+
+/// The atlas's figures.
+pub fn figures(a: &Atlas) -> Vec<Figure> {
+    let mut out = Vec::new();
+    let base = a.rows.iter().find(|r| r.label == BASE);
+    for (j, q) in QUANTITIES.iter().enumerate() {
+        let rows = a
+            .rows
+            .iter()
+            .map(|r| {
+                let v = &r.values[j];
+                let n = v.seeds.n + v.seeds.n_none;
+                let seeds = format!("{n} seed{}", if n == 1 { "" } else { "s" });
+                let note = if !v.available {
+                    "not in this study".to_string()
+                } else if v.pooled.is_none() {
+                    format!("none, {seeds}")
+                } else {
+                    seeds
+                };
+                DotRow {
+                    label: r.label.clone(),
+                    value: v.pooled,
+                    range: (v.seeds.n > 0).then_some((v.seeds.min, v.seeds.max)),
+                    note,
+                }
+            })
+            .collect();
+        out.push(Figure {
+            name: format!("study_{}", q.name()),
+            chart: Chart::Dots(Dots {
+                title: format!("{}: {}", a.name, q.doc()),
+                x_desc: q.name().to_string(),
+                rows,
+                base: base.and_then(|b| b.values[j].pooled),
+                paper: q.paper(),
+            }),
+        });
+    }
+    let axes: Vec<&str> = a.axes().into_iter().filter(|x| *x != BASE).collect();
+    if !axes.is_empty() {
+        let values: Vec<Vec<f64>> = axes
+            .iter()
+            .map(|ax| {
+                (0..QUANTITIES.len())
+                    .map(|j| 100.0 * a.effect(ax, j))
+                    .collect()
+            })
+            .collect();
+        out.push(Figure {
+            name: "study_effects".into(),
+            chart: Chart::Heatmap(Heatmap {
+                title: format!(
+                    "{}: largest change of each quantity along each axis",
+                    a.name
+                ),
+                x_labels: QUANTITIES
+                    .iter()
+                    .map(|q| q.name().replace('_', " "))
+                    .collect(),
+                x_desc: "quantity".into(),
+                y_labels: axes.iter().map(|s| s.to_string()).collect(),
+                y_desc: "axis".into(),
+                values,
+                notes: Vec::new(),
+                bar_desc: "change from the base value (%)".into(),
+                none_label: "not measurable on this axis".into(),
+                annotate: true,
+                nonnegative: true,
+                contour: None,
+            }),
+        });
+    }
+    out
+}

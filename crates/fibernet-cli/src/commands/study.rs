@@ -1,0 +1,140 @@
+//! `fibernet study`: a study of model choices (a study file, `kind =
+//! "study"`) solved through the sweep machinery (resumable; `fibernet sweep
+//! STUDY.toml --shard` or `--slurm` for clusters, then `--from` the merged
+//! file), analysed, and written as the atlas: `/study` in the file,
+//! `study.md` and the figures.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use fibernet_analysis::analysis::Options;
+use fibernet_analysis::figures::{render, study as study_figures};
+use fibernet_analysis::report::study::markdown;
+use fibernet_analysis::study::{atlas, VariantRef};
+use fibernet_store::write::FileMeta;
+use fibernet_sweep::plan::SweepSpec;
+use fibernet_sweep::schedule::{run_sweep, RunOptions};
+use fibernet_sweep::study::Change;
+
+/// Arguments of `fibernet study`.
+#[derive(Args)]
+pub struct StudyArgs {
+    /// The study file (TOML, `kind = "study"`, as in `data/studies/`).
+    #[arg(value_name = "STUDY.toml")]
+    study: PathBuf,
+    /// Output folder (`results.h5`, `study.md`, `figures/`).
+    #[arg(short, long, value_name = "DIR")]
+    output: PathBuf,
+    /// Scenes solved at once (default: the number of cores).
+    #[arg(short, long)]
+    jobs: Option<usize>,
+    /// Analyse this file (made by `fibernet sweep STUDY.toml` and `merge`) instead of solving.
+    #[arg(long, value_name = "RESULTS.h5")]
+    from: Option<PathBuf>,
+    /// Refuse the study when a scene's estimated memory exceeds this, GB.
+    #[arg(long, default_value_t = super::MAX_MEMORY_GB, value_name = "GB")]
+    max_memory_gb: f64,
+    /// No progress output.
+    #[arg(short, long)]
+    quiet: bool,
+}
+
+/// Run the command.
+pub fn run(args: StudyArgs) -> Result<ExitCode> {
+    let start = std::time::Instant::now();
+    let text = std::fs::read_to_string(&args.study)
+        .with_context(|| format!("cannot read {}", args.study.display()))?;
+    let spec =
+        SweepSpec::from_toml(&text).with_context(|| format!("in {}", args.study.display()))?;
+    let SweepSpec::Study(study) = &spec else {
+        bail!(
+            "{}: a study file has kind = \"study\" (for other sweeps use `fibernet sweep` or `reproduce --sweep`)",
+            args.study.display()
+        );
+    };
+    let variants = study
+        .variants()
+        .with_context(|| format!("in {}", args.study.display()))?;
+    std::fs::create_dir_all(&args.output)
+        .with_context(|| format!("cannot create {}", args.output.display()))?;
+    let mut failed = 0;
+    let results = match &args.from {
+        Some(f) => f.clone(),
+        None => {
+            let results = args.output.join("results.h5");
+            let plan = spec.plan()?;
+            eprintln!(
+                "study {}: {} variants, {} scenes into {}",
+                study.name,
+                variants.len(),
+                plan.len(),
+                results.display()
+            );
+            let summary = run_sweep(
+                &spec,
+                &results,
+                RunOptions {
+                    jobs: super::jobs(args.jobs)?,
+                    shard: None,
+                    quiet: args.quiet,
+                    max_memory_gb: args.max_memory_gb,
+                },
+                &FileMeta {
+                    command: std::env::args().collect::<Vec<_>>().join(" "),
+                    config_json: spec.canonical_json(),
+                },
+            )?;
+            failed = summary.failed.len();
+            results
+        }
+    };
+    let fa = fibernet_store::analysis::analyze_file(&results, &Options::default(), &mut |_| {})?;
+    let refs: Vec<VariantRef> = variants
+        .iter()
+        .map(|v| VariantRef {
+            label: v.label.clone(),
+            axis: v.axis.clone(),
+            value: match &v.change {
+                Change::Base => "-".into(),
+                Change::Model(_, x) | Change::Measure(_, x, _) => x.clone(),
+                Change::Point(note) => note.clone(),
+            },
+            scenes: v.scenes().to_string(),
+            rule: v.rule(),
+        })
+        .collect();
+    let a = atlas(&study.name, &fa.scenes, &refs);
+    fibernet_store::study::store_atlas(&results, &a)?;
+    let dir = args.output.join("figures");
+    std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let mut files = Vec::new();
+    for f in study_figures::figures(&a) {
+        for p in render(&dir, &f)? {
+            files.push(
+                p.strip_prefix(&args.output)
+                    .map(|q| q.to_path_buf())
+                    .unwrap_or(p),
+            );
+        }
+    }
+    let md = markdown(&a, &files);
+    std::fs::write(args.output.join("study.md"), md).context("cannot write study.md")?;
+    for line in fa.exceptions() {
+        eprintln!("study: {line}");
+    }
+    eprintln!(
+        "study {}: wrote {}/study.md, {} figures and /study in {} in {:.0} s",
+        study.name,
+        args.output.display(),
+        files.len() / 2,
+        results.display(),
+        start.elapsed().as_secs_f64()
+    );
+    Ok(if failed == 0 {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(super::EXIT_SOLVER)
+    })
+}
