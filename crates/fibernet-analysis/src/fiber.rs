@@ -10,7 +10,7 @@ use fibernet_core::scene::fiber::{FIBER_STRAIN, MEASURES};
 use fibernet_core::scene::SceneSpec;
 
 use crate::error::AnalysisError;
-use crate::network_box::tangent;
+use crate::network_box::{column, tangent, to_named_series};
 use crate::rheology::{summarize, CurveSummary};
 
 /// The measures of one fiber scene.
@@ -68,7 +68,7 @@ impl FiberAnalysis {
 
     /// The analysis as named per-step series.
     pub fn to_series(&self) -> Vec<Series> {
-        let cols: [Vec<f64>; 6] = [
+        let cols = vec![
             self.strain.clone(),
             self.force_x_pn.clone(),
             self.energy_pn_um.clone(),
@@ -76,26 +76,12 @@ impl FiberAnalysis {
             self.shares.iter().map(|s| s[1]).collect(),
             self.shares.iter().map(|s| s[2]).collect(),
         ];
-        COLUMNS
-            .iter()
-            .zip(cols)
-            .map(|(&(name, unit, doc), values)| Series {
-                name: name.into(),
-                unit: unit.into(),
-                doc: doc.into(),
-                values,
-            })
-            .collect()
+        to_named_series(&COLUMNS, cols)
     }
 
     /// The analysis from its series and the scene's record (without fields).
     pub fn from_series(rec: &SceneRecord, series: &[Series]) -> Option<Self> {
-        let get = |k: usize| {
-            series
-                .iter()
-                .find(|s| s.name == COLUMNS[k].0)
-                .map(|s| s.values.clone())
-        };
+        let get = |k: usize| column(series, COLUMNS[k].0);
         Self::new(rec, [get(0)?, get(1)?, get(2)?, get(3)?, get(4)?, get(5)?])
     }
 }

@@ -76,6 +76,31 @@ fn summary_of(
     summarize(strain, stress, tangent, &col(0), &col(1), w)
 }
 
+/// Named per-step columns `(name, unit, meaning)` with their values, as series.
+pub(crate) fn to_named_series(
+    columns: &[(&str, &str, &str)],
+    values: Vec<Vec<f64>>,
+) -> Vec<Series> {
+    columns
+        .iter()
+        .zip(values)
+        .map(|(&(name, unit, doc), values)| Series {
+            name: name.into(),
+            unit: unit.into(),
+            doc: doc.into(),
+            values,
+        })
+        .collect()
+}
+
+/// The values of the series `name`, if present.
+pub(crate) fn column(series: &[Series], name: &str) -> Option<Vec<f64>> {
+    series
+        .iter()
+        .find(|s| s.name == name)
+        .map(|s| s.values.clone())
+}
+
 /// The stored columns: name, unit, meaning (the measures keep the names
 /// the scene stored them under).
 const COLUMNS: [(&str, &str, &str); 8] = [
@@ -96,7 +121,7 @@ const COLUMNS: [(&str, &str, &str); 8] = [
 impl BoxAnalysis {
     /// The analysis as named per-step series (what a file stores).
     pub fn to_series(&self) -> Vec<Series> {
-        let cols: [Vec<f64>; 8] = [
+        let cols = vec![
             self.strain.clone(),
             self.stress_pa.clone(),
             self.tangent_modulus_pa.clone(),
@@ -106,27 +131,13 @@ impl BoxAnalysis {
             self.shares.iter().map(|s| s[2]).collect(),
             self.stretch_dominated.clone(),
         ];
-        COLUMNS
-            .iter()
-            .zip(cols)
-            .map(|(&(name, unit, doc), values)| Series {
-                name: name.into(),
-                unit: unit.into(),
-                doc: doc.into(),
-                values,
-            })
-            .collect()
+        to_named_series(&COLUMNS, cols)
     }
 
     /// The analysis from its series (as [`BoxAnalysis::to_series`] gives
     /// them) and the scene's record (without fields).
     pub fn from_series(rec: &SceneRecord, series: &[Series]) -> Option<Self> {
-        let get = |name: &str| {
-            series
-                .iter()
-                .find(|s| s.name == name)
-                .map(|s| s.values.clone())
-        };
+        let get = |name: &str| column(series, name);
         let (st, be, sh) = (get(COLUMNS[4].0)?, get(COLUMNS[5].0)?, get(COLUMNS[6].0)?);
         let shares: Vec<[f64; 3]> = (0..st.len()).map(|k| [st[k], be[k], sh[k]]).collect();
         let (strain, stress, tangent, w) = (
