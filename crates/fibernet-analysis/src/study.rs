@@ -95,6 +95,20 @@ impl Quantity {
         }
     }
 
+    /// A label of a few characters (chart axes).
+    pub fn short(&self) -> &'static str {
+        match self {
+            Quantity::Ar1Zone50 => "zone 1",
+            Quantity::Ar16Zone50 => "zone 16",
+            Quantity::Ar1Onset => "onset 1",
+            Quantity::CriticalAr1At50 => "crit 1",
+            Quantity::CriticalAr16At50 => "crit 16",
+            Quantity::DsLaAr16 => "dS LA",
+            Quantity::DsSaAr16 => "dS SA",
+            Quantity::BackgroundEr => "bg E_R",
+        }
+    }
+
     /// What it is, with its unit.
     pub fn doc(&self) -> &'static str {
         match self {

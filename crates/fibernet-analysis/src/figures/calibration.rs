@@ -36,6 +36,7 @@ fn heatmap(m: &CalibrationMap, title: &str, bar: &str, none: &str) -> Heatmap {
         annotate: true,
         nonnegative: true,
         contour: None,
+        colour_cap: None,
     }
 }
 

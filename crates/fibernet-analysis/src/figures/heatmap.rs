@@ -40,6 +40,9 @@ pub struct Heatmap {
     /// A level drawn as a contour through the cell centres (linear between
     /// neighbouring cells), with its legend text: a reference value.
     pub contour: Option<(f64, String)>,
+    /// Colours stop at this value (larger values take the top colour and
+    /// keep their printed number), for maps with a few outliers.
+    pub colour_cap: Option<f64>,
 }
 
 /// Colour of "none".
@@ -49,8 +52,9 @@ impl Heatmap {
     /// The colour range: the finite values shown, widened when they are all
     /// equal, never below zero for a non-negative quantity.
     pub fn colour_range(&self) -> (f64, f64) {
+        let cap = self.colour_cap.unwrap_or(f64::INFINITY);
         value_range(
-            self.values.iter().flatten().copied(),
+            self.values.iter().flatten().map(|v| v.min(cap)),
             if self.nonnegative {
                 0.0
             } else {
@@ -87,7 +91,9 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, h: &Heatmap) -> R
     let mut chart = ChartBuilder::on(&main)
         .margin(15)
         .x_label_area_size(55)
-        .y_label_area_size(70)
+        .y_label_area_size(
+            (h.y_labels.iter().map(|l| l.len()).max().unwrap_or(4) as u32 * 9 + 40).clamp(70, 240),
+        )
         .build_cartesian_2d(0.0..nx as f64, 0.0..ny as f64)
         .map_err(err)?;
     let xl = h.x_labels.clone();

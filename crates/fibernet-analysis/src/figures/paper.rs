@@ -89,6 +89,7 @@ fn fig5(fa: &FileAnalysis, out: &mut Vec<Figure>) {
         annotate: p.aspect_ratios.len() * p.contraction.len() <= 120,
         nonnegative: true,
         contour: None,
+        colour_cap: None,
     };
     let spread: Vec<Vec<f64>> = p
         .spread_la
@@ -350,6 +351,7 @@ fn fig6e(fa: &FileAnalysis, out: &mut Vec<Figure>) {
         annotate: true,
         nonnegative: true,
         contour: None,
+        colour_cap: None,
     };
     out.push(figure("fig6e_critical_contraction", Chart::Heatmap(z)));
 }

@@ -63,20 +63,21 @@ pub fn figures(a: &Atlas) -> Vec<Figure> {
                     "{}: largest change of each quantity along each axis",
                     a.name
                 ),
-                x_labels: QUANTITIES
-                    .iter()
-                    .map(|q| q.name().replace('_', " "))
-                    .collect(),
+                x_labels: QUANTITIES.iter().map(|q| q.short().to_string()).collect(),
                 x_desc: "quantity".into(),
-                y_labels: axes.iter().map(|s| s.to_string()).collect(),
+                y_labels: axes
+                    .iter()
+                    .map(|s| s.rsplit('.').next().unwrap_or(s).to_string())
+                    .collect(),
                 y_desc: "axis".into(),
                 values,
                 notes: Vec::new(),
-                bar_desc: "change from the base value (%)".into(),
+                bar_desc: "change from the base value (%, colours capped at 200)".into(),
                 none_label: "not measurable on this axis".into(),
                 annotate: true,
                 nonnegative: true,
                 contour: None,
+                colour_cap: Some(200.0),
             }),
         });
     }
