@@ -172,6 +172,12 @@ impl FileAnalysis {
     }
 }
 
+/// Whether `rec` is a traction-controlled cell scene.
+fn is_traction(rec: &SceneRecord) -> bool {
+    matches!(&rec.spec, fibernet_core::scene::SceneSpec::Cell(c)
+        if c.cells.boundary == fibernet_core::scene::cells::CellBoundary::Traction)
+}
+
 /// The entry of a record, before it is used.
 fn entry(rec: &SceneRecord) -> SceneEntry {
     let (ar, sep) = match &rec.spec {
@@ -246,6 +252,9 @@ pub fn analyze_all(
         let kind = head.spec.kind();
         e.used = match &head.failure {
             _ if kind == "network" => Use::Excluded("a given network: no pooled measure".into()),
+            _ if is_traction(&head) => Use::Excluded(
+                "a traction cell: its contraction is measured (cell_contraction), not prescribed, and the ring, zone and phase analyses pool prescribed contractions".into(),
+            ),
             Some(Failure::Build(reason)) => Use::Excluded(format!("could not be built: {reason}")),
             _ if head.steps.is_empty() => Use::Excluded("no step converged".into()),
             _ if e.saddle_steps > 0 && !o.include_saddles => Use::Excluded(format!(

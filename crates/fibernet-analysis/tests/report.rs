@@ -118,6 +118,12 @@ impl Source for Fake {
 #[test]
 fn left_out_scenes_are_named() {
     let cell = SceneSpec::from_toml(CELL).unwrap();
+    let traction = SceneSpec::from_toml(&CELL.replace(
+        "[contraction]",
+        "boundary = \"traction\"\npressure_pa = 10.0\n[contraction]",
+    ))
+    .unwrap();
+    traction.validate().unwrap();
     let net = fibernet_core::params::NetworkSpec::from_json(
         &std::fs::read_to_string(
             std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -135,10 +141,11 @@ fn left_out_scenes_are_named() {
         ),
         record("saddle", cell, 1, None),
         record("net", SceneSpec::Network(Box::new(net)), 0, None),
+        record("traction", traction, 0, None),
     ]);
     let fa = analyze_all(&src, &Options::default(), &mut |_| {}).unwrap();
     assert!(fa.scenes.is_empty() && fa.single.is_none());
-    assert_eq!(fa.table.len(), 3);
+    assert_eq!(fa.table.len(), 4);
     assert!(fa.table.iter().all(|e| matches!(e.used, Use::Excluded(_))));
     let lines = fa.exceptions();
     assert!(lines[0].contains("broken (AR 4, seed 7, 0 of 2 steps, no stored step): excluded: could not be built: below rigidity"), "{}", lines[0]);
@@ -148,6 +155,30 @@ fn left_out_scenes_are_named() {
         lines[1]
     );
     assert!(lines[2].contains("given network"), "{}", lines[2]);
+    assert!(
+        lines[3].contains("traction cell") && lines[3].contains("measured"),
+        "{}",
+        lines[3]
+    );
+}
+
+/// Another run's answers go beside this run's, matched by the claim's text.
+#[test]
+fn another_runs_answers_go_beside() {
+    let fa = analyze_all(&Fake(vec![]), &Options::default(), &mut |_| {}).unwrap();
+    let mut claims = fibernet_analysis::report::claims(&fa);
+    let mut other = claims.clone();
+    other[0].this_run = "2.1 r0 (2 seeds)".into();
+    other[0].verdict = "agrees".into();
+    other.remove(1);
+    fibernet_analysis::report::set_beside(&mut claims, &other);
+    assert_eq!(
+        claims[0].beside.as_deref(),
+        Some("2.1 r0 (2 seeds) (agrees)")
+    );
+    assert_eq!(claims[1].beside.as_deref(), Some("-"));
+    let md = fibernet_analysis::report::markdown("t", &[], &claims, &fa, &[]);
+    assert!(md.contains("beside: the other run") && md.contains("2.1 r0 (2 seeds) (agrees)"));
 }
 
 /// A truncated scene takes part in the steps it reached: the phase diagram

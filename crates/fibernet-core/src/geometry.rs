@@ -110,6 +110,64 @@ impl Ellipse {
         Some((r1.min(r2), r1.max(r2)))
     }
 
+    /// The parametric angle `t` of `p` (`p = c + R (a cos t, b sin t)` on the
+    /// surface), in `(-pi, pi]`.
+    pub fn parameter(&self, p: P2) -> f64 {
+        let q = self.local(p);
+        (q[1] / self.b).atan2(q[0] / self.a)
+    }
+
+    /// The unit inward normal of the surface at parameter `t`, global frame.
+    pub fn inward_normal(&self, t: f64) -> P2 {
+        let (st, ct) = t.sin_cos();
+        // Outward normal in the ellipse frame: (cos t / a, sin t / b).
+        let (nx, ny) = (ct / self.a, st / self.b);
+        let n = nx.hypot(ny);
+        let (s, c) = self.angle.sin_cos();
+        [-(c * nx - s * ny) / n, -(s * nx + c * ny) / n]
+    }
+
+    /// Arc length of the surface from parameter `t0` to `t1 >= t0`, um:
+    /// `int sqrt(a^2 sin^2 t + b^2 cos^2 t) dt` by composite Gauss-Legendre
+    /// (5 points on panels of at most pi/256: relative error below 1e-12 up
+    /// to aspect ratio 16).
+    pub fn arc_length(&self, t0: f64, t1: f64) -> f64 {
+        const X: [f64; 5] = [
+            -0.906_179_845_938_664,
+            -0.538_469_310_105_683,
+            0.0,
+            0.538_469_310_105_683,
+            0.906_179_845_938_664,
+        ];
+        const W: [f64; 5] = [
+            0.236_926_885_056_189,
+            0.478_628_670_499_366,
+            0.568_888_888_888_889,
+            0.478_628_670_499_366,
+            0.236_926_885_056_189,
+        ];
+        let span = t1 - t0;
+        if span <= 0.0 {
+            return 0.0;
+        }
+        let panels = ((span / (std::f64::consts::PI / 256.0)).ceil() as usize).max(1);
+        let h = span / panels as f64;
+        let mut sum = 0.0;
+        for k in 0..panels {
+            let mid = t0 + (k as f64 + 0.5) * h;
+            for (x, w) in X.iter().zip(&W) {
+                let t = mid + 0.5 * h * x;
+                sum += w * (self.a * t.sin()).hypot(self.b * t.cos());
+            }
+        }
+        0.5 * h * sum
+    }
+
+    /// Perimeter of the surface, um.
+    pub fn perimeter(&self) -> f64 {
+        self.arc_length(0.0, 2.0 * std::f64::consts::PI)
+    }
+
     /// Distance-like measure of `p` from the surface along the ray from the
     /// centre: `|p - c| (1 - 1 / sqrt(level))`, um (zero on the surface).
     pub fn radial_gap(&self, p: P2) -> f64 {

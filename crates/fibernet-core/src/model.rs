@@ -68,7 +68,9 @@ pub struct ElementField {
 pub struct Fields {
     /// Full displacement, `dofs_per_node` values per node (um, rad).
     pub displacement: Vec<f64>,
-    /// Reaction at prescribed DOFs, zero elsewhere, same layout (pN, pN um).
+    /// Internal force at prescribed DOFs (the reaction) and at loaded DOFs
+    /// (equal to the applied load at equilibrium), zero elsewhere, same
+    /// layout (pN, pN um).
     pub reaction: Vec<f64>,
     /// Energy of every element, one value per energy part, pN um.
     pub energy: Vec<f64>,
@@ -283,7 +285,13 @@ impl FrameModel {
             .map(|i| [self.full[3 * i], self.full[3 * i + 1], self.full[3 * i + 2]])
             .collect();
         let mut reaction = vec![[0.0; 3]; n];
-        for &(dof, _) in &self.dofs.prescribed {
+        for &dof in self
+            .dofs
+            .prescribed
+            .iter()
+            .map(|(d, _)| d)
+            .chain(self.loads.forces.keys())
+        {
             reaction[dof as usize / 3][dof as usize % 3] = self.fint[dof as usize];
         }
         let mut energy = Vec::with_capacity(self.frame.n_elements());

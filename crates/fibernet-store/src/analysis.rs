@@ -460,7 +460,7 @@ fn calibration_tree(t: &mut Tree, m: &fibernet_analysis::calibration::Calibratio
     let (nx, ny) = (m.length_over_spacing.len() as u64, m.kappa.len() as u64);
     series(t, "length_over_spacing", m.length_over_spacing.clone());
     series(t, "kappa", m.kappa.clone());
-    let maps: [PointMap; 9] = [
+    let maps: [PointMap; 11] = [
         (
             "knee_energy_strain",
             "",
@@ -501,6 +501,15 @@ fn calibration_tree(t: &mut Tree, m: &fibernet_analysis::calibration::Calibratio
             p.length_3mg_um()
         }),
         ("seeds", "", "members of the ensemble", |p| p.seeds as f64),
+        (
+            "stretch_from_start",
+            "",
+            "1: stretching dominates from the first step (no energy knee); 0: not",
+            |p| f64::from(u8::from(p.stretch_from_start)),
+        ),
+        ("strain_max", "", "the largest strain of the sweep", |p| {
+            p.strain_max
+        }),
     ];
     for (name, unit, doc, f) in maps {
         let d = t.dataset(

@@ -103,7 +103,7 @@ pub const METHOD: &str = "method";
 pub const FIELDS: &str = "fields";
 /// Field: in-plane displacement `(ux, uy)`.
 pub const DISPLACEMENT: &str = "displacement";
-/// Field: reactions at prescribed DOFs.
+/// Field: reactions at prescribed DOFs (internal forces at loaded DOFs).
 pub const REACTION: &str = "reaction";
 /// Field: element energies by part.
 pub const ENERGY: &str = "energy";

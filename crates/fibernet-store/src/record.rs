@@ -256,7 +256,7 @@ fn fields_tree(g: &mut Tree, sc: &SceneRecord, p: FieldPrecision) {
         .attr(COLUMNS, vstr(sc.dof_names.join(", ")))
         .attr(
             DEFINITION,
-            vstr("reactions at prescribed DOFs, zero elsewhere"),
+            vstr("reactions at prescribed DOFs and internal forces at loaded DOFs, zero elsewhere"),
         );
         s.dataset(
             ENERGY,

@@ -33,6 +33,7 @@ use serde::{Deserialize, Serialize};
 use fibernet_core::params::material::Material;
 use fibernet_core::params::scene::{ContractionSpec, DomainSpec, NetworkGenSpec};
 use fibernet_core::params::SolverSpec;
+use fibernet_core::scene::cells::CellBoundary;
 use fibernet_core::scene::{CellSceneSpec, CellsSpec, SceneSpec};
 
 use crate::error::SweepError;
@@ -100,6 +101,12 @@ pub struct CellOptions {
     pub area_um2: f64,
     /// Clamp the rotation of cell-surface nodes.
     pub clamp_rotation: bool,
+    /// Prescribed contraction (default) or a traction cell.
+    #[serde(skip_serializing_if = "CellBoundary::is_default")]
+    pub boundary: CellBoundary,
+    /// Inward pressure of a traction cell at the last step, Pa.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pressure_pa: Option<f64>,
 }
 
 impl Default for CellOptions {
@@ -107,6 +114,8 @@ impl Default for CellOptions {
         CellOptions {
             area_um2: 50.0,
             clamp_rotation: false,
+            boundary: CellBoundary::Displacement,
+            pressure_pa: None,
         }
     }
 }
@@ -117,6 +126,10 @@ impl Default for CellOptions {
 pub struct CellSweep {
     /// Sweep name.
     pub name: String,
+    /// Where the model's parameters come from, printed with the model in
+    /// reports (e.g. what a calibrated network was calibrated on).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub provenance: Option<String>,
     /// Network seeds: one realisation per seed and grid point.
     pub seeds: Vec<u64>,
     /// Network generation (its `seed` is taken from `seeds`).
@@ -281,6 +294,8 @@ impl CellSweep {
                         separation_um: d,
                         angle_deg: 0.0,
                         clamp_rotation: self.cells.clamp_rotation,
+                        boundary: self.cells.boundary,
+                        pressure_pa: self.cells.pressure_pa,
                     },
                     contraction,
                     solver: self.solver,

@@ -45,6 +45,12 @@ pub fn run(args: ExportArgs) -> Result<()> {
             spec.network.crosslinks
         );
     }
+    if spec.cells.boundary != fibernet_core::scene::cells::CellBoundary::Displacement {
+        anyhow::bail!(
+            "in {}: cells.boundary: export-network writes cells of prescribed contraction (the --contraction it asks for), got a traction cell",
+            path.display()
+        );
+    }
     let scene = CellScene::build(&spec).with_context(|| format!("in {}", path.display()))?;
     let net = scene.to_network_spec(args.contraction);
     let json = serde_json::to_string(&net)?;

@@ -8,7 +8,7 @@ pub mod prune;
 
 pub use graph::{Graph, NodeKind};
 pub use mikado::Fiber;
-pub use prune::PruneReport;
+pub use prune::{PruneReport, Restraint};
 
 use serde::{Deserialize, Serialize};
 

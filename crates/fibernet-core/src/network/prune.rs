@@ -7,7 +7,9 @@
 //! - Unloaded or unrestrained clusters: a connected part that contains no
 //!   moving (cell) node stays exactly at rest when its only constraints are
 //!   clamps; a part not held by a clamp, two cell nodes, or one cell node
-//!   with clamped rotation can move rigidly (a rigid-body mode left free).
+//!   with clamped rotation can move rigidly (a rigid-body mode left free);
+//!   nor, when the cell nodes carry forces (a traction cell), one held by
+//!   cell nodes only.
 //!   Both are removed.
 //!
 //! Neither changes any displacement or energy of what is kept (tested).
@@ -45,10 +47,21 @@ fn find(parent: &mut [u32], mut i: u32) -> u32 {
     i
 }
 
-/// Prune `g` in place. `dangling`: remove dangling ends; `clamp_rotation`:
-/// cell nodes have their rotation clamped (one of them then restrains a
-/// cluster). `n_el` only scales the element count of the report.
-pub fn prune(g: &mut Graph, dangling: bool, clamp_rotation: bool, n_el: usize) -> PruneReport {
+/// What the cell-surface nodes hold of a cluster they belong to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Restraint {
+    /// Nothing: the nodes are loaded by forces (a traction cell), so only a
+    /// clamp restrains a cluster.
+    None,
+    /// Their positions (prescribed): two of them restrain a cluster.
+    Position,
+    /// Positions and rotations: one of them restrains a cluster.
+    PositionAndRotation,
+}
+
+/// Prune `g` in place. `dangling`: remove dangling ends; `cells`: what the
+/// cell nodes restrain. `n_el` only scales the element count of the report.
+pub fn prune(g: &mut Graph, dangling: bool, cells: Restraint, n_el: usize) -> PruneReport {
     let n = g.nodes.len();
     let m = g.segments.len();
     let fibers_before: HashSetU32 = g.segments.iter().map(|s| s.1).collect();
@@ -108,8 +121,12 @@ pub fn prune(g: &mut Graph, dangling: bool, clamp_rotation: bool, n_el: usize) -
     }
     let keep_cluster = |r: usize| {
         let loaded = cell_nodes[r] > 0;
-        let restrained =
-            clamps[r] > 0 || cell_nodes[r] >= 2 || (clamp_rotation && cell_nodes[r] >= 1);
+        let restrained = clamps[r] > 0
+            || match cells {
+                Restraint::None => false,
+                Restraint::Position => cell_nodes[r] >= 2,
+                Restraint::PositionAndRotation => cell_nodes[r] >= 1,
+            };
         loaded && restrained
     };
     let mut dropped_roots = std::collections::HashSet::new();

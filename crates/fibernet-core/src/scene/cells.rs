@@ -9,6 +9,13 @@
 //! displacement is `-eps_max (p - c)`. Its rotation is free unless
 //! `clamp_rotation`. Every node on the domain edge is clamped.
 //!
+//! A traction-controlled cell (`boundary = "traction"`, `pressure_pa`)
+//! instead pulls its surface nodes with a uniform inward pressure, lumped on
+//! their tributary arcs ([`super::traction`]); the load is the pressure,
+//! ramped linearly over the `contraction.max / contraction.step` steps, and
+//! the contraction is measured. Either way every step reports the cell's
+//! mean contraction and the mean pressure it exerts.
+//!
 //! ```toml
 //! name = "single-cell-ar4"        # kind = "cell" may be omitted
 //! [domain]
@@ -34,6 +41,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::boundary::{band_elements, check, BoundaryCheck};
+use super::traction::{mean_contraction, Surface};
 use super::{Description, IdSet, KindSpec, LoadPath, Measure, Meta, Scene};
 pub use super::{FIBER, NETWORK_STATS, PRUNE_REPORT, SEED};
 use crate::error::CoreError;
@@ -42,7 +50,7 @@ use crate::geometry::Ellipse;
 use crate::loads::{Loads, THETA, UX, UY};
 use crate::model::{FieldModel, Fields, FrameModel, StateFields, AXIAL_STRAIN};
 pub use crate::network::NetworkStats;
-use crate::network::{discretize, prune, NodeKind, PruneReport};
+use crate::network::{discretize, prune, NodeKind, PruneReport, Restraint};
 use crate::params::material::Material;
 use crate::params::network::{NetworkSpec, PrescribedSpec};
 use crate::params::scene::{positive, ContractionSpec, DomainSpec, NetworkGenSpec};
@@ -76,6 +84,32 @@ pub struct CellsSpec {
     /// Clamp the rotation of the nodes on the cell surface (default: free).
     #[serde(default)]
     pub clamp_rotation: bool,
+    /// How the cell moves its surface: prescribed contraction (default) or a pressure.
+    #[serde(default, skip_serializing_if = "CellBoundary::is_default")]
+    pub boundary: CellBoundary,
+    /// Inward pressure of a traction cell at the last step, Pa (= pN/um^2).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pressure_pa: Option<f64>,
+}
+
+/// How a cell moves the nodes on its surface.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CellBoundary {
+    /// Prescribed displacement `-eps (p - c)` (the paper's).
+    #[default]
+    Displacement,
+    /// A uniform inward pressure (`pressure_pa` at the last step); the
+    /// contraction is an outcome.
+    Traction,
+}
+
+impl CellBoundary {
+    /// True for the default (prescribed displacement); keeps it out of
+    /// serialised specs, so files and hashes of earlier versions still match.
+    pub fn is_default(&self) -> bool {
+        *self == CellBoundary::Displacement
+    }
 }
 
 impl CellsSpec {
@@ -157,12 +191,20 @@ impl CellSceneSpec {
         self.contraction.n_steps()
     }
 
-    /// The load path: contraction from 0 to `contraction.max`.
+    /// The load path: contraction from 0 to `contraction.max`, or for a
+    /// traction cell the pressure from 0 to `pressure_pa`.
     pub fn load_path(&self) -> LoadPath {
-        LoadPath {
-            name: CONTRACTION,
-            unit: "",
-            full: self.contraction.max,
+        match self.cells.boundary {
+            CellBoundary::Displacement => LoadPath {
+                name: CONTRACTION,
+                unit: "",
+                full: self.contraction.max,
+            },
+            CellBoundary::Traction => LoadPath {
+                name: PRESSURE,
+                unit: "Pa",
+                full: self.cells.pressure_pa.unwrap_or(f64::NAN),
+            },
         }
     }
 
@@ -180,6 +222,22 @@ impl CellSceneSpec {
             ));
         }
         positive("cells.area_um2", c.area_um2)?;
+        match (c.boundary, c.pressure_pa) {
+            (CellBoundary::Displacement, None) => {}
+            (CellBoundary::Displacement, Some(_)) => {
+                return Err(CoreError::invalid(
+                    "cells.pressure_pa",
+                    "applies only to boundary = \"traction\"",
+                ));
+            }
+            (CellBoundary::Traction, None) => {
+                return Err(CoreError::invalid(
+                    "cells.pressure_pa",
+                    "is needed for boundary = \"traction\" (the inward pressure at the last step, Pa)",
+                ));
+            }
+            (CellBoundary::Traction, Some(p)) => positive("cells.pressure_pa", p)?,
+        }
         if !c.angle_deg.is_finite() {
             return Err(CoreError::invalid(
                 "cells.angle_deg",
@@ -282,6 +340,10 @@ impl KindSpec for CellSceneSpec {
 
 /// Name of the load quantity of cell scenes (a dataset under `steps/`).
 pub const CONTRACTION: &str = "contraction";
+/// Name of the load quantity of traction cells, Pa.
+pub const PRESSURE: &str = "pressure";
+/// Attribute: how the cells move their surface (`displacement`, `traction`).
+pub const CELL_BOUNDARY: &str = "cell_boundary";
 /// Attribute: aspect ratio of the cells.
 pub const ASPECT_RATIO: &str = "aspect_ratio";
 /// Attribute: number of cells.
@@ -299,8 +361,9 @@ pub const CELL_NODES: &str = "cell_nodes";
 /// Id set: the cell of each cell node.
 pub const CELL_OF: &str = "cell_of";
 
-/// The per-step measures of a cell scene: the boundary check.
-pub const MEASURES: [Measure; 2] = [
+/// The per-step measures of a cell scene: the boundary check, the cells'
+/// mean contraction and the mean pressure they exert.
+pub const MEASURES: [Measure; 4] = [
     Measure {
         name: "boundary_energy_share",
         unit: "",
@@ -311,7 +374,21 @@ pub const MEASURES: [Measure; 2] = [
         unit: "",
         doc: "largest absolute axial strain within one fiber length of the domain edge",
     },
+    Measure {
+        name: CELL_CONTRACTION,
+        unit: "",
+        doc: "mean over the cell-surface nodes of -u . (p - c) / |p - c|^2",
+    },
+    Measure {
+        name: CELL_PRESSURE,
+        unit: "Pa",
+        doc: "mean inward pressure the cells exert: sum of the surface nodes' forces along the inward normal / (h_ref x perimeter)",
+    },
 ];
+/// Measure: the cells' mean contraction.
+pub const CELL_CONTRACTION: &str = "cell_contraction";
+/// Measure: the mean inward pressure the cells exert, Pa.
+pub const CELL_PRESSURE: &str = "cell_pressure_pa";
 
 /// A built cell scene: the frame model and what the analysis needs to know.
 #[derive(Debug, Clone)]
@@ -334,6 +411,8 @@ pub struct CellScene {
     pub prune: PruneReport,
     /// Network facts.
     pub stats: NetworkStats,
+    /// The cell surfaces as their nodes see them (arcs and normals).
+    pub surface: Surface,
     in_band: Vec<bool>,
 }
 
@@ -367,12 +446,12 @@ impl CellScene {
         let cells = spec.cells.ellipses();
         let (mut g, stats) =
             crate::network::generate(&spec.domain, net, spec.material.radius_um, &cells);
-        let report = prune::prune(
-            &mut g,
-            net.prune_dangling,
-            spec.cells.clamp_rotation,
-            net.n_el,
-        );
+        let hold = match (spec.cells.boundary, spec.cells.clamp_rotation) {
+            (CellBoundary::Traction, _) => Restraint::None,
+            (CellBoundary::Displacement, false) => Restraint::Position,
+            (CellBoundary::Displacement, true) => Restraint::PositionAndRotation,
+        };
+        let report = prune::prune(&mut g, net.prune_dangling, hold, net.n_el);
         let touches_edge = g.kind.contains(&NodeKind::Boundary);
         if g.segments.is_empty() || !touches_edge {
             let what = if cells.len() > 1 {
@@ -395,8 +474,10 @@ impl CellScene {
                 NodeKind::Cell(c) => {
                     let p = d.nodes[i];
                     let cc = cells[c as usize].centre;
-                    loads.prescribe(i as u32, UX, -eps * (p[0] - cc[0]));
-                    loads.prescribe(i as u32, UY, -eps * (p[1] - cc[1]));
+                    if spec.cells.boundary == CellBoundary::Displacement {
+                        loads.prescribe(i as u32, UX, -eps * (p[0] - cc[0]));
+                        loads.prescribe(i as u32, UY, -eps * (p[1] - cc[1]));
+                    }
                     if spec.cells.clamp_rotation {
                         loads.prescribe(i as u32, THETA, 0.0);
                     }
@@ -404,6 +485,14 @@ impl CellScene {
                     cell_of.push(c);
                 }
                 _ => {}
+            }
+        }
+        let points: Vec<_> = cell_nodes.iter().map(|&i| d.nodes[i as usize]).collect();
+        let surface = Surface::new(&cells, &points, &cell_of);
+        if let (CellBoundary::Traction, Some(p)) = (spec.cells.boundary, spec.cells.pressure_pa) {
+            let forces = surface.pressure_forces(p, net.h_ref_um);
+            for (&i, f) in cell_nodes.iter().zip(&forces) {
+                loads.force(i, UX, f[0]).force(i, UY, f[1]);
             }
         }
         for &(node, master) in &d.ties {
@@ -423,6 +512,7 @@ impl CellScene {
             cells,
             prune: report,
             stats,
+            surface,
             in_band,
         })
     }
@@ -435,6 +525,26 @@ impl CellScene {
     /// The contraction at load factor `lambda`.
     pub fn contraction(&self, lambda: f64) -> f64 {
         lambda * self.spec.contraction.max
+    }
+
+    /// The cells' mean contraction and the mean pressure they exert (Pa)
+    /// from full displacement and reaction vectors (three values per node).
+    pub fn cell_measures(&self, displacement: &[f64], reaction: &[f64]) -> (f64, f64) {
+        let nodes = &self.model.frame.nodes;
+        let pick = |v: &[f64]| -> Vec<[f64; 2]> {
+            self.cell_nodes
+                .iter()
+                .map(|&i| [v[3 * i as usize], v[3 * i as usize + 1]])
+                .collect()
+        };
+        let points: Vec<_> = self.cell_nodes.iter().map(|&i| nodes[i as usize]).collect();
+        let u = pick(displacement);
+        let r = pick(reaction);
+        (
+            mean_contraction(&self.cells, &points, &self.cell_of, &u),
+            self.surface
+                .mean_pressure_pa(&r, self.spec.network.h_ref_um),
+        )
     }
 
     /// The boundary check of a solved state.
@@ -500,7 +610,8 @@ impl Scene for CellScene {
     fn measure(&self, fields: &Fields) -> Vec<f64> {
         let strain = fields.element_field(AXIAL_STRAIN).unwrap_or(&[]);
         let c = check(&self.in_band, &fields.energy, 3, strain);
-        vec![c.energy_share, c.max_strain]
+        let (contraction, pressure) = self.cell_measures(&fields.displacement, &fields.reaction);
+        vec![c.energy_share, c.max_strain, contraction, pressure]
     }
     fn warnings(&self, measured: &[Vec<f64>]) -> Vec<String> {
         let worst = measured.iter().map(|m| m[0]).fold(0.0, f64::max);
@@ -520,8 +631,13 @@ impl Scene for CellScene {
     }
     fn describe(&self) -> Description {
         let c = &self.spec.cells;
+        let boundary = match c.boundary {
+            CellBoundary::Displacement => "displacement",
+            CellBoundary::Traction => "traction",
+        };
         let mut attrs = vec![
             (ASPECT_RATIO.to_string(), Meta::F64(c.aspect_ratio)),
+            (CELL_BOUNDARY.to_string(), Meta::Str(boundary.to_string())),
             (SEED.to_string(), Meta::I64(self.spec.network.seed as i64)),
             (CELL_COUNT.to_string(), Meta::I64(c.count as i64)),
         ];

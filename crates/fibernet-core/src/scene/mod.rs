@@ -21,6 +21,7 @@ pub mod cells;
 pub mod fiber;
 pub mod network;
 pub mod network_box;
+pub mod traction;
 
 pub use boundary::BoundaryCheck;
 pub use cells::{CellScene, CellSceneSpec, CellsSpec, NetworkStats};

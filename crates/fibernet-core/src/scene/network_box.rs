@@ -320,7 +320,12 @@ impl BoxScene {
                 };
             }
         }
-        let report = prune::prune(&mut g, net.prune_dangling, true, net.n_el);
+        let report = prune::prune(
+            &mut g,
+            net.prune_dangling,
+            prune::Restraint::PositionAndRotation,
+            net.n_el,
+        );
         let held = g.kind.contains(&NodeKind::Boundary);
         let pulled = g.kind.contains(&NodeKind::Cell(0));
         if g.segments.is_empty() || !held || !pulled {

@@ -1,0 +1,171 @@
+//! Traction-controlled cells: a uniform inward pressure lumped on the
+//! surface nodes' tributary arcs. Closed form on a radial bar, the reaction
+//! balance `sum r . n = p h_ref P` on networks, and the measures of a
+//! displacement-controlled cell (its mean contraction is the prescribed one).
+
+mod common;
+
+use common::{material, run, solve_scene};
+use fibernet_core::frame::Frame;
+use fibernet_core::geometry::Ellipse;
+use fibernet_core::loads::{Loads, UX, UY};
+use fibernet_core::model::FrameModel;
+use fibernet_core::params::material::BeamTheory;
+use fibernet_core::scene::cells::{CELL_CONTRACTION, CELL_PRESSURE, MEASURES};
+use fibernet_core::scene::traction::Surface;
+use fibernet_core::scene::SceneSpec;
+use fibernet_core::solve::{Newton, NewtonOptions};
+
+/// A circular cell of radius `R` with one radial bar of length `L` from its
+/// surface to a clamp: the whole perimeter's pressure `p h 2 pi R` pulls the
+/// bar, whose corotational axial force is exactly `EA (l - l0) / l0`, so the
+/// surface node moves inward by `F L / EA` (to round-off, at any load), and
+/// the node's force along the inward normal gives back `p`.
+#[test]
+fn one_radial_bar_carries_the_whole_perimeter() {
+    let (r, l, h, p) = (4.0, 6.0, 25.0, 40.0);
+    let sec = material(0.1, BeamTheory::Timoshenko).section();
+    let n_el = 3;
+    let angle = 0.7f64;
+    let (s, c) = angle.sin_cos();
+    let nodes: Vec<[f64; 2]> = (0..=n_el)
+        .map(|k| {
+            let rho = r + l * k as f64 / n_el as f64;
+            [rho * c, rho * s]
+        })
+        .collect();
+    let elements = (0..n_el as u32).map(|k| [k, k + 1]).collect();
+    let frame = Frame::uniform(nodes.clone(), elements, sec);
+    let cell = Ellipse {
+        centre: [0.0, 0.0],
+        a: r,
+        b: r,
+        angle: 0.0,
+    };
+    let surface = Surface::new(&[cell], &nodes[..1], &[0]);
+    let f = surface.pressure_forces(p, h)[0];
+    let mut loads = Loads::default();
+    loads
+        .clamp(n_el as u32)
+        .force(0, UX, f[0])
+        .force(0, UY, f[1]);
+    let mut model = FrameModel::new(frame, loads).unwrap();
+    let mut newton = Newton::new(NewtonOptions::default());
+    let res = run(&mut model, 2, &mut newton, None);
+    let last = res.steps.last().unwrap();
+    let fields = model.fields(&last.u, 1.0);
+    let force = p * h * 2.0 * std::f64::consts::PI * r;
+    let want = force * l / sec.ea;
+    let u0 = fields.displacement[0];
+    let inward = -(u0[0] * c + u0[1] * s);
+    assert!(
+        (inward - want).abs() < 1e-9 * want,
+        "inward displacement {inward} um, closed form {want} um"
+    );
+    let tangential = -u0[0] * s + u0[1] * c;
+    assert!(tangential.abs() < 1e-9 * want, "tangential {tangential} um");
+    let react = [fields.reaction[0][0], fields.reaction[0][1]];
+    let back = surface.mean_pressure_pa(&[react], h);
+    assert!(
+        (back - p).abs() < 1e-8 * p,
+        "pressure back {back} Pa, applied {p} Pa"
+    );
+}
+
+fn cell_scene(boundary: &str, ar: f64) -> String {
+    let extra = if boundary == "traction" {
+        "boundary = \"traction\"\npressure_pa = 30.0\n"
+    } else {
+        ""
+    };
+    format!(
+        r#"
+[domain]
+width_um = 50.0
+height_um = 50.0
+[network]
+fiber_length_um = 10.0
+concentration_mg_ml = 3.0
+seed = 2
+n_el = 2
+[cells]
+aspect_ratio = {ar}
+{extra}
+[contraction]
+max = 0.1
+step = 0.05
+"#
+    )
+}
+
+fn measure_index(name: &str) -> usize {
+    MEASURES.iter().position(|m| m.name == name).unwrap()
+}
+
+/// On a random network, a traction cell's surface nodes push back with the
+/// applied pressure at every step (the sum of their forces along the
+/// inward normals equals `p h_ref P` to the solver's tolerance), and the
+/// cell contracts more as the pressure grows.
+#[test]
+fn a_traction_cell_balances_its_pressure_on_a_network() {
+    for ar in [1.0, 4.0] {
+        let spec = SceneSpec::from_toml(&cell_scene("traction", ar)).unwrap();
+        let mut scene = spec.build().unwrap();
+        assert_eq!(scene.load().name, "pressure");
+        let (pressure, m) = solve_scene(scene.as_mut());
+        let (ic, ip) = (
+            measure_index(CELL_CONTRACTION),
+            measure_index(CELL_PRESSURE),
+        );
+        assert_eq!(pressure.len(), 2);
+        for (k, &p) in pressure.iter().enumerate() {
+            let back = m[k][ip];
+            assert!(
+                (back - p).abs() < 1e-6 * p,
+                "AR {ar} step {k}: pressure back {back} Pa, applied {p} Pa"
+            );
+        }
+        assert!(
+            m[0][ic] > 0.0 && m[1][ic] > m[0][ic],
+            "AR {ar}: contraction {} then {}",
+            m[0][ic],
+            m[1][ic]
+        );
+    }
+}
+
+/// A displacement-controlled cell reports its prescribed contraction as the
+/// measured one (to round-off) and pulls inward (positive pressure).
+#[test]
+fn a_displacement_cell_measures_its_prescribed_contraction() {
+    let spec = SceneSpec::from_toml(&cell_scene("displacement", 4.0)).unwrap();
+    let mut scene = spec.build().unwrap();
+    let (eps, m) = solve_scene(scene.as_mut());
+    let (ic, ip) = (
+        measure_index(CELL_CONTRACTION),
+        measure_index(CELL_PRESSURE),
+    );
+    for (k, &e) in eps.iter().enumerate() {
+        assert!(
+            (m[k][ic] - e).abs() < 1e-12,
+            "step {k}: {} against {e}",
+            m[k][ic]
+        );
+        assert!(m[k][ip] > 0.0, "step {k}: pressure {} Pa", m[k][ip]);
+    }
+}
+
+/// Bad traction input gets a clear error naming the field.
+#[test]
+fn traction_fields_are_validated() {
+    let text = cell_scene("displacement", 1.0)
+        .replace("[contraction]", "pressure_pa = 10.0\n[contraction]");
+    let err = SceneSpec::from_toml(&text).unwrap().validate().unwrap_err();
+    assert!(err.to_string().contains("cells.pressure_pa"), "{err}");
+    let text = cell_scene("traction", 1.0).replace("pressure_pa = 30.0\n", "");
+    let err = SceneSpec::from_toml(&text).unwrap().validate().unwrap_err();
+    assert!(err.to_string().contains("cells.pressure_pa"), "{err}");
+    let text = cell_scene("traction", 1.0).replace("30.0", "-1.0");
+    let err = SceneSpec::from_toml(&text).unwrap().validate().unwrap_err();
+    assert!(err.to_string().contains("cells.pressure_pa"), "{err}");
+}
