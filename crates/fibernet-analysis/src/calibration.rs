@@ -60,6 +60,9 @@ pub struct CalibrationPoint {
     pub young_sim_pa: f64,
     /// The slab depth, um.
     pub h_ref_um: f64,
+    /// The largest strain of the sweep.
+    #[serde(default)]
+    pub strain_max: f64,
 }
 
 impl CalibrationPoint {
@@ -133,6 +136,7 @@ pub fn map(groups: &[RheologyGroup]) -> Option<CalibrationMap> {
             spacing_sim_um: g.network.crosslink_spacing_um,
             young_sim_pa: g.network.young_modulus_pa,
             h_ref_um: g.network.h_ref_um,
+            strain_max: g.strain.last().copied().unwrap_or(f64::NAN),
         })
         .collect();
     let xs = unique(pts.iter().map(|p| p.length_over_spacing).collect());
@@ -223,6 +227,7 @@ mod tests {
             spacing_sim_um: lc_sim,
             young_sim_pa: 2e8,
             h_ref_um: 25.0,
+            strain_max: 0.5,
         }
     }
 

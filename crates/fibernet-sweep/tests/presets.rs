@@ -12,7 +12,8 @@ fn every_sweep_preset_plans() {
         ("paper.toml", 137),
         ("paper-single-cell.toml", 20),
         ("shear.toml", 16),
-        ("calibration.toml", 24),
+        ("calibration.toml", 12),
+        ("calibrated.toml", 124),
     ];
     let mut seen = 0;
     for entry in std::fs::read_dir(dir).unwrap() {
@@ -61,7 +62,7 @@ fn every_scene_preset_validates() {
 #[test]
 fn every_study_plans() {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/studies");
-    let expected = [("smoke.toml", 24), ("atlas.toml", 112)];
+    let expected = [("smoke.toml", 24), ("atlas.toml", 120)];
     for (name, n) in expected {
         let text = std::fs::read_to_string(format!("{dir}/{name}")).unwrap();
         let spec = SweepSpec::from_toml(&text).unwrap_or_else(|e| panic!("{name}: {e}"));

@@ -50,6 +50,25 @@ pub struct Claim {
     pub this_run: String,
     /// "agrees", "disagrees" or "not in this run".
     pub verdict: String,
+    /// Another run's answer and verdict, shown beside this one (e.g. the
+    /// default model's beside a calibrated one); see [`set_beside`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub beside: Option<String>,
+}
+
+/// Put `other`'s answer (matched by claim text) beside each of `claims`,
+/// as "<answer> (<verdict>)", or "-" where `other` lacks the claim.
+pub fn set_beside(claims: &mut [Claim], other: &[Claim]) {
+    for c in claims {
+        c.beside = Some(
+            other
+                .iter()
+                .find(|o| o.claim == c.claim)
+                .map_or("-".to_string(), |o| {
+                    format!("{} ({})", o.this_run, o.verdict)
+                }),
+        );
+    }
 }
 
 /// The verdict on `value` against `expect`; `available`: the run has the
@@ -80,6 +99,7 @@ fn claim(claim: &str, source: &str, paper: &str, expect: Expect) -> Claim {
         value: None,
         this_run: "not in this run".into(),
         verdict: verdict(expect, None, false).into(),
+        beside: None,
     }
 }
 
@@ -692,20 +712,30 @@ fn blocks(
     let mut b = vec![Block::Heading(title.to_string())];
     b.extend(preamble.iter().cloned().map(Block::Para));
     b.push(Block::Heading("The paper's claims beside this run".into()));
+    let beside = claims.iter().any(|c| c.beside.is_some());
+    let mut head: Vec<String> = ["claim", "paper", "this run", "verdict"]
+        .map(String::from)
+        .to_vec();
+    if beside {
+        head.push("beside: the other run".into());
+    }
+    head.push("source".into());
     b.push(Block::Table(
-        ["claim", "paper", "this run", "verdict", "source"]
-            .map(String::from)
-            .to_vec(),
+        head,
         claims
             .iter()
             .map(|c| {
-                vec![
+                let mut row = vec![
                     c.claim.clone(),
                     c.paper.clone(),
                     c.this_run.clone(),
                     c.verdict.clone(),
-                    c.source.clone(),
-                ]
+                ];
+                if beside {
+                    row.push(c.beside.clone().unwrap_or_else(|| "-".into()));
+                }
+                row.push(c.source.clone());
+                row
             })
             .collect(),
     ));

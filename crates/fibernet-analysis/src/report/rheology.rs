@@ -273,7 +273,11 @@ fn calibration_claims(map: Option<&CalibrationMap>) -> Vec<Claim> {
                         "{} of {n} points: {}",
                         hits.len(),
                         hits.iter()
-                            .map(|p| point_words(p))
+                            .map(|p| format!(
+                                "{}, E for 50 J/m^3 {:.0} MPa",
+                                point_words(p),
+                                p.young_for_paper_w10_pa() / 1e6
+                            ))
                             .collect::<Vec<_>>()
                             .join("; ")
                     )

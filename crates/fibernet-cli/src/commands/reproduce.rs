@@ -1,7 +1,10 @@
 //! `fibernet reproduce`: sweep, analyze, plot and report in one command.
 //!
 //! Presets (compiled in, the files of `data/sweeps/`): `quick` (default, a
-//! few minutes on 2 cores), `smoke` (CI size), `paper` (the full grids).
+//! few minutes on 2 cores), `smoke` (CI size), `paper` (the full grids),
+//! `calibrated` (the full grids in the network calibrated on the paper's
+//! shear data; `--beside` puts another run's answers, e.g. the paper
+//! preset's, beside its own).
 //! Rerunning resumes the sweep; analysis, figures and report are redone.
 
 use std::path::PathBuf;
@@ -26,6 +29,8 @@ pub enum Preset {
     Quick,
     /// The paper's full grids, four seeds: hours on a laptop.
     Paper,
+    /// The paper's full grids in the network calibrated on its shear data.
+    Calibrated,
 }
 
 impl Preset {
@@ -34,6 +39,7 @@ impl Preset {
             Preset::Smoke => include_str!("../../../../data/sweeps/smoke.toml"),
             Preset::Quick => include_str!("../../../../data/sweeps/quick.toml"),
             Preset::Paper => include_str!("../../../../data/sweeps/paper.toml"),
+            Preset::Calibrated => include_str!("../../../../data/sweeps/calibrated.toml"),
         }
     }
     fn name(self) -> &'static str {
@@ -41,6 +47,7 @@ impl Preset {
             Preset::Smoke => "smoke",
             Preset::Quick => "quick",
             Preset::Paper => "paper",
+            Preset::Calibrated => "calibrated",
         }
     }
 }
@@ -66,6 +73,10 @@ pub struct ReproduceArgs {
     /// Pool scenes whose accepted state is a saddle at some step (left out by default).
     #[arg(long)]
     include_saddles: bool,
+    /// Show another run's answers beside this run's (its `claims.json`,
+    /// e.g. `reproduce-paper/claims.json` beside `--preset calibrated`).
+    #[arg(long, value_name = "CLAIMS.json")]
+    beside: Option<PathBuf>,
 }
 
 /// Run the command.
@@ -123,12 +134,25 @@ pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
     };
     let fa = fibernet_store::analysis::analyze_file(&results, &options, &mut |_| {})?;
     let figures = plot::plot_all(&results, &fa, &out.join("figures"))?;
-    let claims = report::claims(&fa);
+    let mut claims = report::claims(&fa);
+    if let Some(p) = &args.beside {
+        let text =
+            std::fs::read_to_string(p).with_context(|| format!("cannot read {}", p.display()))?;
+        let other: Vec<report::Claim> = serde_json::from_str(&text)
+            .with_context(|| format!("{}: not a claims.json of fibernet reproduce", p.display()))?;
+        report::set_beside(&mut claims, &other);
+    }
     let facts = report::RunFacts {
         preset: spec.name().to_string(),
         seeds: spec.seeds().to_vec(),
         model: match &spec {
-            SweepSpec::Cell(c) => c.describe_model(options.rings.width_um),
+            SweepSpec::Cell(c) => match &c.provenance {
+                Some(p) => format!(
+                    "{} Provenance: {p}",
+                    c.describe_model(options.rings.width_um)
+                ),
+                None => c.describe_model(options.rings.width_um),
+            },
             SweepSpec::Scenes(s) => format!("scenes of kind {}.", s.kind),
             SweepSpec::Study(s) => format!(
                 "study {}: model choices varied one at a time around a base cell sweep (phase diagrams from the base point).",
