@@ -28,6 +28,7 @@
 
 pub mod assembly;
 pub mod beam;
+pub mod continuum;
 pub mod error;
 pub mod frame;
 pub mod geometry;

@@ -1,0 +1,376 @@
+//! A neo-Hookean sheet (Tri3 or Tri6 mesh, two DOFs per node) as an
+//! [`EnergyModel`] and [`FieldModel`]: the same Newton, FIRE, load stepping
+//! and failure handling as the beam frames run on it unchanged.
+//!
+//! `U(u) = sum_e U_e(u_e) - lambda f_ext . u` with the element energies of
+//! [`super::triangle`] (thickness `h`, shear modulus `mu`); prescribed
+//! displacements scale with the load factor as for frames ([`Loads`]).
+//! Per state it reports the element energies (one part, `strain`) and the
+//! mean strain energy density per element (J/m^3).
+
+use crate::assembly::{DofMap, Pattern};
+use crate::error::CoreError;
+use crate::loads::{Loads, PLANE_DOFS};
+use crate::mesh::{ElementType, MeshRef};
+use crate::model::{ElementField, EnergyModel, Eval, FieldModel, Fields};
+
+use super::triangle::{self, Tri3, Tri6};
+
+/// Names of the energy parts of a sheet element.
+pub const SHEET_ENERGY_PARTS: [&str; 1] = ["strain"];
+/// Name of the per-element mean strain energy density field, J/m^3.
+pub const ENERGY_DENSITY: &str = "energy_density";
+
+/// The material and thickness of a sheet.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SheetMaterial {
+    /// Small-strain shear modulus, Pa (= pN/um^2).
+    pub mu_pa: f64,
+    /// Thickness (the networks' slab depth `h_ref`), um.
+    pub thickness_um: f64,
+}
+
+/// A triangulated sheet with its boundary conditions.
+#[derive(Debug, Clone)]
+pub struct SheetModel {
+    /// Reference node positions, um.
+    pub nodes: Vec<[f64; 2]>,
+    /// Tri3 or Tri6.
+    pub element_type: ElementType,
+    /// Node ids, `arity` per element.
+    pub connectivity: Vec<u32>,
+    /// Material and thickness.
+    pub material: SheetMaterial,
+    /// Boundary conditions and loads at full load.
+    pub loads: Loads,
+    /// DOF numbering.
+    pub dofs: DofMap,
+    pattern: Pattern,
+    lambda: f64,
+    full: Vec<f64>,
+    fint: Vec<f64>,
+    fabs: Vec<f64>,
+    fext: Vec<f64>,
+    net: Vec<f64>,
+    force_floor: f64,
+    length_scale: f64,
+}
+
+impl SheetModel {
+    /// Build the model; checks the mesh, the loads, that every element has
+    /// a positive reference area, and that no rigid-body mode is free.
+    pub fn new(
+        nodes: Vec<[f64; 2]>,
+        element_type: ElementType,
+        connectivity: Vec<u32>,
+        material: SheetMaterial,
+        loads: Loads,
+    ) -> Result<Self, CoreError> {
+        if !matches!(element_type, ElementType::Tri3 | ElementType::Tri6) {
+            return Err(CoreError::invalid(
+                "mesh",
+                "a sheet is made of Tri3 or Tri6 elements",
+            ));
+        }
+        let arity = element_type.arity();
+        if connectivity.is_empty() || !connectivity.len().is_multiple_of(arity) {
+            return Err(CoreError::invalid(
+                "mesh",
+                format!("connectivity must hold {arity} node ids per element"),
+            ));
+        }
+        if let Some(&bad) = connectivity.iter().find(|&&i| i as usize >= nodes.len()) {
+            return Err(CoreError::invalid(
+                "mesh",
+                format!("node id {bad} out of range ({} nodes)", nodes.len()),
+            ));
+        }
+        for (field, v) in [
+            ("mu_pa", material.mu_pa),
+            ("thickness_um", material.thickness_um),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(CoreError::invalid(
+                    field,
+                    format!("must be a positive finite number, got {v}"),
+                ));
+            }
+        }
+        if loads.dofs_per_node != 2 {
+            return Err(CoreError::invalid(
+                "loads",
+                format!(
+                    "a sheet has 2 DOFs per node, got loads for {}",
+                    loads.dofs_per_node
+                ),
+            ));
+        }
+        loads.validate(nodes.len())?;
+        let mesh = MeshRef {
+            nodes: &nodes,
+            element_type,
+            connectivity: &connectivity,
+        };
+        let mut total_area = 0.0;
+        for e in 0..mesh.n_elements() {
+            let a = element_area(&nodes, element_type, mesh.element(e));
+            if a.is_nan() || a <= 0.0 {
+                return Err(CoreError::invalid(
+                    "mesh",
+                    format!("element {e} has reference area {a} (must be positive: nodes counter-clockwise)"),
+                ));
+            }
+            total_area += a;
+        }
+        crate::solve::floppy::check_restrained(mesh, &loads)?;
+        let dofs = DofMap::new(nodes.len(), &loads);
+        let pattern = Pattern::new(mesh, &dofs);
+        let n_dof = dofs.n_dof();
+        let mut fext = vec![0.0; n_dof];
+        for (&dof, &v) in &loads.forces {
+            fext[dof as usize] = v;
+        }
+        let size = (total_area / mesh.n_elements() as f64).sqrt();
+        Ok(SheetModel {
+            force_floor: 1e-13 * material.mu_pa * material.thickness_um * size,
+            length_scale: size,
+            nodes,
+            element_type,
+            connectivity,
+            material,
+            loads,
+            dofs,
+            pattern,
+            lambda: 0.0,
+            full: vec![0.0; n_dof],
+            fint: vec![0.0; n_dof],
+            fabs: vec![0.0; n_dof],
+            fext,
+            net: vec![0.0; n_dof],
+        })
+    }
+
+    /// The mesh.
+    pub fn mesh_ref(&self) -> MeshRef<'_> {
+        MeshRef {
+            nodes: &self.nodes,
+            element_type: self.element_type,
+            connectivity: &self.connectivity,
+        }
+    }
+
+    /// Number of elements.
+    pub fn n_elements(&self) -> usize {
+        self.connectivity.len() / self.element_type.arity()
+    }
+
+    fn evaluate(&mut self, u: &[f64], g: Option<&mut [f64]>, h: Option<&mut [f64]>) -> Eval {
+        self.dofs.expand(u, self.lambda, &mut self.full);
+        let want_force = g.is_some() || h.is_some();
+        self.fint.iter_mut().for_each(|v| *v = 0.0);
+        self.fabs.iter_mut().for_each(|v| *v = 0.0);
+        let mut h = h;
+        if let Some(h) = h.as_deref_mut() {
+            h.iter_mut().for_each(|v| *v = 0.0);
+        }
+        let (mu, t) = (self.material.mu_pa, self.material.thickness_um);
+        let arity = self.element_type.arity();
+        let mut energy = 0.0;
+        for e in 0..self.n_elements() {
+            let ids = &self.connectivity[arity * e..arity * (e + 1)];
+            if !want_force {
+                energy += match self.element_type {
+                    ElementType::Tri3 => {
+                        let (x, d) = gather::<3>(&self.nodes, &self.full, ids);
+                        triangle::energy::<Tri3, 3>(&x, &d, mu, t)
+                    }
+                    _ => {
+                        let (x, d) = gather::<6>(&self.nodes, &self.full, ids);
+                        triangle::energy::<Tri6, 6>(&x, &d, mu, t)
+                    }
+                };
+                continue;
+            }
+            let ok = match self.element_type {
+                ElementType::Tri3 => {
+                    let (x, d) = gather::<3>(&self.nodes, &self.full, ids);
+                    triangle::element::<Tri3, 3, 6>(&x, &d, mu, t).map(|(en, f, k)| {
+                        energy += en;
+                        scatter_force(&mut self.fint, &mut self.fabs, ids, f.as_slice());
+                        if let Some(h) = h.as_deref_mut() {
+                            self.pattern.scatter(e, |a, b| k[(a, b)], h);
+                        }
+                    })
+                }
+                _ => {
+                    let (x, d) = gather::<6>(&self.nodes, &self.full, ids);
+                    triangle::element::<Tri6, 6, 12>(&x, &d, mu, t).map(|(en, f, k)| {
+                        energy += en;
+                        scatter_force(&mut self.fint, &mut self.fabs, ids, f.as_slice());
+                        if let Some(h) = h.as_deref_mut() {
+                            self.pattern.scatter(e, |a, b| k[(a, b)], h);
+                        }
+                    })
+                }
+            };
+            if ok.is_none() {
+                energy = f64::INFINITY;
+            }
+        }
+        let mut work = 0.0;
+        for (&dof, &f) in &self.loads.forces {
+            work += self.lambda * f * self.full[dof as usize];
+        }
+        let (mut scale, mut noise) = (0.0, 0.0);
+        if let Some(g) = g {
+            for (r, (&fi, &fe)) in self.net.iter_mut().zip(self.fint.iter().zip(&self.fext)) {
+                *r = fi - self.lambda * fe;
+            }
+            self.dofs.gather(&self.net, g);
+            let fi: f64 = self.fint.iter().map(|v| v * v).sum::<f64>().sqrt();
+            let fe: f64 = self.fext.iter().map(|v| v * v).sum::<f64>().sqrt();
+            scale = fi + self.lambda.abs() * fe;
+            let na: f64 = self
+                .dofs
+                .free_dofs
+                .iter()
+                .map(|&d| self.fabs[d as usize].powi(2))
+                .sum();
+            noise = 4.0 * f64::EPSILON * na.sqrt();
+        }
+        Eval {
+            energy: energy - work,
+            force_scale: scale,
+            force_noise: noise,
+        }
+    }
+}
+
+fn element_area(nodes: &[[f64; 2]], t: ElementType, ids: &[u32]) -> f64 {
+    match t {
+        ElementType::Tri3 => triangle::area::<Tri3, 3>(&[0, 1, 2].map(|k| nodes[ids[k] as usize])),
+        _ => triangle::area::<Tri6, 6>(&[0, 1, 2, 3, 4, 5].map(|k| nodes[ids[k] as usize])),
+    }
+}
+
+fn gather<const N: usize>(
+    nodes: &[[f64; 2]],
+    full: &[f64],
+    ids: &[u32],
+) -> ([[f64; 2]; N], [[f64; 2]; N]) {
+    let mut x = [[0.0; 2]; N];
+    let mut d = [[0.0; 2]; N];
+    for a in 0..N {
+        let i = ids[a] as usize;
+        x[a] = nodes[i];
+        d[a] = [full[2 * i], full[2 * i + 1]];
+    }
+    (x, d)
+}
+
+fn scatter_force(fint: &mut [f64], fabs: &mut [f64], ids: &[u32], f: &[f64]) {
+    for (a, &i) in ids.iter().enumerate() {
+        for c in 0..2 {
+            let dof = 2 * i as usize + c;
+            fint[dof] += f[2 * a + c];
+            fabs[dof] += f[2 * a + c].abs();
+        }
+    }
+}
+
+impl EnergyModel for SheetModel {
+    fn n_free(&self) -> usize {
+        self.dofs.n_free()
+    }
+    fn set_load_factor(&mut self, lambda: f64) {
+        self.lambda = lambda;
+    }
+    fn load_factor(&self) -> f64 {
+        self.lambda
+    }
+    fn energy(&mut self, u: &[f64]) -> f64 {
+        self.evaluate(u, None, None).energy
+    }
+    fn gradient(&mut self, u: &[f64], g: &mut [f64]) -> Eval {
+        self.evaluate(u, Some(g), None)
+    }
+    fn hessian(&mut self, u: &[f64], g: &mut [f64], h: &mut [f64]) -> Eval {
+        self.evaluate(u, Some(g), Some(h))
+    }
+    fn pattern(&self) -> &Pattern {
+        &self.pattern
+    }
+    fn force_floor(&self) -> f64 {
+        self.force_floor
+    }
+    fn length_scale(&self) -> f64 {
+        self.length_scale
+    }
+}
+
+impl FieldModel for SheetModel {
+    fn mesh(&self) -> MeshRef<'_> {
+        self.mesh_ref()
+    }
+    fn dofs(&self) -> &DofMap {
+        &self.dofs
+    }
+    fn dof_names(&self) -> &'static [&'static str] {
+        &PLANE_DOFS
+    }
+    fn energy_parts(&self) -> &'static [&'static str] {
+        &SHEET_ENERGY_PARTS
+    }
+    fn state(&mut self, u: &[f64], lambda: f64) -> Fields {
+        let keep = self.lambda;
+        self.lambda = lambda;
+        let mut g = vec![0.0; self.n_free()];
+        self.evaluate(u, Some(&mut g), None);
+        self.lambda = keep;
+        let mut reaction = vec![0.0; self.full.len()];
+        for &dof in self
+            .dofs
+            .prescribed
+            .iter()
+            .map(|(d, _)| d)
+            .chain(self.loads.forces.keys())
+        {
+            reaction[dof as usize] = self.fint[dof as usize];
+        }
+        let (mu, t) = (self.material.mu_pa, self.material.thickness_um);
+        let arity = self.element_type.arity();
+        let mut energy = Vec::with_capacity(self.n_elements());
+        let mut density = Vec::with_capacity(self.n_elements());
+        for e in 0..self.n_elements() {
+            let ids = &self.connectivity[arity * e..arity * (e + 1)];
+            let (en, a) = match self.element_type {
+                ElementType::Tri3 => {
+                    let (x, d) = gather::<3>(&self.nodes, &self.full, ids);
+                    (
+                        triangle::energy::<Tri3, 3>(&x, &d, mu, t),
+                        triangle::area::<Tri3, 3>(&x),
+                    )
+                }
+                _ => {
+                    let (x, d) = gather::<6>(&self.nodes, &self.full, ids);
+                    (
+                        triangle::energy::<Tri6, 6>(&x, &d, mu, t),
+                        triangle::area::<Tri6, 6>(&x),
+                    )
+                }
+            };
+            energy.push(en);
+            density.push(en / (t * a));
+        }
+        Fields {
+            displacement: self.full.clone(),
+            reaction,
+            energy,
+            element: vec![ElementField {
+                name: ENERGY_DENSITY.into(),
+                unit: "J/m^3".into(),
+                values: density,
+            }],
+        }
+    }
+}

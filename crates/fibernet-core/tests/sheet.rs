@@ -1,0 +1,299 @@
+//! The neo-Hookean sheet through the solvers: the patch test, homogeneous
+//! stretches against their closed forms, a contracting hole in a clamped
+//! annulus against the linear solution with the elements' convergence
+//! orders, energy = work, and Newton against FIRE.
+
+use fibernet_core::continuum::sheet::{SheetMaterial, SheetModel};
+use fibernet_core::loads::{Loads, UX, UY};
+use fibernet_core::mesh::ElementType;
+use fibernet_core::model::{EnergyModel, FieldModel};
+use fibernet_core::solve::{
+    solve_path, Fire, FireOptions, Minimizer, Newton, NewtonOptions, PathResult, StepOptions,
+};
+
+const MU: f64 = 300.0;
+const H: f64 = 25.0;
+
+fn material() -> SheetMaterial {
+    SheetMaterial {
+        mu_pa: MU,
+        thickness_um: H,
+    }
+}
+
+fn solve(model: &mut SheetModel, steps: usize, m: &mut dyn Minimizer) -> PathResult {
+    let u0 = vec![0.0; model.n_free()];
+    let res = solve_path(
+        model,
+        steps,
+        &u0,
+        m,
+        None,
+        &StepOptions::default(),
+        &mut |_| {},
+    );
+    if let Some(f) = &res.failure {
+        panic!("{f}");
+    }
+    res
+}
+
+fn newton() -> Newton {
+    Newton::new(NewtonOptions::default())
+}
+
+/// A structured mesh of the mapped grid `(s, t) in [0, 1] x [0, 1]` ->
+/// `map(s, t)`, `ns x nt` cells each cut into two triangles (Tri6: mid-side
+/// nodes on the mapped grid, so curved sides follow the map). `periodic`:
+/// `t = 1` is `t = 0` (an annulus). Returns nodes, connectivity and the
+/// grid index `(p, q)` of every node.
+#[allow(clippy::type_complexity)]
+fn grid(
+    ns: usize,
+    nt: usize,
+    quadratic: bool,
+    periodic: bool,
+    map: impl Fn(f64, f64) -> [f64; 2],
+) -> (Vec<[f64; 2]>, Vec<u32>, Vec<(usize, usize)>) {
+    let k = if quadratic { 2 } else { 1 };
+    let (np, nq) = (k * ns + 1, if periodic { k * nt } else { k * nt + 1 });
+    let mut nodes = Vec::new();
+    let mut at = Vec::new();
+    for p in 0..np {
+        for q in 0..nq {
+            nodes.push(map(p as f64 / (k * ns) as f64, q as f64 / (k * nt) as f64));
+            at.push((p, q));
+        }
+    }
+    let id = |p: usize, q: usize| (p * nq + q % nq) as u32;
+    let mut conn = Vec::new();
+    for i in 0..ns {
+        for j in 0..nt {
+            let (p, q) = (k * i, k * j);
+            if quadratic {
+                conn.extend([
+                    id(p, q),
+                    id(p + 2, q),
+                    id(p + 2, q + 2),
+                    id(p + 1, q),
+                    id(p + 2, q + 1),
+                    id(p + 1, q + 1),
+                ]);
+                conn.extend([
+                    id(p, q),
+                    id(p + 2, q + 2),
+                    id(p, q + 2),
+                    id(p + 1, q + 1),
+                    id(p + 1, q + 2),
+                    id(p, q + 1),
+                ]);
+            } else {
+                conn.extend([id(p, q), id(p + 1, q), id(p + 1, q + 1)]);
+                conn.extend([id(p, q), id(p + 1, q + 1), id(p, q + 1)]);
+            }
+        }
+    }
+    (nodes, conn, at)
+}
+
+fn kind(quadratic: bool) -> ElementType {
+    if quadratic {
+        ElementType::Tri6
+    } else {
+        ElementType::Tri3
+    }
+}
+
+/// Patch test: a uniform deformation imposed on the boundary of a
+/// distorted mesh is reproduced inside to 1e-10 (both elements).
+#[test]
+fn patch_test() {
+    for quadratic in [false, true] {
+        let (nodes, conn, at) = grid(4, 3, quadratic, false, |s, t| {
+            // A smooth distortion that keeps the boundary straight.
+            let w = 0.15 * (std::f64::consts::PI * s).sin() * (std::f64::consts::PI * t).sin();
+            [10.0 * s + 3.0 * w, 6.0 * t - 2.0 * w]
+        });
+        let (f11, f12, f21, f22) = (1.25, 0.15, -0.1, 0.85);
+        let target = |p: [f64; 2]| {
+            [
+                (f11 - 1.0) * p[0] + f12 * p[1],
+                f21 * p[0] + (f22 - 1.0) * p[1],
+            ]
+        };
+        let k = if quadratic { 2 } else { 1 };
+        let mut loads = Loads::new(2);
+        for (i, &(p, q)) in at.iter().enumerate() {
+            if p == 0 || q == 0 || p == 4 * k || q == 3 * k {
+                let u = target(nodes[i]);
+                loads
+                    .prescribe(i as u32, UX, u[0])
+                    .prescribe(i as u32, UY, u[1]);
+            }
+        }
+        let mut model =
+            SheetModel::new(nodes.clone(), kind(quadratic), conn, material(), loads).unwrap();
+        let res = solve(&mut model, 3, &mut newton());
+        let last = res.steps.last().unwrap();
+        let f = model.state(&last.u, 1.0);
+        let mut worst = 0.0f64;
+        for (i, p) in nodes.iter().enumerate() {
+            let u = target(*p);
+            worst = worst.max((f.displacement[2 * i] - u[0]).abs());
+            worst = worst.max((f.displacement[2 * i + 1] - u[1]).abs());
+        }
+        assert!(
+            worst < 1e-10,
+            "quadratic {quadratic}: worst nodal error {worst} um"
+        );
+    }
+}
+
+/// Uniaxial stretch `lambda` of a 10 x 4 um rectangle: the left edge held
+/// in x, the right edge moved by `(lambda - 1) L`; transverse edges free
+/// (one node held in y) gives `mu (lambda - lambda^-2)`, held in y gives
+/// `mu (lambda - lambda^-3)`, both as the right edge's reaction over `W h`.
+#[test]
+fn homogeneous_stretch_free_and_held() {
+    let (lx, ly) = (10.0, 4.0);
+    for held in [false, true] {
+        for lambda in [1.5f64, 2.0] {
+            let (nodes, conn, at) = grid(5, 2, true, false, |s, t| [lx * s, ly * t]);
+            let mut loads = Loads::new(2);
+            let mut right = Vec::new();
+            for (i, &(p, q)) in at.iter().enumerate() {
+                let i = i as u32;
+                if p == 0 {
+                    loads.prescribe(i, UX, 0.0);
+                }
+                if p == 10 {
+                    loads.prescribe(i, UX, (lambda - 1.0) * lx);
+                    right.push(i as usize);
+                }
+                let edge = q == 0 || q == 4;
+                let corner = p == 0 && q == 0;
+                if (held && edge) || corner {
+                    loads.prescribe(i, UY, 0.0);
+                }
+            }
+            let mut model =
+                SheetModel::new(nodes, ElementType::Tri6, conn, material(), loads).unwrap();
+            let res = solve(&mut model, 8, &mut newton());
+            let f = model.state(&res.steps.last().unwrap().u, 1.0);
+            let force: f64 = right.iter().map(|&i| f.reaction[2 * i]).sum();
+            let nominal = force / (ly * H);
+            let want = if held {
+                MU * (lambda - lambda.powi(-3))
+            } else {
+                MU * (lambda - lambda.powi(-2))
+            };
+            assert!(
+                (nominal - want).abs() < 1e-6 * want,
+                "held {held}, lambda {lambda}: {nominal} Pa against {want} Pa"
+            );
+        }
+    }
+}
+
+/// The annulus `a <= r <= b` with its outer edge clamped and its hole
+/// contracted by `eps`: displacement nodes and its exact linear solution
+/// `u_r = A r + B / r` (any material: both edges have prescribed
+/// displacements), `A = eps a^2 / (b^2 - a^2)`, `B = -A b^2`.
+fn annulus(nr: usize, nt: usize, quadratic: bool, eps: f64) -> (SheetModel, Vec<[f64; 2]>, f64) {
+    let (a, b) = (4.0, 16.0);
+    let (nodes, conn, at) = grid(nr, nt, quadratic, true, |s, t| {
+        let r = a + (b - a) * s;
+        let th = 2.0 * std::f64::consts::PI * t;
+        [r * th.cos(), r * th.sin()]
+    });
+    let k = if quadratic { 2 } else { 1 };
+    let mut loads = Loads::new(2);
+    for (i, &(p, _)) in at.iter().enumerate() {
+        let x = nodes[i];
+        if p == 0 {
+            loads
+                .prescribe(i as u32, UX, -eps * x[0])
+                .prescribe(i as u32, UY, -eps * x[1]);
+        } else if p == k * nr {
+            loads
+                .prescribe(i as u32, UX, 0.0)
+                .prescribe(i as u32, UY, 0.0);
+        }
+    }
+    let model = SheetModel::new(nodes.clone(), kind(quadratic), conn, material(), loads).unwrap();
+    (model, nodes, a)
+}
+
+fn annulus_error(nr: usize, quadratic: bool) -> f64 {
+    let eps = 1e-6;
+    let (a, b) = (4.0f64, 16.0f64);
+    let (mut model, nodes, _) = annulus(nr, 4 * nr, quadratic, eps);
+    let res = solve(&mut model, 1, &mut newton());
+    let f = model.state(&res.steps.last().unwrap().u, 1.0);
+    let big_a = eps * a * a / (b * b - a * a);
+    let big_b = -big_a * b * b;
+    let mut worst = 0.0f64;
+    for (i, x) in nodes.iter().enumerate() {
+        let r = x[0].hypot(x[1]);
+        let ur = big_a * r + big_b / r;
+        let (ex, ey) = (ur * x[0] / r, ur * x[1] / r);
+        let e = (f.displacement[2 * i] - ex).hypot(f.displacement[2 * i + 1] - ey);
+        worst = worst.max(e);
+    }
+    worst / (eps * a)
+}
+
+/// The contracting hole against the linear solution: the nodal error falls
+/// at the element's order between 8 and 16 rings (observed 1.91 for Tri3
+/// and 3.52 for Tri6, nodal errors 2.3e-3 and 4.5e-5 of eps a at 16 rings;
+/// asserted above 1.8 and 2.7).
+#[test]
+fn annulus_converges_at_the_elements_order() {
+    for (quadratic, min_order) in [(false, 1.8), (true, 2.7)] {
+        let (e1, e2) = (annulus_error(8, quadratic), annulus_error(16, quadratic));
+        let order = (e1 / e2).log2();
+        eprintln!("quadratic {quadratic}: errors {e1:.3e} {e2:.3e}, order {order:.2}");
+        assert!(
+            order > min_order,
+            "quadratic {quadratic}: errors {e1:.3e}, {e2:.3e}, order {order:.2}"
+        );
+        assert!(e2 < 0.05, "quadratic {quadratic}: relative error {e2}");
+    }
+}
+
+/// Energy = work along a large contraction (trapezoid rule over 40 steps,
+/// 1e-3), and Newton and FIRE find the same state (energy 1e-6).
+#[test]
+fn energy_equals_work_and_newton_agrees_with_fire() {
+    let eps = 0.4;
+    let steps = 40;
+    let (mut model, _, _) = annulus(3, 12, true, eps);
+    let res = solve(&mut model, steps, &mut newton());
+    let presc = model.dofs.prescribed.clone();
+    let mut work = 0.0;
+    let mut prev = vec![0.0; presc.len()];
+    for s in &res.steps {
+        let f = model.state(&s.u, s.load_factor);
+        let now: Vec<f64> = presc.iter().map(|&(d, _)| f.reaction[d as usize]).collect();
+        for (k, &(_, v)) in presc.iter().enumerate() {
+            work += 0.5 * (now[k] + prev[k]) * v / steps as f64;
+        }
+        prev = now;
+    }
+    let last = res.steps.last().unwrap();
+    model.set_load_factor(1.0);
+    let energy = model.energy(&last.u);
+    assert!(
+        (energy - work).abs() < 1e-3 * energy,
+        "energy {energy} pN um, work {work} pN um"
+    );
+    let (mut fire_model, _, _) = annulus(3, 12, true, eps);
+    let mut fire = Fire::new(FireOptions::default());
+    let fres = solve(&mut fire_model, 4, &mut fire);
+    fire_model.set_load_factor(1.0);
+    let fe = fire_model.energy(&fres.steps.last().unwrap().u);
+    assert!(
+        (fe - energy).abs() < 1e-6 * energy,
+        "FIRE {fe}, Newton {energy}"
+    );
+}
