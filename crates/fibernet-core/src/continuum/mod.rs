@@ -5,9 +5,12 @@
 //! - [`triangle`]: linear and quadratic triangles (shape functions and
 //!   quadrature) and the element kernel (reference nodes and displacements
 //!   in; energy, nodal force and tangent out);
+//! - [`mesher`]: graded constrained Delaunay meshes of a rectangle with
+//!   elliptical holes (spade);
 //! - [`sheet`]: a triangulated sheet with its boundary conditions as an
 //!   energy model (assembly through the generic [`crate::assembly`]).
 
+pub mod mesher;
 pub mod neo_hookean;
 pub mod sheet;
 pub mod triangle;
