@@ -135,6 +135,91 @@ impl CellsSpec {
         }
     }
 
+    /// Check the cell fields and that the cells with `margin_um` around
+    /// them (a fiber length for networks) fit in `domain`.
+    pub fn validate_in(&self, domain: &DomainSpec, margin_um: f64) -> Result<(), CoreError> {
+        let c = self;
+        if !(c.aspect_ratio.is_finite() && c.aspect_ratio >= 1.0) {
+            return Err(CoreError::invalid(
+                "cells.aspect_ratio",
+                format!("must be >= 1, got {}", c.aspect_ratio),
+            ));
+        }
+        positive("cells.area_um2", c.area_um2)?;
+        match (c.boundary, c.pressure_pa) {
+            (CellBoundary::Displacement, None) => {}
+            (CellBoundary::Displacement, Some(_)) => {
+                return Err(CoreError::invalid(
+                    "cells.pressure_pa",
+                    "applies only to boundary = \"traction\"",
+                ));
+            }
+            (CellBoundary::Traction, None) => {
+                return Err(CoreError::invalid(
+                    "cells.pressure_pa",
+                    "is needed for boundary = \"traction\" (the inward pressure at the last step, Pa)",
+                ));
+            }
+            (CellBoundary::Traction, Some(p)) => positive("cells.pressure_pa", p)?,
+        }
+        if !c.angle_deg.is_finite() {
+            return Err(CoreError::invalid(
+                "cells.angle_deg",
+                format!("must be finite, got {}", c.angle_deg),
+            ));
+        }
+        let (a, _) = c.semi_axes();
+        match (c.count, c.separation_um) {
+            (1, None) => {}
+            (1, Some(_)) => {
+                return Err(CoreError::invalid(
+                    "cells.separation_um",
+                    "applies only to count = 2",
+                ));
+            }
+            (2, None) => {
+                return Err(CoreError::invalid(
+                    "cells.separation_um",
+                    "is needed for count = 2",
+                ))
+            }
+            (2, Some(d)) => {
+                positive("cells.separation_um", d)?;
+                if d <= 2.0 * a {
+                    return Err(CoreError::invalid(
+                        "cells.separation_um",
+                        format!("must exceed the cell length 2a = {:.3} um (the cells would overlap), got {d}", 2.0 * a),
+                    ));
+                }
+            }
+            (n, _) => {
+                return Err(CoreError::invalid(
+                    "cells.count",
+                    format!("must be 1 or 2, got {n}"),
+                ))
+            }
+        }
+        // The cells and `margin_um` around them must lie inside the domain.
+        let l = margin_um;
+        let (wx, wy) = (domain.width_um / 2.0, domain.height_um / 2.0);
+        let (sa, ca) = c.angle_deg.to_radians().sin_cos();
+        let (a, b) = c.semi_axes();
+        let ex = ((a * ca).powi(2) + (b * sa).powi(2)).sqrt();
+        let ey = ((a * sa).powi(2) + (b * ca).powi(2)).sqrt();
+        for (k, p) in c.centres().iter().enumerate() {
+            if p[0].abs() + ex + l > wx || p[1].abs() + ey + l > wy {
+                return Err(CoreError::invalid(
+                    "cells",
+                    format!(
+                        "cell {k} (half extents {ex:.2} x {ey:.2} um at ({:.2}, {:.2})) plus a margin of {l} um (one fiber length for networks) does not fit in the domain of {} x {} um",
+                        p[0], p[1], domain.width_um, domain.height_um
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
     /// The cells as ellipses (reference geometry).
     pub fn ellipses(&self) -> Vec<Ellipse> {
         let (a, b) = self.semi_axes();
@@ -214,86 +299,9 @@ impl CellSceneSpec {
         self.network.validate()?;
         self.material.validate("material")?;
         self.solver.validate("solver")?;
-        let c = &self.cells;
-        if !(c.aspect_ratio.is_finite() && c.aspect_ratio >= 1.0) {
-            return Err(CoreError::invalid(
-                "cells.aspect_ratio",
-                format!("must be >= 1, got {}", c.aspect_ratio),
-            ));
-        }
-        positive("cells.area_um2", c.area_um2)?;
-        match (c.boundary, c.pressure_pa) {
-            (CellBoundary::Displacement, None) => {}
-            (CellBoundary::Displacement, Some(_)) => {
-                return Err(CoreError::invalid(
-                    "cells.pressure_pa",
-                    "applies only to boundary = \"traction\"",
-                ));
-            }
-            (CellBoundary::Traction, None) => {
-                return Err(CoreError::invalid(
-                    "cells.pressure_pa",
-                    "is needed for boundary = \"traction\" (the inward pressure at the last step, Pa)",
-                ));
-            }
-            (CellBoundary::Traction, Some(p)) => positive("cells.pressure_pa", p)?,
-        }
-        if !c.angle_deg.is_finite() {
-            return Err(CoreError::invalid(
-                "cells.angle_deg",
-                format!("must be finite, got {}", c.angle_deg),
-            ));
-        }
-        let (a, _) = c.semi_axes();
-        match (c.count, c.separation_um) {
-            (1, None) => {}
-            (1, Some(_)) => {
-                return Err(CoreError::invalid(
-                    "cells.separation_um",
-                    "applies only to count = 2",
-                ));
-            }
-            (2, None) => {
-                return Err(CoreError::invalid(
-                    "cells.separation_um",
-                    "is needed for count = 2",
-                ))
-            }
-            (2, Some(d)) => {
-                positive("cells.separation_um", d)?;
-                if d <= 2.0 * a {
-                    return Err(CoreError::invalid(
-                        "cells.separation_um",
-                        format!("must exceed the cell length 2a = {:.3} um (the cells would overlap), got {d}", 2.0 * a),
-                    ));
-                }
-            }
-            (n, _) => {
-                return Err(CoreError::invalid(
-                    "cells.count",
-                    format!("must be 1 or 2, got {n}"),
-                ))
-            }
-        }
+        self.cells
+            .validate_in(&self.domain, self.network.fiber_length_um)?;
         self.contraction.validate("contraction", 1.0)?;
-        // The cells and one fiber length around them must lie inside the domain.
-        let l = self.network.fiber_length_um;
-        let (wx, wy) = (self.domain.width_um / 2.0, self.domain.height_um / 2.0);
-        let (sa, ca) = c.angle_deg.to_radians().sin_cos();
-        let (a, b) = c.semi_axes();
-        let ex = ((a * ca).powi(2) + (b * sa).powi(2)).sqrt();
-        let ey = ((a * sa).powi(2) + (b * ca).powi(2)).sqrt();
-        for (k, p) in c.centres().iter().enumerate() {
-            if p[0].abs() + ex + l > wx || p[1].abs() + ey + l > wy {
-                return Err(CoreError::invalid(
-                    "cells",
-                    format!(
-                        "cell {k} (half extents {ex:.2} x {ey:.2} um at ({:.2}, {:.2})) plus one fiber length ({l} um) does not fit in the domain of {} x {} um",
-                        p[0], p[1], self.domain.width_um, self.domain.height_um
-                    ),
-                ));
-            }
-        }
         Ok(())
     }
 }

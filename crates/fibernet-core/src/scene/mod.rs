@@ -19,6 +19,7 @@
 pub mod boundary;
 pub mod cells;
 pub mod fiber;
+pub mod neo_hookean;
 pub mod network;
 pub mod network_box;
 pub mod traction;
@@ -50,6 +51,8 @@ pub enum SceneSpec {
     Shear(ShearSceneSpec),
     /// One fiber, clamped at its base, its top moved sideways with its rotation held.
     Fiber(FiberSceneSpec),
+    /// The cells in a neo-Hookean sheet (the networks' continuum twin).
+    NeoHookean(neo_hookean::NeoHookeanSceneSpec),
 }
 
 /// The kind tag of a scene whose file omits `kind`.
@@ -89,6 +92,7 @@ impl SceneSpec {
             "stretch" => Ok(SceneSpec::Stretch(value.try_into().map_err(bad)?)),
             "shear" => Ok(SceneSpec::Shear(value.try_into().map_err(bad)?)),
             "fiber" => Ok(SceneSpec::Fiber(value.try_into().map_err(bad)?)),
+            "neo_hookean" => Ok(SceneSpec::NeoHookean(value.try_into().map_err(bad)?)),
             "network" => Err(CoreError::invalid(
                 "kind",
                 "network scenes come from the JSON network format: use `fibernet run --network FILE.json`",
@@ -117,6 +121,7 @@ impl SceneSpec {
             SceneSpec::Stretch(_) => "stretch",
             SceneSpec::Shear(_) => "shear",
             SceneSpec::Fiber(_) => "fiber",
+            SceneSpec::NeoHookean(_) => "neo_hookean",
         }
     }
 
@@ -128,6 +133,7 @@ impl SceneSpec {
             SceneSpec::Stretch(s) => s,
             SceneSpec::Shear(s) => s,
             SceneSpec::Fiber(s) => s,
+            SceneSpec::NeoHookean(s) => s,
         }
     }
 
@@ -139,6 +145,7 @@ impl SceneSpec {
             SceneSpec::Stretch(s) => s,
             SceneSpec::Shear(s) => s,
             SceneSpec::Fiber(s) => s,
+            SceneSpec::NeoHookean(s) => s,
         }
     }
 
@@ -253,7 +260,7 @@ pub const NETWORK_STATS: &str = "network_stats";
 pub const FIBER: &str = "fiber";
 
 /// The kinds a scene file may name.
-pub const KINDS: [&str; 4] = ["cell", "stretch", "shear", "fiber"];
+pub const KINDS: [&str; 5] = ["cell", "stretch", "shear", "fiber", "neo_hookean"];
 
 /// What the load factor `lambda` of an output step means: the value
 /// `lambda * full` of a named quantity (a contraction, a strain).
