@@ -14,6 +14,7 @@ use crate::fiber::{analyze_fiber, FiberAnalysis};
 use crate::network_box::{analyze_box, BoxAnalysis};
 use crate::phase::{self, SingleCellPhase, TwoCellPhase};
 use crate::rheology::{self, RheologyGroup};
+use crate::sheet::{analyze_sheet, SheetAnalysis};
 
 /// Where scene records come from.
 pub trait Source {
@@ -81,6 +82,8 @@ pub struct Parts {
     pub boxes: Vec<BoxAnalysis>,
     /// Single fibers.
     pub fibers: Vec<FiberAnalysis>,
+    /// Neo-Hookean sheets.
+    pub sheets: Vec<SheetAnalysis>,
 }
 
 impl Parts {
@@ -90,6 +93,7 @@ impl Parts {
             KindAnalysis::Cell(a) => self.scenes.push(*a),
             KindAnalysis::Box(b) => self.boxes.push(b),
             KindAnalysis::Fiber(f) => self.fibers.push(f),
+            KindAnalysis::Sheet(f) => self.sheets.push(*f),
         }
     }
 }
@@ -105,6 +109,9 @@ pub struct FileAnalysis {
     pub boxes: Vec<BoxAnalysis>,
     /// Per single-fiber scene.
     pub fibers: Vec<FiberAnalysis>,
+    /// Per neo-Hookean sheet scene.
+    #[serde(default)]
+    pub sheets: Vec<SheetAnalysis>,
     /// Shear ensembles, one per network.
     pub rheology: Vec<RheologyGroup>,
     /// The calibration map over the ensembles given by line density.
@@ -143,6 +150,7 @@ impl FileAnalysis {
             scenes: parts.scenes,
             boxes: parts.boxes,
             fibers: parts.fibers,
+            sheets: parts.sheets,
             table,
         }
     }
@@ -185,6 +193,10 @@ fn entry(rec: &SceneRecord) -> SceneEntry {
             c.cells.aspect_ratio,
             c.cells.separation_um.unwrap_or(f64::NAN),
         ),
+        fibernet_core::scene::SceneSpec::NeoHookean(c) => (
+            c.cells.aspect_ratio,
+            c.cells.separation_um.unwrap_or(f64::NAN),
+        ),
         _ => (f64::NAN, f64::NAN),
     };
     let share = rec
@@ -215,6 +227,8 @@ pub enum KindAnalysis {
     Box(BoxAnalysis),
     /// A single fiber.
     Fiber(FiberAnalysis),
+    /// A neo-Hookean sheet.
+    Sheet(Box<SheetAnalysis>),
 }
 
 /// Analyse one record.
@@ -232,6 +246,11 @@ pub fn analyze_record(
         )))),
         "stretch" | "shear" => Some(KindAnalysis::Box(analyze_box(rec)?)),
         "fiber" => Some(KindAnalysis::Fiber(analyze_fiber(rec)?)),
+        "neo_hookean" => Some(KindAnalysis::Sheet(Box::new(analyze_sheet(
+            rec,
+            o.pixel_um,
+            o.displacement_threshold_um,
+        )?))),
         _ => None,
     })
 }

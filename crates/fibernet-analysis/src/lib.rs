@@ -28,6 +28,7 @@ pub mod report;
 pub mod rheology;
 pub mod rings;
 pub mod sed;
+pub mod sheet;
 pub mod study;
 pub mod zone;
 

@@ -126,6 +126,8 @@ fn smoke_figures_are_fit_to_print() {
         "fig3_strain_ar1",
         "fig3_sed_map_ar1",
         "fig7_displacement_ar1",
+        "fig7a_network_ar1",
+        "fig7b_sheet_ar1",
     ] {
         let svg = std::fs::read_to_string(figs.join(format!("{name}.svg"))).unwrap();
         let o = outlines(&svg);
@@ -208,11 +210,20 @@ fn smoke_figures_are_fit_to_print() {
                     .collect();
                 let max = shown.iter().copied().fold(f64::MIN, f64::max);
                 let min = shown.iter().copied().fold(f64::MAX, f64::min);
-                assert!(
-                    hi == max && lo >= min,
-                    "{}: [{lo}, {hi}] vs data [{min}, {max}]",
-                    f.name
-                );
+                if r.range.is_some() {
+                    // A scale shared with the map beside it: it covers this map's values.
+                    assert!(
+                        hi >= max && lo <= min.max(0.0),
+                        "{}: shared [{lo}, {hi}] misses data [{min}, {max}]",
+                        f.name
+                    );
+                } else {
+                    assert!(
+                        hi == max && lo >= min,
+                        "{}: [{lo}, {hi}] vs data [{min}, {max}]",
+                        f.name
+                    );
+                }
                 if !r.log {
                     assert!(lo >= 0.0, "{}: |u| bar from {lo}", f.name);
                 }

@@ -80,6 +80,10 @@ const ANALYSIS_KIND: &str = "analysis_kind";
 const BOX: &str = "box";
 /// The analysis kind of single fibers.
 const FIBER_ANALYSIS: &str = "fiber";
+/// The analysis kind of neo-Hookean sheets.
+const SHEET_ANALYSIS: &str = "sheet";
+/// Attribute: the whole sheet analysis as JSON (read back by `plot`).
+const SHEET_JSON: &str = "analysis_json";
 /// The group of shear ensembles under `/phase_diagrams`.
 pub const RHEOLOGY: &str = "rheology";
 const RING_WIDTH: &str = "ring_width_um";
@@ -710,6 +714,65 @@ fn read_table(f: &ResultFile) -> Result<Vec<SceneEntry>, StoreError> {
         .collect())
 }
 
+/// The analysis of a sheet: its `|u| > 1 um` zone per step and the decay
+/// of `|u|` at the last step, with the whole analysis as JSON.
+fn sheet_tree(a: &fibernet_analysis::sheet::SheetAnalysis) -> Tree {
+    use fibernet_core::record::Series;
+    let col = |name: &str, unit: &str, doc: &str, values: Vec<f64>| Series {
+        name: name.into(),
+        unit: unit.into(),
+        doc: doc.into(),
+        values,
+    };
+    let z = &a.displacement_zone;
+    let mut t = series_tree(
+        SHEET_ANALYSIS,
+        &[
+            col(
+                "contraction",
+                "",
+                "contraction per step",
+                a.contraction.clone(),
+            ),
+            col(
+                "displacement_connected_la_r_over_r0",
+                "",
+                "extent along LA of the connected |u| > 1 um region touching the cell, r / r0",
+                z.iter().map(|z| z.connected_la_over_r0).collect(),
+            ),
+            col(
+                "displacement_connected_sa_r_over_r0",
+                "",
+                "the same along SA",
+                z.iter().map(|z| z.connected_sa_over_r0).collect(),
+            ),
+            col(
+                "displacement_joins_cells",
+                "",
+                "1: the first cell's connected region reaches the second",
+                z.iter()
+                    .map(|z| f64::from(u8::from(z.joins_cells)))
+                    .collect(),
+            ),
+        ],
+    );
+    let d = series(&mut t, "decay_r_over_r0", a.decay_r_over_r0.clone());
+    d.attr(
+        DEFINITION,
+        vstr("bin centres, distance from the first cell's centre over r0 (last step)"),
+    );
+    let d = series(&mut t, "decay_u_um", a.decay_u_um.clone());
+    d.attr(UNITS, vstr("um")).attr(
+        DEFINITION,
+        vstr("mean |u| of the nodes in each bin (last step)"),
+    );
+    t.attr(
+        SHEET_JSON,
+        vstr(serde_json::to_string(a).expect("serialises")),
+    );
+    t
+}
+
 /// Store `fa` in the file at `path`, replacing what a previous analysis
 /// stored (so running it twice gives the same contents).
 pub fn store(path: &Path, fa: &FileAnalysis) -> Result<(), StoreError> {
@@ -730,6 +793,9 @@ pub fn store(path: &Path, fa: &FileAnalysis) -> Result<(), StoreError> {
         summary_attrs(&mut t, &a.summary, "pn");
         t.attr("knee_estimate", AttrValue::F64(a.knee_estimate));
         f.replace_group(&format!("{SCENES}/{}/{ANALYSIS}", a.id), &t)?;
+    }
+    for a in &fa.sheets {
+        f.replace_group(&format!("{SCENES}/{}/{ANALYSIS}", a.id), &sheet_tree(a))?;
     }
     for e in fa
         .table
@@ -1020,6 +1086,11 @@ pub fn read(path: &Path) -> Result<FileAnalysis, StoreError> {
                 let cols = read_series(&f, &g)?;
                 let b = BoxAnalysis::from_series(&rec, &cols).ok_or_else(|| lacks(&id, "box"))?;
                 parts.boxes.push(b);
+            }
+            Some(SHEET_ANALYSIS) => {
+                let json = attr_str(&a, SHEET_JSON).ok_or_else(|| lacks(&id, "sheet"))?;
+                let s = serde_json::from_str(&json).map_err(|_| lacks(&id, "sheet"))?;
+                parts.sheets.push(s);
             }
             Some(FIBER_ANALYSIS) => {
                 let rec = f.record(&id, false)?;

@@ -7,9 +7,9 @@ use fibernet_sweep::plan::SweepSpec;
 fn every_sweep_preset_plans() {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/sweeps");
     let expected = [
-        ("smoke.toml", 11),
-        ("quick.toml", 19),
-        ("paper.toml", 137),
+        ("smoke.toml", 12),
+        ("quick.toml", 21),
+        ("paper.toml", 139),
         ("paper-single-cell.toml", 20),
         ("shear.toml", 16),
         ("calibration.toml", 12),

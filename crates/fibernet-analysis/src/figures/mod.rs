@@ -19,6 +19,7 @@ pub mod raster;
 pub mod rheology;
 pub mod strain_map;
 pub mod study;
+pub mod twin;
 
 pub use plotters::style::RGBColor;
 

@@ -43,7 +43,7 @@ fn er_series(rings: &[Ring], label: String, color: RGBColor, dashed: bool) -> Se
     }
 }
 
-fn figure(name: impl Into<String>, chart: Chart) -> Figure {
+pub(crate) fn figure(name: impl Into<String>, chart: Chart) -> Figure {
     Figure {
         name: name.into(),
         chart,
@@ -356,7 +356,7 @@ fn fig6e(fa: &FileAnalysis, out: &mut Vec<Figure>) {
     out.push(figure("fig6e_critical_contraction", Chart::Heatmap(z)));
 }
 
-fn load(src: &dyn Source, id: &str) -> Result<SceneData, AnalysisError> {
+pub(crate) fn load(src: &dyn Source, id: &str) -> Result<SceneData, AnalysisError> {
     SceneData::from_record(&src.record(id, true)?)
 }
 
@@ -405,6 +405,7 @@ fn maps(fa: &FileAnalysis, src: &dyn Source, out: &mut Vec<Figure>) -> Result<()
                 cells: data.cells.clone(),
                 threshold: None,
                 threshold_label: String::new(),
+                range: None,
             }),
         ));
         let last = data.contraction.len() - 1;
@@ -425,6 +426,7 @@ fn maps(fa: &FileAnalysis, src: &dyn Source, out: &mut Vec<Figure>) -> Result<()
                 cells: data.cells.clone(),
                 threshold: Some(1.0),
                 threshold_label: "|u| = 1 um".into(),
+                range: None,
             }),
         ));
     }
@@ -471,5 +473,6 @@ pub fn figures(fa: &FileAnalysis, src: &dyn Source) -> Result<Vec<Figure>, Analy
     maps(fa, src, &mut out)?;
     super::rheology::figures(fa, &mut out);
     super::calibration::figures(fa, &mut out);
+    super::twin::figures(fa, src, &mut out)?;
     Ok(out)
 }

@@ -31,6 +31,9 @@ pub struct RasterMap {
     pub threshold: Option<f64>,
     /// Legend text of the contour.
     pub threshold_label: String,
+    /// A fixed colour range (in the scale drawn), so that maps side by side
+    /// share one scale; `None`: the range of the values shown.
+    pub range: Option<(f64, f64)>,
 }
 
 /// Contour colour.
@@ -53,6 +56,9 @@ impl RasterMap {
     /// values shown: their minimum and maximum, at most five decades below
     /// the maximum on a log scale.
     pub fn colour_range(&self) -> (f64, f64) {
+        if let Some(r) = self.range {
+            return r;
+        }
         let (lo, hi) = super::layout::value_range(
             self.raster.values.iter().map(|&v| self.scaled(v)),
             f64::NEG_INFINITY,

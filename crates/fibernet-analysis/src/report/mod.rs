@@ -251,7 +251,7 @@ pub fn claims(fa: &FileAnalysis) -> Vec<Claim> {
     ] {
         out.push(sed_claim(scenes, ar, la, paper));
     }
-    out.extend(continuum_claims());
+    out.extend(continuum_claims(&fa.sheets));
     out.extend(rheology::claims(fa));
     out
 }
@@ -559,23 +559,81 @@ fn sed_claim(scenes: &[SceneAnalysis], ar: f64, la: bool, paper: f64) -> Claim {
 }
 
 /// Claims that need scene kinds this report does not run yet.
-fn continuum_claims() -> Vec<Claim> {
-    vec![
-        claim(
-            "|u| > 1 um around a circular cell in the neo-Hookean sheet reaches only ~r0",
-            "Sec. 3.4, Fig. 7b",
-            "~1 r0",
-            Expect::About(1.0),
-        )
-        .missing("no neo-Hookean continuum scene"),
-        claim(
-            "Two cells 50 um apart in the neo-Hookean sheet: the |u| > 1 um regions stay apart",
-            "Sec. 3.4, Fig. 7d",
-            "holds",
-            Expect::Holds,
-        )
-        .missing("no neo-Hookean continuum scene"),
-    ]
+fn continuum_claims(sheets: &[crate::sheet::SheetAnalysis]) -> Vec<Claim> {
+    let single = claim(
+        "|u| > 1 um around a circular cell in the neo-Hookean sheet reaches only ~r0",
+        "Sec. 3.4, Fig. 7b",
+        "~1 r0",
+        Expect::About(1.0),
+    );
+    let circles: Vec<_> = sheets
+        .iter()
+        .filter(|s| s.aspect_ratio == 1.0 && s.separation_um.is_none())
+        .filter(|s| !s.displacement_zone.is_empty())
+        .collect();
+    let single = if circles.is_empty() {
+        single.missing("no neo-Hookean sheet with one circular cell")
+    } else {
+        let la = spread(
+            &circles
+                .iter()
+                .map(|s| s.displacement_zone.last().map(|z| z.connected_la_over_r0))
+                .collect::<Vec<_>>(),
+        );
+        let sa = spread(
+            &circles
+                .iter()
+                .map(|s| s.displacement_zone.last().map(|z| z.connected_sa_over_r0))
+                .collect::<Vec<_>>(),
+        );
+        let s = circles[0];
+        let text = format!(
+            "{:.2} r0 along LA, {:.2} r0 along SA at {:.0} % ({} sheet{}; mu = {} Pa: {})",
+            la.mean,
+            sa.mean,
+            100.0 * s.contraction.last().copied().unwrap_or(f64::NAN),
+            circles.len(),
+            if circles.len() == 1 { "" } else { "s" },
+            s.mu_pa,
+            if s.mu_source.is_empty() {
+                "source not given"
+            } else {
+                &s.mu_source
+            }
+        );
+        single.answer(Some(la.mean), text)
+    };
+    let pair = claim(
+        "Two cells 50 um apart in the neo-Hookean sheet: the |u| > 1 um regions stay apart",
+        "Sec. 3.4, Fig. 7d",
+        "holds",
+        Expect::Holds,
+    );
+    let pairs: Vec<_> = sheets
+        .iter()
+        .filter(|s| s.separation_um.is_some_and(|d| (d - 50.0).abs() < 1e-9))
+        .filter_map(|s| s.displacement_zone.last().map(|z| (s, z.joins_cells)))
+        .collect();
+    let pair = if pairs.is_empty() {
+        pair.missing("no neo-Hookean sheet with two cells 50 um apart")
+    } else {
+        let joined = pairs.iter().filter(|p| p.1).count();
+        let text = format!(
+            "{joined} of {} pairs join at their largest contraction ({})",
+            pairs.len(),
+            pairs
+                .iter()
+                .map(|(s, j)| format!(
+                    "AR {}: {}",
+                    s.aspect_ratio,
+                    if *j { "joined" } else { "apart" }
+                ))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+        pair.answer(Some(if joined == 0 { 1.0 } else { 0.0 }), text)
+    };
+    vec![single, pair]
 }
 
 /// What a report says of the run that made it.

@@ -1,0 +1,235 @@
+//! Figure 7 with the continuum twin: the displacement magnitude of a
+//! network and of the neo-Hookean sheet around the same cells at the same
+//! contraction, on one colour scale with the `|u| = 1 um` contour (one
+//! circular cell; two cells 50 um apart), and the decay of `|u|` with the
+//! distance from a circular cell in both against the linear-elastic law of
+//! a contracted hole in an infinite sheet, `|u| = eps r0^2 / r`.
+
+use super::curves::{palette, Plot, Series};
+use super::paper::{figure, load};
+use super::raster::RasterMap;
+use super::{Chart, Figure};
+use crate::data::{polar, SceneData};
+use crate::error::AnalysisError;
+use crate::file::{FileAnalysis, Source};
+use crate::sed::Raster;
+use crate::sheet::{field_map, SheetAnalysis};
+
+/// The sheet's record as map data: nodes, displacements at the last step.
+fn sheet_map(
+    src: &dyn Source,
+    s: &SheetAnalysis,
+    centre: [f64; 2],
+    half: [f64; 2],
+) -> Result<Raster, AnalysisError> {
+    let rec = src.record(&s.id, true)?;
+    let d = rec.dof_names.len();
+    let u: Vec<[f64; 3]> = rec
+        .fields
+        .last()
+        .map(|f| {
+            f.displacement
+                .chunks_exact(d)
+                .map(|u| [u[0], u[1], 0.0])
+                .collect()
+        })
+        .unwrap_or_default();
+    let mut m = Raster::around(centre, 1.0, half);
+    field_map(
+        &rec.mesh.nodes,
+        rec.mesh.element_type,
+        &rec.mesh.connectivity,
+        &u,
+        &mut m,
+    );
+    Ok(m)
+}
+
+fn max_of(r: &Raster) -> f64 {
+    r.values
+        .iter()
+        .copied()
+        .filter(|v| v.is_finite())
+        .fold(0.0, f64::max)
+}
+
+/// A pair of maps on one scale.
+#[allow(clippy::too_many_arguments)]
+fn pair(
+    out: &mut Vec<Figure>,
+    names: [&str; 2],
+    what: &str,
+    net: (&SceneData, Raster),
+    sheet: (&SheetAnalysis, Raster),
+) {
+    let (data, net_map) = net;
+    let (s, sheet_map) = sheet;
+    let hi = max_of(&net_map).max(max_of(&sheet_map));
+    let last = data.contraction.len() - 1;
+    let eps_n = 100.0 * data.contraction[last];
+    let eps_s = 100.0 * s.contraction.last().copied().unwrap_or(f64::NAN);
+    let map = |title: String, raster: Raster| RasterMap {
+        title,
+        raster,
+        log: false,
+        bar_desc: "|u| (um)".into(),
+        cells: data.cells.clone(),
+        threshold: Some(1.0),
+        threshold_label: "|u| = 1 um".into(),
+        range: Some((0.0, hi)),
+    };
+    out.push(figure(
+        names[0],
+        Chart::Raster(map(
+            format!("Fig. 7: network, {what} at {eps_n:.0} % ({})", data.id),
+            net_map.filled(),
+        )),
+    ));
+    out.push(figure(
+        names[1],
+        Chart::Raster(map(
+            format!(
+                "Fig. 7: neo-Hookean sheet (mu {:.0} Pa), {what} at {eps_s:.0} %",
+                s.mu_pa
+            ),
+            sheet_map,
+        )),
+    ));
+}
+
+/// Mean `|u|` of the network's nodes in bins of `r0 / 4` from the first cell's centre.
+fn network_decay(data: &SceneData) -> Vec<(f64, f64)> {
+    let Some(u) = data.displacement.last() else {
+        return Vec::new();
+    };
+    let r0 = data.r0_um;
+    let mut sum: Vec<(f64, usize)> = Vec::new();
+    for (p, d) in data.nodes.iter().zip(u) {
+        let (r, _) = polar(&data.cells[0], *p);
+        let b = (r / r0 / 0.25) as usize;
+        if sum.len() <= b {
+            sum.resize(b + 1, (0.0, 0));
+        }
+        sum[b].0 += d[0].hypot(d[1]);
+        sum[b].1 += 1;
+    }
+    sum.iter()
+        .enumerate()
+        .filter(|(_, (_, n))| *n > 0)
+        .map(|(b, (s, n))| ((b as f64 + 0.5) * 0.25, s / *n as f64))
+        .collect()
+}
+
+/// The twin figures, when the file holds sheets and networks of the same cells.
+pub fn figures(
+    fa: &FileAnalysis,
+    src: &dyn Source,
+    out: &mut Vec<Figure>,
+) -> Result<(), AnalysisError> {
+    let circle = |sep: Option<f64>| {
+        move |ar: f64, d: Option<f64>| {
+            ar == 1.0
+                && match (sep, d) {
+                    (None, None) => true,
+                    (Some(a), Some(b)) => (a - b).abs() < 1e-9,
+                    _ => false,
+                }
+        }
+    };
+    for (sep, names, what) in [
+        (
+            None,
+            ["fig7a_network_ar1", "fig7b_sheet_ar1"],
+            "one circular cell",
+        ),
+        (
+            Some(50.0),
+            ["fig7c_network_pair_ar1", "fig7d_sheet_pair_ar1"],
+            "two circular cells 50 um apart",
+        ),
+    ] {
+        let is = circle(sep);
+        let (Some(net), Some(sheet)) = (
+            fa.scenes
+                .iter()
+                .find(|s| is(s.aspect_ratio, s.separation_um)),
+            fa.sheets
+                .iter()
+                .find(|s| is(s.aspect_ratio, s.separation_um)),
+        ) else {
+            continue;
+        };
+        let data = load(src, &net.id)?;
+        if data.displacement.is_empty() {
+            continue;
+        }
+        let a = data.cells[0].a;
+        let d = sep.unwrap_or(0.0);
+        let half = [d / 2.0 + a + 25.0, a + 25.0];
+        let centre = data.cells_centre();
+        let last = data.contraction.len() - 1;
+        let net_map =
+            crate::displacement::magnitude_map(&data, &data.displacement[last], 1.0, half);
+        let smap = sheet_map(src, sheet, centre, half)?;
+        pair(out, names, what, (&data, net_map), (sheet, smap));
+        let sheet = (sheet, ());
+        if sep.is_none() {
+            let eps = data.contraction[last];
+            let r0 = data.r0_um;
+            let law: Vec<(f64, f64)> = (4..=60)
+                .map(|k| {
+                    let x = k as f64 * 0.25;
+                    (x, eps * r0 / x)
+                })
+                .collect();
+            let sheet_pts: Vec<(f64, f64)> = sheet
+                .0
+                .decay_r_over_r0
+                .iter()
+                .zip(&sheet.0.decay_u_um)
+                .map(|(&x, &u)| (x, u))
+                .filter(|&(x, u)| (1.0..=15.0).contains(&x) && u > 0.0)
+                .collect();
+            let net_pts: Vec<(f64, f64)> = network_decay(&data)
+                .into_iter()
+                .filter(|&(x, u)| (1.0..=15.0).contains(&x) && u > 0.0)
+                .collect();
+            out.push(figure(
+                "fig7e_displacement_decay",
+                Chart::Curves(Plot {
+                    title: format!(
+                        "Fig. 7: |u| against distance, one circular cell at {:.0} %",
+                        100.0 * eps
+                    ),
+                    x_desc: "distance from the cell centre r / r0".into(),
+                    y_desc: "mean |u| (um)".into(),
+                    log_x: false,
+                    log_y: true,
+                    unit_line: false,
+                    series: vec![
+                        Series {
+                            label: format!("network ({})", data.id),
+                            points: net_pts,
+                            color: palette(0),
+                            dashed: false,
+                        },
+                        Series {
+                            label: format!("neo-Hookean sheet, mu {:.0} Pa", sheet.0.mu_pa),
+                            points: sheet_pts,
+                            color: palette(1),
+                            dashed: false,
+                        },
+                        Series {
+                            label: "linear elastic: eps r0^2 / r".into(),
+                            points: law,
+                            color: palette(2),
+                            dashed: true,
+                        },
+                    ],
+                    bands: Vec::new(),
+                }),
+            ));
+        }
+    }
+    Ok(())
+}
