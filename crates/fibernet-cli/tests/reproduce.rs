@@ -23,7 +23,7 @@ fn png_stats(p: &Path) -> (u32, u32, f64) {
     (info.width, info.height, coloured as f64 / n as f64)
 }
 
-const FIGURES: [&str; 19] = [
+const FIGURES: [&str; 22] = [
     "fig3_sed_profiles",
     "fig3_sed_map_ar1",
     "fig3_sed_map_ar4",
@@ -43,6 +43,9 @@ const FIGURES: [&str; 19] = [
     "fig8_shear_stress_loglog",
     "fig9a_fiber_energy",
     "fig9b_network_energy",
+    "fig7a_network_ar1",
+    "fig7b_sheet_ar1",
+    "fig7e_displacement_decay",
 ];
 
 /// The smoke preset runs end to end: results, every figure (PNG of the
@@ -219,7 +222,7 @@ fn reproduce_smoke_end_to_end() {
         out.to_str().unwrap(),
     ]);
     assert_eq!(code, 0, "{err}");
-    assert!(err.contains("0 scenes complete now, 11 already"), "{err}");
+    assert!(err.contains("0 scenes complete now, 12 already"), "{err}");
     // A sweep file that is not there is a clear error.
     let (code, err) = fibernet(&[
         "reproduce",
