@@ -297,3 +297,40 @@ fn energy_equals_work_and_newton_agrees_with_fire() {
         "FIRE {fe}, Newton {energy}"
     );
 }
+
+/// The total radial force on the hole of the annulus at a large contraction
+/// (eps 0.5), on `nr` rings of Tri6.
+fn hole_force(nr: usize) -> f64 {
+    let (mut model, nodes, _) = annulus(nr, 4 * nr, true, 0.5);
+    let res = solve(&mut model, 10, &mut newton());
+    let f = model.state(&res.steps.last().unwrap().u, 1.0);
+    let mut total = 0.0;
+    for (i, x) in nodes.iter().enumerate() {
+        let r = x[0].hypot(x[1]);
+        if (r - 4.0).abs() < 1e-9 {
+            // Inward pull the hole must exert: reaction along -x / r.
+            total -= (f.reaction[2 * i] * x[0] + f.reaction[2 * i + 1] * x[1]) / r;
+        }
+    }
+    total
+}
+
+/// Large contraction: the hole force on 4, 8 and 16 rings converges
+/// monotonically (observed order 2.49: 229 383, 225 198, 224 452 pN), and
+/// the finest lies within 1e-3 of the Richardson limit (224 290 pN).
+#[test]
+fn large_contraction_converges_to_its_richardson_limit() {
+    let f: Vec<f64> = [4, 8, 16].iter().map(|&n| hole_force(n)).collect();
+    let (d1, d2) = (f[1] - f[0], f[2] - f[1]);
+    assert!(d1 * d2 > 0.0 && d2.abs() < d1.abs(), "forces {f:?}");
+    let p = (d1 / d2).log2();
+    let limit = f[2] + d2 / (2f64.powf(p) - 1.0);
+    eprintln!("hole forces {f:?} pN, order {p:.2}, limit {limit:.6e}");
+    assert!(p > 1.5, "order {p:.2}");
+    assert!(
+        ((f[2] - limit) / limit).abs() < 1e-3,
+        "finest {} against {limit}",
+        f[2]
+    );
+    assert!(limit > 0.0);
+}
