@@ -213,6 +213,55 @@ fn reproduce_smoke_end_to_end() {
         let b = std::fs::read(figs.join(format!("{name}.svg"))).unwrap();
         assert!(a == b, "{name}.svg differs between reproduce and plot");
     }
+    // A sheet takes its mu from the 3 mg/ml shear ensemble of this file.
+    let sheet = dir.join("sheet.toml");
+    std::fs::write(
+        &sheet,
+        "kind = \"neo_hookean\"\n[domain]\nwidth_um = 40.0\nheight_um = 40.0\n[cells]\naspect_ratio = 1.0\n\
+         [material]\nmu_pa = 1.0\n[mesh]\nh_hole_r0 = 0.4\nh_far_r0 = 3.0\n[contraction]\nmax = 0.2\nstep = 0.2\n",
+    )
+    .unwrap();
+    let sheet_h5 = dir.join("sheet.h5");
+    let (code, err) = fibernet(&[
+        "run",
+        sheet.to_str().unwrap(),
+        "-o",
+        sheet_h5.to_str().unwrap(),
+        "--mu-from",
+        results.to_str().unwrap(),
+        "-q",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let g0 = {
+        let fa = fibernet_store::analysis::read(&results).unwrap();
+        fa.rheology
+            .iter()
+            .find(|g| g.network.concentration_mg_ml == Some(3.0))
+            .unwrap()
+            .pooled
+            .g0
+    };
+    let f = fibernet_store::ResultFile::open(&sheet_h5).unwrap();
+    let a = f.attrs("scenes/sheet").unwrap();
+    let mu = a.get("mu_pa").and_then(|v| v.as_f64()).unwrap();
+    assert!(
+        (mu - g0).abs() < 1e-9 * g0 && g0 > 0.0,
+        "mu {mu} Pa, G0 {g0} Pa"
+    );
+    let src = fibernet_store::attr_str(&a, "mu_source").unwrap();
+    assert!(src.contains("3 mg/ml shear ensemble"), "{src}");
+    let (code, err) = fibernet(&[
+        "run",
+        sheet.to_str().unwrap(),
+        "-o",
+        sheet_h5.to_str().unwrap(),
+        "--mu-from",
+        results.to_str().unwrap(),
+        "--concentration",
+        "7",
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("no shear ensemble at 7 mg/ml"), "{err}");
     // Rerunning reproduce resumes: nothing is solved again.
     let (code, err) = fibernet(&[
         "reproduce",

@@ -31,6 +31,65 @@ pub struct RunArgs {
     /// Refuse scenes whose estimated memory exceeds this, GB.
     #[arg(long, default_value_t = super::MAX_MEMORY_GB, value_name = "GB")]
     max_memory_gb: f64,
+    /// A neo-Hookean sheet takes its `mu` from the small-strain shear
+    /// modulus G0 of a shear ensemble in this analysed result file
+    /// (`/phase_diagrams/rheology`), replacing `material.mu_pa`.
+    #[arg(long, value_name = "RESULTS.h5")]
+    mu_from: Option<PathBuf>,
+    /// The concentration whose ensemble `--mu-from` reads, mg/ml.
+    #[arg(
+        long,
+        default_value_t = 3.0,
+        value_name = "MG_ML",
+        requires = "mu_from"
+    )]
+    concentration: f64,
+}
+
+/// Set a sheet's `mu` to the G0 of the shear ensemble at `concentration`
+/// in the analysed file `from`, with its source.
+fn mu_from(spec: &mut SceneSpec, from: &Path, concentration: f64) -> Result<()> {
+    let SceneSpec::NeoHookean(s) = spec else {
+        bail!(
+            "--mu-from applies to neo_hookean scenes, got a {} scene",
+            spec.kind()
+        );
+    };
+    let fa = fibernet_store::analysis::read(from)
+        .with_context(|| format!("--mu-from {}", from.display()))?;
+    let g = fa
+        .rheology
+        .iter()
+        .find(|g| {
+            g.network
+                .concentration_mg_ml
+                .is_some_and(|c| (c - concentration).abs() < 1e-9)
+        })
+        .with_context(|| {
+            format!(
+                "--mu-from {}: no shear ensemble at {concentration} mg/ml (it has {})",
+                from.display(),
+                fa.rheology
+                    .iter()
+                    .map(|g| g.network.label())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
+        })?;
+    let g0 = g.pooled.g0;
+    if !(g0.is_finite() && g0 > 0.0) {
+        bail!(
+            "--mu-from {}: the {concentration} mg/ml ensemble has no positive G0 (got {g0})",
+            from.display()
+        );
+    }
+    s.material.mu_pa = g0;
+    s.material.mu_source = format!(
+        "G0 of the {concentration} mg/ml shear ensemble ({} seeds, mean curve) in {}",
+        g.ids.len(),
+        from.display()
+    );
+    Ok(())
 }
 
 fn stem(p: &Path, fallback: &str) -> String {
@@ -93,7 +152,17 @@ fn read_input(args: &RunArgs) -> Result<(PathBuf, SceneSpec, String, String)> {
 
 /// Run the command; `Ok(2)` when the solver failed (the converged steps are written).
 pub fn run(args: RunArgs) -> Result<ExitCode> {
-    let (input, spec, id, config_json) = read_input(&args)?;
+    let (input, mut spec, id, mut config_json) = read_input(&args)?;
+    if let Some(from) = &args.mu_from {
+        mu_from(&mut spec, from, args.concentration)?;
+        config_json = serde_json::to_string(&spec)?;
+        if let SceneSpec::NeoHookean(s) = &spec {
+            eprintln!(
+                "{id}: mu = {:.1} Pa: {}",
+                s.material.mu_pa, s.material.mu_source
+            );
+        }
+    }
     spec.validate()
         .with_context(|| format!("in {}", input.display()))?;
     spec.check_size(args.max_memory_gb)
