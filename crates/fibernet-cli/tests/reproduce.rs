@@ -23,7 +23,7 @@ fn png_stats(p: &Path) -> (u32, u32, f64) {
     (info.width, info.height, coloured as f64 / n as f64)
 }
 
-const FIGURES: [&str; 22] = [
+const FIGURES: [&str; 23] = [
     "fig3_sed_profiles",
     "fig3_sed_map_ar1",
     "fig3_sed_map_ar4",
@@ -46,6 +46,7 @@ const FIGURES: [&str; 22] = [
     "fig7a_network_ar1",
     "fig7b_sheet_ar1",
     "fig7e_displacement_decay",
+    "fig7f_displacement_extent",
 ];
 
 /// The smoke preset runs end to end: results, every figure (PNG of the

@@ -3,13 +3,15 @@
 //! contraction, on one colour scale with the `|u| = 1 um` contour (one
 //! circular cell; two cells 50 um apart), and the decay of `|u|` with the
 //! distance from a circular cell in both against the linear-elastic law of
-//! a contracted hole in an infinite sheet, `|u| = eps r0^2 / r`.
+//! a contracted hole in an infinite sheet, `|u| = eps r0^2 / r`, and the
+//! extent of that region along LA and SA against contraction in both.
 
-use super::curves::{palette, Plot, Series};
+use super::curves::{palette, Band, Plot, Series};
 use super::paper::{figure, load};
 use super::raster::RasterMap;
 use super::{Chart, Figure};
 use crate::data::{polar, SceneData};
+use crate::displacement::DisplacementZone;
 use crate::error::AnalysisError;
 use crate::file::{FileAnalysis, Source};
 use crate::sed::Raster;
@@ -120,6 +122,83 @@ fn network_decay(data: &SceneData) -> Vec<(f64, f64)> {
         .collect()
 }
 
+/// The extent of the connected `|u| > 1 um` region along LA and SA against
+/// contraction: the networks of one circular cell (mean over seeds, the
+/// seed range shaded) and the sheet.
+fn extent_plot(fa: &FileAnalysis, sheet: &SheetAnalysis, out: &mut Vec<Figure>) {
+    let nets: Vec<_> = fa
+        .scenes
+        .iter()
+        .filter(|s| s.aspect_ratio == 1.0 && s.separation_um.is_none())
+        .filter(|s| !s.displacement_zone.is_empty())
+        .collect();
+    if nets.is_empty() {
+        return;
+    }
+    let steps = nets.iter().map(|s| s.contraction.len()).min().unwrap_or(0);
+    let mut series = Vec::new();
+    let mut bands = Vec::new();
+    for (k, (axis, pick)) in [
+        (
+            "LA",
+            (|z: &DisplacementZone| z.connected_la_over_r0) as fn(&DisplacementZone) -> f64,
+        ),
+        ("SA", |z: &DisplacementZone| z.connected_sa_over_r0),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let mut mean = Vec::new();
+        let mut band = Vec::new();
+        for i in 0..steps {
+            let v: Vec<f64> = nets.iter().map(|s| pick(&s.displacement_zone[i])).collect();
+            let m = v.iter().sum::<f64>() / v.len() as f64;
+            let (lo, hi) = v
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+                    (a.min(x), b.max(x))
+                });
+            let x = 100.0 * nets[0].contraction[i];
+            mean.push((x, m));
+            band.push((x, lo, hi));
+        }
+        series.push(Series {
+            label: format!("network, {axis} (mean of {} seeds)", nets.len()),
+            points: mean,
+            color: palette(2 * k),
+            dashed: false,
+        });
+        bands.push(Band {
+            points: band,
+            color: palette(2 * k),
+        });
+        series.push(Series {
+            label: format!("neo-Hookean sheet, {axis}"),
+            points: sheet
+                .contraction
+                .iter()
+                .zip(&sheet.displacement_zone)
+                .map(|(&c, z)| (100.0 * c, pick(z)))
+                .collect(),
+            color: palette(2 * k + 1),
+            dashed: true,
+        });
+    }
+    out.push(figure(
+        "fig7f_displacement_extent",
+        Chart::Curves(Plot {
+            title: "Fig. 7: extent of the connected |u| > 1 um region, one circular cell".into(),
+            x_desc: "contraction (%)".into(),
+            y_desc: "extent from the cell centre r / r0 (0: no region)".into(),
+            log_x: false,
+            log_y: false,
+            unit_line: false,
+            series,
+            bands,
+        }),
+    ));
+}
+
 /// The twin figures, when the file holds sheets and networks of the same cells.
 pub fn figures(
     fa: &FileAnalysis,
@@ -174,6 +253,7 @@ pub fn figures(
         pair(out, names, what, (&data, net_map), (sheet, smap));
         let sheet = (sheet, ());
         if sep.is_none() {
+            extent_plot(fa, sheet.0, out);
             let eps = data.contraction[last];
             let r0 = data.r0_um;
             let law: Vec<(f64, f64)> = (4..=60)
