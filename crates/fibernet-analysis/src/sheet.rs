@@ -13,6 +13,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use fibernet_core::continuum::triangle::{Shape, Tri3, Tri6};
 use fibernet_core::geometry::P2;
 use fibernet_core::mesh::ElementType;
 use fibernet_core::record::SceneRecord;
@@ -98,16 +99,9 @@ pub fn field_map(
                     continue;
                 }
                 let n: Vec<f64> = if k == 6 {
-                    vec![
-                        z * (2.0 * z - 1.0),
-                        xi * (2.0 * xi - 1.0),
-                        eta * (2.0 * eta - 1.0),
-                        4.0 * z * xi,
-                        4.0 * xi * eta,
-                        4.0 * eta * z,
-                    ]
+                    <Tri6 as Shape<6>>::eval(xi, eta).0.to_vec()
                 } else {
-                    vec![z, xi, eta]
+                    <Tri3 as Shape<3>>::eval(xi, eta).0.to_vec()
                 };
                 let (mut ux, mut uy) = (0.0, 0.0);
                 for (a, w) in n.iter().enumerate() {

@@ -29,6 +29,52 @@ pub struct Eval {
     pub force_noise: f64,
 }
 
+/// What an assembly pass leaves for the residual: the full displacement
+/// and the per-DOF internal forces, their absolute sums and the loads.
+pub(crate) struct Assembled<'a> {
+    pub(crate) dofs: &'a DofMap,
+    pub(crate) loads: &'a Loads,
+    pub(crate) lambda: f64,
+    pub(crate) full: &'a [f64],
+    pub(crate) fint: &'a [f64],
+    pub(crate) fabs: &'a [f64],
+    pub(crate) fext: &'a [f64],
+}
+
+impl Assembled<'_> {
+    /// The total energy (`energy` of the elements less the work of the
+    /// loads) and, when `g` is given, the residual on the free DOFs
+    /// (`net`: scratch per DOF), the force scale and the round-off level.
+    pub(crate) fn finish(&self, energy: f64, g: Option<&mut [f64]>, net: &mut [f64]) -> Eval {
+        let mut work = 0.0;
+        for (&dof, &f) in &self.loads.forces {
+            work += self.lambda * f * self.full[dof as usize];
+        }
+        let (mut scale, mut noise) = (0.0, 0.0);
+        if let Some(g) = g {
+            for (r, (&fi, &fe)) in net.iter_mut().zip(self.fint.iter().zip(self.fext)) {
+                *r = fi - self.lambda * fe;
+            }
+            self.dofs.gather(net, g);
+            let fi: f64 = self.fint.iter().map(|v| v * v).sum::<f64>().sqrt();
+            let fe: f64 = self.fext.iter().map(|v| v * v).sum::<f64>().sqrt();
+            scale = fi + self.lambda.abs() * fe;
+            let na: f64 = self
+                .dofs
+                .free_dofs
+                .iter()
+                .map(|&d| self.fabs[d as usize].powi(2))
+                .sum();
+            noise = 4.0 * f64::EPSILON * na.sqrt();
+        }
+        Eval {
+            energy: energy - work,
+            force_scale: scale,
+            force_noise: noise,
+        }
+    }
+}
+
 /// An energy to be minimised over free unknowns at a load factor.
 pub trait EnergyModel {
     /// Number of free unknowns.
@@ -243,33 +289,16 @@ impl FrameModel {
                 self.pattern.scatter(e, |a, b| k[(a, b)], h);
             }
         }
-        let mut work = 0.0;
-        for (&dof, &f) in &self.loads.forces {
-            work += self.lambda * f * self.full[dof as usize];
-        }
-        let mut scale = 0.0;
-        let mut noise = 0.0;
-        if let Some(g) = g {
-            for (r, (&fi, &fe)) in self.net.iter_mut().zip(self.fint.iter().zip(&self.fext)) {
-                *r = fi - self.lambda * fe;
-            }
-            self.dofs.gather(&self.net, g);
-            let fi: f64 = self.fint.iter().map(|v| v * v).sum::<f64>().sqrt();
-            let fe: f64 = self.fext.iter().map(|v| v * v).sum::<f64>().sqrt();
-            scale = fi + self.lambda.abs() * fe;
-            let na: f64 = self
-                .dofs
-                .free_dofs
-                .iter()
-                .map(|&d| self.fabs[d as usize].powi(2))
-                .sum();
-            noise = 4.0 * f64::EPSILON * na.sqrt();
-        }
-        Eval {
-            energy: energy - work,
-            force_scale: scale,
-            force_noise: noise,
-        }
+        let state = Assembled {
+            dofs: &self.dofs,
+            loads: &self.loads,
+            lambda: self.lambda,
+            full: &self.full,
+            fint: &self.fint,
+            fabs: &self.fabs,
+            fext: &self.fext,
+        };
+        state.finish(energy, g, &mut self.net)
     }
 
     /// Displacements, element energies, reactions and strains of the state `u`

@@ -217,32 +217,16 @@ impl SheetModel {
                 energy = f64::INFINITY;
             }
         }
-        let mut work = 0.0;
-        for (&dof, &f) in &self.loads.forces {
-            work += self.lambda * f * self.full[dof as usize];
+        crate::model::Assembled {
+            dofs: &self.dofs,
+            loads: &self.loads,
+            lambda: self.lambda,
+            full: &self.full,
+            fint: &self.fint,
+            fabs: &self.fabs,
+            fext: &self.fext,
         }
-        let (mut scale, mut noise) = (0.0, 0.0);
-        if let Some(g) = g {
-            for (r, (&fi, &fe)) in self.net.iter_mut().zip(self.fint.iter().zip(&self.fext)) {
-                *r = fi - self.lambda * fe;
-            }
-            self.dofs.gather(&self.net, g);
-            let fi: f64 = self.fint.iter().map(|v| v * v).sum::<f64>().sqrt();
-            let fe: f64 = self.fext.iter().map(|v| v * v).sum::<f64>().sqrt();
-            scale = fi + self.lambda.abs() * fe;
-            let na: f64 = self
-                .dofs
-                .free_dofs
-                .iter()
-                .map(|&d| self.fabs[d as usize].powi(2))
-                .sum();
-            noise = 4.0 * f64::EPSILON * na.sqrt();
-        }
-        Eval {
-            energy: energy - work,
-            force_scale: scale,
-            force_noise: noise,
-        }
+        .finish(energy, g, &mut self.net)
     }
 }
 

@@ -424,6 +424,15 @@ pub struct CellScene {
     in_band: Vec<bool>,
 }
 
+/// The cells as the JSON of the `cells` attribute: centres, semi-axes, angle.
+pub fn cells_json(cells: &[Ellipse]) -> String {
+    let v: Vec<_> = cells
+        .iter()
+        .map(|c| serde_json::json!({"centre_um": c.centre, "a_um": c.a, "b_um": c.b, "angle_rad": c.angle}))
+        .collect();
+    serde_json::Value::Array(v).to_string()
+}
+
 /// The refusal of a network with no fiber path from its moving nodes to its
 /// clamps, with the measured `L / l_c` and what to change.
 pub(crate) fn below_rigidity(what: &str, seed: u64, stats: &NetworkStats) -> CoreError {
@@ -653,15 +662,7 @@ impl Scene for CellScene {
             attrs.push((SEPARATION.to_string(), Meta::F64(d)));
         }
         attrs.push((R0.to_string(), Meta::F64(c.r0())));
-        let cells: Vec<_> = self
-            .cells
-            .iter()
-            .map(|c| serde_json::json!({"centre_um": c.centre, "a_um": c.a, "b_um": c.b, "angle_rad": c.angle}))
-            .collect();
-        attrs.push((
-            CELLS.to_string(),
-            Meta::Str(serde_json::Value::Array(cells).to_string()),
-        ));
+        attrs.push((CELLS.to_string(), Meta::Str(cells_json(&self.cells))));
         attrs.push((
             PRUNE_REPORT.to_string(),
             Meta::Str(serde_json::to_string(&self.prune).expect("serialises")),

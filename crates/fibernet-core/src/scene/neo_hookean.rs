@@ -315,14 +315,9 @@ impl Scene for NeoHookeanScene {
         if let Some(d) = c.separation_um {
             attrs.push((SEPARATION.to_string(), Meta::F64(d)));
         }
-        let cells: Vec<_> = self
-            .cells
-            .iter()
-            .map(|c| serde_json::json!({"centre_um": c.centre, "a_um": c.a, "b_um": c.b, "angle_rad": c.angle}))
-            .collect();
         attrs.push((
             CELLS.to_string(),
-            Meta::Str(serde_json::Value::Array(cells).to_string()),
+            Meta::Str(super::cells::cells_json(&self.cells)),
         ));
         let set = |name: &str, doc: &str, values: Vec<u32>| IdSet {
             name: name.to_string(),
