@@ -406,6 +406,7 @@ fn maps(fa: &FileAnalysis, src: &dyn Source, out: &mut Vec<Figure>) -> Result<()
                 threshold: None,
                 threshold_label: String::new(),
                 range: None,
+                empty_label: Some("no fibers within 1 pixel".into()),
             }),
         ));
         let last = data.contraction.len() - 1;
@@ -427,6 +428,7 @@ fn maps(fa: &FileAnalysis, src: &dyn Source, out: &mut Vec<Figure>) -> Result<()
                 threshold: Some(1.0),
                 threshold_label: "|u| = 1 um".into(),
                 range: None,
+                empty_label: Some("no fibers within 1 pixel".into()),
             }),
         ));
     }

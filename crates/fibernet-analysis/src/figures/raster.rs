@@ -34,6 +34,8 @@ pub struct RasterMap {
     /// A fixed colour range (in the scale drawn), so that maps side by side
     /// share one scale; `None`: the range of the values shown.
     pub range: Option<(f64, f64)>,
+    /// What a blank pixel means, in the legend (`None`: no entry).
+    pub empty_label: Option<String>,
 }
 
 /// Contour colour.
@@ -183,6 +185,8 @@ pub fn draw<DB: DrawingBackend>(
     if m.threshold.is_some() {
         entries.push((Mark::Line(CONTOUR), m.threshold_label.clone()));
     }
-    entries.push((Mark::Fill(WHITE), "no fibers within 1 pixel".to_string()));
+    if r.values.iter().any(|v| v.is_nan()) && m.empty_label.is_some() {
+        entries.push((Mark::Fill(WHITE), m.empty_label.clone().unwrap_or_default()));
+    }
     legend(&key, 5, &entries)
 }

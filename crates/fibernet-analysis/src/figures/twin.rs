@@ -70,7 +70,7 @@ fn pair(
     let last = data.contraction.len() - 1;
     let eps_n = 100.0 * data.contraction[last];
     let eps_s = 100.0 * s.contraction.last().copied().unwrap_or(f64::NAN);
-    let map = |title: String, raster: Raster| RasterMap {
+    let map = |title: String, raster: Raster, empty: Option<&str>| RasterMap {
         title,
         raster,
         log: false,
@@ -79,12 +79,14 @@ fn pair(
         threshold: Some(1.0),
         threshold_label: "|u| = 1 um".into(),
         range: Some((0.0, hi)),
+        empty_label: empty.map(str::to_string),
     };
     out.push(figure(
         names[0],
         Chart::Raster(map(
             format!("Fig. 7: network, {what} at {eps_n:.0} % ({})", data.id),
             net_map.filled(),
+            Some("no fibers within 1 pixel"),
         )),
     ));
     out.push(figure(
@@ -95,6 +97,7 @@ fn pair(
                 s.mu_pa
             ),
             sheet_map,
+            None,
         )),
     ));
 }
