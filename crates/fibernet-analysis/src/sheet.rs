@@ -130,7 +130,6 @@ pub fn analyze_sheet(
     let SceneSpec::NeoHookean(spec) = &rec.spec else {
         return Err(bad(format!("is a {} scene, not a sheet", rec.spec.kind())));
     };
-    let k = rec.mesh.element_type.arity();
     if !matches!(rec.mesh.element_type, ElementType::Tri3 | ElementType::Tri6) {
         return Err(bad("its mesh is not made of triangles".into()));
     }
@@ -172,7 +171,6 @@ pub fn analyze_sheet(
             displacement::zone(&data, u, &m, threshold_um)
         })
         .collect();
-    let _ = k;
     let r0 = data.r0_um;
     let (mut centres, mut means) = (Vec::new(), Vec::new());
     if let Some(u) = displacement.last() {

@@ -91,7 +91,12 @@ fn check(m: &SheetMesh, s: &MeshSpec, area_tol: f64) {
             }
         }
         let t = [0, 1, 2].map(|a| m.nodes[c[a] as usize]);
-        assert!(min_angle(t) >= m.min_angle_deg - 1e-9);
+        // Every element against the requested limit (not the mesh's own report).
+        assert!(
+            min_angle(t) >= s.min_angle_deg - 0.1,
+            "an element of {:.2} deg",
+            min_angle(t)
+        );
     }
     let mean = on_hole.0 / on_hole.1 as f64;
     assert!(

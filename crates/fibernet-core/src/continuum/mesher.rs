@@ -254,7 +254,6 @@ pub fn mesh(spec: &MeshSpec) -> Result<SheetMesh, CoreError> {
     }
     // The holes and their offset layers.
     let mut hole_polys: Vec<Vec<usize>> = Vec::new();
-    let mut d_last = 0.0f64;
     for e in &spec.holes {
         let poly = along(|t| offset_point(e, t, 0.0), spec.h_hole_um);
         hole_polys.push(
@@ -279,7 +278,6 @@ pub fn mesh(spec: &MeshSpec) -> Result<SheetMesh, CoreError> {
                 break;
             }
         }
-        d_last = d_last.max(d);
     }
     // The far field: a hexagonal lattice.
     let h = spec.h_far_um;
@@ -297,7 +295,6 @@ pub fn mesh(spec: &MeshSpec) -> Result<SheetMesh, CoreError> {
             }
         }
     }
-    let _ = d_last;
     // The constrained Delaunay triangulation, refined.
     let mut cdt: ConstrainedDelaunayTriangulation<Point2<f64>> =
         ConstrainedDelaunayTriangulation::new();
