@@ -70,6 +70,13 @@ enum Command {
   fibernet sweep data/studies/atlas.toml -o atlas.h5 --slurm --shards 16   # on a cluster,
   fibernet study data/studies/atlas.toml --from atlas.h5 -o atlas         # then the atlas")]
     Study(commands::study::StudyArgs),
+    /// Solve one scene and report where the time goes: DOFs, wall time by
+    /// phase, iterations and factorisations per step, peak memory (JSON on stdout).
+    #[command(after_help = "Examples:
+  fibernet bench data/scenes/single-cell-ar1-100um.toml
+  fibernet bench data/scenes/single-cell-ar1-100um.toml --set network.n_el=2 --json nel2.json
+  fibernet bench --network net.json --json net.json")]
+    Bench(commands::bench::BenchArgs),
 }
 
 fn main() -> ExitCode {
@@ -84,6 +91,7 @@ fn main() -> ExitCode {
         Command::Plot(args) => commands::plot::run(args).map(|()| ExitCode::SUCCESS),
         Command::Reproduce(args) => commands::reproduce::run(args),
         Command::Study(args) => commands::study::run(args),
+        Command::Bench(args) => commands::bench::run(args),
     };
     match result {
         Ok(code) => code,

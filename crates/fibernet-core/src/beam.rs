@@ -169,6 +169,26 @@ impl Corotated {
         )
     }
 
+    /// Round-off weights of the element's end forces, `[translation, rotation]`
+    /// (pN and pN um), for a displacement difference of magnitude `dmag` (um
+    /// or rad, the largest entry of `d`). The chord `X2 - X1 + d2 - d1` is
+    /// rounded by about `eps (2 dmag + l0)`; that error moves the axial force by
+    /// `EA / l0` times it and turns the chord by it over `l0`, which moves the
+    /// end moments by `(k11 + k12)` times the turn and the transverse end forces
+    /// by `(k11 + k12) / l0` times that. For a short Euler-Bernoulli element the
+    /// transverse term `12 EI / l0^3` is far above `EA / l0` (by `(l0 / r)^-2`),
+    /// so a floor from the axial stiffness alone is too low: Newton then stalls
+    /// near `1e-6` relative on networks with 2.5 nm elements. The caller
+    /// multiplies the sums by a few `eps`.
+    #[inline]
+    pub fn round_off(&self, dmag: f64) -> [f64; 2] {
+        let [ka, k11, k12, _] = self.stiff;
+        let kb = (k11 + k12).abs();
+        let chord = 2.0 * dmag + self.l0;
+        let turn = chord / self.l0;
+        [ka * chord + 2.0 * kb * turn / self.l0, kb * turn]
+    }
+
     /// Global internal force vector `f = B^T q` (pN, pN um).
     #[inline]
     pub fn force(&self) -> Vec6 {

@@ -21,9 +21,10 @@ pub struct Eval {
     /// all DOFs (reactions included) plus the norm of the applied loads, pN.
     pub force_scale: f64,
     /// Round-off level of the residual, pN: the norm over the free DOFs of
-    /// `4 eps sum_e (|f_e| + (EA / l0) (|d_i| + |d_j|))`, the rounding of the
-    /// sum of element forces plus the force error from rounding the
-    /// displacement difference of each element's end nodes. A residual below
+    /// `4 eps sum_e (|f_e| + w_e)`, the rounding of the sum of element forces
+    /// plus the force error `w_e` from rounding each element's chord: axial
+    /// and, for beams, the bending terms that dominate short elements
+    /// ([`crate::beam::Corotated::round_off`]). A residual below
     /// it cannot be resolved and counts as zero (a 70 000-element chain of
     /// 0.01 um elements stalled at 1.1e-9 relative otherwise).
     pub force_noise: f64,
@@ -276,8 +277,9 @@ impl FrameModel {
             if want_force {
                 let f = st.force();
                 let dmag = d.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-                let kin = st.stiff[0] * 2.0 * dmag;
+                let w = st.round_off(dmag);
                 for k in 0..3 {
+                    let kin = w[k / 2];
                     self.fint[3 * i + k] += f[k];
                     self.fint[3 * j + k] += f[3 + k];
                     self.fabs[3 * i + k] += f[k].abs() + kin;

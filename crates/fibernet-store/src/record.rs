@@ -319,7 +319,7 @@ fn failure_tree(f: &Failure) -> Tree {
             )
             .attr(
                 DEFINITION,
-                vstr("non_positive_pivot, line_search_stalled, max_iterations, diverged, symbolic, zero_pivot, indefinite, linear_residual"),
+                vstr("non_positive_pivot, line_search_stalled, max_iterations, time_limit, diverged, symbolic, zero_pivot, indefinite, linear_residual"),
             );
             t.dataset(
                 &name("detail"),
@@ -328,7 +328,7 @@ fn failure_tree(f: &Failure) -> Tree {
             )
             .attr(
                 DEFINITION,
-                vstr("zero_pivot: the pivot column; indefinite: the largest shift; linear_residual: the residual; else NaN"),
+                vstr("zero_pivot: the pivot column; indefinite: the largest shift; linear_residual: the residual; time_limit: the budget in s; else NaN"),
             );
             t.dataset(
                 &name("load_factor"),
@@ -369,6 +369,7 @@ fn failure_tree(f: &Failure) -> Tree {
 fn failure_detail(f: &LevelFailure) -> f64 {
     match f {
         LevelFailure::Singular(s) => s.detail(),
+        LevelFailure::TimeLimit { seconds } => *seconds,
         _ => f64::NAN,
     }
 }
@@ -378,6 +379,7 @@ fn failure_from(code: &str, detail: f64, text: &str) -> LevelFailure {
         "non_positive_pivot" => LevelFailure::NonPositivePivot,
         "line_search_stalled" => LevelFailure::LineSearchStalled,
         "max_iterations" => LevelFailure::MaxIterations,
+        "time_limit" => LevelFailure::TimeLimit { seconds: detail },
         "diverged" => LevelFailure::Diverged,
         "zero_pivot" => LevelFailure::Singular(SingularCause::ZeroPivot {
             index: detail as usize,

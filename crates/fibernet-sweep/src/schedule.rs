@@ -27,6 +27,9 @@ pub struct RunOptions {
     pub quiet: bool,
     /// Refuse the sweep when a scene's estimated memory exceeds this, GB.
     pub max_memory_gb: f64,
+    /// Smallest scenes first (the most scenes in a run that may not finish);
+    /// otherwise largest first (the best balance of a run that will).
+    pub smallest_first: bool,
 }
 
 /// What a sweep run did.
@@ -123,6 +126,9 @@ pub fn run_sweep(
     }
     // Largest scenes first: the longest start early (better balance).
     todo.sort_by(|a, b| b.cost.total_cmp(&a.cost).then(a.id.cmp(&b.id)));
+    if opts.smallest_first {
+        todo.reverse();
+    }
     let progress = Progress::new(todo.len(), opts.quiet);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(opts.jobs)

@@ -119,6 +119,7 @@ pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
             shard: None,
             quiet: false,
             max_memory_gb: args.max_memory_gb,
+            smallest_first: false,
         },
         &meta,
     )?;

@@ -36,6 +36,11 @@ pub struct StudyArgs {
     /// Refuse the study when a scene's estimated memory exceeds this, GB.
     #[arg(long, default_value_t = super::MAX_MEMORY_GB, value_name = "GB")]
     max_memory_gb: f64,
+    /// Solve the smallest scenes first (the most scenes from a run that may
+    /// not finish; resume later as usual). Default: largest first, the best
+    /// balance over the cores.
+    #[arg(long)]
+    smallest_first: bool,
     /// No progress output.
     #[arg(short, long)]
     quiet: bool,
@@ -80,6 +85,7 @@ pub fn run(args: StudyArgs) -> Result<ExitCode> {
                     shard: None,
                     quiet: args.quiet,
                     max_memory_gb: args.max_memory_gb,
+                    smallest_first: args.smallest_first,
                 },
                 &FileMeta {
                     command: std::env::args().collect::<Vec<_>>().join(" "),

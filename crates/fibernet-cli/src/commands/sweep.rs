@@ -26,6 +26,11 @@ pub struct SweepArgs {
     /// Refuse the sweep when a scene's estimated memory exceeds this, GB.
     #[arg(long, default_value_t = super::MAX_MEMORY_GB, value_name = "GB")]
     max_memory_gb: f64,
+    /// Solve the smallest scenes first (the most scenes from a run that may
+    /// not finish; resume later as usual). Default: largest first, the best
+    /// balance over the cores.
+    #[arg(long)]
+    smallest_first: bool,
     /// Run only shard K of N (1-based), e.g. one task of a job array.
     #[arg(long, value_name = "K/N")]
     shard: Option<String>,
@@ -103,6 +108,7 @@ pub fn run(args: SweepArgs) -> Result<ExitCode> {
         shard,
         quiet: args.quiet,
         max_memory_gb: args.max_memory_gb,
+        smallest_first: args.smallest_first,
     };
     let s = run_sweep(&spec, &args.output, opts, &meta)
         .with_context(|| format!("sweep {}", spec.name()))?;

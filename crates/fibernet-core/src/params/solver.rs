@@ -78,6 +78,7 @@ impl SolverSpec {
             ),
             ("fire.dt_start", self.fire.dt_start),
             ("fire.dt_max", self.fire.dt_max),
+            ("fire.max_seconds", self.fire.max_seconds),
         ];
         for (name, v) in t {
             if !(v.is_finite() && v > 0.0) {

@@ -13,6 +13,10 @@
 //! bending stiffnesses differ by `(l / r)^2`. Everything is done in the
 //! scaled coordinates `y = sqrt(m) u`, where the masses are one.
 //!
+//! Budget: at most `max_iterations` iterations and `max_seconds` seconds per
+//! level, after which the level fails with its cause; as a fallback at the
+//! smallest increment that ends the path with the converged steps kept.
+//!
 //! Convergence: the same residual test as Newton, and the energy change over
 //! one iteration below `energy_rel * |U|`. FIRE uses no factorisation and no
 //! line search: it shares only the energy and residual with Newton, so the two
@@ -28,8 +32,11 @@ use crate::model::EnergyModel;
 pub struct FireOptions {
     /// Convergence tolerances.
     pub tolerances: Tolerances,
-    /// Iteration limit per level.
+    /// Iteration limit per level (a fallback that needs more is not converging).
     pub max_iterations: usize,
+    /// Time budget per level, s: past it the level fails with
+    /// [`LevelFailure::TimeLimit`] and what converged before it is kept.
+    pub max_seconds: f64,
     /// Initial time step (scaled units).
     pub dt_start: f64,
     /// Largest time step.
@@ -52,7 +59,8 @@ impl Default for FireOptions {
     fn default() -> Self {
         FireOptions {
             tolerances: Tolerances::default(),
-            max_iterations: 1_000_000,
+            max_iterations: 200_000,
+            max_seconds: 300.0,
             dt_start: 0.05,
             dt_max: 0.5,
             n_delay: 5,
@@ -123,22 +131,34 @@ impl Minimizer for Fire {
         let mut n_pos = 0usize;
         let mut e_prev = f64::NAN;
         let mut fy = vec![0.0; n];
+        let start = std::time::Instant::now();
         for it in 0..=o.max_iterations {
+            if it % 64 == 0 && it > 0 && start.elapsed().as_secs_f64() > o.max_seconds {
+                return Err(LevelError {
+                    failure: LevelFailure::TimeLimit {
+                        seconds: o.max_seconds,
+                    },
+                    stats: Box::new(stats),
+                });
+            }
+            let t = std::time::Instant::now();
             if it % o.mass_refresh.max(1) == 0 {
                 self.masses(model, u);
             }
             let ev = model.gradient(u, &mut self.g);
+            super::timing::lap(&mut stats.time.assembly_s, t);
             let rn = norm(&self.g);
             if !(rn.is_finite() && ev.energy.is_finite()) {
                 return Err(LevelError {
                     failure: LevelFailure::Diverged,
-                    stats,
+                    stats: Box::new(stats),
                 });
             }
             let scale = ev.force_scale.max(floor);
             stats.iterations = it;
             stats.energy = ev.energy;
             stats.residual = rn / scale;
+            stats.residual_floor = ev.force_noise / scale;
             if it % 100 == 0 {
                 stats.residual_history.push(rn / scale);
             }
@@ -191,7 +211,7 @@ impl Minimizer for Fire {
         }
         Err(LevelError {
             failure: LevelFailure::MaxIterations,
-            stats,
+            stats: Box::new(stats),
         })
     }
 }

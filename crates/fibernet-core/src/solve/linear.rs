@@ -279,6 +279,18 @@ impl SparseSolver {
         }
     }
 
+    /// True when a numeric factor is held (a solve may use it).
+    pub fn holds_factor(&self) -> bool {
+        self.held != Held::None
+    }
+
+    /// Apply the inverse of the held factor in place, `x <- (L D L^T)^-1 x`,
+    /// without refinement: a preconditioner for Krylov iterations on a
+    /// nearby matrix. Panics when no factor is held.
+    pub fn apply_inverse(&mut self, x: &mut [f64]) {
+        self.solve_raw(x);
+    }
+
     /// Solve `A x = b` with the factored matrix `A` (the shifted one, if
     /// shifted), with up to two steps of iterative refinement. Returns the
     /// relative residual `|A x - b| / |b|` of the final `x`.

@@ -5,18 +5,21 @@
 //!   from saddles; also the plain method without safeguards;
 //! - [`fire`]: FIRE, an independent first-order minimiser;
 //! - [`stepping`]: load factor from 0 to 1 in steps, with step cutting and fallback;
-//! - [`floppy`]: unrestrained rigid-body modes, found before any solve.
+//! - [`floppy`]: unrestrained rigid-body modes, found before any solve;
+//! - [`timing`]: wall time per phase (assembly, factorisation, solves, line search).
 
 pub mod fire;
 pub mod floppy;
 pub mod linear;
 pub mod newton;
 pub mod stepping;
+pub mod timing;
 
 pub use fire::{Fire, FireOptions};
 pub use linear::Inertia;
 pub use newton::{Newton, NewtonOptions};
 pub use stepping::{solve_path, solve_path_at, PathResult, StepOptions, StepRecord};
+pub use timing::PhaseTimes;
 
 use crate::model::EnergyModel;
 
@@ -67,6 +70,16 @@ pub struct LevelStats {
     pub factorizations: usize,
     /// Factorisations that met an exactly zero pivot (a singular tangent).
     pub zero_pivots: usize,
+    /// Newton iterations whose step came from Krylov iterations preconditioned
+    /// with a held factor instead of a fresh factorisation.
+    pub reused: usize,
+    /// Krylov (preconditioned conjugate gradient) iterations, summed.
+    pub krylov_iterations: usize,
+    /// Relative round-off level of the residual at the last iterate
+    /// (`force_noise / force_scale`): the floor the stopping test allows.
+    pub residual_floor: f64,
+    /// Wall time by phase.
+    pub time: PhaseTimes,
 }
 
 /// Why a factorisation or a linear solve failed.
@@ -145,6 +158,11 @@ pub enum LevelFailure {
     LineSearchStalled,
     /// The iteration limit was reached.
     MaxIterations,
+    /// The time budget of the level (seconds) was used up (FIRE).
+    TimeLimit {
+        /// The budget, s.
+        seconds: f64,
+    },
     /// The iterate or the energy became non-finite, or the residual blew up.
     Diverged,
     /// The factorisation or the linear solve failed.
@@ -162,6 +180,9 @@ impl std::fmt::Display for LevelFailure {
             }
             LevelFailure::LineSearchStalled => write!(f, "line search stalled"),
             LevelFailure::MaxIterations => write!(f, "iteration limit reached"),
+            LevelFailure::TimeLimit { seconds } => {
+                write!(f, "time budget of {seconds} s used up")
+            }
             LevelFailure::Diverged => write!(f, "iteration diverged"),
             LevelFailure::Singular(s) => write!(f, "linear solve failed: {s}"),
         }
@@ -170,12 +191,13 @@ impl std::fmt::Display for LevelFailure {
 
 impl LevelFailure {
     /// A short code for files (`non_positive_pivot`, `line_search_stalled`,
-    /// `max_iterations`, `diverged`, or the code of the singular cause).
+    /// `max_iterations`, `time_limit`, `diverged`, or the code of the singular cause).
     pub fn code(&self) -> &'static str {
         match self {
             LevelFailure::NonPositivePivot => "non_positive_pivot",
             LevelFailure::LineSearchStalled => "line_search_stalled",
             LevelFailure::MaxIterations => "max_iterations",
+            LevelFailure::TimeLimit { .. } => "time_limit",
             LevelFailure::Diverged => "diverged",
             LevelFailure::Singular(s) => s.code(),
         }
@@ -231,8 +253,8 @@ impl std::fmt::Display for Cause {
 pub struct LevelError {
     /// The cause.
     pub failure: LevelFailure,
-    /// Statistics up to the failure.
-    pub stats: LevelStats,
+    /// Statistics up to the failure (boxed: the error travels by value).
+    pub stats: Box<LevelStats>,
 }
 
 /// A method that minimises a model's energy at its current load factor,

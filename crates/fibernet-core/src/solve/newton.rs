@@ -23,7 +23,19 @@
 //!   still has negative pivots is an unstable equilibrium (a perfect column
 //!   past its buckling load); a direction `w` of negative curvature is found
 //!   by inverse iteration with the shifted factor, `w <- (K + mu D)^-1 D w`,
-//!   and the energy is decreased along it before Newton resumes.
+//!   and the energy is decreased along it before Newton resumes;
+//! - reuse of a held factorisation (off by default; measured slower on the
+//!   networks of BENCHMARKS.md, where a triangular solve costs a fifth to a
+//!   third of a factorisation and 7-16 Krylov iterations were needed): while the residual has not converged,
+//!   the step `K du = -R` is first sought by conjugate gradients on the
+//!   current tangent preconditioned with the last factor that had no negative
+//!   pivot (`M = L D L^T` of an earlier tangent, of this level or the one
+//!   before); it stops at `|K du + R| <= krylov_tolerance |R|`. Negative
+//!   curvature (`p . K p <= 0`) or `krylov_max_iterations` without
+//!   convergence fall back to a fresh factorisation. The iterate whose
+//!   residual has converged is always factored afresh: its Newton decrement
+//!   decides acceptance and its pivots give the inertia of the accepted
+//!   state, so a smooth level costs one factorisation.
 //!
 //! Plain Newton ([`NewtonOptions::plain`]) uses Cholesky `LL^T` and full
 //! steps and fails on the first non-positive pivot.
@@ -31,7 +43,10 @@
 //! Convergence: `|R| <= residual_rel * force_scale` (or below the model's
 //! force floor) and the Newton decrement `|R . du|` below `energy_rel * |U|`.
 
+use std::time::Instant;
+
 use super::linear::{norm, SparseSolver};
+use super::timing::lap;
 use super::{
     converged_residual, dot, LevelError, LevelFailure, LevelStats, Minimizer, SingularCause,
     Tolerances,
@@ -59,6 +74,13 @@ pub struct NewtonOptions {
     pub mu0: f64,
     /// Largest shift before giving up.
     pub mu_max: f64,
+    /// Seek steps by Krylov iterations preconditioned with a held stable
+    /// factor before factoring afresh.
+    pub reuse_factor: bool,
+    /// Krylov iterations per Newton iteration before a fresh factorisation.
+    pub krylov_max_iterations: usize,
+    /// Relative linear residual of a Krylov step, `|K du + R| / |R|`.
+    pub krylov_tolerance: f64,
 }
 
 impl Default for NewtonOptions {
@@ -72,6 +94,9 @@ impl Default for NewtonOptions {
             escape_saddles: true,
             mu0: 1e-6,
             mu_max: 1e8,
+            reuse_factor: false,
+            krylov_max_iterations: 20,
+            krylov_tolerance: 1e-10,
         }
     }
 }
@@ -83,6 +108,7 @@ impl NewtonOptions {
             line_search: false,
             regularize: false,
             escape_saddles: false,
+            reuse_factor: false,
             ..Default::default()
         }
     }
@@ -100,6 +126,9 @@ pub struct Newton {
     rhs: Vec<f64>,
     trial: Vec<f64>,
     last_mu: f64,
+    /// The held factor had no negative pivot (a valid preconditioner).
+    stable_factor: bool,
+    cg: [Vec<f64>; 4],
 }
 
 impl Newton {
@@ -114,6 +143,8 @@ impl Newton {
             rhs: Vec::new(),
             trial: Vec::new(),
             last_mu: 0.0,
+            stable_factor: false,
+            cg: Default::default(),
         }
     }
 
@@ -125,6 +156,7 @@ impl Newton {
             None => true,
         };
         if fresh {
+            self.stable_factor = false;
             self.solver = Some(SparseSolver::new(model.pattern()).map_err(|e| match e {
                 CoreError::Singular(c) => LevelFailure::Singular(c),
                 other => LevelFailure::Singular(SingularCause::Symbolic(other.to_string())),
@@ -135,7 +167,65 @@ impl Newton {
         self.du.resize(n, 0.0);
         self.rhs.resize(n, 0.0);
         self.trial.resize(n, 0.0);
+        for v in &mut self.cg {
+            v.resize(n, 0.0);
+        }
         Ok(())
+    }
+
+    /// Solve `K du = rhs` (`K`: the tangent in `self.h`) by conjugate
+    /// gradients preconditioned with the held factor. `Some(iterations)` on
+    /// convergence; `None` on negative curvature or at the iteration limit.
+    fn krylov(&mut self, model: &dyn EnergyModel) -> Option<usize> {
+        let pat = model.pattern();
+        let Newton {
+            options,
+            solver,
+            h,
+            du,
+            rhs,
+            cg,
+            ..
+        } = self;
+        let solver = solver.as_mut()?;
+        if !solver.holds_factor() {
+            return None;
+        }
+        let [r, z, p, kp] = cg;
+        let bn = norm(rhs);
+        du.iter_mut().for_each(|v| *v = 0.0);
+        if bn == 0.0 {
+            return Some(0);
+        }
+        r.copy_from_slice(rhs);
+        z.copy_from_slice(r);
+        solver.apply_inverse(z);
+        p.copy_from_slice(z);
+        let mut rz = dot(r, z);
+        for k in 1..=options.krylov_max_iterations {
+            pat.sym_mul(h, p, kp);
+            let pkp = dot(p, kp);
+            if !(pkp > 0.0 && rz > 0.0 && rz.is_finite()) {
+                return None;
+            }
+            let a = rz / pkp;
+            for i in 0..du.len() {
+                du[i] += a * p[i];
+                r[i] -= a * kp[i];
+            }
+            if norm(r) <= options.krylov_tolerance * bn {
+                return Some(k);
+            }
+            z.copy_from_slice(r);
+            solver.apply_inverse(z);
+            let rz_new = dot(r, z);
+            let beta = rz_new / rz;
+            for i in 0..p.len() {
+                p[i] = z[i] + beta * p[i];
+            }
+            rz = rz_new;
+        }
+        None
     }
 
     /// Number of stored values of the Cholesky factor (after the first level).
@@ -150,33 +240,23 @@ impl Newton {
     /// positive and leaves every negative one negative, so its negative
     /// pivots are those of `K`.
     fn factor(&mut self, stats: &mut LevelStats) -> Result<(usize, f64), LevelFailure> {
-        const ZERO_PIVOT_SHIFT: f64 = 1e-13;
         let solver = self.solver.as_mut().expect("prepared");
-        stats.factorizations += 1;
         if !self.options.regularize {
+            stats.factorizations += 1;
             return if solver.factor_llt(&self.h) {
                 Ok((0, 0.0))
             } else {
                 Err(LevelFailure::NonPositivePivot)
             };
         }
-        let (negative, shift) = match solver.factor_ldlt(&self.h, 0.0) {
-            Ok(i) => (i.negative, 0.0),
-            Err(SingularCause::ZeroPivot { .. }) => {
-                stats.factorizations += 1;
-                stats.zero_pivots += 1;
-                let i = solver
-                    .factor_ldlt(&self.h, ZERO_PIVOT_SHIFT)
-                    .map_err(LevelFailure::Singular)?;
-                (i.negative, ZERO_PIVOT_SHIFT)
-            }
-            Err(c) => return Err(LevelFailure::Singular(c)),
-        };
+        stats.factorizations += 1;
+        let (negative, shift) = self.factor_unshifted(stats)?;
         if negative == 0 {
             self.last_mu = 0.0;
             return Ok((0, shift));
         }
         stats.negative_pivots = stats.negative_pivots.max(negative);
+        let solver = self.solver.as_mut().expect("prepared");
         let mut mu = if self.last_mu > 0.0 {
             (self.last_mu * 0.1).max(self.options.mu0)
         } else {
@@ -199,6 +279,26 @@ impl Newton {
                 }));
             }
         }
+    }
+
+    /// `LDL^T` of the tangent without a shift (or with the zero-pivot
+    /// shift): the negative pivots and the shift used.
+    fn factor_unshifted(&mut self, stats: &mut LevelStats) -> Result<(usize, f64), LevelFailure> {
+        const ZERO_PIVOT_SHIFT: f64 = 1e-13;
+        let solver = self.solver.as_mut().expect("prepared");
+        let (negative, shift) = match solver.factor_ldlt(&self.h, 0.0) {
+            Ok(i) => (i.negative, 0.0),
+            Err(SingularCause::ZeroPivot { .. }) => {
+                stats.factorizations += 1;
+                stats.zero_pivots += 1;
+                let i = solver
+                    .factor_ldlt(&self.h, ZERO_PIVOT_SHIFT)
+                    .map_err(LevelFailure::Singular)?;
+                (i.negative, ZERO_PIVOT_SHIFT)
+            }
+            Err(c) => return Err(LevelFailure::Singular(c)),
+        };
+        Ok((negative, shift))
     }
 
     /// A direction of negative curvature by inverse iteration with the held
@@ -292,7 +392,12 @@ impl Minimizer for Newton {
         u: &mut [f64],
     ) -> Result<LevelStats, LevelError> {
         let mut stats = LevelStats::default();
-        let fail = |failure: LevelFailure, stats: LevelStats| Err(LevelError { failure, stats });
+        let fail = |failure: LevelFailure, stats: LevelStats| {
+            Err(LevelError {
+                failure,
+                stats: Box::new(stats),
+            })
+        };
         if let Err(f) = self.prepare(model) {
             return fail(f, stats);
         }
@@ -307,7 +412,9 @@ impl Minimizer for Newton {
         let mut relaxed = 0usize;
         let mut must_backtrack = false;
         for it in 0..=opts.max_iterations {
+            let t = Instant::now();
             let ev = model.hessian(u, &mut self.g, &mut self.h);
+            lap(&mut stats.time.assembly_s, t);
             let rn = norm(&self.g);
             if !(rn.is_finite() && ev.energy.is_finite()) {
                 return fail(LevelFailure::Diverged, stats);
@@ -316,6 +423,7 @@ impl Minimizer for Newton {
             stats.residual_history.push(rn / scale);
             stats.energy = ev.energy;
             stats.residual = rn / scale;
+            stats.residual_floor = ev.force_noise / scale;
             stats.iterations = it;
             let r0 = *first_rn.get_or_insert(rn);
             if rn > 1e8 * r0.max(floor) {
@@ -328,30 +436,59 @@ impl Minimizer for Newton {
             if rn == 0.0 {
                 return Ok(stats);
             }
-            let (negative, _mu) = match self.factor(&mut stats) {
-                Ok(x) => x,
-                Err(f) => return fail(f, stats),
-            };
-            stats.negative_pivots = stats.negative_pivots.max(negative);
             for i in 0..n {
                 self.rhs[i] = -self.g[i];
             }
-            let solver = self.solver.as_mut().expect("prepared");
-            let lin = solver.solve(&self.rhs, &mut self.du);
-            if lin.is_nan() || lin >= 1e-6 {
-                return fail(
-                    LevelFailure::Singular(SingularCause::LinearResidual { relative: lin }),
-                    stats,
-                );
+            // A converged residual is always factored afresh (decrement and inertia).
+            let mut reused = false;
+            if opts.reuse_factor && opts.regularize && self.stable_factor && !res_ok {
+                let t = Instant::now();
+                if let Some(k) = self.krylov(model) {
+                    reused = true;
+                    stats.reused += 1;
+                    stats.krylov_iterations += k;
+                }
+                lap(&mut stats.time.solve_s, t);
             }
+            let negative = if reused {
+                0
+            } else {
+                let t = Instant::now();
+                let factored = self.factor(&mut stats);
+                lap(&mut stats.time.factorization_s, t);
+                let (negative, _mu) = match factored {
+                    Ok(x) => x,
+                    Err(f) => return fail(f, stats),
+                };
+                self.stable_factor = negative == 0;
+                stats.negative_pivots = stats.negative_pivots.max(negative);
+                let t = Instant::now();
+                let solver = self.solver.as_mut().expect("prepared");
+                let lin = solver.solve(&self.rhs, &mut self.du);
+                lap(&mut stats.time.solve_s, t);
+                if lin.is_nan() || lin >= 1e-6 {
+                    return fail(
+                        LevelFailure::Singular(SingularCause::LinearResidual { relative: lin }),
+                        stats,
+                    );
+                }
+                negative
+            };
             let slope = dot(&self.g, &self.du);
             let escale = ev.energy.abs().max(floor * model.length_scale());
             stats.energy_change = slope.abs();
-            if res_ok && slope.abs() <= tol.energy_rel * escale {
+            if res_ok && !reused && slope.abs() <= tol.energy_rel * escale {
                 if negative > 0 && opts.escape_saddles && stats.escapes < 8 {
                     // Converged onto a saddle: leave it along negative curvature.
-                    if let Some(w) = self.negative_curvature(model) {
-                        if self.escape(model, u, ev.energy, &w) {
+                    let t = Instant::now();
+                    let w = self.negative_curvature(model);
+                    lap(&mut stats.time.solve_s, t);
+                    if let Some(w) = w {
+                        let t = Instant::now();
+                        let left = self.escape(model, u, ev.energy, &w);
+                        lap(&mut stats.time.line_search_s, t);
+                        if left {
+                            self.stable_factor = false;
                             stats.escapes += 1;
                             continue;
                         }
@@ -363,10 +500,16 @@ impl Minimizer for Newton {
                 stats.final_negative_pivots = negative;
                 return Ok(stats);
             }
+            if slope >= 0.0 && reused {
+                // Not a descent step after all: factor this tangent afresh.
+                self.stable_factor = false;
+                continue;
+            }
             if slope >= 0.0 && opts.line_search {
                 return fail(LevelFailure::LineSearchStalled, stats);
             }
             let mut a = 1.0;
+            let t_search = Instant::now();
             if opts.line_search {
                 if !watch_e.is_finite() {
                     watch_e = ev.energy;
@@ -385,12 +528,14 @@ impl Minimizer for Newton {
                     watch_e = e_full;
                     u.copy_from_slice(&self.trial);
                     watch_u.copy_from_slice(u);
+                    lap(&mut stats.time.line_search_s, t_search);
                     continue;
                 }
                 if !must_backtrack && negative == 0 && e_full.is_finite() && relaxed < opts.watchdog
                 {
                     relaxed += 1;
                     u.copy_from_slice(&self.trial);
+                    lap(&mut stats.time.line_search_s, t_search);
                     continue;
                 }
                 if relaxed > 0 && !must_backtrack {
@@ -398,6 +543,7 @@ impl Minimizer for Newton {
                     u.copy_from_slice(&watch_u);
                     relaxed = 0;
                     must_backtrack = true;
+                    lap(&mut stats.time.line_search_s, t_search);
                     continue;
                 }
                 a = 0.5;
@@ -412,6 +558,7 @@ impl Minimizer for Newton {
                     }
                     a *= 0.5;
                     if a < 1e-8 {
+                        lap(&mut stats.time.line_search_s, t_search);
                         return fail(LevelFailure::LineSearchStalled, stats);
                     }
                 }
@@ -420,6 +567,7 @@ impl Minimizer for Newton {
                     u[i] += a * self.du[i];
                 }
                 watch_u.copy_from_slice(u);
+                lap(&mut stats.time.line_search_s, t_search);
                 continue;
             }
             for i in 0..n {

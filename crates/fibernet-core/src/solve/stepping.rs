@@ -74,6 +74,14 @@ pub struct StepRecord {
     pub escapes: usize,
     /// Factorisations in the step (failed attempts included).
     pub factorizations: usize,
+    /// Newton iterations solved by Krylov iterations with a held factor.
+    pub reused: usize,
+    /// Krylov iterations in the step.
+    pub krylov_iterations: usize,
+    /// Relative round-off floor of the residual at the accepted state.
+    pub residual_floor: f64,
+    /// Wall time of the step's minimisations by phase (failed attempts included).
+    pub time: super::PhaseTimes,
     /// Method that solved the last sub-level.
     pub method: &'static str,
     /// Relative residual history of the last sub-level.
@@ -179,6 +187,10 @@ fn follow(
             final_negative_pivots: 0,
             escapes: 0,
             factorizations: 0,
+            reused: 0,
+            krylov_iterations: 0,
+            residual_floor: 0.0,
+            time: super::PhaseTimes::default(),
             method: primary.name(),
             residual_history: Vec::new(),
         };
@@ -229,6 +241,9 @@ fn follow(
                     Err(e) => {
                         acc.iterations += e.stats.iterations;
                         acc.factorizations += e.stats.factorizations;
+                        acc.reused += e.stats.reused;
+                        acc.krylov_iterations += e.stats.krylov_iterations;
+                        acc.time.add(&e.stats.time);
                         causes.push(cause(primary.name(), &e, extrapolate));
                         last_hist = e.stats.residual_history;
                     }
@@ -244,6 +259,9 @@ fn follow(
                         Err(e) => {
                             acc.iterations += e.stats.iterations;
                             acc.factorizations += e.stats.factorizations;
+                            acc.reused += e.stats.reused;
+                            acc.krylov_iterations += e.stats.krylov_iterations;
+                            acc.time.add(&e.stats.time);
                             causes.push(cause(fb.name(), &e, false));
                             last_hist = e.stats.residual_history;
                         }
@@ -254,6 +272,10 @@ fn follow(
                 Some((st, method)) => {
                     acc.iterations += st.iterations;
                     acc.factorizations += st.factorizations;
+                    acc.reused += st.reused;
+                    acc.krylov_iterations += st.krylov_iterations;
+                    acc.residual_floor = st.residual_floor;
+                    acc.time.add(&st.time);
                     acc.levels += 1;
                     acc.negative_pivots = acc.negative_pivots.max(st.negative_pivots);
                     acc.final_negative_pivots = st.final_negative_pivots;

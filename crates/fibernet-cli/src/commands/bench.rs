@@ -1,0 +1,265 @@
+//! `fibernet bench`: solve one scene and say where the time went.
+//!
+//! For a scene file (any kind) or a JSON network: DOFs, wall time split into
+//! generation (network, pruning, model), the solver's phases (assembly,
+//! numeric factorisation, linear and Krylov solves, line search; the rest of
+//! the load stepping is "stepping"), fields and measures, and writing the
+//! HDF5 file; Newton iterations, factorisations and Krylov iterations per
+//! load step and per iteration; the process's peak resident memory. The
+//! summary goes to stderr, the same numbers as JSON to stdout or `--json`.
+//! `--set key=value` changes any scene parameter first (as a sweep axis
+//! would), so one scene can be timed under several settings.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use fibernet_core::params::NetworkSpec;
+use fibernet_core::scene::SceneSpec;
+use fibernet_core::solve::{PhaseTimes, StepRecord};
+use fibernet_store::write::{write_file, FileMeta};
+use serde_json::json;
+
+/// Arguments of `fibernet bench`.
+#[derive(Args)]
+pub struct BenchArgs {
+    /// A scene file (TOML, any kind).
+    #[arg(value_name = "SCENE.toml", conflicts_with = "network")]
+    scene: Option<PathBuf>,
+    /// A network in the JSON format of the README.
+    #[arg(long, value_name = "FILE.json")]
+    network: Option<PathBuf>,
+    /// Set a scene parameter by its dotted path before the run (repeatable),
+    /// e.g. `--set network.n_el=2 --set solver.newton.reuse_factor=false`.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
+    /// Also write the JSON summary to this file (it always goes to stdout).
+    #[arg(long, value_name = "FILE.json")]
+    json: Option<PathBuf>,
+    /// Keep the HDF5 file written for the I/O timing here (default: a
+    /// temporary file, removed afterwards).
+    #[arg(short, long, value_name = "OUT.h5")]
+    output: Option<PathBuf>,
+}
+
+/// Parse `key=value` with the value in TOML syntax (a bare word is a string).
+fn parse_set(s: &str) -> Result<(String, toml::Value)> {
+    let (k, v) = s
+        .split_once('=')
+        .with_context(|| format!("--set {s:?}: expected KEY=VALUE"))?;
+    let k = k.trim().to_string();
+    let text = format!("v = {}", v.trim());
+    let value = match text.parse::<toml::Table>() {
+        Ok(mut t) => t.remove("v").expect("parsed"),
+        Err(_) => toml::Value::String(v.trim().to_string()),
+    };
+    Ok((k, value))
+}
+
+/// The scene of the input with the `--set` changes, its id and its JSON.
+fn read_input(args: &BenchArgs) -> Result<(SceneSpec, String, String)> {
+    match (&args.scene, &args.network) {
+        (Some(path), None) => {
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("cannot read {}", path.display()))?;
+            let mut table: toml::Table = text
+                .parse()
+                .with_context(|| format!("in {}", path.display()))?;
+            for s in &args.set {
+                let (k, v) = parse_set(s)?;
+                fibernet_sweep::axes::set_path(&mut table, &k, v)
+                    .map_err(|e| anyhow::anyhow!("--set {s}: {e}"))?;
+            }
+            let spec = SceneSpec::from_toml(&toml::to_string(&table)?)
+                .with_context(|| format!("in {} (with the --set changes)", path.display()))?;
+            let id = spec.name().map(str::to_string).unwrap_or_else(|| {
+                path.file_stem()
+                    .map(|s| s.to_string_lossy().into_owned())
+                    .unwrap_or_else(|| "scene".into())
+            });
+            let config = serde_json::to_string(&spec)?;
+            Ok((spec, id, config))
+        }
+        (None, Some(path)) => {
+            if !args.set.is_empty() {
+                bail!("--set applies to scene files (TOML), not to JSON networks");
+            }
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("cannot read {}", path.display()))?;
+            let spec =
+                NetworkSpec::from_json(&text).with_context(|| format!("in {}", path.display()))?;
+            let config = serde_json::to_string(&spec)?;
+            let id = path
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| "network".into());
+            Ok((SceneSpec::Network(Box::new(spec)), id, config))
+        }
+        _ => bail!("give a scene file (SCENE.toml) or --network FILE.json"),
+    }
+}
+
+/// Peak resident memory of this process, MB (Linux `VmHWM`; NaN elsewhere).
+fn peak_rss_mb() -> f64 {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("VmHWM:"))
+                .and_then(|l| l.split_whitespace().nth(1))
+                .and_then(|kb| kb.parse::<f64>().ok())
+        })
+        .map_or(f64::NAN, |kb| kb / 1024.0)
+}
+
+/// What is summed over the converged steps.
+#[derive(Default)]
+struct Sums {
+    iterations: usize,
+    factorizations: usize,
+    reused: usize,
+    krylov: usize,
+    levels: usize,
+    cuts: usize,
+    time: PhaseTimes,
+    last_step_at: f64,
+}
+
+/// Run the command.
+pub fn run(args: BenchArgs) -> Result<ExitCode> {
+    let (spec, id, config_json) = read_input(&args)?;
+    spec.validate().context("the scene")?;
+    spec.check_size(super::MAX_MEMORY_GB).context("the scene")?;
+    if let Some(o) = &args.output {
+        super::check_output(o)?;
+    }
+    let start = Instant::now();
+    let mut scene = spec.build().context("building the scene")?;
+    let t_gen = start.elapsed().as_secs_f64();
+    let t_solve = Instant::now();
+    let mut sums = Sums::default();
+    let mut on_step = |r: &StepRecord| {
+        sums.iterations += r.iterations;
+        sums.factorizations += r.factorizations;
+        sums.reused += r.reused;
+        sums.krylov += r.krylov_iterations;
+        sums.levels += r.levels;
+        sums.cuts += r.cuts;
+        sums.time.add(&r.time);
+        sums.last_step_at = t_solve.elapsed().as_secs_f64();
+    };
+    let mut rec = fibernet_sweep::runner::solve(&id, &spec, scene.as_mut(), &mut on_step);
+    let t_total_solve = t_solve.elapsed().as_secs_f64();
+    rec.wall_time_s = start.elapsed().as_secs_f64();
+    let t_path = sums.last_step_at;
+    let t_fields = t_total_solve - t_path;
+    let meta = FileMeta {
+        command: std::env::args().collect::<Vec<_>>().join(" "),
+        config_json,
+    };
+    let (out, temporary) = match &args.output {
+        Some(o) => (o.clone(), false),
+        None => (
+            std::env::temp_dir().join(format!("fibernet-bench-{}.h5", std::process::id())),
+            true,
+        ),
+    };
+    let t_io = Instant::now();
+    write_file(&out, &meta, std::slice::from_ref(&rec))?;
+    let t_io = t_io.elapsed().as_secs_f64();
+    if temporary {
+        let _ = std::fs::remove_file(&out);
+        let _ = std::fs::remove_file(fibernet_store::xdmf::path_for(&out));
+    }
+    let total = start.elapsed().as_secs_f64();
+    let steps = rec.steps.len().max(1) as f64;
+    let iters = sums.iterations.max(1) as f64;
+    let t = sums.time;
+    let stepping = (t_path - t.total()).max(0.0);
+    let per_fact = if sums.factorizations > 0 {
+        t.factorization_s / sums.factorizations as f64
+    } else {
+        f64::NAN
+    };
+    // Time of an iteration in units of one numeric factorisation.
+    let iter_cost = (t.total() / iters) / per_fact;
+    let summary = json!({
+        "scene": id,
+        "kind": spec.kind(),
+        "settings": args.set,
+        "free_dofs": rec.n_free,
+        "elements": rec.mesh.n_elements(),
+        "nodes": rec.mesh.nodes.len(),
+        "steps_requested": rec.steps_requested,
+        "steps_converged": rec.steps.len(),
+        "complete": rec.failure.is_none(),
+        "newton_iterations": sums.iterations,
+        "factorizations": sums.factorizations,
+        "reused_factor_iterations": sums.reused,
+        "krylov_iterations": sums.krylov,
+        "levels": sums.levels,
+        "cuts": sums.cuts,
+        "per_step": {
+            "iterations": sums.iterations as f64 / steps,
+            "factorizations": sums.factorizations as f64 / steps,
+        },
+        "per_iteration": {
+            "factorizations": sums.factorizations as f64 / iters,
+            "cost_in_factorizations": iter_cost,
+        },
+        "time_s": {
+            "generation": t_gen,
+            "assembly": t.assembly_s,
+            "factorization": t.factorization_s,
+            "solve": t.solve_s,
+            "line_search": t.line_search_s,
+            "stepping": stepping,
+            "fields_and_measures": t_fields,
+            "io": t_io,
+            "total": total,
+            "one_factorization": per_fact,
+        },
+        "peak_rss_mb": peak_rss_mb(),
+        "threads": 1,
+        "version": env!("CARGO_PKG_VERSION"),
+    });
+    eprintln!(
+        "{id}: {} free DOFs, {} elements; {} of {} steps, {} iterations ({:.2} per step), \
+         {} factorisations ({:.2} per step, {:.2} per iteration), {} iterations on a held factor \
+         ({} Krylov iterations)",
+        rec.n_free,
+        rec.mesh.n_elements(),
+        rec.steps.len(),
+        rec.steps_requested,
+        sums.iterations,
+        sums.iterations as f64 / steps,
+        sums.factorizations,
+        sums.factorizations as f64 / steps,
+        sums.factorizations as f64 / iters,
+        sums.reused,
+        sums.krylov
+    );
+    eprintln!(
+        "{id}: wall {total:.3} s = generation {t_gen:.3} + assembly {:.3} + factorisation {:.3} \
+         + solves {:.3} + line search {:.3} + stepping {stepping:.3} + fields {t_fields:.3} \
+         + I/O {t_io:.3}; one iteration = {iter_cost:.2} factorisations; peak memory {:.0} MB",
+        t.assembly_s,
+        t.factorization_s,
+        t.solve_s,
+        t.line_search_s,
+        peak_rss_mb()
+    );
+    let text = serde_json::to_string_pretty(&summary)?;
+    println!("{text}");
+    if let Some(p) = &args.json {
+        std::fs::write(p, format!("{text}\n"))
+            .with_context(|| format!("cannot write {}", p.display()))?;
+    }
+    if let Some(f) = &rec.failure {
+        eprintln!("error: {id}: {f}");
+        return Ok(ExitCode::from(super::EXIT_SOLVER));
+    }
+    Ok(ExitCode::SUCCESS)
+}

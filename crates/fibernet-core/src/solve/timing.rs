@@ -1,0 +1,44 @@
+//! Wall time of a solve split by phase, for benchmarks.
+//!
+//! Each minimiser adds the time it spends in each phase of an iteration:
+//! assembling the residual and tangent, numeric factorisations (shifted
+//! retries included), linear solves (triangular solves, refinement and the
+//! Krylov iterations with a held factor), and energy evaluations of the line
+//! search and saddle escapes. Timing costs two clock reads per phase; it
+//! never changes what is computed.
+
+use std::time::Instant;
+
+/// Seconds spent per phase.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct PhaseTimes {
+    /// Residual and tangent assembly (FIRE: residual evaluations), s.
+    pub assembly_s: f64,
+    /// Numeric factorisations, s.
+    pub factorization_s: f64,
+    /// Linear solves with a factor, refinement and Krylov iterations, s.
+    pub solve_s: f64,
+    /// Energy evaluations of the line search and of saddle escapes, s.
+    pub line_search_s: f64,
+}
+
+impl PhaseTimes {
+    /// Add another record to this one.
+    pub fn add(&mut self, other: &PhaseTimes) {
+        self.assembly_s += other.assembly_s;
+        self.factorization_s += other.factorization_s;
+        self.solve_s += other.solve_s;
+        self.line_search_s += other.line_search_s;
+    }
+
+    /// The sum of all phases, s.
+    pub fn total(&self) -> f64 {
+        self.assembly_s + self.factorization_s + self.solve_s + self.line_search_s
+    }
+}
+
+/// Seconds since `t` added to `slot`.
+#[inline]
+pub(crate) fn lap(slot: &mut f64, t: Instant) {
+    *slot += t.elapsed().as_secs_f64();
+}
