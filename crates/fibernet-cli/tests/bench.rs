@@ -91,7 +91,10 @@ fn bench_input_errors_are_named() {
     let (code, err) = fibernet(&["bench", scene.to_str().unwrap(), "--set", "network.n_el=0"]);
     assert_eq!(code, 1);
     assert!(err.contains("n_el"), "{err}");
-    let net = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/examples/axial-bar.json");
+    let net = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../data/examples/axial-bar.json"
+    );
     let (code, err) = fibernet(&["bench", "--network", net, "--set", "a=1"]);
     assert_eq!(code, 1);
     assert!(err.contains("--set applies to scene files"), "{err}");

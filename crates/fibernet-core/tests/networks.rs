@@ -407,3 +407,70 @@ fn size_estimate_before_building() {
     );
     thin.check_size(1e4).unwrap();
 }
+
+/// The adaptive rule (`element_length_um = h`): a segment of length `L` gets
+/// one element where `L <= pi r` (it cannot buckle below a strain of 1),
+/// else `ceil(L / h)` clamped to `[2, n_el]`; the elements of a segment are
+/// equal and end at its ends. Checked segment by segment on a Mikado network.
+#[test]
+fn adaptive_elements_follow_the_length_rule() {
+    let (w, l) = (60.0, 10.0);
+    let fibers = mikado::generate(w, w, l, 1.1, 4);
+    let g = graph::build(&fibers, &[], w, w, l, 0.0);
+    let mut spec = scene("").network;
+    spec.n_el = 4;
+    spec.element_length_um = Some(0.5);
+    let r = 0.125;
+    let d = fibernet_core::network::discretize(
+        &g,
+        &|len| spec.elements_per_segment(len, r),
+        fibernet_core::params::scene::Crosslink::Welded,
+    );
+    let mut count = vec![0usize; g.segments.len()];
+    let mut length = vec![0.0f64; g.segments.len()];
+    for (e, &[i, j]) in d.elements.iter().enumerate() {
+        let s = d.segment[e] as usize;
+        count[s] += 1;
+        let (a, b) = (d.nodes[i as usize], d.nodes[j as usize]);
+        length[s] += ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
+    }
+    let (mut ones, mut total) = (0, 0);
+    for (s, &([a, b], _)) in g.segments.iter().enumerate() {
+        let (pa, pb) = (g.nodes[a as usize], g.nodes[b as usize]);
+        let len = ((pb[0] - pa[0]).powi(2) + (pb[1] - pa[1]).powi(2)).sqrt();
+        let want = if len <= std::f64::consts::PI * r {
+            1
+        } else {
+            ((len / 0.5).ceil() as usize).clamp(2, 4)
+        };
+        assert_eq!(count[s], want, "segment {s} of length {len}");
+        assert!((length[s] - len).abs() < 1e-9 * len.max(1.0), "segment {s}");
+        ones += usize::from(want == 1);
+        total += want;
+    }
+    println!(
+        "{} segments: {ones} with one element, {total} elements (uniform n_el 4: {})",
+        g.segments.len(),
+        4 * g.segments.len()
+    );
+    assert!(ones > 0 && total < 4 * g.segments.len());
+}
+
+/// A scene with adaptive elements (h = 0.5 um, at most 4) has fewer DOFs
+/// than uniform `n_el = 4`, and its total strain energy at 25 % contraction
+/// is within 5 % of an `n_el = 8` reference (the benchmark measured 2.2 %
+/// on the 100 um default scene; uniform `n_el = 4`: 1.4 %).
+#[test]
+fn adaptive_elements_keep_the_energy() {
+    let energy_and_dofs = |extra: &str| {
+        let mut s = CellScene::build(&scene(extra)).unwrap();
+        let res = solve(&mut s.model, 5);
+        (total_energy(&mut s.model, &res), s.model.n_free())
+    };
+    let (e8, _) = energy_and_dofs("n_el = 8");
+    let (e4, d4) = energy_and_dofs("n_el = 4");
+    let (ea, da) = energy_and_dofs("n_el = 4\nelement_length_um = 0.5");
+    println!("energy n_el 8 {e8:.6e}, n_el 4 {e4:.6e} ({d4} DOFs), adaptive {ea:.6e} ({da} DOFs)");
+    assert!(da < d4, "{da} >= {d4}");
+    assert!(((ea - e8) / e8).abs() < 0.05, "adaptive {ea} vs {e8}");
+}

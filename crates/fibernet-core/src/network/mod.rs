@@ -79,10 +79,15 @@ pub struct Discrete {
     pub ties: Vec<(u32, u32)>,
 }
 
-/// Split every segment of `g` into `n_el` equal elements. With pinned
+/// Split every segment of `g` into equal elements, `per_segment(length)` of
+/// them (at least one; [`crate::params::NetworkSpec::elements_per_segment`]). With pinned
 /// crosslinks every fiber through a crossing gets its own node there (the
 /// first fiber keeps the graph's node), tied to it in translation.
-pub fn discretize(g: &Graph, n_el: usize, crosslinks: Crosslink) -> Discrete {
+pub fn discretize(
+    g: &Graph,
+    per_segment: &dyn Fn(f64) -> usize,
+    crosslinks: Crosslink,
+) -> Discrete {
     let mut d = Discrete {
         nodes: g.nodes.clone(),
         kind: g.kind.clone(),
@@ -110,12 +115,9 @@ pub fn discretize(g: &Graph, n_el: usize, crosslinks: Crosslink) -> Discrete {
             }),
         }
     };
-    let cap = g.segments.len() * n_el;
-    d.elements.reserve(cap);
-    d.fiber.reserve(cap);
-    d.segment.reserve(cap);
     for (s, &([a, b], f)) in g.segments.iter().enumerate() {
         let (pa, pb) = (g.nodes[a as usize], g.nodes[b as usize]);
+        let n_el = per_segment(((pb[0] - pa[0]).powi(2) + (pb[1] - pa[1]).powi(2)).sqrt()).max(1);
         let (a, b) = (node_of(&mut d, a, f), node_of(&mut d, b, f));
         let mut prev = a;
         for k in 1..=n_el {

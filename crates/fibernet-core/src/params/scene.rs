@@ -38,9 +38,17 @@ pub struct NetworkGenSpec {
     /// Seed of the network's random generator.
     #[serde(default = "default_seed")]
     pub seed: u64,
-    /// Beam elements per segment (>= 2 in cell scenes: one cannot buckle).
+    /// Beam elements per segment (>= 2 in cell scenes: one cannot buckle);
+    /// with `element_length_um`, the most per segment.
     #[serde(default = "default_n_el")]
     pub n_el: usize,
+    /// Elements by segment length (adaptive), um: a segment of length `L`
+    /// gets `ceil(L / h)` elements, at least 2 and at most `n_el`, and one
+    /// where it cannot buckle within the strains of a scene (its clamped
+    /// Euler strain `(pi r / L)^2` is at least 1, i.e. `L <= pi r`). Unset:
+    /// `n_el` for every segment.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub element_length_um: Option<f64>,
     /// Crossings closer than this fraction of `L` along a fiber merge into one node.
     #[serde(default = "default_merge")]
     pub merge_tolerance: f64,
@@ -296,7 +304,8 @@ impl NetworkGenSpec {
     /// `radius_um`, for `steps` stored steps: fibers `rho (W + L)(H + L) / L`,
     /// crossings `rho^2 W H / pi` (isotropic lines of length density `rho`),
     /// segments two per crossing plus one per fiber, `n_el` elements per
-    /// segment, nodes at crossings, fiber ends and inside segments.
+    /// segment (an upper bound with `element_length_um`), nodes at
+    /// crossings, fiber ends and inside segments.
     pub fn estimate(&self, domain: &DomainSpec, radius_um: f64, steps: usize) -> SizeEstimate {
         let (w, h, l) = (domain.width_um, domain.height_um, self.fiber_length_um);
         let rho = self.line_density(radius_um);
@@ -312,6 +321,23 @@ impl NetworkGenSpec {
             elements,
             dofs,
             bytes: dofs * (BYTES_PER_DOF + BYTES_PER_DOF_STEP * steps as f64),
+        }
+    }
+}
+
+impl NetworkGenSpec {
+    /// Elements of a segment of length `length_um` with fibers of radius
+    /// `radius_um`: `n_el`, or by the adaptive rule of `element_length_um`.
+    pub fn elements_per_segment(&self, length_um: f64, radius_um: f64) -> usize {
+        match self.element_length_um {
+            None => self.n_el,
+            Some(h) => {
+                if length_um <= std::f64::consts::PI * radius_um {
+                    1
+                } else {
+                    ((length_um / h).ceil() as usize).clamp(2, self.n_el.max(2))
+                }
+            }
         }
     }
 }
@@ -373,6 +399,9 @@ impl NetworkGenSpec {
                     self.n_el
                 ),
             ));
+        }
+        if let Some(h) = self.element_length_um {
+            positive("network.element_length_um", h)?;
         }
         if !(self.merge_tolerance.is_finite()
             && self.merge_tolerance >= 0.0

@@ -478,7 +478,8 @@ impl CellScene {
             };
             return Err(below_rigidity(what, net.seed, &stats));
         }
-        let d = discretize(&g, net.n_el, net.crosslinks);
+        let radius = spec.material.radius_um;
+        let d = discretize(&g, &|l| net.elements_per_segment(l, radius), net.crosslinks);
         let eps = spec.contraction.max;
         let mut loads = Loads::default();
         let (mut fixed_nodes, mut cell_nodes, mut cell_of) = (Vec::new(), Vec::new(), Vec::new());

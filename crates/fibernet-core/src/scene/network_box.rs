@@ -335,7 +335,8 @@ impl BoxScene {
                 &stats,
             ));
         }
-        let d = discretize(&g, net.n_el, net.crosslinks);
+        let radius = spec.material.radius_um;
+        let d = discretize(&g, &|l| net.elements_per_segment(l, radius), net.crosslinks);
         let d_max = spec.strain.max * dist;
         let motion = match (load, spec.loaded_edge) {
             (BoxLoad::Stretch, Edge::Top) | (BoxLoad::Shear, Edge::Right) => (0.0, d_max),
