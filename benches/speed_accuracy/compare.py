@@ -107,20 +107,30 @@ def main():
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
 
-        fig, ax = plt.subplots(1, 2, figsize=(10, 4.2))
-        for w in rows[1:]:
-            for a, key, lab in [(ax[0], "e_err", "energy"), (ax[1], "er_err", "log10 E_R")]:
-                a.loglog(w["solve"], max(w[key], 1e-16), "o")
-                a.annotate(w["name"], (w["solve"], max(w[key], 1e-16)), fontsize=8,
-                           xytext=(4, 4), textcoords="offset points")
-        ax[0].set_title(f"total strain energy, vs {ref}")
+        from matplotlib.ticker import NullFormatter, ScalarFormatter
+
+        fig, ax = plt.subplots(1, 2, figsize=(11, 4.4))
+        markers = "osD^vP*Xh"
+        for k, w in enumerate(rows[1:]):
+            for a, key in [(ax[0], "e_err"), (ax[1], "er_err")]:
+                a.loglog(w["solve"], max(w[key], 1e-16), markers[k % len(markers)], ms=8,
+                         color=f"C{k}", label=w["name"] if a is ax[0] else None, alpha=0.85)
+        ax[0].set_title(f"total strain energy, against {ref}")
         ax[0].set_ylabel("largest relative error over the steps")
-        ax[1].set_title(f"ring E_R (2 um rings to 10 r0), vs {ref}")
+        ax[1].set_title(f"ring E_R (2 um rings to 10 r0), against {ref}")
         ax[1].set_ylabel("largest |log10 E_R - log10 E_R,ref|")
         for a in ax:
             a.set_xlabel("solve time (s, one core)")
             a.grid(True, which="both", alpha=0.3)
-        fig.tight_layout()
+            for axis in (a.xaxis, a.yaxis):
+                axis.set_major_formatter(ScalarFormatter())
+                axis.set_minor_formatter(ScalarFormatter())
+            a.tick_params(which="minor", labelsize=7)
+            a.xaxis.set_minor_formatter(NullFormatter())
+            lo, hi = a.get_xlim()
+            a.set_xticks([t for t in (0.25, 0.5, 1, 2, 4, 8, 16, 32, 64) if lo <= t <= hi])
+        fig.legend(loc="center right", fontsize=9, frameon=False)
+        fig.subplots_adjust(right=0.86, wspace=0.3)
         fig.savefig(f"{outdir}/speed_accuracy.png", dpi=120)
     except ImportError:
         print("(matplotlib not installed: no chart)", file=sys.stderr)

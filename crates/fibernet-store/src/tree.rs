@@ -5,7 +5,8 @@
 //!
 //! Storage rule: the per-step fields (datasets under `fields/<step>/`) are
 //! chunked along their first dimension, at most 32 768 rows a chunk, and
-//! deflated (level 4); everything else is contiguous.
+//! deflated (level 1: on the default scene it writes in 0.4 s instead of 0.7 s at level 4,
+//! for a file 4 % larger); everything else is contiguous.
 
 use hdf5_pure::{AttrValue, DatasetBuilder, GroupBuilder};
 
@@ -147,7 +148,7 @@ impl Dataset {
             // measured with 99 729 x 3 chunks.
             let mut chunk = self.shape.clone();
             chunk[0] = chunk[0].min(MAX_CHUNK_DIM);
-            b.with_chunks(&chunk).with_deflate(4);
+            b.with_chunks(&chunk).with_deflate(1);
         }
         for (n, v) in &self.attrs {
             b.set_attr(n, v.clone());
