@@ -61,6 +61,9 @@ fn smoke_study_writes_an_atlas_that_reads_back() {
     }
     assert_eq!(a.seeds_needed.len(), QUANTITIES.len());
     let md = std::fs::read_to_string(out.join("study.md")).unwrap();
+    // The coverage section says that the whole grid is there.
+    assert!(md.contains("## Coverage"), "{md}");
+    assert!(md.contains("None is missing."), "{md}");
     for l in labels {
         assert!(
             md.contains(&format!("| {l} |")),

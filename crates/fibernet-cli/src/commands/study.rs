@@ -4,7 +4,7 @@
 //! file), analysed, and written as the atlas: `/study` in the file,
 //! `study.md` and the figures.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::{bail, Context, Result};
@@ -13,8 +13,10 @@ use fibernet_analysis::analysis::Options;
 use fibernet_analysis::figures::{render, study as study_figures};
 use fibernet_analysis::report::study::markdown;
 use fibernet_analysis::study::{atlas, VariantRef};
+use fibernet_core::record::COMPLETE;
+use fibernet_store::sweepfile::SweepFile;
 use fibernet_store::write::FileMeta;
-use fibernet_sweep::plan::SweepSpec;
+use fibernet_sweep::plan::{Planned, SweepSpec};
 use fibernet_sweep::schedule::{run_sweep, RunOptions};
 use fibernet_sweep::study::Change;
 
@@ -44,6 +46,46 @@ pub struct StudyArgs {
     /// No progress output.
     #[arg(short, long)]
     quiet: bool,
+}
+
+/// The study.md section on what of the planned grid the file holds: the
+/// complete scenes, the missing ones by variant, and those left out of the
+/// pooled measures with the reason.
+fn coverage(plan: &[Planned], results: &Path, exceptions: &[String]) -> Result<String> {
+    let status = SweepFile::open(results)?.statuses()?;
+    let missing: Vec<&str> = plan
+        .iter()
+        .map(|p| p.id.as_str())
+        .filter(|id| status.get(*id).map(String::as_str) != Some(COMPLETE))
+        .collect();
+    let mut s = format!(
+        "## Coverage\n\n{} of the {} planned scenes are complete in the file; every number below comes from those alone.",
+        plan.len() - missing.len(),
+        plan.len()
+    );
+    if missing.is_empty() {
+        s.push_str(" None is missing.\n");
+    } else {
+        s.push_str(&format!(
+            " Missing ({}: not yet solved or failed; rerun the study to resume), by variant:\n\n",
+            missing.len()
+        ));
+        let mut groups: std::collections::BTreeMap<&str, Vec<&str>> = Default::default();
+        for id in &missing {
+            let (label, scene) = id.split_once("--").unwrap_or(("", id));
+            groups.entry(label).or_default().push(scene);
+        }
+        for (label, scenes) in groups {
+            s.push_str(&format!("- `{label}`: {}\n", scenes.join(", ")));
+        }
+    }
+    if !exceptions.is_empty() {
+        s.push_str("\nLeft out of the pooled measures or truncated:\n\n");
+        for e in exceptions {
+            s.push_str(&format!("- {e}\n"));
+        }
+    }
+    Ok(s)
 }
 
 /// Run the command.
@@ -125,7 +167,12 @@ pub fn run(args: StudyArgs) -> Result<ExitCode> {
             );
         }
     }
-    let md = markdown(&a, &files);
+    let mut md = markdown(&a, &files);
+    let cover = coverage(&spec.plan()?, &results, &fa.exceptions())?;
+    md = match md.find("## Quantities") {
+        Some(k) => format!("{}{cover}\n{}", &md[..k], &md[k..]),
+        None => format!("{md}\n{cover}"),
+    };
     std::fs::write(args.output.join("study.md"), md).context("cannot write study.md")?;
     for line in fa.exceptions() {
         eprintln!("study: {line}");
