@@ -35,6 +35,8 @@ pub struct Dots {
     pub base: Option<f64>,
     /// The paper's value (a dashed vertical line).
     pub paper: Option<f64>,
+    /// A logarithmic x axis (for ratios such as `E_R`; values <= 0 are not drawn).
+    pub log_x: bool,
 }
 
 const BASE_COLOUR: RGBColor = RGBColor(90, 90, 90);
@@ -43,6 +45,8 @@ const DOT: RGBColor = RGBColor(31, 119, 180);
 
 /// Draw a dot plot into `area`.
 pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, d: &Dots) -> Result<(), String> {
+    // On a log axis every value is drawn at its log10.
+    let tf = |x: f64| if d.log_x { x.log10() } else { x };
     let mut xs: Vec<f64> = d
         .rows
         .iter()
@@ -53,6 +57,7 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, d: &Dots) -> Resu
         })
         .chain(d.base)
         .chain(d.paper)
+        .map(tf)
         .filter(|x| x.is_finite())
         .collect();
     if xs.is_empty() {
@@ -84,10 +89,13 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, d: &Dots) -> Resu
             }
         })
         .collect();
+    // Room for the longest label (about 7.5 px a character at 14 px).
+    let longest = labels.iter().map(|l| l.chars().count()).max().unwrap_or(10);
+    let label_px = ((longest as f64 * 7.5) as u32 + 16).clamp(120, 460);
     let mut chart = ChartBuilder::on(&main)
         .margin(15)
         .x_label_area_size(50)
-        .y_label_area_size(300)
+        .y_label_area_size(label_px)
         .build_cartesian_2d(x0..x1, 0.0..n as f64)
         .map_err(err)?;
     let yl = labels.clone();
@@ -105,14 +113,20 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, d: &Dots) -> Resu
                 String::new()
             }
         })
-        .x_label_formatter(&|v| super::curves::tick(*v))
+        .x_label_formatter(&|v| {
+            if d.log_x {
+                super::curves::tick(10f64.powf(*v))
+            } else {
+                super::curves::tick(*v)
+            }
+        })
         .label_style((FONT, 14))
         .axis_desc_style((FONT, 17))
         .light_line_style(RGBColor(235, 235, 235))
         .draw()
         .map_err(err)?;
     let y_of = |k: usize| (n - 1 - k) as f64 + 0.5;
-    if let Some(b) = d.base {
+    if let Some(b) = d.base.map(tf).filter(|v| v.is_finite()) {
         chart
             .draw_series(LineSeries::new(
                 vec![(b, 0.0), (b, n as f64)],
@@ -120,7 +134,7 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, d: &Dots) -> Resu
             ))
             .map_err(err)?;
     }
-    if let Some(p) = d.paper {
+    if let Some(p) = d.paper.map(tf).filter(|v| v.is_finite()) {
         // Dashed: short segments.
         let segs = 40;
         for s in (0..segs).step_by(2) {
@@ -139,13 +153,14 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, d: &Dots) -> Resu
     for (k, r) in d.rows.iter().enumerate() {
         let y = y_of(k);
         if let Some((a, b)) = r.range {
+            let (a, b) = (tf(a), tf(b));
             if a.is_finite() && b.is_finite() {
                 chart
                     .draw_series(LineSeries::new(vec![(a, y), (b, y)], DOT.stroke_width(3)))
                     .map_err(err)?;
             }
         }
-        if let Some(v) = r.value.filter(|v| v.is_finite()) {
+        if let Some(v) = r.value.map(tf).filter(|v| v.is_finite()) {
             chart
                 .draw_series(std::iter::once(Circle::new((v, y), 6, DOT.filled())))
                 .map_err(err)?;

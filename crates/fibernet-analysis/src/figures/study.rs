@@ -6,7 +6,20 @@
 use super::dots::{DotRow, Dots};
 use super::heatmap::Heatmap;
 use super::{Chart, Figure};
-use crate::study::{Atlas, BASE, QUANTITIES};
+use crate::study::{Atlas, Quantity, BASE, QUANTITIES};
+
+/// A variant label with long decimals cut to four significant digits for
+/// display (`line_density_per_um-0.743571894125335` ->
+/// `line_density_per_um-0.7436`).
+fn short_label(label: &str) -> String {
+    match label.rsplit_once('-') {
+        Some((head, num)) if num.len() > 7 => match num.parse::<f64>() {
+            Ok(v) if v.is_finite() => format!("{head}-{}", super::curves::tick(v)),
+            _ => label.to_string(),
+        },
+        _ => label.to_string(),
+    }
+}
 
 /// The atlas's figures.
 pub fn figures(a: &Atlas) -> Vec<Figure> {
@@ -28,7 +41,7 @@ pub fn figures(a: &Atlas) -> Vec<Figure> {
                     seeds
                 };
                 DotRow {
-                    label: r.label.clone(),
+                    label: short_label(&r.label),
                     value: v.pooled,
                     range: (v.seeds.n > 0).then_some((v.seeds.min, v.seeds.max)),
                     note,
@@ -39,10 +52,15 @@ pub fn figures(a: &Atlas) -> Vec<Figure> {
             name: format!("study_{}", q.name()),
             chart: Chart::Dots(Dots {
                 title: format!("{}: {}", a.name, q.doc()),
-                x_desc: q.name().to_string(),
+                x_desc: if matches!(q, Quantity::BackgroundEr) {
+                    format!("{} (log scale)", q.name())
+                } else {
+                    q.name().to_string()
+                },
                 rows,
                 base: base.and_then(|b| b.values[j].pooled),
                 paper: q.paper(),
+                log_x: matches!(q, Quantity::BackgroundEr),
             }),
         });
     }
