@@ -108,6 +108,24 @@ fn sweep_resume_and_info() {
     std::fs::remove_dir_all(dir).ok();
 }
 
+/// `--only TEXT` solves just the scenes whose id contains it, smallest
+/// first or not; a rerun without it completes the rest.
+#[test]
+fn only_and_smallest_first_then_the_rest() {
+    let dir = scratch("sweep", "only");
+    let spec = write_sweep(&dir, "s.toml", SWEEP);
+    let out = dir.join("r.h5");
+    let (code, err) = sweep(&spec, &out, &["--only", "single-ar4", "--smallest-first"]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(complete(&out), 2);
+    let ids: Vec<String> = scenes(&out).into_iter().map(|(id, _)| id).collect();
+    assert!(ids.iter().all(|id| id.contains("single-ar4")), "{ids:?}");
+    let (code, err) = sweep(&spec, &out, &[]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(complete(&out), 6);
+    std::fs::remove_dir_all(dir).ok();
+}
+
 /// Kill the sweep after its first committed scene: the file opens, keeps
 /// that scene, and resuming gives the same scenes as an uninterrupted run.
 #[test]

@@ -17,7 +17,7 @@ use crate::progress::Progress;
 use crate::runner::{build_failed, run_scene};
 
 /// Options of a sweep run.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub struct RunOptions {
     /// Scenes solved at once (threads).
     pub jobs: usize,
@@ -30,6 +30,9 @@ pub struct RunOptions {
     /// Smallest scenes first (the most scenes in a run that may not finish);
     /// otherwise largest first (the best balance of a run that will).
     pub smallest_first: bool,
+    /// Only the scenes whose id contains this text (the rest are left for
+    /// a later run); None: all.
+    pub only: Option<String>,
 }
 
 /// What a sweep run did.
@@ -99,6 +102,13 @@ pub fn run_sweep(
     let selected = match opts.shard {
         Some(s) => s.select(&plan),
         None => plan.clone(),
+    };
+    let selected: Vec<Planned> = match &opts.only {
+        Some(o) => selected
+            .into_iter()
+            .filter(|p| p.id.contains(o.as_str()))
+            .collect(),
+        None => selected,
     };
     for p in &selected {
         p.spec.check_size(opts.max_memory_gb).map_err(|e| {

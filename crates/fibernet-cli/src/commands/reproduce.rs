@@ -120,6 +120,7 @@ pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
             quiet: false,
             max_memory_gb: args.max_memory_gb,
             smallest_first: false,
+            only: None,
         },
         &meta,
     )?;

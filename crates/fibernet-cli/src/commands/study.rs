@@ -43,6 +43,10 @@ pub struct StudyArgs {
     /// balance over the cores.
     #[arg(long)]
     smallest_first: bool,
+    /// Solve only the scenes whose id contains this text (e.g. `base--single-ar16`);
+    /// the others are left for a later run.
+    #[arg(long, value_name = "TEXT")]
+    only: Option<String>,
     /// No progress output.
     #[arg(short, long)]
     quiet: bool,
@@ -128,6 +132,7 @@ pub fn run(args: StudyArgs) -> Result<ExitCode> {
                     quiet: args.quiet,
                     max_memory_gb: args.max_memory_gb,
                     smallest_first: args.smallest_first,
+                    only: args.only.clone(),
                 },
                 &FileMeta {
                     command: std::env::args().collect::<Vec<_>>().join(" "),

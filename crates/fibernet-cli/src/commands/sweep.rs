@@ -31,6 +31,10 @@ pub struct SweepArgs {
     /// balance over the cores.
     #[arg(long)]
     smallest_first: bool,
+    /// Solve only the scenes whose id contains this text (e.g. `base--single-ar16`);
+    /// the others are left for a later run.
+    #[arg(long, value_name = "TEXT")]
+    only: Option<String>,
     /// Run only shard K of N (1-based), e.g. one task of a job array.
     #[arg(long, value_name = "K/N")]
     shard: Option<String>,
@@ -109,6 +113,7 @@ pub fn run(args: SweepArgs) -> Result<ExitCode> {
         quiet: args.quiet,
         max_memory_gb: args.max_memory_gb,
         smallest_first: args.smallest_first,
+        only: args.only.clone(),
     };
     let s = run_sweep(&spec, &args.output, opts, &meta)
         .with_context(|| format!("sweep {}", spec.name()))?;
