@@ -34,7 +34,7 @@ pub fn figures(a: &Atlas) -> Vec<Figure> {
                 let n = v.seeds.n + v.seeds.n_none;
                 let seeds = format!("{n} seed{}", if n == 1 { "" } else { "s" });
                 let note = if !v.available {
-                    "not in this study".to_string()
+                    "no scenes in the file".to_string()
                 } else if v.pooled.is_none() {
                     format!("none, {seeds}")
                 } else {

@@ -43,7 +43,7 @@ pub fn markdown(a: &Atlas, figures: &[PathBuf]) -> String {
     );
     let _ = writeln!(
         s,
-        "Every variant changes one model choice of the base point (or reads the base scenes with another zone rule; or is a named point such as a calibrated network) and is solved for its own seeds. Each cell gives the pooled value (ring energies summed over seeds before the ratio; the mean over seeds for dS), then in brackets the range of the per-seed values and how many seeds have a value; \"none\" is no zone, no onset or no tract within the contractions run; \"-\" is a quantity this study has no scenes for. Nothing was tuned to the cell claims.\n"
+        "Every variant changes one model choice of the base point (or reads the base scenes with another zone rule; or is a named point such as a calibrated network) and is solved for its own seeds. Each cell gives the pooled value (ring energies summed over seeds before the ratio; the mean over seeds for dS), then in brackets the range of the per-seed values and how many seeds have a value; \"none\" is no zone, no onset or no tract within the contractions run; \"-\" is a quantity the file has no scenes for (not planned, or not yet solved: see Coverage). Nothing was tuned to the cell claims.\n"
     );
     let _ = writeln!(s, "## Quantities\n");
     for q in QUANTITIES {
