@@ -14,10 +14,8 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
 use clap::Args;
-use fibernet_core::params::NetworkSpec;
-use fibernet_core::scene::SceneSpec;
 use fibernet_core::solve::{PhaseTimes, StepRecord};
 use fibernet_store::write::{write_file, FileMeta};
 use serde_json::json;
@@ -42,63 +40,6 @@ pub struct BenchArgs {
     /// temporary file, removed afterwards).
     #[arg(short, long, value_name = "OUT.h5")]
     output: Option<PathBuf>,
-}
-
-/// Parse `key=value` with the value in TOML syntax (a bare word is a string).
-fn parse_set(s: &str) -> Result<(String, toml::Value)> {
-    let (k, v) = s
-        .split_once('=')
-        .with_context(|| format!("--set {s:?}: expected KEY=VALUE"))?;
-    let k = k.trim().to_string();
-    let text = format!("v = {}", v.trim());
-    let value = match text.parse::<toml::Table>() {
-        Ok(mut t) => t.remove("v").expect("parsed"),
-        Err(_) => toml::Value::String(v.trim().to_string()),
-    };
-    Ok((k, value))
-}
-
-/// The scene of the input with the `--set` changes, its id and its JSON.
-fn read_input(args: &BenchArgs) -> Result<(SceneSpec, String, String)> {
-    match (&args.scene, &args.network) {
-        (Some(path), None) => {
-            let text = std::fs::read_to_string(path)
-                .with_context(|| format!("cannot read {}", path.display()))?;
-            let mut table: toml::Table = text
-                .parse()
-                .with_context(|| format!("in {}", path.display()))?;
-            for s in &args.set {
-                let (k, v) = parse_set(s)?;
-                fibernet_sweep::axes::set_path(&mut table, &k, v)
-                    .map_err(|e| anyhow::anyhow!("--set {s}: {e}"))?;
-            }
-            let spec = SceneSpec::from_toml(&toml::to_string(&table)?)
-                .with_context(|| format!("in {} (with the --set changes)", path.display()))?;
-            let id = spec.name().map(str::to_string).unwrap_or_else(|| {
-                path.file_stem()
-                    .map(|s| s.to_string_lossy().into_owned())
-                    .unwrap_or_else(|| "scene".into())
-            });
-            let config = serde_json::to_string(&spec)?;
-            Ok((spec, id, config))
-        }
-        (None, Some(path)) => {
-            if !args.set.is_empty() {
-                bail!("--set applies to scene files (TOML), not to JSON networks");
-            }
-            let text = std::fs::read_to_string(path)
-                .with_context(|| format!("cannot read {}", path.display()))?;
-            let spec =
-                NetworkSpec::from_json(&text).with_context(|| format!("in {}", path.display()))?;
-            let config = serde_json::to_string(&spec)?;
-            let id = path
-                .file_stem()
-                .map(|s| s.to_string_lossy().into_owned())
-                .unwrap_or_else(|| "network".into());
-            Ok((SceneSpec::Network(Box::new(spec)), id, config))
-        }
-        _ => bail!("give a scene file (SCENE.toml) or --network FILE.json"),
-    }
 }
 
 /// Peak resident memory of this process, MB (Linux `VmHWM`; NaN elsewhere).
@@ -129,7 +70,12 @@ struct Sums {
 
 /// Run the command.
 pub fn run(args: BenchArgs) -> Result<ExitCode> {
-    let (spec, id, config_json) = read_input(&args)?;
+    let super::input::Input {
+        spec,
+        id,
+        config_json,
+        ..
+    } = super::input::read(args.scene.as_deref(), args.network.as_deref(), &args.set)?;
     spec.validate().context("the scene")?;
     spec.check_size(super::MAX_MEMORY_GB).context("the scene")?;
     if let Some(o) = &args.output {

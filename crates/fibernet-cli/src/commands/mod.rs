@@ -4,6 +4,7 @@ pub mod analyze;
 pub mod bench;
 pub mod export;
 pub mod info;
+pub mod input;
 pub mod merge;
 pub mod plot;
 pub mod reproduce;

@@ -7,7 +7,6 @@ use std::process::ExitCode;
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use fibernet_core::params::NetworkSpec;
 use fibernet_core::scene::{LoadPath, SceneSpec};
 use fibernet_core::solve::StepRecord;
 use fibernet_store::write::{write_file, FileMeta};
@@ -92,12 +91,6 @@ fn mu_from(spec: &mut SceneSpec, from: &Path, concentration: f64) -> Result<()> 
     Ok(())
 }
 
-fn stem(p: &Path, fallback: &str) -> String {
-    p.file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_else(|| fallback.into())
-}
-
 /// A progress printer for converged steps of a load path.
 fn progress(quiet: bool, steps: usize, load: LoadPath) -> impl FnMut(&StepRecord) {
     let tty = std::io::stderr().is_terminal();
@@ -118,41 +111,14 @@ fn progress(quiet: bool, steps: usize, load: LoadPath) -> impl FnMut(&StepRecord
     }
 }
 
-/// The scene of the input file, its id, and the configuration to store.
-fn read_input(args: &RunArgs) -> Result<(PathBuf, SceneSpec, String, String)> {
-    match (&args.scene, &args.network) {
-        (Some(path), None) => {
-            let text = std::fs::read_to_string(path)
-                .with_context(|| format!("cannot read {}", path.display()))?;
-            let spec =
-                SceneSpec::from_toml(&text).with_context(|| format!("in {}", path.display()))?;
-            let id = spec
-                .name()
-                .map(str::to_string)
-                .unwrap_or_else(|| stem(path, "scene"));
-            let config = serde_json::to_string(&spec)?;
-            Ok((path.clone(), spec, id, config))
-        }
-        (None, Some(path)) => {
-            let text = std::fs::read_to_string(path)
-                .with_context(|| format!("cannot read {}", path.display()))?;
-            let spec =
-                NetworkSpec::from_json(&text).with_context(|| format!("in {}", path.display()))?;
-            let config = serde_json::to_string(&spec)?;
-            Ok((
-                path.clone(),
-                SceneSpec::Network(Box::new(spec)),
-                stem(path, "network"),
-                config,
-            ))
-        }
-        _ => bail!("give a scene file (SCENE.toml) or --network FILE.json"),
-    }
-}
-
 /// Run the command; `Ok(2)` when the solver failed (the converged steps are written).
 pub fn run(args: RunArgs) -> Result<ExitCode> {
-    let (input, mut spec, id, mut config_json) = read_input(&args)?;
+    let super::input::Input {
+        path: input,
+        mut spec,
+        id,
+        mut config_json,
+    } = super::input::read(args.scene.as_deref(), args.network.as_deref(), &[])?;
     if let Some(from) = &args.mu_from {
         mu_from(&mut spec, from, args.concentration)?;
         config_json = serde_json::to_string(&spec)?;
