@@ -187,13 +187,14 @@ fn fire_stops_at_its_time_budget() {
     assert!(f.to_string().contains("time budget of 0.000001 s"), "{f}");
 }
 
-/// Reusing a held factor (Krylov steps preconditioned with it) follows the
+/// Reusing a held factor (Krylov steps preconditioned with it, or accepting
+/// a converged iterate on the factor of the iterate before) follows the
 /// same load path as factoring every iterate. Every step's energy within 1e-9 relative, the
 /// displacements within 1e-6 of the largest and the same inertia at the
 /// accepted states, on a Timoshenko AR 4 scene to 40 % that passes
 /// instabilities, with fewer factorisations.
 #[test]
-fn reused_factor_follows_the_same_path() {
+fn held_factors_follow_the_same_path() {
     let text = r#"
 [domain]
 width_um = 60.0
@@ -216,6 +217,7 @@ step = 0.05
     };
     let base = NewtonOptions {
         reuse_factor: false,
+        inertia_residual: 0.0,
         ..Default::default()
     };
     let full = run(base);
@@ -230,20 +232,33 @@ step = 0.05
         passed > 0,
         "the scene must pass an instability for the test to mean anything"
     );
-    for (name, options) in [(
-        "reuse",
-        NewtonOptions {
-            reuse_factor: true,
-            ..base
-        },
-    )] {
+    for (name, options) in [
+        (
+            "reuse",
+            NewtonOptions {
+                reuse_factor: true,
+                ..base
+            },
+        ),
+        (
+            "held acceptance",
+            NewtonOptions {
+                inertia_residual: 1e-6,
+                ..base
+            },
+        ),
+    ] {
         let other = run(options);
         let reused: usize = other.steps.iter().map(|s| s.reused).sum();
+        let held: usize = other.steps.iter().map(|s| s.held_acceptances).sum();
         println!(
-            "{name}: {} factorisations, {reused} Krylov steps",
+            "{name}: {} factorisations, {reused} Krylov steps, {held} levels accepted on a held factor",
             factorizations(&other)
         );
         assert!(factorizations(&other) < factorizations(&full), "{name}");
+        if options.inertia_residual > 0.0 {
+            assert!(held > 0, "{name}: no level was accepted on a held factor");
+        }
         for (x, y) in full.steps.iter().zip(&other.steps) {
             assert!(
                 ((x.energy - y.energy) / x.energy).abs() < 1e-9,

@@ -61,6 +61,7 @@ struct Sums {
     iterations: usize,
     factorizations: usize,
     reused: usize,
+    held: usize,
     krylov: usize,
     levels: usize,
     cuts: usize,
@@ -90,6 +91,7 @@ pub fn run(args: BenchArgs) -> Result<ExitCode> {
         sums.iterations += r.iterations;
         sums.factorizations += r.factorizations;
         sums.reused += r.reused;
+        sums.held += r.held_acceptances;
         sums.krylov += r.krylov_iterations;
         sums.levels += r.levels;
         sums.cuts += r.cuts;
@@ -144,6 +146,7 @@ pub fn run(args: BenchArgs) -> Result<ExitCode> {
         "newton_iterations": sums.iterations,
         "factorizations": sums.factorizations,
         "reused_factor_iterations": sums.reused,
+        "accepted_on_held_factor": sums.held,
         "krylov_iterations": sums.krylov,
         "levels": sums.levels,
         "cuts": sums.cuts,
@@ -174,7 +177,7 @@ pub fn run(args: BenchArgs) -> Result<ExitCode> {
     eprintln!(
         "{id}: {} free DOFs, {} elements; {} of {} steps, {} iterations ({:.2} per step), \
          {} factorisations ({:.2} per step, {:.2} per iteration), {} iterations on a held factor \
-         ({} Krylov iterations)",
+         ({} Krylov iterations), {} levels accepted on a held factor",
         rec.n_free,
         rec.mesh.n_elements(),
         rec.steps.len(),
@@ -185,7 +188,8 @@ pub fn run(args: BenchArgs) -> Result<ExitCode> {
         sums.factorizations as f64 / steps,
         sums.factorizations as f64 / iters,
         sums.reused,
-        sums.krylov
+        sums.krylov,
+        sums.held
     );
     eprintln!(
         "{id}: wall {total:.3} s = generation {t_gen:.3} + assembly {:.3} + factorisation {:.3} \

@@ -73,6 +73,9 @@ pub struct LevelStats {
     /// Newton iterations whose step came from Krylov iterations preconditioned
     /// with a held factor instead of a fresh factorisation.
     pub reused: usize,
+    /// Converged iterates accepted on the held factor of the iterate before
+    /// (no factorisation of their own; 0 or 1).
+    pub held_acceptances: usize,
     /// Krylov (preconditioned conjugate gradient) iterations, summed.
     pub krylov_iterations: usize,
     /// Relative round-off level of the residual at the last iterate

@@ -37,6 +37,17 @@
 //!   decides acceptance and its pivots give the inertia of the accepted
 //!   state, so a smooth level costs one factorisation.
 //!
+//! - acceptance on the held factor: after a full step from an iterate whose
+//!   tangent was positive definite and whose relative residual was already at
+//!   most `inertia_residual` (1e-6), the next iterate is first evaluated
+//!   without its tangent; if its residual has converged, the Newton
+//!   decrement `|R . M^-1 R|` with the held factor `M` decides acceptance
+//!   and the accepted state `u - M^-1 R` takes that factor's inertia (no
+//!   negative pivot), saving the factorisation that would only confirm
+//!   convergence. As with a fresh factor, the inertia belongs to a state one
+//!   correction away: here two, each of residual below `1e-6` of the force
+//!   scale. Otherwise the tangent is assembled and factored as usual.
+//!
 //! Plain Newton ([`NewtonOptions::plain`]) uses Cholesky `LL^T` and full
 //! steps and fails on the first non-positive pivot.
 //!
@@ -81,6 +92,12 @@ pub struct NewtonOptions {
     pub krylov_max_iterations: usize,
     /// Relative linear residual of a Krylov step, `|K du + R| / |R|`.
     pub krylov_tolerance: f64,
+    /// An iterate whose residual has converged is accepted on the held
+    /// factor, without a factorisation of its own, when that factor is
+    /// positive definite, belongs to the iterate just before, and that
+    /// iterate's relative residual was at most this (0: always factor the
+    /// converged iterate afresh).
+    pub inertia_residual: f64,
 }
 
 impl Default for NewtonOptions {
@@ -97,6 +114,7 @@ impl Default for NewtonOptions {
             reuse_factor: false,
             krylov_max_iterations: 20,
             krylov_tolerance: 1e-10,
+            inertia_residual: 1e-6,
         }
     }
 }
@@ -109,6 +127,7 @@ impl NewtonOptions {
             regularize: false,
             escape_saddles: false,
             reuse_factor: false,
+            inertia_residual: 0.0,
             ..Default::default()
         }
     }
@@ -226,6 +245,29 @@ impl Newton {
             rz = rz_new;
         }
         None
+    }
+
+    /// Accept `u` (residual in `self.g`, its negative in `self.rhs`) on the
+    /// held positive definite factor `M`: `du = M^-1 (-R)`, accepted when
+    /// the decrement `|R . du|` is within the energy tolerance.
+    fn accept_on_held(&mut self, u: &mut [f64], escale: f64, stats: &mut LevelStats) -> bool {
+        let t = Instant::now();
+        let solver = self.solver.as_mut().expect("a held factor");
+        let lin = solver.solve(&self.rhs, &mut self.du);
+        lap(&mut stats.time.solve_s, t);
+        let slope = dot(&self.g, &self.du);
+        let ok = lin < 1e-6
+            && slope <= 0.0
+            && slope.abs() <= self.options.tolerances.energy_rel * escale;
+        if ok {
+            for (ui, d) in u.iter_mut().zip(&self.du) {
+                *ui += d;
+            }
+            stats.energy_change = slope.abs();
+            stats.final_negative_pivots = 0;
+            stats.held_acceptances += 1;
+        }
+        ok
     }
 
     /// Number of stored values of the Cholesky factor (after the first level).
@@ -411,9 +453,17 @@ impl Minimizer for Newton {
         let mut watch_e = f64::INFINITY;
         let mut relaxed = 0usize;
         let mut must_backtrack = false;
+        // The held factor may accept this iterate (see the module docs).
+        let mut held_accepts = false;
+        // The last fresh factor qualifies once a full step is taken from it.
+        let mut held_qualifies = false;
         for it in 0..=opts.max_iterations {
             let t = Instant::now();
-            let ev = model.hessian(u, &mut self.g, &mut self.h);
+            let ev = if held_accepts {
+                model.gradient(u, &mut self.g)
+            } else {
+                model.hessian(u, &mut self.g, &mut self.h)
+            };
             lap(&mut stats.time.assembly_s, t);
             let rn = norm(&self.g);
             if !(rn.is_finite() && ev.energy.is_finite()) {
@@ -439,7 +489,16 @@ impl Minimizer for Newton {
             for i in 0..n {
                 self.rhs[i] = -self.g[i];
             }
-            // A converged residual is always factored afresh (decrement and inertia).
+            let escale = ev.energy.abs().max(floor * model.length_scale());
+            if std::mem::take(&mut held_accepts) {
+                if res_ok && self.accept_on_held(u, escale, &mut stats) {
+                    return Ok(stats);
+                }
+                let t = Instant::now();
+                model.hessian(u, &mut self.g, &mut self.h);
+                lap(&mut stats.time.assembly_s, t);
+            }
+            // A converged residual is factored afresh (decrement and inertia).
             let mut reused = false;
             if opts.reuse_factor && opts.regularize && self.stable_factor && !res_ok {
                 let t = Instant::now();
@@ -461,6 +520,8 @@ impl Minimizer for Newton {
                     Err(f) => return fail(f, stats),
                 };
                 self.stable_factor = negative == 0;
+                held_qualifies =
+                    negative == 0 && opts.regularize && rn <= opts.inertia_residual * scale;
                 stats.negative_pivots = stats.negative_pivots.max(negative);
                 let t = Instant::now();
                 let solver = self.solver.as_mut().expect("prepared");
@@ -475,7 +536,6 @@ impl Minimizer for Newton {
                 negative
             };
             let slope = dot(&self.g, &self.du);
-            let escale = ev.energy.abs().max(floor * model.length_scale());
             stats.energy_change = slope.abs();
             if res_ok && !reused && slope.abs() <= tol.energy_rel * escale {
                 if negative > 0 && opts.escape_saddles && stats.escapes < 8 {
@@ -526,6 +586,7 @@ impl Minimizer for Newton {
                     relaxed = 0;
                     must_backtrack = false;
                     watch_e = e_full;
+                    held_accepts = !reused && std::mem::take(&mut held_qualifies);
                     u.copy_from_slice(&self.trial);
                     watch_u.copy_from_slice(u);
                     lap(&mut stats.time.line_search_s, t_search);

@@ -76,6 +76,8 @@ pub struct StepRecord {
     pub factorizations: usize,
     /// Newton iterations solved by Krylov iterations with a held factor.
     pub reused: usize,
+    /// Sub-levels accepted on the held factor of their last iterate but one.
+    pub held_acceptances: usize,
     /// Krylov iterations in the step.
     pub krylov_iterations: usize,
     /// Relative round-off floor of the residual at the accepted state.
@@ -188,6 +190,7 @@ fn follow(
             escapes: 0,
             factorizations: 0,
             reused: 0,
+            held_acceptances: 0,
             krylov_iterations: 0,
             residual_floor: 0.0,
             time: super::PhaseTimes::default(),
@@ -273,6 +276,7 @@ fn follow(
                     acc.iterations += st.iterations;
                     acc.factorizations += st.factorizations;
                     acc.reused += st.reused;
+                    acc.held_acceptances += st.held_acceptances;
                     acc.krylov_iterations += st.krylov_iterations;
                     acc.residual_floor = st.residual_floor;
                     acc.time.add(&st.time);
