@@ -292,14 +292,16 @@ impl SparseSolver {
     }
 
     /// Solve `A x = b` with the factored matrix `A` (the shifted one, if
-    /// shifted), with up to two steps of iterative refinement. Returns the
-    /// relative residual `|A x - b| / |b|` of the final `x`.
+    /// shifted), with up to two steps of iterative refinement, taken while
+    /// the relative residual `|A x - b| / |b|` exceeds [`REFINE_BELOW`] and
+    /// the last step at least halved it. Returns that residual of the final `x`.
     pub fn solve(&mut self, b: &[f64], x: &mut [f64]) -> f64 {
         x.copy_from_slice(b);
         self.solve_raw(x);
         let bn = norm(b).max(f64::MIN_POSITIVE);
         let mut rel = f64::INFINITY;
         for pass in 0..3 {
+            let before = rel;
             let mut r = std::mem::take(&mut self.scratch);
             let mut ax = std::mem::take(&mut self.scratch2);
             sym_mul_upper(&self.col_ptr, &self.row_idx, &self.matrix, x, &mut ax);
@@ -307,7 +309,7 @@ impl SparseSolver {
                 r[i] = b[i] - ax[i];
             }
             rel = norm(&r) / bn;
-            if rel < 1e-12 || pass == 2 || !rel.is_finite() {
+            if rel < REFINE_BELOW || pass == 2 || !rel.is_finite() || rel > 0.5 * before {
                 self.scratch = r;
                 self.scratch2 = ax;
                 break;
@@ -322,6 +324,13 @@ impl SparseSolver {
         rel
     }
 }
+
+/// Relative linear residual below which a solve is not refined: far below
+/// what a Newton step needs (its error enters the next residual scaled by
+/// this), and above the round-off level (near `1e-12` on the larger
+/// networks), where refinement stagnates and each pass costs a triangular
+/// solve pair.
+pub const REFINE_BELOW: f64 = 1e-10;
 
 /// Euclidean norm.
 pub fn norm(v: &[f64]) -> f64 {
