@@ -216,7 +216,7 @@ pub struct Cause {
     pub failure: LevelFailure,
     /// Load factor the attempt aimed at.
     pub load_factor: f64,
-    /// Whether the start was extrapolated from the last two converged states.
+    /// Whether the start was predicted (tangent or extrapolated) rather than the last state.
     pub extrapolated: bool,
     /// Iterations of the attempt.
     pub iterations: usize,
@@ -237,7 +237,7 @@ impl std::fmt::Display for Cause {
             self.failure,
             self.load_factor,
             if self.extrapolated {
-                ", extrapolated start"
+                ", predicted start"
             } else {
                 ""
             },
@@ -271,6 +271,26 @@ pub trait Minimizer {
         model: &mut dyn EnergyModel,
         u: &mut [f64],
     ) -> Result<LevelStats, LevelError>;
+
+    /// Tangent predictor from the converged state `u_c` at load factor
+    /// `lambda_c` to `lambda_t`: `u = u_c + du` with
+    /// `K(u_c) du = -(dR/dlambda) (lambda_t - lambda_c)`, where this method
+    /// holds or can make a positive definite factor of `K(u_c)`. Returns
+    /// false (and leaves `u` unspecified) where it cannot; the model's load
+    /// factor is `lambda_t` on return. Work done is added to `stats`.
+    fn predict(
+        &mut self,
+        model: &mut dyn EnergyModel,
+        u_c: &[f64],
+        lambda_c: f64,
+        lambda_t: f64,
+        u: &mut [f64],
+        stats: &mut LevelStats,
+    ) -> bool {
+        let _ = (u_c, lambda_c, u, stats);
+        model.set_load_factor(lambda_t);
+        false
+    }
 }
 
 /// The load path could not be completed; the converged steps are in the

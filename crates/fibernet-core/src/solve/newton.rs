@@ -147,6 +147,9 @@ pub struct Newton {
     last_mu: f64,
     /// The held factor had no negative pivot (a valid preconditioner).
     stable_factor: bool,
+    /// The held factor is the positive definite tangent of the state the
+    /// last level accepted (within one or two Newton corrections).
+    factor_at_solution: bool,
     cg: [Vec<f64>; 4],
 }
 
@@ -163,6 +166,7 @@ impl Newton {
             trial: Vec::new(),
             last_mu: 0.0,
             stable_factor: false,
+            factor_at_solution: false,
             cg: Default::default(),
         }
     }
@@ -268,6 +272,61 @@ impl Newton {
             stats.held_acceptances += 1;
         }
         ok
+    }
+
+    /// The tangent predictor's step into `self.du`: `K(u_c) du = -(dR/dlambda) dl`,
+    /// `dR/dlambda` by a forward difference over `1e-3 dl` (the residual is
+    /// smooth in the prescribed displacements and linear in the loads). The
+    /// factor is the held one where it belongs to `u_c` (the last level's
+    /// accepted state), else `K(u_c)` is factored; false where that tangent
+    /// is not positive definite.
+    fn tangent_step(
+        &mut self,
+        model: &mut dyn EnergyModel,
+        u_c: &[f64],
+        lambda_c: f64,
+        dl: f64,
+        stats: &mut LevelStats,
+    ) -> bool {
+        let t = Instant::now();
+        model.set_load_factor(lambda_c);
+        let held = self.factor_at_solution
+            && self.stable_factor
+            && self.solver.as_ref().is_some_and(|s| s.holds_factor());
+        if held {
+            model.gradient(u_c, &mut self.g);
+        } else {
+            model.hessian(u_c, &mut self.g, &mut self.h);
+        }
+        let h = 1e-3 * dl;
+        model.set_load_factor(lambda_c + h);
+        model.gradient(u_c, &mut self.rhs);
+        lap(&mut stats.time.assembly_s, t);
+        for (r, g) in self.rhs.iter_mut().zip(&self.g) {
+            *r = -g - (*r - g) / h * dl;
+        }
+        if !held {
+            let t = Instant::now();
+            let factored = self.factor_unshifted(stats);
+            stats.factorizations += 1;
+            lap(&mut stats.time.factorization_s, t);
+            match factored {
+                Ok((0, _)) => self.stable_factor = true,
+                _ => {
+                    self.stable_factor = false;
+                    return false;
+                }
+            }
+        }
+        self.factor_at_solution = false;
+        let t = Instant::now();
+        let lin = self
+            .solver
+            .as_mut()
+            .expect("prepared")
+            .solve(&self.rhs, &mut self.du);
+        lap(&mut stats.time.solve_s, t);
+        lin < 1e-6 && self.du.iter().all(|v| v.is_finite())
     }
 
     /// Number of stored values of the Cholesky factor (after the first level).
@@ -440,6 +499,7 @@ impl Minimizer for Newton {
                 stats: Box::new(stats),
             })
         };
+        self.factor_at_solution = false;
         if let Err(f) = self.prepare(model) {
             return fail(f, stats);
         }
@@ -492,6 +552,7 @@ impl Minimizer for Newton {
             let escale = ev.energy.abs().max(floor * model.length_scale());
             if std::mem::take(&mut held_accepts) {
                 if res_ok && self.accept_on_held(u, escale, &mut stats) {
+                    self.factor_at_solution = true;
                     return Ok(stats);
                 }
                 let t = Instant::now();
@@ -558,6 +619,7 @@ impl Minimizer for Newton {
                     u[i] += self.du[i];
                 }
                 stats.final_negative_pivots = negative;
+                self.factor_at_solution = negative == 0 && self.stable_factor;
                 return Ok(stats);
             }
             if slope >= 0.0 && reused {
@@ -636,5 +698,28 @@ impl Minimizer for Newton {
             }
         }
         unreachable!("the loop returns at max_iterations")
+    }
+
+    fn predict(
+        &mut self,
+        model: &mut dyn EnergyModel,
+        u_c: &[f64],
+        lambda_c: f64,
+        lambda_t: f64,
+        u: &mut [f64],
+        stats: &mut LevelStats,
+    ) -> bool {
+        let dl = lambda_t - lambda_c;
+        let ok = self.options.regularize
+            && dl != 0.0
+            && self.prepare(model).is_ok()
+            && self.tangent_step(model, u_c, lambda_c, dl, stats);
+        model.set_load_factor(lambda_t);
+        if ok {
+            for i in 0..u.len() {
+                u[i] = u_c[i] + self.du[i];
+            }
+        }
+        ok
     }
 }

@@ -3,11 +3,13 @@
 //! Output step `k` of `S` ends at `lambda_k = k / S` ([`solve_path`]) or at
 //! a given increasing `lambda_k` ([`solve_path_at`], graded steps); every
 //! converged output step is kept. Between outputs the increment adapts: a level that fails is
-//! retried from the last converged state without extrapolation, then with the
+//! retried from the last converged state without a predictor, then with the
 //! increment halved (up to `max_cuts` times); after a level that converged in
 //! at most `easy_iterations` iterations the increment doubles again, up to the
-//! output spacing. The predictor extrapolates linearly from the last two
-//! converged states. Where the primary method fails at the smallest
+//! output spacing. The predictor is the tangent one where the minimiser
+//! offers it ([`super::Minimizer::predict`]: `K(u_c) du = -R - (dR/dlambda)
+//! dlambda` at the last converged state `u_c`), else a linear extrapolation
+//! from the last two converged states. Where the primary method fails at the smallest
 //! increment, the fallback (FIRE, typically) is tried before giving up.
 
 use super::{Cause, LevelError, LevelStats, Minimizer, SolveFailure};
@@ -21,8 +23,12 @@ pub struct StepOptions {
     pub max_cuts: u32,
     /// A level converged within this many iterations lets the increment grow.
     pub easy_iterations: usize,
-    /// Extrapolate the predictor from the last two converged states.
+    /// Extrapolate the start from the last two converged states (where the tangent predictor is off or unavailable).
     pub extrapolate: bool,
+    /// Predict with the tangent at the last converged state where the
+    /// minimiser can (Newton: a positive definite factor of it), else
+    /// extrapolate.
+    pub tangent_predictor: bool,
 }
 
 impl Default for StepOptions {
@@ -31,6 +37,7 @@ impl Default for StepOptions {
             max_cuts: 10,
             easy_iterations: 8,
             extrapolate: true,
+            tangent_predictor: true,
         }
     }
 }
@@ -217,8 +224,9 @@ fn follow(
             };
             let mut last_hist = Vec::new();
             let mut solved: Option<(LevelStats, &'static str)> = None;
-            // Attempt 1: extrapolated predictor; attempt 2: the last state.
-            let attempts: &[bool] = if options.extrapolate && prev.is_some() {
+            // Attempt 1: predicted start; attempt 2: the last state.
+            let can_predict = (options.extrapolate && prev.is_some()) || options.tangent_predictor;
+            let attempts: &[bool] = if can_predict {
                 if options.max_cuts > 0 {
                     &[true, false]
                 } else {
@@ -229,11 +237,22 @@ fn follow(
             };
             for &extrapolate in attempts {
                 u.copy_from_slice(&u_c);
-                if extrapolate {
-                    let (u_p, lam_p) = prev.as_ref().expect("checked");
-                    let s = (lam_t - lam_c) / (lam_c - lam_p);
-                    for i in 0..n {
-                        u[i] += s * (u_c[i] - u_p[i]);
+                let mut predicted = false;
+                if extrapolate && options.tangent_predictor {
+                    let mut ps = LevelStats::default();
+                    predicted = primary.predict(model, &u_c, lam_c, lam_t, &mut u, &mut ps);
+                    acc.factorizations += ps.factorizations;
+                    acc.time.add(&ps.time);
+                    if !predicted {
+                        u.copy_from_slice(&u_c);
+                    }
+                }
+                if extrapolate && !predicted && options.extrapolate {
+                    if let Some((u_p, lam_p)) = prev.as_ref() {
+                        let s = (lam_t - lam_c) / (lam_c - lam_p);
+                        for i in 0..n {
+                            u[i] += s * (u_c[i] - u_p[i]);
+                        }
                     }
                 }
                 match primary.minimize(model, &mut u) {

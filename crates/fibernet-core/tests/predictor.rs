@@ -1,0 +1,93 @@
+//! The tangent predictor: `K(u_c) du = -(dR/dlambda) dlambda` from the last
+//! converged state (solve/stepping.rs, Newton::predict).
+//!
+//! The predicted state of the first step is the linear solution; it leaves a
+//! residual second order in the load increment, where starting from the
+//! undeformed free nodes leaves the whole jump of the prescribed ones; and
+//! with or without the predictor the converged state is the same.
+
+use fibernet_core::model::EnergyModel;
+use fibernet_core::scene::{CellScene, CellSceneSpec};
+use fibernet_core::solve::{solve_path, Newton, NewtonOptions, PathResult, StepOptions};
+
+fn scene(max: f64, step: f64) -> CellSceneSpec {
+    CellSceneSpec::from_toml(&format!(
+        r#"
+[domain]
+width_um = 60.0
+height_um = 60.0
+[network]
+concentration_mg_ml = 3.0
+seed = 7
+[cells]
+aspect_ratio = 4.0
+[contraction]
+max = {max}
+step = {step}
+"#
+    ))
+    .unwrap()
+}
+
+fn path(spec: &CellSceneSpec, steps: usize, options: StepOptions) -> PathResult {
+    let mut s = CellScene::build(spec).unwrap();
+    let u0 = vec![0.0; s.model.n_free()];
+    let mut newton = Newton::new(NewtonOptions::default());
+    let r = solve_path(
+        &mut s.model,
+        steps,
+        &u0,
+        &mut newton,
+        None,
+        &options,
+        &mut |_| {},
+    );
+    assert!(r.complete(), "{:?}", r.failure);
+    r
+}
+
+/// The predicted state's residual is second order in the load increment:
+/// relative to the force scale (itself first order) it halves with the
+/// increment (measured ratios 0.50-0.51 from 0.4 % to 0.05 % contraction in
+/// one step), while without a predictor the free nodes stay put and the
+/// relative residual stays near 0.7 whatever the increment. The converged
+/// states agree within 1e-9 in energy.
+#[test]
+fn tangent_predictor_error_is_second_order_in_the_increment() {
+    let none = StepOptions {
+        extrapolate: false,
+        tangent_predictor: false,
+        ..Default::default()
+    };
+    let tangent = StepOptions {
+        extrapolate: false,
+        tangent_predictor: true,
+        ..Default::default()
+    };
+    let mut last: Option<f64> = None;
+    for max in [0.004, 0.002, 0.001, 0.0005] {
+        let spec = scene(max, max);
+        let a = path(&spec, 1, none);
+        let b = path(&spec, 1, tangent);
+        let (ra, rb) = (
+            a.steps[0].residual_history[0],
+            b.steps[0].residual_history[0],
+        );
+        println!("contraction {max}: starting residual {ra:.3e} without, {rb:.3e} predicted");
+        assert!(ra > 0.5, "without a predictor at {max}: {ra:.3e}");
+        assert!(
+            rb < 0.25 * ra,
+            "predicted at {max}: {rb:.3e} against {ra:.3e}"
+        );
+        if let Some(prev) = last {
+            let ratio = rb / prev;
+            assert!(
+                (0.45..=0.55).contains(&ratio),
+                "halving the increment to {max} scaled the predicted residual by {ratio:.3}"
+            );
+        }
+        last = Some(rb);
+        let (x, y) = (a.steps[0].energy, b.steps[0].energy);
+        assert!(((x - y) / x).abs() < 1e-9, "{max}: {x} vs {y}");
+    }
+}
