@@ -2,6 +2,8 @@
 //! exact pruning, determinism, objectivity, export, and the physics of a
 //! contracting elongated cell.
 
+mod common;
+
 use std::collections::HashMap;
 
 use fibernet_core::frame::Frame;
@@ -350,19 +352,7 @@ fn scene_validation() {
             "cells.separation_um: is needed for count = 2",
         ),
     ];
-    let base = r#"
-[domain]
-width_um = 60.0
-height_um = 60.0
-[network]
-concentration_mg_ml = 3.0
-seed = 7
-[cells]
-aspect_ratio = 4.0
-[contraction]
-max = 0.25
-step = 0.05
-"#;
+    let base = common::ar4_scene_toml(0.25, 0.05);
     for (from, to, expected) in cases {
         let text = base.replace(from, to);
         let err = SceneSpec::from_toml(&text).and_then(|s| s.validate().map(|_| s));

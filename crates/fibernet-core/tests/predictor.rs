@@ -6,27 +6,14 @@
 //! undeformed free nodes leaves the whole jump of the prescribed ones; and
 //! with or without the predictor the converged state is the same.
 
+mod common;
+
 use fibernet_core::model::EnergyModel;
 use fibernet_core::scene::{CellScene, CellSceneSpec};
 use fibernet_core::solve::{solve_path, Newton, NewtonOptions, PathResult, StepOptions};
 
 fn scene(max: f64, step: f64) -> CellSceneSpec {
-    CellSceneSpec::from_toml(&format!(
-        r#"
-[domain]
-width_um = 60.0
-height_um = 60.0
-[network]
-concentration_mg_ml = 3.0
-seed = 7
-[cells]
-aspect_ratio = 4.0
-[contraction]
-max = {max}
-step = {step}
-"#
-    ))
-    .unwrap()
+    CellSceneSpec::from_toml(&common::ar4_scene_toml(max, step)).unwrap()
 }
 
 fn path(spec: &CellSceneSpec, steps: usize, options: StepOptions) -> PathResult {

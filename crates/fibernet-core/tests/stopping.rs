@@ -2,6 +2,8 @@
 //! Euler-Bernoulli networks on which Newton used to stall, FIRE's time
 //! budget, and the reuse of a held factor (same path, fewer factorisations).
 
+mod common;
+
 use fibernet_core::beam::corotate;
 use fibernet_core::model::EnergyModel;
 use fibernet_core::params::material::{BeamTheory, Material};
@@ -195,20 +197,7 @@ fn fire_stops_at_its_time_budget() {
 /// instabilities, with fewer factorisations.
 #[test]
 fn held_factors_follow_the_same_path() {
-    let text = r#"
-[domain]
-width_um = 60.0
-height_um = 60.0
-[network]
-concentration_mg_ml = 3.0
-seed = 7
-[cells]
-aspect_ratio = 4.0
-[contraction]
-max = 0.4
-step = 0.05
-"#;
-    let spec = CellSceneSpec::from_toml(text).unwrap();
+    let spec = CellSceneSpec::from_toml(&common::ar4_scene_toml(0.4, 0.05)).unwrap();
     let run = |options: NewtonOptions| {
         let mut s = CellScene::build(&spec).unwrap();
         let r = newton_path(&mut s.model, 8, options);

@@ -154,3 +154,24 @@ pub fn solve_scene(scene: &mut dyn fibernet_core::scene::Scene) -> (Vec<f64>, Ve
     let loads = res.steps.iter().map(|s| load.at(s.load_factor)).collect();
     (loads, fields.iter().map(|f| scene.measure(f)).collect())
 }
+
+/// The small network scene of the solver tests, as TOML: a 60 um box at
+/// 3 mg/ml (seed 7) around one AR 4 cell, contracted to `max` in steps of
+/// `step` (it passes instabilities by 40 %).
+pub fn ar4_scene_toml(max: f64, step: f64) -> String {
+    format!(
+        r#"
+[domain]
+width_um = 60.0
+height_um = 60.0
+[network]
+concentration_mg_ml = 3.0
+seed = 7
+[cells]
+aspect_ratio = 4.0
+[contraction]
+max = {max}
+step = {step}
+"#
+    )
+}
