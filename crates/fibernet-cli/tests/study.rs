@@ -81,6 +81,18 @@ fn smoke_study_writes_an_atlas_that_reads_back() {
     let fa = fibernet_store::analysis::read(&out.join("results.h5")).unwrap();
     let p = fa.single.unwrap();
     assert!(p.seeds.iter().all(|&n| n == 2), "{:?}", p.seeds);
+    // reproduce with the study (resuming the same file: nothing to solve)
+    // puts the chapter into its report, headings one level down.
+    let (code, err) = fibernet(&["reproduce", "--sweep", study, "-o", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(
+        report.contains("Model choices: the study's chapter"),
+        "{report}"
+    );
+    assert!(report.contains("\n## Study `smoke-study`"), "{report}");
+    assert!(report.contains("\n### Coverage"), "{report}");
+    assert!(report.contains("None is missing."), "{report}");
     // A sweep file is not a study.
     let sweep = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/sweeps/smoke.toml");
     let (code, err) = fibernet(&["study", sweep, "-o", dir.join("x").to_str().unwrap()]);

@@ -166,12 +166,25 @@ pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
         wall_time_s: start.elapsed().as_secs_f64(),
         file_bytes: std::fs::metadata(&results).map(|m| m.len()).unwrap_or(0),
     };
-    let preamble = report::preamble(&facts, &fa);
+    let mut preamble = report::preamble(&facts, &fa);
+    // A study's chapter (what each model choice does to each claim) goes
+    // into the report and into study.md beside it.
+    let mut chapter = String::new();
+    if let SweepSpec::Study(study) = &spec {
+        let variants = study.variants().with_context(|| format!("in {label}"))?;
+        let (md, _) =
+            super::study::write_chapter(&spec, &variants, &study.name, &results, &out, &fa)?;
+        preamble.push(
+            "Model choices: the study's chapter closes this report (also in `study.md`, with its figures in `figures/`)."
+                .to_string(),
+        );
+        chapter = format!("\n\n{}\n", demote_headings(&md));
+    }
     let title = format!("fibernet reproduce: Nair et al., preset {}", spec.name());
     for (name, text) in [
         (
             "report.md",
-            report::markdown(&title, &preamble, &claims, &fa, &figures),
+            report::markdown(&title, &preamble, &claims, &fa, &figures) + &chapter,
         ),
         (
             "report.html",
@@ -201,4 +214,19 @@ pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
     } else {
         ExitCode::from(super::EXIT_SOLVER)
     })
+}
+
+/// Markdown with every heading one level deeper (`# T` becomes `## T`), to
+/// nest a chapter under a section of the report.
+fn demote_headings(md: &str) -> String {
+    md.lines()
+        .map(|l| {
+            if l.starts_with('#') {
+                format!("#{l}")
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
 }

@@ -144,6 +144,38 @@ pub fn run(args: StudyArgs) -> Result<ExitCode> {
         }
     };
     let fa = fibernet_store::analysis::analyze_file(&results, &Options::default(), &mut |_| {})?;
+    let (_, n_figures) = write_chapter(&spec, &variants, &study.name, &results, &args.output, &fa)?;
+    for line in fa.exceptions() {
+        eprintln!("study: {line}");
+    }
+    eprintln!(
+        "study {}: wrote {}/study.md, {} figures and /study in {} in {:.0} s",
+        study.name,
+        args.output.display(),
+        n_figures,
+        results.display(),
+        start.elapsed().as_secs_f64()
+    );
+    Ok(if failed == 0 {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(super::EXIT_SOLVER)
+    })
+}
+
+/// Analyse the study's scenes in `results` (already read into `fa`) and
+/// write its chapter: the atlas into `/study` of the file, the figures into
+/// `output/figures` and `output/study.md`. Returns the chapter's Markdown
+/// and the number of figures. Shared by `fibernet study` and `reproduce
+/// --sweep STUDY.toml`.
+pub(crate) fn write_chapter(
+    spec: &SweepSpec,
+    variants: &[fibernet_sweep::study::Variant],
+    name: &str,
+    results: &Path,
+    output: &Path,
+    fa: &fibernet_analysis::file::FileAnalysis,
+) -> Result<(String, usize)> {
     let refs: Vec<VariantRef> = variants
         .iter()
         .map(|v| VariantRef {
@@ -158,41 +190,26 @@ pub fn run(args: StudyArgs) -> Result<ExitCode> {
             rule: v.rule(),
         })
         .collect();
-    let a = atlas(&study.name, &fa.scenes, &refs);
-    fibernet_store::study::store_atlas(&results, &a)?;
-    let dir = args.output.join("figures");
+    let a = atlas(name, &fa.scenes, &refs);
+    fibernet_store::study::store_atlas(results, &a)?;
+    let dir = output.join("figures");
     std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let mut files = Vec::new();
     for f in study_figures::figures(&a) {
         for p in render(&dir, &f)? {
             files.push(
-                p.strip_prefix(&args.output)
+                p.strip_prefix(&output)
                     .map(|q| q.to_path_buf())
                     .unwrap_or(p),
             );
         }
     }
     let mut md = markdown(&a, &files);
-    let cover = coverage(&spec.plan()?, &results, &fa.exceptions())?;
+    let cover = coverage(&spec.plan()?, results, &fa.exceptions())?;
     md = match md.find("## Quantities") {
         Some(k) => format!("{}{cover}\n{}", &md[..k], &md[k..]),
         None => format!("{md}\n{cover}"),
     };
-    std::fs::write(args.output.join("study.md"), md).context("cannot write study.md")?;
-    for line in fa.exceptions() {
-        eprintln!("study: {line}");
-    }
-    eprintln!(
-        "study {}: wrote {}/study.md, {} figures and /study in {} in {:.0} s",
-        study.name,
-        args.output.display(),
-        files.len() / 2,
-        results.display(),
-        start.elapsed().as_secs_f64()
-    );
-    Ok(if failed == 0 {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(super::EXIT_SOLVER)
-    })
+    std::fs::write(output.join("study.md"), &md).context("cannot write study.md")?;
+    Ok((md, files.len() / 2))
 }
