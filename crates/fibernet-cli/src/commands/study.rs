@@ -197,11 +197,7 @@ pub(crate) fn write_chapter(
     let mut files = Vec::new();
     for f in study_figures::figures(&a) {
         for p in render(&dir, &f)? {
-            files.push(
-                p.strip_prefix(&output)
-                    .map(|q| q.to_path_buf())
-                    .unwrap_or(p),
-            );
+            files.push(p.strip_prefix(output).map(|q| q.to_path_buf()).unwrap_or(p));
         }
     }
     let mut md = markdown(&a, &files);
