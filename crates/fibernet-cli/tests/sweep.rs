@@ -327,7 +327,9 @@ margin_per_semi_axis = 0.0
 aspect_ratios = [4.0]
 [solver]
 fallback = false
-stepping = { max_cuts = 0 }
+# No tangent predictor: the failures this test needs (seed 1 in step 1, seed 2 later) come from
+# starting each level at the last state with at most 10 Newton iterations and no cuts.
+stepping = { max_cuts = 0, tangent_predictor = false }
 newton = { max_iterations = 10 }
 "#;
     let spec = write_sweep(&dir, "t.toml", text);
