@@ -328,7 +328,8 @@ aspect_ratios = [4.0]
 [solver]
 fallback = false
 # No tangent predictor: the failures this test needs (seed 1 in step 1, seed 2 later) come from
-# starting each level at the last state with at most 10 Newton iterations and no cuts.
+# the first level starting at the undeformed free nodes (later ones extrapolated), with at most
+# 10 Newton iterations and no cuts.
 stepping = { max_cuts = 0, tangent_predictor = false }
 newton = { max_iterations = 10 }
 "#;
