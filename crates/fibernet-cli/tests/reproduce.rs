@@ -263,16 +263,31 @@ fn reproduce_smoke_end_to_end() {
     ]);
     assert_eq!(code, 1, "{err}");
     assert!(err.contains("no shear ensemble at 7 mg/ml"), "{err}");
-    // Rerunning reproduce resumes: nothing is solved again.
+    // Rerunning reproduce resumes: nothing is solved again. With --beside,
+    // the report names the other run and shows its answers.
+    let other = dir.join("other");
+    std::fs::create_dir_all(&other).unwrap();
+    for f in ["claims.json", "sweep.toml"] {
+        std::fs::copy(out.join(f), other.join(f)).unwrap();
+    }
     let (code, err) = fibernet(&[
         "reproduce",
         "--preset",
         "smoke",
         "-o",
         out.to_str().unwrap(),
+        "--beside",
+        other.join("claims.json").to_str().unwrap(),
     ]);
     assert_eq!(code, 0, "{err}");
     assert!(err.contains("0 scenes complete now, 12 already"), "{err}");
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(
+        report.contains("Beside each claim: the answers of another run, read from")
+            && report.contains("(preset smoke, seeds ["),
+        "{report}"
+    );
+    assert!(report.contains("beside: the other run"), "{report}");
     // A sweep file that is not there is a clear error.
     let (code, err) = fibernet(&[
         "reproduce",

@@ -167,6 +167,13 @@ pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
         file_bytes: std::fs::metadata(&results).map(|m| m.len()).unwrap_or(0),
     };
     let mut preamble = report::preamble(&facts, &fa);
+    if let Some(p) = &args.beside {
+        preamble.push(format!(
+            "Beside each claim: the answers of another run, read from `{}`{}.",
+            p.display(),
+            describe_run(p)
+        ));
+    }
     // A study's chapter (what each model choice does to each claim) goes
     // into the report and into study.md beside it.
     let mut chapter = String::new();
@@ -229,4 +236,18 @@ fn demote_headings(md: &str) -> String {
         })
         .collect::<Vec<_>>()
         .join("\n")
+}
+
+/// What the run whose `claims.json` is `claims` was (from the `sweep.toml`
+/// that `reproduce` leaves beside it): `" (preset quick, seeds [1, 2])"`,
+/// or nothing when that file is missing or unreadable.
+fn describe_run(claims: &std::path::Path) -> String {
+    let Some(dir) = claims.parent() else {
+        return String::new();
+    };
+    std::fs::read_to_string(dir.join("sweep.toml"))
+        .ok()
+        .and_then(|t| SweepSpec::from_toml(&t).ok())
+        .map(|s| format!(" (preset {}, seeds {:?})", s.name(), s.seeds()))
+        .unwrap_or_default()
 }
