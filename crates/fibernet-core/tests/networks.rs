@@ -17,22 +17,8 @@ use fibernet_core::solve::{solve_path, Newton, NewtonOptions, PathResult, StepOp
 use fibernet_core::CoreError;
 
 fn scene(extra: &str) -> SceneSpec {
-    let text = format!(
-        r#"
-[domain]
-width_um = 60.0
-height_um = 60.0
-[network]
-concentration_mg_ml = 3.0
-seed = 7
-{extra}
-[cells]
-aspect_ratio = 4.0
-[contraction]
-max = 0.25
-step = 0.05
-"#
-    );
+    let text =
+        common::ar4_scene_toml(0.25, 0.05).replace("seed = 7", &format!("seed = 7\n{extra}"));
     SceneSpec::from_toml(&text).unwrap()
 }
 
