@@ -619,7 +619,7 @@ impl Minimizer for Newton {
                     u[i] += self.du[i];
                 }
                 stats.final_negative_pivots = negative;
-                self.factor_at_solution = negative == 0 && self.stable_factor;
+                self.factor_at_solution = negative == 0;
                 return Ok(stats);
             }
             if slope >= 0.0 && reused {

@@ -235,6 +235,8 @@ fn follow(
             } else {
                 &[false]
             };
+            // The last state was already tried unpredicted (no predictor was available).
+            let mut plain_tried = false;
             for &extrapolate in attempts {
                 u.copy_from_slice(&u_c);
                 let mut predicted = false;
@@ -253,7 +255,11 @@ fn follow(
                         for i in 0..n {
                             u[i] += s * (u_c[i] - u_p[i]);
                         }
+                        predicted = true;
                     }
+                }
+                if !predicted && std::mem::replace(&mut plain_tried, true) {
+                    break;
                 }
                 match primary.minimize(model, &mut u) {
                     Ok(st) => {
@@ -266,7 +272,7 @@ fn follow(
                         acc.reused += e.stats.reused;
                         acc.krylov_iterations += e.stats.krylov_iterations;
                         acc.time.add(&e.stats.time);
-                        causes.push(cause(primary.name(), &e, extrapolate));
+                        causes.push(cause(primary.name(), &e, predicted));
                         last_hist = e.stats.residual_history;
                     }
                 }
