@@ -300,7 +300,7 @@ fn poles_carry_more_energy_than_flanks() {
 /// Bad scene input is refused naming the field and the rule.
 #[test]
 fn scene_validation() {
-    let cases: [(&str, &str, &str); 8] = [
+    let cases: [(&str, &str, &str); 9] = [
         (
             "aspect_ratio = 4.0",
             "aspect_ratio = 0.5",
@@ -336,6 +336,11 @@ fn scene_validation() {
             "aspect_ratio = 4.0",
             "aspect_ratio = 4.0\ncount = 2",
             "cells.separation_um: is needed for count = 2",
+        ),
+        (
+            "aspect_ratio = 4.0",
+            "aspect_ratio = 4.0\n[solver.newton]\nflip_floor = -1.0",
+            "solver.newton.flip_floor: must be a finite number >= 0, got -1",
         ),
     ];
     let base = common::ar4_scene_toml(0.25, 0.05);

@@ -9,7 +9,8 @@ use fibernet_core::model::EnergyModel;
 use fibernet_core::params::material::{BeamTheory, Material};
 use fibernet_core::scene::{CellScene, CellSceneSpec};
 use fibernet_core::solve::{
-    solve_path, Fire, FireOptions, LevelFailure, Newton, NewtonOptions, PathResult, StepOptions,
+    solve_path, Fire, FireOptions, IndefiniteStep, LevelFailure, Newton, NewtonOptions, PathResult,
+    StepOptions,
 };
 
 /// The round-off weights bound the linear response of the end forces to a
@@ -190,8 +191,9 @@ fn fire_stops_at_its_time_budget() {
 }
 
 /// Reusing a held factor (Krylov steps preconditioned with it, or accepting
-/// a converged iterate on the factor of the iterate before) follows the
-/// same load path as factoring every iterate. Every step's energy within 1e-9 relative, the
+/// a converged iterate on the factor of the iterate before) and stepping on
+/// an indefinite tangent with its flipped-pivot factor instead of shifted
+/// ones follow the same load path as factoring every iterate and shifting. Every step's energy within 1e-9 relative, the
 /// displacements within 1e-6 of the largest and the same inertia at the
 /// accepted states, on a Timoshenko AR 4 scene to 40 % that passes
 /// instabilities, with fewer factorisations.
@@ -207,6 +209,7 @@ fn held_factors_follow_the_same_path() {
     let base = NewtonOptions {
         reuse_factor: false,
         inertia_residual: 0.0,
+        indefinite_step: IndefiniteStep::Shift,
         ..Default::default()
     };
     let full = run(base);
@@ -236,6 +239,13 @@ fn held_factors_follow_the_same_path() {
                 ..base
             },
         ),
+        (
+            "flipped pivots",
+            NewtonOptions {
+                indefinite_step: IndefiniteStep::Flip,
+                ..base
+            },
+        ),
     ] {
         let other = run(options);
         let reused: usize = other.steps.iter().map(|s| s.reused).sum();
@@ -247,6 +257,11 @@ fn held_factors_follow_the_same_path() {
         assert!(factorizations(&other) < factorizations(&full), "{name}");
         if options.inertia_residual > 0.0 {
             assert!(held > 0, "{name}: no level was accepted on a held factor");
+        }
+        let flipped: usize = other.steps.iter().map(|s| s.flipped_steps).sum();
+        if options.indefinite_step == IndefiniteStep::Flip {
+            println!("{name}: {flipped} steps on a flipped-pivot factor");
+            assert!(flipped > 0, "{name}: no step on a flipped-pivot factor");
         }
         for (x, y) in full.steps.iter().zip(&other.steps) {
             assert!(

@@ -62,6 +62,7 @@ struct Sums {
     factorizations: usize,
     reused: usize,
     held: usize,
+    flipped: usize,
     krylov: usize,
     levels: usize,
     cuts: usize,
@@ -92,6 +93,7 @@ pub fn run(args: BenchArgs) -> Result<ExitCode> {
         sums.factorizations += r.factorizations;
         sums.reused += r.reused;
         sums.held += r.held_acceptances;
+        sums.flipped += r.flipped_steps;
         sums.krylov += r.krylov_iterations;
         sums.levels += r.levels;
         sums.cuts += r.cuts;
@@ -147,6 +149,7 @@ pub fn run(args: BenchArgs) -> Result<ExitCode> {
         "factorizations": sums.factorizations,
         "reused_factor_iterations": sums.reused,
         "accepted_on_held_factor": sums.held,
+        "flipped_pivot_steps": sums.flipped,
         "krylov_iterations": sums.krylov,
         "levels": sums.levels,
         "cuts": sums.cuts,

@@ -94,6 +94,13 @@ impl SolverSpec {
                 "must be >= 1, got 0",
             ));
         }
+        let floor = self.newton.flip_floor;
+        if !(floor.is_finite() && floor >= 0.0) {
+            return Err(crate::CoreError::invalid(
+                format!("{path}.newton.flip_floor"),
+                format!("must be a finite number >= 0, got {floor}"),
+            ));
+        }
         if self.stepping.max_cuts > 60 {
             return Err(crate::CoreError::invalid(
                 format!("{path}.stepping.max_cuts"),

@@ -16,6 +16,22 @@
 //!
 //! A regularised factorisation of `K + mu D` with `D = diag(|K_ii|)` is
 //! available for the safeguarded Newton method.
+//!
+//! The fill-reducing ordering is applied once, to the pattern: the solver
+//! holds the permuted matrix `P K P^T` in the triangle faer's numeric
+//! factorisation reads (upper for simplicial, lower for supernodal) with a
+//! map from each stored entry of `K` to its place there, and analyses it with
+//! the identity ordering. A factorisation then scatters the values through
+//! the map (one pass) instead of faer permuting and re-sorting the matrix at
+//! every call (measured: 11-13 % of the factorisation time, BENCHMARKS.md);
+//! right-hand sides are permuted and solutions permuted back.
+//!
+//! [`SparseSolver::flip_negative_pivots`] turns a held `LDL^T` of an
+//! indefinite matrix into `L |D| L^T`, positive definite, for Newton steps on
+//! indefinite tangents without a second factorisation (the eigenvalue
+//! modification of the `D` of a symmetric indefinite factorisation in Cheng
+//! and Higham, SIAM J. Matrix Anal. Appl. 19 (1998) 1097, here with `1 x 1`
+//! pivots and no pivoting).
 
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::cholesky::ldlt::factor::{LdltParams, LdltRegularization};
@@ -64,16 +80,29 @@ pub struct Inertia {
 /// A sparse symmetric solver bound to one pattern.
 pub struct SparseSolver {
     n: usize,
+    /// The pattern of `K` this solver was built for (upper CSC).
     col_ptr: Vec<u32>,
     row_idx: Vec<u32>,
-    diag_pos: Vec<u32>,
+    /// The stored triangle of `P K P^T` (CSC, the side faer reads).
+    p_col_ptr: Vec<u32>,
+    p_row_idx: Vec<u32>,
+    /// Side of `P K P^T` stored.
+    side: Side,
+    /// Position in the permuted storage of each stored entry of `K`.
+    to_permuted: Vec<u32>,
+    /// Permuted index of each original row (`new = perm_inv[old]`).
+    new_of: Vec<u32>,
+    /// Positions of the diagonal in the permuted storage, by original row.
+    p_diag_pos: Vec<u32>,
+    /// The same, by permuted column (the order of the pivots).
+    p_diag_of_col: Vec<u32>,
     symbolic: SymbolicCholesky<u32>,
     l_values: Vec<f64>,
+    /// Values of the factored matrix in the permuted storage.
     matrix: Vec<f64>,
     mem: MemBuffer,
     held: Held,
-    scratch: Vec<f64>,
-    scratch2: Vec<f64>,
+    scratch: [Vec<f64>; 4],
 }
 
 impl std::fmt::Debug for SparseSolver {
@@ -99,12 +128,16 @@ impl SparseSolver {
             FactorPath::Simplicial => SupernodalThreshold::FORCE_SIMPLICIAL,
             FactorPath::Supernodal => SupernodalThreshold::FORCE_SUPERNODAL,
         };
+        let symbolic_err = |e: faer::sparse::FaerError| {
+            CoreError::Singular(SingularCause::Symbolic(format!("{e:?}")))
+        };
         let n = pattern.dim();
         let col_ptr = pattern.col_ptr.clone();
         let row_idx = pattern.row_idx.clone();
-        let symbolic = {
+        // The AMD ordering and faer's choice of path, from the analysis of K.
+        let (new_of, supernodal) = {
             let a = SymbolicSparseColMatRef::new_checked(n, n, &col_ptr, None, &row_idx);
-            factorize_symbolic_cholesky(
+            let amd = factorize_symbolic_cholesky(
                 a,
                 Side::Upper,
                 SymmetricOrdering::Amd,
@@ -113,7 +146,41 @@ impl SparseSolver {
                     ..Default::default()
                 },
             )
-            .map_err(|e| CoreError::Singular(SingularCause::Symbolic(format!("{e:?}"))))?
+            .map_err(symbolic_err)?;
+            let new_of: Vec<u32> = match amd.perm() {
+                Some(p) => p.arrays().1.to_vec(),
+                None => (0..n as u32).collect(),
+            };
+            (
+                new_of,
+                matches!(amd.raw(), SymbolicCholeskyRaw::Supernodal(_)),
+            )
+        };
+        let side = if supernodal { Side::Lower } else { Side::Upper };
+        // faer's analysis with the identity ordering reads its input as the
+        // upper triangle whatever the side; the numeric one reads `side`.
+        let upper = PermutedPattern::new(&col_ptr, &row_idx, &new_of, Side::Upper);
+        let symbolic = {
+            let a =
+                SymbolicSparseColMatRef::new_checked(n, n, &upper.col_ptr, None, &upper.row_idx);
+            factorize_symbolic_cholesky(
+                a,
+                Side::Upper,
+                SymmetricOrdering::Identity,
+                CholeskySymbolicParams {
+                    supernodal_flop_ratio_threshold: if supernodal {
+                        SupernodalThreshold::FORCE_SUPERNODAL
+                    } else {
+                        SupernodalThreshold::FORCE_SIMPLICIAL
+                    },
+                    ..Default::default()
+                },
+            )
+            .map_err(symbolic_err)?
+        };
+        let permuted = match side {
+            Side::Upper => upper,
+            Side::Lower => PermutedPattern::new(&col_ptr, &row_idx, &new_of, Side::Lower),
         };
         let req = StackReq::any_of(&[
             symbolic.factorize_numeric_ldlt_scratch::<f64>(
@@ -125,18 +192,32 @@ impl SparseSolver {
             symbolic.solve_in_place_scratch::<f64>(1, Par::Seq),
         ]);
         let l_values = vec![0.0; symbolic.len_val()];
+        let p_diag_pos: Vec<u32> = pattern
+            .diag_pos
+            .iter()
+            .map(|&p| permuted.map[p as usize])
+            .collect();
+        let mut p_diag_of_col = vec![0u32; n];
+        for (i, &p) in p_diag_pos.iter().enumerate() {
+            p_diag_of_col[new_of[i] as usize] = p;
+        }
         Ok(SparseSolver {
             n,
-            diag_pos: pattern.diag_pos.clone(),
             col_ptr,
             row_idx,
+            p_col_ptr: permuted.col_ptr,
+            p_row_idx: permuted.row_idx,
+            side,
+            to_permuted: permuted.map,
+            new_of,
+            p_diag_pos,
+            p_diag_of_col,
             symbolic,
             l_values,
             matrix: vec![0.0; pattern.nnz()],
             mem: MemBuffer::new(req),
             held: Held::None,
-            scratch: vec![0.0; n],
-            scratch2: vec![0.0; n],
+            scratch: std::array::from_fn(|_| vec![0.0; n]),
         })
     }
 
@@ -165,9 +246,9 @@ impl SparseSolver {
     /// `LDL^T` of `K + mu D` (`D = diag(|K_ii|)`, `mu >= 0`) with `values` the
     /// upper triangle of `K`; returns the inertia. An exact zero pivot is an error.
     pub fn factor_ldlt(&mut self, values: &[f64], mu: f64) -> Result<Inertia, SingularCause> {
-        self.matrix.copy_from_slice(values);
+        self.load(values);
         if mu != 0.0 {
-            for &p in &self.diag_pos {
+            for &p in &self.p_diag_pos {
                 let d = self.matrix[p as usize];
                 self.matrix[p as usize] = d + mu * d.abs().max(f64::MIN_POSITIVE);
             }
@@ -176,16 +257,16 @@ impl SparseSolver {
         let sym = SymbolicSparseColMatRef::new_checked(
             self.n,
             self.n,
-            &self.col_ptr,
+            &self.p_col_ptr,
             None,
-            &self.row_idx,
+            &self.p_row_idx,
         );
         let a = SparseColMatRef::new(sym, &self.matrix);
         let stack = MemStack::new(&mut self.mem);
         let res = self.symbolic.factorize_numeric_ldlt(
             &mut self.l_values,
             a,
-            Side::Upper,
+            self.side,
             LdltRegularization::default(),
             Par::Seq,
             stack,
@@ -201,21 +282,21 @@ impl SparseSolver {
 
     /// `LL^T` of `K`: `Ok(false)` when a non-positive pivot stops it.
     pub fn factor_llt(&mut self, values: &[f64]) -> bool {
-        self.matrix.copy_from_slice(values);
+        self.load(values);
         self.held = Held::None;
         let sym = SymbolicSparseColMatRef::new_checked(
             self.n,
             self.n,
-            &self.col_ptr,
+            &self.p_col_ptr,
             None,
-            &self.row_idx,
+            &self.p_row_idx,
         );
         let a = SparseColMatRef::new(sym, &self.matrix);
         let stack = MemStack::new(&mut self.mem);
         let res = self.symbolic.factorize_numeric_llt(
             &mut self.l_values,
             a,
-            Side::Upper,
+            self.side,
             LltRegularization::default(),
             Par::Seq,
             stack,
@@ -226,6 +307,13 @@ impl SparseSolver {
             true
         } else {
             false
+        }
+    }
+
+    /// Scatter the upper triangle of `K` (pattern order) into the permuted storage.
+    fn load(&mut self, values: &[f64]) {
+        for (&p, &v) in self.to_permuted.iter().zip(values) {
+            self.matrix[p as usize] = v;
         }
     }
 
@@ -258,6 +346,55 @@ impl SparseSolver {
         inertia
     }
 
+    /// Turn the held `LDL^T` into `L |D| L^T`: every negative pivot `d_j`
+    /// becomes `max(|d_j|, floor |A_jj|)`. The result is positive definite and
+    /// differs from the factored matrix by a term of the rank of the number
+    /// of negative pivots. Returns that number. Solves with the modified factor
+    /// go through [`SparseSolver::solve_unrefined`] (refinement against the
+    /// unmodified matrix would undo the modification).
+    pub fn flip_negative_pivots(&mut self, floor: f64) -> usize {
+        assert_eq!(self.held, Held::Ldlt, "flip needs a held LDL^T");
+        let mut flipped = 0;
+        let (matrix, diag) = (&self.matrix, &self.p_diag_of_col);
+        let mut fix = |d: &mut f64, j: usize| {
+            if *d < 0.0 {
+                *d = d.abs().max(floor * matrix[diag[j] as usize].abs());
+                flipped += 1;
+            }
+        };
+        match self.symbolic.raw() {
+            SymbolicCholeskyRaw::Simplicial(s) => {
+                let cp = s.col_ptr();
+                for j in 0..self.n {
+                    fix(&mut self.l_values[cp[j] as usize], j);
+                }
+            }
+            SymbolicCholeskyRaw::Supernodal(s) => {
+                // Supernode k: a column-major block of `pattern + ncols` rows.
+                let (begin, end) = (s.supernode_begin(), s.supernode_end());
+                let cpv = s.col_ptr_for_val();
+                for k in 0..s.n_supernodes() {
+                    let ncols = (end[k] - begin[k]) as usize;
+                    let nrows = s.supernode(k).pattern().len() + ncols;
+                    let base = cpv[k] as usize;
+                    for i in 0..ncols {
+                        fix(
+                            &mut self.l_values[base + i * nrows + i],
+                            begin[k] as usize + i,
+                        );
+                    }
+                }
+            }
+        }
+        flipped
+    }
+
+    /// Solve with the held (possibly modified) factor, without refinement.
+    pub fn solve_unrefined(&mut self, b: &[f64], x: &mut [f64]) {
+        x.copy_from_slice(b);
+        self.apply_inverse(x);
+    }
+
     /// Solve with the held factor in place.
     fn solve_raw(&mut self, rhs: &mut [f64]) {
         let stack = MemStack::new(&mut self.mem);
@@ -288,7 +425,15 @@ impl SparseSolver {
     /// without refinement: a preconditioner for Krylov iterations on a
     /// nearby matrix. Panics when no factor is held.
     pub fn apply_inverse(&mut self, x: &mut [f64]) {
-        self.solve_raw(x);
+        let mut px = std::mem::take(&mut self.scratch[0]);
+        for (i, &v) in x.iter().enumerate() {
+            px[self.new_of[i] as usize] = v;
+        }
+        self.solve_raw(&mut px);
+        for (i, xi) in x.iter_mut().enumerate() {
+            *xi = px[self.new_of[i] as usize];
+        }
+        self.scratch[0] = px;
     }
 
     /// Solve `A x = b` with the factored matrix `A` (the shifted one, if
@@ -296,32 +441,84 @@ impl SparseSolver {
     /// the relative residual `|A x - b| / |b|` exceeds [`REFINE_BELOW`] and
     /// the last step at least halved it. Returns that residual of the final `x`.
     pub fn solve(&mut self, b: &[f64], x: &mut [f64]) -> f64 {
-        x.copy_from_slice(b);
-        self.solve_raw(x);
+        let [mut pb, mut px, mut r, mut ax] = std::mem::take(&mut self.scratch);
+        for (i, &v) in b.iter().enumerate() {
+            pb[self.new_of[i] as usize] = v;
+        }
+        px.copy_from_slice(&pb);
+        self.solve_raw(&mut px);
         let bn = norm(b).max(f64::MIN_POSITIVE);
         let mut rel = f64::INFINITY;
         for pass in 0..3 {
             let before = rel;
-            let mut r = std::mem::take(&mut self.scratch);
-            let mut ax = std::mem::take(&mut self.scratch2);
-            sym_mul_upper(&self.col_ptr, &self.row_idx, &self.matrix, x, &mut ax);
+            sym_mul_upper(&self.p_col_ptr, &self.p_row_idx, &self.matrix, &px, &mut ax);
             for i in 0..self.n {
-                r[i] = b[i] - ax[i];
+                r[i] = pb[i] - ax[i];
             }
             rel = norm(&r) / bn;
             if rel < REFINE_BELOW || pass == 2 || !rel.is_finite() || rel > 0.5 * before {
-                self.scratch = r;
-                self.scratch2 = ax;
                 break;
             }
             self.solve_raw(&mut r);
             for i in 0..self.n {
-                x[i] += r[i];
+                px[i] += r[i];
             }
-            self.scratch = r;
-            self.scratch2 = ax;
         }
+        for (i, xi) in x.iter_mut().enumerate() {
+            *xi = px[self.new_of[i] as usize];
+        }
+        self.scratch = [pb, px, r, ax];
         rel
+    }
+}
+
+/// The stored triangle of `P A P^T` for a symmetric `A` given by its upper
+/// CSC triangle, with the map from each stored entry of `A` to its place.
+struct PermutedPattern {
+    col_ptr: Vec<u32>,
+    row_idx: Vec<u32>,
+    map: Vec<u32>,
+}
+
+impl PermutedPattern {
+    /// `new_of[i]`: the permuted index of row `i`; `side`: the triangle kept.
+    fn new(col_ptr: &[u32], row_idx: &[u32], new_of: &[u32], side: Side) -> Self {
+        let n = col_ptr.len() - 1;
+        let nnz = row_idx.len();
+        // (row, column) in the permuted matrix of every stored entry.
+        let mut entries: Vec<(u32, u32)> = Vec::with_capacity(nnz);
+        for j in 0..n {
+            for &i in &row_idx[col_ptr[j] as usize..col_ptr[j + 1] as usize] {
+                let (a, b) = (new_of[i as usize], new_of[j]);
+                let (lo, hi) = (a.min(b), a.max(b));
+                entries.push(match side {
+                    Side::Upper => (lo, hi),
+                    Side::Lower => (hi, lo),
+                });
+            }
+        }
+        let mut order: Vec<u32> = (0..nnz as u32).collect();
+        order.sort_unstable_by_key(|&k| {
+            let (r, c) = entries[k as usize];
+            (c, r)
+        });
+        let mut p_col_ptr = vec![0u32; n + 1];
+        let mut p_row_idx = Vec::with_capacity(nnz);
+        let mut map = vec![0u32; nnz];
+        for (pos, &k) in order.iter().enumerate() {
+            let (r, c) = entries[k as usize];
+            p_col_ptr[c as usize + 1] += 1;
+            p_row_idx.push(r);
+            map[k as usize] = pos as u32;
+        }
+        for j in 0..n {
+            p_col_ptr[j + 1] += p_col_ptr[j];
+        }
+        PermutedPattern {
+            col_ptr: p_col_ptr,
+            row_idx: p_row_idx,
+            map,
+        }
     }
 }
 

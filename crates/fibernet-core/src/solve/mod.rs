@@ -17,7 +17,7 @@ pub mod timing;
 
 pub use fire::{Fire, FireOptions};
 pub use linear::Inertia;
-pub use newton::{Newton, NewtonOptions};
+pub use newton::{IndefiniteStep, Newton, NewtonOptions};
 pub use stepping::{solve_path, solve_path_at, PathResult, StepOptions, StepRecord};
 pub use timing::PhaseTimes;
 
@@ -76,6 +76,9 @@ pub struct LevelStats {
     /// Converged iterates accepted on the held factor of the iterate before
     /// (no factorisation of their own; 0 or 1).
     pub held_acceptances: usize,
+    /// Newton iterations on an indefinite tangent whose step came from its
+    /// own factor with the negative pivots flipped (`L |D| L^T`).
+    pub flipped_steps: usize,
     /// Krylov (preconditioned conjugate gradient) iterations, summed.
     pub krylov_iterations: usize,
     /// Relative round-off level of the residual at the last iterate

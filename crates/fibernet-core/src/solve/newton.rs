@@ -3,9 +3,29 @@
 //! Iteration: `K du = -R`, `u <- u + a du`. Safeguards (all on by default,
 //! each can be switched off; with all off this is the plain method):
 //! - the tangent is factored as `LDL^T`; where it has negative pivots the
-//!   step is no descent direction, so `K + mu D` (`D = diag |K_ii|`) is
+//!   step `K du = -R` is no descent direction. Before the residual has
+//!   converged the step is taken with the same factor, its negative pivots
+//!   replaced: `L |D|_f L^T du = -R` with `d_j -> max(|d_j|, f |K_jj|)`,
+//!   `f = flip_floor` (`indefinite_step = Flip`, the default; the modified
+//!   factorisation of Cheng and Higham, SIAM J. Matrix Anal. Appl. 19,
+//!   1998, with `1 x 1` pivots and no pivoting). That matrix is positive
+//!   definite and differs from `K` by a term whose rank is the number of
+//!   negative pivots (a few buckling fibers): the step is Newton's away from
+//!   them and a diagonally scaled descent step along them, at no
+//!   factorisation beyond the tangent's. The floor matters: with `f = 0`
+//!   tiny pivots gave long steps along the unstable modes that reached
+//!   other equilibrium branches (two AR 16 cells past 65 %: 0.9 % higher
+//!   energy) and more iterations; with `f = 1` every step's energy equalled
+//!   the shifted path's to 1e-14 with 364 factorisations instead of 533
+//!   (BENCHMARKS.md). Where its line search stalls, always at a converged
+//!   residual (saddles below), and for the rest of a level once it has left
+//!   a saddle (floored steps along the tiny negative curvature of a limit
+//!   point move too little, and a snap-through arch test crept back to its
+//!   saddle for 45 iterations), `K + mu D` (`D = diag |K_ii|`) is
 //!   factored instead with `mu` raised tenfold from `mu0` until no pivot is
-//!   negative (a Levenberg-Marquardt / trust-region style shift);
+//!   negative (a Levenberg-Marquardt / trust-region style shift;
+//!   `indefinite_step = Shift` uses it at every indefinite iterate, one
+//!   factorisation per `mu` tried);
 //! - backtracking line search on the energy: `a` halves until the Armijo
 //!   condition `U(u + a du) <= U(u) + c a R.du` holds (plus a round-off
 //!   allowance of `1e-12 |U|`, without which the test fails at convergence
@@ -98,6 +118,28 @@ pub struct NewtonOptions {
     /// iterate's relative residual was at most this (0: always factor the
     /// converged iterate afresh).
     pub inertia_residual: f64,
+    /// The step where the tangent has negative pivots and the residual has
+    /// not converged.
+    pub indefinite_step: IndefiniteStep,
+    /// With [`IndefiniteStep::Flip`], a negative pivot `d_j` becomes
+    /// `max(|d_j|, flip_floor |K_jj|)`: along the unstable modes the step is
+    /// then no longer than a diagonally scaled gradient step (1: measured to
+    /// follow the shifted steps' path; 0 flips only, and tiny pivots give
+    /// long steps that reached other branches).
+    pub flip_floor: f64,
+}
+
+/// The Newton step on an indefinite tangent (before convergence).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum IndefiniteStep {
+    /// `L |D| L^T du = -R` with the tangent's own factor, its negative pivots
+    /// flipped (one factorisation; the shift where its line search stalls).
+    #[default]
+    Flip,
+    /// `(K + mu D) du = -R` with the smallest tried `mu` that leaves no
+    /// negative pivot (a factorisation per `mu` tried).
+    Shift,
 }
 
 impl Default for NewtonOptions {
@@ -115,6 +157,8 @@ impl Default for NewtonOptions {
             krylov_max_iterations: 20,
             krylov_tolerance: 1e-10,
             inertia_residual: 1e-6,
+            indefinite_step: IndefiniteStep::Flip,
+            flip_floor: 1.0,
         }
     }
 }
@@ -128,6 +172,7 @@ impl NewtonOptions {
             escape_saddles: false,
             reuse_factor: false,
             inertia_residual: 0.0,
+            indefinite_step: IndefiniteStep::Shift,
             ..Default::default()
         }
     }
@@ -311,7 +356,7 @@ impl Newton {
             stats.factorizations += 1;
             lap(&mut stats.time.factorization_s, t);
             match factored {
-                Ok((0, _)) => self.stable_factor = true,
+                Ok(0) => self.stable_factor = true,
                 _ => {
                     self.stable_factor = false;
                     return false;
@@ -335,29 +380,40 @@ impl Newton {
     }
 
     /// Factor the tangent in `self.h`; returns the unshifted number of
-    /// negative pivots and the shift used. An exactly zero pivot (a singular
+    /// negative pivots and whether the held factor is the flipped-pivot one
+    /// (asked for by `flip`; otherwise an indefinite tangent leaves the
+    /// shifted factor held). An exactly zero pivot (a singular
     /// tangent, whose inertia `LDL^T` cannot give) is met by refactoring
     /// `K + mu D` with `mu = 1e-13`: that shift turns zero eigenvalues
     /// positive and leaves every negative one negative, so its negative
     /// pivots are those of `K`.
-    fn factor(&mut self, stats: &mut LevelStats) -> Result<(usize, f64), LevelFailure> {
+    fn factor(
+        &mut self,
+        stats: &mut LevelStats,
+        flip: bool,
+    ) -> Result<(usize, bool), LevelFailure> {
         let solver = self.solver.as_mut().expect("prepared");
         if !self.options.regularize {
             stats.factorizations += 1;
             return if solver.factor_llt(&self.h) {
-                Ok((0, 0.0))
+                Ok((0, false))
             } else {
                 Err(LevelFailure::NonPositivePivot)
             };
         }
         stats.factorizations += 1;
-        let (negative, shift) = self.factor_unshifted(stats)?;
+        let negative = self.factor_unshifted(stats)?;
         if negative == 0 {
             self.last_mu = 0.0;
-            return Ok((0, shift));
+            return Ok((0, false));
         }
         stats.negative_pivots = stats.negative_pivots.max(negative);
         let solver = self.solver.as_mut().expect("prepared");
+        if flip {
+            solver.flip_negative_pivots(self.options.flip_floor);
+            stats.flipped_steps += 1;
+            return Ok((negative, true));
+        }
         let mut mu = if self.last_mu > 0.0 {
             (self.last_mu * 0.1).max(self.options.mu0)
         } else {
@@ -371,7 +427,7 @@ impl Newton {
                 .unwrap_or(false);
             if ok {
                 self.last_mu = mu;
-                return Ok((negative, mu));
+                return Ok((negative, false));
             }
             mu *= 10.0;
             if mu > self.options.mu_max {
@@ -383,23 +439,22 @@ impl Newton {
     }
 
     /// `LDL^T` of the tangent without a shift (or with the zero-pivot
-    /// shift): the negative pivots and the shift used.
-    fn factor_unshifted(&mut self, stats: &mut LevelStats) -> Result<(usize, f64), LevelFailure> {
+    /// shift): the negative pivots.
+    fn factor_unshifted(&mut self, stats: &mut LevelStats) -> Result<usize, LevelFailure> {
         const ZERO_PIVOT_SHIFT: f64 = 1e-13;
         let solver = self.solver.as_mut().expect("prepared");
-        let (negative, shift) = match solver.factor_ldlt(&self.h, 0.0) {
-            Ok(i) => (i.negative, 0.0),
+        match solver.factor_ldlt(&self.h, 0.0) {
+            Ok(i) => Ok(i.negative),
             Err(SingularCause::ZeroPivot { .. }) => {
                 stats.factorizations += 1;
                 stats.zero_pivots += 1;
                 let i = solver
                     .factor_ldlt(&self.h, ZERO_PIVOT_SHIFT)
                     .map_err(LevelFailure::Singular)?;
-                (i.negative, ZERO_PIVOT_SHIFT)
+                Ok(i.negative)
             }
-            Err(c) => return Err(LevelFailure::Singular(c)),
-        };
-        Ok((negative, shift))
+            Err(c) => Err(LevelFailure::Singular(c)),
+        }
     }
 
     /// A direction of negative curvature by inverse iteration with the held
@@ -517,6 +572,9 @@ impl Minimizer for Newton {
         let mut held_accepts = false;
         // The last fresh factor qualifies once a full step is taken from it.
         let mut held_qualifies = false;
+        // A flipped-pivot step whose line search stalled: this iterate is
+        // stepped with the shifted factor instead.
+        let mut shift_here = false;
         for it in 0..=opts.max_iterations {
             let t = Instant::now();
             let ev = if held_accepts {
@@ -561,6 +619,7 @@ impl Minimizer for Newton {
             }
             // A converged residual is factored afresh (decrement and inertia).
             let mut reused = false;
+            let mut flipped = false;
             if opts.reuse_factor && opts.regularize && self.stable_factor && !res_ok {
                 let t = Instant::now();
                 if let Some(k) = self.krylov(model) {
@@ -574,10 +633,17 @@ impl Minimizer for Newton {
                 0
             } else {
                 let t = Instant::now();
-                let factored = self.factor(&mut stats);
+                let flip = !res_ok
+                    && opts.indefinite_step == IndefiniteStep::Flip
+                    && stats.escapes == 0
+                    && !std::mem::take(&mut shift_here);
+                let factored = self.factor(&mut stats, flip);
                 lap(&mut stats.time.factorization_s, t);
-                let (negative, _mu) = match factored {
-                    Ok(x) => x,
+                let negative = match factored {
+                    Ok((negative, f)) => {
+                        flipped = f;
+                        negative
+                    }
                     Err(f) => return fail(f, stats),
                 };
                 self.stable_factor = negative == 0;
@@ -586,7 +652,16 @@ impl Minimizer for Newton {
                 stats.negative_pivots = stats.negative_pivots.max(negative);
                 let t = Instant::now();
                 let solver = self.solver.as_mut().expect("prepared");
-                let lin = solver.solve(&self.rhs, &mut self.du);
+                let lin = if flipped {
+                    solver.solve_unrefined(&self.rhs, &mut self.du);
+                    if self.du.iter().all(|v| v.is_finite()) {
+                        0.0
+                    } else {
+                        f64::NAN
+                    }
+                } else {
+                    solver.solve(&self.rhs, &mut self.du)
+                };
                 lap(&mut stats.time.solve_s, t);
                 if lin.is_nan() || lin >= 1e-6 {
                     return fail(
@@ -625,6 +700,10 @@ impl Minimizer for Newton {
             if slope >= 0.0 && reused {
                 // Not a descent step after all: factor this tangent afresh.
                 self.stable_factor = false;
+                continue;
+            }
+            if slope >= 0.0 && flipped {
+                shift_here = true;
                 continue;
             }
             if slope >= 0.0 && opts.line_search {
@@ -670,20 +749,27 @@ impl Minimizer for Newton {
                     continue;
                 }
                 a = 0.5;
-                loop {
+                let found = loop {
                     for i in 0..n {
                         self.trial[i] = u[i] + a * self.du[i];
                     }
                     let e = model.energy(&self.trial);
                     if armijo(e, a) {
                         watch_e = e;
-                        break;
+                        break true;
                     }
                     a *= 0.5;
                     if a < 1e-8 {
-                        lap(&mut stats.time.line_search_s, t_search);
-                        return fail(LevelFailure::LineSearchStalled, stats);
+                        break false;
                     }
+                };
+                if !found {
+                    lap(&mut stats.time.line_search_s, t_search);
+                    if flipped {
+                        shift_here = true;
+                        continue;
+                    }
+                    return fail(LevelFailure::LineSearchStalled, stats);
                 }
                 must_backtrack = false;
                 for i in 0..n {

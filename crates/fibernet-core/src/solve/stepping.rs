@@ -85,6 +85,9 @@ pub struct StepRecord {
     pub reused: usize,
     /// Sub-levels accepted on the held factor of their last iterate but one.
     pub held_acceptances: usize,
+    /// Newton iterations stepped with the flipped-pivot factor of an
+    /// indefinite tangent.
+    pub flipped_steps: usize,
     /// Krylov iterations in the step.
     pub krylov_iterations: usize,
     /// Relative round-off floor of the residual at the accepted state.
@@ -198,6 +201,7 @@ fn follow(
             factorizations: 0,
             reused: 0,
             held_acceptances: 0,
+            flipped_steps: 0,
             krylov_iterations: 0,
             residual_floor: 0.0,
             time: super::PhaseTimes::default(),
@@ -302,6 +306,7 @@ fn follow(
                     acc.factorizations += st.factorizations;
                     acc.reused += st.reused;
                     acc.held_acceptances += st.held_acceptances;
+                    acc.flipped_steps += st.flipped_steps;
                     acc.krylov_iterations += st.krylov_iterations;
                     acc.residual_floor = st.residual_floor;
                     acc.time.add(&st.time);
