@@ -65,8 +65,13 @@ impl EnergySplit {
 }
 
 /// Wrap an angle to `(-pi, pi]`.
+#[inline]
 fn wrap_angle(a: f64) -> f64 {
     use std::f64::consts::PI;
+    if a > -PI && a <= PI {
+        // The usual case, without the remainder's division.
+        return a;
+    }
     let mut a = a % (2.0 * PI);
     if a > PI {
         a -= 2.0 * PI;
@@ -201,23 +206,112 @@ impl Corotated {
     }
 
     /// Consistent (symmetric) tangent `df/dd`.
+    ///
+    /// With `r = (-c, -s, 0, c, s, 0)`, `z = (s, -c, 0, -s, c, 0)` and
+    /// `b_k = -z / l + e_(3k)`, the tangent is
+    /// `ka r r^T + sum_kl k_kl b_k b_l^T + (N / l) z z^T + (M1 + M2) / l^2 (r z^T + z r^T)`.
+    /// It is assembled here from its blocks: the translations of node 2 are
+    /// minus those of node 1 in `r` and `z`, so the `4 x 4` translational part
+    /// is `[[T, -T], [-T, T]]` with the `2 x 2`
+    /// `T = ka r' r'^T + (sum k_kl / l^2 + N / l) z' z'^T + (M1 + M2) / l^2 (r' z'^T + z' r'^T)`
+    /// (`r' = (-c, -s)`, `z' = (s, -c)`), the rotation columns couple through
+    /// `-(k11 + k12) / l z` and `-(k12 + k22) / l z`, and the rotations
+    /// through `[[k11, k12], [k12, k22]]` (about 40 flops instead of seven
+    /// `6 x 6` outer products).
     #[inline]
     pub fn tangent(&self) -> Mat6 {
-        let (r, z) = self.rz();
+        let (c, s, l) = (self.c, self.s, self.l);
         let [n, m1, m2] = self.forces;
         let [ka, k11, k12, k22] = self.stiff;
-        // Rows of B: du_l/dd = r, dtb_i/dd = e_i - z / l.
-        let zl = z / self.l;
-        let mut b1 = -zl;
-        b1[2] += 1.0;
-        let mut b2 = -zl;
-        b2[5] += 1.0;
-        let mut k = r * r.transpose() * ka;
-        k += (b1 * b1.transpose()) * k11;
-        k += (b1 * b2.transpose() + b2 * b1.transpose()) * k12;
-        k += (b2 * b2.transpose()) * k22;
-        k += (z * z.transpose()) * (n / self.l);
-        k += (r * z.transpose() + z * r.transpose()) * ((m1 + m2) / (self.l * self.l));
-        k
+        let (r1, r2) = (-c, -s);
+        let (z1, z2) = (s, -c);
+        let bzz = (k11 + 2.0 * k12 + k22) / (l * l) + n / l;
+        let q = (m1 + m2) / (l * l);
+        let t11 = ka * r1 * r1 + bzz * z1 * z1 + 2.0 * q * r1 * z1;
+        let t12 = ka * r1 * r2 + bzz * z1 * z2 + q * (r1 * z2 + z1 * r2);
+        let t22 = ka * r2 * r2 + bzz * z2 * z2 + 2.0 * q * r2 * z2;
+        let (g1, g2) = (-(k11 + k12) / l, -(k12 + k22) / l);
+        // Rotation columns: translations of node 1 take `z'`, node 2 `-z'`.
+        let (a1, a2) = (g1 * z1, g1 * z2);
+        let (b1, b2) = (g2 * z1, g2 * z2);
+        Mat6::new(
+            t11, t12, a1, -t11, -t12, b1, //
+            t12, t22, a2, -t12, -t22, b2, //
+            a1, a2, k11, -a1, -a2, k12, //
+            -t11, -t12, -a1, t11, t12, -b1, //
+            -t12, -t22, -a2, t12, t22, -b2, //
+            b1, b2, k12, -b1, -b2, k22,
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{corotate, wrap_angle, Mat6};
+    use crate::params::material::Material;
+    use std::f64::consts::PI;
+
+    /// The block-assembled tangent equals the sum of outer products it
+    /// stands for, to 1e-14 of its norm, over states of every orientation
+    /// and of both signs of axial force and end moments.
+    #[test]
+    fn tangent_blocks_equal_the_outer_products() {
+        let sec = Material::default().section();
+        let mut state: u64 = 99;
+        let mut rnd = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for _ in 0..500 {
+            let x1 = [rnd(), rnd()];
+            let x2 = [x1[0] + 2.0 * rnd(), x1[1] + 2.0 * rnd()];
+            let d = [
+                0.3 * rnd(),
+                0.3 * rnd(),
+                2.0 * rnd(),
+                0.3 * rnd(),
+                0.3 * rnd(),
+                2.0 * rnd(),
+            ];
+            let st = corotate(&sec, x1, x2, &d);
+            let (r, z) = st.rz();
+            let [n, m1, m2] = st.forces;
+            let [ka, k11, k12, k22] = st.stiff;
+            let zl = z / st.l;
+            let mut b1 = -zl;
+            b1[2] += 1.0;
+            let mut b2 = -zl;
+            b2[5] += 1.0;
+            let mut k: Mat6 = r * r.transpose() * ka;
+            k += (b1 * b1.transpose()) * k11;
+            k += (b1 * b2.transpose() + b2 * b1.transpose()) * k12;
+            k += (b2 * b2.transpose()) * k22;
+            k += (z * z.transpose()) * (n / st.l);
+            k += (r * z.transpose() + z * r.transpose()) * ((m1 + m2) / (st.l * st.l));
+            let err = (st.tangent() - k).norm();
+            assert!(err <= 1e-14 * k.norm(), "error {err:e} of {:e}", k.norm());
+        }
+    }
+
+    /// The fast path and the remainder agree: every result lies in
+    /// `(-pi, pi]` and differs from the input by a multiple of `2 pi`
+    /// (to round-off), including both ends of the interval.
+    #[test]
+    fn wrap_angle_lands_in_the_principal_interval() {
+        let mut a = -20.0;
+        while a <= 20.0 {
+            for x in [a, PI, -PI, PI + 1e-12, -PI - 1e-12, 3.0 * PI, -3.0 * PI] {
+                let w = wrap_angle(x);
+                assert!(w > -PI && w <= PI, "{x} -> {w}");
+                let turns = (x - w) / (2.0 * PI);
+                assert!((turns - turns.round()).abs() < 1e-12, "{x} -> {w}");
+                if x > -PI && x <= PI {
+                    assert_eq!(w, x);
+                }
+            }
+            a += 0.0137;
+        }
     }
 }

@@ -41,7 +41,7 @@ use faer::sparse::linalg::cholesky::{
     LltRef, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering,
 };
 use faer::sparse::linalg::SupernodalThreshold;
-use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMat, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par, Side, Spec};
 
 use crate::assembly::{sym_mul_upper, Pattern};
@@ -84,8 +84,8 @@ pub struct SparseSolver {
     col_ptr: Vec<u32>,
     row_idx: Vec<u32>,
     /// The stored triangle of `P K P^T` (CSC, the side faer reads).
-    p_col_ptr: Vec<u32>,
-    p_row_idx: Vec<u32>,
+    /// (Checked once on construction; factorisations borrow it unchecked.)
+    p_sym: SymbolicSparseColMat<u32>,
     /// Side of `P K P^T` stored.
     side: Side,
     /// Position in the permuted storage of each stored entry of `K`.
@@ -182,6 +182,12 @@ impl SparseSolver {
             Side::Upper => upper,
             Side::Lower => PermutedPattern::new(&col_ptr, &row_idx, &new_of, Side::Lower),
         };
+        let PermutedPattern {
+            col_ptr: p_col_ptr,
+            row_idx: p_row_idx,
+            map: to_permuted,
+        } = permuted;
+        let p_sym = SymbolicSparseColMat::new_checked(n, n, p_col_ptr, None, p_row_idx);
         let req = StackReq::any_of(&[
             symbolic.factorize_numeric_ldlt_scratch::<f64>(
                 Par::Seq,
@@ -195,7 +201,7 @@ impl SparseSolver {
         let p_diag_pos: Vec<u32> = pattern
             .diag_pos
             .iter()
-            .map(|&p| permuted.map[p as usize])
+            .map(|&p| to_permuted[p as usize])
             .collect();
         let mut p_diag_of_col = vec![0u32; n];
         for (i, &p) in p_diag_pos.iter().enumerate() {
@@ -205,10 +211,9 @@ impl SparseSolver {
             n,
             col_ptr,
             row_idx,
-            p_col_ptr: permuted.col_ptr,
-            p_row_idx: permuted.row_idx,
+            p_sym,
             side,
-            to_permuted: permuted.map,
+            to_permuted,
             new_of,
             p_diag_pos,
             p_diag_of_col,
@@ -254,14 +259,7 @@ impl SparseSolver {
             }
         }
         self.held = Held::None;
-        let sym = SymbolicSparseColMatRef::new_checked(
-            self.n,
-            self.n,
-            &self.p_col_ptr,
-            None,
-            &self.p_row_idx,
-        );
-        let a = SparseColMatRef::new(sym, &self.matrix);
+        let a = SparseColMatRef::new(self.p_sym.as_ref(), &self.matrix);
         let stack = MemStack::new(&mut self.mem);
         let res = self.symbolic.factorize_numeric_ldlt(
             &mut self.l_values,
@@ -284,14 +282,7 @@ impl SparseSolver {
     pub fn factor_llt(&mut self, values: &[f64]) -> bool {
         self.load(values);
         self.held = Held::None;
-        let sym = SymbolicSparseColMatRef::new_checked(
-            self.n,
-            self.n,
-            &self.p_col_ptr,
-            None,
-            &self.p_row_idx,
-        );
-        let a = SparseColMatRef::new(sym, &self.matrix);
+        let a = SparseColMatRef::new(self.p_sym.as_ref(), &self.matrix);
         let stack = MemStack::new(&mut self.mem);
         let res = self.symbolic.factorize_numeric_llt(
             &mut self.l_values,
@@ -451,7 +442,13 @@ impl SparseSolver {
         let mut rel = f64::INFINITY;
         for pass in 0..3 {
             let before = rel;
-            sym_mul_upper(&self.p_col_ptr, &self.p_row_idx, &self.matrix, &px, &mut ax);
+            sym_mul_upper(
+                self.p_sym.col_ptr(),
+                self.p_sym.row_idx(),
+                &self.matrix,
+                &px,
+                &mut ax,
+            );
             for i in 0..self.n {
                 r[i] = pb[i] - ax[i];
             }
