@@ -633,10 +633,11 @@ impl Minimizer for Newton {
                 0
             } else {
                 let t = Instant::now();
+                let shift_asked = std::mem::take(&mut shift_here);
                 let flip = !res_ok
+                    && !shift_asked
                     && opts.indefinite_step == IndefiniteStep::Flip
-                    && stats.escapes == 0
-                    && !std::mem::take(&mut shift_here);
+                    && stats.escapes == 0;
                 let factored = self.factor(&mut stats, flip);
                 lap(&mut stats.time.factorization_s, t);
                 let negative = match factored {
