@@ -653,24 +653,26 @@ impl Minimizer for Newton {
                 stats.negative_pivots = stats.negative_pivots.max(negative);
                 let t = Instant::now();
                 let solver = self.solver.as_mut().expect("prepared");
-                let lin = if flipped {
+                if flipped {
                     solver.solve_unrefined(&self.rhs, &mut self.du);
-                    if self.du.iter().all(|v| v.is_finite()) {
-                        0.0
-                    } else {
-                        f64::NAN
+                    lap(&mut stats.time.solve_s, t);
+                    if !self.du.iter().all(|v| v.is_finite()) {
+                        // No usable flipped step: this iterate is shifted instead.
+                        shift_here = true;
+                        continue;
                     }
+                    negative
                 } else {
-                    solver.solve(&self.rhs, &mut self.du)
-                };
-                lap(&mut stats.time.solve_s, t);
-                if lin.is_nan() || lin >= 1e-6 {
-                    return fail(
-                        LevelFailure::Singular(SingularCause::LinearResidual { relative: lin }),
-                        stats,
-                    );
+                    let lin = solver.solve(&self.rhs, &mut self.du);
+                    lap(&mut stats.time.solve_s, t);
+                    if lin.is_nan() || lin >= 1e-6 {
+                        return fail(
+                            LevelFailure::Singular(SingularCause::LinearResidual { relative: lin }),
+                            stats,
+                        );
+                    }
+                    negative
                 }
-                negative
             };
             let slope = dot(&self.g, &self.du);
             stats.energy_change = slope.abs();
