@@ -119,6 +119,13 @@ fn inertia_counts_negative_eigenvalues() {
             solver.solve_unrefined(kx.as_slice(), &mut y);
             let r = &ad * DVector::from_column_slice(&y) - DVector::from_column_slice(&b);
             assert!(r.norm() < 1e-7 * bn, "K M^-1 K != M: {:e}", r.norm() / bn);
+            // With the floor of the default (negative pivots at least |K_jj|):
+            // the same count, still positive definite.
+            solver.factor_ldlt(&hs, 0.0).unwrap();
+            assert_eq!(solver.flip_negative_pivots(1.0), want);
+            solver.solve_unrefined(&b, &mut xm);
+            let bx: f64 = b.iter().zip(&xm).map(|(p, q)| p * q).sum();
+            assert!(bx > 0.0, "b . M^-1 b = {bx:e} with the floor");
             assert_eq!(
                 solver.factor_llt(&hs),
                 want == 0,

@@ -92,9 +92,8 @@ pub struct SparseSolver {
     to_permuted: Vec<u32>,
     /// Permuted index of each original row (`new = perm_inv[old]`).
     new_of: Vec<u32>,
-    /// Positions of the diagonal in the permuted storage, by original row.
-    p_diag_pos: Vec<u32>,
-    /// The same, by permuted column (the order of the pivots).
+    /// Position of the diagonal in the permuted storage, by permuted column
+    /// (the order of the pivots).
     p_diag_of_col: Vec<u32>,
     symbolic: SymbolicCholesky<u32>,
     l_values: Vec<f64>,
@@ -198,14 +197,9 @@ impl SparseSolver {
             symbolic.solve_in_place_scratch::<f64>(1, Par::Seq),
         ]);
         let l_values = vec![0.0; symbolic.len_val()];
-        let p_diag_pos: Vec<u32> = pattern
-            .diag_pos
-            .iter()
-            .map(|&p| to_permuted[p as usize])
-            .collect();
         let mut p_diag_of_col = vec![0u32; n];
-        for (i, &p) in p_diag_pos.iter().enumerate() {
-            p_diag_of_col[new_of[i] as usize] = p;
+        for (i, &p) in pattern.diag_pos.iter().enumerate() {
+            p_diag_of_col[new_of[i] as usize] = to_permuted[p as usize];
         }
         Ok(SparseSolver {
             n,
@@ -215,7 +209,6 @@ impl SparseSolver {
             side,
             to_permuted,
             new_of,
-            p_diag_pos,
             p_diag_of_col,
             symbolic,
             l_values,
@@ -253,7 +246,7 @@ impl SparseSolver {
     pub fn factor_ldlt(&mut self, values: &[f64], mu: f64) -> Result<Inertia, SingularCause> {
         self.load(values);
         if mu != 0.0 {
-            for &p in &self.p_diag_pos {
+            for &p in &self.p_diag_of_col {
                 let d = self.matrix[p as usize];
                 self.matrix[p as usize] = d + mu * d.abs().max(f64::MIN_POSITIVE);
             }
