@@ -88,6 +88,7 @@ def main():
                 layout[f"{step}/reaction"] = ((n, 3), np.float64)
                 layout[f"{step}/energy"] = ((m, 3), np.float64)
                 layout[f"{step}/axial_strain"] = ((m,), np.float64)
+                layout[f"{step}/local_rotation"] = ((m,), np.float64)
             for name, (shape, dtype) in layout.items():
                 ds = g[name]
                 if shape is not None:
@@ -98,6 +99,8 @@ def main():
             methods = g["steps/method"].asstr()[:]
             check("method strings", list(methods) == ["newton"] * s, repr(methods[:3]))
             check("units attr", g["fields/0000/energy"].attrs["units"] == "pN um")
+            check("local rotation units", g["fields/0000/local_rotation"].attrs["units"] == "rad")
+            check("local rotation >= 0", bool((g["fields/0000/local_rotation"][:] >= 0).all()))
             check("energy columns", g["fields/0000/energy"].attrs["columns"] == "stretch, bend, shear")
             check("nodes equal input", np.array_equal(g["mesh/nodes"][:], np.array(spec["nodes"])))
             lf = g["steps/load_factor"][:]

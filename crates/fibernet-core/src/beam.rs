@@ -157,6 +157,18 @@ impl Corotated {
         }
     }
 
+    /// The larger end rotation relative to the chord, `max(|tb1|, |tb2|)`,
+    /// rad: the corotational discretisation indicator. The element's local
+    /// theory is linear in `(u_l, tb1, tb2)`, so the element is accurate
+    /// while they are small; a circular arc of curvature `kappa` discretised
+    /// by chords of length `l0` gives `kappa l0 / 2` (halving the elements
+    /// halves it), and a segment whose elements bend far more than their
+    /// chords rotate (a buckled fiber) shows it first.
+    #[inline]
+    pub fn local_rotation(&self) -> f64 {
+        self.local[1].abs().max(self.local[2].abs())
+    }
+
     /// Total element energy `N u_l / 2 + (M1 tb1 + M2 tb2) / 2`, pN um.
     #[inline]
     pub fn energy_total(&self) -> f64 {

@@ -157,6 +157,11 @@ pub const BEAM_ENERGY_PARTS: [&str; 3] = ["stretch", "bend", "shear"];
 /// Name of the beam element field holding the chord strain `(l - l0) / l0`.
 pub const AXIAL_STRAIN: &str = "axial_strain";
 
+/// Name of the beam element field holding the larger end rotation relative
+/// to the chord (rad, [`crate::beam::Corotated::local_rotation`]): the
+/// discretisation indicator of corotational elements.
+pub const LOCAL_ROTATION: &str = "local_rotation";
+
 /// A frame with its boundary conditions, as an [`EnergyModel`].
 #[derive(Debug, Clone)]
 pub struct FrameModel {
@@ -188,6 +193,8 @@ pub struct StateFields {
     pub reaction: Vec<[f64; 3]>,
     /// Axial (chord) strain `(l - l0) / l0` per element.
     pub axial_strain: Vec<f64>,
+    /// Larger end rotation relative to the chord per element, rad.
+    pub local_rotation: Vec<f64>,
 }
 
 impl FrameModel {
@@ -327,16 +334,19 @@ impl FrameModel {
         }
         let mut energy = Vec::with_capacity(self.frame.n_elements());
         let mut axial_strain = Vec::with_capacity(self.frame.n_elements());
+        let mut local_rotation = Vec::with_capacity(self.frame.n_elements());
         for e in 0..self.frame.n_elements() {
             let (_, _, _, st) = self.element_state(e);
             energy.push(st.energy(self.frame.section(e)));
             axial_strain.push(st.local[0] / st.l0);
+            local_rotation.push(st.local_rotation());
         }
         StateFields {
             displacement,
             energy,
             reaction,
             axial_strain,
+            local_rotation,
         }
     }
 }
@@ -364,11 +374,18 @@ impl FieldModel for FrameModel {
                 .iter()
                 .flat_map(|e| [e.stretch, e.bend, e.shear])
                 .collect(),
-            element: vec![ElementField {
-                name: AXIAL_STRAIN.into(),
-                unit: String::new(),
-                values: f.axial_strain,
-            }],
+            element: vec![
+                ElementField {
+                    name: AXIAL_STRAIN.into(),
+                    unit: String::new(),
+                    values: f.axial_strain,
+                },
+                ElementField {
+                    name: LOCAL_ROTATION.into(),
+                    unit: "rad".into(),
+                    values: f.local_rotation,
+                },
+            ],
         }
     }
 }

@@ -338,3 +338,61 @@ fn perfect_column_leaves_the_saddle() {
         .any(|s| s.escapes > 0 && s.negative_pivots > 0));
     assert_eq!(last.final_negative_pivots, 0);
 }
+
+/// The discretisation indicator `local_rotation` (the larger end rotation of
+/// an element relative to its chord) on a cantilever bent by a tip moment
+/// `M` into an arc of curvature `kappa = M / (E I)` with `kappa L = 1`
+/// (57 degrees): corotational elements represent the arc exactly, each with
+/// end rotations `+-kappa l0 / 2` (the moment `2 E I t / l0` of equal and
+/// opposite end rotations `t`), so the indicator is `kappa L / (2 n_el)`
+/// in every element, to 1e-9, for both beam theories (no shear in pure
+/// bending): it halves as the elements halve. The nodes lie on the discrete
+/// arc (chords of unchanged length `l0`, each turned by `kappa l0`; tip to
+/// 1e-9 L).
+#[test]
+fn local_rotation_of_a_pure_bending_arc() {
+    use fibernet_core::model::{FieldModel, LOCAL_ROTATION};
+    let (l, r) = (10.0, 0.05);
+    for beam in [BeamTheory::EulerBernoulli, BeamTheory::Timoshenko] {
+        let (_, ei, _) = section_by_hand(r);
+        let kappa = 1.0 / l;
+        for n_el in [4usize, 8, 16] {
+            let sec = material(r, beam).section();
+            let frame = line(n_el, l, 0.0, sec, |_| 0.0);
+            let mut loads = Loads::default();
+            loads.clamp(0);
+            loads.force(n_el as u32, THETA, kappa * ei);
+            let mut model = FrameModel::new(frame, loads).unwrap();
+            let res = run(
+                &mut model,
+                4,
+                &mut Newton::new(NewtonOptions::default()),
+                None,
+            );
+            let u = res.steps.last().unwrap().u.clone();
+            let fields = model.state(&u, 1.0);
+            let rot = fields.element_field(LOCAL_ROTATION).expect("the field");
+            let expected = kappa * l / (2.0 * n_el as f64);
+            for (e, &v) in rot.iter().enumerate() {
+                assert!(
+                    (v / expected - 1.0).abs() < 1e-9,
+                    "{beam:?}, n_el {n_el}, element {e}: {v} vs {expected}"
+                );
+            }
+            // The nodes on the discrete arc: chords of length l0 turning by
+            // kappa l0 each, on a circle of radius l0 / (2 sin(kappa l0 / 2)).
+            let tip = &fields.displacement[3 * n_el..3 * n_el + 2];
+            let (x, y) = (l + tip[0], tip[1]);
+            let l0 = l / n_el as f64;
+            let radius = l0 / (2.0 * (kappa * l0 / 2.0).sin());
+            let (xe, ye) = (
+                radius * (kappa * l).sin(),
+                radius * (1.0 - (kappa * l).cos()),
+            );
+            assert!(
+                (x - xe).hypot(y - ye) < 1e-9 * l,
+                "{beam:?}, n_el {n_el}: tip ({x}, {y}) vs ({xe}, {ye})"
+            );
+        }
+    }
+}

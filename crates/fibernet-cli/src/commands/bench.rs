@@ -55,6 +55,33 @@ fn peak_rss_mb() -> f64 {
         .map_or(f64::NAN, |kb| kb / 1024.0)
 }
 
+/// The discretisation indicator at the last stored step: the largest
+/// element rotation relative to its chord (rad), its 99th percentile, and
+/// the share of elements above 0.05 and 0.1 rad (`null` for models without
+/// beams).
+fn local_rotation_summary(rec: &fibernet_core::record::SceneRecord) -> serde_json::Value {
+    let Some(v) = rec
+        .fields
+        .last()
+        .and_then(|f| f.element_field(fibernet_core::model::LOCAL_ROTATION))
+    else {
+        return serde_json::Value::Null;
+    };
+    let mut sorted: Vec<f64> = v.iter().copied().filter(|x| x.is_finite()).collect();
+    if sorted.is_empty() {
+        return serde_json::Value::Null;
+    }
+    sorted.sort_by(f64::total_cmp);
+    let share = |t: f64| sorted.iter().filter(|&&x| x > t).count() as f64 / sorted.len() as f64;
+    let p99 = sorted[((sorted.len() - 1) as f64 * 0.99).round() as usize];
+    json!({
+        "max_rad": sorted[sorted.len() - 1],
+        "p99_rad": p99,
+        "share_above_0.05_rad": share(0.05),
+        "share_above_0.1_rad": share(0.1),
+    })
+}
+
 /// What is summed over the converged steps.
 #[derive(Default)]
 struct Sums {
@@ -173,6 +200,7 @@ pub fn run(args: BenchArgs) -> Result<ExitCode> {
             "total": total,
             "one_factorization": per_fact,
         },
+        "local_rotation": local_rotation_summary(&rec),
         "peak_rss_mb": peak_rss_mb(),
         "threads": 1,
         "version": env!("CARGO_PKG_VERSION"),
