@@ -107,7 +107,7 @@ def main():
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
 
-        from matplotlib.ticker import NullFormatter, ScalarFormatter
+        from matplotlib.ticker import LogFormatterSciNotation, NullFormatter, ScalarFormatter
 
         fig, ax = plt.subplots(1, 2, figsize=(11, 4.4))
         markers = "osD^vP*Xh"
@@ -122,11 +122,17 @@ def main():
         for a in ax:
             a.set_xlabel("solve time (s, one core)")
             a.grid(True, which="both", alpha=0.3)
-            for axis in (a.xaxis, a.yaxis):
-                axis.set_major_formatter(ScalarFormatter())
-                axis.set_minor_formatter(ScalarFormatter())
-            a.tick_params(which="minor", labelsize=7)
+            a.xaxis.set_major_formatter(ScalarFormatter())
             a.xaxis.set_minor_formatter(NullFormatter())
+            y0, y1 = a.get_ylim()
+            if y1 / y0 > 10:
+                # Several decades: label the decades only.
+                a.yaxis.set_major_formatter(LogFormatterSciNotation())
+                a.yaxis.set_minor_formatter(NullFormatter())
+            else:
+                a.yaxis.set_major_formatter(ScalarFormatter())
+                a.yaxis.set_minor_formatter(ScalarFormatter())
+            a.tick_params(which="minor", labelsize=7)
             lo, hi = a.get_xlim()
             a.set_xticks([t for t in (0.25, 0.5, 1, 2, 4, 8, 16, 32, 64) if lo <= t <= hi])
         fig.legend(loc="center right", fontsize=9, frameon=False)

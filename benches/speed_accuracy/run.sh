@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# Speed against accuracy on one scene: uniform n_el 2, 4, 8 and the adaptive
-# rule (network.element_length_um) against an n_el = 8 reference, plus the
-# reuse of a held factor; one command regenerates the table and the chart.
+# Speed against accuracy on one scene: uniform n_el 2, 4, 8, the adaptive
+# rule (network.element_length_um) and the two-pass refinement by the
+# discretisation indicator (network.refine) against an n_el = 8 reference,
+# plus a looser tolerance and the reuse of a held factor; one command
+# regenerates the table and the chart.
 #
 #   benches/speed_accuracy/run.sh [SCENE.toml] [OUTDIR]
 #
@@ -23,6 +25,8 @@ runs=(
   "a05|network.element_length_um=0.5"
   "a1|network.element_length_um=1.0"
   "a2|network.element_length_um=2.0"
+  "r05|network.n_el=2 network.refine.above_rad=0.05"
+  "r02|network.n_el=2 network.refine.above_rad=0.02"
   "n4-tol1e-6|network.n_el=4 solver.newton.tolerances.residual_rel=1e-6"
   "n4-reuse|network.n_el=4 solver.newton.reuse_factor=true"
 )

@@ -404,7 +404,7 @@ fn adaptive_elements_follow_the_length_rule() {
     let r = 0.125;
     let d = fibernet_core::network::discretize(
         &g,
-        &|len| spec.elements_per_segment(len, r),
+        &|_, len| spec.elements_per_segment(len, r),
         fibernet_core::params::scene::Crosslink::Welded,
     );
     let mut count = vec![0usize; g.segments.len()];

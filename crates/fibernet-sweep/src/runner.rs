@@ -5,8 +5,10 @@
 use std::time::Instant;
 
 use fibernet_core::mesh::{ElementType, Mesh};
+use fibernet_core::model::{Fields, LOCAL_ROTATION};
+use fibernet_core::network::Refinement;
 use fibernet_core::record::{Failure, SceneRecord, Series, StepStats};
-use fibernet_core::scene::{Scene, SceneSpec};
+use fibernet_core::scene::{Meta, Scene, SceneSpec};
 use fibernet_core::solve::{solve_path, solve_path_at, Minimizer, StepRecord};
 use fibernet_core::CoreError;
 
@@ -58,7 +60,92 @@ pub fn build_failed(id: &str, spec: &SceneSpec, error: &CoreError) -> SceneRecor
 }
 
 /// Solve a built scene along its load path into a record (wall time not set).
+///
+/// Where the scene asks for refinement (`network.refine`), this is the first
+/// pass: the segments with an element whose `local_rotation` exceeded
+/// `above_rad` at a stored step are given `n_el` elements, the scene is
+/// built again with them and solved again, and that second pass is the
+/// record (with the first pass's size and cost in its attributes; `on_step`
+/// sees the steps of both). Without flagged segments the first pass is the
+/// record.
 pub fn solve(
+    id: &str,
+    spec: &SceneSpec,
+    scene: &mut dyn Scene,
+    on_step: &mut dyn FnMut(&StepRecord),
+) -> SceneRecord {
+    let start = Instant::now();
+    let mut first = solve_once(id, spec, scene, on_step);
+    let (Some(refine), Some(segments)) = (spec.refine(), scene.element_segments()) else {
+        return first;
+    };
+    let flagged = flagged_segments(&first.fields, segments, refine.above_rad);
+    let mut attrs = vec![
+        ("refine_above_rad".to_string(), Meta::F64(refine.above_rad)),
+        ("refine_n_el".to_string(), Meta::I64(refine.n_el as i64)),
+        (
+            "refined_segments".to_string(),
+            Meta::I64(flagged.len() as i64),
+        ),
+        (
+            "first_pass_elements".to_string(),
+            Meta::I64(first.mesh.n_elements() as i64),
+        ),
+        (
+            "first_pass_iterations".to_string(),
+            Meta::I64(first.steps.iter().map(|s| s.iterations).sum::<usize>() as i64),
+        ),
+        (
+            "first_pass_wall_time_s".to_string(),
+            Meta::F64(start.elapsed().as_secs_f64()),
+        ),
+    ];
+    if flagged.is_empty() {
+        first.attrs.append(&mut attrs);
+        return first;
+    }
+    let refinement = Refinement {
+        segments: flagged,
+        n_el: refine.n_el,
+    };
+    match spec.build_refined(&refinement) {
+        Ok(mut fine) => {
+            let mut rec = solve_once(id, spec, fine.as_mut(), on_step);
+            rec.attrs.append(&mut attrs);
+            rec
+        }
+        Err(e) => {
+            first.attrs.append(&mut attrs);
+            first.warnings.push(format!(
+                "the refined scene could not be built ({e}); the first pass is the record"
+            ));
+            first
+        }
+    }
+}
+
+/// The segments (sorted) with an element whose local rotation exceeded
+/// `above_rad` in any of `fields`.
+pub fn flagged_segments(fields: &[Fields], segment_of: &[u32], above_rad: f64) -> Vec<u32> {
+    let mut flagged: Vec<u32> = Vec::new();
+    for f in fields {
+        if let Some(rot) = f.element_field(LOCAL_ROTATION) {
+            for (e, &v) in rot.iter().enumerate() {
+                if v > above_rad {
+                    if let Some(&s) = segment_of.get(e) {
+                        flagged.push(s);
+                    }
+                }
+            }
+        }
+    }
+    flagged.sort_unstable();
+    flagged.dedup();
+    flagged
+}
+
+/// One pass of [`solve`]: the load path of `scene` into a record.
+fn solve_once(
     id: &str,
     spec: &SceneSpec,
     scene: &mut dyn Scene,

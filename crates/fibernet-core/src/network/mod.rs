@@ -79,13 +79,47 @@ pub struct Discrete {
     pub ties: Vec<(u32, u32)>,
 }
 
-/// Split every segment of `g` into equal elements, `per_segment(length)` of
-/// them (at least one; [`crate::params::NetworkSpec::elements_per_segment`]). With pinned
+/// Segments that get more elements than the rule of their length: those a
+/// first pass flagged by the discretisation indicator.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct Refinement {
+    /// Segment ids (the index into the pruned graph's segments), sorted.
+    pub segments: Vec<u32>,
+    /// Elements of each of them.
+    pub n_el: usize,
+}
+
+impl Refinement {
+    /// The refined element count of segment `s`, if it is refined.
+    pub fn elements(&self, s: usize) -> Option<usize> {
+        self.segments
+            .binary_search(&(s as u32))
+            .ok()
+            .map(|_| self.n_el)
+    }
+
+    /// The element count rule of a scene: the refined count for flagged
+    /// segments (if any), else `base(length)`.
+    pub fn rule<'a>(
+        refinement: Option<&'a Refinement>,
+        base: impl Fn(f64) -> usize + 'a,
+    ) -> impl Fn(usize, f64) -> usize + 'a {
+        move |s, l| {
+            refinement
+                .and_then(|r| r.elements(s))
+                .unwrap_or_else(|| base(l))
+        }
+    }
+}
+
+/// Split every segment `s` of `g` into equal elements, `per_segment(s, length)`
+/// of them (at least one; [`crate::params::NetworkGenSpec::elements_per_segment`]
+/// and a [`Refinement`]). With pinned
 /// crosslinks every fiber through a crossing gets its own node there (the
 /// first fiber keeps the graph's node), tied to it in translation.
 pub fn discretize(
     g: &Graph,
-    per_segment: &dyn Fn(f64) -> usize,
+    per_segment: &dyn Fn(usize, f64) -> usize,
     crosslinks: Crosslink,
 ) -> Discrete {
     let mut d = Discrete {
@@ -117,7 +151,11 @@ pub fn discretize(
     };
     for (s, &([a, b], f)) in g.segments.iter().enumerate() {
         let (pa, pb) = (g.nodes[a as usize], g.nodes[b as usize]);
-        let n_el = per_segment(((pb[0] - pa[0]).powi(2) + (pb[1] - pa[1]).powi(2)).sqrt()).max(1);
+        let n_el = per_segment(
+            s,
+            ((pb[0] - pa[0]).powi(2) + (pb[1] - pa[1]).powi(2)).sqrt(),
+        )
+        .max(1);
         let (a, b) = (node_of(&mut d, a, f), node_of(&mut d, b, f));
         let mut prev = a;
         for k in 1..=n_el {

@@ -9,5 +9,5 @@ pub mod solver;
 
 pub use material::{BeamTheory, Material};
 pub use network::{ForceSpec, NetworkSpec, PrescribedSpec};
-pub use scene::{ContractionSpec, DomainSpec, NetworkGenSpec};
+pub use scene::{ContractionSpec, DomainSpec, NetworkGenSpec, RefineSpec};
 pub use solver::{SolverMethod, SolverSpec};

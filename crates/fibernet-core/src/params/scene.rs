@@ -63,6 +63,30 @@ pub struct NetworkGenSpec {
     /// How fibers join at a crossing.
     #[serde(default, skip_serializing_if = "Crosslink::is_welded")]
     pub crosslinks: Crosslink,
+    /// Refinement by the discretisation indicator: the load path is solved
+    /// on this mesh, the segments whose elements rotated more than
+    /// `above_rad` relative to their chords at any stored step get
+    /// `n_el` elements, and the path is solved again on that mesh (whose
+    /// result is the scene's). Unset: one pass.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub refine: Option<RefineSpec>,
+}
+
+/// Two-pass refinement of the segments the discretisation indicator flags
+/// (`local_rotation`, [`crate::beam::Corotated::local_rotation`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RefineSpec {
+    /// A segment is refined where one of its elements' local rotation
+    /// exceeded this at a stored step of the first pass, rad.
+    pub above_rad: f64,
+    /// Elements of a refined segment (more than the first pass gave it).
+    #[serde(default = "default_refine_n_el")]
+    pub n_el: usize,
+}
+
+fn default_refine_n_el() -> usize {
+    8
 }
 
 /// The crosslink model.
@@ -402,6 +426,18 @@ impl NetworkGenSpec {
         }
         if let Some(h) = self.element_length_um {
             positive("network.element_length_um", h)?;
+        }
+        if let Some(r) = self.refine {
+            positive("network.refine.above_rad", r.above_rad)?;
+            if r.n_el <= self.n_el || r.n_el > 64 {
+                return Err(CoreError::invalid(
+                    "network.refine.n_el",
+                    format!(
+                        "must lie in (network.n_el = {}, 64] (a refined segment gets more elements), got {}",
+                        self.n_el, r.n_el
+                    ),
+                ));
+            }
         }
         if !(self.merge_tolerance.is_finite()
             && self.merge_tolerance >= 0.0

@@ -50,10 +50,10 @@ use crate::geometry::Ellipse;
 use crate::loads::{Loads, THETA, UX, UY};
 use crate::model::{FieldModel, Fields, FrameModel, StateFields, AXIAL_STRAIN};
 pub use crate::network::NetworkStats;
-use crate::network::{discretize, prune, NodeKind, PruneReport, Restraint};
+use crate::network::{discretize, prune, NodeKind, PruneReport, Refinement, Restraint};
 use crate::params::material::Material;
 use crate::params::network::{NetworkSpec, PrescribedSpec};
-use crate::params::scene::{positive, ContractionSpec, DomainSpec, NetworkGenSpec};
+use crate::params::scene::{positive, ContractionSpec, DomainSpec, NetworkGenSpec, RefineSpec};
 use crate::params::solver::SolverSpec;
 
 fn default_area() -> f64 {
@@ -338,6 +338,12 @@ impl KindSpec for CellSceneSpec {
     fn build(&self) -> Result<Box<dyn Scene>, CoreError> {
         Ok(Box::new(CellScene::build(self)?))
     }
+    fn refine(&self) -> Option<RefineSpec> {
+        self.network.refine
+    }
+    fn build_refined(&self, refinement: &Refinement) -> Result<Box<dyn Scene>, CoreError> {
+        Ok(Box::new(CellScene::build_refined(self, Some(refinement))?))
+    }
     fn estimate(&self) -> Option<crate::params::scene::SizeEstimate> {
         Some(
             self.network
@@ -407,6 +413,8 @@ pub struct CellScene {
     pub model: FrameModel,
     /// Fiber of every element.
     pub fiber: Vec<u32>,
+    /// Segment of every element (index into the pruned network's segments).
+    pub segment: Vec<u32>,
     /// Clamped nodes (domain edge).
     pub fixed_nodes: Vec<u32>,
     /// Nodes on cell surfaces.
@@ -457,6 +465,14 @@ pub(crate) fn below_rigidity(what: &str, seed: u64, stats: &NetworkStats) -> Cor
 impl CellScene {
     /// Generate, cut, prune and discretise the network of `spec`.
     pub fn build(spec: &CellSceneSpec) -> Result<Self, CoreError> {
+        Self::build_refined(spec, None)
+    }
+
+    /// The same with the segments of `refinement` given its element count.
+    pub fn build_refined(
+        spec: &CellSceneSpec,
+        refinement: Option<&Refinement>,
+    ) -> Result<Self, CoreError> {
         spec.validate()?;
         let (wx, wy) = (spec.domain.width_um, spec.domain.height_um);
         let net = &spec.network;
@@ -479,7 +495,8 @@ impl CellScene {
             return Err(below_rigidity(what, net.seed, &stats));
         }
         let radius = spec.material.radius_um;
-        let d = discretize(&g, &|l| net.elements_per_segment(l, radius), net.crosslinks);
+        let rule = Refinement::rule(refinement, |l| net.elements_per_segment(l, radius));
+        let d = discretize(&g, &rule, net.crosslinks);
         let eps = spec.contraction.max;
         let mut loads = Loads::default();
         let (mut fixed_nodes, mut cell_nodes, mut cell_of) = (Vec::new(), Vec::new(), Vec::new());
@@ -524,6 +541,7 @@ impl CellScene {
             spec: spec.clone(),
             model,
             fiber: d.fiber,
+            segment: d.segment,
             fixed_nodes,
             cell_nodes,
             cell_of,
@@ -701,6 +719,9 @@ impl Scene for CellScene {
     }
     fn solver(&self) -> &SolverSpec {
         &self.spec.solver
+    }
+    fn element_segments(&self) -> Option<&[u32]> {
+        Some(&self.segment)
     }
     fn summary(&self) -> String {
         format!(

@@ -34,7 +34,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::CoreError;
 use crate::model::{FieldModel, Fields};
+use crate::network::Refinement;
 use crate::params::network::NetworkSpec;
+use crate::params::scene::RefineSpec;
 use crate::params::solver::SolverSpec;
 
 /// A scene of any kind, as given in a scene file (`kind` selects the variant).
@@ -194,6 +196,17 @@ impl SceneSpec {
         self.params().validate()
     }
 
+    /// The two-pass refinement the scene asks for, if any.
+    pub fn refine(&self) -> Option<RefineSpec> {
+        self.params().refine()
+    }
+
+    /// Build the scene with the segments of `refinement` refined (the
+    /// second pass of [`SceneSpec::refine`]).
+    pub fn build_refined(&self, refinement: &Refinement) -> Result<Box<dyn Scene>, CoreError> {
+        self.params().build_refined(refinement)
+    }
+
     /// Build the scene: its network or mesh, its energy model and load path.
     pub fn build(&self) -> Result<Box<dyn Scene>, CoreError> {
         self.params().build()
@@ -246,6 +259,19 @@ pub trait KindSpec {
     fn validate(&self) -> Result<(), CoreError>;
     /// Build the scene.
     fn build(&self) -> Result<Box<dyn Scene>, CoreError>;
+    /// The two-pass refinement asked for (kinds with a random network).
+    fn refine(&self) -> Option<RefineSpec> {
+        None
+    }
+    /// Build the scene with the segments of `refinement` refined (kinds
+    /// with a random network; the others refuse).
+    fn build_refined(&self, refinement: &Refinement) -> Result<Box<dyn Scene>, CoreError> {
+        let _ = refinement;
+        Err(CoreError::invalid(
+            "network.refine",
+            "applies to scenes with a random network (cell, stretch, shear)",
+        ))
+    }
     /// Its size before it is built, where it can be known.
     fn estimate(&self) -> Option<crate::params::scene::SizeEstimate>;
 }
@@ -350,4 +376,9 @@ pub trait Scene: Send {
     fn solver(&self) -> &SolverSpec;
     /// One line about the built model for progress output.
     fn summary(&self) -> String;
+    /// The segment of every element, for kinds made of a random network's
+    /// segments (what a refinement pass flags).
+    fn element_segments(&self) -> Option<&[u32]> {
+        None
+    }
 }

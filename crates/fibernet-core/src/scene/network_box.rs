@@ -43,9 +43,9 @@ use crate::error::CoreError;
 use crate::frame::Frame;
 use crate::loads::{Loads, THETA, UX, UY};
 use crate::model::{EnergyModel, FieldModel, Fields, FrameModel};
-use crate::network::{discretize, prune, NetworkStats, NodeKind, PruneReport};
+use crate::network::{discretize, prune, NetworkStats, NodeKind, PruneReport, Refinement};
 use crate::params::material::Material;
-use crate::params::scene::{DomainSpec, NetworkGenSpec, StrainSpec};
+use crate::params::scene::{DomainSpec, NetworkGenSpec, RefineSpec, StrainSpec};
 use crate::params::solver::SolverSpec;
 
 /// A network box scene (the `stretch` kind).
@@ -156,6 +156,17 @@ impl KindSpec for ShearSceneSpec {
         self.validate()?;
         Ok(Box::new(BoxScene::build_with(&self.0, BoxLoad::Shear)?))
     }
+    fn refine(&self) -> Option<RefineSpec> {
+        self.0.network.refine
+    }
+    fn build_refined(&self, refinement: &Refinement) -> Result<Box<dyn Scene>, CoreError> {
+        self.validate()?;
+        Ok(Box::new(BoxScene::build_refined(
+            &self.0,
+            BoxLoad::Shear,
+            Some(refinement),
+        )?))
+    }
     fn estimate(&self) -> Option<crate::params::scene::SizeEstimate> {
         self.0.estimate()
     }
@@ -192,6 +203,16 @@ impl KindSpec for BoxSceneSpec {
     }
     fn build(&self) -> Result<Box<dyn Scene>, CoreError> {
         Ok(Box::new(BoxScene::build(self)?))
+    }
+    fn refine(&self) -> Option<RefineSpec> {
+        self.network.refine
+    }
+    fn build_refined(&self, refinement: &Refinement) -> Result<Box<dyn Scene>, CoreError> {
+        Ok(Box::new(BoxScene::build_refined(
+            self,
+            BoxLoad::Stretch,
+            Some(refinement),
+        )?))
     }
     fn estimate(&self) -> Option<crate::params::scene::SizeEstimate> {
         Some(
@@ -279,6 +300,8 @@ pub struct BoxScene {
     pub model: FrameModel,
     /// Fiber of every element.
     pub fiber: Vec<u32>,
+    /// Segment of every element (index into the pruned network's segments).
+    pub segment: Vec<u32>,
     /// Clamped-edge nodes.
     pub bottom: Vec<u32>,
     /// Moving-edge nodes.
@@ -297,6 +320,15 @@ impl BoxScene {
 
     /// The same with the load chosen.
     pub fn build_with(spec: &BoxSceneSpec, load: BoxLoad) -> Result<Self, CoreError> {
+        Self::build_refined(spec, load, None)
+    }
+
+    /// The same with the segments of `refinement` given its element count.
+    pub fn build_refined(
+        spec: &BoxSceneSpec,
+        load: BoxLoad,
+        refinement: Option<&Refinement>,
+    ) -> Result<Self, CoreError> {
         spec.validate()?;
         let net = &spec.network;
         let (mut g, stats) =
@@ -336,7 +368,8 @@ impl BoxScene {
             ));
         }
         let radius = spec.material.radius_um;
-        let d = discretize(&g, &|l| net.elements_per_segment(l, radius), net.crosslinks);
+        let rule = Refinement::rule(refinement, |l| net.elements_per_segment(l, radius));
+        let d = discretize(&g, &rule, net.crosslinks);
         let d_max = spec.strain.max * dist;
         let motion = match (load, spec.loaded_edge) {
             (BoxLoad::Stretch, Edge::Top) | (BoxLoad::Shear, Edge::Right) => (0.0, d_max),
@@ -371,6 +404,7 @@ impl BoxScene {
             load,
             model,
             fiber: d.fiber,
+            segment: d.segment,
             bottom,
             top,
             prune: report,
@@ -487,6 +521,9 @@ impl Scene for BoxScene {
     }
     fn solver(&self) -> &SolverSpec {
         &self.spec.solver
+    }
+    fn element_segments(&self) -> Option<&[u32]> {
+        Some(&self.segment)
     }
     fn summary(&self) -> String {
         format!(

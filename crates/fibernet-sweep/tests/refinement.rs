@@ -1,0 +1,135 @@
+//! Two-pass refinement by the discretisation indicator (`network.refine`):
+//! the second pass refines exactly the segments the first pass flagged,
+//! moves the energy towards the fine discretisation's, and without flagged
+//! segments leaves the first pass as the record.
+
+use fibernet_core::model::LOCAL_ROTATION;
+use fibernet_core::record::SceneRecord;
+use fibernet_core::scene::{Meta, SceneSpec};
+use fibernet_sweep::runner::{flagged_segments, run_scene};
+
+/// A 60 um box at 3 mg/ml (seed 7) around one AR 4 cell, contracted to
+/// 20 % in two steps (its fibers beside the cell buckle), with the given
+/// `[network]` lines.
+fn scene(network: &str) -> SceneSpec {
+    parse(network).unwrap()
+}
+
+fn parse(network: &str) -> Result<SceneSpec, fibernet_core::CoreError> {
+    SceneSpec::from_toml(&format!(
+        r#"
+[domain]
+width_um = 60.0
+height_um = 60.0
+[network]
+concentration_mg_ml = 3.0
+seed = 7
+{network}
+[cells]
+aspect_ratio = 4.0
+[contraction]
+max = 0.2
+step = 0.1
+"#
+    ))
+}
+
+fn solve(spec: &SceneSpec) -> SceneRecord {
+    let rec = run_scene("t", spec, &mut |_| {}).unwrap();
+    assert!(rec.failure.is_none(), "{:?}", rec.failure);
+    rec
+}
+
+fn attr(rec: &SceneRecord, name: &str) -> i64 {
+    match rec.attrs.iter().find(|(k, _)| k == name) {
+        Some((_, Meta::I64(v))) => *v,
+        other => panic!("{name}: {other:?}"),
+    }
+}
+
+fn last_energy(rec: &SceneRecord) -> f64 {
+    rec.steps.last().unwrap().energy
+}
+
+/// The refined pass has `n_el = 8` in exactly the segments whose elements
+/// rotated more than 0.05 rad relative to their chords in the plain
+/// `n_el = 2` solution (recomputed here from that solution's stored field),
+/// 2 elsewhere, and its energy at 20 % is at least three times closer to the
+/// uniform `n_el = 8` energy than the `n_el = 2` energy is.
+#[test]
+fn refines_the_flagged_segments_towards_the_fine_energy() {
+    let coarse = solve(&scene("n_el = 2"));
+    let fine = solve(&scene("n_el = 8"));
+    let refined = solve(&scene("n_el = 2\nrefine = { above_rad = 0.05, n_el = 8 }"));
+
+    // The flagged segments, from the coarse record (elements come segment by
+    // segment, two per segment).
+    let segment_of: Vec<u32> = (0..coarse.mesh.n_elements() as u32)
+        .map(|e| e / 2)
+        .collect();
+    let flagged = flagged_segments(&coarse.fields, &segment_of, 0.05);
+    let most: f64 = coarse
+        .fields
+        .iter()
+        .flat_map(|f| f.element_field(LOCAL_ROTATION).unwrap().iter().copied())
+        .fold(0.0, f64::max);
+    assert!(most > 0.05 && !flagged.is_empty(), "largest {most}");
+    assert!(
+        flagged.len() < segment_of.len() / 4,
+        "{} flagged",
+        flagged.len()
+    );
+    assert_eq!(attr(&refined, "refined_segments"), flagged.len() as i64);
+    assert_eq!(
+        attr(&refined, "first_pass_elements"),
+        coarse.mesh.n_elements() as i64
+    );
+    assert_eq!(
+        refined.mesh.n_elements(),
+        coarse.mesh.n_elements() + 6 * flagged.len()
+    );
+    assert_eq!(
+        attr(&refined, "first_pass_iterations"),
+        coarse.steps.iter().map(|s| s.iterations).sum::<usize>() as i64
+    );
+
+    let (e2, e8, er) = (
+        last_energy(&coarse),
+        last_energy(&fine),
+        last_energy(&refined),
+    );
+    let (err2, err_r) = ((e2 - e8).abs() / e8, (er - e8).abs() / e8);
+    println!("energy error against n_el 8: n_el 2 {err2:.3e}, refined {err_r:.3e}");
+    assert!(err_r * 3.0 < err2, "n_el 2 {err2:.3e}, refined {err_r:.3e}");
+}
+
+/// A threshold above every element's rotation flags nothing: the record is
+/// the first pass (same mesh and energies), with `refined_segments = 0`.
+#[test]
+fn nothing_flagged_keeps_the_first_pass() {
+    let plain = solve(&scene("n_el = 2"));
+    let refined = solve(&scene("n_el = 2\nrefine = { above_rad = 10.0, n_el = 8 }"));
+    assert_eq!(attr(&refined, "refined_segments"), 0);
+    assert_eq!(refined.mesh.n_elements(), plain.mesh.n_elements());
+    for (a, b) in plain.steps.iter().zip(&refined.steps) {
+        assert_eq!(a.energy, b.energy);
+    }
+}
+
+/// Bad refinement settings name the field and the rule.
+#[test]
+fn bad_refinement_is_refused() {
+    let err = |network: &str| match parse(network) {
+        Ok(spec) => spec.validate().unwrap_err().to_string(),
+        Err(e) => e.to_string(),
+    };
+    let e = err("n_el = 4\nrefine = { above_rad = 0.05, n_el = 4 }");
+    assert!(
+        e.contains("network.refine.n_el") && e.contains("(network.n_el = 4, 64]"),
+        "{e}"
+    );
+    let e = err("refine = { above_rad = -1.0 }");
+    assert!(e.contains("network.refine.above_rad"), "{e}");
+    let e = err("refine = { above = 0.1 }");
+    assert!(e.contains("above"), "{e}");
+}
