@@ -26,7 +26,7 @@ runs=(
   "a1|network.element_length_um=1.0"
   "a2|network.element_length_um=2.0"
   "r05|network.n_el=2 network.refine.above_rad=0.05"
-  "r02|network.n_el=2 network.refine.above_rad=0.02"
+  "r10|network.n_el=2 network.refine.above_rad=0.1"
   "n4-tol1e-6|network.n_el=4 solver.newton.tolerances.residual_rel=1e-6"
   "n4-reuse|network.n_el=4 solver.newton.reuse_factor=true"
 )

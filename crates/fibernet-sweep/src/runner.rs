@@ -61,28 +61,32 @@ pub fn build_failed(id: &str, spec: &SceneSpec, error: &CoreError) -> SceneRecor
 
 /// Solve a built scene along its load path into a record (wall time not set).
 ///
-/// Where the scene asks for refinement (`network.refine`), this is the first
-/// pass: the segments with an element whose `local_rotation` exceeded
-/// `above_rad` at a stored step are given `n_el` elements, the scene is
-/// built again with them and solved again, and that second pass is the
-/// record (with the first pass's size and cost in its attributes; `on_step`
-/// sees the steps of both). Without flagged segments the first pass is the
-/// record.
+/// Where the scene asks for refinement (`network.refine`), a first pass in
+/// `first_pass_steps` equal load steps finds the segments with an element
+/// whose `local_rotation` exceeded `above_rad` at one of its steps; they are
+/// given `n_el` elements, the scene is built again with them, and its load
+/// path is the record (with the first pass's size and cost in its
+/// attributes; `on_step` sees the steps of both passes). Without flagged
+/// segments the load path is solved on the scene as built.
 pub fn solve(
     id: &str,
     spec: &SceneSpec,
     scene: &mut dyn Scene,
     on_step: &mut dyn FnMut(&StepRecord),
 ) -> SceneRecord {
-    let start = Instant::now();
-    let mut first = solve_once(id, spec, scene, on_step);
-    let (Some(refine), Some(segments)) = (spec.refine(), scene.element_segments()) else {
-        return first;
+    let (Some(refine), true) = (spec.refine(), scene.element_segments().is_some()) else {
+        return solve_once(id, spec, scene, None, on_step);
     };
+    let start = Instant::now();
+    let m = refine.first_pass_steps;
+    let first_targets: Vec<f64> = (1..=m).map(|k| k as f64 / m as f64).collect();
+    let first = solve_once(id, spec, scene, Some(first_targets), on_step);
+    let segments = scene.element_segments().unwrap_or_default();
     let flagged = flagged_segments(&first.fields, segments, refine.above_rad);
     let mut attrs = vec![
         ("refine_above_rad".to_string(), Meta::F64(refine.above_rad)),
         ("refine_n_el".to_string(), Meta::I64(refine.n_el as i64)),
+        ("refine_first_pass_steps".to_string(), Meta::I64(m as i64)),
         (
             "refined_segments".to_string(),
             Meta::I64(flagged.len() as i64),
@@ -101,8 +105,9 @@ pub fn solve(
         ),
     ];
     if flagged.is_empty() {
-        first.attrs.append(&mut attrs);
-        return first;
+        let mut rec = solve_once(id, spec, scene, None, on_step);
+        rec.attrs.append(&mut attrs);
+        return rec;
     }
     let refinement = Refinement {
         segments: flagged,
@@ -110,16 +115,17 @@ pub fn solve(
     };
     match spec.build_refined(&refinement) {
         Ok(mut fine) => {
-            let mut rec = solve_once(id, spec, fine.as_mut(), on_step);
+            let mut rec = solve_once(id, spec, fine.as_mut(), None, on_step);
             rec.attrs.append(&mut attrs);
             rec
         }
         Err(e) => {
-            first.attrs.append(&mut attrs);
-            first.warnings.push(format!(
-                "the refined scene could not be built ({e}); the first pass is the record"
+            let mut rec = solve_once(id, spec, scene, None, on_step);
+            rec.attrs.append(&mut attrs);
+            rec.warnings.push(format!(
+                "the refined scene could not be built ({e}); the scene is solved unrefined"
             ));
-            first
+            rec
         }
     }
 }
@@ -144,17 +150,19 @@ pub fn flagged_segments(fields: &[Fields], segment_of: &[u32], above_rad: f64) -
     flagged
 }
 
-/// One pass of [`solve`]: the load path of `scene` into a record.
+/// One pass of [`solve`]: the load path of `scene` (through `targets` when
+/// given, else the scene's own output steps) into a record.
 fn solve_once(
     id: &str,
     spec: &SceneSpec,
     scene: &mut dyn Scene,
+    targets: Option<Vec<f64>>,
     on_step: &mut dyn FnMut(&StepRecord),
 ) -> SceneRecord {
     let steps = scene.n_steps();
     let mut solvers = scene.solver().build();
     let load = scene.load();
-    let targets = scene.load_factors();
+    let targets = targets.or_else(|| scene.load_factors());
     let model = scene.model();
     let u0 = vec![0.0; model.n_free()];
     let fallback = solvers

@@ -1,7 +1,7 @@
 //! Two-pass refinement by the discretisation indicator (`network.refine`):
 //! the second pass refines exactly the segments the first pass flagged,
 //! moves the energy towards the fine discretisation's, and without flagged
-//! segments leaves the first pass as the record.
+//! segments the record is the plain load path.
 
 use fibernet_core::model::LOCAL_ROTATION;
 use fibernet_core::record::SceneRecord;
@@ -16,6 +16,10 @@ fn scene(network: &str) -> SceneSpec {
 }
 
 fn parse(network: &str) -> Result<SceneSpec, fibernet_core::CoreError> {
+    parse_with(network, 0.1)
+}
+
+fn parse_with(network: &str, step: f64) -> Result<SceneSpec, fibernet_core::CoreError> {
     SceneSpec::from_toml(&format!(
         r#"
 [domain]
@@ -29,7 +33,7 @@ seed = 7
 aspect_ratio = 4.0
 [contraction]
 max = 0.2
-step = 0.1
+step = {step}
 "#
     ))
 }
@@ -103,10 +107,28 @@ fn refines_the_flagged_segments_towards_the_fine_energy() {
     assert!(err_r * 3.0 < err2, "n_el 2 {err2:.3e}, refined {err_r:.3e}");
 }
 
-/// A threshold above every element's rotation flags nothing: the record is
-/// the first pass (same mesh and energies), with `refined_segments = 0`.
+/// The first pass takes its own steps: with `first_pass_steps = 1` the
+/// flagged segments are those of a plain one-step solve to 20 %, while the
+/// record keeps the scene's two steps.
 #[test]
-fn nothing_flagged_keeps_the_first_pass() {
+fn the_first_pass_takes_its_own_steps() {
+    let one_step = solve(&parse_with("n_el = 2", 0.2).unwrap());
+    let segment_of: Vec<u32> = (0..one_step.mesh.n_elements() as u32)
+        .map(|e| e / 2)
+        .collect();
+    let flagged = flagged_segments(&one_step.fields, &segment_of, 0.05);
+    let refined = solve(&scene(
+        "n_el = 2\nrefine = { above_rad = 0.05, n_el = 8, first_pass_steps = 1 }",
+    ));
+    assert_eq!(attr(&refined, "refined_segments"), flagged.len() as i64);
+    assert_eq!(attr(&refined, "refine_first_pass_steps"), 1);
+    assert_eq!(refined.steps.len(), 2);
+}
+
+/// A threshold above every element's rotation flags nothing: the record is
+/// the plain load path (same mesh and energies), with `refined_segments = 0`.
+#[test]
+fn nothing_flagged_is_the_plain_path() {
     let plain = solve(&scene("n_el = 2"));
     let refined = solve(&scene("n_el = 2\nrefine = { above_rad = 10.0, n_el = 8 }"));
     assert_eq!(attr(&refined, "refined_segments"), 0);
@@ -132,4 +154,6 @@ fn bad_refinement_is_refused() {
     assert!(e.contains("network.refine.above_rad"), "{e}");
     let e = err("refine = { above = 0.1 }");
     assert!(e.contains("above"), "{e}");
+    let e = err("refine = { above_rad = 0.05, first_pass_steps = 0 }");
+    assert!(e.contains("network.refine.first_pass_steps"), "{e}");
 }

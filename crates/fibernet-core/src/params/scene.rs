@@ -64,10 +64,10 @@ pub struct NetworkGenSpec {
     #[serde(default, skip_serializing_if = "Crosslink::is_welded")]
     pub crosslinks: Crosslink,
     /// Refinement by the discretisation indicator: the load path is solved
-    /// on this mesh, the segments whose elements rotated more than
-    /// `above_rad` relative to their chords at any stored step get
-    /// `n_el` elements, and the path is solved again on that mesh (whose
-    /// result is the scene's). Unset: one pass.
+    /// on this mesh in `first_pass_steps` equal steps, the segments whose
+    /// elements rotated more than `above_rad` relative to their chords at
+    /// one of them get `n_el` elements, and the path is solved on that mesh
+    /// (whose result is the scene's). Unset: one pass.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub refine: Option<RefineSpec>,
 }
@@ -83,10 +83,17 @@ pub struct RefineSpec {
     /// Elements of a refined segment (more than the first pass gave it).
     #[serde(default = "default_refine_n_el")]
     pub n_el: usize,
+    /// Equal load steps of the first pass (it only finds the segments:
+    /// measured, two steps flag the same segments as the scene's eleven).
+    #[serde(default = "default_first_pass_steps")]
+    pub first_pass_steps: usize,
 }
 
 fn default_refine_n_el() -> usize {
     8
+}
+fn default_first_pass_steps() -> usize {
+    2
 }
 
 /// The crosslink model.
@@ -429,6 +436,12 @@ impl NetworkGenSpec {
         }
         if let Some(r) = self.refine {
             positive("network.refine.above_rad", r.above_rad)?;
+            if !(1..=1000).contains(&r.first_pass_steps) {
+                return Err(CoreError::invalid(
+                    "network.refine.first_pass_steps",
+                    format!("must lie in [1, 1000], got {}", r.first_pass_steps),
+                ));
+            }
             if r.n_el <= self.n_el || r.n_el > 64 {
                 return Err(CoreError::invalid(
                     "network.refine.n_el",
