@@ -198,3 +198,51 @@ fn bad_scenes_are_refused() {
     assert!(err.contains("--contraction must lie in (0, 1)"), "{err}");
     std::fs::remove_dir_all(dir).ok();
 }
+
+/// `fibernet run` of a scene with `network.refine` stores what the first
+/// pass found as scene attributes (the mesh is the refined one: more
+/// elements than the first pass had) and `fibernet info` reports them.
+#[test]
+fn refined_scene_is_stored_and_reported() {
+    let dir = scratch("scene", "refined");
+    let toml = dir.join("small-ar4-refined.toml");
+    let text = SCENE
+        .replace("name = \"small-ar4\"", "name = \"small-ar4-refined\"")
+        .replace(
+            "seed = 3",
+            "seed = 3\nn_el = 2\nrefine = { above_rad = 0.05, n_el = 8 }",
+        );
+    std::fs::write(&toml, text).unwrap();
+    let out = dir.join("r.h5");
+    let (code, err) = fibernet(&[
+        "run",
+        toml.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "-q",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let f = ResultFile::open(&out).unwrap();
+    let a = f.attrs("scenes/small-ar4-refined").unwrap();
+    let int = |k: &str| a.get(k).and_then(|v| v.as_i64()).unwrap();
+    let refined = int("refined_segments");
+    let first = int("first_pass_elements");
+    assert!(refined > 0, "nothing refined");
+    assert_eq!(int("refine_first_pass_steps"), 2);
+    let (elements, shape) = f.u32s("scenes/small-ar4-refined/mesh/elements").unwrap();
+    assert_eq!(
+        elements.len() / shape[1] as usize,
+        (first + 6 * refined) as usize
+    );
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_fibernet"))
+        .args(["info", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        text.contains(&format!(
+            "refined by the indicator: {refined} segments above 0.05 rad got 8 elements"
+        )),
+        "{text}"
+    );
+}

@@ -54,6 +54,20 @@ pub const CUTS_TOTAL: &str = "cuts_total";
 pub const FACTORIZATIONS_TOTAL: &str = "factorizations_total";
 /// Scene attribute: stored steps whose accepted state is not a minimum.
 pub const SADDLE_STEPS: &str = "saddle_steps";
+/// Scene attribute (with `network.refine`): the threshold asked for, rad.
+pub const REFINE_ABOVE_RAD: &str = "refine_above_rad";
+/// Scene attribute: the element count of a refined segment.
+pub const REFINE_N_EL: &str = "refine_n_el";
+/// Scene attribute: the load steps of the first pass.
+pub const REFINE_FIRST_PASS_STEPS: &str = "refine_first_pass_steps";
+/// Scene attribute: the segments the first pass flagged and the second refined.
+pub const REFINED_SEGMENTS: &str = "refined_segments";
+/// Scene attribute: the elements of the first pass.
+pub const FIRST_PASS_ELEMENTS: &str = "first_pass_elements";
+/// Scene attribute: the Newton iterations of the first pass.
+pub const FIRST_PASS_ITERATIONS: &str = "first_pass_iterations";
+/// Scene attribute: the wall time of the first pass, s.
+pub const FIRST_PASS_WALL_TIME: &str = "first_pass_wall_time_s";
 /// Scene attribute: element type (`beam2`, `tri3`, `tri6`).
 pub const ELEMENT_TYPE: &str = "element_type";
 /// Scene attribute: DOF names of a node, comma separated.

@@ -11,6 +11,7 @@ use fibernet_core::record::{Failure, SceneRecord, Series, StepStats};
 use fibernet_core::scene::{Meta, Scene, SceneSpec};
 use fibernet_core::solve::{solve_path, solve_path_at, Minimizer, StepRecord};
 use fibernet_core::CoreError;
+use fibernet_store::keys;
 
 /// Build and solve `spec` under the id `id`; `on_step` sees each converged
 /// step (for progress). A scene that cannot be built is an error; a solver
@@ -84,23 +85,29 @@ pub fn solve(
     let segments = scene.element_segments().unwrap_or_default();
     let flagged = flagged_segments(&first.fields, segments, refine.above_rad);
     let mut attrs = vec![
-        ("refine_above_rad".to_string(), Meta::F64(refine.above_rad)),
-        ("refine_n_el".to_string(), Meta::I64(refine.n_el as i64)),
-        ("refine_first_pass_steps".to_string(), Meta::I64(m as i64)),
         (
-            "refined_segments".to_string(),
+            keys::REFINE_ABOVE_RAD.to_string(),
+            Meta::F64(refine.above_rad),
+        ),
+        (keys::REFINE_N_EL.to_string(), Meta::I64(refine.n_el as i64)),
+        (
+            keys::REFINE_FIRST_PASS_STEPS.to_string(),
+            Meta::I64(m as i64),
+        ),
+        (
+            keys::REFINED_SEGMENTS.to_string(),
             Meta::I64(flagged.len() as i64),
         ),
         (
-            "first_pass_elements".to_string(),
+            keys::FIRST_PASS_ELEMENTS.to_string(),
             Meta::I64(first.mesh.n_elements() as i64),
         ),
         (
-            "first_pass_iterations".to_string(),
+            keys::FIRST_PASS_ITERATIONS.to_string(),
             Meta::I64(first.steps.iter().map(|s| s.iterations).sum::<usize>() as i64),
         ),
         (
-            "first_pass_wall_time_s".to_string(),
+            keys::FIRST_PASS_WALL_TIME.to_string(),
             Meta::F64(start.elapsed().as_secs_f64()),
         ),
     ];

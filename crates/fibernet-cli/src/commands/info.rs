@@ -76,6 +76,20 @@ pub fn run(args: InfoArgs) -> Result<()> {
             saddles,
             if warnings.is_empty() { "-" } else { "WARNING" }
         );
+        if a.contains_key(REFINED_SEGMENTS) {
+            let float = |k: &str| a.get(k).and_then(|v| v.as_f64()).unwrap_or(f64::NAN);
+            println!(
+                "    refined by the indicator: {} segments above {} rad got {} elements (first pass: \
+                 {} elements, {} steps, {} iterations, {:.2} s)",
+                int(REFINED_SEGMENTS),
+                float(REFINE_ABOVE_RAD),
+                int(REFINE_N_EL),
+                int(FIRST_PASS_ELEMENTS),
+                int(REFINE_FIRST_PASS_STEPS),
+                int(FIRST_PASS_ITERATIONS),
+                float(FIRST_PASS_WALL_TIME)
+            );
+        }
         for w in warnings.lines() {
             println!("    warning: {w}");
         }
