@@ -197,14 +197,28 @@ impl CellSweep {
             (None, Some(rho)) => format!("line density {rho} 1/um"),
             (None, None) => "no density".into(),
         };
+        let net = &self.network;
+        let mut elements = match net.element_length_um {
+            Some(h) => format!(
+                "ceil(length / {h} um) elements per segment (2 to {})",
+                net.n_el.max(2)
+            ),
+            None => format!("{} elements per segment", net.n_el),
+        };
+        if let Some(r) = net.refine {
+            elements.push_str(&format!(
+                " and {} in the segments whose elements rotated more than {} rad against their chords \
+                 in a {}-step first pass",
+                r.n_el, r.above_rad, r.first_pass_steps
+            ));
+        }
         format!(
-            "2D Mikado network, L = {} um, {density}, fiber radius {} um, E = {} MPa, {} elements per segment, \
+            "2D Mikado network, L = {} um, {density}, fiber radius {} um, E = {} MPa, {elements}, \
              {beam} corotational beams; cells of area {} um^2 contracting isotropically, domain edge clamped. \
              E_R is the ratio of summed stretching to summed bending energy in {} um rings (seeds pooled).",
             self.network.fiber_length_um,
             self.material.radius_um,
             self.material.young_modulus_pa / 1e6,
-            self.network.n_el,
             self.cells.area_um2,
             ring_width_um
         )

@@ -157,3 +157,35 @@ fn bad_refinement_is_refused() {
     let e = err("refine = { above_rad = 0.05, first_pass_steps = 0 }");
     assert!(e.contains("network.refine.first_pass_steps"), "{e}");
 }
+
+/// The model sentence of a report names the refinement of a sweep with
+/// `network.refine`, and the adaptive rule where it is used.
+#[test]
+fn the_report_model_names_the_refinement() {
+    use fibernet_sweep::plan::SweepSpec;
+    let sweep = |network: &str| {
+        let text = format!(
+            "name = \"r\"\nseeds = [1]\n[network]\nconcentration_mg_ml = 3.0\n{network}\n\
+             [contraction]\nmax = 0.1\nstep = 0.1\n[single_cell]\naspect_ratios = [1.0]\n"
+        );
+        match SweepSpec::from_toml(&text).unwrap() {
+            SweepSpec::Cell(c) => c.describe_model(2.0),
+            _ => panic!("a cell sweep"),
+        }
+    };
+    let plain = sweep("n_el = 4");
+    assert!(plain.contains(", 4 elements per segment,"), "{plain}");
+    let refined = sweep("n_el = 2\nrefine = { above_rad = 0.1 }");
+    assert!(
+        refined.contains(
+            "2 elements per segment and 8 in the segments whose elements rotated more than 0.1 rad \
+             against their chords in a 2-step first pass"
+        ),
+        "{refined}"
+    );
+    let adaptive = sweep("element_length_um = 0.5");
+    assert!(
+        adaptive.contains("ceil(length / 0.5 um) elements per segment (2 to 4)"),
+        "{adaptive}"
+    );
+}
