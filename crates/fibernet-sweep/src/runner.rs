@@ -84,6 +84,20 @@ pub fn solve(
     let first = solve_once(id, spec, scene, Some(first_targets), on_step);
     let segments = scene.element_segments().unwrap_or_default();
     let flagged = flagged_segments(&first.fields, segments, refine.above_rad);
+    let first_stopped = first.failure.as_ref().map(|f| {
+        let at = match f {
+            Failure::Solve(s) => format!(
+                "no convergence at load factor {:.4}, converged to {:.4}",
+                s.load_factor, s.converged_load_factor
+            ),
+            Failure::Build(e) => e.clone(),
+        };
+        format!(
+            "the refinement's first pass stopped after {} of its {m} steps ({at}); the segments \
+             were flagged from the steps it reached",
+            first.steps.len()
+        )
+    });
     let mut attrs = vec![
         (
             keys::REFINE_ABOVE_RAD.to_string(),
@@ -114,6 +128,7 @@ pub fn solve(
     if flagged.is_empty() {
         let mut rec = solve_once(id, spec, scene, None, on_step);
         rec.attrs.append(&mut attrs);
+        rec.warnings.extend(first_stopped);
         return rec;
     }
     let refinement = Refinement {
@@ -124,6 +139,7 @@ pub fn solve(
         Ok(mut fine) => {
             let mut rec = solve_once(id, spec, fine.as_mut(), None, on_step);
             rec.attrs.append(&mut attrs);
+            rec.warnings.extend(first_stopped);
             rec
         }
         Err(e) => {
@@ -132,6 +148,7 @@ pub fn solve(
             rec.warnings.push(format!(
                 "the refined scene could not be built ({e}); the scene is solved unrefined"
             ));
+            rec.warnings.extend(first_stopped);
             rec
         }
     }

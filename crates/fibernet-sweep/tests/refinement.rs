@@ -125,6 +125,27 @@ fn the_first_pass_takes_its_own_steps() {
     assert_eq!(refined.steps.len(), 2);
 }
 
+/// A first pass that stops early says so in the record's warnings (here
+/// Newton gets two iterations, no cuts and no fallback: nothing converges).
+#[test]
+fn a_first_pass_that_stops_is_reported() {
+    let mut spec = scene("n_el = 2\nrefine = { above_rad = 0.05, first_pass_steps = 1 }");
+    if let SceneSpec::Cell(c) = &mut spec {
+        c.solver.newton.max_iterations = 2;
+        c.solver.stepping.max_cuts = 0;
+        c.solver.fallback = false;
+    }
+    let rec = run_scene("t", &spec, &mut |_| {}).unwrap();
+    assert_eq!(attr(&rec, "refined_segments"), 0);
+    assert!(
+        rec.warnings.iter().any(|w| w.starts_with(
+            "the refinement's first pass stopped after 0 of its 1 steps (no convergence at load factor 1.0000"
+        )),
+        "{:?}",
+        rec.warnings
+    );
+}
+
 /// A threshold above every element's rotation flags nothing: the record is
 /// the plain load path (same mesh and energies), with `refined_segments = 0`.
 #[test]
