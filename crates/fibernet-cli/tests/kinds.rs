@@ -3,7 +3,7 @@
 //! `info`, with nothing kind-specific in the command files.
 
 mod common;
-use common::{fibernet, field_path, scratch};
+use common::{fibernet, field_path, info, scratch};
 
 use fibernet_store::{attr_str, ResultFile};
 
@@ -114,13 +114,9 @@ fn stretch_scene_runs_sweeps_and_analyses() {
         };
         assert!(at(4) > at(3), "seed {seed}: {} vs {}", at(4), at(3));
     }
-    let o = std::process::Command::new(env!("CARGO_BIN_EXE_fibernet"))
-        .args(["info", results.to_str().unwrap()])
-        .output()
-        .unwrap();
-    let text = String::from_utf8_lossy(&o.stdout);
+    let text = info(&results);
     assert!(
-        o.status.success() && text.contains("4 complete, 0 failed") && text.contains("0 missing"),
+        text.contains("4 complete, 0 failed") && text.contains("0 missing"),
         "{text}"
     );
     assert!(text.contains("stretch"), "{text}");

@@ -1,7 +1,7 @@
 //! `fibernet run SCENE.toml` and `fibernet export-network` end to end.
 
 mod common;
-use common::{fibernet, field_path, scratch};
+use common::{fibernet, field_path, info, scratch};
 
 use fibernet_store::{attr_str, ResultFile};
 
@@ -234,11 +234,7 @@ fn refined_scene_is_stored_and_reported() {
         elements.len() / shape[1] as usize,
         (first + 6 * refined) as usize
     );
-    let o = std::process::Command::new(env!("CARGO_BIN_EXE_fibernet"))
-        .args(["info", out.to_str().unwrap()])
-        .output()
-        .unwrap();
-    let text = String::from_utf8_lossy(&o.stdout);
+    let text = info(&out);
     assert!(
         text.contains(&format!(
             "refined by the indicator: {refined} segments above 0.05 rad got 8 elements"

@@ -2,7 +2,7 @@
 //! shards and merge, and bad input that must leave files untouched.
 
 mod common;
-use common::{fibernet, scratch};
+use common::{fibernet, info, scratch};
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -92,12 +92,7 @@ fn sweep_resume_and_info() {
     assert!(err.contains("6 skipped"), "{err}");
     assert_eq!(scenes(&out), before);
     // info lists every scene and nothing missing.
-    let o = Command::new(env!("CARGO_BIN_EXE_fibernet"))
-        .args(["info", out.to_str().unwrap()])
-        .output()
-        .unwrap();
-    let text = String::from_utf8_lossy(&o.stdout);
-    assert!(o.status.success());
+    let text = info(&out);
     for id in ["single-ar1-seed1", "single-ar4-seed2", "two-ar4-d30-seed1"] {
         assert!(text.contains(id), "{text}");
     }

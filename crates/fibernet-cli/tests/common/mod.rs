@@ -24,6 +24,16 @@ pub fn fibernet(args: &[&str]) -> (i32, String) {
     )
 }
 
+/// `fibernet info FILE`: its standard output, after checking it succeeded.
+pub fn info(file: &std::path::Path) -> String {
+    let o = Command::new(env!("CARGO_BIN_EXE_fibernet"))
+        .args(["info", file.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
 /// The path of the field `name` of stored step `step` (0-based) of `scene`.
 pub fn field_path(scene: &str, step: usize, name: &str) -> String {
     format!(
