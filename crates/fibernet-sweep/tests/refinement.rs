@@ -159,6 +159,21 @@ fn nothing_flagged_is_the_plain_path() {
     }
 }
 
+/// The size check of a refined scene takes the bound where every segment
+/// is refined: the estimate of uniform `refine.n_el`.
+#[test]
+fn the_size_estimate_bounds_the_refined_mesh() {
+    let est = |network: &str| match scene(network) {
+        SceneSpec::Cell(c) => c.network.estimate(&c.domain, c.material.radius_um, 2),
+        _ => unreachable!(),
+    };
+    let refined = est("n_el = 2\nrefine = { above_rad = 0.05, n_el = 8 }");
+    let uniform = est("n_el = 8");
+    assert_eq!(refined.elements, uniform.elements);
+    assert_eq!(refined.bytes, uniform.bytes);
+    assert!(est("n_el = 2").elements < refined.elements);
+}
+
 /// Bad refinement settings name the field and the rule.
 #[test]
 fn bad_refinement_is_refused() {

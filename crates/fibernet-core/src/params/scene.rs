@@ -335,7 +335,8 @@ impl NetworkGenSpec {
     /// `radius_um`, for `steps` stored steps: fibers `rho (W + L)(H + L) / L`,
     /// crossings `rho^2 W H / pi` (isotropic lines of length density `rho`),
     /// segments two per crossing plus one per fiber, `n_el` elements per
-    /// segment (an upper bound with `element_length_um`), nodes at
+    /// segment (an upper bound with `element_length_um`; with `refine`, its
+    /// `n_el`, the bound where every segment is refined), nodes at
     /// crossings, fiber ends and inside segments.
     pub fn estimate(&self, domain: &DomainSpec, radius_um: f64, steps: usize) -> SizeEstimate {
         let (w, h, l) = (domain.width_um, domain.height_um, self.fiber_length_um);
@@ -343,7 +344,7 @@ impl NetworkGenSpec {
         let fibers = rho * (w + l) * (h + l) / l;
         let crossings = rho * rho * w * h / std::f64::consts::PI;
         let segments = 2.0 * crossings + fibers;
-        let n_el = self.n_el as f64;
+        let n_el = self.refine.map_or(self.n_el, |r| r.n_el.max(self.n_el)) as f64;
         let elements = segments * n_el;
         let nodes = crossings + 2.0 * fibers + segments * (n_el - 1.0);
         let dofs = 3.0 * nodes;
