@@ -241,4 +241,20 @@ fn refined_scene_is_stored_and_reported() {
         )),
         "{text}"
     );
+    // The indicator columns: the largest rotation at the last step and the
+    // share above 0.1 rad, from the stored field.
+    let (rot, _) = f
+        .f64s(&field_path("small-ar4-refined", 4, "local_rotation"))
+        .unwrap();
+    let max = rot.iter().copied().fold(0.0, f64::max);
+    let share = rot.iter().filter(|&&x| x > 0.1).count() as f64 / rot.len() as f64;
+    let row = text
+        .lines()
+        .find(|l| l.starts_with("small-ar4-refined"))
+        .unwrap();
+    assert!(text.contains("rot (rad) >0.1 rad"), "{text}");
+    assert!(
+        row.contains(&format!("{max:.3}")) && row.contains(&format!("{:.2} %", 100.0 * share)),
+        "{row}"
+    );
 }

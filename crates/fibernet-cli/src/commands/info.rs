@@ -17,6 +17,28 @@ pub struct InfoArgs {
     file: PathBuf,
 }
 
+/// The discretisation indicator at the last stored step of scene `id`: the
+/// largest element rotation against its chord (rad) and the share of
+/// elements above 0.1 rad (`None` without the field: other kinds, older files).
+fn local_rotation(f: &ResultFile, id: &str, steps: i64) -> Option<(f64, f64)> {
+    let last = usize::try_from(steps).ok()?.checked_sub(1)?;
+    let path = format!(
+        "{SCENES}/{id}/fields/{}/{}",
+        field_group(last),
+        fibernet_core::model::LOCAL_ROTATION
+    );
+    if !f.exists(&path) {
+        return None;
+    }
+    let (v, _) = f.f64s(&path).ok()?;
+    if v.is_empty() {
+        return None;
+    }
+    let max = v.iter().copied().fold(0.0, f64::max);
+    let above = v.iter().filter(|&&x| x > 0.1).count() as f64 / v.len() as f64;
+    Some((max, above))
+}
+
 /// Run the command.
 pub fn run(args: InfoArgs) -> Result<()> {
     let f = ResultFile::open(&args.file)?;
@@ -41,8 +63,17 @@ pub fn run(args: InfoArgs) -> Result<()> {
     }
     let ids = f.scene_ids()?;
     println!(
-        "{:<34} {:<8} {:<9} {:>9} {:>7} {:>8} {:>10} {:>7}  warnings",
-        "scene", "kind", "status", "DOF", "steps", "iters", "wall (s)", "saddles"
+        "{:<34} {:<8} {:<9} {:>9} {:>7} {:>8} {:>10} {:>7} {:>9} {:>8}  warnings",
+        "scene",
+        "kind",
+        "status",
+        "DOF",
+        "steps",
+        "iters",
+        "wall (s)",
+        "saddles",
+        "rot (rad)",
+        ">0.1 rad"
     );
     let (mut complete, mut failed, mut saddled) = (0, 0, 0);
     for id in &ids {
@@ -63,8 +94,12 @@ pub fn run(args: InfoArgs) -> Result<()> {
         let warnings = attr_str(&a, WARNINGS).unwrap_or_default();
         let saddles = int(SADDLE_STEPS);
         saddled += usize::from(saddles > 0);
+        let (rot_max, rot_share) = match local_rotation(&f, id, int(STEPS_COMPLETED)) {
+            Some((m, share)) => (format!("{m:.3}"), format!("{:.2} %", 100.0 * share)),
+            None => ("-".into(), "-".into()),
+        };
         println!(
-            "{:<34} {:<8} {:<9} {:>9} {:>3}/{:<3} {:>8} {:>10.2} {:>7}  {}",
+            "{:<34} {:<8} {:<9} {:>9} {:>3}/{:<3} {:>8} {:>10.2} {:>7} {:>9} {:>8}  {}",
             id,
             attr_str(&a, KIND).unwrap_or_default(),
             status,
@@ -74,6 +109,8 @@ pub fn run(args: InfoArgs) -> Result<()> {
             int(ITERATIONS_TOTAL),
             wall,
             saddles,
+            rot_max,
+            rot_share,
             if warnings.is_empty() { "-" } else { "WARNING" }
         );
         if a.contains_key(REFINED_SEGMENTS) {
