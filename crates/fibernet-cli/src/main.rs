@@ -79,7 +79,36 @@ enum Command {
     Bench(commands::bench::BenchArgs),
 }
 
+/// The exit code of a process whose output pipe was closed (128 + SIGPIPE,
+/// as shells report it).
+const EXIT_CLOSED_PIPE: i32 = 141;
+
+/// True for the panic message of a print to a closed pipe.
+fn is_closed_pipe(message: &str) -> bool {
+    message.starts_with("failed printing to std") && message.contains("Broken pipe")
+}
+
+/// A reader who pipes the output into `head` closes the pipe early; `println!`
+/// then panics. Stop quietly with [`EXIT_CLOSED_PIPE`] instead of printing a
+/// backtrace; every other panic keeps the default report.
+fn quiet_on_closed_pipe() {
+    let default = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let payload = info.payload();
+        let message = payload
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .or_else(|| payload.downcast_ref::<&str>().copied())
+            .unwrap_or("");
+        if is_closed_pipe(message) {
+            std::process::exit(EXIT_CLOSED_PIPE);
+        }
+        default(info)
+    }));
+}
+
 fn main() -> ExitCode {
+    quiet_on_closed_pipe();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Run(args) => commands::run::run(args),
@@ -99,5 +128,23 @@ fn main() -> ExitCode {
             eprintln!("error: {e:#}");
             ExitCode::from(commands::EXIT_INPUT)
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::is_closed_pipe;
+
+    /// The message `println!` panics with on a closed stdout is recognised,
+    /// other panics are not.
+    #[test]
+    fn closed_pipes_are_told_from_other_panics() {
+        assert!(is_closed_pipe(
+            "failed printing to stdout: Broken pipe (os error 32)"
+        ));
+        assert!(!is_closed_pipe("index out of bounds"));
+        assert!(!is_closed_pipe(
+            "failed printing to stdout: No space left on device"
+        ));
     }
 }
