@@ -233,6 +233,18 @@ fn reproduce_smoke_end_to_end() {
         "-q",
     ]);
     assert_eq!(code, 0, "{err}");
+    // The stored analysis says which options it ran with: after
+    // `analyze --include-saddles` the file's analysis pooled saddled scenes,
+    // after a plain `analyze` it did not (read back, not assumed).
+    let results_arg = results.to_str().unwrap();
+    let (code, err) = fibernet(&["analyze", results_arg, "--include-saddles"]);
+    assert_eq!(code, 0, "{err}");
+    let fa = fibernet_store::analysis::read(&results).unwrap();
+    assert!(fa.options.include_saddles);
+    let (code, err) = fibernet(&["analyze", results_arg]);
+    assert_eq!(code, 0, "{err}");
+    let fa = fibernet_store::analysis::read(&results).unwrap();
+    assert_eq!(fa.options, fibernet_analysis::analysis::Options::default());
     let g0 = {
         let fa = fibernet_store::analysis::read(&results).unwrap();
         fa.rheology

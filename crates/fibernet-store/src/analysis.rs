@@ -548,6 +548,10 @@ pub fn phase_tree(fa: &FileAnalysis) -> Tree {
         }
     }
     table_tree(t.group(TABLE), &fa.table);
+    t.attr(
+        ANALYSIS_OPTIONS,
+        vstr(serde_json::to_string(&fa.options).unwrap_or_default()),
+    );
     t
 }
 
@@ -1060,7 +1064,14 @@ pub fn read(path: &Path) -> Result<FileAnalysis, StoreError> {
         });
     }
     let mut parts = Parts::default();
-    let mut options = Options::default();
+    // The options the analysis ran with (files from before they were
+    // stored: the defaults, with each scene's ring width below).
+    let stored_options = f
+        .attrs(PHASE_DIAGRAMS)
+        .ok()
+        .and_then(|a| attr_str(&a, ANALYSIS_OPTIONS))
+        .and_then(|j| serde_json::from_str::<Options>(&j).ok());
+    let mut options = stored_options.unwrap_or_default();
     let table = read_table(&f)?;
     let lacks = |id: &str, what: &str| StoreError::Layout {
         path: path.display().to_string(),
@@ -1076,8 +1087,10 @@ pub fn read(path: &Path) -> Result<FileAnalysis, StoreError> {
         let a = f.attrs(&g)?;
         match attr_str(&a, ANALYSIS_KIND).as_deref() {
             Some("cell") => {
-                if let Some(w) = a.get(RING_WIDTH).and_then(|v| v.as_f64()) {
-                    options.rings.width_um = w;
+                if stored_options.is_none() {
+                    if let Some(w) = a.get(RING_WIDTH).and_then(|v| v.as_f64()) {
+                        options.rings.width_um = w;
+                    }
                 }
                 parts.scenes.push(read_scene_analysis(&f, &id)?);
             }

@@ -155,3 +155,6 @@ pub const ANALYSIS: &str = "analysis";
 pub fn field_group(k: usize) -> String {
     format!("{k:04}")
 }
+/// Attribute of `/phase_diagrams`: the analysis options as JSON (ring
+/// width, strip, reach, thresholds, whether saddled scenes were pooled).
+pub const ANALYSIS_OPTIONS: &str = "analysis_options";
