@@ -17,6 +17,8 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use clap::Args;
 use fibernet_core::solve::{PhaseTimes, StepRecord};
+
+use super::local_rotation::RotationSummary;
 use fibernet_store::write::{write_file, FileMeta};
 use serde_json::json;
 
@@ -55,31 +57,23 @@ fn peak_rss_mb() -> f64 {
         .map_or(f64::NAN, |kb| kb / 1024.0)
 }
 
-/// The discretisation indicator at the last stored step: the largest
-/// element rotation relative to its chord (rad), its 99th percentile, and
-/// the share of elements above 0.05 and 0.1 rad (`null` for models without
-/// beams).
+/// The discretisation indicator at the last stored step (`null` for models
+/// without beams).
 fn local_rotation_summary(rec: &fibernet_core::record::SceneRecord) -> serde_json::Value {
-    let Some(v) = rec
+    let summary = rec
         .fields
         .last()
         .and_then(|f| f.element_field(fibernet_core::model::LOCAL_ROTATION))
-    else {
-        return serde_json::Value::Null;
-    };
-    let mut sorted: Vec<f64> = v.iter().copied().filter(|x| x.is_finite()).collect();
-    if sorted.is_empty() {
-        return serde_json::Value::Null;
+        .and_then(RotationSummary::of);
+    match summary {
+        Some(s) => json!({
+            "max_rad": s.max_rad,
+            "p99_rad": s.p99_rad,
+            "share_above_0.05_rad": s.share_above_005,
+            "share_above_0.1_rad": s.share_above_01,
+        }),
+        None => serde_json::Value::Null,
     }
-    sorted.sort_by(f64::total_cmp);
-    let share = |t: f64| sorted.iter().filter(|&&x| x > t).count() as f64 / sorted.len() as f64;
-    let p99 = sorted[((sorted.len() - 1) as f64 * 0.99).round() as usize];
-    json!({
-        "max_rad": sorted[sorted.len() - 1],
-        "p99_rad": p99,
-        "share_above_0.05_rad": share(0.05),
-        "share_above_0.1_rad": share(0.1),
-    })
 }
 
 /// What is summed over the converged steps.

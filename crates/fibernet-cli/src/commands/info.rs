@@ -9,6 +9,8 @@ use fibernet_store::keys::*;
 use fibernet_store::{attr_str, ResultFile};
 use fibernet_sweep::plan::SweepSpec;
 
+use super::local_rotation::RotationSummary;
+
 /// Arguments of `fibernet info`.
 #[derive(Args)]
 pub struct InfoArgs {
@@ -17,10 +19,9 @@ pub struct InfoArgs {
     file: PathBuf,
 }
 
-/// The discretisation indicator at the last stored step of scene `id`: the
-/// largest element rotation against its chord (rad) and the share of
-/// elements above 0.1 rad (`None` without the field: other kinds, older files).
-fn local_rotation(f: &ResultFile, id: &str, steps: i64) -> Option<(f64, f64)> {
+/// The discretisation indicator at the last stored step of scene `id`
+/// (`None` without the field: other kinds, older files).
+fn local_rotation(f: &ResultFile, id: &str, steps: i64) -> Option<RotationSummary> {
     let last = usize::try_from(steps).ok()?.checked_sub(1)?;
     let path = format!(
         "{SCENES}/{id}/fields/{}/{}",
@@ -30,13 +31,7 @@ fn local_rotation(f: &ResultFile, id: &str, steps: i64) -> Option<(f64, f64)> {
     if !f.exists(&path) {
         return None;
     }
-    let (v, _) = f.f64s(&path).ok()?;
-    if v.is_empty() {
-        return None;
-    }
-    let max = v.iter().copied().fold(0.0, f64::max);
-    let above = v.iter().filter(|&&x| x > 0.1).count() as f64 / v.len() as f64;
-    Some((max, above))
+    RotationSummary::of(&f.f64s(&path).ok()?.0)
 }
 
 /// Run the command.
@@ -95,7 +90,10 @@ pub fn run(args: InfoArgs) -> Result<()> {
         let saddles = int(SADDLE_STEPS);
         saddled += usize::from(saddles > 0);
         let (rot_max, rot_share) = match local_rotation(&f, id, int(STEPS_COMPLETED)) {
-            Some((m, share)) => (format!("{m:.3}"), format!("{:.2} %", 100.0 * share)),
+            Some(r) => (
+                format!("{:.3}", r.max_rad),
+                format!("{:.2} %", 100.0 * r.share_above_01),
+            ),
             None => ("-".into(), "-".into()),
         };
         println!(
