@@ -96,6 +96,24 @@ pub trait EnergyModel {
     fn force_floor(&self) -> f64;
     /// A length scale of the unknowns (for step sizes of escape directions), um.
     fn length_scale(&self) -> f64;
+    /// The energy as a function of the free unknowns marked in `inside`
+    /// alone, every other unknown held at its value in `u` (at the current
+    /// load factor): a model of the elements that depend on them, for
+    /// nonlinear elimination ([`crate::solve::relax`]). `None` where the
+    /// model does not provide one.
+    fn restrict(&self, u: &[f64], inside: &[bool]) -> Option<Restriction> {
+        let _ = (u, inside);
+        None
+    }
+}
+
+/// A model of part of the unknowns, the rest held: its energy differs from
+/// the whole model's by a constant (the elements that do not depend on them).
+pub struct Restriction {
+    /// The restricted model (load factor set).
+    pub model: Box<dyn EnergyModel>,
+    /// The whole model's free index of each of its unknowns.
+    pub free: Vec<u32>,
 }
 
 /// A per-element field of a state beyond the energies (for example the
@@ -417,5 +435,90 @@ impl EnergyModel for FrameModel {
     }
     fn length_scale(&self) -> f64 {
         self.length_scale
+    }
+    fn restrict(&self, u: &[f64], inside: &[bool]) -> Option<Restriction> {
+        self.restricted(u, inside)
+    }
+}
+
+impl FrameModel {
+    /// The sub-frame of the elements with a DOF in `inside`, its other DOFs
+    /// prescribed at their current values (load factor 1 of the sub-model),
+    /// ties among the unknowns kept, and the loads on them at the current
+    /// load factor.
+    fn restricted(&self, u: &[f64], inside: &[bool]) -> Option<Restriction> {
+        use crate::assembly::NONE;
+        let mut full = vec![0.0; self.dofs.n_dof()];
+        self.dofs.expand(u, self.lambda, &mut full);
+        let mut sub_of = vec![NONE; self.frame.n_nodes()];
+        let mut global = Vec::new();
+        let mut elements = Vec::new();
+        let mut element_section = Vec::new();
+        let mut l = [NONE; 6];
+        for (e, nodes) in self.frame.elements.iter().enumerate() {
+            self.dofs.element_free(nodes, &mut l);
+            if !l.iter().any(|&f| f != NONE && inside[f as usize]) {
+                continue;
+            }
+            let pair = nodes.map(|n| {
+                let s = &mut sub_of[n as usize];
+                if *s == NONE {
+                    *s = global.len() as u32;
+                    global.push(n);
+                }
+                *s
+            });
+            elements.push(pair);
+            element_section.push(self.frame.element_section[e]);
+        }
+        if elements.is_empty() {
+            return None;
+        }
+        let frame = Frame {
+            nodes: global
+                .iter()
+                .map(|&n| self.frame.nodes[n as usize])
+                .collect(),
+            elements,
+            sections: self.frame.sections.clone(),
+            element_section,
+        };
+        let mut loads = Loads::new(3);
+        for (s, &n) in global.iter().enumerate() {
+            for c in 0..3 {
+                let d = 3 * n as usize + c;
+                let f = self.dofs.free_of[d];
+                if f == NONE || !inside[f as usize] {
+                    loads.prescribe(s as u32, c, full[d]);
+                    continue;
+                }
+                let master = self.dofs.free_dofs[f as usize] as usize;
+                if master != d {
+                    let m = sub_of[master / 3];
+                    if m == NONE {
+                        return None;
+                    }
+                    loads.tie(s as u32, c, m);
+                }
+                if let Some(&v) = self.loads.forces.get(&(d as u32)) {
+                    loads.force(s as u32, c, self.lambda * v);
+                }
+            }
+        }
+        let mut model = FrameModel::new(frame, loads).ok()?;
+        model.lambda = 1.0;
+        let free = model
+            .dofs
+            .free_dofs
+            .iter()
+            .map(|&ds| {
+                let (s, c) = (ds as usize / 3, ds as usize % 3);
+                self.dofs.free_of[3 * global[s] as usize + c]
+            })
+            .collect();
+        Some(Restriction {
+            model: Box::new(model),
+            free,
+        })
     }
 }

@@ -300,7 +300,7 @@ fn poles_carry_more_energy_than_flanks() {
 /// Bad scene input is refused naming the field and the rule.
 #[test]
 fn scene_validation() {
-    let cases: [(&str, &str, &str); 9] = [
+    let cases: [(&str, &str, &str); 11] = [
         (
             "aspect_ratio = 4.0",
             "aspect_ratio = 0.5",
@@ -341,6 +341,16 @@ fn scene_validation() {
             "aspect_ratio = 4.0",
             "aspect_ratio = 4.0\n[solver.newton]\nflip_floor = -1.0",
             "solver.newton.flip_floor: must be a finite number >= 0, got -1",
+        ),
+        (
+            "aspect_ratio = 4.0",
+            "aspect_ratio = 4.0\n[solver.newton.relax]\nshare = 1.5",
+            "solver.newton.relax.share: must be in (0, 1], got 1.5",
+        ),
+        (
+            "aspect_ratio = 4.0",
+            "aspect_ratio = 4.0\n[solver.newton.relax]\nmax_seeds = 0",
+            "solver.newton.relax.max_seeds: must be >= 1, got 0",
         ),
     ];
     let base = common::ar4_scene_toml(0.25, 0.05);

@@ -10,7 +10,7 @@ use fibernet_core::params::material::{BeamTheory, Material};
 use fibernet_core::scene::{CellScene, CellSceneSpec};
 use fibernet_core::solve::{
     solve_path, Fire, FireOptions, IndefiniteStep, LevelFailure, Newton, NewtonOptions, PathResult,
-    StepOptions,
+    RelaxOptions, StepOptions,
 };
 
 /// The round-off weights bound the linear response of the end forces to a
@@ -210,6 +210,10 @@ fn held_factors_follow_the_same_path() {
         reuse_factor: false,
         inertia_residual: 0.0,
         indefinite_step: IndefiniteStep::Shift,
+        relax: RelaxOptions {
+            enabled: false,
+            ..Default::default()
+        },
         ..Default::default()
     };
     let full = run(base);
@@ -246,6 +250,13 @@ fn held_factors_follow_the_same_path() {
                 ..base
             },
         ),
+        (
+            "local solves",
+            NewtonOptions {
+                relax: RelaxOptions::default(),
+                ..base
+            },
+        ),
     ] {
         let other = run(options);
         let reused: usize = other.steps.iter().map(|s| s.reused).sum();
@@ -255,6 +266,11 @@ fn held_factors_follow_the_same_path() {
             factorizations(&other)
         );
         assert!(factorizations(&other) < factorizations(&full), "{name}");
+        let local: usize = other.steps.iter().map(|s| s.local_solves).sum();
+        if options.relax.enabled {
+            println!("{name}: {local} local solves");
+            assert!(local > 0, "{name}: no local solve");
+        }
         if options.inertia_residual > 0.0 {
             assert!(held > 0, "{name}: no level was accepted on a held factor");
         }

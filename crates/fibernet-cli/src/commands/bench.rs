@@ -84,6 +84,9 @@ struct Sums {
     reused: usize,
     held: usize,
     flipped: usize,
+    local_solves: usize,
+    local_iterations: usize,
+    local_factorizations: usize,
     krylov: usize,
     levels: usize,
     cuts: usize,
@@ -116,6 +119,9 @@ pub fn run(args: BenchArgs) -> Result<ExitCode> {
         sums.held += r.held_acceptances;
         sums.flipped += r.flipped_steps;
         sums.krylov += r.krylov_iterations;
+        sums.local_solves += r.local_solves;
+        sums.local_iterations += r.local_iterations;
+        sums.local_factorizations += r.local_factorizations;
         sums.levels += r.levels;
         sums.cuts += r.cuts;
         sums.time.add(&r.time);
@@ -172,6 +178,11 @@ pub fn run(args: BenchArgs) -> Result<ExitCode> {
         "accepted_on_held_factor": sums.held,
         "flipped_pivot_steps": sums.flipped,
         "krylov_iterations": sums.krylov,
+        "local_solves": {
+            "count": sums.local_solves,
+            "iterations": sums.local_iterations,
+            "factorizations": sums.local_factorizations,
+        },
         "levels": sums.levels,
         "cuts": sums.cuts,
         "per_step": {
@@ -188,6 +199,7 @@ pub fn run(args: BenchArgs) -> Result<ExitCode> {
             "factorization": t.factorization_s,
             "solve": t.solve_s,
             "line_search": t.line_search_s,
+            "local_solves": t.local_s,
             "stepping": stepping,
             "fields_and_measures": t_fields,
             "io": t_io,
@@ -202,7 +214,8 @@ pub fn run(args: BenchArgs) -> Result<ExitCode> {
     eprintln!(
         "{id}: {} free DOFs, {} elements; {} of {} steps, {} iterations ({:.2} per step), \
          {} factorisations ({:.2} per step, {:.2} per iteration), {} iterations on a held factor \
-         ({} Krylov iterations), {} levels accepted on a held factor",
+         ({} Krylov iterations), {} levels accepted on a held factor; {} local solves ({} \
+         iterations, {} small factorisations)",
         rec.n_free,
         rec.mesh.n_elements(),
         rec.steps.len(),
@@ -214,16 +227,20 @@ pub fn run(args: BenchArgs) -> Result<ExitCode> {
         sums.factorizations as f64 / iters,
         sums.reused,
         sums.krylov,
-        sums.held
+        sums.held,
+        sums.local_solves,
+        sums.local_iterations,
+        sums.local_factorizations
     );
     eprintln!(
         "{id}: wall {total:.3} s = generation {t_gen:.3} + assembly {:.3} + factorisation {:.3} \
-         + solves {:.3} + line search {:.3} + stepping {stepping:.3} + fields {t_fields:.3} \
+         + solves {:.3} + line search {:.3} + local solves {:.3} + stepping {stepping:.3} + fields {t_fields:.3} \
          + I/O {t_io:.3}; one iteration = {iter_cost:.2} factorisations; peak memory {:.0} MB",
         t.assembly_s,
         t.factorization_s,
         t.solve_s,
         t.line_search_s,
+        t.local_s,
         peak_rss_mb()
     );
     let text = serde_json::to_string_pretty(&summary)?;

@@ -101,6 +101,36 @@ impl SolverSpec {
                 format!("must be a finite number >= 0, got {floor}"),
             ));
         }
+        let r = &self.newton.relax;
+        let shares = [
+            ("newton.relax.share", r.share),
+            ("newton.relax.max_unknowns_share", r.max_unknowns_share),
+        ];
+        for (name, v) in shares {
+            if !(v > 0.0 && v <= 1.0) {
+                return Err(crate::CoreError::invalid(
+                    format!("{path}.{name}"),
+                    format!("must be in (0, 1], got {v}"),
+                ));
+            }
+        }
+        if !(r.above_rel.is_finite() && r.above_rel >= 0.0) {
+            return Err(crate::CoreError::invalid(
+                format!("{path}.newton.relax.above_rel"),
+                format!("must be a finite number >= 0, got {}", r.above_rel),
+            ));
+        }
+        for (name, v) in [
+            ("newton.relax.max_seeds", r.max_seeds),
+            ("newton.relax.max_iterations", r.max_iterations),
+        ] {
+            if v == 0 {
+                return Err(crate::CoreError::invalid(
+                    format!("{path}.{name}"),
+                    "must be >= 1, got 0",
+                ));
+            }
+        }
         if self.stepping.max_cuts > 60 {
             return Err(crate::CoreError::invalid(
                 format!("{path}.stepping.max_cuts"),

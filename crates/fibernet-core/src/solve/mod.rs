@@ -3,6 +3,8 @@
 //! - [`linear`]: sparse `LDL^T` (with inertia) and `LL^T`, symbolic analysis reused;
 //! - [`newton`]: Newton's method with line search, regularisation and escape
 //!   from saddles; also the plain method without safeguards;
+//! - [`relax`]: local Newton solves where the residual is concentrated
+//!   (nonlinear elimination);
 //! - [`fire`]: FIRE, an independent first-order minimiser;
 //! - [`stepping`]: load factor from 0 to 1 in steps, with step cutting and fallback;
 //! - [`floppy`]: unrestrained rigid-body modes, found before any solve;
@@ -12,12 +14,14 @@ pub mod fire;
 pub mod floppy;
 pub mod linear;
 pub mod newton;
+pub mod relax;
 pub mod stepping;
 pub mod timing;
 
 pub use fire::{Fire, FireOptions};
 pub use linear::Inertia;
 pub use newton::{IndefiniteStep, Newton, NewtonOptions};
+pub use relax::RelaxOptions;
 pub use stepping::{solve_path, solve_path_at, PathResult, StepOptions, StepRecord};
 pub use timing::PhaseTimes;
 
@@ -81,6 +85,12 @@ pub struct LevelStats {
     pub flipped_steps: usize,
     /// Krylov (preconditioned conjugate gradient) iterations, summed.
     pub krylov_iterations: usize,
+    /// Local solves of a concentrated residual ([`relax`]).
+    pub local_solves: usize,
+    /// Newton iterations of the local solves, summed.
+    pub local_iterations: usize,
+    /// Factorisations of the local solves' (small) tangents, summed.
+    pub local_factorizations: usize,
     /// Relative round-off level of the residual at the last iterate
     /// (`force_noise / force_scale`): the floor the stopping test allows.
     pub residual_floor: f64,

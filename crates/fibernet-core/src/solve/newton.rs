@@ -68,6 +68,12 @@
 //!   correction away: here two, each of residual below `1e-6` of the force
 //!   scale. Otherwise the tangent is assembled and factored as usual.
 //!
+//! - local solves of a concentrated residual (nonlinear elimination,
+//!   [`super::relax`]): at a watchdog point whose residual is above
+//!   `relax.above_rel`, the few DOFs that carry most of `|R|^2` and the rings
+//!   around them are first relaxed by a Newton solve of their own, the
+//!   others held, and the tangent is assembled at the relaxed state.
+//!
 //! Plain Newton ([`NewtonOptions::plain`]) uses Cholesky `LL^T` and full
 //! steps and fails on the first non-positive pivot.
 //!
@@ -77,6 +83,7 @@
 use std::time::Instant;
 
 use super::linear::{norm, SparseSolver};
+use super::relax::{self, Graph, RelaxOptions};
 use super::timing::lap;
 use super::{
     converged_residual, dot, LevelError, LevelFailure, LevelStats, Minimizer, SingularCause,
@@ -127,6 +134,9 @@ pub struct NewtonOptions {
     /// follow the shifted steps' path; 0 flips only, and tiny pivots give
     /// long steps that reached other branches).
     pub flip_floor: f64,
+    /// Local solves of a concentrated residual before a global
+    /// factorisation (nonlinear elimination, [`super::relax`]).
+    pub relax: RelaxOptions,
 }
 
 /// The Newton step on an indefinite tangent (before convergence).
@@ -159,6 +169,7 @@ impl Default for NewtonOptions {
             inertia_residual: 1e-6,
             indefinite_step: IndefiniteStep::Flip,
             flip_floor: 1.0,
+            relax: RelaxOptions::default(),
         }
     }
 }
@@ -173,6 +184,10 @@ impl NewtonOptions {
             reuse_factor: false,
             inertia_residual: 0.0,
             indefinite_step: IndefiniteStep::Shift,
+            relax: RelaxOptions {
+                enabled: false,
+                ..RelaxOptions::default()
+            },
             ..Default::default()
         }
     }
@@ -196,6 +211,9 @@ pub struct Newton {
     /// last level accepted (within one or two Newton corrections).
     factor_at_solution: bool,
     cg: [Vec<f64>; 4],
+    /// The tangent's graph (for the local solves), built on first use.
+    graph: Option<Graph>,
+    inside: Vec<bool>,
 }
 
 impl Newton {
@@ -213,6 +231,8 @@ impl Newton {
             stable_factor: false,
             factor_at_solution: false,
             cg: Default::default(),
+            graph: None,
+            inside: Vec::new(),
         }
     }
 
@@ -225,6 +245,7 @@ impl Newton {
         };
         if fresh {
             self.stable_factor = false;
+            self.graph = None;
             self.solver = Some(SparseSolver::new(model.pattern()).map_err(|e| match e {
                 CoreError::Singular(c) => LevelFailure::Singular(c),
                 other => LevelFailure::Singular(SingularCause::Symbolic(other.to_string())),
@@ -372,6 +393,42 @@ impl Newton {
             .solve(&self.rhs, &mut self.du);
         lap(&mut stats.time.solve_s, t);
         lin < 1e-6 && self.du.iter().all(|v| v.is_finite())
+    }
+
+    /// A local solve where the residual in `self.g` (relative `rel`) is
+    /// concentrated; true when `u` moved.
+    fn relax_here(
+        &mut self,
+        model: &dyn EnergyModel,
+        u: &mut [f64],
+        rel: f64,
+        stats: &mut LevelStats,
+    ) -> bool {
+        let o = self.options.relax;
+        if !(rel > o.above_rel && rel.is_finite()) {
+            return false;
+        }
+        let t = Instant::now();
+        let Some(seeds) = relax::seeds(&self.g, o.share, o.max_seeds) else {
+            stats.time.local_s += t.elapsed().as_secs_f64();
+            return false;
+        };
+        let graph = self
+            .graph
+            .get_or_insert_with(|| Graph::new(model.pattern()));
+        self.inside.resize(u.len(), false);
+        let cap = ((o.max_unknowns_share * u.len() as f64) as usize).max(1);
+        relax::grow(graph, &seeds, o.hops, cap, &mut self.inside);
+        stats.time.local_s += t.elapsed().as_secs_f64();
+        relax::relax(
+            model,
+            u,
+            &self.inside,
+            &self.options,
+            o.max_iterations,
+            stats,
+        )
+        .is_some()
     }
 
     /// Number of stored values of the Cholesky factor (after the first level).
@@ -576,13 +633,32 @@ impl Minimizer for Newton {
         // stepped with the shifted factor instead.
         let mut shift_here = false;
         for it in 0..=opts.max_iterations {
+            // At a watchdog point, a concentrated residual is first
+            // eliminated locally (the relaxed state's energy is lower); the
+            // gradient decides, the tangent is assembled after.
+            let may_relax = opts.relax.enabled
+                && !held_accepts
+                && relaxed == 0
+                && !must_backtrack
+                && stats.local_solves < opts.relax.max_per_level;
             let t = Instant::now();
-            let ev = if held_accepts {
+            let mut ev = if held_accepts || may_relax {
                 model.gradient(u, &mut self.g)
             } else {
                 model.hessian(u, &mut self.g, &mut self.h)
             };
             lap(&mut stats.time.assembly_s, t);
+            if may_relax {
+                let rel = norm(&self.g) / ev.force_scale.max(floor);
+                let moved = self.relax_here(model, u, rel, &mut stats);
+                let t = Instant::now();
+                ev = model.hessian(u, &mut self.g, &mut self.h);
+                lap(&mut stats.time.assembly_s, t);
+                if moved {
+                    watch_u.copy_from_slice(u);
+                    watch_e = f64::INFINITY;
+                }
+            }
             let rn = norm(&self.g);
             if !(rn.is_finite() && ev.energy.is_finite()) {
                 return fail(LevelFailure::Diverged, stats);

@@ -90,6 +90,12 @@ pub struct StepRecord {
     pub flipped_steps: usize,
     /// Krylov iterations in the step.
     pub krylov_iterations: usize,
+    /// Local solves of a concentrated residual in the step (nonlinear elimination).
+    pub local_solves: usize,
+    /// Newton iterations of those local solves.
+    pub local_iterations: usize,
+    /// Factorisations of the local solves' small tangents.
+    pub local_factorizations: usize,
     /// Relative round-off floor of the residual at the accepted state.
     pub residual_floor: f64,
     /// Wall time of the step's minimisations by phase (failed attempts included).
@@ -203,6 +209,9 @@ fn follow(
             held_acceptances: 0,
             flipped_steps: 0,
             krylov_iterations: 0,
+            local_solves: 0,
+            local_iterations: 0,
+            local_factorizations: 0,
             residual_floor: 0.0,
             time: super::PhaseTimes::default(),
             method: primary.name(),
@@ -275,6 +284,9 @@ fn follow(
                         acc.factorizations += e.stats.factorizations;
                         acc.reused += e.stats.reused;
                         acc.krylov_iterations += e.stats.krylov_iterations;
+                        acc.local_solves += e.stats.local_solves;
+                        acc.local_iterations += e.stats.local_iterations;
+                        acc.local_factorizations += e.stats.local_factorizations;
                         acc.time.add(&e.stats.time);
                         causes.push(cause(primary.name(), &e, predicted));
                         last_hist = e.stats.residual_history;
@@ -293,6 +305,9 @@ fn follow(
                             acc.factorizations += e.stats.factorizations;
                             acc.reused += e.stats.reused;
                             acc.krylov_iterations += e.stats.krylov_iterations;
+                            acc.local_solves += e.stats.local_solves;
+                            acc.local_iterations += e.stats.local_iterations;
+                            acc.local_factorizations += e.stats.local_factorizations;
                             acc.time.add(&e.stats.time);
                             causes.push(cause(fb.name(), &e, false));
                             last_hist = e.stats.residual_history;
@@ -308,6 +323,9 @@ fn follow(
                     acc.held_acceptances += st.held_acceptances;
                     acc.flipped_steps += st.flipped_steps;
                     acc.krylov_iterations += st.krylov_iterations;
+                    acc.local_solves += st.local_solves;
+                    acc.local_iterations += st.local_iterations;
+                    acc.local_factorizations += st.local_factorizations;
                     acc.residual_floor = st.residual_floor;
                     acc.time.add(&st.time);
                     acc.levels += 1;

@@ -4,7 +4,7 @@
 //! assembling the residual and tangent, numeric factorisations (shifted
 //! retries included), linear solves (triangular solves, refinement and the
 //! Krylov iterations with a held factor), and energy evaluations of the line
-//! search and saddle escapes. Timing costs two clock reads per phase; it
+//! search and saddle escapes, and local solves of a concentrated residual. Timing costs two clock reads per phase; it
 //! never changes what is computed.
 
 use std::time::Instant;
@@ -20,6 +20,8 @@ pub struct PhaseTimes {
     pub solve_s: f64,
     /// Energy evaluations of the line search and of saddle escapes, s.
     pub line_search_s: f64,
+    /// Local solves of a concentrated residual (nonlinear elimination), s.
+    pub local_s: f64,
 }
 
 impl PhaseTimes {
@@ -29,11 +31,12 @@ impl PhaseTimes {
         self.factorization_s += other.factorization_s;
         self.solve_s += other.solve_s;
         self.line_search_s += other.line_search_s;
+        self.local_s += other.local_s;
     }
 
     /// The sum of all phases, s.
     pub fn total(&self) -> f64 {
-        self.assembly_s + self.factorization_s + self.solve_s + self.line_search_s
+        self.assembly_s + self.factorization_s + self.solve_s + self.line_search_s + self.local_s
     }
 }
 
