@@ -18,7 +18,7 @@ fibernet runs through `fibernet bench --network` (one thread, Newton with its de
 Agreement: the strain energy of both final displacement fields, each evaluated with the same
 corotational beam energy (numpy, below), and the largest nodal displacement difference.
 Timing: each code's solve only (OpenSees: the analysis loop; fibernet: assembly,
-factorisation, solves, line search and stepping from its phase timer), and each whole run.
+factorisation, solves, line search, local solves and stepping from its phase timer), and each whole run.
 """
 import argparse
 import json
@@ -122,7 +122,8 @@ def solve_fibernet(binary, path):
         wall = time.perf_counter() - t0
         b = json.load(open(js))
         t = b["time_s"]
-        solve = t["assembly"] + t["factorization"] + t["solve"] + t["line_search"] + t["stepping"]
+        solve = (t["assembly"] + t["factorization"] + t["solve"] + t["line_search"]
+                 + t.get("local_solves", 0.0) + t["stepping"])
         f = h5py.File(out, "r")
         (sid,) = list(f["scenes"].keys())
         fields = f["scenes"][sid]["fields"]

@@ -75,7 +75,8 @@ def main():
                 er_err = max(er_err, np.max(np.abs(np.log10(a[ok]) - np.log10(b[ok]))))
             z_err = max(z_err, abs(zone(edges, a, d["r0"]) - zone(edges, b, R["r0"])))
         t = d["bench"]["time_s"]
-        solve = t["assembly"] + t["factorization"] + t["solve"] + t["line_search"] + t["stepping"]
+        solve = (t["assembly"] + t["factorization"] + t["solve"] + t["line_search"]
+                 + t.get("local_solves", 0.0) + t["stepping"])
         rows.append(
             dict(
                 name=name,

@@ -140,28 +140,58 @@ impl Pattern {
         let m = mesh.n_elements();
         // Every free DOF gets a diagonal entry, so a node without elements
         // still has a (zero) pivot for the floppiness checks to report.
-        let mut cols: Vec<Vec<u32>> = (0..n as u32).map(|j| vec![j]).collect();
+        // Rows of every column, duplicates included, in one flat buffer
+        // (counted first), then sorted and deduplicated column by column.
         let mut l = vec![NONE; k];
+        let mut count = vec![1u32; n + 1];
+        count[n] = 0;
         for e in 0..m {
             dofs.element_free(mesh.element(e), &mut l);
             for &a in &l {
                 for &b in &l {
                     if a != NONE && b != NONE && a <= b {
-                        cols[b as usize].push(a);
+                        count[b as usize] += 1;
+                    }
+                }
+            }
+        }
+        let mut start = vec![0usize; n + 1];
+        for j in 0..n {
+            start[j + 1] = start[j] + count[j] as usize;
+        }
+        let mut rows = vec![0u32; start[n]];
+        let mut next = start.clone();
+        for j in 0..n {
+            rows[next[j]] = j as u32;
+            next[j] += 1;
+        }
+        for e in 0..m {
+            dofs.element_free(mesh.element(e), &mut l);
+            for &a in &l {
+                for &b in &l {
+                    if a != NONE && b != NONE && a <= b {
+                        rows[next[b as usize]] = a;
+                        next[b as usize] += 1;
                     }
                 }
             }
         }
         let mut col_ptr = Vec::with_capacity(n + 1);
-        let mut row_idx = Vec::new();
+        let mut row_idx = Vec::with_capacity(start[n] / 2);
         col_ptr.push(0u32);
-        for c in &mut cols {
+        for j in 0..n {
+            let c = &mut rows[start[j]..start[j + 1]];
             c.sort_unstable();
-            c.dedup();
-            row_idx.extend_from_slice(c);
+            let mut last = NONE;
+            for &r in c.iter() {
+                if r != last {
+                    row_idx.push(r);
+                    last = r;
+                }
+            }
             col_ptr.push(row_idx.len() as u32);
         }
-        drop(cols);
+        drop(rows);
         let find = |row: u32, col: u32| -> u32 {
             let (s, t) = (
                 col_ptr[col as usize] as usize,

@@ -231,6 +231,13 @@ impl FrameModel {
             ));
         }
         crate::solve::floppy::check_restrained(frame.mesh(), &loads)?;
+        Ok(Self::from_checked(frame, loads))
+    }
+
+    /// The model of a frame and loads already checked (a restriction of a
+    /// checked model: every part of it touches a held node or holds the
+    /// whole model's prescribed DOFs, so it is restrained).
+    fn from_checked(frame: Frame, loads: Loads) -> Self {
         let dofs = DofMap::new(frame.n_nodes(), &loads);
         let pattern = Pattern::new(frame.mesh(), &dofs);
         let n_dof = dofs.n_dof();
@@ -243,7 +250,7 @@ impl FrameModel {
             .map(|e| frame.element_length(e))
             .sum::<f64>()
             / frame.n_elements() as f64;
-        Ok(FrameModel {
+        FrameModel {
             frame,
             loads,
             dofs,
@@ -256,7 +263,7 @@ impl FrameModel {
             net: vec![0.0; n_dof],
             force_floor: 1e-13 * max_ea,
             length_scale: mean_len,
-        })
+        }
     }
 
     /// End nodes, element displacements (from the expanded full vector) and
@@ -505,7 +512,7 @@ impl FrameModel {
                 }
             }
         }
-        let mut model = FrameModel::new(frame, loads).ok()?;
+        let mut model = FrameModel::from_checked(frame, loads);
         model.lambda = 1.0;
         let free = model
             .dofs

@@ -487,11 +487,27 @@ impl PermutedPattern {
                 });
             }
         }
-        let mut order: Vec<u32> = (0..nnz as u32).collect();
-        order.sort_unstable_by_key(|&k| {
-            let (r, c) = entries[k as usize];
-            (c, r)
-        });
+        // Entries ordered by (column, row) with two counting passes: by row,
+        // then stably by column (linear in the entries).
+        let bucket = |key: &dyn Fn(u32) -> u32, input: &[u32]| -> Vec<u32> {
+            let mut start = vec![0u32; n + 1];
+            for &k in input {
+                start[key(k) as usize + 1] += 1;
+            }
+            for j in 0..n {
+                start[j + 1] += start[j];
+            }
+            let mut out = vec![0u32; input.len()];
+            for &k in input {
+                let s = &mut start[key(k) as usize];
+                out[*s as usize] = k;
+                *s += 1;
+            }
+            out
+        };
+        let all: Vec<u32> = (0..nnz as u32).collect();
+        let by_row = bucket(&|k| entries[k as usize].0, &all);
+        let order = bucket(&|k| entries[k as usize].1, &by_row);
         let mut p_col_ptr = vec![0u32; n + 1];
         let mut p_row_idx = Vec::with_capacity(nnz);
         let mut map = vec![0u32; nnz];
