@@ -26,7 +26,8 @@ print("|---|---|---|---|---|---|---|")
 for w in sides:
     b = json.load(open(f"{out}/side{w}.json"))
     t = b["time_s"]
-    solve = t["assembly"] + t["factorization"] + t["solve"] + t["line_search"] + t["stepping"]
+    solve = (t["assembly"] + t["factorization"] + t["solve"] + t["line_search"]
+             + t.get("local_solves", 0.0) + t["stepping"])
     per = solve / b["steps_converged"]
     rows.append((b["free_dofs"], per))
     print(f"| {w} | {b['free_dofs']} | {b['newton_iterations']} | {b['factorizations']} "
