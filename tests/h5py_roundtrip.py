@@ -77,6 +77,7 @@ def main():
                 "steps/levels": ((s,), np.uint32),
                 "steps/cuts": ((s,), np.uint32),
                 "steps/factorizations": ((s,), np.uint32),
+                "steps/local_solves": ((s,), np.uint32),
                 "steps/negative_pivots": ((s,), np.uint32),
                 "steps/final_negative_pivots": ((s,), np.uint32),
                 "steps/escapes": ((s,), np.uint32),

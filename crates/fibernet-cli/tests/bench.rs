@@ -55,6 +55,7 @@ fn bench_reports_counts_and_a_time_split() {
         "factorization",
         "solve",
         "line_search",
+        "local_solves",
         "stepping",
         "fields_and_measures",
         "io",
@@ -66,6 +67,14 @@ fn bench_reports_counts_and_a_time_split() {
     let total = t["total"].as_f64().unwrap();
     assert!(sum <= total * 1.001 + 1e-3, "parts {sum} > total {total}");
     assert!(t["factorization"].as_f64().unwrap() > 0.0);
+    // The local solves are counted, with their iterations and time.
+    let local = &v["local_solves"];
+    let (n, li) = (
+        local["count"].as_u64().unwrap(),
+        local["iterations"].as_u64().unwrap(),
+    );
+    assert!(li >= n, "{li} local iterations in {n} local solves");
+    assert!(n == 0 || t["local_solves"].as_f64().unwrap() > 0.0);
     // n_el = 2 took effect: fewer DOFs than the scene's own n_el = 4.
     let (code, _) = fibernet(&[
         "bench",
@@ -77,6 +86,7 @@ fn bench_reports_counts_and_a_time_split() {
     let v2: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("b2.json")).unwrap()).unwrap();
     assert!(v["free_dofs"].as_u64().unwrap() < v2["free_dofs"].as_u64().unwrap());
+    std::fs::remove_dir_all(dir).ok();
 }
 
 /// A bad `--set` names the key or the field; `--set` on a JSON network is refused.
@@ -98,4 +108,5 @@ fn bench_input_errors_are_named() {
     let (code, err) = fibernet(&["bench", "--network", net, "--set", "a=1"]);
     assert_eq!(code, 1);
     assert!(err.contains("--set applies to scene files"), "{err}");
+    std::fs::remove_dir_all(dir).ok();
 }

@@ -257,4 +257,5 @@ fn refined_scene_is_stored_and_reported() {
         row.contains(&format!("{max:.3}")) && row.contains(&format!("{:.2} %", 100.0 * share)),
         "{row}"
     );
+    std::fs::remove_dir_all(dir).ok();
 }

@@ -30,6 +30,8 @@ pub struct StepStats {
     pub cuts: usize,
     /// Factorisations, failed attempts included.
     pub factorizations: usize,
+    /// Local solves of a concentrated residual (nonlinear elimination).
+    pub local_solves: usize,
     /// Most negative pivots met (> 0: an instability was passed).
     pub negative_pivots: usize,
     /// Negative pivots of the tangent at the accepted state (> 0: a saddle, not a minimum).
@@ -51,6 +53,7 @@ impl From<&StepRecord> for StepStats {
             levels: r.levels,
             cuts: r.cuts,
             factorizations: r.factorizations,
+            local_solves: r.local_solves,
             negative_pivots: r.negative_pivots,
             final_negative_pivots: r.final_negative_pivots,
             escapes: r.escapes,

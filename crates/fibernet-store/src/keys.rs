@@ -104,6 +104,8 @@ pub const LEVELS: &str = "levels";
 pub const CUTS: &str = "cuts";
 /// Series: factorisations.
 pub const FACTORIZATIONS: &str = "factorizations";
+/// Series: local solves of a concentrated residual.
+pub const LOCAL_SOLVES: &str = "local_solves";
 /// Series: most negative pivots met.
 pub const NEGATIVE_PIVOTS: &str = "negative_pivots";
 /// Series: negative pivots at the accepted state.

@@ -200,6 +200,13 @@ fn steps_tree(g: &mut Tree, sc: &SceneRecord) {
     st.dataset(CUTS, ucol(&|x| x.cuts), vec![ns])
         .attr(DEFINITION, vstr("load-increment halvings within the step"));
     st.dataset(FACTORIZATIONS, ucol(&|x| x.factorizations), vec![ns]);
+    st.dataset(LOCAL_SOLVES, ucol(&|x| x.local_solves), vec![ns])
+        .attr(
+            DEFINITION,
+            vstr(
+                "local Newton solves of a concentrated residual in the step (solver.newton.relax)",
+            ),
+        );
     st.dataset(NEGATIVE_PIVOTS, ucol(&|x| x.negative_pivots), vec![ns])
         .attr(
             DEFINITION,
@@ -503,7 +510,7 @@ const COMMON_ATTRS: [&str; 17] = [
 ];
 
 /// Series under `steps/` that belong to the common layout.
-const COMMON_SERIES: [&str; 12] = [
+const COMMON_SERIES: [&str; 13] = [
     LOAD_FACTOR,
     TOTAL_ENERGY,
     RESIDUAL,
@@ -512,6 +519,7 @@ const COMMON_SERIES: [&str; 12] = [
     LEVELS,
     CUTS,
     FACTORIZATIONS,
+    LOCAL_SOLVES,
     NEGATIVE_PIVOTS,
     FINAL_NEGATIVE_PIVOTS,
     ESCAPES,
@@ -625,6 +633,12 @@ pub(crate) fn read_record(
     let (it, lv, cu, fa) = (u(ITERATIONS)?, u(LEVELS)?, u(CUTS)?, u(FACTORIZATIONS)?);
     let (np, fnp, es) = (u(NEGATIVE_PIVOTS)?, u(FINAL_NEGATIVE_PIVOTS)?, u(ESCAPES)?);
     let method = r.strings(&format!("{st}/{METHOD}"))?;
+    // Files written before the local solves existed have none.
+    let local = if r.datasets(&st)?.iter().any(|d| d == LOCAL_SOLVES) {
+        u(LOCAL_SOLVES)?
+    } else {
+        vec![0; lf.len()]
+    };
     rec.steps = (0..lf.len())
         .map(|k| StepStats {
             load_factor: lf[k],
@@ -635,6 +649,7 @@ pub(crate) fn read_record(
             levels: lv[k] as usize,
             cuts: cu[k] as usize,
             factorizations: fa[k] as usize,
+            local_solves: local.get(k).copied().unwrap_or(0) as usize,
             negative_pivots: np[k] as usize,
             final_negative_pivots: fnp[k] as usize,
             escapes: es[k] as usize,
