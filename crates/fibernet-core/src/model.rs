@@ -105,6 +105,10 @@ pub trait EnergyModel {
         let _ = (u, inside);
         None
     }
+    /// Whether [`EnergyModel::restrict`] gives restricted models.
+    fn can_restrict(&self) -> bool {
+        false
+    }
 }
 
 /// A model of part of the unknowns, the rest held: its energy differs from
@@ -445,6 +449,9 @@ impl EnergyModel for FrameModel {
     }
     fn restrict(&self, u: &[f64], inside: &[bool]) -> Option<Restriction> {
         self.restricted(u, inside)
+    }
+    fn can_restrict(&self) -> bool {
+        true
     }
 }
 

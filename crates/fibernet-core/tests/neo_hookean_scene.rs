@@ -71,6 +71,12 @@ fn the_sheet_follows_its_cells_and_solves() {
             &mut |_| {},
         );
         assert!(res.failure.is_none());
+        // A sheet has no restricted models: no local solves, no time spent on them.
+        assert!(!model.can_restrict());
+        assert!(res
+            .steps
+            .iter()
+            .all(|s| s.local_solves == 0 && s.time.local_s == 0.0));
         model.state(&res.steps[1].u, 1.0)
     };
     for &(i, _) in &scene.hole_nodes {

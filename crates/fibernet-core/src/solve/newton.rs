@@ -637,6 +637,7 @@ impl Minimizer for Newton {
             // eliminated locally (the relaxed state's energy is lower); the
             // gradient decides, the tangent is assembled after.
             let may_relax = opts.relax.enabled
+                && model.can_restrict()
                 && !held_accepts
                 && relaxed == 0
                 && !must_backtrack
