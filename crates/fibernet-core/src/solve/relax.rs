@@ -14,13 +14,16 @@
 //!
 //! The unknowns `S`: the smallest set of free DOFs carrying a share
 //! `share` of `|R|^2` (at most `max_seeds` of them), grown by `hops`
-//! rings of the tangent's graph (one ring: every DOF sharing an element).
+//! rings of the tangent's graph (one ring: every DOF sharing an element)
+//! to at most `max_unknowns_share` of the free DOFs.
 //! The elements depending on `S` with every other DOF held form a model of
 //! their own ([`EnergyModel::restrict`]) whose energy differs from the
 //! whole one by a constant; it is minimised by the safeguarded Newton
 //! method (line search, flipped pivots, saddle escape) and the result kept
 //! only where the whole energy fell. The global iteration then resumes at
 //! the relaxed state, whose residual lies outside `S` (at its rim).
+//! Measured (BENCHMARKS.md): two AR 16 cells to 90 % in 92 instead of 361
+//! global iterations, 0.39x the time; the default scene 0.91x.
 
 use std::time::Instant;
 
