@@ -3,7 +3,7 @@
 //! `info`, with nothing kind-specific in the command files.
 
 mod common;
-use common::{fibernet, field_path, info, scratch};
+use common::{fibernet, field_path, info, quiet, scratch};
 
 use fibernet_store::{attr_str, ResultFile};
 
@@ -40,13 +40,7 @@ fn stretch_scene_runs_sweeps_and_analyses() {
     let toml = dir.join("box.toml");
     std::fs::write(&toml, SCENE).unwrap();
     let out = dir.join("box.h5");
-    let (code, err) = fibernet(&[
-        "run",
-        toml.to_str().unwrap(),
-        "-o",
-        out.to_str().unwrap(),
-        "-q",
-    ]);
+    let (code, err) = quiet("run", toml.to_str().unwrap(), out.to_str().unwrap());
     assert_eq!(code, 0, "{err}");
     assert!(dir.join("box.xmf").exists(), "no XDMF beside the file");
     let f = ResultFile::open(&out).unwrap();
@@ -72,13 +66,7 @@ fn stretch_scene_runs_sweeps_and_analyses() {
     let sweep = dir.join("boxes.toml");
     std::fs::write(&sweep, SWEEP).unwrap();
     let results = dir.join("boxes.h5");
-    let (code, err) = fibernet(&[
-        "sweep",
-        sweep.to_str().unwrap(),
-        "-o",
-        results.to_str().unwrap(),
-        "-q",
-    ]);
+    let (code, err) = quiet("sweep", sweep.to_str().unwrap(), results.to_str().unwrap());
     assert_eq!(code, 0, "{err}");
     let f = ResultFile::open(&results).unwrap();
     let ids = f.scene_ids().unwrap();
@@ -148,13 +136,7 @@ fn shear_points_make_one_ensemble_per_network() {
     let sweep = dir.join("points.toml");
     std::fs::write(&sweep, SHEAR_POINTS).unwrap();
     let results = dir.join("points.h5");
-    let (code, err) = fibernet(&[
-        "sweep",
-        sweep.to_str().unwrap(),
-        "-o",
-        results.to_str().unwrap(),
-        "-q",
-    ]);
+    let (code, err) = quiet("sweep", sweep.to_str().unwrap(), results.to_str().unwrap());
     assert_eq!(code, 0, "{err}");
     let f = ResultFile::open(&results).unwrap();
     assert_eq!(

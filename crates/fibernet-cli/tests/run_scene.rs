@@ -1,7 +1,7 @@
 //! `fibernet run SCENE.toml` and `fibernet export-network` end to end.
 
 mod common;
-use common::{fibernet, field_path, info, scratch};
+use common::{fibernet, field_path, info, quiet, scratch};
 
 use fibernet_store::{attr_str, ResultFile};
 
@@ -40,13 +40,7 @@ fn scene_run_and_export_round_trip() {
     let toml = dir.join("small-ar4.toml");
     std::fs::write(&toml, SCENE).unwrap();
     let out = dir.join("scene.h5");
-    let (code, err) = fibernet(&[
-        "run",
-        toml.to_str().unwrap(),
-        "-o",
-        out.to_str().unwrap(),
-        "-q",
-    ]);
+    let (code, err) = quiet("run", toml.to_str().unwrap(), out.to_str().unwrap());
     assert_eq!(code, 0, "{err}");
     let f = ResultFile::open(&out).unwrap();
     let g = "scenes/small-ar4";
@@ -214,13 +208,7 @@ fn refined_scene_is_stored_and_reported() {
         );
     std::fs::write(&toml, text).unwrap();
     let out = dir.join("r.h5");
-    let (code, err) = fibernet(&[
-        "run",
-        toml.to_str().unwrap(),
-        "-o",
-        out.to_str().unwrap(),
-        "-q",
-    ]);
+    let (code, err) = quiet("run", toml.to_str().unwrap(), out.to_str().unwrap());
     assert_eq!(code, 0, "{err}");
     let f = ResultFile::open(&out).unwrap();
     let a = f.attrs("scenes/small-ar4-refined").unwrap();

@@ -24,6 +24,11 @@ pub fn fibernet(args: &[&str]) -> (i32, String) {
     )
 }
 
+/// `fibernet CMD INPUT -o OUT -q` (run, sweep): exit code and standard error.
+pub fn quiet(cmd: &str, input: &str, out: &str) -> (i32, String) {
+    fibernet(&[cmd, input, "-o", out, "-q"])
+}
+
 /// `fibernet info FILE`: its standard output, after checking it succeeded.
 pub fn info(file: &std::path::Path) -> String {
     let o = Command::new(env!("CARGO_BIN_EXE_fibernet"))
