@@ -1,7 +1,8 @@
 //! The sparse LDL^T: inertia against dense eigenvalues, solves with their
 //! residual, the flipped-pivot factor `L |D| L^T`, and the plain Cholesky
-//! refusing an indefinite matrix; on both the simplicial and the supernodal
-//! path of faer.
+//! refusing an indefinite matrix; on the node-block factorisation (the
+//! default for frames, also with padded and tied nodes) and on both the
+//! simplicial and the supernodal path of faer.
 
 mod common;
 
@@ -12,8 +13,22 @@ use fibernet_core::solve::linear::{FactorPath, SparseSolver};
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
 
 fn tangent(nx: usize, seed: u64) -> (FrameModel, Vec<f64>) {
+    tangent_with(nx, seed, false)
+}
+
+/// A random frame's tangent at a random state; with `odd`, nodes of the top
+/// row keep one or two free DOFs (prescribed components) and two share a
+/// DOF (a tie), so the node blocks are padded and one DOF couples to two
+/// nodes' neighbours.
+fn tangent_with(nx: usize, seed: u64, odd: bool) -> (FrameModel, Vec<f64>) {
     let sec = material(0.1, BeamTheory::Timoshenko).section();
-    let (frame, loads) = random_frame(nx, nx, 1.0, sec, seed);
+    let (frame, mut loads) = random_frame(nx, nx, 1.0, sec, seed);
+    if odd {
+        let top = (nx * (nx - 1)) as u32;
+        loads.prescribe(top, 0, 0.01).prescribe(top, 1, 0.0);
+        loads.prescribe(top + 1, 1, -0.01);
+        loads.tie(top + 3, 0, top + 2);
+    }
     let mut model = FrameModel::new(frame, loads).unwrap();
     model.set_load_factor(0.0);
     let n = model.n_free();
@@ -50,8 +65,11 @@ fn inertia_counts_negative_eigenvalues() {
         (12, 3, FactorPath::Simplicial),
         (12, 4, FactorPath::Supernodal),
         (12, 5, FactorPath::Auto),
+        (5, 6, FactorPath::Blocked),
+        (12, 7, FactorPath::Blocked),
+        (12, 8, FactorPath::Blocked),
     ] {
-        let (model, h) = tangent(nx, seed);
+        let (model, h) = tangent_with(nx, seed, seed >= 7);
         let a = dense(&model, &h);
         let mut eig: Vec<f64> = SymmetricEigen::new(a.clone())
             .eigenvalues
@@ -64,6 +82,11 @@ fn inertia_counts_negative_eigenvalues() {
         if path != FactorPath::Auto {
             assert_eq!(solver.is_supernodal(), path == FactorPath::Supernodal);
         }
+        // Frames (three DOFs per node) take the node-block factorisation.
+        assert_eq!(
+            solver.is_blocked(),
+            matches!(path, FactorPath::Auto | FactorPath::Blocked)
+        );
         for want in [0usize, 1, 5, n / 3] {
             // A shift between eigenvalues `want - 1` and `want`.
             let sigma = if want == 0 {
@@ -176,5 +199,95 @@ fn prepermuted_factor_has_the_amd_fill() {
         .unwrap();
         let solver = SparseSolver::with_path(p, path).unwrap();
         assert_eq!(solver.factor_nnz(), amd.len_val(), "{path:?}");
+    }
+}
+
+/// The node-block factorisation and faer's simplicial one, two independent
+/// implementations, agree on the same tangents (with padded and tied nodes,
+/// shifted into indefiniteness): the same inertia, solutions within 1e-10
+/// of each other, and both flipped-pivot solves positive.
+#[test]
+fn block_factor_agrees_with_faer() {
+    for (nx, seed, odd) in [(9, 11, false), (14, 12, true), (20, 13, true)] {
+        let (model, h) = tangent_with(nx, seed, odd);
+        let p = model.pattern();
+        let n = p.dim();
+        let mut block = SparseSolver::with_path(p, FactorPath::Blocked).unwrap();
+        let mut faer = SparseSolver::with_path(p, FactorPath::Simplicial).unwrap();
+        assert!(block.is_blocked() && !faer.is_blocked());
+        let diag_mean = p.diag_pos.iter().map(|&q| h[q as usize].abs()).sum::<f64>() / n as f64;
+        for sigma in [0.0, 1e-3, 0.05] {
+            let mut hs = h.clone();
+            for &q in &p.diag_pos {
+                hs[q as usize] -= sigma * diag_mean;
+            }
+            let ib = block.factor_ldlt(&hs, 0.0).unwrap();
+            let if_ = faer.factor_ldlt(&hs, 0.0).unwrap();
+            assert_eq!(ib, if_, "nx {nx}, shift {sigma}");
+            if sigma > 0.01 {
+                assert!(ib.negative > 0, "the largest shift makes it indefinite");
+            }
+            let b: Vec<f64> = (0..n).map(|i| (0.7 * i as f64).cos()).collect();
+            let (mut xb, mut xf) = (vec![0.0; n], vec![0.0; n]);
+            assert!(block.solve(&b, &mut xb) < 1e-10);
+            assert!(faer.solve(&b, &mut xf) < 1e-10);
+            let xmax = xf.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let dev = xb
+                .iter()
+                .zip(&xf)
+                .map(|(p, q)| (p - q).abs())
+                .fold(0.0, f64::max);
+            assert!(
+                dev <= 1e-10 * xmax,
+                "solutions differ by {dev:e} of {xmax:e}"
+            );
+            assert_eq!(block.flip_negative_pivots(1.0), ib.negative);
+            block.solve_unrefined(&b, &mut xb);
+            let bx: f64 = b.iter().zip(&xb).map(|(p, q)| p * q).sum();
+            assert!(bx > 0.0, "b . M^-1 b = {bx:e}");
+        }
+        // The mu shift of the safeguard: the same inertia from both.
+        let ib = block.factor_ldlt(&h, 0.1).unwrap();
+        assert_eq!(ib, faer.factor_ldlt(&h, 0.1).unwrap());
+    }
+}
+
+/// An exactly zero pivot (a DOF coupled to nothing, with a zero diagonal)
+/// is reported by the node-block factorisation as faer reports it; a tiny
+/// but normal one is not.
+#[test]
+fn block_factor_reports_a_zero_pivot() {
+    let (model, mut h) = tangent(6, 21);
+    let p = model.pattern();
+    // Zero the row and column of one DOF.
+    let k = 7u32;
+    for j in 0..p.dim() {
+        for e in p.col_ptr[j] as usize..p.col_ptr[j + 1] as usize {
+            if j as u32 == k || p.row_idx[e] == k {
+                h[e] = 0.0;
+            }
+        }
+    }
+    for path in [FactorPath::Blocked, FactorPath::Simplicial] {
+        let mut s = SparseSolver::with_path(p, path).unwrap();
+        assert!(
+            matches!(
+                s.factor_ldlt(&h, 0.0),
+                Err(fibernet_core::solve::SingularCause::ZeroPivot { .. })
+            ),
+            "{path:?}"
+        );
+        assert!(!s.factor_llt(&h), "{path:?}");
+        // The safeguard's zero-pivot shift (`mu max(|K_ii|, MIN_POSITIVE)`)
+        // leaves a subnormal pivot, whose inverse overflows: still refused.
+        assert!(s.factor_ldlt(&h, 1e-13).is_err(), "{path:?}");
+        // A shift of a normal size makes it a small positive pivot.
+        let mut hd = h.clone();
+        hd[p.diag_pos[k as usize] as usize] = 1e-300;
+        let i = s.factor_ldlt(&hd, 0.0).unwrap();
+        let mut x = vec![0.0; p.dim()];
+        let b = vec![1.0; p.dim()];
+        s.solve(&b, &mut x);
+        assert!(x.iter().all(|v| v.is_finite()), "{path:?}: {i:?}");
     }
 }

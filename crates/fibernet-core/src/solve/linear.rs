@@ -1,30 +1,33 @@
 //! Sparse symmetric factorisations with the symbolic analysis done once.
 //!
-//! The tangent's pattern is fixed for a structure, so the AMD ordering and the
-//! symbolic Cholesky analysis (faer 0.24, `sparse::linalg::cholesky`) are
-//! computed once in [`SparseSolver::new`]; every Newton iteration refills the
-//! values and runs only the numeric factorisation.
+//! The tangent's pattern is fixed for a structure, so the ordering and the
+//! symbolic analysis are computed once in [`SparseSolver::new`]; every Newton
+//! iteration refills the values and runs only the numeric factorisation.
 //!
-//! Two numeric paths (both measured on fiber-network tangents):
-//! - `LDL^T` without pivoting: costs what `LL^T` costs and its negative pivots
-//!   count the negative eigenvalues (Sylvester's law of inertia), so it tells
-//!   whether the tangent is positive definite. It fails only on an exact zero
-//!   pivot; tiny pivots pass silently, hence [`SparseSolver::solve`] checks the
-//!   linear residual and refines.
-//! - `LL^T`: the plain Cholesky of a plain Newton method, which stops with a
-//!   non-positive pivot where the tangent loses definiteness.
+//! Two implementations of the same factorisation (`LDL^T` of the ordered
+//! matrix without pivoting), chosen by [`FactorPath`]:
+//! - [`super::block_ldlt`]: this crate's node-block `LDL^T`, with the row
+//!   patterns of `L` cached; the default where the DOFs come in node blocks
+//!   of three (frames; measured 2-3x faster than faer's simplicial path on
+//!   these tangents, BENCHMARKS.md);
+//! - [`super::faer_ldlt`]: faer's simplicial or supernodal factorisation
+//!   (faer 0.24), the default elsewhere (the sheet's two DOFs per node) and
+//!   the independent check of the first in the tests.
+//!
+//! `LDL^T` without pivoting costs what `LL^T` costs and its negative pivots
+//! count the negative eigenvalues (Sylvester's law of inertia), so it tells
+//! whether the tangent is positive definite. It fails only on an exact zero
+//! pivot; tiny pivots pass silently, hence [`SparseSolver::solve`] checks the
+//! linear residual and refines. `LL^T`, the plain Cholesky of a plain Newton
+//! method, stops with a non-positive pivot where the tangent loses
+//! definiteness (the block path: `LDL^T` with every pivot positive, the
+//! same factor scaled).
 //!
 //! A regularised factorisation of `K + mu D` with `D = diag(|K_ii|)` is
 //! available for the safeguarded Newton method.
 //!
-//! The fill-reducing ordering is applied once, to the pattern: the solver
-//! holds the permuted matrix `P K P^T` in the triangle faer's numeric
-//! factorisation reads (upper for simplicial, lower for supernodal) with a
-//! map from each stored entry of `K` to its place there, and analyses it with
-//! the identity ordering. A factorisation then scatters the values through
-//! the map (one pass) instead of faer permuting and re-sorting the matrix at
-//! every call (measured: 11-13 % of the factorisation time, BENCHMARKS.md);
-//! right-hand sides are permuted and solutions permuted back.
+//! Right-hand sides are permuted into the ordered space of the backend and
+//! solutions permuted back.
 //!
 //! [`SparseSolver::flip_negative_pivots`] turns a held `LDL^T` of an
 //! indefinite matrix into `L |D| L^T`, positive definite, for Newton steps on
@@ -33,18 +36,11 @@
 //! and Higham, SIAM J. Matrix Anal. Appl. 19 (1998) 1097, here with `1 x 1`
 //! pivots and no pivoting).
 
-use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
-use faer::linalg::cholesky::ldlt::factor::{LdltParams, LdltRegularization};
-use faer::linalg::cholesky::llt::factor::{LltParams, LltRegularization};
-use faer::sparse::linalg::cholesky::{
-    factorize_symbolic_cholesky, supernodal::SupernodalLdltRef, CholeskySymbolicParams, LdltRef,
-    LltRef, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering,
-};
 use faer::sparse::linalg::SupernodalThreshold;
-use faer::sparse::{SparseColMatRef, SymbolicSparseColMat, SymbolicSparseColMatRef};
-use faer::{Conj, MatMut, Par, Side, Spec};
 
-use crate::assembly::{sym_mul_upper, Pattern};
+use super::block_ldlt::{BlockLdlt, Blocks};
+use super::faer_ldlt::{amd_order, FaerLdlt};
+use crate::assembly::Pattern;
 use crate::error::CoreError;
 use crate::solve::SingularCause;
 
@@ -56,16 +52,19 @@ enum Held {
     Llt,
 }
 
-/// Which numeric factorisation faer uses.
+/// Which factorisation is used.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum FactorPath {
-    /// faer's choice from the flop ratio (the default).
+    /// The node-block factorisation where the DOFs come in blocks of three,
+    /// faer's choice from its flop ratio elsewhere (the default).
     #[default]
     Auto,
-    /// Always simplicial (column by column).
+    /// faer, always simplicial (column by column).
     Simplicial,
-    /// Always supernodal (dense blocks).
+    /// faer, always supernodal (dense blocks).
     Supernodal,
+    /// This crate's node-block factorisation, whatever the block size.
+    Blocked,
 }
 
 /// The inertia read off an `LDL^T` factorisation.
@@ -77,29 +76,38 @@ pub struct Inertia {
     pub zero: usize,
 }
 
+/// The factorisation behind a [`SparseSolver`].
+enum Backend {
+    Faer(FaerLdlt),
+    Block1(BlockLdlt<1>),
+    Block2(BlockLdlt<2>),
+    Block3(BlockLdlt<3>),
+}
+
+/// Call the same method on whichever backend is held.
+macro_rules! each {
+    ($b:expr, $f:ident => $e:expr) => {
+        match $b {
+            Backend::Faer($f) => $e,
+            Backend::Block1($f) => $e,
+            Backend::Block2($f) => $e,
+            Backend::Block3($f) => $e,
+        }
+    };
+}
+
 /// A sparse symmetric solver bound to one pattern.
 pub struct SparseSolver {
     n: usize,
     /// The pattern of `K` this solver was built for (upper CSC).
     col_ptr: Vec<u32>,
     row_idx: Vec<u32>,
-    /// The stored triangle of `P K P^T` (CSC, the side faer reads).
-    /// (Checked once on construction; factorisations borrow it unchecked.)
-    p_sym: SymbolicSparseColMat<u32>,
-    /// Side of `P K P^T` stored.
-    side: Side,
-    /// Position in the permuted storage of each stored entry of `K`.
-    to_permuted: Vec<u32>,
-    /// Permuted index of each original row (`new = perm_inv[old]`).
+    /// Index in the backend's ordered space of every DOF.
     new_of: Vec<u32>,
-    /// Position of the diagonal in the permuted storage, by permuted column
-    /// (the order of the pivots).
-    p_diag_of_col: Vec<u32>,
-    symbolic: SymbolicCholesky<u32>,
-    l_values: Vec<f64>,
-    /// Values of the factored matrix in the permuted storage.
-    matrix: Vec<f64>,
-    mem: MemBuffer,
+    /// Dimension of the ordered space (`n`, or more with the block
+    /// path's padding, whose entries stay zero in every vector).
+    inner: usize,
+    backend: Backend,
     held: Held,
     scratch: [Vec<f64>; 4],
 }
@@ -109,7 +117,8 @@ impl std::fmt::Debug for SparseSolver {
         f.debug_struct("SparseSolver")
             .field("n", &self.n)
             .field("nnz", &self.row_idx.len())
-            .field("factor_nnz", &self.l_values.len())
+            .field("factor_nnz", &self.factor_nnz())
+            .field("blocked", &self.is_blocked())
             .finish()
     }
 }
@@ -122,100 +131,61 @@ impl SparseSolver {
 
     /// As [`SparseSolver::new`], with the factorisation path chosen.
     pub fn with_path(pattern: &Pattern, path: FactorPath) -> Result<Self, CoreError> {
-        let threshold = match path {
-            FactorPath::Auto => SupernodalThreshold::AUTO,
-            FactorPath::Simplicial => SupernodalThreshold::FORCE_SIMPLICIAL,
-            FactorPath::Supernodal => SupernodalThreshold::FORCE_SUPERNODAL,
-        };
-        let symbolic_err = |e: faer::sparse::FaerError| {
-            CoreError::Singular(SingularCause::Symbolic(format!("{e:?}")))
-        };
         let n = pattern.dim();
         let col_ptr = pattern.col_ptr.clone();
         let row_idx = pattern.row_idx.clone();
-        // The AMD ordering and faer's choice of path, from the analysis of K.
-        let (new_of, supernodal) = {
-            let a = SymbolicSparseColMatRef::new_checked(n, n, &col_ptr, None, &row_idx);
-            let amd = factorize_symbolic_cholesky(
-                a,
-                Side::Upper,
-                SymmetricOrdering::Amd,
-                CholeskySymbolicParams {
-                    supernodal_flop_ratio_threshold: threshold,
-                    ..Default::default()
-                },
-            )
-            .map_err(symbolic_err)?;
-            let new_of: Vec<u32> = match amd.perm() {
-                Some(p) => p.arrays().1.to_vec(),
-                None => (0..n as u32).collect(),
-            };
-            (
-                new_of,
-                matches!(amd.raw(), SymbolicCholeskyRaw::Supernodal(_)),
-            )
+        let blocks = match path {
+            FactorPath::Auto | FactorPath::Blocked => {
+                let b = Blocks::detect(&col_ptr, &row_idx, 3);
+                let size = b.max_size();
+                (path == FactorPath::Blocked || size == 3).then_some((b, size))
+            }
+            _ => None,
         };
-        let side = if supernodal { Side::Lower } else { Side::Upper };
-        // faer's analysis with the identity ordering reads its input as the
-        // upper triangle whatever the side; the numeric one reads `side`.
-        let upper = PermutedPattern::new(&col_ptr, &row_idx, &new_of, Side::Upper);
-        let symbolic = {
-            let a =
-                SymbolicSparseColMatRef::new_checked(n, n, &upper.col_ptr, None, &upper.row_idx);
-            factorize_symbolic_cholesky(
-                a,
-                Side::Upper,
-                SymmetricOrdering::Identity,
-                CholeskySymbolicParams {
-                    supernodal_flop_ratio_threshold: if supernodal {
-                        SupernodalThreshold::FORCE_SUPERNODAL
-                    } else {
-                        SupernodalThreshold::FORCE_SIMPLICIAL
-                    },
-                    ..Default::default()
-                },
-            )
-            .map_err(symbolic_err)?
+        let (backend, new_of) = match blocks {
+            Some((blocks, size)) => {
+                let (bp, br) = blocks.pattern(&col_ptr, &row_idx);
+                let (order, _) = amd_order(&bp, &br, SupernodalThreshold::FORCE_SIMPLICIAL)?;
+                match size {
+                    0 | 1 => {
+                        let (f, m) = BlockLdlt::<1>::new(&col_ptr, &row_idx, &blocks, &order);
+                        (Backend::Block1(f), m)
+                    }
+                    2 => {
+                        let (f, m) = BlockLdlt::<2>::new(&col_ptr, &row_idx, &blocks, &order);
+                        (Backend::Block2(f), m)
+                    }
+                    _ => {
+                        let (f, m) = BlockLdlt::<3>::new(&col_ptr, &row_idx, &blocks, &order);
+                        (Backend::Block3(f), m)
+                    }
+                }
+            }
+            None => {
+                let threshold = match path {
+                    FactorPath::Simplicial => SupernodalThreshold::FORCE_SIMPLICIAL,
+                    FactorPath::Supernodal => SupernodalThreshold::FORCE_SUPERNODAL,
+                    _ => SupernodalThreshold::AUTO,
+                };
+                let (f, m) = FaerLdlt::new(&col_ptr, &row_idx, &pattern.diag_pos, threshold)?;
+                (Backend::Faer(f), m)
+            }
         };
-        let permuted = match side {
-            Side::Upper => upper,
-            Side::Lower => PermutedPattern::new(&col_ptr, &row_idx, &new_of, Side::Lower),
+        let inner = match &backend {
+            Backend::Faer(_) => n,
+            Backend::Block1(f) => f.dim(),
+            Backend::Block2(f) => f.dim(),
+            Backend::Block3(f) => f.dim(),
         };
-        let PermutedPattern {
-            col_ptr: p_col_ptr,
-            row_idx: p_row_idx,
-            map: to_permuted,
-        } = permuted;
-        let p_sym = SymbolicSparseColMat::new_checked(n, n, p_col_ptr, None, p_row_idx);
-        let req = StackReq::any_of(&[
-            symbolic.factorize_numeric_ldlt_scratch::<f64>(
-                Par::Seq,
-                Spec::<LdltParams, f64>::default(),
-            ),
-            symbolic
-                .factorize_numeric_llt_scratch::<f64>(Par::Seq, Spec::<LltParams, f64>::default()),
-            symbolic.solve_in_place_scratch::<f64>(1, Par::Seq),
-        ]);
-        let l_values = vec![0.0; symbolic.len_val()];
-        let mut p_diag_of_col = vec![0u32; n];
-        for (i, &p) in pattern.diag_pos.iter().enumerate() {
-            p_diag_of_col[new_of[i] as usize] = to_permuted[p as usize];
-        }
         Ok(SparseSolver {
             n,
             col_ptr,
             row_idx,
-            p_sym,
-            side,
-            to_permuted,
             new_of,
-            p_diag_of_col,
-            symbolic,
-            l_values,
-            matrix: vec![0.0; pattern.nnz()],
-            mem: MemBuffer::new(req),
+            inner,
+            backend,
             held: Held::None,
-            scratch: std::array::from_fn(|_| vec![0.0; n]),
+            scratch: std::array::from_fn(|_| vec![0.0; inner]),
         })
     }
 
@@ -230,104 +200,56 @@ impl SparseSolver {
         self.col_ptr == pattern.col_ptr && self.row_idx == pattern.row_idx
     }
 
-    /// True when faer chose the supernodal factorisation (large or dense
-    /// factors), false for the simplicial one.
+    /// True when faer's supernodal factorisation is used.
     pub fn is_supernodal(&self) -> bool {
-        matches!(self.symbolic.raw(), SymbolicCholeskyRaw::Supernodal(_))
+        matches!(&self.backend, Backend::Faer(f) if f.is_supernodal())
+    }
+
+    /// True when the node-block factorisation is used.
+    pub fn is_blocked(&self) -> bool {
+        !matches!(self.backend, Backend::Faer(_))
     }
 
     /// Number of stored values of the factor.
     pub fn factor_nnz(&self) -> usize {
-        self.l_values.len()
+        each!(&self.backend, f => f.factor_nnz())
     }
 
     /// `LDL^T` of `K + mu D` (`D = diag(|K_ii|)`, `mu >= 0`) with `values` the
-    /// upper triangle of `K`; returns the inertia. An exact zero pivot is an error.
+    /// upper triangle of `K`; returns the inertia. An exact zero pivot is an
+    /// error (its column in the ordered matrix).
     pub fn factor_ldlt(&mut self, values: &[f64], mu: f64) -> Result<Inertia, SingularCause> {
-        self.load(values);
+        self.held = Held::None;
+        each!(&mut self.backend, f => f.load(values));
         if mu != 0.0 {
-            for &p in &self.p_diag_of_col {
-                let d = self.matrix[p as usize];
-                self.matrix[p as usize] = d + mu * d.abs().max(f64::MIN_POSITIVE);
-            }
+            each!(&mut self.backend, f => f.shift_diagonal(mu));
         }
-        self.held = Held::None;
-        let a = SparseColMatRef::new(self.p_sym.as_ref(), &self.matrix);
-        let stack = MemStack::new(&mut self.mem);
-        let res = self.symbolic.factorize_numeric_ldlt(
-            &mut self.l_values,
-            a,
-            self.side,
-            LdltRegularization::default(),
-            Par::Seq,
-            stack,
-            Spec::<LdltParams, f64>::default(),
-        );
-        if let Err(e) = res {
-            let faer::linalg::cholesky::ldlt::factor::LdltError::ZeroPivot { index } = e;
-            return Err(SingularCause::ZeroPivot { index });
-        }
+        let res = each!(&mut self.backend, f => f.factor_ldlt());
+        res.map_err(|index| SingularCause::ZeroPivot { index })?;
         self.held = Held::Ldlt;
-        Ok(self.inertia())
-    }
-
-    /// `LL^T` of `K`: `Ok(false)` when a non-positive pivot stops it.
-    pub fn factor_llt(&mut self, values: &[f64]) -> bool {
-        self.load(values);
-        self.held = Held::None;
-        let a = SparseColMatRef::new(self.p_sym.as_ref(), &self.matrix);
-        let stack = MemStack::new(&mut self.mem);
-        let res = self.symbolic.factorize_numeric_llt(
-            &mut self.l_values,
-            a,
-            self.side,
-            LltRegularization::default(),
-            Par::Seq,
-            stack,
-            Spec::<LltParams, f64>::default(),
-        );
-        if res.is_ok() {
-            self.held = Held::Llt;
-            true
-        } else {
-            false
-        }
-    }
-
-    /// Scatter the upper triangle of `K` (pattern order) into the permuted storage.
-    fn load(&mut self, values: &[f64]) {
-        for (&p, &v) in self.to_permuted.iter().zip(values) {
-            self.matrix[p as usize] = v;
-        }
-    }
-
-    fn inertia(&self) -> Inertia {
-        let mut inertia = Inertia::default();
-        let mut count = |d: f64| {
-            if d < 0.0 {
-                inertia.negative += 1;
-            } else if d == 0.0 {
-                inertia.zero += 1;
-            }
+        let negative = match &self.backend {
+            Backend::Faer(f) => f.pivots().iter().filter(|&&d| d < 0.0).count(),
+            Backend::Block1(f) => f.pivots().filter(|p| p.1 < 0.0).count(),
+            Backend::Block2(f) => f.pivots().filter(|p| p.1 < 0.0).count(),
+            Backend::Block3(f) => f.pivots().filter(|p| p.1 < 0.0).count(),
         };
-        match self.symbolic.raw() {
-            SymbolicCholeskyRaw::Simplicial(s) => {
-                let cp = s.col_ptr();
-                for j in 0..self.n {
-                    count(self.l_values[cp[j] as usize]);
-                }
-            }
-            SymbolicCholeskyRaw::Supernodal(s) => {
-                let f = SupernodalLdltRef::new(s, &self.l_values);
-                for k in 0..s.n_supernodes() {
-                    let v = f.supernode(k).val();
-                    for i in 0..v.ncols() {
-                        count(v[(i, i)]);
-                    }
-                }
-            }
+        Ok(Inertia { negative, zero: 0 })
+    }
+
+    /// `LL^T` of `K`: `false` when a non-positive pivot stops it.
+    pub fn factor_llt(&mut self, values: &[f64]) -> bool {
+        self.held = Held::None;
+        each!(&mut self.backend, f => f.load(values));
+        let ok = match &mut self.backend {
+            Backend::Faer(f) => f.factor_llt(),
+            Backend::Block1(f) => f.factor_ldlt().is_ok() && f.pivots().all(|p| p.1 > 0.0),
+            Backend::Block2(f) => f.factor_ldlt().is_ok() && f.pivots().all(|p| p.1 > 0.0),
+            Backend::Block3(f) => f.factor_ldlt().is_ok() && f.pivots().all(|p| p.1 > 0.0),
+        };
+        if ok {
+            self.held = Held::Llt;
         }
-        inertia
+        ok
     }
 
     /// Turn the held `LDL^T` into `L |D| L^T`: every negative pivot `d_j`
@@ -338,39 +260,7 @@ impl SparseSolver {
     /// unmodified matrix would undo the modification).
     pub fn flip_negative_pivots(&mut self, floor: f64) -> usize {
         assert_eq!(self.held, Held::Ldlt, "flip needs a held LDL^T");
-        let mut flipped = 0;
-        let (matrix, diag) = (&self.matrix, &self.p_diag_of_col);
-        let mut fix = |d: &mut f64, j: usize| {
-            if *d < 0.0 {
-                *d = d.abs().max(floor * matrix[diag[j] as usize].abs());
-                flipped += 1;
-            }
-        };
-        match self.symbolic.raw() {
-            SymbolicCholeskyRaw::Simplicial(s) => {
-                let cp = s.col_ptr();
-                for j in 0..self.n {
-                    fix(&mut self.l_values[cp[j] as usize], j);
-                }
-            }
-            SymbolicCholeskyRaw::Supernodal(s) => {
-                // Supernode k: a column-major block of `pattern + ncols` rows.
-                let (begin, end) = (s.supernode_begin(), s.supernode_end());
-                let cpv = s.col_ptr_for_val();
-                for k in 0..s.n_supernodes() {
-                    let ncols = (end[k] - begin[k]) as usize;
-                    let nrows = s.supernode(k).pattern().len() + ncols;
-                    let base = cpv[k] as usize;
-                    for i in 0..ncols {
-                        fix(
-                            &mut self.l_values[base + i * nrows + i],
-                            begin[k] as usize + i,
-                        );
-                    }
-                }
-            }
-        }
-        flipped
+        each!(&mut self.backend, f => f.flip_negative_pivots(floor))
     }
 
     /// Solve with the held (possibly modified) factor, without refinement.
@@ -379,25 +269,10 @@ impl SparseSolver {
         self.apply_inverse(x);
     }
 
-    /// Solve with the held factor in place.
+    /// Solve with the held factor in place, ordered space.
     fn solve_raw(&mut self, rhs: &mut [f64]) {
-        let stack = MemStack::new(&mut self.mem);
-        let b = MatMut::from_column_major_slice_mut(rhs, self.n, 1);
-        match self.held {
-            Held::Ldlt => LdltRef::new(&self.symbolic, &self.l_values).solve_in_place_with_conj(
-                Conj::No,
-                b,
-                Par::Seq,
-                stack,
-            ),
-            Held::Llt => LltRef::new(&self.symbolic, &self.l_values).solve_in_place_with_conj(
-                Conj::No,
-                b,
-                Par::Seq,
-                stack,
-            ),
-            Held::None => panic!("solve without a factorisation"),
-        }
+        assert!(self.held != Held::None, "solve without a factorisation");
+        each!(&mut self.backend, f => f.solve_in_place(rhs));
     }
 
     /// True when a numeric factor is held (a solve may use it).
@@ -410,6 +285,7 @@ impl SparseSolver {
     /// nearby matrix. Panics when no factor is held.
     pub fn apply_inverse(&mut self, x: &mut [f64]) {
         let mut px = std::mem::take(&mut self.scratch[0]);
+        px.fill(0.0);
         for (i, &v) in x.iter().enumerate() {
             px[self.new_of[i] as usize] = v;
         }
@@ -426,6 +302,7 @@ impl SparseSolver {
     /// the last step at least halved it. Returns that residual of the final `x`.
     pub fn solve(&mut self, b: &[f64], x: &mut [f64]) -> f64 {
         let [mut pb, mut px, mut r, mut ax] = std::mem::take(&mut self.scratch);
+        pb.fill(0.0);
         for (i, &v) in b.iter().enumerate() {
             pb[self.new_of[i] as usize] = v;
         }
@@ -435,14 +312,8 @@ impl SparseSolver {
         let mut rel = f64::INFINITY;
         for pass in 0..3 {
             let before = rel;
-            sym_mul_upper(
-                self.p_sym.col_ptr(),
-                self.p_sym.row_idx(),
-                &self.matrix,
-                &px,
-                &mut ax,
-            );
-            for i in 0..self.n {
+            each!(&self.backend, f => f.mul(&px, &mut ax));
+            for i in 0..self.inner {
                 r[i] = pb[i] - ax[i];
             }
             rel = norm(&r) / bn;
@@ -450,7 +321,7 @@ impl SparseSolver {
                 break;
             }
             self.solve_raw(&mut r);
-            for i in 0..self.n {
+            for i in 0..self.inner {
                 px[i] += r[i];
             }
         }
@@ -459,72 +330,6 @@ impl SparseSolver {
         }
         self.scratch = [pb, px, r, ax];
         rel
-    }
-}
-
-/// The stored triangle of `P A P^T` for a symmetric `A` given by its upper
-/// CSC triangle, with the map from each stored entry of `A` to its place.
-struct PermutedPattern {
-    col_ptr: Vec<u32>,
-    row_idx: Vec<u32>,
-    map: Vec<u32>,
-}
-
-impl PermutedPattern {
-    /// `new_of[i]`: the permuted index of row `i`; `side`: the triangle kept.
-    fn new(col_ptr: &[u32], row_idx: &[u32], new_of: &[u32], side: Side) -> Self {
-        let n = col_ptr.len() - 1;
-        let nnz = row_idx.len();
-        // (row, column) in the permuted matrix of every stored entry.
-        let mut entries: Vec<(u32, u32)> = Vec::with_capacity(nnz);
-        for j in 0..n {
-            for &i in &row_idx[col_ptr[j] as usize..col_ptr[j + 1] as usize] {
-                let (a, b) = (new_of[i as usize], new_of[j]);
-                let (lo, hi) = (a.min(b), a.max(b));
-                entries.push(match side {
-                    Side::Upper => (lo, hi),
-                    Side::Lower => (hi, lo),
-                });
-            }
-        }
-        // Entries ordered by (column, row) with two counting passes: by row,
-        // then stably by column (linear in the entries).
-        let bucket = |key: &dyn Fn(u32) -> u32, input: &[u32]| -> Vec<u32> {
-            let mut start = vec![0u32; n + 1];
-            for &k in input {
-                start[key(k) as usize + 1] += 1;
-            }
-            for j in 0..n {
-                start[j + 1] += start[j];
-            }
-            let mut out = vec![0u32; input.len()];
-            for &k in input {
-                let s = &mut start[key(k) as usize];
-                out[*s as usize] = k;
-                *s += 1;
-            }
-            out
-        };
-        let all: Vec<u32> = (0..nnz as u32).collect();
-        let by_row = bucket(&|k| entries[k as usize].0, &all);
-        let order = bucket(&|k| entries[k as usize].1, &by_row);
-        let mut p_col_ptr = vec![0u32; n + 1];
-        let mut p_row_idx = Vec::with_capacity(nnz);
-        let mut map = vec![0u32; nnz];
-        for (pos, &k) in order.iter().enumerate() {
-            let (r, c) = entries[k as usize];
-            p_col_ptr[c as usize + 1] += 1;
-            p_row_idx.push(r);
-            map[k as usize] = pos as u32;
-        }
-        for j in 0..n {
-            p_col_ptr[j + 1] += p_col_ptr[j];
-        }
-        PermutedPattern {
-            col_ptr: p_col_ptr,
-            row_idx: p_row_idx,
-            map,
-        }
     }
 }
 

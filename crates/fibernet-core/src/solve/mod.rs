@@ -1,6 +1,8 @@
 //! Minimisers of an [`EnergyModel`](crate::model::EnergyModel) and the load stepping around them.
 //!
-//! - [`linear`]: sparse `LDL^T` (with inertia) and `LL^T`, symbolic analysis reused;
+//! - [`linear`]: sparse `LDL^T` (with inertia) and `LL^T`, symbolic analysis reused,
+//!   over two implementations: `block_ldlt` (node blocks, this crate's) and
+//!   `faer_ldlt` (faer's);
 //! - [`newton`]: Newton's method with line search, regularisation and escape
 //!   from saddles; also the plain method without safeguards;
 //! - [`relax`]: local Newton solves where the residual is concentrated
@@ -10,6 +12,8 @@
 //! - [`floppy`]: unrestrained rigid-body modes, found before any solve;
 //! - [`timing`]: wall time per phase (assembly, factorisation, solves, line search).
 
+mod block_ldlt;
+mod faer_ldlt;
 pub mod fire;
 pub mod floppy;
 pub mod linear;
