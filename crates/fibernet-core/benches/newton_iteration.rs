@@ -10,7 +10,7 @@ use fibernet_core::frame::Frame;
 use fibernet_core::loads::{Loads, THETA, UX, UY};
 use fibernet_core::model::{EnergyModel, FrameModel};
 use fibernet_core::params::material::Material;
-use fibernet_core::solve::linear::SparseSolver;
+use fibernet_core::solve::linear::{FactorPath, SparseSolver};
 use fibernet_core::solve::{Minimizer, Newton, NewtonOptions};
 
 fn lattice(k: usize) -> FrameModel {
@@ -75,7 +75,12 @@ fn best<T>(reps: usize, mut f: impl FnMut() -> T) -> f64 {
 
 fn main() {
     let t = Instant::now();
-    let mut model = lattice(183);
+    // LATTICE=N: an N x N lattice instead of the default 183 x 183.
+    let side = std::env::var("LATTICE")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(183);
+    let mut model = lattice(side);
     let t_build = t.elapsed().as_secs_f64();
     let n = model.n_free();
     let nnz = model.pattern().nnz();
@@ -131,4 +136,26 @@ fn main() {
         1e3 * t_level2 / stats2.iterations.max(1) as f64,
         t_level2 / stats2.iterations.max(1) as f64 / t_ldlt
     );
+    // The factorisation paths on the same tangent (same pattern, same values).
+    println!("path        symbolic   LDL^T    solve   factor values  block flop ratio");
+    for path in [
+        FactorPath::Blocked,
+        FactorPath::Simplicial,
+        FactorPath::Supernodal,
+    ] {
+        let t = Instant::now();
+        let mut s = SparseSolver::with_path(model.pattern(), path).unwrap();
+        let t_sym = t.elapsed().as_secs_f64();
+        let t_f = best(5, || s.factor_ldlt(&h, 0.0).unwrap());
+        let t_s = best(5, || s.solve(&b, &mut x));
+        println!(
+            "{:<10} {:7.1} ms {:6.1} ms {:6.1} ms {:>10}  {}",
+            format!("{path:?}"),
+            1e3 * t_sym,
+            1e3 * t_f,
+            1e3 * t_s,
+            s.factor_nnz(),
+            s.flop_ratio().map_or("-".into(), |r| format!("{r:.1}"))
+        );
+    }
 }

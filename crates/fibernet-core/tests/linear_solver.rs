@@ -291,3 +291,26 @@ fn block_factor_reports_a_zero_pivot() {
         assert!(x.iter().all(|v| v.is_finite()), "{path:?}: {i:?}");
     }
 }
+
+/// The automatic choice: the node blocks for the sparse fill of small or
+/// network-like frames, faer where the fill is dense (a large lattice, whose
+/// block flop ratio passes the threshold measured in BENCHMARKS.md).
+#[test]
+fn auto_path_follows_the_fill() {
+    use fibernet_core::solve::linear::BLOCKED_FLOP_RATIO_MAX;
+    for nx in [12, 80] {
+        let (model, _) = tangent(nx, 31);
+        let p = model.pattern();
+        let ratio = SparseSolver::with_path(p, FactorPath::Blocked)
+            .unwrap()
+            .flop_ratio()
+            .unwrap();
+        let auto = SparseSolver::new(p).unwrap();
+        assert_eq!(
+            auto.is_blocked(),
+            ratio <= BLOCKED_FLOP_RATIO_MAX,
+            "nx {nx}: ratio {ratio:.1}"
+        );
+        assert_eq!(auto.is_blocked(), nx == 12, "nx {nx}: ratio {ratio:.1}");
+    }
+}

@@ -361,6 +361,21 @@ impl<const B: usize> BlockLdlt<B> {
         B * self.nb
     }
 
+    /// Multiply-adds of a factorisation per stored block of `L` (diagonal
+    /// blocks included): `sum_j c_j^2 / sum_j c_j` over the block columns'
+    /// counts `c_j`. Large (dense fill, long columns) where dense supernodal
+    /// kernels pay; near its floor of 1 for the short columns of fiber
+    /// networks.
+    pub fn flop_ratio(&self) -> f64 {
+        let (mut f, mut c) = (0.0, 0.0);
+        for j in 0..self.nb {
+            let cj = (self.l_ptr[j + 1] - self.l_ptr[j] + 1) as f64;
+            f += cj * cj;
+            c += cj;
+        }
+        f / c.max(1.0)
+    }
+
     /// Stored scalar values of the factor (`L`'s blocks, the diagonal blocks).
     pub fn factor_nnz(&self) -> usize {
         B * B * (self.l_val.len() + self.nb)

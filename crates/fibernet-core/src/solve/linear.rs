@@ -52,11 +52,21 @@ enum Held {
     Llt,
 }
 
+/// Block flop ratio ([`SparseSolver::flop_ratio`]) above which
+/// [`FactorPath::Auto`] takes faer's factorisation instead of the node
+/// blocks. Measured on one machine (`cargo bench -p fibernet-core --bench
+/// newton_iteration`, triangulated lattices): at ratio 18 the blocks factor
+/// in 0.7 ms against faer's supernodal 1.2 ms, at 38 in 9.6 against 7.7 ms,
+/// at 100 in 418 against 186 ms; fiber networks sit at 4-6 (3-5x faster
+/// than faer's best path).
+pub const BLOCKED_FLOP_RATIO_MAX: f64 = 30.0;
+
 /// Which factorisation is used.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum FactorPath {
-    /// The node-block factorisation where the DOFs come in blocks of three,
-    /// faer's choice from its flop ratio elsewhere (the default).
+    /// The node-block factorisation where the DOFs come in blocks of three
+    /// and the fill is sparse ([`BLOCKED_FLOP_RATIO_MAX`]), faer's choice
+    /// from its own flop ratio elsewhere (the default).
     #[default]
     Auto,
     /// faer, always simplicial (column by column).
@@ -142,25 +152,35 @@ impl SparseSolver {
             }
             _ => None,
         };
-        let (backend, new_of) = match blocks {
-            Some((blocks, size)) => {
-                let (bp, br) = blocks.pattern(&col_ptr, &row_idx);
-                let (order, _) = amd_order(&bp, &br, SupernodalThreshold::FORCE_SIMPLICIAL)?;
-                match size {
-                    0 | 1 => {
-                        let (f, m) = BlockLdlt::<1>::new(&col_ptr, &row_idx, &blocks, &order);
-                        (Backend::Block1(f), m)
-                    }
-                    2 => {
-                        let (f, m) = BlockLdlt::<2>::new(&col_ptr, &row_idx, &blocks, &order);
-                        (Backend::Block2(f), m)
-                    }
-                    _ => {
-                        let (f, m) = BlockLdlt::<3>::new(&col_ptr, &row_idx, &blocks, &order);
-                        (Backend::Block3(f), m)
-                    }
+        let mut blocked = None;
+        if let Some((blocks, size)) = blocks {
+            let (bp, br) = blocks.pattern(&col_ptr, &row_idx);
+            let (order, _) = amd_order(&bp, &br, SupernodalThreshold::FORCE_SIMPLICIAL)?;
+            blocked = Some(match size {
+                0 | 1 => {
+                    let (f, m) = BlockLdlt::<1>::new(&col_ptr, &row_idx, &blocks, &order);
+                    (Backend::Block1(f), m)
+                }
+                2 => {
+                    let (f, m) = BlockLdlt::<2>::new(&col_ptr, &row_idx, &blocks, &order);
+                    (Backend::Block2(f), m)
+                }
+                _ => {
+                    let (f, m) = BlockLdlt::<3>::new(&col_ptr, &row_idx, &blocks, &order);
+                    (Backend::Block3(f), m)
+                }
+            });
+        }
+        // Auto: dense fill goes to faer's supernodal kernels.
+        if path == FactorPath::Auto {
+            if let Some((Backend::Block3(f), _)) = &blocked {
+                if f.flop_ratio() > BLOCKED_FLOP_RATIO_MAX {
+                    blocked = None;
                 }
             }
+        }
+        let (backend, new_of) = match blocked {
+            Some(b) => b,
             None => {
                 let threshold = match path {
                     FactorPath::Simplicial => SupernodalThreshold::FORCE_SIMPLICIAL,
@@ -208,6 +228,19 @@ impl SparseSolver {
     /// True when the node-block factorisation is used.
     pub fn is_blocked(&self) -> bool {
         !matches!(self.backend, Backend::Faer(_))
+    }
+
+    /// The node-block factor's multiply-adds per stored block
+    /// (`sum_j c_j^2 / sum_j c_j` over its block column counts), `None` on
+    /// faer's path. [`FactorPath::Auto`] leaves the blocks above
+    /// [`BLOCKED_FLOP_RATIO_MAX`].
+    pub fn flop_ratio(&self) -> Option<f64> {
+        match &self.backend {
+            Backend::Faer(_) => None,
+            Backend::Block1(f) => Some(f.flop_ratio()),
+            Backend::Block2(f) => Some(f.flop_ratio()),
+            Backend::Block3(f) => Some(f.flop_ratio()),
+        }
     }
 
     /// Number of stored values of the factor.
