@@ -18,7 +18,10 @@ pub struct ResultFile {
 }
 
 /// Open `path` read-only without the OS lock (so a file a sweep is still
-/// writing can be inspected).
+/// writing can be inspected), streaming: hdf5-pure's buffered open reads
+/// the whole file into memory (16 GB for the paper preset's file, whose
+/// analysis then peaked at 18.2 GB); the streaming one reads metadata and
+/// chunks on demand, through a metadata cache of [`METADATA_CACHE_BYTES`].
 pub(crate) fn open_read(path: &Path) -> Result<File, StoreError> {
     let shown = path.display().to_string();
     if !path.exists() {
@@ -27,13 +30,18 @@ pub(crate) fn open_read(path: &Path) -> Result<File, StoreError> {
             source: std::io::Error::new(std::io::ErrorKind::NotFound, "no such file"),
         });
     }
-    let props =
-        hdf5_pure::FileAccessProperties::new().with_locking(hdf5_pure::FileLocking::Disabled);
-    File::open_with_options(path, props).map_err(|e| StoreError::NotAResultFile {
+    let props = hdf5_pure::FileAccessProperties::new()
+        .with_locking(hdf5_pure::FileLocking::Disabled)
+        .with_metadata_cache(hdf5_pure::MetadataCacheConfig::new(METADATA_CACHE_BYTES));
+    File::open_streaming_with_options(path, props).map_err(|e| StoreError::NotAResultFile {
         path: shown,
         reason: format!("it cannot be read as HDF5 ({e})"),
     })
 }
+
+/// Budget of the metadata cache of a streaming read (object headers, heaps,
+/// chunk indices), bytes.
+pub const METADATA_CACHE_BYTES: usize = 64 << 20;
 
 /// Check the root attributes of an open file: the layout marker and version.
 pub(crate) fn check_format(file: &File, shown: &str) -> Result<(), StoreError> {
