@@ -51,7 +51,7 @@ pub(crate) struct Blocks {
 
 impl Blocks {
     /// Detect the blocks of the symmetric pattern given by its upper CSC
-    /// triangle (every diagonal entry stored).
+    /// triangle (rows sorted within each column).
     pub fn detect(col_ptr: &[u32], row_idx: &[u32], max: usize) -> Self {
         let n = col_ptr.len() - 1;
         // Closed neighbourhoods, sorted: column j contributes j to the rows
@@ -129,6 +129,9 @@ impl Blocks {
         let mut b_row = Vec::new();
         for c in 0..nb {
             let begin = b_row.len();
+            // The diagonal block, whether or not a diagonal entry is stored.
+            mark[c] = c as u32;
+            b_row.push(c as u32);
             for j in self.start[c] as usize..self.start[c + 1] as usize {
                 for &i in &row_idx[col_ptr[j] as usize..col_ptr[j + 1] as usize] {
                     let r = of[i as usize];
@@ -160,7 +163,7 @@ pub(crate) struct BlockLdlt<const B: usize> {
     /// Scalar entries of `K` stored a second time: the mirrored off-diagonal
     /// entries of diagonal blocks (entry, place).
     mirror: Vec<(u32, u32)>,
-    /// Place in the flattened `a_val` of each diagonal entry, by ordered
+    /// Place in the flattened `a_val` of each DOF's diagonal, by ordered
     /// scalar index (`NONE` for padding).
     diag: Vec<u32>,
     /// Strictly lower blocks of `L` by block column, rows ascending.
@@ -263,10 +266,14 @@ impl<const B: usize> BlockLdlt<B> {
                 if hi == lo && r != c {
                     mirror.push((e as u32, p * bb + c * B as u32 + r));
                 }
-                if i == j {
-                    diag[new_of[i] as usize] = scatter[e];
-                }
             }
+        }
+        // Diagonal places of every DOF (stored entry or not: the diagonal
+        // block is dense); the places left are padding.
+        for &ni in &new_of {
+            let k = (ni / B as u32) as usize;
+            let t = ni % B as u32;
+            diag[ni as usize] = (a_ptr[k + 1] - 1) * bb + t * B as u32 + t;
         }
         let mut a_val = vec![zero::<B>(); a_col.len()];
         for k in 0..nb {
@@ -593,6 +600,68 @@ fn sub_mul_t<const B: usize>(s: &mut Blk<B>, z: &Blk<B>, w: &Blk<B>) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Upper CSC of the entries of the dense symmetric `a` that are nonzero
+    /// or on the diagonal where `diag` says so.
+    fn upper(a: &[Vec<f64>], diag: &[bool]) -> (Vec<u32>, Vec<u32>, Vec<f64>) {
+        let n = a.len();
+        let (mut cp, mut ri, mut v) = (vec![0u32], Vec::new(), Vec::new());
+        for j in 0..n {
+            for (i, row) in a.iter().enumerate().take(j + 1) {
+                if (i != j && row[j] != 0.0) || (i == j && diag[j]) {
+                    ri.push(i as u32);
+                    v.push(row[j]);
+                }
+            }
+            cp.push(ri.len() as u32);
+        }
+        (cp, ri, v)
+    }
+
+    /// A matrix whose last DOF has no stored diagonal (a zero `K_ii`) and
+    /// a block with a DOF of its own: the factor solves it and its pivots
+    /// count the negative eigenvalues.
+    #[test]
+    fn unstored_diagonal_and_padding() {
+        let a = vec![
+            vec![4.0, 1.0, 0.5, 0.0, 0.0],
+            vec![1.0, 3.0, 1.0, 0.0, 0.0],
+            vec![0.5, 1.0, 2.0, 1.0, 0.0],
+            vec![0.0, 0.0, 1.0, 5.0, 2.0],
+            vec![0.0, 0.0, 0.0, 2.0, 0.0],
+        ];
+        let (cp, ri, v) = upper(&a, &[true, true, true, true, false]);
+        let blocks = Blocks::detect(&cp, &ri, 3);
+        let order: Vec<u32> = (0..blocks.len() as u32).collect();
+        let (mut f, new_of) = BlockLdlt::<3>::new(&cp, &ri, &blocks, &order);
+        f.load(&v);
+        f.factor_ldlt().unwrap();
+        let negative = f.pivots().filter(|p| p.1 < 0.0).count();
+        let dense = nalgebra::DMatrix::from_fn(5, 5, |i, j| a[i][j]);
+        let eig = nalgebra::SymmetricEigen::new(dense.clone()).eigenvalues;
+        assert_eq!(negative, eig.iter().filter(|&&e| e < 0.0).count());
+        assert_eq!(negative, 1, "K_44 = 0 under a stiff neighbour");
+        let b = [1.0, -2.0, 0.5, 3.0, -1.0];
+        let mut x = vec![0.0; f.dim()];
+        for (i, &bi) in b.iter().enumerate() {
+            x[new_of[i] as usize] = bi;
+        }
+        f.solve_in_place(&mut x);
+        let want = dense
+            .lu()
+            .solve(&nalgebra::DVector::from_column_slice(&b))
+            .unwrap();
+        for i in 0..5 {
+            assert!((x[new_of[i] as usize] - want[i]).abs() < 1e-12, "x[{i}]");
+        }
+        // Padding stays zero in the solution.
+        let real: std::collections::HashSet<u32> = new_of.iter().copied().collect();
+        for (p, v) in x.iter().enumerate() {
+            if !real.contains(&(p as u32)) {
+                assert_eq!(*v, 0.0);
+            }
+        }
+    }
 
     #[test]
     fn blocks_group_equal_neighbourhoods_up_to_the_cap() {
