@@ -477,12 +477,12 @@ impl<const B: usize> BlockLdlt<B> {
         Ok(())
     }
 
-    /// Pivots of the last factorisation that belong to DOFs (not padding),
-    /// with their ordered scalar index.
-    pub fn pivots(&self) -> impl Iterator<Item = (usize, f64)> + '_ {
+    /// Number of pivots of the last factorisation (those of DOFs, not of
+    /// padding) for which `pred` holds.
+    pub fn count_pivots(&self, pred: impl Fn(f64) -> bool) -> usize {
         (0..B * self.nb)
-            .filter(|&i| self.diag[i] != NONE)
-            .map(|i| (i, self.d[i / B][i % B]))
+            .filter(|&i| self.diag[i] != NONE && pred(self.d[i / B][i % B]))
+            .count()
     }
 
     /// Replace every negative pivot `d_i` by `max(|d_i|, floor |A_ii|)`;
@@ -636,7 +636,7 @@ mod tests {
         let (mut f, new_of) = BlockLdlt::<3>::new(&cp, &ri, &blocks, &order);
         f.load(&v);
         f.factor_ldlt().unwrap();
-        let negative = f.pivots().filter(|p| p.1 < 0.0).count();
+        let negative = f.count_pivots(|d| d < 0.0);
         let dense = nalgebra::DMatrix::from_fn(5, 5, |i, j| a[i][j]);
         let eig = nalgebra::SymmetricEigen::new(dense.clone()).eigenvalues;
         assert_eq!(negative, eig.iter().filter(|&&e| e < 0.0).count());

@@ -1,5 +1,5 @@
 //! faer's sparse `LDL^T` and `LL^T` (faer 0.24, `sparse::linalg::cholesky`)
-//! behind the ordered-space interface of [`super::linear`].
+//! behind the ordered-space interface of `linear::SparseSolver`.
 //!
 //! The AMD ordering and faer's symbolic analysis are computed once. The
 //! ordering is applied to the pattern: the backend holds `P K P^T` in the
@@ -225,23 +225,23 @@ impl FaerLdlt {
         res.is_ok()
     }
 
-    /// The pivots `d_j` of the held `LDL^T`, by ordered column.
-    pub fn pivots(&self) -> Vec<f64> {
+    /// Number of pivots `d_j` of the held `LDL^T` for which `pred` holds.
+    pub fn count_pivots(&self, pred: impl Fn(f64) -> bool) -> usize {
         match self.symbolic.raw() {
             SymbolicCholeskyRaw::Simplicial(s) => {
                 let cp = s.col_ptr();
-                (0..self.n).map(|j| self.l_values[cp[j] as usize]).collect()
+                (0..self.n)
+                    .filter(|&j| pred(self.l_values[cp[j] as usize]))
+                    .count()
             }
             SymbolicCholeskyRaw::Supernodal(s) => {
                 let f = SupernodalLdltRef::new(s, &self.l_values);
-                let mut d = Vec::with_capacity(self.n);
+                let mut count = 0;
                 for k in 0..s.n_supernodes() {
                     let v = f.supernode(k).val();
-                    for i in 0..v.ncols() {
-                        d.push(v[(i, i)]);
-                    }
+                    count += (0..v.ncols()).filter(|&i| pred(v[(i, i)])).count();
                 }
-                d
+                count
             }
         }
     }

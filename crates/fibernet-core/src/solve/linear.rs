@@ -6,11 +6,11 @@
 //!
 //! Two implementations of the same factorisation (`LDL^T` of the ordered
 //! matrix without pivoting), chosen by [`FactorPath`]:
-//! - [`super::block_ldlt`]: this crate's node-block `LDL^T`, with the row
-//!   patterns of `L` cached; the default where the DOFs come in node blocks
-//!   of three (frames; measured 2-3x faster than faer's simplicial path on
-//!   these tangents, BENCHMARKS.md);
-//! - [`super::faer_ldlt`]: faer's simplicial or supernodal factorisation
+//! - `block_ldlt`: this crate's node-block `LDL^T`, with the row patterns of
+//!   `L` cached; the default where the DOFs come in node blocks of three and
+//!   the fill is sparse (fiber networks: measured 2.4-4.8x faster than faer's
+//!   best path on their tangents, BENCHMARKS.md);
+//! - `faer_ldlt`: faer's simplicial or supernodal factorisation
 //!   (faer 0.24), the default elsewhere (the sheet's two DOFs per node) and
 //!   the independent check of the first in the tests.
 //!
@@ -260,12 +260,7 @@ impl SparseSolver {
         let res = each!(&mut self.backend, f => f.factor_ldlt());
         res.map_err(|index| SingularCause::ZeroPivot { index })?;
         self.held = Held::Ldlt;
-        let negative = match &self.backend {
-            Backend::Faer(f) => f.pivots().iter().filter(|&&d| d < 0.0).count(),
-            Backend::Block1(f) => f.pivots().filter(|p| p.1 < 0.0).count(),
-            Backend::Block2(f) => f.pivots().filter(|p| p.1 < 0.0).count(),
-            Backend::Block3(f) => f.pivots().filter(|p| p.1 < 0.0).count(),
-        };
+        let negative = each!(&self.backend, f => f.count_pivots(|d| d < 0.0));
         Ok(Inertia { negative, zero: 0 })
     }
 
@@ -275,9 +270,9 @@ impl SparseSolver {
         each!(&mut self.backend, f => f.load(values));
         let ok = match &mut self.backend {
             Backend::Faer(f) => f.factor_llt(),
-            Backend::Block1(f) => f.factor_ldlt().is_ok() && f.pivots().all(|p| p.1 > 0.0),
-            Backend::Block2(f) => f.factor_ldlt().is_ok() && f.pivots().all(|p| p.1 > 0.0),
-            Backend::Block3(f) => f.factor_ldlt().is_ok() && f.pivots().all(|p| p.1 > 0.0),
+            Backend::Block1(f) => f.factor_ldlt().is_ok() && f.count_pivots(|d| d <= 0.0) == 0,
+            Backend::Block2(f) => f.factor_ldlt().is_ok() && f.count_pivots(|d| d <= 0.0) == 0,
+            Backend::Block3(f) => f.factor_ldlt().is_ok() && f.count_pivots(|d| d <= 0.0) == 0,
         };
         if ok {
             self.held = Held::Llt;
