@@ -1,7 +1,9 @@
 //! Kernel micro-benchmarks (criterion): one corotational beam element
 //! (state, force, tangent, round-off weights), and the assembly passes of
 //! the default cell scene (energy only; residual; residual and tangent) on
-//! its 27 596 elements. `cargo bench -p fibernet-core --bench kernels`.
+//! its 27 596 elements, and the numeric factorisation and solve of its
+//! tangent on the node-block and faer's simplicial path.
+//! `cargo bench -p fibernet-core --bench kernels`.
 // criterion_group! defines an undocumented public function.
 #![allow(missing_docs)]
 
@@ -12,6 +14,7 @@ use fibernet_core::beam::corotate;
 use fibernet_core::model::EnergyModel;
 use fibernet_core::params::material::Material;
 use fibernet_core::scene::{CellScene, CellSceneSpec};
+use fibernet_core::solve::linear::{FactorPath, SparseSolver};
 
 fn element(c: &mut Criterion) {
     let sec = Material::default().section();
@@ -50,6 +53,26 @@ fn assembly(c: &mut Criterion) {
     group.bench_function("residual and tangent", |b| {
         b.iter(|| model.hessian(black_box(&u), &mut g, &mut h))
     });
+    group.finish();
+    // The tangent at that state, factored and solved on each path.
+    model.hessian(&u, &mut g, &mut h);
+    let b: Vec<f64> = g.iter().map(|v| -v).collect();
+    let mut x = vec![0.0; n];
+    let mut group = c.benchmark_group("default scene tangent (73 831 DOFs)");
+    group.sample_size(30);
+    for (name, path) in [
+        ("node blocks", FactorPath::Blocked),
+        ("faer simplicial", FactorPath::Simplicial),
+    ] {
+        let mut solver = SparseSolver::with_path(model.pattern(), path).unwrap();
+        group.bench_function(format!("LDL^T, {name}"), |bn| {
+            bn.iter(|| solver.factor_ldlt(black_box(&h), 0.0).unwrap())
+        });
+        solver.factor_ldlt(&h, 0.0).unwrap();
+        group.bench_function(format!("solve with residual check, {name}"), |bn| {
+            bn.iter(|| solver.solve(black_box(&b), &mut x))
+        });
+    }
     group.finish();
 }
 
