@@ -477,6 +477,12 @@ impl<const B: usize> BlockLdlt<B> {
         Ok(())
     }
 
+    /// `LL^T` in effect: the `LDL^T`, refused unless every pivot is
+    /// positive (then `L D^{1/2}` is the Cholesky factor; solves use `L D L^T`).
+    pub fn factor_llt(&mut self) -> bool {
+        self.factor_ldlt().is_ok() && self.count_pivots(|d| d <= 0.0) == 0
+    }
+
     /// Number of pivots of the last factorisation (those of DOFs, not of
     /// padding) for which `pred` holds.
     pub fn count_pivots(&self, pred: impl Fn(f64) -> bool) -> usize {

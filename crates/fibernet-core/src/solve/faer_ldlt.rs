@@ -157,6 +157,11 @@ impl FaerLdlt {
         ))
     }
 
+    /// Dimension of the ordered space (that of the matrix).
+    pub fn dim(&self) -> usize {
+        self.n
+    }
+
     /// True on faer's supernodal path.
     pub fn is_supernodal(&self) -> bool {
         matches!(self.symbolic.raw(), SymbolicCholeskyRaw::Supernodal(_))

@@ -191,12 +191,7 @@ impl SparseSolver {
                 (Backend::Faer(f), m)
             }
         };
-        let inner = match &backend {
-            Backend::Faer(_) => n,
-            Backend::Block1(f) => f.dim(),
-            Backend::Block2(f) => f.dim(),
-            Backend::Block3(f) => f.dim(),
-        };
+        let inner = each!(&backend, f => f.dim());
         Ok(SparseSolver {
             n,
             col_ptr,
@@ -268,12 +263,7 @@ impl SparseSolver {
     pub fn factor_llt(&mut self, values: &[f64]) -> bool {
         self.held = Held::None;
         each!(&mut self.backend, f => f.load(values));
-        let ok = match &mut self.backend {
-            Backend::Faer(f) => f.factor_llt(),
-            Backend::Block1(f) => f.factor_ldlt().is_ok() && f.count_pivots(|d| d <= 0.0) == 0,
-            Backend::Block2(f) => f.factor_ldlt().is_ok() && f.count_pivots(|d| d <= 0.0) == 0,
-            Backend::Block3(f) => f.factor_ldlt().is_ok() && f.count_pivots(|d| d <= 0.0) == 0,
-        };
+        let ok = each!(&mut self.backend, f => f.factor_llt());
         if ok {
             self.held = Held::Llt;
         }
