@@ -60,11 +60,21 @@ fn last_energy(rec: &SceneRecord) -> f64 {
 /// `n_el = 2` solution (recomputed here from that solution's stored field),
 /// 2 elsewhere, and its energy at 20 % is at least three times closer to the
 /// uniform `n_el = 8` energy than the `n_el = 2` energy is.
+///
+/// In five steps of 4 % (the first pass too): in two steps of 10 % the
+/// buckled fibers of the uniform `n_el = 8` network took one of two
+/// equilibria 1.1 % apart in energy depending on the predictor's finite
+/// difference (a relative change of 1e-3 in the first level's start), so
+/// the comparison measured the branch, not the discretisation; at 4 % and
+/// 2 % steps every discretisation stays on one branch with either.
 #[test]
 fn refines_the_flagged_segments_towards_the_fine_energy() {
-    let coarse = solve(&scene("n_el = 2"));
-    let fine = solve(&scene("n_el = 8"));
-    let refined = solve(&scene("n_el = 2\nrefine = { above_rad = 0.05, n_el = 8 }"));
+    let steps = |network: &str| parse_with(network, 0.04).unwrap();
+    let coarse = solve(&steps("n_el = 2"));
+    let fine = solve(&steps("n_el = 8"));
+    let refined = solve(&steps(
+        "n_el = 2\nrefine = { above_rad = 0.05, n_el = 8, first_pass_steps = 5 }",
+    ));
 
     // The flagged segments, from the coarse record (elements come segment by
     // segment, two per segment).

@@ -341,8 +341,10 @@ impl Newton {
     }
 
     /// The tangent predictor's step into `self.du`: `K(u_c) du = -(dR/dlambda) dl`,
-    /// `dR/dlambda` by a forward difference over `1e-3 dl` (the residual is
-    /// smooth in the prescribed displacements and linear in the loads). The
+    /// `dR/dlambda` by a forward difference over `1e-6 dl` (the residual is
+    /// smooth in the prescribed displacements and linear in the loads; over
+    /// `1e-3 dl` the difference's own error, first order in its step, raised
+    /// the predicted residual of an AR 4 scene from 1.3e-2 to 1.8e-2). The
     /// factor is the held one where it belongs to `u_c` (the last level's
     /// accepted state), else `K(u_c)` is factored; false where that tangent
     /// is not positive definite.
@@ -364,7 +366,7 @@ impl Newton {
         } else {
             model.hessian(u_c, &mut self.g, &mut self.h);
         }
-        let h = 1e-3 * dl;
+        let h = 1e-6 * dl;
         model.set_load_factor(lambda_c + h);
         model.gradient(u_c, &mut self.rhs);
         lap(&mut stats.time.assembly_s, t);
