@@ -190,8 +190,10 @@ fn fire_stops_at_its_time_budget() {
     assert!(f.to_string().contains("time budget of 0.000001 s"), "{f}");
 }
 
-/// Reusing a held factor (Krylov steps preconditioned with it, or accepting
-/// a converged iterate on the factor of the iterate before) and stepping on
+/// Reusing a held factor (Krylov steps preconditioned with it, accepting
+/// a converged iterate on the factor of the iterate before, or chord steps
+/// with the factor of an iterate at most 1e-3 relative residual before
+/// convergence, then accepting on it) and stepping on
 /// an indefinite tangent with its flipped-pivot factor instead of shifted
 /// ones follow the same load path as factoring every iterate and shifting. Every step's energy within 1e-9 relative, the
 /// displacements within 1e-6 of the largest and the same inertia at the
@@ -209,6 +211,7 @@ fn held_factors_follow_the_same_path() {
     let base = NewtonOptions {
         reuse_factor: false,
         inertia_residual: 0.0,
+        chord_steps: 0,
         indefinite_step: IndefiniteStep::Shift,
         relax: RelaxOptions {
             enabled: false,
@@ -244,6 +247,14 @@ fn held_factors_follow_the_same_path() {
             },
         ),
         (
+            "chord steps",
+            NewtonOptions {
+                inertia_residual: 1e-3,
+                chord_steps: 2,
+                ..base
+            },
+        ),
+        (
             "flipped pivots",
             NewtonOptions {
                 indefinite_step: IndefiniteStep::Flip,
@@ -261,10 +272,14 @@ fn held_factors_follow_the_same_path() {
         let other = run(options);
         let reused: usize = other.steps.iter().map(|s| s.reused).sum();
         let held: usize = other.steps.iter().map(|s| s.held_acceptances).sum();
+        let chords: usize = other.steps.iter().map(|s| s.chord_steps).sum();
         println!(
-            "{name}: {} factorisations, {reused} Krylov steps, {held} levels accepted on a held factor",
+            "{name}: {} factorisations, {reused} Krylov steps, {chords} chord steps, {held} levels accepted on a held factor",
             factorizations(&other)
         );
+        if options.chord_steps > 0 {
+            assert!(chords > 0, "{name}: no chord step");
+        }
         assert!(factorizations(&other) < factorizations(&full), "{name}");
         let local: usize = other.steps.iter().map(|s| s.local_solves).sum();
         if options.relax.enabled {

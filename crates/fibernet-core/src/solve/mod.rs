@@ -87,6 +87,10 @@ pub struct LevelStats {
     /// Newton iterations on an indefinite tangent whose step came from its
     /// own factor with the negative pivots flipped (`L |D| L^T`).
     pub flipped_steps: usize,
+    /// Newton iterations near convergence whose step came from the held
+    /// positive definite factor of an earlier iterate (chord steps, no
+    /// assembly of the tangent and no factorisation).
+    pub chord_steps: usize,
     /// Krylov (preconditioned conjugate gradient) iterations, summed.
     pub krylov_iterations: usize,
     /// Local solves of a concentrated residual ([`relax`]).

@@ -59,14 +59,27 @@
 //!
 //! - acceptance on the held factor: after a full step from an iterate whose
 //!   tangent was positive definite and whose relative residual was already at
-//!   most `inertia_residual` (1e-6), the next iterate is first evaluated
+//!   most `inertia_residual` (1e-3), the next iterate is first evaluated
 //!   without its tangent; if its residual has converged, the Newton
 //!   decrement `|R . M^-1 R|` with the held factor `M` decides acceptance
 //!   and the accepted state `u - M^-1 R` takes that factor's inertia (no
 //!   negative pivot), saving the factorisation that would only confirm
-//!   convergence. As with a fresh factor, the inertia belongs to a state one
-//!   correction away: here two, each of residual below `1e-6` of the force
-//!   scale. Otherwise the tangent is assembled and factored as usual.
+//!   convergence. As with a fresh factor, the inertia belongs to a state a
+//!   few corrections away (at most `2 + chord_steps`), the first of them of
+//!   residual below `inertia_residual` of the force scale, each later one at
+//!   least tenfold smaller. Otherwise the tangent is assembled and factored
+//!   as usual;
+//! - chord steps: where such an iterate has not converged yet but its
+//!   residual fell at least tenfold over the last step (Newton's quadratic
+//!   phase, where the tangent changes little from one iterate to the next),
+//!   it is stepped with the held factor, `u <- u - M^-1 R` (the chord or
+//!   simplified Newton method; Deuflhard, Newton Methods for Nonlinear
+//!   Problems, Springer 2004, ch. 2.1.4), taken in full where it satisfies
+//!   the Armijo condition, at most `chord_steps` (2) times per level; the
+//!   iterate after it is again tried for acceptance on the held factor. A
+//!   chord step converges linearly at the rate `|I - M^-1 K|`, which is small
+//!   where the held factor belongs to an iterate of residual 1e-3 or below;
+//!   where it is not (the tenfold drop fails), the tangent is factored.
 //!
 //! - local solves of a concentrated residual (nonlinear elimination,
 //!   [`super::relax`]): at a watchdog point whose residual is above
@@ -121,10 +134,15 @@ pub struct NewtonOptions {
     pub krylov_tolerance: f64,
     /// An iterate whose residual has converged is accepted on the held
     /// factor, without a factorisation of its own, when that factor is
-    /// positive definite, belongs to the iterate just before, and that
-    /// iterate's relative residual was at most this (0: always factor the
-    /// converged iterate afresh).
+    /// positive definite, belongs to an iterate at most `1 + chord_steps`
+    /// corrections before, and that iterate's relative residual was at most
+    /// this (0: always factor the converged iterate afresh).
     pub inertia_residual: f64,
+    /// Chord steps per level: an iterate after a full step from such a held
+    /// factor, whose residual has not converged but fell at least tenfold
+    /// over the last step, is stepped with the held factor instead of a
+    /// fresh one (0: never).
+    pub chord_steps: usize,
     /// The step where the tangent has negative pivots and the residual has
     /// not converged.
     pub indefinite_step: IndefiniteStep,
@@ -166,7 +184,8 @@ impl Default for NewtonOptions {
             reuse_factor: false,
             krylov_max_iterations: 20,
             krylov_tolerance: 1e-10,
-            inertia_residual: 1e-6,
+            inertia_residual: 1e-3,
+            chord_steps: 2,
             indefinite_step: IndefiniteStep::Flip,
             flip_floor: 1.0,
             relax: RelaxOptions::default(),
@@ -183,6 +202,7 @@ impl NewtonOptions {
             escape_saddles: false,
             reuse_factor: false,
             inertia_residual: 0.0,
+            chord_steps: 0,
             indefinite_step: IndefiniteStep::Shift,
             relax: RelaxOptions {
                 enabled: false,
@@ -338,6 +358,40 @@ impl Newton {
             stats.held_acceptances += 1;
         }
         ok
+    }
+
+    /// A chord step from `u` (energy `e`, residual in `self.g`, its negative
+    /// in `self.rhs`) with the held positive definite factor `M`:
+    /// `u <- u - M^-1 R`, taken when it satisfies the Armijo condition;
+    /// false (and `u` unchanged) otherwise.
+    fn chord(
+        &mut self,
+        model: &mut dyn EnergyModel,
+        u: &mut [f64],
+        e: f64,
+        stats: &mut LevelStats,
+    ) -> Option<f64> {
+        let t = Instant::now();
+        let solver = self.solver.as_mut().expect("a held factor");
+        let lin = solver.solve(&self.rhs, &mut self.du);
+        lap(&mut stats.time.solve_s, t);
+        let slope = dot(&self.g, &self.du);
+        if !(lin < 1e-6 && slope < 0.0) {
+            return None;
+        }
+        let t = Instant::now();
+        for (x, (ui, d)) in self.trial.iter_mut().zip(u.iter().zip(&self.du)) {
+            *x = ui + d;
+        }
+        let e_full = model.energy(&self.trial);
+        lap(&mut stats.time.line_search_s, t);
+        let armijo = e_full.is_finite() && e_full <= e + 1e-4 * slope + 1e-12 * e.abs();
+        if !armijo {
+            return None;
+        }
+        u.copy_from_slice(&self.trial);
+        stats.chord_steps += 1;
+        Some(e_full)
     }
 
     /// The tangent predictor's step into `self.du`: `K(u_c) du = -(dR/dlambda) dl`,
@@ -631,6 +685,9 @@ impl Minimizer for Newton {
         let mut held_accepts = false;
         // The last fresh factor qualifies once a full step is taken from it.
         let mut held_qualifies = false;
+        // Chord steps taken with the held factor, and the last residual.
+        let mut chords = 0usize;
+        let mut last_rn = f64::INFINITY;
         // A flipped-pivot step whose line search stalled: this iterate is
         // stepped with the shifted factor instead.
         let mut shift_here = false;
@@ -687,10 +744,20 @@ impl Minimizer for Newton {
                 self.rhs[i] = -self.g[i];
             }
             let escale = ev.energy.abs().max(floor * model.length_scale());
+            let rn_before = std::mem::replace(&mut last_rn, rn);
             if std::mem::take(&mut held_accepts) {
                 if res_ok && self.accept_on_held(u, escale, &mut stats) {
                     self.factor_at_solution = true;
                     return Ok(stats);
+                }
+                if !res_ok && chords < opts.chord_steps && rn <= 0.1 * rn_before {
+                    if let Some(e) = self.chord(model, u, ev.energy, &mut stats) {
+                        chords += 1;
+                        held_accepts = true;
+                        watch_e = e;
+                        watch_u.copy_from_slice(u);
+                        continue;
+                    }
                 }
                 let t = Instant::now();
                 model.hessian(u, &mut self.g, &mut self.h);
