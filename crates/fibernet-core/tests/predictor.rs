@@ -78,3 +78,52 @@ fn tangent_predictor_error_is_second_order_in_the_increment() {
         assert!(((x - y) / x).abs() < 1e-9, "{max}: {x} vs {y}");
     }
 }
+
+/// The quadratic predictor (the tangent one plus the path's curvature fitted
+/// through the state before) leaves a start residual third order in the
+/// increment: over two equal steps the second step's relative residual
+/// falls about fourfold with the increment halved, against twofold for the
+/// tangent predictor alone, and it is below the tangent predictor's; the
+/// converged states agree within 1e-9 in energy.
+#[test]
+fn quadratic_predictor_error_is_third_order_in_the_increment() {
+    let tangent = StepOptions {
+        quadratic_predictor: false,
+        ..Default::default()
+    };
+    let quadratic = StepOptions {
+        quadratic_predictor: true,
+        ..Default::default()
+    };
+    let mut last: Option<(f64, f64)> = None;
+    for max in [0.008, 0.004, 0.002, 0.001] {
+        let spec = scene(max, max / 2.0);
+        let a = path(&spec, 2, tangent);
+        let b = path(&spec, 2, quadratic);
+        assert_eq!(b.steps[1].quadratic_starts, 1, "{max}");
+        let (ra, rb) = (
+            a.steps[1].residual_history[0],
+            b.steps[1].residual_history[0],
+        );
+        println!("contraction {max}: second step starts at {ra:.3e} tangent, {rb:.3e} quadratic");
+        assert!(rb < 0.5 * ra, "{max}: {rb:.3e} against {ra:.3e}");
+        if let Some((pa, pb)) = last {
+            let (qa, qb) = (ra / pa, rb / pb);
+            println!("  ratios to the increment before: tangent {qa:.3}, quadratic {qb:.3}");
+            assert!((0.4..=0.6).contains(&qa), "tangent ratio {qa:.3} at {max}");
+            assert!(
+                (0.18..=0.32).contains(&qb),
+                "quadratic ratio {qb:.3} at {max}"
+            );
+        }
+        last = Some((ra, rb));
+        for (x, y) in a.steps.iter().zip(&b.steps) {
+            assert!(
+                ((x.energy - y.energy) / x.energy).abs() < 1e-9,
+                "{max}: {} vs {}",
+                x.energy,
+                y.energy
+            );
+        }
+    }
+}

@@ -84,6 +84,8 @@ struct Sums {
     reused: usize,
     held: usize,
     flipped: usize,
+    chord: usize,
+    quadratic: usize,
     local_solves: usize,
     local_iterations: usize,
     local_factorizations: usize,
@@ -118,6 +120,8 @@ pub fn run(args: BenchArgs) -> Result<ExitCode> {
         sums.reused += r.reused;
         sums.held += r.held_acceptances;
         sums.flipped += r.flipped_steps;
+        sums.chord += r.chord_steps;
+        sums.quadratic += r.quadratic_starts;
         sums.krylov += r.krylov_iterations;
         sums.local_solves += r.local_solves;
         sums.local_iterations += r.local_iterations;
@@ -177,6 +181,8 @@ pub fn run(args: BenchArgs) -> Result<ExitCode> {
         "reused_factor_iterations": sums.reused,
         "accepted_on_held_factor": sums.held,
         "flipped_pivot_steps": sums.flipped,
+        "chord_steps": sums.chord,
+        "quadratic_predictor_starts": sums.quadratic,
         "krylov_iterations": sums.krylov,
         "local_solves": {
             "count": sums.local_solves,
@@ -214,8 +220,8 @@ pub fn run(args: BenchArgs) -> Result<ExitCode> {
     eprintln!(
         "{id}: {} free DOFs, {} elements; {} of {} steps, {} iterations ({:.2} per step), \
          {} factorisations ({:.2} per step, {:.2} per iteration), {} iterations on a held factor \
-         ({} Krylov iterations), {} levels accepted on a held factor; {} local solves ({} \
-         iterations, {} small factorisations)",
+         ({} Krylov iterations), {} chord steps, {} levels accepted on a held factor, {} quadratic \
+         starts; {} local solves ({} iterations, {} small factorisations)",
         rec.n_free,
         rec.mesh.n_elements(),
         rec.steps.len(),
@@ -227,7 +233,9 @@ pub fn run(args: BenchArgs) -> Result<ExitCode> {
         sums.factorizations as f64 / iters,
         sums.reused,
         sums.krylov,
+        sums.chord,
         sums.held,
+        sums.quadratic,
         sums.local_solves,
         sums.local_iterations,
         sums.local_factorizations

@@ -9,7 +9,12 @@
 //! output spacing. The predictor is the tangent one where the minimiser
 //! offers it ([`super::Minimizer::predict`]: `K(u_c) du = -R - (dR/dlambda)
 //! dlambda` at the last converged state `u_c`), else a linear extrapolation
-//! from the last two converged states. Where the primary method fails at the smallest
+//! from the last two converged states. Where the tangent predictor ran and a
+//! state before the last is known, the parabola through it with the tangent's
+//! slope at `u_c` (`u = u_c + u'_c dl + a dl^2`, `a` fitted to `u_p`, the
+//! converged state before `u_c`) replaces the tangent's start where its energy is lower
+//! (`quadratic_predictor`; its start residual is third order in the
+//! increment, tested). Where the primary method fails at the smallest
 //! increment, the fallback (FIRE, typically) is tried before giving up.
 
 use super::{Cause, LevelError, LevelStats, Minimizer, SolveFailure};
@@ -29,6 +34,10 @@ pub struct StepOptions {
     /// minimiser can (Newton: a positive definite factor of it), else
     /// extrapolate.
     pub tangent_predictor: bool,
+    /// Add to the tangent predictor the path's curvature through the state
+    /// before the last (`u = u_c + u'_c dl + a dl^2`, `a` fitted to `u_p`),
+    /// kept where its energy is below the tangent predictor's.
+    pub quadratic_predictor: bool,
 }
 
 impl Default for StepOptions {
@@ -38,6 +47,7 @@ impl Default for StepOptions {
             easy_iterations: 8,
             extrapolate: true,
             tangent_predictor: true,
+            quadratic_predictor: true,
         }
     }
 }
@@ -88,6 +98,12 @@ pub struct StepRecord {
     /// Newton iterations stepped with the flipped-pivot factor of an
     /// indefinite tangent.
     pub flipped_steps: usize,
+    /// Newton iterations stepped with a held factor of an earlier iterate
+    /// near convergence (chord steps).
+    pub chord_steps: usize,
+    /// Sub-levels started from the quadratic predictor (its energy below the
+    /// tangent predictor's).
+    pub quadratic_starts: usize,
     /// Krylov iterations in the step.
     pub krylov_iterations: usize,
     /// Local solves of a concentrated residual in the step (nonlinear elimination).
@@ -168,6 +184,26 @@ pub fn solve_path_at(
     )
 }
 
+/// The quadratic predictor: the parabola through the last two converged
+/// states `u_p` (at `lambda_p`) and `u_c` (at `lambda_c`) with the tangent
+/// predictor's slope `(u_t - u_c) / (lambda_t - lambda_c)` at `u_c`,
+/// evaluated at `lambda_t`, into `out`.
+fn quadratic(
+    u_t: &[f64],
+    u_c: &[f64],
+    u_p: &[f64],
+    [lam_p, lam_c, lam_t]: [f64; 3],
+    out: &mut [f64],
+) {
+    let dl = lam_t - lam_c;
+    let dp = lam_c - lam_p;
+    for i in 0..out.len() {
+        let slope = (u_t[i] - u_c[i]) / dl;
+        let a = (u_p[i] - u_c[i] + slope * dp) / (dp * dp);
+        out[i] = u_t[i] + a * dl * dl;
+    }
+}
+
 #[allow(clippy::too_many_arguments)]
 fn follow(
     model: &mut dyn EnergyModel,
@@ -187,6 +223,11 @@ fn follow(
     let mut prev: Option<(Vec<f64>, f64)> = None;
     let mut inc = spacing_of(1);
     let mut u = vec![0.0; n];
+    let mut u_q = if options.quadratic_predictor {
+        vec![0.0; n]
+    } else {
+        Vec::new()
+    };
     for k in 1..=n_steps {
         let target = targets[k - 1];
         let spacing = spacing_of(k);
@@ -208,6 +249,8 @@ fn follow(
             reused: 0,
             held_acceptances: 0,
             flipped_steps: 0,
+            chord_steps: 0,
+            quadratic_starts: 0,
             krylov_iterations: 0,
             local_solves: 0,
             local_iterations: 0,
@@ -260,6 +303,16 @@ fn follow(
                     acc.time.add(&ps.time);
                     if !predicted {
                         u.copy_from_slice(&u_c);
+                    } else if let (true, Some((u_p, lam_p))) =
+                        (options.quadratic_predictor, prev.as_ref())
+                    {
+                        let t = std::time::Instant::now();
+                        quadratic(&u, &u_c, u_p, [*lam_p, lam_c, lam_t], &mut u_q);
+                        if model.energy(&u_q) < model.energy(&u) {
+                            std::mem::swap(&mut u, &mut u_q);
+                            acc.quadratic_starts += 1;
+                        }
+                        acc.time.line_search_s += t.elapsed().as_secs_f64();
                     }
                 }
                 if extrapolate && !predicted && options.extrapolate {
@@ -322,6 +375,7 @@ fn follow(
                     acc.reused += st.reused;
                     acc.held_acceptances += st.held_acceptances;
                     acc.flipped_steps += st.flipped_steps;
+                    acc.chord_steps += st.chord_steps;
                     acc.krylov_iterations += st.krylov_iterations;
                     acc.local_solves += st.local_solves;
                     acc.local_iterations += st.local_iterations;
