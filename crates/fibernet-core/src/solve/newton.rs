@@ -362,8 +362,9 @@ impl Newton {
 
     /// A chord step from `u` (energy `e`, residual in `self.g`, its negative
     /// in `self.rhs`) with the held positive definite factor `M`:
-    /// `u <- u - M^-1 R`, taken when it satisfies the Armijo condition;
-    /// false (and `u` unchanged) otherwise.
+    /// `u <- u - M^-1 R`, taken when it satisfies the Armijo condition (the
+    /// new energy returned; `u` is a watchdog point here, so the step is
+    /// monotone); `None` and `u` unchanged otherwise.
     fn chord(
         &mut self,
         model: &mut dyn EnergyModel,
