@@ -337,27 +337,35 @@ impl Newton {
         None
     }
 
-    /// Accept `u` (residual in `self.g`, its negative in `self.rhs`) on the
-    /// held positive definite factor `M`: `du = M^-1 (-R)`, accepted when
-    /// the decrement `|R . du|` is within the energy tolerance.
-    fn accept_on_held(&mut self, u: &mut [f64], escale: f64, stats: &mut LevelStats) -> bool {
+    /// The step `du = M^-1 (-R)` into `self.du` with the held factor `M`
+    /// (residual in `self.g`, its negative in `self.rhs`): the slope `R . du`
+    /// where the solve's relative residual is below 1e-6, else `None`.
+    fn held_step(&mut self, stats: &mut LevelStats) -> Option<f64> {
         let t = Instant::now();
         let solver = self.solver.as_mut().expect("a held factor");
         let lin = solver.solve(&self.rhs, &mut self.du);
         lap(&mut stats.time.solve_s, t);
-        let slope = dot(&self.g, &self.du);
-        let ok = lin < 1e-6
-            && slope <= 0.0
-            && slope.abs() <= self.options.tolerances.energy_rel * escale;
-        if ok {
-            for (ui, d) in u.iter_mut().zip(&self.du) {
-                *ui += d;
-            }
-            stats.energy_change = slope.abs();
-            stats.final_negative_pivots = 0;
-            stats.held_acceptances += 1;
+        (lin < 1e-6).then(|| dot(&self.g, &self.du))
+    }
+
+    /// Accept `u` (residual in `self.g`, its negative in `self.rhs`) on the
+    /// held positive definite factor `M`: `du = M^-1 (-R)`, accepted when
+    /// the decrement `|R . du|` is within the energy tolerance.
+    fn accept_on_held(&mut self, u: &mut [f64], escale: f64, stats: &mut LevelStats) -> bool {
+        let tol = self.options.tolerances.energy_rel * escale;
+        let Some(slope) = self
+            .held_step(stats)
+            .filter(|&slope| slope <= 0.0 && slope.abs() <= tol)
+        else {
+            return false;
+        };
+        for (ui, d) in u.iter_mut().zip(&self.du) {
+            *ui += d;
         }
-        ok
+        stats.energy_change = slope.abs();
+        stats.final_negative_pivots = 0;
+        stats.held_acceptances += 1;
+        true
     }
 
     /// A chord step from `u` (energy `e`, residual in `self.g`, its negative
@@ -372,22 +380,14 @@ impl Newton {
         e: f64,
         stats: &mut LevelStats,
     ) -> Option<f64> {
-        let t = Instant::now();
-        let solver = self.solver.as_mut().expect("a held factor");
-        let lin = solver.solve(&self.rhs, &mut self.du);
-        lap(&mut stats.time.solve_s, t);
-        let slope = dot(&self.g, &self.du);
-        if !(lin < 1e-6 && slope < 0.0) {
-            return None;
-        }
+        let slope = self.held_step(stats).filter(|&slope| slope < 0.0)?;
         let t = Instant::now();
         for (x, (ui, d)) in self.trial.iter_mut().zip(u.iter().zip(&self.du)) {
             *x = ui + d;
         }
         let e_full = model.energy(&self.trial);
         lap(&mut stats.time.line_search_s, t);
-        let armijo = e_full.is_finite() && e_full <= e + 1e-4 * slope + 1e-12 * e.abs();
-        if !armijo {
+        if !armijo(e_full, e, slope) {
             return None;
         }
         u.copy_from_slice(&self.trial);
@@ -870,8 +870,7 @@ impl Minimizer for Newton {
                     self.trial[i] = u[i] + self.du[i];
                 }
                 let e_full = model.energy(&self.trial);
-                let armijo =
-                    |e: f64, a: f64| e.is_finite() && e <= ev.energy + 1e-4 * a * slope + noise;
+                let armijo = |e: f64, a: f64| armijo(e, ev.energy, a * slope);
                 if armijo(e_full, 1.0) && e_full <= watch_e + noise {
                     // Monotone full step: a new watchdog point after it.
                     relaxed = 0;
@@ -958,4 +957,10 @@ impl Minimizer for Newton {
         }
         ok
     }
+}
+
+/// The Armijo condition of the line search, `e <= e0 + 1e-4 a R.du` with
+/// `a_slope = a R.du`, plus the round-off allowance `1e-12 |e0|` (module doc).
+fn armijo(e: f64, e0: f64, a_slope: f64) -> bool {
+    e.is_finite() && e <= e0 + 1e-4 * a_slope + 1e-12 * e0.abs()
 }
