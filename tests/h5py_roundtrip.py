@@ -81,6 +81,16 @@ def main():
                 "steps/negative_pivots": ((s,), np.uint32),
                 "steps/final_negative_pivots": ((s,), np.uint32),
                 "steps/escapes": ((s,), np.uint32),
+                "steps/limit_points": ((s,), np.uint32),
+                "steps/snap_energy": ((s,), np.float64),
+                "steps/path_error": ((s,), np.float64),
+                "steps/flow_steps": ((s,), np.uint32),
+                "limit_points/step": (None, np.uint32),
+                "limit_points/load_factor_before": (None, np.float64),
+                "limit_points/load_factor": (None, np.float64),
+                "limit_points/energy_released": (None, np.float64),
+                "limit_points/largest_move": (None, np.float64),
+                "limit_points/flow_steps": (None, np.uint32),
             }
             for k in range(s):
                 step = f"fields/{k:04d}"
@@ -119,6 +129,12 @@ def main():
             r = np.stack([g[f"fields/{k:04d}/reaction"][:] for k in range(s)])
             check("equilibrium", np.allclose(r[:, 0, 0] + r[:, 16, 0], 0, atol=1e-9 * np.abs(r[:, 0, 0]).max()))
             check("no failure group", "failure" not in g)
+            lp = g["limit_points"]
+            check("limit point count", int(g.attrs["limit_points_total"]) == lp["step"].shape[0]
+                  == int(g["steps/limit_points"][:].sum()))
+            check("limit point methods are str", all(isinstance(m, str) for m in lp["method"].asstr()[:]))
+            check("path error in [0, tolerance]", bool(((g["steps/path_error"][:] >= 0)
+                  & (g["steps/path_error"][:] <= json.loads(g.attrs["params"])["solver"]["stepping"]["path_tolerance"])).all()))
         xdmf_checks(out, "euler-buckling")
     scene_checks()
     large_chunk_checks()
@@ -255,6 +271,7 @@ def sweep_checks():
             for sid in ids:
                 g = f["scenes/" + sid]
                 check(f"{sid} complete", g.attrs["status"] == "complete")
+                check(f"{sid} fields of every step", sorted(g["fields"].keys()) == ["0000", "0001"])
                 check(f"{sid} f32 fields", g["fields/0000/energy"].dtype == np.float32 and g["fields/0001/displacement"].dtype == np.float32)
                 check(f"{sid} f64 geometry", g["mesh/nodes"].dtype == np.float64)
                 check(f"{sid} contraction", np.allclose(g["steps/contraction"][:], [0.05, 0.1]))

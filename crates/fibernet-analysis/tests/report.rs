@@ -94,6 +94,7 @@ fn record(id: &str, spec: SceneSpec, saddles: usize, failure: Option<Failure>) -
         },
         measures: vec![],
         fields: vec![],
+        limit_points: Vec::new(),
         failure,
         warnings: vec![],
         n_free: 0,

@@ -322,10 +322,11 @@ margin_per_semi_axis = 0.0
 aspect_ratios = [4.0]
 [solver]
 fallback = false
-# No tangent predictor, shifted indefinite steps and no local solves: the failures this test
-# needs (seed 1 in step 1, seed 2 later) come from the first level starting at the undeformed
-# free nodes (later ones extrapolated), with at most 10 Newton iterations and no cuts.
-stepping = { max_cuts = 0, tangent_predictor = false }
+# No tangent predictor, shifted indefinite steps, no local solves and no path control (whose
+# gradient flow would reach the states Newton does not): the failures this test needs (seed 1 in
+# step 1, seed 2 later) come from the first level starting at the undeformed free nodes (later
+# ones extrapolated), with at most 10 Newton iterations and no cuts.
+stepping = { max_cuts = 0, tangent_predictor = false, path_tolerance = inf }
 newton = { max_iterations = 10, indefinite_step = "shift", relax = { enabled = false } }
 "#;
     let spec = write_sweep(&dir, "t.toml", text);

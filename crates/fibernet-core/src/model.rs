@@ -109,6 +109,64 @@ pub trait EnergyModel {
     fn can_restrict(&self) -> bool {
         false
     }
+    /// The drag of every free unknown: the diagonal `D` of the overdamped
+    /// dynamics `D du/dt = -R(u)` that the quasi-static path follows at a
+    /// limit point ([`crate::solve::flow`]). Only ratios matter (the time
+    /// scale of the flow is arbitrary). Default: 1 for every unknown.
+    fn drag(&self, d: &mut [f64]) {
+        d.fill(1.0);
+    }
+    /// Which free unknowns are translations (um), the ones the path error
+    /// and the flow's local error are measured on (rotations are not).
+    /// Default: every unknown.
+    fn translations(&self, t: &mut [bool]) {
+        t.fill(true);
+    }
+    /// The largest translation of a prescribed DOF per unit load factor,
+    /// um (the boundary's own motion; 0 for a model loaded by forces only).
+    /// Default: 0.
+    fn prescribed_rate(&self) -> f64 {
+        0.0
+    }
+}
+
+/// The largest `|value|` of a prescribed translation DOF at full load
+/// (`dofs_per_node` DOFs per node, the rotation, if any, third).
+pub(crate) fn prescribed_translation_rate(dofs: &DofMap) -> f64 {
+    dofs.prescribed
+        .iter()
+        .filter(|(d, _)| (*d as usize % dofs.dofs_per_node) < 2)
+        .fold(0.0f64, |m, (_, v)| m.max(v.abs()))
+}
+
+/// Lumped drag of beams: a uniform drag per unit length on every element
+/// (`int_0^l |v|^2 ds`), diagonalised by the HRZ rule (Hinton, Rock and
+/// Zienkiewicz, Earthquake Eng. Struct. Dyn. 4, 245 (1976)): each end's
+/// translations take `l / 2`, its rotation `l^3 / 78` (the consistent
+/// rotational entry `l^3 / 105` scaled as the translational ones are to the
+/// element's total). Summed per node into `full` (3 values per node).
+pub fn beam_drag(frame: &Frame, full: &mut [f64]) {
+    full.fill(0.0);
+    for (e, &[i, j]) in frame.elements.iter().enumerate() {
+        let l = frame.element_length(e);
+        for n in [i as usize, j as usize] {
+            full[3 * n] += 0.5 * l;
+            full[3 * n + 1] += 0.5 * l;
+            full[3 * n + 2] += l * l * l / 78.0;
+        }
+    }
+}
+
+/// The per-free-unknown values of a per-DOF lumped quantity (tied DOFs add
+/// into their master's entry), with a floor of `1e-12` of the largest so
+/// that no free unknown is without drag.
+pub(crate) fn gather_lumped(dofs: &DofMap, full: &[f64], d: &mut [f64]) {
+    dofs.gather(full, d);
+    let max = d.iter().fold(0.0f64, |m, v| m.max(*v));
+    let floor = if max > 0.0 { 1e-12 * max } else { 1.0 };
+    for v in d.iter_mut() {
+        *v = v.max(floor);
+    }
 }
 
 /// A model of part of the unknowns, the rest held: its energy differs from
@@ -452,6 +510,19 @@ impl EnergyModel for FrameModel {
     }
     fn can_restrict(&self) -> bool {
         true
+    }
+    fn drag(&self, d: &mut [f64]) {
+        let mut full = vec![0.0; self.dofs.n_dof()];
+        beam_drag(&self.frame, &mut full);
+        gather_lumped(&self.dofs, &full, d);
+    }
+    fn translations(&self, t: &mut [bool]) {
+        for (ti, &dof) in t.iter_mut().zip(&self.dofs.free_dofs) {
+            *ti = dof % 3 != 2;
+        }
+    }
+    fn prescribed_rate(&self) -> f64 {
+        prescribed_translation_rate(&self.dofs)
     }
 }
 

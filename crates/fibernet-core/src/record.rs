@@ -9,7 +9,7 @@
 use crate::mesh::Mesh;
 use crate::model::Fields;
 use crate::scene::{IdSet, Meta, SceneSpec};
-use crate::solve::{SolveFailure, StepRecord};
+use crate::solve::{LimitPoint, SolveFailure, StepRecord};
 
 /// Solver statistics of one stored (converged) output step.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -26,8 +26,16 @@ pub struct StepStats {
     pub iterations: usize,
     /// Load levels solved to reach the step (1 without cuts).
     pub levels: usize,
-    /// Halvings of the load increment.
+    /// Load increments rejected and retried smaller.
     pub cuts: usize,
+    /// Limit points crossed in the step.
+    pub limit_points: usize,
+    /// Energy released by the snaps at them, pN um.
+    pub snap_energy: f64,
+    /// Largest path error of an accepted increment (0: none measured).
+    pub path_error: f64,
+    /// Steps of the gradient flows of the step.
+    pub flow_steps: usize,
     /// Factorisations, failed attempts included.
     pub factorizations: usize,
     /// Local solves of a concentrated residual (nonlinear elimination).
@@ -52,6 +60,10 @@ impl From<&StepRecord> for StepStats {
             iterations: r.iterations,
             levels: r.levels,
             cuts: r.cuts,
+            limit_points: r.limit_points,
+            snap_energy: r.snap_energy,
+            path_error: r.path_error,
+            flow_steps: r.flow_steps,
             factorizations: r.factorizations,
             local_solves: r.local_solves,
             negative_pivots: r.negative_pivots,
@@ -125,8 +137,11 @@ pub struct SceneRecord {
     pub load: Series,
     /// The kind's measures per stored step.
     pub measures: Vec<Series>,
-    /// Fields per stored step (empty when not loaded).
+    /// Fields per stored step (empty when not loaded, or streamed to a
+    /// file step by step as they were solved).
     pub fields: Vec<Fields>,
+    /// The limit points crossed on the load path, in order.
+    pub limit_points: Vec<LimitPoint>,
     /// Why the record is not complete, if it is not.
     pub failure: Option<Failure>,
     /// Warnings of the kind about the stored steps.

@@ -90,6 +90,9 @@ step = 0.025
     CellScene::build(&CellSceneSpec::from_toml(&text).unwrap()).unwrap()
 }
 
+/// A Newton path in fixed output steps without path control (the tests
+/// here are of Newton's own options, which the path control would steer
+/// around: it cuts the increments where the tangent goes indefinite).
 fn newton_path(model: &mut dyn EnergyModel, steps: usize, options: NewtonOptions) -> PathResult {
     let u0 = vec![0.0; model.n_free()];
     let mut newton = Newton::new(options);
@@ -99,7 +102,7 @@ fn newton_path(model: &mut dyn EnergyModel, steps: usize, options: NewtonOptions
         &u0,
         &mut newton,
         None,
-        &StepOptions::default(),
+        &StepOptions::default().uncontrolled(),
         &mut |_| {},
     )
 }
@@ -177,7 +180,8 @@ fn fire_stops_at_its_time_budget() {
         &StepOptions {
             max_cuts: 1,
             ..Default::default()
-        },
+        }
+        .uncontrolled(),
         &mut |_| {},
     );
     let f = res

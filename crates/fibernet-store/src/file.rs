@@ -89,9 +89,36 @@ impl ResultFile {
         }
     }
 
-    /// Scene ids in the file, sorted.
+    /// Ids of the finished scenes in the file (complete or failed), sorted;
+    /// a scene a killed run left `running` is not one of them
+    /// ([`ResultFile::running_ids`]).
     pub fn scene_ids(&self) -> Result<Vec<String>, StoreError> {
-        self.reader().groups(SCENES)
+        let r = self.reader();
+        let mut ids = Vec::new();
+        for id in r.groups(SCENES)? {
+            if !self.is_running(&id)? {
+                ids.push(id);
+            }
+        }
+        Ok(ids)
+    }
+
+    /// Ids of the scenes whose steps were being written when their run was
+    /// stopped (status `running`: a resumed sweep redoes them), sorted.
+    pub fn running_ids(&self) -> Result<Vec<String>, StoreError> {
+        let r = self.reader();
+        let mut ids = Vec::new();
+        for id in r.groups(SCENES)? {
+            if self.is_running(&id)? {
+                ids.push(id);
+            }
+        }
+        Ok(ids)
+    }
+
+    fn is_running(&self, id: &str) -> Result<bool, StoreError> {
+        let a = self.reader().attrs(&format!("{SCENES}/{id}"))?;
+        Ok(attr_str(&a, STATUS).as_deref() == Some(RUNNING))
     }
 
     /// Attributes of a group or dataset at `path`.

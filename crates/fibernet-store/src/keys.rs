@@ -60,7 +60,8 @@ pub const REFINE_ABOVE_RAD: &str = "refine_above_rad";
 pub const REFINE_N_EL: &str = "refine_n_el";
 /// Scene attribute: the load steps of the first pass.
 pub const REFINE_FIRST_PASS_STEPS: &str = "refine_first_pass_steps";
-/// Scene attribute: the segments the first pass flagged and the second refined.
+/// Scene attribute: the segments the first pass flagged and the second refined
+/// (a flagged stub stays one element and is not counted).
 pub const REFINED_SEGMENTS: &str = "refined_segments";
 /// Scene attribute: the elements of the first pass.
 pub const FIRST_PASS_ELEMENTS: &str = "first_pass_elements";
@@ -100,8 +101,23 @@ pub const ENERGY_CHANGE: &str = "energy_change";
 pub const ITERATIONS: &str = "iterations";
 /// Series: load levels solved.
 pub const LEVELS: &str = "levels";
-/// Series: load-increment halvings.
+/// Series: load increments rejected and retried smaller.
 pub const CUTS: &str = "cuts";
+/// Series: limit points crossed in the step.
+pub const LIMIT_POINTS_CROSSED: &str = "limit_points";
+/// Series: energy released by the snaps of the step, pN um.
+pub const SNAP_ENERGY: &str = "snap_energy";
+/// Series: largest path error of an accepted increment of the step.
+pub const PATH_ERROR: &str = "path_error";
+/// Series: steps of the gradient flows of the step.
+pub const FLOW_STEPS: &str = "flow_steps";
+/// Group of a scene: the limit points crossed, one row each.
+pub const LIMIT_POINTS: &str = "limit_points";
+/// Scene attribute: limit points crossed over all stored steps.
+pub const LIMIT_POINTS_TOTAL: &str = "limit_points_total";
+/// Scene status of a scene whose steps are being written (a run killed
+/// while solving leaves it; a resumed sweep redoes the scene).
+pub const RUNNING: &str = "running";
 /// Series: factorisations.
 pub const FACTORIZATIONS: &str = "factorizations";
 /// Series: local solves of a concentrated residual.

@@ -13,10 +13,11 @@
 //!                               created (UTC, ISO 8601), command
 //! /config                 attr json: the whole input of the run
 //! /sweep                  (sweeps) attrs name, config_hash, total_scenes
-//! /scenes/<id>/           attrs kind, status (complete | failed), error, params (JSON of the
-//!                               typed scene), warnings, steps_requested, steps_completed,
-//!                               n_free_dofs, wall_time_s, iterations_total, cuts_total,
-//!                               factorizations_total, saddle_steps, element_type, dof_names,
+//! /scenes/<id>/           attrs kind, status (complete | failed; running while its steps are
+//!                               being written), error, params (JSON of the typed scene),
+//!                               warnings, steps_requested, steps_completed, n_free_dofs,
+//!                               wall_time_s, iterations_total, cuts_total, factorizations_total,
+//!                               saddle_steps, limit_points_total, element_type, dof_names,
 //!                               energy_parts, load_name, and the kind's own attributes
 //!   mesh/nodes            (N, 2) f64, um
 //!   mesh/elements         (M, k) u32, attr element_type (beam2 | tri3 | tri6)
@@ -24,8 +25,12 @@
 //!   mesh/<set>            the kind's id sets (fiber, fixed, cell_nodes, ...)
 //!   steps/<series>        (S): load_factor, the load quantity (contraction, strain, ...),
 //!                         total_energy, residual, energy_change, iterations, levels, cuts,
+//!                         limit_points, snap_energy, path_error, flow_steps,
 //!                         factorizations, negative_pivots, final_negative_pivots, escapes,
 //!                         method (str), and the kind's measures (with units)
+//!   limit_points/         one row per limit point of the path: step, load_factor_before,
+//!                         load_factor, energy_released (pN um), largest_move (um),
+//!                         flow_steps, method (str); absent in files before the path control
 //!   fields/<kkkk>/        stored step k (0-based): displacement (N, 2) um; one (N) dataset
 //!                         per further DOF (theta, rad); reaction (N, D); energy (M, P) pN um;
 //!                         the element fields (axial_strain (M), ...); chunked and deflated
@@ -35,9 +40,11 @@
 //! /phase_diagrams/        the assembled diagrams, axes as datasets
 //! ```
 //!
-//! Files are written whole to `<name>.tmp` and renamed (sweeps: committed
-//! scene by scene), so a killed run never leaves a truncated file under the
-//! final name. Strings are variable-length UTF-8, so h5py reads them as
+//! A run's file is written to `<name>.h5.tmp` and renamed when done; a
+//! sweep's file is edited in place. Either way every step's fields are
+//! committed as the step converges (all or nothing per commit, so a killed
+//! run leaves every committed step intact and never a truncated file under
+//! the final name), and only one step's fields are in memory at a time. Strings are variable-length UTF-8, so h5py reads them as
 //! `str`.
 
 pub mod analysis;

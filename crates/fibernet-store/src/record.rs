@@ -13,7 +13,7 @@ use fibernet_core::mesh::{ElementType, Mesh};
 use fibernet_core::model::{ElementField, Fields};
 use fibernet_core::record::{Failure, SceneRecord, Series, StepStats};
 use fibernet_core::scene::{IdSet, Meta, SceneSpec};
-use fibernet_core::solve::{Cause, LevelFailure, SingularCause, SolveFailure};
+use fibernet_core::solve::{Cause, LevelFailure, LimitPoint, SingularCause, SolveFailure};
 
 use crate::error::StoreError;
 use crate::keys::*;
@@ -93,6 +93,10 @@ pub fn scene_tree(sc: &SceneRecord, p: FieldPrecision) -> Tree {
             AttrValue::I64(sum(&|s| s.factorizations)),
         )
         .attr(SADDLE_STEPS, AttrValue::I64(sc.saddle_steps() as i64))
+        .attr(
+            LIMIT_POINTS_TOTAL,
+            AttrValue::I64(sc.limit_points.len() as i64),
+        )
         .attr(ELEMENT_TYPE, vstr(sc.mesh.element_type.name()))
         .attr(DOF_NAMES, vstr(sc.dof_names.join(", ")))
         .attr(ENERGY_PARTS, vstr(sc.energy_parts.join(", ")))
@@ -108,8 +112,65 @@ pub fn scene_tree(sc: &SceneRecord, p: FieldPrecision) -> Tree {
     }
     mesh_tree(&mut g, sc);
     steps_tree(&mut g, sc);
-    fields_tree(&mut g, sc, p);
+    limit_points_tree(&mut g, &sc.limit_points);
+    let layout = FieldLayout::of(sc);
+    let fg = g.group(FIELDS);
+    for (k, f) in sc.fields.iter().enumerate() {
+        fg.groups
+            .push((field_group(k), step_fields_tree(&layout, f, p)));
+    }
     g
+}
+
+/// The table of limit points under `limit_points/` (one row each).
+fn limit_points_tree(g: &mut Tree, points: &[LimitPoint]) {
+    let n = points.len() as u64;
+    let t = g.group(LIMIT_POINTS);
+    t.attr(
+        DEFINITION,
+        vstr(
+            "limit points of the quasi-static path: the last stable state before each (load_factor_before) \
+             and the state the gradient flow reached after it at load_factor",
+        ),
+    );
+    let col = |f: &dyn Fn(&LimitPoint) -> f64| Data::F64(points.iter().map(f).collect());
+    t.dataset(
+        STEP,
+        Data::U32(points.iter().map(|p| p.step as u32).collect()),
+        vec![n],
+    )
+    .attr(
+        DEFINITION,
+        vstr("the output step (1-based) that crossed it"),
+    );
+    t.dataset(
+        "load_factor_before",
+        col(&|p| p.load_factor_before),
+        vec![n],
+    );
+    t.dataset(LOAD_FACTOR, col(&|p| p.load_factor), vec![n]);
+    t.dataset("energy_released", col(&|p| p.energy_released), vec![n])
+        .attr(UNITS, vstr("pN um"))
+        .attr(
+            DEFINITION,
+            vstr("the branch before the limit point extrapolated to load_factor (first order) less the energy after it"),
+        );
+    t.dataset("largest_move", col(&|p| p.largest_move_um), vec![n])
+        .attr(UNITS, vstr("um"))
+        .attr(
+            DEFINITION,
+            vstr("largest nodal translation from the state before to the state after"),
+        );
+    t.dataset(
+        FLOW_STEPS,
+        Data::U32(points.iter().map(|p| p.flow_steps as u32).collect()),
+        vec![n],
+    );
+    t.dataset(
+        METHOD,
+        Data::Str(points.iter().map(|p| p.method.clone()).collect()),
+        vec![n],
+    );
 }
 
 fn mesh_tree(g: &mut Tree, sc: &SceneRecord) {
@@ -195,10 +256,32 @@ fn steps_tree(g: &mut Tree, sc: &SceneRecord) {
         );
     st.dataset(LEVELS, ucol(&|x| x.levels), vec![ns]).attr(
         DEFINITION,
-        vstr("load levels solved to reach the step (1 without cuts)"),
+        vstr("load sub-increments accepted to reach the step (1: the step in one increment)"),
     );
-    st.dataset(CUTS, ucol(&|x| x.cuts), vec![ns])
-        .attr(DEFINITION, vstr("load-increment halvings within the step"));
+    st.dataset(CUTS, ucol(&|x| x.cuts), vec![ns]).attr(
+        DEFINITION,
+        vstr("load increments rejected within the step (path error, instability or no convergence) and retried smaller"),
+    );
+    st.dataset(LIMIT_POINTS_CROSSED, ucol(&|x| x.limit_points), vec![ns])
+        .attr(
+            DEFINITION,
+            vstr("limit points crossed in the step (each followed by a gradient flow; table in limit_points/)"),
+        );
+    st.dataset(SNAP_ENERGY, col(&|x| x.snap_energy), vec![ns])
+        .attr(UNITS, vstr("pN um"))
+        .attr(
+            DEFINITION,
+            vstr("energy released by the snaps at the limit points of the step"),
+        );
+    st.dataset(PATH_ERROR, col(&|x| x.path_error), vec![ns]).attr(
+        DEFINITION,
+        vstr("largest path error max_i |u_i - p_i| / (|u_i - c_i| + floor) of an accepted increment of the step (p: predicted, c: last converged state)"),
+    );
+    st.dataset(FLOW_STEPS, ucol(&|x| x.flow_steps), vec![ns])
+        .attr(
+            DEFINITION,
+            vstr("steps of the gradient flows of the step (local flows included)"),
+        );
     st.dataset(FACTORIZATIONS, ucol(&|x| x.factorizations), vec![ns]);
     st.dataset(LOCAL_SOLVES, ucol(&|x| x.local_solves), vec![ns])
         .attr(
@@ -232,55 +315,79 @@ fn steps_tree(g: &mut Tree, sc: &SceneRecord) {
     }
 }
 
-fn fields_tree(g: &mut Tree, sc: &SceneRecord, p: FieldPrecision) {
-    let (n, m) = (sc.mesh.n_nodes(), sc.mesh.n_elements());
-    let d = sc.dof_names.len();
-    let parts = sc.energy_parts.len();
-    let fg = g.group(FIELDS);
-    for (k, f) in sc.fields.iter().enumerate() {
-        let s = fg.group(&field_group(k));
-        let disp: Vec<f64> = (0..n)
-            .flat_map(|i| [f.displacement[d * i], f.displacement[d * i + 1]])
-            .collect();
-        s.dataset(DISPLACEMENT, field(disp, p), vec![n as u64, 2])
-            .compressed()
-            .attr(UNITS, vstr("um"))
-            .attr(COLUMNS, vstr("ux, uy"));
-        for (c, name) in sc.dof_names.iter().enumerate().skip(2) {
-            let v: Vec<f64> = (0..n).map(|i| f.displacement[d * i + c]).collect();
-            s.dataset(name, field(v, p), vec![n as u64])
-                .compressed()
-                .attr(UNITS, vstr(dof_unit(name)));
-        }
-        let units: Vec<&str> = sc.dof_names.iter().map(|x| reaction_unit(x)).collect();
-        s.dataset(
-            REACTION,
-            field(f.reaction.clone(), p),
-            vec![n as u64, d as u64],
-        )
-        .compressed()
-        .attr(UNITS, vstr(units.join(", ")))
-        .attr(COLUMNS, vstr(sc.dof_names.join(", ")))
-        .attr(
-            DEFINITION,
-            vstr("reactions at prescribed DOFs and internal forces at loaded DOFs, zero elsewhere"),
-        );
-        s.dataset(
-            ENERGY,
-            field(f.energy.clone(), p),
-            vec![m as u64, parts as u64],
-        )
-        .compressed()
-        .attr(UNITS, vstr("pN um"))
-        .attr(COLUMNS, vstr(sc.energy_parts.join(", ")));
-        for e in &f.element {
-            let ds = s.dataset(&e.name, field(e.values.clone(), p), vec![m as u64]);
-            ds.compressed();
-            if !e.unit.is_empty() {
-                ds.attr(UNITS, vstr(e.unit.clone()));
-            }
+/// What the fields of a scene's steps are laid out by.
+#[derive(Debug, Clone)]
+pub struct FieldLayout {
+    /// Nodes.
+    pub n_nodes: usize,
+    /// Elements.
+    pub n_elements: usize,
+    /// Names of the DOFs of a node.
+    pub dof_names: Vec<String>,
+    /// Names of the parts of the element energy.
+    pub energy_parts: Vec<String>,
+}
+
+impl FieldLayout {
+    /// The layout of a record's fields.
+    pub fn of(sc: &SceneRecord) -> Self {
+        FieldLayout {
+            n_nodes: sc.mesh.n_nodes(),
+            n_elements: sc.mesh.n_elements(),
+            dof_names: sc.dof_names.clone(),
+            energy_parts: sc.energy_parts.clone(),
         }
     }
+}
+
+/// The group `fields/<kkkk>/` of one stored step, at precision `p`.
+pub fn step_fields_tree(layout: &FieldLayout, f: &Fields, p: FieldPrecision) -> Tree {
+    let (n, m) = (layout.n_nodes, layout.n_elements);
+    let d = layout.dof_names.len();
+    let parts = layout.energy_parts.len();
+    let mut s = Tree::default();
+    let disp: Vec<f64> = (0..n)
+        .flat_map(|i| [f.displacement[d * i], f.displacement[d * i + 1]])
+        .collect();
+    s.dataset(DISPLACEMENT, field(disp, p), vec![n as u64, 2])
+        .compressed()
+        .attr(UNITS, vstr("um"))
+        .attr(COLUMNS, vstr("ux, uy"));
+    for (c, name) in layout.dof_names.iter().enumerate().skip(2) {
+        let v: Vec<f64> = (0..n).map(|i| f.displacement[d * i + c]).collect();
+        s.dataset(name, field(v, p), vec![n as u64])
+            .compressed()
+            .attr(UNITS, vstr(dof_unit(name)));
+    }
+    let units: Vec<&str> = layout.dof_names.iter().map(|x| reaction_unit(x)).collect();
+    s.dataset(
+        REACTION,
+        field(f.reaction.clone(), p),
+        vec![n as u64, d as u64],
+    )
+    .compressed()
+    .attr(UNITS, vstr(units.join(", ")))
+    .attr(COLUMNS, vstr(layout.dof_names.join(", ")))
+    .attr(
+        DEFINITION,
+        vstr("reactions at prescribed DOFs and internal forces at loaded DOFs, zero elsewhere"),
+    );
+    s.dataset(
+        ENERGY,
+        field(f.energy.clone(), p),
+        vec![m as u64, parts as u64],
+    )
+    .compressed()
+    .attr(UNITS, vstr("pN um"))
+    .attr(COLUMNS, vstr(layout.energy_parts.join(", ")));
+    for e in &f.element {
+        let ds = s.dataset(&e.name, field(e.values.clone(), p), vec![m as u64]);
+        ds.compressed();
+        if !e.unit.is_empty() {
+            ds.attr(UNITS, vstr(e.unit.clone()));
+        }
+    }
+    s
 }
 
 fn failure_tree(f: &Failure) -> Tree {
@@ -326,7 +433,7 @@ fn failure_tree(f: &Failure) -> Tree {
             )
             .attr(
                 DEFINITION,
-                vstr("non_positive_pivot, line_search_stalled, max_iterations, time_limit, diverged, symbolic, zero_pivot, indefinite, linear_residual"),
+                vstr("non_positive_pivot, line_search_stalled, max_iterations, time_limit, diverged, left_branch, symbolic, zero_pivot, indefinite, linear_residual"),
             );
             t.dataset(
                 &name("detail"),
@@ -335,7 +442,7 @@ fn failure_tree(f: &Failure) -> Tree {
             )
             .attr(
                 DEFINITION,
-                vstr("zero_pivot: the pivot column; indefinite: the largest shift; linear_residual: the residual; time_limit: the budget in s; else NaN"),
+                vstr("zero_pivot: the pivot column; indefinite: the largest shift; linear_residual: the residual; time_limit: the budget in s; left_branch: the leash in um; else NaN"),
             );
             t.dataset(
                 &name("load_factor"),
@@ -377,6 +484,7 @@ fn failure_detail(f: &LevelFailure) -> f64 {
     match f {
         LevelFailure::Singular(s) => s.detail(),
         LevelFailure::TimeLimit { seconds } => *seconds,
+        LevelFailure::LeftBranch { radius_um } => *radius_um,
         _ => f64::NAN,
     }
 }
@@ -388,6 +496,7 @@ fn failure_from(code: &str, detail: f64, text: &str) -> LevelFailure {
         "max_iterations" => LevelFailure::MaxIterations,
         "time_limit" => LevelFailure::TimeLimit { seconds: detail },
         "diverged" => LevelFailure::Diverged,
+        "left_branch" => LevelFailure::LeftBranch { radius_um: detail },
         "zero_pivot" => LevelFailure::Singular(SingularCause::ZeroPivot {
             index: detail as usize,
         }),
@@ -489,7 +598,7 @@ fn list(s: &str) -> Vec<String> {
 
 /// Attributes of a scene group that belong to the common layout (the rest
 /// are the kind's own).
-const COMMON_ATTRS: [&str; 17] = [
+const COMMON_ATTRS: [&str; 18] = [
     KIND,
     STATUS,
     ERROR,
@@ -503,6 +612,7 @@ const COMMON_ATTRS: [&str; 17] = [
     CUTS_TOTAL,
     FACTORIZATIONS_TOTAL,
     SADDLE_STEPS,
+    LIMIT_POINTS_TOTAL,
     ELEMENT_TYPE,
     DOF_NAMES,
     ENERGY_PARTS,
@@ -510,7 +620,7 @@ const COMMON_ATTRS: [&str; 17] = [
 ];
 
 /// Series under `steps/` that belong to the common layout.
-const COMMON_SERIES: [&str; 13] = [
+const COMMON_SERIES: [&str; 17] = [
     LOAD_FACTOR,
     TOTAL_ENERGY,
     RESIDUAL,
@@ -518,6 +628,10 @@ const COMMON_SERIES: [&str; 13] = [
     ITERATIONS,
     LEVELS,
     CUTS,
+    LIMIT_POINTS_CROSSED,
+    SNAP_ENERGY,
+    PATH_ERROR,
+    FLOW_STEPS,
     FACTORIZATIONS,
     LOCAL_SOLVES,
     NEGATIVE_PIVOTS,
@@ -591,6 +705,7 @@ pub(crate) fn read_record(
         },
         measures: Vec::new(),
         fields: Vec::new(),
+        limit_points: Vec::new(),
         warnings: list_lines(&attr_str(&a, WARNINGS).unwrap_or_default()),
         failure,
         n_free: int(N_FREE_DOFS),
@@ -633,12 +748,31 @@ pub(crate) fn read_record(
     let (it, lv, cu, fa) = (u(ITERATIONS)?, u(LEVELS)?, u(CUTS)?, u(FACTORIZATIONS)?);
     let (np, fnp, es) = (u(NEGATIVE_PIVOTS)?, u(FINAL_NEGATIVE_PIVOTS)?, u(ESCAPES)?);
     let method = r.strings(&format!("{st}/{METHOD}"))?;
-    // Files written before the local solves existed have none.
-    let local = if r.datasets(&st)?.iter().any(|d| d == LOCAL_SOLVES) {
-        u(LOCAL_SOLVES)?
-    } else {
-        vec![0; lf.len()]
+    // Files written before the local solves or the path control existed
+    // have none of their series.
+    let names = r.datasets(&st)?;
+    let has = |k: &str| names.iter().any(|d| d == k);
+    let opt_u = |k: &str| -> Result<Vec<u32>, StoreError> {
+        if has(k) {
+            u(k)
+        } else {
+            Ok(vec![0; lf.len()])
+        }
     };
+    let opt_f = |k: &str| -> Result<Vec<f64>, StoreError> {
+        if has(k) {
+            f(k)
+        } else {
+            Ok(vec![0.0; lf.len()])
+        }
+    };
+    let local = opt_u(LOCAL_SOLVES)?;
+    let (crossed, snap, perr, flow) = (
+        opt_u(LIMIT_POINTS_CROSSED)?,
+        opt_f(SNAP_ENERGY)?,
+        opt_f(PATH_ERROR)?,
+        opt_u(FLOW_STEPS)?,
+    );
     rec.steps = (0..lf.len())
         .map(|k| StepStats {
             load_factor: lf[k],
@@ -648,6 +782,10 @@ pub(crate) fn read_record(
             iterations: it[k] as usize,
             levels: lv[k] as usize,
             cuts: cu[k] as usize,
+            limit_points: crossed[k] as usize,
+            snap_energy: snap[k],
+            path_error: perr[k],
+            flow_steps: flow[k] as usize,
             factorizations: fa[k] as usize,
             local_solves: local.get(k).copied().unwrap_or(0) as usize,
             negative_pivots: np[k] as usize,
@@ -674,12 +812,43 @@ pub(crate) fn read_record(
             rec.measures.push(s);
         }
     }
+    rec.limit_points = read_limit_points(r, &g)?;
     if fields {
         rec.fields = (0..rec.steps.len())
             .map(|k| read_fields(r, &g, k, &rec))
             .collect::<Result<_, _>>()?;
     }
     Ok(rec)
+}
+
+/// The limit points of scene group `g` (none in files written before the
+/// path control).
+fn read_limit_points(r: &Reader<'_>, g: &str) -> Result<Vec<LimitPoint>, StoreError> {
+    let t = format!("{g}/{LIMIT_POINTS}");
+    if !r.exists(&t) {
+        return Ok(Vec::new());
+    }
+    let f = |k: &str| r.f64s(&format!("{t}/{k}")).map(|x| x.0);
+    let step = r.u32s(&format!("{t}/{STEP}"))?.0;
+    let (before, at, released, moved) = (
+        f("load_factor_before")?,
+        f(LOAD_FACTOR)?,
+        f("energy_released")?,
+        f("largest_move")?,
+    );
+    let flow = r.u32s(&format!("{t}/{FLOW_STEPS}"))?.0;
+    let method = r.strings(&format!("{t}/{METHOD}"))?;
+    Ok((0..step.len())
+        .map(|k| LimitPoint {
+            step: step[k] as usize,
+            load_factor_before: before[k],
+            load_factor: at[k],
+            energy_released: released[k],
+            largest_move_um: moved[k],
+            flow_steps: flow[k] as usize,
+            method: method.get(k).cloned().unwrap_or_default(),
+        })
+        .collect())
 }
 
 fn list_lines(s: &str) -> Vec<String> {

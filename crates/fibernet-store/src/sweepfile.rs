@@ -2,7 +2,9 @@
 //!
 //! The file is created whole (root attributes, `/config`, `/sweep` with the
 //! sweep's identity, an empty `/scenes`), then opened for in-place editing;
-//! each finished scene is staged and committed on its own. hdf5-pure appends
+//! each scene is begun (status `running`), each of its converged steps'
+//! fields is committed as it comes, and its record is committed when it is
+//! done. hdf5-pure appends
 //! new data and repoints the superblock last, so a commit is all or nothing:
 //! a killed sweep loses at most the scenes in flight (measured: every
 //! committed step intact in 38 of 38 files killed while writing). A failed
@@ -55,6 +57,17 @@ fn h5(path: &Path, e: hdf5_pure::Error) -> StoreError {
     }
 }
 
+/// Open `path` for editing. Commits are not forced to disk one by one
+/// (`SyncPolicy::OnClose`: the writes reach the operating system as each
+/// commit returns, so a killed process loses nothing committed, and one
+/// `fsync` is issued when the file is closed): committing every step's
+/// fields costs a write, not a disk flush.
+fn open_rw(path: &Path) -> Result<File, StoreError> {
+    let props =
+        hdf5_pure::FileAccessProperties::new().with_sync_policy(hdf5_pure::SyncPolicy::OnClose);
+    File::open_rw_with_options(path, props).map_err(|e| h5(path, e))
+}
+
 /// Read the identity of a sweep file (its format checked).
 pub fn read_identity(path: &Path) -> Result<(SweepIdentity, String), StoreError> {
     let rf = crate::file::ResultFile::open(path)?;
@@ -88,9 +101,16 @@ impl SweepFile {
         Self::open(path)
     }
 
+    /// Create a new result file at `path` without a sweep identity (a
+    /// single run's), open for streaming its scenes.
+    pub fn create_plain(path: &Path, meta: &FileMeta) -> Result<Self, StoreError> {
+        write_tree_file(path, &root_tree(meta))?;
+        Self::open(path)
+    }
+
     /// Open an existing sweep file for appending.
     pub fn open(path: &Path) -> Result<Self, StoreError> {
-        let f = File::open_rw(path).map_err(|e| h5(path, e))?;
+        let f = open_rw(path)?;
         check_format(&f, &path.display().to_string())?;
         Ok(SweepFile {
             path: path.to_path_buf(),
@@ -100,7 +120,7 @@ impl SweepFile {
 
     fn file(&mut self) -> Result<&File, StoreError> {
         if self.file.is_none() {
-            self.file = Some(File::open_rw(&self.path).map_err(|e| h5(&self.path, e))?);
+            self.file = Some(open_rw(&self.path)?);
         }
         Ok(self.file.as_ref().expect("opened"))
     }
@@ -130,6 +150,76 @@ impl SweepFile {
             return Err(h5(&self.path, e));
         }
         Ok(())
+    }
+
+    /// Begin scene `id`, whose steps follow one by one: its group with the
+    /// status `running` and an empty `fields/`, committed. A run killed
+    /// before [`SweepFile::finish_scene`] leaves the scene so, and a resumed
+    /// sweep removes and redoes it.
+    pub fn begin_scene(&mut self, id: &str) -> Result<(), StoreError> {
+        let path = self.path.clone();
+        let f = self.file()?;
+        let made = f
+            .root()
+            .create_group_with(&format!("{SCENES}/{id}"), |g| {
+                g.set_attr(STATUS, vstr(RUNNING));
+                g.create_group_with(FIELDS, |_| {});
+            })
+            .map(|_| ());
+        if let Err(e) = made {
+            self.file = None;
+            return Err(h5(&path, e));
+        }
+        self.commit()
+    }
+
+    /// Add the fields of stored step `k` (0-based) of the running scene
+    /// `id`, committed: what is written no longer stays in memory.
+    pub fn add_step_fields(&mut self, id: &str, k: usize, tree: &Tree) -> Result<(), StoreError> {
+        let path = self.path.clone();
+        let f = self.file()?;
+        let made = f
+            .root()
+            .create_group_with(&format!("{SCENES}/{id}/{FIELDS}/{}", field_group(k)), |g| {
+                into_staged(tree, g)
+            })
+            .map(|_| ());
+        if let Err(e) = made {
+            self.file = None;
+            return Err(h5(&path, e));
+        }
+        self.commit()
+    }
+
+    /// Finish the running scene `id` with `tree` (its attributes, status
+    /// included, and its groups; a `fields` group in it is ignored: the
+    /// steps were added before), committed.
+    pub fn finish_scene(&mut self, id: &str, tree: &Tree) -> Result<(), StoreError> {
+        let path = self.path.clone();
+        let scene = format!("{SCENES}/{id}");
+        let f = self.file()?;
+        let staged = || -> Result<(), hdf5_pure::Error> {
+            let g = f.group(&scene)?;
+            for (n, v) in &tree.attrs {
+                g.set_attr(n, v.clone())?;
+            }
+            for (n, sub) in &tree.groups {
+                if n == FIELDS {
+                    continue;
+                }
+                f.root()
+                    .create_group_with(&format!("{scene}/{n}"), |c| into_staged(sub, c))?;
+            }
+            for (n, d) in &tree.datasets {
+                g.create_dataset(n, |b| d.build(b))?;
+            }
+            Ok(())
+        };
+        if let Err(e) = staged() {
+            self.file = None;
+            return Err(h5(&path, e));
+        }
+        self.commit()
     }
 
     /// Remove scene `id` (a failed one about to be redone).

@@ -47,7 +47,7 @@ struct Outcome {
 
 fn solve(spec: &SceneSpec) -> Outcome {
     let t = std::time::Instant::now();
-    let rec = run_scene("check", spec, &mut |_| {}).expect("builds");
+    let rec = run_scene("check", spec, &mut |_| {}, None).expect("builds");
     assert!(rec.failure.is_none(), "{:?}", rec.failure);
     let data = SceneData::from_record(&rec).expect("a cell scene");
     let a = analyze_scene(&data, &Options::default());

@@ -1,7 +1,8 @@
 //! # fibernet-sweep
 //!
 //! Running scenes of any kind and grids of scenes into result files
-//! (written by `fibernet-store`): one scene ([`runner`]), sweep files and
+//! (written by `fibernet-store`): one scene ([`runner`]), one scene into a
+//! file of its own ([`single`]), sweep files and
 //! their plans ([`plan`]: cell grids in [`grid`], parameter axes of any
 //! kind in [`axes`], studies of model choices in [`study`]), parallel runs with resume ([`schedule`]), shards and
 //! merging ([`merge`]), Slurm job arrays ([`slurm`]) and progress
@@ -15,6 +16,7 @@ pub mod plan;
 pub mod progress;
 pub mod runner;
 pub mod schedule;
+pub mod single;
 pub mod slurm;
 pub mod study;
 

@@ -1,6 +1,9 @@
 //! Running one scene of any kind: build it, follow its load path with the
-//! solvers its options ask for, and record every converged step with its
-//! fields and the kind's measures (a [`SceneRecord`]).
+//! solvers its options ask for, and record every converged step with the
+//! kind's measures (a [`SceneRecord`]). The fields of each step are computed
+//! as it converges and handed to a [`StepSink`] (a file being written: no
+//! step's fields are held past its own step, so memory does not grow with
+//! the number of output steps) or, without a sink, kept in the record.
 
 use std::time::Instant;
 
@@ -9,21 +12,30 @@ use fibernet_core::model::{Fields, LOCAL_ROTATION};
 use fibernet_core::network::Refinement;
 use fibernet_core::record::{Failure, SceneRecord, Series, StepStats};
 use fibernet_core::scene::{Meta, Scene, SceneSpec};
-use fibernet_core::solve::{solve_path, solve_path_at, Minimizer, StepRecord};
+use fibernet_core::solve::{equal_targets, Minimizer, PathFollower, StepRecord};
 use fibernet_core::CoreError;
 use fibernet_store::keys;
+use fibernet_store::record::FieldLayout;
+
+/// Where the fields of each converged step of a scene go.
+pub trait StepSink {
+    /// The fields of stored step `k` (0-based) of a scene laid out as `layout`.
+    fn step(&mut self, layout: &FieldLayout, k: usize, fields: Fields);
+}
 
 /// Build and solve `spec` under the id `id`; `on_step` sees each converged
-/// step (for progress). A scene that cannot be built is an error; a solver
+/// step (for progress). The fields of every step go to `sink`, or, without
+/// one, into the record. A scene that cannot be built is an error; a solver
 /// failure is a record with the converged steps and the failure.
 pub fn run_scene(
     id: &str,
     spec: &SceneSpec,
     on_step: &mut dyn FnMut(&StepRecord),
+    sink: Option<&mut dyn StepSink>,
 ) -> Result<SceneRecord, CoreError> {
     let start = Instant::now();
     let mut scene = spec.build()?;
-    let mut rec = solve(id, spec, scene.as_mut(), on_step);
+    let mut rec = solve(id, spec, scene.as_mut(), on_step, sink);
     rec.wall_time_s = start.elapsed().as_secs_f64();
     Ok(rec)
 }
@@ -53,6 +65,7 @@ pub fn build_failed(id: &str, spec: &SceneSpec, error: &CoreError) -> SceneRecor
         },
         measures: Vec::new(),
         fields: Vec::new(),
+        limit_points: Vec::new(),
         failure: Some(Failure::Build(error.to_string())),
         warnings: Vec::new(),
         n_free: 0,
@@ -74,16 +87,31 @@ pub fn solve(
     spec: &SceneSpec,
     scene: &mut dyn Scene,
     on_step: &mut dyn FnMut(&StepRecord),
+    sink: Option<&mut dyn StepSink>,
 ) -> SceneRecord {
     let (Some(refine), true) = (spec.refine(), scene.element_segments().is_some()) else {
-        return solve_once(id, spec, scene, None, on_step);
+        return solve_once(id, spec, scene, None, on_step, &mut keep_or(sink));
     };
     let start = Instant::now();
     let m = refine.first_pass_steps;
-    let first_targets: Vec<f64> = (1..=m).map(|k| k as f64 / m as f64).collect();
-    let first = solve_once(id, spec, scene, Some(first_targets), on_step);
-    let segments = scene.element_segments().unwrap_or_default();
-    let flagged = flagged_segments(&first.fields, segments, refine.above_rad);
+    let segments = scene.element_segments().unwrap_or_default().to_vec();
+    let mut flagged: Vec<u32> = Vec::new();
+    let first = solve_once(
+        id,
+        spec,
+        scene,
+        Some(equal_targets(m)),
+        on_step,
+        &mut |_, f: Fields| {
+            flagged.extend(flagged_segments(
+                std::slice::from_ref(&f),
+                &segments,
+                refine.above_rad,
+            ))
+        },
+    );
+    flagged.sort_unstable();
+    flagged.dedup();
     let first_stopped = first.failure.as_ref().map(|f| {
         let at = match f {
             Failure::Solve(s) => format!(
@@ -125,8 +153,9 @@ pub fn solve(
             Meta::F64(start.elapsed().as_secs_f64()),
         ),
     ];
+    let mut per_step = keep_or(sink);
     if flagged.is_empty() {
-        let mut rec = solve_once(id, spec, scene, None, on_step);
+        let mut rec = solve_once(id, spec, scene, None, on_step, &mut per_step);
         rec.attrs.append(&mut attrs);
         rec.warnings.extend(first_stopped);
         return rec;
@@ -137,13 +166,20 @@ pub fn solve(
     };
     match spec.build_refined(&refinement) {
         Ok(mut fine) => {
-            let mut rec = solve_once(id, spec, fine.as_mut(), None, on_step);
+            // Flagged stubs stay one element: count the segments refined.
+            let refined = changed_segments(&segments, fine.element_segments().unwrap_or_default());
+            for (k, v) in attrs.iter_mut() {
+                if k == keys::REFINED_SEGMENTS {
+                    *v = Meta::I64(refined as i64);
+                }
+            }
+            let mut rec = solve_once(id, spec, fine.as_mut(), None, on_step, &mut per_step);
             rec.attrs.append(&mut attrs);
             rec.warnings.extend(first_stopped);
             rec
         }
         Err(e) => {
-            let mut rec = solve_once(id, spec, scene, None, on_step);
+            let mut rec = solve_once(id, spec, scene, None, on_step, &mut per_step);
             rec.attrs.append(&mut attrs);
             rec.warnings.push(format!(
                 "the refined scene could not be built ({e}); the scene is solved unrefined"
@@ -152,6 +188,22 @@ pub fn solve(
             rec
         }
     }
+}
+
+/// The segments whose element count differs between two element-to-segment
+/// maps of one network (segment ids shared).
+fn changed_segments(before: &[u32], after: &[u32]) -> usize {
+    let count = |map: &[u32]| {
+        let mut n = vec![0usize; map.iter().map(|&s| s as usize + 1).max().unwrap_or(0)];
+        for &s in map {
+            n[s as usize] += 1;
+        }
+        n
+    };
+    let (a, b) = (count(before), count(after));
+    (0..a.len().max(b.len()))
+        .filter(|&s| a.get(s) != b.get(s))
+        .count()
 }
 
 /// The segments (sorted) with an element whose local rotation exceeded
@@ -174,56 +226,125 @@ pub fn flagged_segments(fields: &[Fields], segment_of: &[u32], above_rad: f64) -
     flagged
 }
 
+/// What a pass does with the fields of each step: hands them to the sink,
+/// or keeps them (returned by [`PerStep::kept`]).
+enum PerStepTo<'a> {
+    Sink(&'a mut dyn StepSink),
+    Keep(Vec<Fields>),
+}
+
+/// The fields of each step of a pass go to `sink`, or are kept.
+struct PerStep<'a> {
+    to: PerStepTo<'a>,
+}
+
+fn keep_or(sink: Option<&mut dyn StepSink>) -> PerStep<'_> {
+    PerStep {
+        to: match sink {
+            Some(s) => PerStepTo::Sink(s),
+            None => PerStepTo::Keep(Vec::new()),
+        },
+    }
+}
+
+/// A pass's use of the fields of each converged step (0-based index).
+trait PassFields {
+    fn take(&mut self, layout: &FieldLayout, k: usize, fields: Fields);
+    fn kept(&mut self) -> Vec<Fields> {
+        Vec::new()
+    }
+}
+
+impl PassFields for PerStep<'_> {
+    fn take(&mut self, layout: &FieldLayout, k: usize, fields: Fields) {
+        match &mut self.to {
+            PerStepTo::Sink(s) => s.step(layout, k, fields),
+            PerStepTo::Keep(v) => v.push(fields),
+        }
+    }
+    fn kept(&mut self) -> Vec<Fields> {
+        match &mut self.to {
+            PerStepTo::Keep(v) => std::mem::take(v),
+            PerStepTo::Sink(_) => Vec::new(),
+        }
+    }
+}
+
+impl<F: FnMut(usize, Fields)> PassFields for F {
+    fn take(&mut self, _layout: &FieldLayout, k: usize, fields: Fields) {
+        self(k, fields)
+    }
+}
+
 /// One pass of [`solve`]: the load path of `scene` (through `targets` when
-/// given, else the scene's own output steps) into a record.
+/// given, else the scene's own output steps) into a record, the fields of
+/// each converged step handed to `per_step` as it converges.
 fn solve_once(
     id: &str,
     spec: &SceneSpec,
     scene: &mut dyn Scene,
     targets: Option<Vec<f64>>,
     on_step: &mut dyn FnMut(&StepRecord),
+    per_step: &mut dyn PassFields,
 ) -> SceneRecord {
     let steps = scene.n_steps();
     let mut solvers = scene.solver().build();
     let load = scene.load();
-    let targets = targets.or_else(|| scene.load_factors());
-    let model = scene.model();
-    let u0 = vec![0.0; model.n_free()];
-    let fallback = solvers
-        .fallback
-        .as_mut()
-        .map(|b| b.as_mut() as &mut dyn Minimizer);
-    let path = match &targets {
-        None => solve_path(
-            model,
-            steps,
-            &u0,
-            solvers.primary.as_mut(),
-            fallback,
-            &solvers.stepping,
-            on_step,
-        ),
-        Some(t) => solve_path_at(
-            model,
-            t,
-            &u0,
-            solvers.primary.as_mut(),
-            fallback,
-            &solvers.stepping,
-            on_step,
-        ),
+    let targets = targets
+        .or_else(|| scene.load_factors())
+        .unwrap_or_else(|| equal_targets(steps));
+    let (mesh, dof_names, energy_parts, prescribed, n_free, u0) = {
+        let model = scene.model();
+        (
+            model.mesh().to_owned(),
+            model
+                .dof_names()
+                .iter()
+                .map(|s| s.to_string())
+                .collect::<Vec<_>>(),
+            model
+                .energy_parts()
+                .iter()
+                .map(|s| s.to_string())
+                .collect::<Vec<_>>(),
+            model.dofs().prescribed_components(),
+            model.n_free(),
+            vec![0.0; model.n_free()],
+        )
     };
-    let fields: Vec<_> = path
-        .steps
-        .iter()
-        .map(|r| model.state(&r.u, r.load_factor))
-        .collect();
-    let mesh = model.mesh().to_owned();
-    let dof_names = model.dof_names().iter().map(|s| s.to_string()).collect();
-    let energy_parts = model.energy_parts().iter().map(|s| s.to_string()).collect();
-    let prescribed = model.dofs().prescribed_components();
-    let n_free = model.n_free();
-    let measured: Vec<Vec<f64>> = fields.iter().map(|f| scene.measure(f)).collect();
+    let layout = FieldLayout {
+        n_nodes: mesh.n_nodes(),
+        n_elements: mesh.n_elements(),
+        dof_names: dof_names.clone(),
+        energy_parts: energy_parts.clone(),
+    };
+    let mut path = PathFollower::new(scene.model(), &u0, &targets, solvers.stepping);
+    drop(u0);
+    let mut stats = Vec::with_capacity(targets.len());
+    let mut measured: Vec<Vec<f64>> = Vec::with_capacity(targets.len());
+    let mut loads = Vec::with_capacity(targets.len());
+    let mut failure = None;
+    while !path.done() {
+        let fallback = solvers
+            .fallback
+            .as_mut()
+            .map(|b| b.as_mut() as &mut dyn Minimizer);
+        let model = scene.model();
+        match path.advance(model, solvers.primary.as_mut(), fallback) {
+            Ok(r) => {
+                on_step(&r);
+                let fields = model.state(path.state(), r.load_factor);
+                measured.push(scene.measure(&fields));
+                per_step.take(&layout, stats.len(), fields);
+                loads.push(load.at(r.load_factor));
+                stats.push(StepStats::from(&r));
+            }
+            Err(f) => {
+                failure = Some(f);
+                break;
+            }
+        }
+    }
     let measures = scene
         .measures()
         .iter()
@@ -246,17 +367,18 @@ fn solve_once(
         sets: description.sets,
         attrs: description.attrs,
         steps_requested: steps,
-        steps: path.steps.iter().map(StepStats::from).collect(),
+        steps: stats,
         load: Series {
             name: load.name.to_string(),
             unit: load.unit.to_string(),
             doc: String::new(),
-            values: path.steps.iter().map(|r| load.at(r.load_factor)).collect(),
+            values: loads,
         },
         measures,
-        fields,
+        fields: per_step.kept(),
+        limit_points: std::mem::take(&mut path.limit_points),
         warnings: scene.warnings(&measured),
-        failure: path.failure.map(Failure::Solve),
+        failure: failure.map(Failure::Solve),
         n_free,
         wall_time_s: 0.0,
     }

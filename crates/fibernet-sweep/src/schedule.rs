@@ -1,20 +1,53 @@
 //! Running a sweep: scenes in parallel on a rayon pool (one thread per
-//! scene), one writer (the calling thread) fed by a channel that commits each
-//! finished scene to the file, resume, and the summary.
+//! scene), one writer (the calling thread) fed by a bounded channel that
+//! commits the fields of every converged step as it comes and each finished
+//! scene's record after them, resume, and the summary.
 
 use std::path::Path;
 use std::sync::mpsc;
 
+use fibernet_core::model::Fields;
 use fibernet_core::record::{SceneRecord, COMPLETE};
-use fibernet_store::record::scene_tree;
+use fibernet_store::record::{scene_tree, step_fields_tree, FieldLayout, FieldPrecision};
 use fibernet_store::sweepfile::{fnv1a_hex, read_identity, SweepFile, SweepIdentity};
+use fibernet_store::tree::Tree;
 use fibernet_store::write::FileMeta;
 use fibernet_store::StoreError;
 
 use crate::error::SweepError;
 use crate::plan::{Planned, Shard, SweepSpec};
 use crate::progress::Progress;
-use crate::runner::{build_failed, run_scene};
+use crate::runner::{build_failed, run_scene, StepSink};
+
+/// What the scene threads send the writer.
+enum Msg<'a> {
+    /// The fields of stored step `k` of scene `id`, as their group.
+    Step { id: String, k: usize, tree: Tree },
+    /// A finished scene (boxed: the channel's slots are the size of the
+    /// larger variant).
+    Done(Box<(Planned, SceneRecord, crate::progress::SceneProgress<'a>)>),
+}
+
+/// A scene thread's sink: each step's fields as a tree, to the writer.
+struct ToWriter<'s, 'a> {
+    id: String,
+    precision: FieldPrecision,
+    tx: &'s mpsc::SyncSender<Msg<'a>>,
+}
+
+impl StepSink for ToWriter<'_, '_> {
+    fn step(&mut self, layout: &FieldLayout, k: usize, fields: Fields) {
+        let tree = step_fields_tree(layout, &fields, self.precision);
+        drop(fields);
+        // The writer, once a write failed, drops every later step (and a
+        // closed channel drops this one); the sweep returns that error.
+        let _ = self.tx.send(Msg::Step {
+            id: self.id.clone(),
+            k,
+            tree,
+        });
+    }
+}
 
 /// Options of a sweep run.
 #[derive(Debug, Clone)]
@@ -44,7 +77,8 @@ pub struct Summary {
     pub selected: usize,
     /// Already complete in the file, skipped.
     pub skipped: usize,
-    /// Failed in the file before, removed and redone.
+    /// Failed or interrupted (still `running`) in the file before, removed
+    /// and redone.
     pub redone: usize,
     /// Completed now.
     pub completed: usize,
@@ -144,7 +178,9 @@ pub fn run_sweep(
         .num_threads(opts.jobs)
         .build()
         .map_err(|e| SweepError::Core(fibernet_core::CoreError::invalid("jobs", e.to_string())))?;
-    let (tx, rx) = mpsc::channel::<(Planned, SceneRecord, crate::progress::SceneProgress<'_>)>();
+    // Bounded: a scene whose steps come faster than they are written waits.
+    let (tx, rx) = mpsc::sync_channel::<Msg<'_>>(2 * opts.jobs.max(1));
+    let precision = spec.output().field_precision;
     let mut write_error = None;
     std::thread::scope(|scope| {
         let progress = &progress;
@@ -162,11 +198,21 @@ pub fn run_sweep(
                         let Some(p) = todo.get(k) else { break };
                         let sp = progress.start(&p.id, p.spec.n_steps());
                         let load = p.spec.load_path();
-                        let res = run_scene(&p.id, &p.spec, &mut |r| {
-                            sp.step(r.step, load.name, load.at(r.load_factor), r.iterations)
-                        })
+                        let mut sink = ToWriter {
+                            id: p.id.clone(),
+                            precision,
+                            tx: &tx,
+                        };
+                        let res = run_scene(
+                            &p.id,
+                            &p.spec,
+                            &mut |r| {
+                                sp.step(r.step, load.name, load.at(r.load_factor), r.iterations)
+                            },
+                            Some(&mut sink),
+                        )
                         .unwrap_or_else(|e| build_failed(&p.id, &p.spec, &e));
-                        if tx.send((p.clone(), res, sp)).is_err() {
+                        if tx.send(Msg::Done(Box::new((p.clone(), res, sp)))).is_err() {
                             break;
                         }
                     });
@@ -174,32 +220,58 @@ pub fn run_sweep(
             });
             drop(tx);
         });
-        for (p, res, sp) in rx {
-            let sc = &res;
-            let line = match &sc.failure {
-                Some(fibernet_core::record::Failure::Build(e)) => format!("{}: failed: {e}", p.id),
-                _ => format!(
-                    "{}: {}, {} of {} steps, {} DOFs, {} iterations, {:.1} s",
-                    p.id,
-                    sc.status(),
-                    sc.steps.len(),
-                    sc.steps_requested,
-                    sc.n_free,
-                    sc.iterations(),
-                    sc.wall_time_s
-                ),
-            };
-            match &sc.failure {
-                Some(f) => summary.failed.push((p.id.clone(), f.to_string())),
-                None => summary.completed += 1,
-            }
-            let tree = scene_tree(sc, spec.output().field_precision);
-            if write_error.is_none() {
-                if let Err(e) = file.add_scene(&p.id, &tree) {
-                    write_error = Some(e);
+        let mut begun = std::collections::BTreeSet::new();
+        for msg in rx {
+            match msg {
+                Msg::Step { id, k, tree } => {
+                    if write_error.is_some() {
+                        continue;
+                    }
+                    let res = if begun.insert(id.clone()) {
+                        file.begin_scene(&id)
+                    } else {
+                        Ok(())
+                    };
+                    if let Err(e) = res.and_then(|_| file.add_step_fields(&id, k, &tree)) {
+                        write_error = Some(e);
+                    }
+                }
+                Msg::Done(done) => {
+                    let (p, res, sp) = *done;
+                    let sc = &res;
+                    let line = match &sc.failure {
+                        Some(fibernet_core::record::Failure::Build(e)) => {
+                            format!("{}: failed: {e}", p.id)
+                        }
+                        _ => format!(
+                            "{}: {}, {} of {} steps, {} DOFs, {} iterations, {:.1} s",
+                            p.id,
+                            sc.status(),
+                            sc.steps.len(),
+                            sc.steps_requested,
+                            sc.n_free,
+                            sc.iterations(),
+                            sc.wall_time_s
+                        ),
+                    };
+                    match &sc.failure {
+                        Some(f) => summary.failed.push((p.id.clone(), f.to_string())),
+                        None => summary.completed += 1,
+                    }
+                    let tree = scene_tree(sc, precision);
+                    if write_error.is_none() {
+                        let res = if begun.remove(&p.id) {
+                            file.finish_scene(&p.id, &tree)
+                        } else {
+                            file.add_scene(&p.id, &tree)
+                        };
+                        if let Err(e) = res {
+                            write_error = Some(e);
+                        }
+                    }
+                    progress.finish(sp, &line);
                 }
             }
-            progress.finish(sp, &line);
         }
     });
     progress.close();

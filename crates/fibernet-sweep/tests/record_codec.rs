@@ -85,7 +85,7 @@ fn records_of_every_kind_round_trip() {
     for text in [CELL, STRETCH] {
         let spec = SceneSpec::from_toml(text).unwrap();
         let id = spec.name().unwrap().to_string();
-        records.push(run_scene(&id, &spec, &mut |_| {}).unwrap());
+        records.push(run_scene(&id, &spec, &mut |_| {}, None).unwrap());
     }
     // A network scene whose solver fails (plain Newton through a snap-through).
     let arch = std::fs::read_to_string(
@@ -96,7 +96,7 @@ fn records_of_every_kind_round_trip() {
     let mut net = NetworkSpec::from_json(&arch).unwrap();
     net.solver.method = SolverMethod::PlainNewton;
     let spec = SceneSpec::Network(Box::new(net));
-    let failed = run_scene("arch", &spec, &mut |_| {}).unwrap();
+    let failed = run_scene("arch", &spec, &mut |_| {}, None).unwrap();
     assert!(matches!(failed.failure, Some(Failure::Solve(_))));
     records.push(failed);
     // A scene that could not be built.

@@ -39,7 +39,7 @@ step = {step}
 }
 
 fn solve(spec: &SceneSpec) -> SceneRecord {
-    let rec = run_scene("t", spec, &mut |_| {}).unwrap();
+    let rec = run_scene("t", spec, &mut |_| {}, None).unwrap();
     assert!(rec.failure.is_none(), "{:?}", rec.failure);
     rec
 }
@@ -51,14 +51,23 @@ fn attr(rec: &SceneRecord, name: &str) -> i64 {
     }
 }
 
+/// The segment of each element of the scene as built.
+fn segments_of(spec: &SceneSpec) -> Vec<u32> {
+    spec.build()
+        .unwrap()
+        .element_segments()
+        .expect("a network scene")
+        .to_vec()
+}
+
 fn last_energy(rec: &SceneRecord) -> f64 {
     rec.steps.last().unwrap().energy
 }
 
 /// The refined pass has `n_el = 8` in exactly the segments whose elements
 /// rotated more than 0.05 rad relative to their chords in the plain
-/// `n_el = 2` solution (recomputed here from that solution's stored field),
-/// 2 elsewhere, and its energy at 20 % is at least three times closer to the
+/// `n_el = 2` solution (recomputed here from that solution's stored field)
+/// but stubs (one element either way), 2 elsewhere, and its energy at 20 % is at least three times closer to the
 /// uniform `n_el = 8` energy than the `n_el = 2` energy is.
 ///
 /// In five steps of 4 % (the first pass too): in two steps of 10 % the
@@ -78,9 +87,7 @@ fn refines_the_flagged_segments_towards_the_fine_energy() {
 
     // The flagged segments, from the coarse record (elements come segment by
     // segment, two per segment).
-    let segment_of: Vec<u32> = (0..coarse.mesh.n_elements() as u32)
-        .map(|e| e / 2)
-        .collect();
+    let segment_of = segments_of(&steps("n_el = 2"));
     let flagged = flagged_segments(&coarse.fields, &segment_of, 0.05);
     let most: f64 = coarse
         .fields
@@ -93,14 +100,22 @@ fn refines_the_flagged_segments_towards_the_fine_energy() {
         "{} flagged",
         flagged.len()
     );
-    assert_eq!(attr(&refined, "refined_segments"), flagged.len() as i64);
+    // A flagged stub (one element: docs/model.md) stays one element.
+    let stubs = flagged
+        .iter()
+        .filter(|&&f| segment_of.iter().filter(|&&s| s == f).count() == 1)
+        .count();
+    assert_eq!(
+        attr(&refined, "refined_segments"),
+        (flagged.len() - stubs) as i64
+    );
     assert_eq!(
         attr(&refined, "first_pass_elements"),
         coarse.mesh.n_elements() as i64
     );
     assert_eq!(
         refined.mesh.n_elements(),
-        coarse.mesh.n_elements() + 6 * flagged.len()
+        coarse.mesh.n_elements() + 6 * (flagged.len() - stubs)
     );
     assert_eq!(
         attr(&refined, "first_pass_iterations"),
@@ -123,29 +138,36 @@ fn refines_the_flagged_segments_towards_the_fine_energy() {
 #[test]
 fn the_first_pass_takes_its_own_steps() {
     let one_step = solve(&parse_with("n_el = 2", 0.2).unwrap());
-    let segment_of: Vec<u32> = (0..one_step.mesh.n_elements() as u32)
-        .map(|e| e / 2)
-        .collect();
+    let segment_of = segments_of(&parse_with("n_el = 2", 0.2).unwrap());
     let flagged = flagged_segments(&one_step.fields, &segment_of, 0.05);
     let refined = solve(&scene(
         "n_el = 2\nrefine = { above_rad = 0.05, n_el = 8, first_pass_steps = 1 }",
     ));
-    assert_eq!(attr(&refined, "refined_segments"), flagged.len() as i64);
+    let stubs = flagged
+        .iter()
+        .filter(|&&f| segment_of.iter().filter(|&&s| s == f).count() == 1)
+        .count();
+    assert_eq!(
+        attr(&refined, "refined_segments"),
+        (flagged.len() - stubs) as i64
+    );
     assert_eq!(attr(&refined, "refine_first_pass_steps"), 1);
     assert_eq!(refined.steps.len(), 2);
 }
 
 /// A first pass that stops early says so in the record's warnings (here
-/// Newton gets two iterations, no cuts and no fallback: nothing converges).
+/// Newton gets two iterations, no cuts, no path control (whose gradient flow
+/// would converge) and no fallback: nothing converges).
 #[test]
 fn a_first_pass_that_stops_is_reported() {
     let mut spec = scene("n_el = 2\nrefine = { above_rad = 0.05, first_pass_steps = 1 }");
     if let SceneSpec::Cell(c) = &mut spec {
         c.solver.newton.max_iterations = 2;
         c.solver.stepping.max_cuts = 0;
+        c.solver.stepping.path_tolerance = f64::INFINITY;
         c.solver.fallback = false;
     }
-    let rec = run_scene("t", &spec, &mut |_| {}).unwrap();
+    let rec = run_scene("t", &spec, &mut |_| {}, None).unwrap();
     assert_eq!(attr(&rec, "refined_segments"), 0);
     assert!(
         rec.warnings.iter().any(|w| w.starts_with(
@@ -174,7 +196,7 @@ fn nothing_flagged_is_the_plain_path() {
 #[test]
 fn the_size_estimate_bounds_the_refined_mesh() {
     let est = |network: &str| match scene(network) {
-        SceneSpec::Cell(c) => c.network.estimate(&c.domain, c.material.radius_um, 2),
+        SceneSpec::Cell(c) => c.network.estimate(&c.domain, c.material.radius_um),
         _ => unreachable!(),
     };
     let refined = est("n_el = 2\nrefine = { above_rad = 0.05, n_el = 8 }");

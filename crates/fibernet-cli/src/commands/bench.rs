@@ -92,6 +92,8 @@ struct Sums {
     krylov: usize,
     levels: usize,
     cuts: usize,
+    limit_points: usize,
+    flow_steps: usize,
     time: PhaseTimes,
     last_step_at: f64,
 }
@@ -127,11 +129,13 @@ pub fn run(args: BenchArgs) -> Result<ExitCode> {
         sums.local_iterations += r.local_iterations;
         sums.local_factorizations += r.local_factorizations;
         sums.levels += r.levels;
+        sums.limit_points += r.limit_points;
+        sums.flow_steps += r.flow_steps;
         sums.cuts += r.cuts;
         sums.time.add(&r.time);
         sums.last_step_at = t_solve.elapsed().as_secs_f64();
     };
-    let mut rec = fibernet_sweep::runner::solve(&id, &spec, scene.as_mut(), &mut on_step);
+    let mut rec = fibernet_sweep::runner::solve(&id, &spec, scene.as_mut(), &mut on_step, None);
     let t_total_solve = t_solve.elapsed().as_secs_f64();
     rec.wall_time_s = start.elapsed().as_secs_f64();
     let t_path = sums.last_step_at;
@@ -191,6 +195,8 @@ pub fn run(args: BenchArgs) -> Result<ExitCode> {
         },
         "levels": sums.levels,
         "cuts": sums.cuts,
+        "limit_points": sums.limit_points,
+        "flow_steps": sums.flow_steps,
         "per_step": {
             "iterations": sums.iterations as f64 / steps,
             "factorizations": sums.factorizations as f64 / steps,
@@ -221,7 +227,8 @@ pub fn run(args: BenchArgs) -> Result<ExitCode> {
         "{id}: {} free DOFs, {} elements; {} of {} steps, {} iterations ({:.2} per step), \
          {} factorisations ({:.2} per step, {:.2} per iteration), {} iterations on a held factor \
          ({} Krylov iterations), {} chord steps, {} levels accepted on a held factor, {} quadratic \
-         starts; {} local solves ({} iterations, {} small factorisations)",
+         starts; {} local solves ({} iterations, {} small factorisations); {} sub-increments, {} \
+         rejected, {} limit points ({} flow steps)",
         rec.n_free,
         rec.mesh.n_elements(),
         rec.steps.len(),
@@ -238,7 +245,11 @@ pub fn run(args: BenchArgs) -> Result<ExitCode> {
         sums.quadratic,
         sums.local_solves,
         sums.local_iterations,
-        sums.local_factorizations
+        sums.local_factorizations,
+        sums.levels,
+        sums.cuts,
+        sums.limit_points,
+        sums.flow_steps
     );
     eprintln!(
         "{id}: wall {total:.3} s = generation {t_gen:.3} + assembly {:.3} + factorisation {:.3} \

@@ -136,6 +136,14 @@ pub fn run(args: InfoArgs) -> Result<()> {
         "{complete} complete, {failed} failed, {saddled} with an accepted state that is a saddle \
          (left out of pooled measures unless `analyze --include-saddles`)"
     );
+    let running = f.running_ids()?;
+    if !running.is_empty() {
+        println!(
+            "{} interrupted while solving (status running; rerun the sweep to redo them): {}",
+            running.len(),
+            running.join(" ")
+        );
+    }
     if sweep.is_some() {
         if let Ok(spec) = serde_json::from_str::<SweepSpec>(&config) {
             if let Ok(plan) = spec.plan() {

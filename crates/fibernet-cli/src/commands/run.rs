@@ -9,8 +9,9 @@ use anyhow::{bail, Context, Result};
 use clap::Args;
 use fibernet_core::scene::{LoadPath, SceneSpec};
 use fibernet_core::solve::StepRecord;
-use fibernet_store::write::{write_file, FileMeta};
-use fibernet_sweep::runner::run_scene;
+use fibernet_store::record::FieldPrecision;
+use fibernet_store::write::FileMeta;
+use fibernet_sweep::single::run_to_file;
 
 /// Arguments of `fibernet run`.
 #[derive(Args)]
@@ -137,19 +138,25 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
     eprintln!("{id}: building the {} scene", spec.kind());
     let t = std::time::Instant::now();
     let mut on_step = progress(args.quiet, spec.n_steps(), spec.load_path());
-    let rec =
-        run_scene(&id, &spec, &mut on_step).with_context(|| format!("in {}", input.display()))?;
-    eprintln!(
-        "{id}: {} elements, {} free DOFs; built and solved in {:.2} s",
-        rec.mesh.n_elements(),
-        rec.n_free,
-        t.elapsed().as_secs_f64()
-    );
     let meta = FileMeta {
         command: std::env::args().collect::<Vec<_>>().join(" "),
         config_json,
     };
-    write_file(&args.output, &meta, std::slice::from_ref(&rec))?;
+    let rec = run_to_file(
+        &id,
+        &spec,
+        &args.output,
+        &meta,
+        FieldPrecision::F64,
+        &mut on_step,
+    )
+    .with_context(|| format!("in {}", input.display()))?;
+    eprintln!(
+        "{id}: {} elements, {} free DOFs; built, solved and written in {:.2} s",
+        rec.mesh.n_elements(),
+        rec.n_free,
+        t.elapsed().as_secs_f64()
+    );
     eprintln!(
         "{id}: {} of {} steps converged, {} iterations, {:.3} s; wrote {} and {} (from {})",
         rec.steps.len(),

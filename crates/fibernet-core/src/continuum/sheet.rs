@@ -290,6 +290,30 @@ impl EnergyModel for SheetModel {
     fn length_scale(&self) -> f64 {
         self.length_scale
     }
+    /// A uniform drag per unit area (`int_A |v|^2 dA`), diagonalised by the
+    /// HRZ rule: a Tri3's nodes take `A / 3`; a Tri6's corners `A / 19` and
+    /// its mid-side nodes `16 A / 57` (the consistent diagonal `A / 30`,
+    /// `8 A / 45` scaled to the element's area).
+    fn drag(&self, d: &mut [f64]) {
+        let mut full = vec![0.0; self.dofs.n_dof()];
+        let arity = self.element_type.arity();
+        for ids in self.connectivity.chunks_exact(arity) {
+            let a = element_area(&self.nodes, self.element_type, ids);
+            for (k, &n) in ids.iter().enumerate() {
+                let w = match (self.element_type, k) {
+                    (ElementType::Tri3, _) => a / 3.0,
+                    (_, 0..=2) => a / 19.0,
+                    _ => 16.0 * a / 57.0,
+                };
+                full[2 * n as usize] += w;
+                full[2 * n as usize + 1] += w;
+            }
+        }
+        crate::model::gather_lumped(&self.dofs, &full, d);
+    }
+    fn prescribed_rate(&self) -> f64 {
+        crate::model::prescribed_translation_rate(&self.dofs)
+    }
 }
 
 impl FieldModel for SheetModel {

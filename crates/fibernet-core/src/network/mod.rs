@@ -98,13 +98,19 @@ impl Refinement {
             .map(|_| self.n_el)
     }
 
-    /// The element count rule of a scene: the refined count for flagged
-    /// segments (if any), else `base(length)`.
+    /// The element count rule of a scene: one element for a stub no longer
+    /// than `stub_um` (refined or not: [`crate::params::NetworkGenSpec::elements_per_segment`]),
+    /// the refined count for other flagged segments (if any), else
+    /// `base(length)`.
     pub fn rule<'a>(
         refinement: Option<&'a Refinement>,
+        stub_um: f64,
         base: impl Fn(f64) -> usize + 'a,
     ) -> impl Fn(usize, f64) -> usize + 'a {
         move |s, l| {
+            if l <= stub_um {
+                return 1;
+            }
             refinement
                 .and_then(|r| r.elements(s))
                 .unwrap_or_else(|| base(l))

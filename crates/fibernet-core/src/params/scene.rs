@@ -311,16 +311,17 @@ pub struct SizeEstimate {
     pub elements: f64,
     /// Degrees of freedom (three per node).
     pub dofs: f64,
-    /// Memory of building and solving it with every step's fields kept, bytes.
+    /// Memory of building and solving it, one step's fields held at a time
+    /// (they are written as each step converges), bytes.
     pub bytes: f64,
 }
 
-/// Memory per DOF of a solved scene (the factor, the model and its
-/// workspaces), bytes: measured 2.7 kB from the peak resident memory of
-/// `fibernet run` on 74 000 and 300 000 DOF cell scenes (3.3 and 3.2 kB per
-/// DOF with 22 steps of fields).
+/// Memory per DOF of a solved scene (the factor, the model, the solvers'
+/// workspaces and the flow's), bytes: an upper bound, from the peak resident
+/// memory of `fibernet run` (BENCHMARKS.md).
 pub const BYTES_PER_DOF: f64 = 2700.0;
-/// Memory per DOF and stored step (displacements, reactions, energies, strains), bytes.
+/// Memory per DOF of one stored step's fields (displacements, reactions,
+/// energies, strains, and their copy being written), bytes.
 pub const BYTES_PER_DOF_STEP: f64 = 30.0;
 
 impl SizeEstimate {
@@ -332,44 +333,56 @@ impl SizeEstimate {
 
 impl NetworkGenSpec {
     /// The expected size of this network in `domain` with fibers of radius
-    /// `radius_um`, for `steps` stored steps: fibers `rho (W + L)(H + L) / L`,
+    /// `radius_um`: fibers `rho (W + L)(H + L) / L`,
     /// crossings `rho^2 W H / pi` (isotropic lines of length density `rho`),
-    /// segments two per crossing plus one per fiber, `n_el` elements per
-    /// segment (an upper bound with `element_length_um`; with `refine`, its
-    /// `n_el`, the bound where every segment is refined), nodes at
-    /// crossings, fiber ends and inside segments.
-    pub fn estimate(&self, domain: &DomainSpec, radius_um: f64, steps: usize) -> SizeEstimate {
+    /// segments two per crossing plus one per fiber, of which the share
+    /// `p = 1 - exp(-2 rho r)` are stubs of one element (a fiber meets
+    /// crossings at the rate `2 rho / pi` per um, so its segments are
+    /// exponential in length and `p` is their chance to be no longer than
+    /// `pi r`), the rest `n_el` elements (an upper bound with
+    /// `element_length_um`; with `refine`, its `n_el`, the bound where every
+    /// segment is refined); nodes at crossings, fiber ends and inside
+    /// segments.
+    pub fn estimate(&self, domain: &DomainSpec, radius_um: f64) -> SizeEstimate {
         let (w, h, l) = (domain.width_um, domain.height_um, self.fiber_length_um);
         let rho = self.line_density(radius_um);
         let fibers = rho * (w + l) * (h + l) / l;
         let crossings = rho * rho * w * h / std::f64::consts::PI;
         let segments = 2.0 * crossings + fibers;
+        let stubs = segments * (1.0 - (-2.0 * rho * radius_um).exp());
         let n_el = self.refine.map_or(self.n_el, |r| r.n_el.max(self.n_el)) as f64;
-        let elements = segments * n_el;
-        let nodes = crossings + 2.0 * fibers + segments * (n_el - 1.0);
+        let elements = stubs + (segments - stubs) * n_el;
+        let nodes = crossings + 2.0 * fibers + (segments - stubs) * (n_el - 1.0);
         let dofs = 3.0 * nodes;
         SizeEstimate {
             nodes,
             elements,
             dofs,
-            bytes: dofs * (BYTES_PER_DOF + BYTES_PER_DOF_STEP * steps as f64),
+            bytes: dofs * (BYTES_PER_DOF + BYTES_PER_DOF_STEP),
         }
     }
 }
 
 impl NetworkGenSpec {
+    /// The longest stub, um: a segment no longer than `pi r` of fibers of
+    /// radius `radius_um` is one element whatever the rule.
+    pub fn stub_length_um(radius_um: f64) -> f64 {
+        std::f64::consts::PI * radius_um
+    }
+
     /// Elements of a segment of length `length_um` with fibers of radius
-    /// `radius_um`: `n_el`, or by the adaptive rule of `element_length_um`.
+    /// `radius_um`: one for a stub no longer than `pi r` (docs/model.md:
+    /// it cannot buckle, one two-node beam is exact for it in the linear
+    /// range, and elements shorter than their radius only add spurious
+    /// nanometre-scale equilibria), else `n_el`, or by the adaptive rule of
+    /// `element_length_um`.
     pub fn elements_per_segment(&self, length_um: f64, radius_um: f64) -> usize {
+        if length_um <= Self::stub_length_um(radius_um) {
+            return 1;
+        }
         match self.element_length_um {
             None => self.n_el,
-            Some(h) => {
-                if length_um <= std::f64::consts::PI * radius_um {
-                    1
-                } else {
-                    ((length_um / h).ceil() as usize).clamp(2, self.n_el.max(2))
-                }
-            }
+            Some(h) => ((length_um / h).ceil() as usize).clamp(2, self.n_el.max(2)),
         }
     }
 }

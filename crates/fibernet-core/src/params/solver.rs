@@ -131,6 +131,13 @@ impl SolverSpec {
                 ));
             }
         }
+        let eta = self.stepping.path_tolerance;
+        if !(eta > 0.0 && (eta < 1.0 || eta == f64::INFINITY)) {
+            return Err(crate::CoreError::invalid(
+                format!("{path}.stepping.path_tolerance"),
+                format!("must be in (0, 1), or inf for no path control, got {eta}"),
+            ));
+        }
         if self.stepping.max_cuts > 60 {
             return Err(crate::CoreError::invalid(
                 format!("{path}.stepping.max_cuts"),

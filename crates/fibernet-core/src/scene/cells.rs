@@ -345,10 +345,7 @@ impl KindSpec for CellSceneSpec {
         Ok(Box::new(CellScene::build_refined(self, Some(refinement))?))
     }
     fn estimate(&self) -> Option<crate::params::scene::SizeEstimate> {
-        Some(
-            self.network
-                .estimate(&self.domain, self.material.radius_um, self.n_steps()),
-        )
+        Some(self.network.estimate(&self.domain, self.material.radius_um))
     }
 }
 
@@ -495,7 +492,11 @@ impl CellScene {
             return Err(below_rigidity(what, net.seed, &stats));
         }
         let radius = spec.material.radius_um;
-        let rule = Refinement::rule(refinement, |l| net.elements_per_segment(l, radius));
+        let rule = Refinement::rule(
+            refinement,
+            crate::params::NetworkGenSpec::stub_length_um(radius),
+            |l| net.elements_per_segment(l, radius),
+        );
         let d = discretize(&g, &rule, net.crosslinks);
         let eps = spec.contraction.max;
         let mut loads = Loads::default();

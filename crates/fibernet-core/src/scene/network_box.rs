@@ -215,10 +215,7 @@ impl KindSpec for BoxSceneSpec {
         )?))
     }
     fn estimate(&self) -> Option<crate::params::scene::SizeEstimate> {
-        Some(
-            self.network
-                .estimate(&self.domain, self.material.radius_um, self.strain.n_steps()),
-        )
+        Some(self.network.estimate(&self.domain, self.material.radius_um))
     }
 }
 
@@ -368,7 +365,11 @@ impl BoxScene {
             ));
         }
         let radius = spec.material.radius_um;
-        let rule = Refinement::rule(refinement, |l| net.elements_per_segment(l, radius));
+        let rule = Refinement::rule(
+            refinement,
+            crate::params::NetworkGenSpec::stub_length_um(radius),
+            |l| net.elements_per_segment(l, radius),
+        );
         let d = discretize(&g, &rule, net.crosslinks);
         let d_max = spec.strain.max * dist;
         let motion = match (load, spec.loaded_edge) {

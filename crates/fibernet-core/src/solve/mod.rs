@@ -8,14 +8,19 @@
 //! - [`relax`]: local Newton solves where the residual is concentrated
 //!   (nonlinear elimination);
 //! - [`fire`]: FIRE, an independent first-order minimiser;
-//! - [`stepping`]: load factor from 0 to 1 in steps, with step cutting and fallback;
+//! - [`flow`]: gradient flow to rest (pseudo-transient continuation), the
+//!   path's rule past a limit point;
+//! - [`stepping`]: load factor from 0 to 1 on one quasi-static path, with
+//!   sub-increments by a path-error estimate, limit points and fallback;
 //! - [`floppy`]: unrestrained rigid-body modes, found before any solve;
 //! - [`timing`]: wall time per phase (assembly, factorisation, solves, line search).
 
 mod block_ldlt;
+mod curvature;
 mod faer_ldlt;
 pub mod fire;
 pub mod floppy;
+pub mod flow;
 pub mod linear;
 pub mod newton;
 pub mod relax;
@@ -23,10 +28,14 @@ pub mod stepping;
 pub mod timing;
 
 pub use fire::{Fire, FireOptions};
+pub use flow::{Flow, FlowOptions};
 pub use linear::Inertia;
 pub use newton::{IndefiniteStep, Newton, NewtonOptions};
 pub use relax::RelaxOptions;
-pub use stepping::{solve_path, solve_path_at, PathResult, StepOptions, StepRecord};
+pub use stepping::{
+    equal_targets, solve_path, solve_path_at, LimitPoint, PathFollower, PathResult, StepOptions,
+    StepRecord,
+};
 pub use timing::PhaseTimes;
 
 use crate::model::EnergyModel;
@@ -191,6 +200,12 @@ pub enum LevelFailure {
     Diverged,
     /// The factorisation or the linear solve failed.
     Singular(SingularCause),
+    /// An iterate moved farther from the start than the leash allows
+    /// ([`Minimizer::set_leash`]: the corrector left the predicted branch).
+    LeftBranch {
+        /// The leash, um (largest nodal translation).
+        radius_um: f64,
+    },
 }
 
 impl std::fmt::Display for LevelFailure {
@@ -209,13 +224,18 @@ impl std::fmt::Display for LevelFailure {
             }
             LevelFailure::Diverged => write!(f, "iteration diverged"),
             LevelFailure::Singular(s) => write!(f, "linear solve failed: {s}"),
+            LevelFailure::LeftBranch { radius_um } => write!(
+                f,
+                "left the predicted branch (an iterate moved more than {radius_um:.3e} um from the prediction)"
+            ),
         }
     }
 }
 
 impl LevelFailure {
     /// A short code for files (`non_positive_pivot`, `line_search_stalled`,
-    /// `max_iterations`, `time_limit`, `diverged`, or the code of the singular cause).
+    /// `max_iterations`, `time_limit`, `diverged`, `left_branch`, or the code
+    /// of the singular cause).
     pub fn code(&self) -> &'static str {
         match self {
             LevelFailure::NonPositivePivot => "non_positive_pivot",
@@ -224,6 +244,7 @@ impl LevelFailure {
             LevelFailure::TimeLimit { .. } => "time_limit",
             LevelFailure::Diverged => "diverged",
             LevelFailure::Singular(s) => s.code(),
+            LevelFailure::LeftBranch { .. } => "left_branch",
         }
     }
 }
@@ -312,6 +333,21 @@ pub trait Minimizer {
         model.set_load_factor(lambda_t);
         false
     }
+
+    /// Leash the next minimisations: where the method can check it cheaply,
+    /// it stops with [`LevelFailure::LeftBranch`] once an iterate is farther
+    /// than `radius_um` (largest nodal translation) from its start. The
+    /// load stepping sets it to the path error a corrector may reach and
+    /// still be accepted, so that a corrector jumping to another branch
+    /// stops early. `None`: no leash (the default; FIRE ignores it).
+    fn set_leash(&mut self, radius_um: Option<f64>) {
+        let _ = radius_um;
+    }
+
+    /// The state of the last minimisation was not taken (the load stepping
+    /// rejected it): drop whatever is held from it (Newton's factor at it,
+    /// which a tangent predictor would otherwise reuse at another state).
+    fn forget_state(&mut self) {}
 }
 
 /// The load path could not be completed; the converged steps are in the

@@ -234,6 +234,11 @@ pub struct Newton {
     /// The tangent's graph (for the local solves), built on first use.
     graph: Option<Graph>,
     inside: Vec<bool>,
+    /// The leash of [`Minimizer::set_leash`], um, the start it is measured
+    /// from and which unknowns are translations.
+    leash: Option<f64>,
+    leash_start: Vec<f64>,
+    translation: Vec<bool>,
 }
 
 impl Newton {
@@ -253,7 +258,21 @@ impl Newton {
             cg: Default::default(),
             graph: None,
             inside: Vec::new(),
+            leash: None,
+            leash_start: Vec::new(),
+            translation: Vec::new(),
         }
+    }
+
+    /// True when `u` is farther from the leash's start than it allows.
+    fn off_leash(&self, u: &[f64]) -> Option<f64> {
+        let radius = self.leash?;
+        let far = u
+            .iter()
+            .zip(&self.leash_start)
+            .zip(&self.translation)
+            .any(|((a, b), &t)| t && (a - b).abs() > radius);
+        far.then_some(radius)
     }
 
     fn prepare(&mut self, model: &dyn EnergyModel) -> Result<(), LevelFailure> {
@@ -571,51 +590,6 @@ impl Newton {
         }
     }
 
-    /// A direction of negative curvature by inverse iteration with the held
-    /// shifted factor; `None` when the curvature found is not negative.
-    fn negative_curvature(&mut self, model: &dyn EnergyModel) -> Option<Vec<f64>> {
-        let n = model.n_free();
-        let pat = model.pattern();
-        let dscale: Vec<f64> = pat
-            .diag_pos
-            .iter()
-            .map(|&p| self.h[p as usize].abs().max(f64::MIN_POSITIVE))
-            .collect();
-        // Deterministic pseudo-random start (a fixed LCG), so runs repeat exactly.
-        let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
-        let mut w: Vec<f64> = (0..n)
-            .map(|_| {
-                state = state
-                    .wrapping_mul(6364136223846793005)
-                    .wrapping_add(1442695040888963407);
-                ((state >> 11) as f64 / (1u64 << 53) as f64) - 0.5
-            })
-            .collect();
-        let solver = self.solver.as_mut().expect("prepared");
-        let mut b = vec![0.0; n];
-        let mut x = vec![0.0; n];
-        for _ in 0..30 {
-            for i in 0..n {
-                b[i] = dscale[i] * w[i];
-            }
-            solver.solve(&b, &mut x);
-            let nx = norm(&x);
-            if !(nx.is_finite() && nx > 0.0) {
-                return None;
-            }
-            for i in 0..n {
-                w[i] = x[i] / nx;
-            }
-        }
-        let mut kw = vec![0.0; n];
-        pat.sym_mul(&self.h, &w, &mut kw);
-        if dot(&w, &kw) < 0.0 {
-            Some(w)
-        } else {
-            None
-        }
-    }
-
     /// Decrease the energy along `w` (either sign) from `u`; true on success.
     fn escape(&mut self, model: &mut dyn EnergyModel, u: &mut [f64], e0: f64, w: &[f64]) -> bool {
         let n = u.len();
@@ -677,6 +651,12 @@ impl Minimizer for Newton {
         let floor = model.force_floor();
         let n = u.len();
         let mut first_rn = None;
+        if self.leash.is_some() {
+            self.leash_start.clear();
+            self.leash_start.extend_from_slice(u);
+            self.translation.resize(n, true);
+            model.translations(&mut self.translation);
+        }
         // Watchdog: the last point reached by a monotone (Armijo) step.
         let mut watch_u = u.to_vec();
         let mut watch_e = f64::INFINITY;
@@ -736,6 +716,9 @@ impl Minimizer for Newton {
             }
             if it == opts.max_iterations {
                 return fail(LevelFailure::MaxIterations, stats);
+            }
+            if let Some(radius_um) = self.off_leash(u) {
+                return fail(LevelFailure::LeftBranch { radius_um }, stats);
             }
             let res_ok = converged_residual(rn, scale, floor.max(ev.force_noise), &tol);
             if rn == 0.0 {
@@ -827,7 +810,11 @@ impl Minimizer for Newton {
                 if negative > 0 && opts.escape_saddles && stats.escapes < 8 {
                     // Converged onto a saddle: leave it along negative curvature.
                     let t = Instant::now();
-                    let w = self.negative_curvature(model);
+                    let w = super::curvature::negative_curvature(
+                        self.solver.as_mut().expect("prepared"),
+                        model.pattern(),
+                        &self.h,
+                    );
                     lap(&mut stats.time.solve_s, t);
                     if let Some(w) = w {
                         let t = Instant::now();
@@ -933,6 +920,14 @@ impl Minimizer for Newton {
             }
         }
         unreachable!("the loop returns at max_iterations")
+    }
+
+    fn set_leash(&mut self, radius_um: Option<f64>) {
+        self.leash = radius_um;
+    }
+
+    fn forget_state(&mut self) {
+        self.factor_at_solution = false;
     }
 
     fn predict(
