@@ -165,6 +165,23 @@ pub struct CellSweep {
     pub sweeps: Vec<crate::axes::SceneSweep>,
 }
 
+/// The load path in one sentence, with its measured path error
+/// (BENCHMARKS.md, the path-tolerance study).
+pub fn describe_path(tolerance: f64) -> String {
+    if tolerance.is_finite() {
+        format!(
+            "Load path: the defined quasi-static path (path tolerance {tolerance}; limit points crossed by \
+             gradient flow, docs/model.md section 4); measured at 0.75 and 0.5 on the quick preset's cells, \
+             pair and shear box over four seeds, within 0.004 % in rings 1-3 E_R and 1e-12 in shear stress \
+             of the path at 0.0625."
+        )
+    } else {
+        "Load path: uncontrolled (path_tolerance = inf): each output step solved as it comes, which put \
+         rings 1-3 E_R of the quick preset's AR 16 pair up to 21 % off the converged path (BENCHMARKS.md)."
+            .to_string()
+    }
+}
+
 impl CellSweep {
     /// The domain of a scene with cells of aspect ratio `ar`, separation `d`.
     pub fn domain_for(&self, ar: f64, d: Option<f64>) -> DomainSpec {
@@ -215,12 +232,13 @@ impl CellSweep {
         format!(
             "2D Mikado network, L = {} um, {density}, fiber radius {} um, E = {} MPa, {elements}, \
              {beam} corotational beams; cells of area {} um^2 contracting isotropically, domain edge clamped. \
-             E_R is the ratio of summed stretching to summed bending energy in {} um rings (seeds pooled).",
+             E_R is the ratio of summed stretching to summed bending energy in {} um rings (seeds pooled). {}",
             self.network.fiber_length_um,
             self.material.radius_um,
             self.material.young_modulus_pa / 1e6,
             self.cells.area_um2,
-            ring_width_um
+            ring_width_um,
+            describe_path(self.solver.stepping.path_tolerance)
         )
     }
 

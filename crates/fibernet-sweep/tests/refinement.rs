@@ -60,6 +60,15 @@ fn segments_of(spec: &SceneSpec) -> Vec<u32> {
         .to_vec()
 }
 
+/// The flagged segments that are stubs (one element: docs/model.md), which
+/// stay one element when refined.
+fn stubs(flagged: &[u32], segment_of: &[u32]) -> usize {
+    flagged
+        .iter()
+        .filter(|&&f| segment_of.iter().filter(|&&s| s == f).count() == 1)
+        .count()
+}
+
 fn last_energy(rec: &SceneRecord) -> f64 {
     rec.steps.last().unwrap().energy
 }
@@ -100,14 +109,10 @@ fn refines_the_flagged_segments_towards_the_fine_energy() {
         "{} flagged",
         flagged.len()
     );
-    // A flagged stub (one element: docs/model.md) stays one element.
-    let stubs = flagged
-        .iter()
-        .filter(|&&f| segment_of.iter().filter(|&&s| s == f).count() == 1)
-        .count();
+    let n_stubs = stubs(&flagged, &segment_of);
     assert_eq!(
         attr(&refined, "refined_segments"),
-        (flagged.len() - stubs) as i64
+        (flagged.len() - n_stubs) as i64
     );
     assert_eq!(
         attr(&refined, "first_pass_elements"),
@@ -115,7 +120,7 @@ fn refines_the_flagged_segments_towards_the_fine_energy() {
     );
     assert_eq!(
         refined.mesh.n_elements(),
-        coarse.mesh.n_elements() + 6 * (flagged.len() - stubs)
+        coarse.mesh.n_elements() + 6 * (flagged.len() - n_stubs)
     );
     assert_eq!(
         attr(&refined, "first_pass_iterations"),
@@ -143,13 +148,10 @@ fn the_first_pass_takes_its_own_steps() {
     let refined = solve(&scene(
         "n_el = 2\nrefine = { above_rad = 0.05, n_el = 8, first_pass_steps = 1 }",
     ));
-    let stubs = flagged
-        .iter()
-        .filter(|&&f| segment_of.iter().filter(|&&s| s == f).count() == 1)
-        .count();
+    let n_stubs = stubs(&flagged, &segment_of);
     assert_eq!(
         attr(&refined, "refined_segments"),
-        (flagged.len() - stubs) as i64
+        (flagged.len() - n_stubs) as i64
     );
     assert_eq!(attr(&refined, "refine_first_pass_steps"), 1);
     assert_eq!(refined.steps.len(), 2);

@@ -550,12 +550,12 @@ fn sed_claim(scenes: &[SceneAnalysis], ar: f64, la: bool, paper: f64) -> Claim {
         .collect();
     let sp = spread(&vals);
     let v = (sp.n > 0).then_some(sp.mean);
-    // Measured (BENCHMARKS.md, the quick preset): the first ring's SED of
-    // one seed moved from 18.7 to 36.4 J/m^3 with the start of each load
-    // level alone, since the fibers touching the cell buckle and the solver
-    // lands on one of several nearby stable equilibria.
+    // Measured (BENCHMARKS.md, the path-tolerance study): on the defined
+    // path the first-ring SED is within 0.00056 % of the path at a twelfth
+    // of the default tolerance; before it, one seed's value moved 2x with
+    // the start of each load level.
     let text = format!(
-        "{} (mean over seeds; {}); near-cell value: it depends on the solver's path through the buckling of the fibers at the cell (one seed's moved 2x with the start of each load level, BENCHMARKS.md)",
+        "{} (mean over seeds; {}); near-cell value on the defined quasi-static path (path error at the default tolerance below 0.001 %, BENCHMARKS.md; the spread is the seeds')",
         fmt_opt(v, 1, "J/m^3"),
         fmt_spread(&sp, 1, "J/m^3", "a value")
     );

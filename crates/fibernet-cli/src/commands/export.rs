@@ -51,6 +51,14 @@ pub fn run(args: ExportArgs) -> Result<()> {
             path.display()
         );
     }
+    if spec.network.refine.is_some() {
+        bail!(
+            "in {}: network.refine: export-network writes the network as generated, and the refined one is known only after a first solve; remove network.refine (or set network.n_el) to export",
+            path.display()
+        );
+    }
+    super::check_output(&args.output)?;
+    super::check_not_input(&args.output, &[path.as_path()])?;
     let scene = CellScene::build(&spec).with_context(|| format!("in {}", path.display()))?;
     let net = scene.to_network_spec(args.contraction);
     let json = serde_json::to_string(&net)?;

@@ -27,15 +27,66 @@ pub const EXIT_SOLVER: u8 = 3;
 /// Default limit of the estimated memory of one scene, GB.
 pub const MAX_MEMORY_GB: f64 = 8.0;
 
-/// The number of scenes to solve at once: `-j` if given (>= 1), else the cores.
+/// The most scenes at once per core: more only shares the cores and
+/// multiplies the memory.
+pub const MAX_JOBS_PER_CORE: usize = 4;
+
+/// The number of scenes to solve at once: `-j` if given (>= 1, at most
+/// [`MAX_JOBS_PER_CORE`] times the cores), else the cores.
 pub fn jobs(j: Option<usize>) -> anyhow::Result<usize> {
+    let cores = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1);
     match j {
         Some(0) => anyhow::bail!("-j must be >= 1, got 0"),
+        Some(j) if j > MAX_JOBS_PER_CORE * cores => anyhow::bail!(
+            "-j must be at most {} ({MAX_JOBS_PER_CORE} per core on this machine's {cores}), got {j}",
+            MAX_JOBS_PER_CORE * cores
+        ),
         Some(j) => Ok(j),
-        None => Ok(std::thread::available_parallelism()
-            .map(|n| n.get())
-            .unwrap_or(1)),
+        None => Ok(cores),
     }
+}
+
+/// Check `--max-memory-gb`: a positive finite number.
+pub fn check_memory(gb: f64) -> anyhow::Result<f64> {
+    if !(gb.is_finite() && gb > 0.0) {
+        anyhow::bail!("--max-memory-gb must be a positive finite number, got {gb}");
+    }
+    Ok(gb)
+}
+
+/// Refuse an output that is one of the inputs (the same file by device and
+/// inode, so also through a link or another spelling of the path): writing
+/// it would destroy what is read.
+pub fn check_not_input(output: &Path, inputs: &[&Path]) -> anyhow::Result<()> {
+    let Ok(out) = std::fs::metadata(output) else {
+        return Ok(());
+    };
+    for input in inputs {
+        let Ok(inp) = std::fs::metadata(input) else {
+            continue;
+        };
+        if same_file(&out, &inp) {
+            anyhow::bail!(
+                "-o {}: is the input {}; give another file name (nothing was written)",
+                output.display(),
+                input.display()
+            );
+        }
+    }
+    Ok(())
+}
+
+#[cfg(unix)]
+fn same_file(a: &std::fs::Metadata, b: &std::fs::Metadata) -> bool {
+    use std::os::unix::fs::MetadataExt;
+    a.dev() == b.dev() && a.ino() == b.ino()
+}
+
+#[cfg(not(unix))]
+fn same_file(a: &std::fs::Metadata, b: &std::fs::Metadata) -> bool {
+    a.len() == b.len() && a.modified().ok() == b.modified().ok()
 }
 
 /// Refuse an output path that cannot be written, before any work is done:

@@ -118,7 +118,7 @@ pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
             jobs,
             shard: None,
             quiet: false,
-            max_memory_gb: args.max_memory_gb,
+            max_memory_gb: super::check_memory(args.max_memory_gb)?,
             smallest_first: false,
             only: None,
         },

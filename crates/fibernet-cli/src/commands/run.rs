@@ -132,9 +132,15 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
     }
     spec.validate()
         .with_context(|| format!("in {}", input.display()))?;
-    spec.check_size(args.max_memory_gb)
+    spec.check_size(super::check_memory(args.max_memory_gb)?)
         .with_context(|| format!("in {}", input.display()))?;
     super::check_output(&args.output)?;
+    let inputs: Vec<&Path> = [&args.scene, &args.network, &args.mu_from]
+        .into_iter()
+        .flatten()
+        .map(|p| p.as_path())
+        .collect();
+    super::check_not_input(&args.output, &inputs)?;
     eprintln!("{id}: building the {} scene", spec.kind());
     let t = std::time::Instant::now();
     let mut on_step = progress(args.quiet, spec.n_steps(), spec.load_path());

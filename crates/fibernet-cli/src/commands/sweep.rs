@@ -111,7 +111,7 @@ pub fn run(args: SweepArgs) -> Result<ExitCode> {
         jobs,
         shard,
         quiet: args.quiet,
-        max_memory_gb: args.max_memory_gb,
+        max_memory_gb: super::check_memory(args.max_memory_gb)?,
         smallest_first: args.smallest_first,
         only: args.only.clone(),
     };

@@ -88,12 +88,19 @@ impl SolverSpec {
                 ));
             }
         }
-        if self.newton.max_iterations == 0 {
-            return Err(crate::CoreError::invalid(
-                format!("{path}.newton.max_iterations"),
-                "must be >= 1, got 0",
-            ));
+        for (name, v) in [
+            ("newton.max_iterations", self.newton.max_iterations),
+            ("fire.max_iterations", self.fire.max_iterations),
+            ("fire.mass_refresh", self.fire.mass_refresh),
+        ] {
+            if v == 0 {
+                return Err(crate::CoreError::invalid(
+                    format!("{path}.{name}"),
+                    "must be >= 1, got 0",
+                ));
+            }
         }
+        self.validate_fire(path)?;
         let floor = self.newton.flip_floor;
         if !(floor.is_finite() && floor >= 0.0) {
             return Err(crate::CoreError::invalid(
@@ -142,6 +149,39 @@ impl SolverSpec {
             return Err(crate::CoreError::invalid(
                 format!("{path}.stepping.max_cuts"),
                 format!("must be <= 60, got {}", self.stepping.max_cuts),
+            ));
+        }
+        Ok(())
+    }
+
+    /// FIRE's own rules (Bitzek et al., PRL 97, 2006): `dt` grows by
+    /// `f_inc > 1` and shrinks by `f_dec` in (0, 1) up to `dt_max >=
+    /// dt_start`; the mixing `alpha_start` in (0, 1] decays by `f_alpha` in
+    /// (0, 1].
+    fn validate_fire(&self, path: &str) -> Result<(), crate::CoreError> {
+        let f = &self.fire;
+        let bad = |name: &str, rule: &str, v: f64| {
+            Err(crate::CoreError::invalid(
+                format!("{path}.fire.{name}"),
+                format!("{rule}, got {v}"),
+            ))
+        };
+        if !(f.f_inc > 1.0 && f.f_inc.is_finite()) {
+            return bad("f_inc", "must be a finite number > 1", f.f_inc);
+        }
+        if !(f.f_dec > 0.0 && f.f_dec < 1.0) {
+            return bad("f_dec", "must be in (0, 1)", f.f_dec);
+        }
+        if !(f.alpha_start > 0.0 && f.alpha_start <= 1.0) {
+            return bad("alpha_start", "must be in (0, 1]", f.alpha_start);
+        }
+        if !(f.f_alpha > 0.0 && f.f_alpha <= 1.0) {
+            return bad("f_alpha", "must be in (0, 1]", f.f_alpha);
+        }
+        if f.dt_start > f.dt_max {
+            return Err(crate::CoreError::invalid(
+                format!("{path}.fire.dt_start"),
+                format!("must be <= fire.dt_max ({}), got {}", f.dt_max, f.dt_start),
             ));
         }
         Ok(())

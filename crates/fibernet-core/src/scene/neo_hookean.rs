@@ -161,6 +161,22 @@ impl NeoHookeanSceneSpec {
                 ),
             ));
         }
+        let g = self.mesh.grading;
+        if !(g.is_finite() && g > 0.0 && g <= 1.0) {
+            return Err(CoreError::invalid(
+                "mesh.grading",
+                format!("must lie in (0, 1], got {g}"),
+            ));
+        }
+        let a = self.mesh.min_angle_deg;
+        if !(0.0..=30.0).contains(&a) {
+            return Err(CoreError::invalid(
+                "mesh.min_angle_deg",
+                format!(
+                    "must lie in [0, 30] (refinement terminates up to about 33 degrees), got {a}"
+                ),
+            ));
+        }
         if self.cells.boundary != CellBoundary::Displacement || self.cells.clamp_rotation {
             return Err(CoreError::invalid(
                 "cells",
