@@ -555,7 +555,7 @@ fn sed_claim(scenes: &[SceneAnalysis], ar: f64, la: bool, paper: f64) -> Claim {
     // of the default tolerance; before it, one seed's value moved 2x with
     // the start of each load level.
     let text = format!(
-        "{} (mean over seeds; {}); near-cell value on the defined quasi-static path (path error at the default tolerance below 0.001 %, BENCHMARKS.md; the spread is the seeds')",
+        "{} (mean over seeds; {}); near-cell value on the defined quasi-static path (path error at the default tolerance below 0.001 %; not converged in the domain: rings 1-3 E_R moved up to 35 % in a 25 % larger domain, BENCHMARKS.md; the spread is the seeds')",
         fmt_opt(v, 1, "J/m^3"),
         fmt_spread(&sp, 1, "J/m^3", "a value")
     );
