@@ -170,7 +170,7 @@ fn pairs_reach_the_same_states_in_18_and_36_steps() {
 /// The quick preset's single cells (60 um + 3 semi-axes of network), both
 /// seeds, 11 and 22 steps to 55 %.
 #[test]
-#[ignore = "the quick preset's cells: about 10 minutes on 2 cores"]
+#[ignore = "the quick preset's cells: about 3 minutes"]
 fn quick_preset_cells_reach_the_same_states() {
     for ar in [1.0, 4.0, 16.0] {
         check(ar, 1, &[1, 2], 0.55, 11, 60.0, 3.0);
@@ -179,7 +179,7 @@ fn quick_preset_cells_reach_the_same_states() {
 
 /// The quick preset's pairs, both seeds, 18 and 36 steps to 90 %.
 #[test]
-#[ignore = "the quick preset's pairs: about half an hour on 2 cores"]
+#[ignore = "the quick preset's pairs: about 15 minutes; fails on the AR 16 pair of seed 1 (energy 1.05e-4 apart, BENCHMARKS.md)"]
 fn quick_preset_pairs_reach_the_same_states() {
     for ar in [1.0, 16.0] {
         check(ar, 2, &[1, 2], 0.9, 18, 60.0, 3.0);
