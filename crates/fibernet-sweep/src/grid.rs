@@ -171,7 +171,7 @@ pub fn describe_path(tolerance: f64) -> String {
     if tolerance.is_finite() {
         format!(
             "Load path: the defined quasi-static path (path tolerance {tolerance}; limit points crossed by \
-             gradient flow, docs/model.md section 4); measured at 0.75 and 0.5 on the quick preset's cells, \
+             gradient flow, docs/model.md section 4); measured at 0.0625 to 0.75 on the quick preset's cells, \
              pair and shear box over four seeds, within 0.004 % in rings 1-3 E_R and 1e-12 in shear stress \
              of the path at 0.0625."
         )

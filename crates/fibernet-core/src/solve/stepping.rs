@@ -63,7 +63,7 @@ use crate::model::EnergyModel;
 
 /// The path tolerance of [`StepOptions::default`] (docs/model.md: chosen by
 /// the convergence study in BENCHMARKS.md).
-pub const DEFAULT_PATH_TOLERANCE: f64 = 0.5;
+pub const DEFAULT_PATH_TOLERANCE: f64 = 0.25;
 
 /// Options of the load stepping.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
