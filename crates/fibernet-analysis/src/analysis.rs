@@ -85,6 +85,10 @@ pub struct SceneAnalysis {
     pub strip: Option<Vec<StripEnergy>>,
     /// Two cells: critical contraction (None: no tract formed).
     pub critical_contraction: Option<f64>,
+    /// Limit points the solver's path crossed in each stored step (empty:
+    /// not recorded, as in files written before the defined path).
+    #[serde(default)]
+    pub limit_points: Vec<usize>,
 }
 
 /// Analyse `scene` (every stored step).
@@ -173,5 +177,6 @@ pub fn analyze_scene(scene: &SceneData, o: &Options) -> SceneAnalysis {
         displacement_zone,
         strip,
         critical_contraction: critical,
+        limit_points: Vec::new(),
     }
 }

@@ -65,6 +65,9 @@ pub struct SceneEntry {
     pub last_load: f64,
     /// Stored steps whose accepted state is a saddle.
     pub saddle_steps: usize,
+    /// Limit points the solver's path crossed over the stored steps.
+    #[serde(default)]
+    pub limit_points: usize,
     /// Largest share of the energy within one fiber length of the edge (NaN when not measured).
     pub boundary_share: f64,
     /// Wall time of building and solving it, s.
@@ -212,6 +215,7 @@ fn entry(rec: &SceneRecord) -> SceneEntry {
         steps: (rec.steps.len(), rec.steps_requested),
         last_load: rec.load.values.last().copied().unwrap_or(f64::NAN),
         saddle_steps: rec.saddle_steps(),
+        limit_points: rec.steps.iter().map(|s| s.limit_points).sum(),
         boundary_share: share,
         wall_time_s: rec.wall_time_s,
         used: Use::Pooled,
@@ -240,10 +244,11 @@ pub fn analyze_record(
         return Ok(None);
     }
     Ok(match rec.spec.kind() {
-        "cell" => Some(KindAnalysis::Cell(Box::new(analyze_scene(
-            &SceneData::from_record(rec)?,
-            o,
-        )))),
+        "cell" => {
+            let mut a = analyze_scene(&SceneData::from_record(rec)?, o);
+            a.limit_points = rec.steps.iter().map(|s| s.limit_points).collect();
+            Some(KindAnalysis::Cell(Box::new(a)))
+        }
         "stretch" | "shear" => Some(KindAnalysis::Box(analyze_box(rec)?)),
         "fiber" => Some(KindAnalysis::Fiber(analyze_fiber(rec)?)),
         "neo_hookean" => Some(KindAnalysis::Sheet(Box::new(analyze_sheet(

@@ -221,3 +221,69 @@ fn truncated_scenes_pool_the_steps_they_reached() {
     assert_eq!(p.spread_la[0][1].n + p.spread_la[0][1].n_none, 1);
     assert!(p.zone_la[0][1].is_finite());
 }
+
+/// Each claim's path column counts the limit points its scenes crossed up
+/// to the step it reads: a zone at 50 % counts steps to 50 %, a first-ring
+/// SED at 25 % only the first step; scenes that stored none say so.
+#[test]
+fn claims_count_the_limit_points_behind_their_step() {
+    let mut s = SceneData {
+        id: "a".into(),
+        aspect_ratio: 1.0,
+        r0_um: 4.0,
+        h_ref_um: 25.0,
+        domain_um: [100.0, 100.0],
+        cells: vec![Ellipse {
+            centre: [0.0, 0.0],
+            a: 4.0,
+            b: 4.0,
+            angle: 0.0,
+        }],
+        ..Default::default()
+    };
+    s.nodes = vec![[4.9, 0.0], [5.1, 0.0]];
+    s.elements = vec![[0, 1]];
+    s.contraction = vec![0.25, 0.5, 0.55];
+    s.energy = vec![vec![[2.0, 1.0, 0.0]]; 3];
+    let mut t = s.clone();
+    t.id = "b".into();
+    t.seed = 2;
+    let o = Options::default();
+    let (mut a, mut b) = (analyze_scene(&s, &o), analyze_scene(&t, &o));
+    a.limit_points = vec![1, 2, 4];
+    b.limit_points = vec![0, 1, 0];
+    let claim_path = |scenes: Vec<_>, what: &str| {
+        let parts = Parts {
+            scenes,
+            ..Parts::default()
+        };
+        let fa = FileAnalysis::assemble(o, parts, vec![]);
+        fibernet_analysis::report::claims(&fa)
+            .into_iter()
+            .find(|c| c.claim.starts_with(what))
+            .unwrap()
+            .path
+    };
+    let zone = "Zone of influence of a circular cell";
+    let sed = "SED in the first ring at the surface along LA, AR 1,";
+    let both = vec![a.clone(), b.clone()];
+    assert_eq!(
+        claim_path(both.clone(), zone),
+        "4 limit points crossed in 2 scenes (1-3 each)"
+    );
+    assert_eq!(
+        claim_path(both.clone(), sed),
+        "1 limit point crossed in 2 scenes"
+    );
+    // The onset reads the whole path: 7 and 1.
+    assert_eq!(
+        claim_path(both, "A circular cell stays bending dominated"),
+        "8 limit points crossed in 2 scenes (1-7 each)"
+    );
+    b.limit_points = vec![0, 0, 0];
+    assert_eq!(claim_path(vec![b.clone()], zone), "none crossed in 1 scene");
+    b.limit_points.clear();
+    assert_eq!(claim_path(vec![b], zone), "not recorded");
+    // A claim the run has no data for has no path.
+    assert_eq!(claim_path(vec![a], "Zone of influence of a spindle"), "-");
+}

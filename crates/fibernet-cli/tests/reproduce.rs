@@ -134,6 +134,17 @@ fn reproduce_smoke_end_to_end() {
             !text.contains("none r0") && !text.contains("NaN"),
             "{claim}: {text}"
         );
+        // Every answered claim names the limit points behind it, read from
+        // the scenes' stored path (never "not recorded" in a fresh run).
+        let path = row["path"].as_str().unwrap();
+        if verdict == "not in this run" {
+            assert_eq!(path, "-", "{claim}");
+        } else {
+            assert!(
+                path.starts_with("none crossed in") || path.contains("crossed in"),
+                "{claim}: path {path}"
+            );
+        }
     }
     for sentence in [
         "no parameter was tuned",

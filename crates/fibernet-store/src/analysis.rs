@@ -12,7 +12,8 @@
 //! `s_la`, `s_sa`, `ds_la`, `ds_sa`, `aligned_la`, `aligned_sa` (S);
 //! `histogram_la`, `histogram_sa` (S, 18) and their `_initial` (18);
 //! `displacement_zone_r_over_r0`, `displacement_la_extent_r_over_r0`,
-//! `displacement_sa_extent_r_over_r0` (S); two cells: `strip_er`,
+//! `displacement_sa_extent_r_over_r0` (S); `limit_points` (S, the limit
+//! points the path crossed in each step); two cells: `strip_er`,
 //! `strip_stretch`, `strip_bend`, `strip_count` (S, bins).
 //!
 //! Network boxes: named per-step series (`strain`, `stress_pa`,
@@ -301,6 +302,17 @@ pub fn scene_tree(a: &SceneAnalysis, o: &Options) -> Tree {
         .attr(
             DEFINITION,
             vstr("two cells: 1 when the connected |u| > 1 um region of the first cell reaches the second"),
+        );
+    }
+    if a.limit_points.len() == a.contraction.len() && s > 0 {
+        t.dataset(
+            LIMIT_POINTS_CROSSED,
+            Data::U32(a.limit_points.iter().map(|&n| n as u32).collect()),
+            vec![s],
+        )
+        .attr(
+            DEFINITION,
+            vstr("limit points the solver's path crossed in the step (the step's stats/limit_points)"),
         );
     }
     if let Some(strip) = &a.strip {
@@ -661,6 +673,7 @@ fn table_tree(g: &mut Tree, rows: &[SceneEntry]) {
     g.dataset("steps_requested", u32s(&|r| r.steps.1), vec![n]);
     g.dataset("last_load", f64s(&|r| r.last_load), vec![n]);
     g.dataset("saddle_steps", u32s(&|r| r.saddle_steps), vec![n]);
+    g.dataset(LIMIT_POINTS_CROSSED, u32s(&|r| r.limit_points), vec![n]);
     g.dataset("boundary_share", f64s(&|r| r.boundary_share), vec![n]);
     g.dataset("wall_time_s", f64s(&|r| r.wall_time_s), vec![n])
         .attr(UNITS, vstr("s"));
@@ -697,6 +710,12 @@ fn read_table(f: &ResultFile) -> Result<Vec<SceneEntry>, StoreError> {
         u32s("steps_requested")?,
         u32s("saddle_steps")?,
     );
+    // Files analysed before the defined path have no limit-point column.
+    let crossed = if f.exists(&format!("{g}/{LIMIT_POINTS_CROSSED}")) {
+        u32s(LIMIT_POINTS_CROSSED)?
+    } else {
+        vec![0; id.len()]
+    };
     Ok((0..id.len())
         .map(|k| SceneEntry {
             id: id[k].clone(),
@@ -707,6 +726,7 @@ fn read_table(f: &ResultFile) -> Result<Vec<SceneEntry>, StoreError> {
             steps: (stored[k] as usize, requested[k] as usize),
             last_load: last[k],
             saddle_steps: saddles[k] as usize,
+            limit_points: crossed[k] as usize,
             boundary_share: share[k],
             wall_time_s: wall[k],
             used: match usage[k].as_str() {
@@ -1024,6 +1044,12 @@ fn read_scene_analysis(f: &ResultFile, id: &str) -> Result<SceneAnalysis, StoreE
             .as_ref()
             .and_then(|_| opt(num("critical_contraction"))),
         strip,
+        limit_points: if f.exists(&format!("{g}/{LIMIT_POINTS_CROSSED}")) {
+            let (n, _) = f.u32s(&format!("{g}/{LIMIT_POINTS_CROSSED}"))?;
+            n.into_iter().map(|x| x as usize).collect()
+        } else {
+            Vec::new()
+        },
     })
 }
 

@@ -168,18 +168,30 @@ pub struct CellSweep {
 /// The load path in one sentence, with its measured path error
 /// (BENCHMARKS.md, the path-tolerance study).
 pub fn describe_path(tolerance: f64) -> String {
-    if tolerance.is_finite() {
-        format!(
-            "Load path: the defined quasi-static path (path tolerance {tolerance}; limit points crossed by \
-             gradient flow, docs/model.md section 4); measured at 0.0625 to 0.75 on the quick preset's cells, \
-             pair and shear box over four seeds, within 0.004 % in rings 1-3 E_R and 1e-12 in shear stress \
-             of the path at 0.0625."
-        )
+    let head = format!(
+        "Load path: the defined quasi-static path (path tolerance {tolerance}; limit points crossed by \
+         gradient flow, docs/model.md section 4; the claims' path column counts those behind each number)."
+    );
+    // The largest differences from the path at 0.0625 measured in the
+    // path-tolerance study (BENCHMARKS.md), four seeds of the quick preset's
+    // cells, AR 16 pair and 3 mg/ml shear box, every stored step.
+    let measured = if !tolerance.is_finite() {
+        return "Load path: uncontrolled (path_tolerance = inf): each output step solved as it comes, which put \
+                rings 1-3 E_R of the quick preset's AR 16 pair up to 21 % off the converged path (BENCHMARKS.md)."
+            .to_string();
+    } else if tolerance <= 0.25 {
+        "measured at 0.25 against 0.0625: rings 1-3 E_R within 3e-7 %, first-ring SED 4e-9 %, zones and \
+         critical contractions identical, dS 2e-10, shear stress 3e-11 %"
+    } else if tolerance <= 0.75 {
+        "measured at 0.5 and 0.75 against 0.0625: rings 1-3 E_R within 0.004 %, first-ring SED 0.0006 %, \
+         zones and critical contractions identical, dS 2e-4, shear stress 3e-11 %"
     } else {
-        "Load path: uncontrolled (path_tolerance = inf): each output step solved as it comes, which put \
-         rings 1-3 E_R of the quick preset's AR 16 pair up to 21 % off the converged path (BENCHMARKS.md)."
-            .to_string()
-    }
+        return format!("{head} The path error was not measured above 0.75; at 0.75 the truss test's snap was missed.");
+    };
+    format!(
+        "{head} Path error ({measured}; the quick preset's scenes over four seeds, BENCHMARKS.md, \
+         the path-tolerance study); tighter tolerances are at least as close."
+    )
 }
 
 impl CellSweep {

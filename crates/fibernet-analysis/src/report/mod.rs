@@ -54,6 +54,10 @@ pub struct Claim {
     /// default model's beside a calibrated one); see [`set_beside`].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub beside: Option<String>,
+    /// The load path behind the number: the limit points the solver crossed
+    /// in the scenes it pools, up to the step it reads ([`path_at`]).
+    #[serde(default)]
+    pub path: String,
 }
 
 /// Put `other`'s answer (matched by claim text) beside each of `claims`,
@@ -100,6 +104,7 @@ fn claim(claim: &str, source: &str, paper: &str, expect: Expect) -> Claim {
         this_run: "not in this run".into(),
         verdict: verdict(expect, None, false).into(),
         beside: None,
+        path: "-".into(),
     }
 }
 
@@ -115,6 +120,80 @@ impl Claim {
         self.this_run = format!("not in this run: {why}");
         self
     }
+
+    /// Set the path column, unless the run has no data for the claim.
+    fn on_path(mut self, path: String) -> Self {
+        if self.this_run.starts_with("not in this run") {
+            self.path = "-".into();
+        } else {
+            self.path = path;
+        }
+        self
+    }
+}
+
+/// The limit points crossed by each scene's path up to (and including)
+/// its step `k`, in words: "none in 2 seeds", "25 in 2 seeds (12-13 each)";
+/// "not recorded" when no scene stored them (files written before the
+/// defined path). Each was crossed by gradient flow (docs/model.md
+/// section 4), so the number says how many instabilities lie behind a
+/// value, not that the value is off.
+pub fn path_at(parts: &[(&SceneAnalysis, usize)]) -> String {
+    let counts: Vec<usize> = parts
+        .iter()
+        .filter(|(s, _)| !s.limit_points.is_empty())
+        .map(|(s, k)| s.limit_points.iter().take(k + 1).sum())
+        .collect();
+    crossed_in(&counts)
+}
+
+/// The limit points crossed over the whole stored path of every scene of
+/// `kind` in the file (from the scene table).
+pub fn path_of_kind(fa: &FileAnalysis, kind: &str) -> String {
+    let counts: Vec<usize> = fa
+        .table
+        .iter()
+        .filter(|e| e.kind == kind && !matches!(e.used, Use::Excluded(_)) && e.steps.0 > 0)
+        .map(|e| e.limit_points)
+        .collect();
+    crossed_in(&counts)
+}
+
+/// The limit points crossed over the whole stored path of the scenes `ids`
+/// (from the scene table; ids not in it are skipped).
+pub fn path_of_ids(fa: &FileAnalysis, ids: &[String]) -> String {
+    let counts: Vec<usize> = fa
+        .table
+        .iter()
+        .filter(|e| ids.contains(&e.id))
+        .map(|e| e.limit_points)
+        .collect();
+    crossed_in(&counts)
+}
+
+fn crossed_in(counts: &[usize]) -> String {
+    let n = counts.len();
+    if n == 0 {
+        return "not recorded".into();
+    }
+    let total: usize = counts.iter().sum();
+    let scenes = if n == 1 { "scene" } else { "scenes" };
+    let (lo, hi) = (
+        counts.iter().min().copied().unwrap_or(0),
+        counts.iter().max().copied().unwrap_or(0),
+    );
+    match (total, n) {
+        (0, _) => format!("none crossed in {n} {scenes}"),
+        (1, _) => format!("1 limit point crossed in {n} {scenes}"),
+        (_, 1) => format!("{total} limit points crossed in 1 scene"),
+        _ if lo == hi => format!("{total} limit points crossed in {n} {scenes} ({lo} each)"),
+        _ => format!("{total} limit points crossed in {n} {scenes} ({lo}-{hi} each)"),
+    }
+}
+
+/// Each member with step `k` (or its last, if shorter).
+fn at_step<'a>(m: &[&'a SceneAnalysis], k: usize) -> Vec<(&'a SceneAnalysis, usize)> {
+    m.iter().map(|&s| (s, k)).collect()
 }
 
 /// `x` with `digits` decimals and `unit`, or "none".
@@ -185,7 +264,7 @@ fn zone_claim(scenes: &[SceneAnalysis], ar: f64, eps: f64, c: Claim, which: Prof
         100.0 * longest(&m)[k],
         fmt_spread(&sp, 2, "r0", "a zone")
     );
-    c.answer(v, text)
+    c.answer(v, text).on_path(path_at(&at_step(&m, k)))
 }
 
 /// The claims of the paper, answered by this run.
@@ -251,7 +330,12 @@ pub fn claims(fa: &FileAnalysis) -> Vec<Claim> {
     ] {
         out.push(sed_claim(scenes, ar, la, paper));
     }
-    out.extend(continuum_claims(&fa.sheets));
+    let sheet_path = path_of_kind(fa, "neo_hookean");
+    out.extend(
+        continuum_claims(&fa.sheets)
+            .into_iter()
+            .map(|c| c.on_path(sheet_path.clone())),
+    );
     out.extend(rheology::claims(fa));
     out
 }
@@ -287,6 +371,7 @@ fn onset_claim(scenes: &[SceneAnalysis]) -> Claim {
         fmt_spread(&spread(&per), 3, "", "an onset")
     );
     c.answer(onset, text)
+        .on_path(path_at(&at_step(&m, axis.len().saturating_sub(1))))
 }
 
 /// Fig. 4d: along SA the deformation is entirely bending dominated at 50 %:
@@ -307,11 +392,13 @@ fn sa_bending_claim(scenes: &[SceneAnalysis]) -> Claim {
     ars.dedup();
     let mut parts = Vec::new();
     let mut holds = true;
+    let mut used = Vec::new();
     for ar in ars {
         let m = members(scenes, ar);
         let Some(k) = step_near(&longest(&m), 0.5) else {
             continue;
         };
+        used.extend(at_step(&m, k));
         let profiles: Vec<_> = m
             .iter()
             .filter(|s| s.sa.len() > k)
@@ -342,6 +429,7 @@ fn sa_bending_claim(scenes: &[SceneAnalysis]) -> Claim {
             parts.join("; ")
         ),
     )
+    .on_path(path_at(&used))
 }
 
 fn critical_claim(fa: &FileAnalysis, ar: f64, paper: f64) -> Claim {
@@ -369,7 +457,16 @@ fn critical_claim(fa: &FileAnalysis, ar: f64, paper: f64) -> Claim {
         t.max_contraction[i][j],
         fmt_spread(&t.spread[i][j], 3, "", "a tract")
     );
-    c.answer(v, text)
+    let pairs: Vec<_> = fa
+        .scenes
+        .iter()
+        .filter(|s| {
+            (s.aspect_ratio - ar).abs() < 1e-9
+                && s.separation_um.is_some_and(|d| (d - 50.0).abs() < 1e-9)
+        })
+        .map(|s| (s, s.contraction.len().saturating_sub(1)))
+        .collect();
+    c.answer(v, text).on_path(path_at(&pairs))
 }
 
 /// The AR 16 members at their largest contraction, if it is at least 50 %.
@@ -390,7 +487,7 @@ fn spindle_orientation_change(
     scenes: &[SceneAnalysis],
     la: bool,
     change: &dyn Fn(&Orientation, &Orientation) -> f64,
-) -> Result<(Option<f64>, Spread, f64), String> {
+) -> Result<(Option<f64>, Spread, f64, String), String> {
     let (m, k, eps) = spindle_at_large(scenes)?;
     let vals: Vec<Option<f64>> = m
         .iter()
@@ -402,7 +499,12 @@ fn spindle_orientation_change(
         })
         .collect();
     let sp = spread(&vals);
-    Ok(((sp.n > 0).then_some(sp.mean), sp, eps))
+    Ok((
+        (sp.n > 0).then_some(sp.mean),
+        sp,
+        eps,
+        path_at(&at_step(&m, k)),
+    ))
 }
 
 fn alignment_claim(scenes: &[SceneAnalysis], la: bool) -> Claim {
@@ -415,14 +517,14 @@ fn alignment_claim(scenes: &[SceneAnalysis], la: bool) -> Claim {
     );
     match spindle_orientation_change(scenes, la, &|i, f| f.s - i.s) {
         Err(why) => c.missing(&why),
-        Ok((v, sp, eps)) => {
+        Ok((v, sp, eps, path)) => {
             let text = format!(
                 "{} (mean over seeds) at {:.0} % ({})",
                 fmt_opt(v, 3, ""),
                 100.0 * eps,
                 fmt_spread(&sp, 3, "", "a value")
             );
-            c.answer(v, text)
+            c.answer(v, text).on_path(path)
         }
     }
 }
@@ -445,14 +547,14 @@ fn aligned_fraction_claim(scenes: &[SceneAnalysis], la: bool) -> Claim {
     );
     match spindle_orientation_change(scenes, la, &|i, f| f.aligned_fraction - i.aligned_fraction) {
         Err(why) => c.missing(&why),
-        Ok((v, sp, eps)) => {
+        Ok((v, sp, eps, path)) => {
             let text = format!(
                 "{} at {:.0} % (mean over seeds; {})",
                 v.map_or("none".into(), |x| format!("{:.2} %", 100.0 * x)),
                 100.0 * eps,
                 fmt_spread(&sp, 4, "", "a value")
             );
-            c.answer(v, text)
+            c.answer(v, text).on_path(path)
         }
     }
 }
@@ -493,7 +595,7 @@ fn displacement_claim(scenes: &[SceneAnalysis]) -> Claim {
         far.mean,
         100.0 * axis[k]
     );
-    c.answer(v, text)
+    c.answer(v, text).on_path(path_at(&at_step(&m, k)))
 }
 
 /// Fig. 7c: the displacement fields of two cells 50 um apart overlap in
@@ -522,6 +624,12 @@ fn two_cell_displacement_claim(scenes: &[SceneAnalysis]) -> Claim {
         Some(if holds { 1.0 } else { 0.0 }),
         format!("{joined} of {} pairs join", pairs.len()),
     )
+    .on_path(path_at(
+        &pairs
+            .iter()
+            .map(|&s| (s, s.contraction.len().saturating_sub(1)))
+            .collect::<Vec<_>>(),
+    ))
 }
 
 fn sed_claim(scenes: &[SceneAnalysis], ar: f64, la: bool, paper: f64) -> Claim {
@@ -550,16 +658,14 @@ fn sed_claim(scenes: &[SceneAnalysis], ar: f64, la: bool, paper: f64) -> Claim {
         .collect();
     let sp = spread(&vals);
     let v = (sp.n > 0).then_some(sp.mean);
-    // Measured (BENCHMARKS.md, the path-tolerance study): on the defined
-    // path the first-ring SED is within 0.00056 % of the path at a twelfth
-    // of the default tolerance; before it, one seed's value moved 2x with
-    // the start of each load level.
+    // The path error is the preamble's (measured per tolerance in the
+    // path-tolerance study); the domain error is not converged.
     let text = format!(
-        "{} (mean over seeds; {}); near-cell value on the defined quasi-static path (path error at the default tolerance below 0.001 %; not converged in the domain: rings 1-3 E_R moved up to 35 % in a 25 % larger domain, BENCHMARKS.md; the spread is the seeds')",
+        "{} (mean over seeds; {}); near-cell value, not converged in the domain: rings 1-3 E_R moved up to 35 % in a 25 % larger domain (BENCHMARKS.md); the spread is the seeds'",
         fmt_opt(v, 1, "J/m^3"),
         fmt_spread(&sp, 1, "J/m^3", "a value")
     );
-    c.answer(v, text)
+    c.answer(v, text).on_path(path_at(&at_step(&m, k)))
 }
 
 /// Claims that need scene kinds this report does not run yet.
@@ -775,7 +881,7 @@ fn blocks(
     b.extend(preamble.iter().cloned().map(Block::Para));
     b.push(Block::Heading("The paper's claims beside this run".into()));
     let beside = claims.iter().any(|c| c.beside.is_some());
-    let mut head: Vec<String> = ["claim", "paper", "this run", "verdict"]
+    let mut head: Vec<String> = ["claim", "paper", "this run", "verdict", "path"]
         .map(String::from)
         .to_vec();
     if beside {
@@ -792,6 +898,7 @@ fn blocks(
                     c.paper.clone(),
                     c.this_run.clone(),
                     c.verdict.clone(),
+                    c.path.clone(),
                 ];
                 if beside {
                     row.push(c.beside.clone().unwrap_or_else(|| "-".into()));
@@ -817,7 +924,9 @@ fn blocks(
     b.push(Block::Para(format!(
         "{} scenes in the file: {} pooled whole, {} truncated (their converged steps pooled), {} left out. \
          Scenes whose accepted state is a saddle are left out{}. Boundary share: the largest share of a scene's \
-         strain energy within one fiber length of the domain edge over its steps (above 2 % the domain may be too small).",
+         strain energy within one fiber length of the domain edge over its steps (above 2 % the domain may be too small). \
+         Limit points: the instabilities its path crossed, each by gradient flow (docs/model.md section 4); the claims' \
+         path column counts those behind each number.",
         fa.table.len(),
         fa.table.iter().filter(|e| e.used == Use::Pooled).count(),
         fa.table.iter().filter(|e| e.used == Use::Truncated).count(),
@@ -837,6 +946,7 @@ fn blocks(
             "last load",
             "boundary share",
             "saddle steps",
+            "limit points",
             "use",
         ]
         .map(String::from)
@@ -868,6 +978,7 @@ fn blocks(
                         "-".into()
                     },
                     e.saddle_steps.to_string(),
+                    e.limit_points.to_string(),
                     e.used.label().into(),
                 ]
             })

@@ -314,10 +314,27 @@ fn calibration_claims(map: Option<&CalibrationMap>) -> Vec<Claim> {
 /// Every rheology claim.
 pub fn claims(fa: &FileAnalysis) -> Vec<Claim> {
     let groups = &fa.rheology;
-    let mut out = knee_claims(groups);
-    out.push(w10_claim(groups));
-    out.extend(trend_claims(groups));
-    out.push(fiber_claim(fa));
-    out.extend(calibration_claims(fa.calibration.as_ref()));
+    let ids = |gs: &[&RheologyGroup]| -> Vec<String> {
+        gs.iter().flat_map(|g| g.ids.iter().cloned()).collect()
+    };
+    let at3 = super::path_of_ids(fa, &ids(&at_3(groups).into_iter().collect::<Vec<_>>()));
+    let series = super::path_of_ids(fa, &ids(&concentration_series(groups)));
+    let all = super::path_of_ids(fa, &ids(&groups.iter().collect::<Vec<_>>()));
+    let mut out: Vec<Claim> = knee_claims(groups)
+        .into_iter()
+        .map(|c| c.on_path(at3.clone()))
+        .collect();
+    out.push(w10_claim(groups).on_path(at3.clone()));
+    out.extend(
+        trend_claims(groups)
+            .into_iter()
+            .map(|c| c.on_path(series.clone())),
+    );
+    out.push(fiber_claim(fa).on_path(super::path_of_kind(fa, "fiber")));
+    out.extend(
+        calibration_claims(fa.calibration.as_ref())
+            .into_iter()
+            .map(|c| c.on_path(all.clone())),
+    );
     out
 }
