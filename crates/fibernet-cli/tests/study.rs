@@ -98,5 +98,40 @@ fn smoke_study_writes_an_atlas_that_reads_back() {
     let (code, err) = fibernet(&["study", sweep, "-o", dir.join("x").to_str().unwrap()]);
     assert_eq!(code, 1, "{err}");
     assert!(err.contains("kind = \"study\""), "{err}");
+    // `--from` this study's file with another study configuration is
+    // refused by the configuration hash, and the file is left alone.
+    let results = out.join("results.h5");
+    let before = std::fs::read(&results).unwrap();
+    let other = dir.join("other.toml");
+    std::fs::write(
+        &other,
+        std::fs::read_to_string(study)
+            .unwrap()
+            .replace("threshold = [2.0]", "threshold = [3.0]"),
+    )
+    .unwrap();
+    let (code, err) = fibernet(&[
+        "study",
+        other.to_str().unwrap(),
+        "--from",
+        results.to_str().unwrap(),
+        "-o",
+        dir.join("y").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("config hash"), "{err}");
+    assert_eq!(std::fs::read(&results).unwrap(), before);
+    // The same study `--from` its own file reads it (nothing solved).
+    let (code, err) = fibernet(&[
+        "study",
+        study,
+        "--from",
+        results.to_str().unwrap(),
+        "-o",
+        dir.join("z").to_str().unwrap(),
+        "-q",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(dir.join("z/study.md").exists());
     std::fs::remove_dir_all(dir).ok();
 }

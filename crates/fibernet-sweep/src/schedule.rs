@@ -123,6 +123,25 @@ pub fn open_for(
     }
 }
 
+/// Check that the existing file `path` holds the sweep `spec` (its
+/// configuration hash), as `study --from` needs before reading it:
+/// a plain run's file, another sweep's or another study's is refused.
+pub fn check_holds(path: &Path, spec: &SweepSpec) -> Result<(), SweepError> {
+    let (found, _) = read_identity(path)?;
+    let want = fnv1a_hex(&spec.canonical_json());
+    if found.config_hash != want {
+        return Err(StoreError::NotAResultFile {
+            path: path.display().to_string(),
+            reason: format!(
+                "it holds sweep {:?} (config hash {}), not {:?} (config hash {}): its scenes are not this study's",
+                found.name, found.config_hash, spec.name(), want
+            ),
+        }
+        .into());
+    }
+    Ok(())
+}
+
 /// Run (or resume) the sweep `spec` into `path`.
 pub fn run_sweep(
     spec: &SweepSpec,
@@ -174,12 +193,14 @@ pub fn run_sweep(
         todo.reverse();
     }
     let progress = Progress::new(todo.len(), opts.quiet);
+    // No more workers than scenes to solve.
+    let jobs = opts.jobs.min(todo.len()).max(1);
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(opts.jobs)
+        .num_threads(jobs)
         .build()
         .map_err(|e| SweepError::Core(fibernet_core::CoreError::invalid("jobs", e.to_string())))?;
     // Bounded: a scene whose steps come faster than they are written waits.
-    let (tx, rx) = mpsc::sync_channel::<Msg<'_>>(2 * opts.jobs.max(1));
+    let (tx, rx) = mpsc::sync_channel::<Msg<'_>>(2 * jobs);
     let precision = spec.output().field_precision;
     let mut write_error = None;
     std::thread::scope(|scope| {
@@ -190,7 +211,7 @@ pub fn run_sweep(
             // takes the next scene when it finishes one.
             let next = std::sync::atomic::AtomicUsize::new(0);
             pool.scope(|s| {
-                for _ in 0..opts.jobs {
+                for _ in 0..jobs {
                     let tx = tx.clone();
                     let next = &next;
                     s.spawn(move |_| loop {

@@ -179,6 +179,13 @@ impl StudySpec {
                 return Err(invalid(&format!("axes.{path}"), "lists no values"));
             }
             let last = path.rsplit('.').next().unwrap_or(path);
+            if matches!(last, "seed" | "seeds" | "name") {
+                return Err(invalid(
+                    &format!("axes.{path}"),
+                    "cannot be a study axis: the study sets names and seeds itself (`seeds`, `base_seeds`), so its variants would solve the base again",
+                ));
+            }
+            let last = path.rsplit('.').next().unwrap_or(path);
             for v in values {
                 out.push(Variant {
                     label: format!("{last}-{}", text(v)),
@@ -303,17 +310,47 @@ impl StudySpec {
     }
 
     /// Every scene of every solved variant, ids `<label>--<cell id>`.
+    ///
+    /// Refused: a variant whose cells are traction cells (the study reads
+    /// zones at prescribed contractions), and two solved variants, the base
+    /// among them, that solve the same model (an axis value equal to the
+    /// base's, or the same value written twice as `5` and `5.0`).
     pub fn plan(&self) -> Result<Vec<Planned>, SweepError> {
         validate_seeds(&self.seeds)?;
         if !self.base_seeds.is_empty() {
             validate_seeds(&self.base_seeds)?;
         }
         let mut out = Vec::new();
+        let mut models: Vec<(String, String)> = Vec::new();
         for v in self.variants()? {
             if matches!(v.change, Change::Measure(..)) {
                 continue;
             }
-            let sweep = self.sweep_of(&v)?;
+            let mut sweep = self.sweep_of(&v)?;
+            if sweep.cells.boundary != fibernet_core::scene::cells::CellBoundary::Displacement {
+                let field = match &v.change {
+                    Change::Base => "base.cells.boundary".to_string(),
+                    _ => format!("variant {}: cells.boundary", v.label),
+                };
+                return Err(invalid(
+                    &field,
+                    "must be \"displacement\" in a study: its measures read zones at prescribed contractions, which traction cells do not have (solve traction cells with `fibernet sweep`)",
+                ));
+            }
+            // The model without seeds and provenance: what the solves differ in.
+            let seeds = std::mem::take(&mut sweep.seeds);
+            sweep.provenance = None;
+            let model = serde_json::to_string(&sweep).unwrap_or_default();
+            sweep.seeds = seeds;
+            if let Some((other, _)) = models.iter().find(|(_, m)| *m == model) {
+                return Err(invalid(
+                    &format!("variant {}", v.label),
+                    format!(
+                        "solves the same model as {other}: remove the axis value that equals it"
+                    ),
+                ));
+            }
+            models.push((v.label.clone(), model));
             for mut p in sweep.plan().map_err(|e| match e {
                 SweepError::Core(c) => invalid(&format!("variant {}", v.label), c.to_string()),
                 other => other,

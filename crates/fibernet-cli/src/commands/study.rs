@@ -108,6 +108,14 @@ pub fn run(args: StudyArgs) -> Result<ExitCode> {
     let variants = study
         .variants()
         .with_context(|| format!("in {}", args.study.display()))?;
+    // Every scene planned (and refused, where it must be) before any work.
+    let plan = spec
+        .plan()
+        .with_context(|| format!("in {}", args.study.display()))?;
+    if let Some(f) = &args.from {
+        fibernet_sweep::schedule::check_holds(f, &spec)
+            .with_context(|| format!("--from {}", f.display()))?;
+    }
     std::fs::create_dir_all(&args.output)
         .with_context(|| format!("cannot create {}", args.output.display()))?;
     let mut failed = 0;
@@ -115,7 +123,6 @@ pub fn run(args: StudyArgs) -> Result<ExitCode> {
         Some(f) => f.clone(),
         None => {
             let results = args.output.join("results.h5");
-            let plan = spec.plan()?;
             eprintln!(
                 "study {}: {} variants, {} scenes into {}",
                 study.name,
