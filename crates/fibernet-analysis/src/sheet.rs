@@ -197,7 +197,7 @@ pub fn analyze_sheet(
         aspect_ratio: spec.cells.aspect_ratio,
         separation_um: spec.cells.separation_um,
         r0_um: r0,
-        mu_pa: spec.material.mu_pa,
+        mu_pa: spec.mu_pa(),
         mu_source: spec.material.mu_source.clone(),
         contraction: rec.load.values.clone(),
         displacement_zone: zones,

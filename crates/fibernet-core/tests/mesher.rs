@@ -199,3 +199,34 @@ fn contracting_hole_on_a_graded_mesh() {
     }
     assert!(worst < 0.01, "relative error near the hole {worst}");
 }
+
+/// The size estimate made before meshing lies within -10 % and +200 % of
+/// the mesher's triangle count (measured 1.04-1.47), over one and
+/// two holes, circles and spindles, fine and coarse far fields, and a
+/// small and a large domain: what `--max-memory-gb` is checked against.
+#[test]
+fn expected_triangles_bound_the_mesh() {
+    let cases = [
+        (vec![cell(1.0, 0.0)], 40.0 * R0, 40.0 * R0, 2.0 * R0),
+        (vec![cell(1.0, 0.0)], 10.0 * R0, 10.0 * R0, 0.5 * R0),
+        (vec![cell(16.0, 0.0)], 30.0 * R0, 20.0 * R0, 2.0 * R0),
+        (
+            vec![cell(4.0, -15.0), cell(4.0, 15.0)],
+            30.0 * R0,
+            20.0 * R0,
+            2.0 * R0,
+        ),
+        (vec![cell(1.0, 0.0)], 20.0 * R0, 20.0 * R0, 6.0 * R0),
+    ];
+    for (holes, w, h, far) in cases {
+        let mut s = spec(holes, w, h, false);
+        s.h_far_um = far;
+        let m = mesh(&s).unwrap();
+        let got = (m.connectivity.len() / 3) as f64;
+        let est = s.expected_triangles();
+        assert!(
+            est >= 0.9 * got && est <= 3.0 * got,
+            "{w} x {h} um, h_far {far}: {got} triangles, estimate {est}"
+        );
+    }
+}

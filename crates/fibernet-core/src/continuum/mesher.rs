@@ -125,6 +125,34 @@ impl MeshSpec {
         Ok(())
     }
 
+    /// The expected number of triangles, before any is made: the domain
+    /// tiled by equilateral triangles of the target size,
+    /// `N = int 4 / (sqrt 3 h^2) dA`. Around each hole of perimeter `P` the
+    /// band where `h = h_hole + g d` grows to `h_far` (`d* = (h_far -
+    /// h_hole) / g`, area element `(P + 2 pi d) dd`) gives in closed form
+    /// `(1/g) [(P - 2 pi h_hole / g)(1/h_hole - 1/h_far) + (2 pi / g)
+    /// ln(h_far / h_hole)]` times `4 / sqrt 3`; the whole domain at `h_far`
+    /// is added on top (an upper bound for the rest). 1.04-1.47 times the
+    /// mesher's counts (tests/mesher.rs); what `--max-memory-gb` is
+    /// compared with before meshing.
+    pub fn expected_triangles(&self) -> f64 {
+        let per_area = 4.0 / 3f64.sqrt();
+        let (h0, h1, g) = (self.h_hole_um, self.h_far_um, self.grading);
+        let two_pi = 2.0 * std::f64::consts::PI;
+        let band: f64 = self
+            .holes
+            .iter()
+            .map(|e| {
+                // Ramanujan's perimeter of the ellipse.
+                let (a, b) = (e.a, e.b);
+                let p =
+                    std::f64::consts::PI * (3.0 * (a + b) - ((3.0 * a + b) * (a + 3.0 * b)).sqrt());
+                ((p - two_pi * h0 / g) * (1.0 / h0 - 1.0 / h1) + two_pi / g * (h1 / h0).ln()) / g
+            })
+            .sum();
+        per_area * (band + self.width_um * self.height_um / (h1 * h1))
+    }
+
     /// The target edge length at `p`.
     fn size_at(&self, p: P2) -> f64 {
         let d = self

@@ -314,6 +314,8 @@ pub struct SizeEstimate {
     /// Memory of building and solving it, one step's fields held at a time
     /// (they are written as each step converges), bytes.
     pub bytes: f64,
+    /// What makes a scene of this kind large (the refusal's hint).
+    pub hint: &'static str,
 }
 
 /// Memory per DOF of a solved scene (the factor, the model, the solvers'
@@ -359,6 +361,7 @@ impl NetworkGenSpec {
             elements,
             dofs,
             bytes: dofs * (BYTES_PER_DOF + BYTES_PER_DOF_STEP),
+            hint: "counted before pruning; thin fibers at a fixed concentration make dense networks (the line density grows as 1 / r^2), as do large domains",
         }
     }
 }

@@ -224,13 +224,13 @@ impl SceneSpec {
         Err(CoreError::invalid(
             "scene size",
             format!(
-                "about {:.2e} nodes, {:.2e} elements and {:.2e} DOFs before pruning would need about {:.1} GB, \
-                 above the limit of {limit_gb} GB (raise it with --max-memory-gb); thin fibers at a fixed \
-                 concentration make dense networks (the line density grows as 1 / r^2), as do large domains",
+                "about {:.2e} nodes, {:.2e} elements and {:.2e} DOFs would need about {:.1} GB, \
+                 above the limit of {limit_gb} GB (raise it with --max-memory-gb); {}",
                 e.nodes,
                 e.elements,
                 e.dofs,
-                e.gigabytes()
+                e.gigabytes(),
+                e.hint
             ),
         ))
     }

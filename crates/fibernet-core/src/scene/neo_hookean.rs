@@ -55,14 +55,26 @@ fn default_thickness() -> f64 {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SheetMaterialSpec {
-    /// Small-strain shear modulus, Pa.
-    pub mu_pa: f64,
+    /// Small-strain shear modulus, Pa; required, unless the caller sets it
+    /// (`fibernet run --mu-from` takes it from a shear ensemble).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mu_pa: Option<f64>,
     /// Where `mu_pa` comes from (stored with the scene).
     #[serde(default)]
     pub mu_source: String,
     /// Thickness: the networks' slab depth `h_ref`, um.
     #[serde(default = "default_thickness")]
     pub thickness_um: f64,
+}
+
+impl Default for SheetMaterialSpec {
+    fn default() -> Self {
+        SheetMaterialSpec {
+            mu_pa: None,
+            mu_source: String::new(),
+            thickness_um: default_thickness(),
+        }
+    }
 }
 
 /// Element type of the sheet.
@@ -115,7 +127,8 @@ pub struct NeoHookeanSceneSpec {
     pub domain: DomainSpec,
     /// Cells (displacement-controlled; rotations do not exist in a sheet).
     pub cells: CellsSpec,
-    /// Material.
+    /// Material (`mu_pa` required unless the caller sets it).
+    #[serde(default)]
     pub material: SheetMaterialSpec,
     /// Mesh sizes.
     #[serde(default)]
@@ -145,10 +158,23 @@ impl NeoHookeanSceneSpec {
         }
     }
 
+    /// The shear modulus, Pa (NaN when unset: [`Self::validate`] refuses that).
+    pub fn mu_pa(&self) -> f64 {
+        self.material.mu_pa.unwrap_or(f64::NAN)
+    }
+
     /// Check every field.
     pub fn validate(&self) -> Result<(), CoreError> {
         self.domain.validate()?;
-        positive("material.mu_pa", self.material.mu_pa)?;
+        match self.material.mu_pa {
+            None => {
+                return Err(CoreError::invalid(
+                    "material.mu_pa",
+                    "is missing: set it, or take G0 from a shear ensemble with `fibernet run --mu-from RESULTS.h5`",
+                ))
+            }
+            Some(mu) => positive("material.mu_pa", mu)?,
+        }
         positive("material.thickness_um", self.material.thickness_um)?;
         positive("mesh.h_hole_r0", self.mesh.h_hole_r0)?;
         positive("mesh.h_far_r0", self.mesh.h_far_r0)?;
@@ -229,8 +255,25 @@ impl KindSpec for NeoHookeanSceneSpec {
     fn build(&self) -> Result<Box<dyn Scene>, CoreError> {
         Ok(Box::new(NeoHookeanScene::build(self)?))
     }
+    /// From the mesher's expected triangle count (before meshing): a Tri6
+    /// mesh has about two nodes per triangle, a Tri3 mesh one half; two
+    /// DOFs per node; memory per DOF the networks' bound (`BYTES_PER_DOF`,
+    /// 2700 B; a Tri6 sheet of 239 k DOFs peaked at 2000 B per DOF).
     fn estimate(&self) -> Option<crate::params::scene::SizeEstimate> {
-        None
+        use crate::params::scene::{SizeEstimate, BYTES_PER_DOF, BYTES_PER_DOF_STEP};
+        let elements = self.mesh_spec().expected_triangles();
+        let nodes = match self.mesh.element {
+            SheetElement::Tri6 => 2.0 * elements,
+            SheetElement::Tri3 => 0.5 * elements,
+        };
+        let dofs = 2.0 * nodes;
+        Some(SizeEstimate {
+            nodes,
+            elements,
+            dofs,
+            bytes: dofs * (BYTES_PER_DOF + BYTES_PER_DOF_STEP),
+            hint: "small mesh.h_hole_r0 and mesh.h_far_r0 or a large domain make fine meshes (the count grows as 1 / h^2)",
+        })
     }
 }
 
@@ -281,7 +324,7 @@ impl NeoHookeanScene {
             loads.clamp(i);
         }
         let material = SheetMaterial {
-            mu_pa: spec.material.mu_pa,
+            mu_pa: spec.mu_pa(),
             thickness_um: spec.material.thickness_um,
         };
         let model = SheetModel::new(m.nodes, m.element_type, m.connectivity, material, loads)?;
@@ -321,7 +364,7 @@ impl Scene for NeoHookeanScene {
             (ASPECT_RATIO.to_string(), Meta::F64(c.aspect_ratio)),
             (CELL_COUNT.to_string(), Meta::I64(c.count as i64)),
             (R0.to_string(), Meta::F64(c.r0())),
-            (MU.to_string(), Meta::F64(self.spec.material.mu_pa)),
+            (MU.to_string(), Meta::F64(self.spec.mu_pa())),
             (
                 MU_SOURCE.to_string(),
                 Meta::Str(self.spec.material.mu_source.clone()),
@@ -374,7 +417,7 @@ impl Scene for NeoHookeanScene {
             self.model.n_elements(),
             self.model.n_free(),
             self.min_angle_deg,
-            self.spec.material.mu_pa
+            self.spec.mu_pa()
         )
     }
 }
