@@ -25,11 +25,12 @@ pub enum AnalysisError {
     #[error("{0}")]
     Source(String),
     /// Writing a report failed.
-    #[error("{path}: {source}")]
+    #[error("{path}: {cause}")]
     Io {
         /// File concerned.
         path: String,
-        /// The cause.
-        source: std::io::Error,
+        /// The cause (in the message, not a chained source: a chain would
+        /// print it twice).
+        cause: std::io::Error,
     },
 }

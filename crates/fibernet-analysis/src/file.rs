@@ -174,9 +174,14 @@ impl FileAnalysis {
                     Use::Excluded(r) => format!("excluded: {r}"),
                     _ => "truncated: its converged steps are pooled".to_string(),
                 };
+                let what_scene = if e.aspect_ratio.is_finite() {
+                    format!("AR {}", e.aspect_ratio)
+                } else {
+                    e.kind.clone()
+                };
                 format!(
-                    "{} (AR {}, seed {}, {} of {} steps, {reach}): {what}",
-                    e.id, e.aspect_ratio, e.seed, e.steps.0, e.steps.1
+                    "{} ({what_scene}, seed {}, {} of {} steps, {reach}): {what}",
+                    e.id, e.seed, e.steps.0, e.steps.1
                 )
             })
             .collect()

@@ -20,6 +20,51 @@ max = 0.1
 step = 0.05
 "#;
 
+/// A small study, a valid input for `study` (rows append an axis or a base key).
+const STUDY: &str = r#"
+name = "tiny-study"
+kind = "study"
+seeds = [1]
+[base]
+network = { concentration_mg_ml = 3.0, n_el = 2 }
+contraction = { max = 0.5, step = 0.25 }
+domain = { margin_um = 25.0, margin_per_semi_axis = 0.0 }
+single_cell = { aspect_ratios = [1.0] }
+"#;
+
+/// A small neo-Hookean sheet without `material.mu_pa`.
+const SHEET_WITHOUT_MU: &str = r#"
+kind = "neo_hookean"
+[domain]
+width_um = 40.0
+height_um = 40.0
+[cells]
+aspect_ratio = 1.0
+[material]
+thickness_um = 25.0
+[contraction]
+max = 0.1
+step = 0.05
+"#;
+
+/// A small neo-Hookean sheet with a mesh of about 1e10 triangles.
+const SHEET_FINE: &str = r#"
+kind = "neo_hookean"
+[domain]
+width_um = 40.0
+height_um = 40.0
+[cells]
+aspect_ratio = 1.0
+[material]
+mu_pa = 975.0
+[mesh]
+h_hole_r0 = 0.0001
+h_far_r0 = 0.0001
+[contraction]
+max = 0.1
+step = 0.05
+"#;
+
 /// The smoke sweep, a valid input for `sweep`.
 const SWEEP: &str = include_str!("../../../data/sweeps/smoke.toml");
 
@@ -95,6 +140,68 @@ const ROWS: &[Row] = &[
         extra: "[solver.fire]\nmax_iterations = 0\n",
         says: "solver.fire.max_iterations: must be >= 1, got 0",
     },
+    // A sheet needs its modulus unless --mu-from gives it.
+    Row {
+        args: &["run", "SCENE", "-o", "OUT", "-q"],
+        base: SHEET_WITHOUT_MU,
+        extra: "",
+        says: "material.mu_pa: is missing: set it, or take G0 from a shear ensemble",
+    },
+    // A sheet mesh too fine for the memory limit is refused before meshing.
+    Row {
+        args: &["run", "SCENE", "-o", "OUT", "-q"],
+        base: SHEET_FINE,
+        extra: "",
+        says: "small mesh.h_hole_r0 and mesh.h_far_r0 or a large domain make fine meshes",
+    },
+    // A JSON network given as the scene.
+    Row {
+        args: &["run", "SCENE", "-o", "OUT", "-q"],
+        base: "{\"nodes\": []}\n",
+        extra: "",
+        says: "is JSON, not a scene file (TOML): a network in the JSON format is given with --network",
+    },
+    // Outputs whose folder does not exist are refused before the solve.
+    Row {
+        args: &["bench", "SCENE", "--json", "/nonexistent-fibernet-dir/b.json"],
+        base: "",
+        extra: "",
+        says: "--json /nonexistent-fibernet-dir/b.json: the folder /nonexistent-fibernet-dir does not exist",
+    },
+    Row {
+        args: &["sweep", "SCENE", "-o", "/nonexistent-fibernet-dir/s.h5", "-q"],
+        base: SWEEP,
+        extra: "",
+        says: "-o /nonexistent-fibernet-dir/s.h5: the folder /nonexistent-fibernet-dir does not exist",
+    },
+    // A study axis that cannot change the model.
+    Row {
+        args: &["study", "SCENE", "-o", "OUT", "-q"],
+        base: STUDY,
+        extra: "[axes]\n\"network.seed\" = [5]\n",
+        says: "axes.network.seed: cannot be a study axis",
+    },
+    // An axis value equal to the base's solves the base again.
+    Row {
+        args: &["study", "SCENE", "-o", "OUT", "-q"],
+        base: STUDY,
+        extra: "[axes]\n\"network.n_el\" = [2]\n",
+        says: "variant n_el-2: solves the same model as base",
+    },
+    // The same value twice, as an integer and a float.
+    Row {
+        args: &["study", "SCENE", "-o", "OUT", "-q"],
+        base: STUDY,
+        extra: "[axes]\n\"network.fiber_length_um\" = [20, 20.0]\n",
+        says: "solves the same model as fiber_length_um-20",
+    },
+    // A traction-cell base has no contraction to read zones at.
+    Row {
+        args: &["study", "SCENE", "-o", "OUT", "-q"],
+        base: STUDY,
+        extra: "[base.cells]\nboundary = \"traction\"\npressure_pa = 100.0\n",
+        says: "base.cells.boundary: must be \"displacement\" in a study",
+    },
 ];
 
 #[test]
@@ -132,6 +239,104 @@ fn bad_inputs_are_refused_before_work_and_leave_the_input() {
         );
         assert!(!out.exists(), "{:?}: an output was written", row.args);
     }
+}
+
+/// `study --from` reads only a file of this study's configuration: a
+/// single run's file is refused, and left as it was.
+#[test]
+fn study_from_a_file_of_another_kind_is_refused() {
+    let dir = scratch("refusals", "study-from");
+    let scene = dir.join("s.toml");
+    std::fs::write(&scene, SCENE).unwrap();
+    let run = dir.join("run.h5");
+    let (code, err) = fibernet(&[
+        "run",
+        scene.to_str().unwrap(),
+        "-o",
+        run.to_str().unwrap(),
+        "-q",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let before = std::fs::read(&run).unwrap();
+    let study = dir.join("study.toml");
+    std::fs::write(&study, STUDY).unwrap();
+    let out = dir.join("out");
+    let (code, err) = fibernet(&[
+        "study",
+        study.to_str().unwrap(),
+        "--from",
+        run.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("--from") && err.contains("no /sweep group"),
+        "{err}"
+    );
+    assert_eq!(
+        std::fs::read(&run).unwrap(),
+        before,
+        "the --from file changed"
+    );
+    assert!(!out.exists(), "an output folder was made");
+}
+
+/// `--mu-from` a file with two shear ensembles at the asked concentration
+/// (here two fiber lengths) refuses to pick one silently, names both, and
+/// leaves the file alone.
+#[test]
+fn mu_from_two_ensembles_at_one_concentration_is_refused() {
+    let dir = scratch("refusals", "mu-from");
+    let sweep = dir.join("two.toml");
+    std::fs::write(
+        &sweep,
+        r#"
+name = "two-at-3"
+seeds = [1]
+[network]
+concentration_mg_ml = 3.0
+[[sweeps]]
+name = "shear"
+kind = "shear"
+seeds = [1]
+[sweeps.scene]
+domain = { width_um = 120.0, height_um = 120.0 }
+network = { n_el = 2, concentration_mg_ml = 3.0 }
+strain = { max = 0.02, first = 0.005, steps = 2 }
+[sweeps.axes]
+"network.fiber_length_um" = [10.0, 12.0]
+"#,
+    )
+    .unwrap();
+    let results = dir.join("two.h5");
+    let r = results.to_str().unwrap();
+    let (code, err) = fibernet(&["sweep", sweep.to_str().unwrap(), "-o", r, "-q"]);
+    assert_eq!(code, 0, "{err}");
+    let (code, err) = fibernet(&["analyze", r]);
+    assert_eq!(code, 0, "{err}");
+    let before = std::fs::read(&results).unwrap();
+    let sheet = dir.join("sheet.toml");
+    std::fs::write(&sheet, SHEET_WITHOUT_MU).unwrap();
+    let out = dir.join("sheet.h5");
+    let (code, err) = fibernet(&[
+        "run",
+        sheet.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--mu-from",
+        r,
+        "-q",
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("2 shear ensembles at 3 mg/ml")
+            && err.contains("L 10 um")
+            && err.contains("L 12 um"),
+        "{err}"
+    );
+    assert_eq!(std::fs::read(&results).unwrap(), before);
+    assert!(!out.exists());
 }
 
 /// `export-network` refuses a scene with `network.refine` (its refined

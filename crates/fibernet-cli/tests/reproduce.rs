@@ -225,12 +225,13 @@ fn reproduce_smoke_end_to_end() {
         let b = std::fs::read(figs.join(format!("{name}.svg"))).unwrap();
         assert!(a == b, "{name}.svg differs between reproduce and plot");
     }
-    // A sheet takes its mu from the 3 mg/ml shear ensemble of this file.
+    // A sheet takes its mu from the 3 mg/ml shear ensemble of this file
+    // (the scene needs no mu_pa of its own).
     let sheet = dir.join("sheet.toml");
     std::fs::write(
         &sheet,
         "kind = \"neo_hookean\"\n[domain]\nwidth_um = 40.0\nheight_um = 40.0\n[cells]\naspect_ratio = 1.0\n\
-         [material]\nmu_pa = 1.0\n[mesh]\nh_hole_r0 = 0.4\nh_far_r0 = 3.0\n[contraction]\nmax = 0.2\nstep = 0.2\n",
+         [mesh]\nh_hole_r0 = 0.4\nh_far_r0 = 3.0\n[contraction]\nmax = 0.2\nstep = 0.2\n",
     )
     .unwrap();
     let sheet_h5 = dir.join("sheet.h5");

@@ -17,12 +17,13 @@ pub enum StoreError {
         message: String,
     },
     /// Plain I/O failed.
-    #[error("{path}: {source}")]
+    #[error("{path}: {cause}")]
     Io {
         /// File concerned.
         path: String,
-        /// The cause.
-        source: std::io::Error,
+        /// The cause (in the message, not a chained source: a chain would
+        /// print it twice).
+        cause: std::io::Error,
     },
     /// A file does not have the fibernet layout (or another version of it).
     #[error("{path} is not a fibernet result file: {reason}")]

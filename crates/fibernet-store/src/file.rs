@@ -27,7 +27,7 @@ pub(crate) fn open_read(path: &Path) -> Result<File, StoreError> {
     if !path.exists() {
         return Err(StoreError::Io {
             path: shown,
-            source: std::io::Error::new(std::io::ErrorKind::NotFound, "no such file"),
+            cause: std::io::Error::new(std::io::ErrorKind::NotFound, "no such file"),
         });
     }
     let props = hdf5_pure::FileAccessProperties::new()

@@ -86,7 +86,7 @@ pub fn write_tree_file(path: &Path, tree: &Tree) -> Result<(), StoreError> {
     let tmp = path.with_extension("h5.tmp");
     let io = |p: &Path, e: std::io::Error| StoreError::Io {
         path: p.display().to_string(),
-        source: e,
+        cause: e,
     };
     if let Err(e) = std::fs::write(&tmp, &bytes) {
         std::fs::remove_file(&tmp).ok();

@@ -160,7 +160,7 @@ pub fn write_beside(h5: &Path) -> Result<(), StoreError> {
     let tmp = out.with_extension("xmf.tmp");
     let io = |p: &Path, e: std::io::Error| StoreError::Io {
         path: p.display().to_string(),
-        source: e,
+        cause: e,
     };
     if let Err(e) = std::fs::write(&tmp, text) {
         std::fs::remove_file(&tmp).ok();

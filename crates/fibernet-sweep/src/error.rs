@@ -12,11 +12,12 @@ pub enum SweepError {
     #[error(transparent)]
     Store(#[from] fibernet_store::StoreError),
     /// Plain I/O failed.
-    #[error("{path}: {source}")]
+    #[error("{path}: {cause}")]
     Io {
         /// File concerned.
         path: String,
-        /// The cause.
-        source: std::io::Error,
+        /// The cause (in the message, not a chained source: a chain would
+        /// print it twice).
+        cause: std::io::Error,
     },
 }

@@ -38,7 +38,7 @@ pub fn merge(inputs: &[PathBuf], output: &Path, command: &str) -> Result<MergeSu
     if output.exists() {
         return Err(SweepError::Io {
             path: output.display().to_string(),
-            source: std::io::Error::new(
+            cause: std::io::Error::new(
                 std::io::ErrorKind::AlreadyExists,
                 "exists; merge writes a new file, remove it first",
             ),

@@ -102,7 +102,7 @@ pub fn run_to_file(
         std::fs::remove_file(&tmp).ok();
         SweepError::Io {
             path: path.display().to_string(),
-            source: e,
+            cause: e,
         }
     })?;
     fibernet_store::xdmf::write_beside(path)?;

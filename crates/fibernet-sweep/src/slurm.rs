@@ -36,7 +36,7 @@ pub fn write_scripts(
 ) -> Result<PathBuf, SweepError> {
     let io = |p: &Path, e: std::io::Error| SweepError::Io {
         path: p.display().to_string(),
-        source: e,
+        cause: e,
     };
     std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
     let dir = abs(dir);

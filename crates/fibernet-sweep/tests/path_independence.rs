@@ -179,7 +179,7 @@ fn quick_preset_cells_reach_the_same_states() {
 
 /// The quick preset's pairs, both seeds, 18 and 36 steps to 90 %.
 #[test]
-#[ignore = "the quick preset's pairs: about 15 minutes (at tolerance 0.5 it failed on the AR 16 pair of seed 1; not rerun at 0.25, BENCHMARKS.md)"]
+#[ignore = "the quick preset's pairs: about 11 minutes (passed at the default 0.25 in 628 s; at 0.5 it failed on the AR 16 pair of seed 1, BENCHMARKS.md)"]
 fn quick_preset_pairs_reach_the_same_states() {
     for ar in [1.0, 16.0] {
         check(ar, 2, &[1, 2], 0.9, 18, 60.0, 3.0);

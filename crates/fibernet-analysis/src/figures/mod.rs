@@ -47,9 +47,17 @@ pub fn register_font() {
 /// Pixel size of every figure.
 pub const SIZE: (u32, u32) = (1000, 750);
 
-/// A drawing error as a string.
-pub fn err<E: std::fmt::Debug>(e: E) -> String {
-    format!("{e:?}")
+/// A drawing error as a string (its message, not its debug form).
+pub fn err<E: std::fmt::Display>(e: E) -> String {
+    e.to_string()
+}
+
+/// Check that `path` can be written before a backend draws into it (the
+/// backends' own I/O errors read as debug text).
+fn writable(path: &Path) -> Result<(), String> {
+    std::fs::File::create(path)
+        .map(|_| ())
+        .map_err(|e| format!("cannot write {}: {e}", path.display()))
 }
 
 /// What a figure draws.
@@ -98,13 +106,14 @@ pub fn render(dir: &Path, figure: &Figure) -> Result<Vec<PathBuf>, AnalysisError
         reason,
     };
     let p = dir.join(format!("{name}.png"));
+    let s = dir.join(format!("{name}.svg"));
+    writable(&p).and_then(|_| writable(&s)).map_err(fail)?;
     {
         let root = BitMapBackend::new(&p, SIZE).into_drawing_area();
         root.fill(&WHITE).map_err(|e| fail(err(e)))?;
         figure.draw(&root).map_err(fail)?;
         root.present().map_err(|e| fail(err(e)))?;
     }
-    let s = dir.join(format!("{name}.svg"));
     {
         let root = SVGBackend::new(&s, SIZE).into_drawing_area();
         root.fill(&WHITE).map_err(|e| fail(err(e)))?;

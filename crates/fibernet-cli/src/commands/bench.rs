@@ -111,6 +111,9 @@ pub fn run(args: BenchArgs) -> Result<ExitCode> {
     if let Some(o) = &args.output {
         super::check_output(o)?;
     }
+    if let Some(j) = &args.json {
+        super::check_output_of("--json", j)?;
+    }
     let start = Instant::now();
     let mut scene = spec.build().context("building the scene")?;
     let t_gen = start.elapsed().as_secs_f64();
@@ -163,13 +166,11 @@ pub fn run(args: BenchArgs) -> Result<ExitCode> {
     let iters = sums.iterations.max(1) as f64;
     let t = sums.time;
     let stepping = (t_path - t.total()).max(0.0);
-    let per_fact = if sums.factorizations > 0 {
-        t.factorization_s / sums.factorizations as f64
-    } else {
-        f64::NAN
-    };
-    // Time of an iteration in units of one numeric factorisation.
-    let iter_cost = (t.total() / iters) / per_fact;
+    // Time of an iteration in units of one numeric factorisation (None:
+    // the run factorised nothing, e.g. no iteration at all).
+    let per_fact =
+        (sums.factorizations > 0).then(|| t.factorization_s / sums.factorizations as f64);
+    let iter_cost = per_fact.map(|f| (t.total() / iters) / f);
     let summary = json!({
         "scene": id,
         "kind": spec.kind(),
@@ -254,12 +255,15 @@ pub fn run(args: BenchArgs) -> Result<ExitCode> {
     eprintln!(
         "{id}: wall {total:.3} s = generation {t_gen:.3} + assembly {:.3} + factorisation {:.3} \
          + solves {:.3} + line search {:.3} + local solves {:.3} + stepping {stepping:.3} + fields {t_fields:.3} \
-         + I/O {t_io:.3}; one iteration = {iter_cost:.2} factorisations; peak memory {:.0} MB",
+         + I/O {t_io:.3}; {}; peak memory {:.0} MB",
         t.assembly_s,
         t.factorization_s,
         t.solve_s,
         t.line_search_s,
         t.local_s,
+        iter_cost.map_or("no factorisation".to_string(), |c| format!(
+            "one iteration = {c:.2} factorisations"
+        )),
         peak_rss_mb()
     );
     let text = serde_json::to_string_pretty(&summary)?;

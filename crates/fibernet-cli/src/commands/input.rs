@@ -46,6 +46,13 @@ pub fn read(scene: Option<&Path>, network: Option<&Path>, set: &[String]) -> Res
         (Some(path), None) => {
             let text = std::fs::read_to_string(path)
                 .with_context(|| format!("cannot read {}", path.display()))?;
+            if text.trim_start().starts_with('{') {
+                bail!(
+                    "{} is JSON, not a scene file (TOML): a network in the JSON format is given with --network {}",
+                    path.display(),
+                    path.display()
+                );
+            }
             let spec = if set.is_empty() {
                 SceneSpec::from_toml(&text).with_context(|| format!("in {}", path.display()))?
             } else {

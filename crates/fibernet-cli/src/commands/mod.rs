@@ -92,18 +92,37 @@ fn same_file(a: &std::fs::Metadata, b: &std::fs::Metadata) -> bool {
 /// Refuse an output path that cannot be written, before any work is done:
 /// its folder must exist and it must not be a folder itself.
 pub fn check_output(path: &Path) -> anyhow::Result<()> {
+    check_output_of("-o", path)
+}
+
+/// [`check_output`] for the output given with `flag` (`-o`, `--json`): not
+/// a folder, its folder exists and can be written (probed with a file
+/// created and removed there), so a solve never ends in a failed write.
+pub fn check_output_of(flag: &str, path: &Path) -> anyhow::Result<()> {
     if path.is_dir() {
-        anyhow::bail!("-o {}: is a folder, give a file name", path.display());
+        anyhow::bail!("{flag} {}: is a folder, give a file name", path.display());
     }
-    let parent = path.parent().filter(|p| !p.as_os_str().is_empty());
-    if let Some(dir) = parent {
-        if !dir.is_dir() {
-            anyhow::bail!(
-                "-o {}: the folder {} does not exist",
-                path.display(),
-                dir.display()
-            );
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    if !dir.is_dir() {
+        anyhow::bail!(
+            "{flag} {}: the folder {} does not exist",
+            path.display(),
+            dir.display()
+        );
+    }
+    let probe = dir.join(format!(".fibernet-write-probe-{}", std::process::id()));
+    match std::fs::File::create(&probe) {
+        Ok(_) => {
+            std::fs::remove_file(&probe).ok();
+            Ok(())
         }
+        Err(e) => anyhow::bail!(
+            "{flag} {}: the folder {} cannot be written: {e}",
+            path.display(),
+            dir.display()
+        ),
     }
-    Ok(())
 }

@@ -57,25 +57,45 @@ fn mu_from(spec: &mut SceneSpec, from: &Path, concentration: f64) -> Result<()> 
     };
     let fa = fibernet_store::analysis::read(from)
         .with_context(|| format!("--mu-from {}", from.display()))?;
-    let g = fa
+    let at: Vec<_> = fa
         .rheology
         .iter()
-        .find(|g| {
+        .filter(|g| {
             g.network
                 .concentration_mg_ml
                 .is_some_and(|c| (c - concentration).abs() < 1e-9)
         })
-        .with_context(|| {
-            format!(
-                "--mu-from {}: no shear ensemble at {concentration} mg/ml (it has {})",
-                from.display(),
-                fa.rheology
-                    .iter()
-                    .map(|g| g.network.label())
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            )
-        })?;
+        .collect();
+    if at.len() > 1 {
+        bail!(
+            "--mu-from {}: {} shear ensembles at {concentration} mg/ml ({}); which G0 is meant is ambiguous: give a file with one of them",
+            from.display(),
+            at.len(),
+            at.iter()
+                .map(|g| format!(
+                    "L {} um, r {} um, E {} MPa, box {} um, {} seed{}",
+                    g.network.fiber_length_um,
+                    g.network.radius_um,
+                    g.network.young_modulus_pa / 1e6,
+                    g.network.width_um,
+                    g.ids.len(),
+                    if g.ids.len() == 1 { "" } else { "s" }
+                ))
+                .collect::<Vec<_>>()
+                .join("; ")
+        );
+    }
+    let g = at.first().copied().with_context(|| {
+        format!(
+            "--mu-from {}: no shear ensemble at {concentration} mg/ml (it has {})",
+            from.display(),
+            fa.rheology
+                .iter()
+                .map(|g| g.network.label())
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
+    })?;
     let g0 = g.pooled.g0;
     if !(g0.is_finite() && g0 > 0.0) {
         bail!(
@@ -83,7 +103,7 @@ fn mu_from(spec: &mut SceneSpec, from: &Path, concentration: f64) -> Result<()> 
             from.display()
         );
     }
-    s.material.mu_pa = g0;
+    s.material.mu_pa = Some(g0);
     s.material.mu_source = format!(
         "G0 of the {concentration} mg/ml shear ensemble ({} seeds, mean curve) in {}",
         g.ids.len(),
@@ -124,10 +144,7 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
         mu_from(&mut spec, from, args.concentration)?;
         config_json = serde_json::to_string(&spec)?;
         if let SceneSpec::NeoHookean(s) = &spec {
-            eprintln!(
-                "{id}: mu = {:.1} Pa: {}",
-                s.material.mu_pa, s.material.mu_source
-            );
+            eprintln!("{id}: mu = {:.1} Pa: {}", s.mu_pa(), s.material.mu_source);
         }
     }
     spec.validate()

@@ -93,11 +93,21 @@ pub fn run(args: SweepArgs) -> Result<ExitCode> {
         return Ok(ExitCode::SUCCESS);
     }
     let jobs = super::jobs(args.jobs)?;
+    super::check_output(&args.output)?;
     let meta = FileMeta {
         command: std::env::args().collect::<Vec<_>>().join(" "),
         config_json: spec.canonical_json(),
     };
     let selected = shard.map(|s| s.select(&plan).len()).unwrap_or(plan.len());
+    // No more jobs than scenes: an idle job only holds a thread.
+    let capped = jobs.min(selected.max(1));
+    if capped < jobs {
+        eprintln!(
+            "sweep {}: -j {jobs} capped at {capped}, the number of scenes",
+            spec.name()
+        );
+    }
+    let jobs = capped;
     eprintln!(
         "sweep {}: {} scenes{}, {jobs} at a time, into {}",
         spec.name(),
