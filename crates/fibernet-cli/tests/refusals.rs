@@ -174,6 +174,13 @@ const ROWS: &[Row] = &[
         extra: "",
         says: "-o /nonexistent-fibernet-dir/s.h5: the folder /nonexistent-fibernet-dir does not exist",
     },
+    // Graded strain steps that start at round-off.
+    Row {
+        args: &["run", "SCENE", "-o", "OUT", "-q"],
+        base: "kind = \"shear\"\n[domain]\nwidth_um = 100.0\nheight_um = 100.0\n[network]\nconcentration_mg_ml = 3.0\n[strain]\nmax = 0.01\nfirst = 1e-200\nsteps = 3\n",
+        extra: "",
+        says: "strain.first: must lie in [1e-8, strain.max = 0.01) (at least 1e-6 of it), got 1e-200",
+    },
     // A study axis that cannot change the model.
     Row {
         args: &["study", "SCENE", "-o", "OUT", "-q"],
@@ -337,6 +344,46 @@ strain = { max = 0.02, first = 0.005, steps = 2 }
     );
     assert_eq!(std::fs::read(&results).unwrap(), before);
     assert!(!out.exists());
+}
+
+/// A traction cell pushed through its own centre is a named physical
+/// failure (exit 3), not a "complete" scene with strains in the thousands;
+/// the file keeps what converged before and says why it stopped.
+#[test]
+fn a_traction_cell_through_its_centre_fails_with_the_cause() {
+    let dir = scratch("refusals", "traction");
+    let scene = dir.join("t.toml");
+    std::fs::write(
+        &scene,
+        SCENE
+            .replace("width_um = 40.0", "width_um = 60.0")
+            .replace("height_um = 40.0", "height_um = 60.0")
+            .replace(
+                "aspect_ratio = 2.0",
+                "aspect_ratio = 1.0\nboundary = \"traction\"\npressure_pa = 1e5",
+            )
+            .replace("max = 0.1\nstep = 0.05", "max = 0.5\nstep = 0.25"),
+    )
+    .unwrap();
+    let out = dir.join("t.h5");
+    let (code, err) = fibernet(&[
+        "run",
+        scene.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "-q",
+    ]);
+    assert_eq!(code, 3, "{err}");
+    assert!(
+        err.contains("converged to an unphysical state") && err.contains("passed its centre"),
+        "{err}"
+    );
+    let rec = fibernet_store::ResultFile::open(&out)
+        .unwrap()
+        .record("tiny", false)
+        .unwrap();
+    let f = rec.failure.expect("the failure is stored");
+    assert!(f.to_string().contains("passed its centre"), "{f}");
 }
 
 /// `export-network` refuses a scene with `network.refine` (its refined

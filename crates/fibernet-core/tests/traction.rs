@@ -169,3 +169,36 @@ fn traction_fields_are_validated() {
     let err = SceneSpec::from_toml(&text).unwrap().validate().unwrap_err();
     assert!(err.to_string().contains("cells.pressure_pa"), "{err}");
 }
+
+/// A traction cell whose surface reaches its centre is not a physical
+/// state: the scene says so (the runner then ends the path there with
+/// that cause); the same displacement of a displacement cell passes, and
+/// a surface halfway in passes.
+#[test]
+fn a_traction_surface_through_its_centre_is_unphysical() {
+    for (boundary, shrink, rejected) in [
+        ("traction", 0.5, false),
+        ("traction", 1.0, true),
+        ("displacement", 1.0, false),
+    ] {
+        let spec = SceneSpec::from_toml(&cell_scene(boundary, 1.0)).unwrap();
+        let mut scene = spec.build().unwrap();
+        let nodes: Vec<[f64; 2]> = scene.model().mesh().nodes.to_vec();
+        let n_free = scene.model().n_free();
+        let mut fields = scene.model().state(&vec![0.0; n_free], 1.0);
+        // Every node moved towards the cell centre (the origin) by `shrink`
+        // of its distance.
+        for (i, p) in nodes.iter().enumerate() {
+            fields.displacement[3 * i] = -shrink * p[0];
+            fields.displacement[3 * i + 1] = -shrink * p[1];
+        }
+        let why = scene.check_state(&fields);
+        assert_eq!(why.is_some(), rejected, "{boundary} {shrink}: {why:?}");
+        if let Some(w) = why {
+            assert!(
+                w.contains("passed its centre") && w.contains("cells.pressure_pa"),
+                "{w}"
+            );
+        }
+    }
+}

@@ -433,7 +433,7 @@ fn failure_tree(f: &Failure) -> Tree {
             )
             .attr(
                 DEFINITION,
-                vstr("non_positive_pivot, line_search_stalled, max_iterations, time_limit, diverged, left_branch, symbolic, zero_pivot, indefinite, linear_residual"),
+                vstr("non_positive_pivot, line_search_stalled, max_iterations, time_limit, diverged, left_branch, unphysical (a converged state the scene rejects; the reason is in the error attribute), symbolic, zero_pivot, indefinite, linear_residual"),
             );
             t.dataset(
                 &name("detail"),
@@ -504,6 +504,7 @@ fn failure_from(code: &str, detail: f64, text: &str) -> LevelFailure {
         "linear_residual" => {
             LevelFailure::Singular(SingularCause::LinearResidual { relative: detail })
         }
+        "unphysical" => LevelFailure::Unphysical(text.to_string()),
         _ => LevelFailure::Singular(SingularCause::Symbolic(text.to_string())),
     }
 }

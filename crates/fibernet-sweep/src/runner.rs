@@ -12,7 +12,9 @@ use fibernet_core::model::{Fields, LOCAL_ROTATION};
 use fibernet_core::network::Refinement;
 use fibernet_core::record::{Failure, SceneRecord, Series, StepStats};
 use fibernet_core::scene::{Meta, Scene, SceneSpec};
-use fibernet_core::solve::{equal_targets, Minimizer, PathFollower, StepRecord};
+use fibernet_core::solve::{
+    equal_targets, Cause, LevelFailure, Minimizer, PathFollower, SolveFailure, StepRecord,
+};
 use fibernet_core::CoreError;
 use fibernet_store::keys;
 use fibernet_store::record::FieldLayout;
@@ -332,8 +334,31 @@ fn solve_once(
         let model = scene.model();
         match path.advance(model, solvers.primary.as_mut(), fallback) {
             Ok(r) => {
-                on_step(&r);
                 let fields = model.state(path.state(), r.load_factor);
+                if let Some(why) = scene.check_state(&fields) {
+                    // Not stored: the path ends before this state.
+                    let before = stats.last().map_or(0.0, |s: &StepStats| s.load_factor);
+                    failure = Some(SolveFailure {
+                        step: r.step,
+                        steps: targets.len(),
+                        load_factor: r.load_factor,
+                        converged_load_factor: before,
+                        smallest_increment: r.load_factor - before,
+                        causes: vec![Cause {
+                            method: r.method.to_string(),
+                            failure: LevelFailure::Unphysical(why),
+                            load_factor: r.load_factor,
+                            extrapolated: false,
+                            iterations: r.iterations,
+                            residual: r.residual,
+                            energy_change: 0.0,
+                            negative_pivots: r.negative_pivots,
+                        }],
+                        residual_history: Vec::new(),
+                    });
+                    break;
+                }
+                on_step(&r);
                 measured.push(scene.measure(&fields));
                 per_step.take(&layout, stats.len(), fields);
                 loads.push(load.at(r.load_factor));

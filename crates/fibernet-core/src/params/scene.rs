@@ -195,6 +195,9 @@ impl Default for StrainSpec {
     }
 }
 
+/// The smallest first strain of graded steps, relative to the largest.
+pub const MIN_FIRST_STRAIN_RATIO: f64 = 1e-6;
+
 impl StrainSpec {
     /// The strain of every output step.
     pub fn values(&self) -> Vec<f64> {
@@ -243,10 +246,18 @@ impl StrainSpec {
             }
             .validate(path, upper),
             (None, Some(first), Some(n)) => {
-                if !(first.is_finite() && first > 0.0 && first < self.max) {
+                // Below 1e-6 of the largest strain the first steps' energies
+                // (quadratic in the strain) sit at round-off against the
+                // last's, and their shares and moduli mean nothing.
+                let floor = MIN_FIRST_STRAIN_RATIO * self.max;
+                if !(first.is_finite() && first >= floor && first < self.max) {
                     return Err(CoreError::invalid(
                         format!("{path}.first"),
-                        format!("must lie in (0, {path}.max = {}), got {first}", self.max),
+                        format!(
+                            "must lie in [{floor:e}, {path}.max = {}) (at least {MIN_FIRST_STRAIN_RATIO:e} of it), got {}",
+                            self.max,
+                            if first != 0.0 && first.abs() < 1e-4 { format!("{first:e}") } else { format!("{first}") }
+                        ),
                     ));
                 }
                 if !(2..=1000).contains(&n) {

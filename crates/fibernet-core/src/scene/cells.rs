@@ -650,6 +650,31 @@ impl Scene for CellScene {
         let (contraction, pressure) = self.cell_measures(&fields.displacement, &fields.reaction);
         vec![c.energy_share, c.max_strain, contraction, pressure]
     }
+    /// A traction cell's surface node that reached its centre (radial
+    /// contraction at least 1) ends the path: the pressure exceeds what the
+    /// network holds, and beyond it the surface folds through itself.
+    fn check_state(&self, fields: &Fields) -> Option<String> {
+        if self.spec.cells.boundary != CellBoundary::Traction {
+            return None;
+        }
+        let nodes = &self.model.frame.nodes;
+        let d = &fields.displacement;
+        let points: Vec<_> = self.cell_nodes.iter().map(|&i| nodes[i as usize]).collect();
+        let u: Vec<_> = self
+            .cell_nodes
+            .iter()
+            .map(|&i| [d[3 * i as usize], d[3 * i as usize + 1]])
+            .collect();
+        let (worst, cell) =
+            super::traction::largest_contraction(&self.cells, &points, &self.cell_of, &u);
+        (worst >= 1.0).then(|| {
+            format!(
+                "a surface node of traction cell {cell} passed its centre (radial contraction {worst:.3} >= 1): \
+                 the pressure exceeds what this network holds; lower cells.pressure_pa ({} Pa at the last step)",
+                self.spec.cells.pressure_pa.unwrap_or(f64::NAN)
+            )
+        })
+    }
     fn warnings(&self, measured: &[Vec<f64>]) -> Vec<String> {
         let worst = measured.iter().map(|m| m[0]).fold(0.0, f64::max);
         let check = BoundaryCheck {

@@ -367,6 +367,13 @@ pub trait Scene: Send {
     fn measures(&self) -> &'static [Measure];
     /// The measures of one solved state.
     fn measure(&self, fields: &Fields) -> Vec<f64>;
+    /// Why a converged state is not a physical one (for example a traction
+    /// cell whose surface passed its centre), if it is not: the runner
+    /// then stops the path there with this cause and keeps the steps
+    /// before it.
+    fn check_state(&self, _fields: &Fields) -> Option<String> {
+        None
+    }
     /// Warnings about the stored steps (for example a domain too small),
     /// from their measures (one row per step, in the order of [`Scene::measures`]).
     fn warnings(&self, measured: &[Vec<f64>]) -> Vec<String>;

@@ -130,6 +130,30 @@ pub fn mean_contraction(cells: &[Ellipse], points: &[P2], cell_of: &[u8], u: &[P
     sum / points.len() as f64
 }
 
+/// The largest radial contraction `-u . (p - c) / |p - c|^2` over the
+/// surface points (each against its own cell's centre) and the cell it
+/// belongs to; 1 means a point has reached its centre.
+pub fn largest_contraction(
+    cells: &[Ellipse],
+    points: &[P2],
+    cell_of: &[u8],
+    u: &[P2],
+) -> (f64, u8) {
+    points
+        .iter()
+        .zip(cell_of)
+        .zip(u)
+        .map(|((p, &c), u)| {
+            let cc = cells[c as usize].centre;
+            let d = [p[0] - cc[0], p[1] - cc[1]];
+            (
+                -(u[0] * d[0] + u[1] * d[1]) / (d[0] * d[0] + d[1] * d[1]),
+                c,
+            )
+        })
+        .fold((f64::NEG_INFINITY, 0), |a, b| if b.0 > a.0 { b } else { a })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -206,6 +206,9 @@ pub enum LevelFailure {
         /// The leash, um (largest nodal translation).
         radius_um: f64,
     },
+    /// The level converged to a state the scene rejects as unphysical
+    /// ([`crate::scene::Scene::check_state`]): why.
+    Unphysical(String),
 }
 
 impl std::fmt::Display for LevelFailure {
@@ -228,6 +231,7 @@ impl std::fmt::Display for LevelFailure {
                 f,
                 "left the predicted branch (an iterate moved more than {radius_um:.3e} um from the prediction)"
             ),
+            LevelFailure::Unphysical(why) => write!(f, "converged to an unphysical state: {why}"),
         }
     }
 }
@@ -243,6 +247,7 @@ impl LevelFailure {
             LevelFailure::MaxIterations => "max_iterations",
             LevelFailure::TimeLimit { .. } => "time_limit",
             LevelFailure::Diverged => "diverged",
+            LevelFailure::Unphysical(_) => "unphysical",
             LevelFailure::Singular(s) => s.code(),
             LevelFailure::LeftBranch { .. } => "left_branch",
         }
