@@ -313,7 +313,7 @@ fn bad_input_is_refused_with_a_clear_error() {
             |v| {
                 v["material"]["young_modulus_pa"] = (-1.0).into();
             },
-            "material.young_modulus_pa: must be a positive",
+            "material.young_modulus_pa: must lie in [1e-3, 1e15] Pa",
         ),
         (
             "radius",

@@ -31,3 +31,15 @@ impl CoreError {
         }
     }
 }
+
+/// A number for a message: plain with up to three decimals in
+/// `[1e-3, 1e7)`, else in scientific notation (never 300 digits).
+pub fn num(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() || (1e-3..1e7).contains(&x.abs()) {
+        let s = format!("{x:.3}");
+        let s = s.trim_end_matches('0').trim_end_matches('.');
+        s.to_string()
+    } else {
+        format!("{x:.3e}")
+    }
+}

@@ -296,10 +296,11 @@ fn path_tolerance_is_checked_and_round_trips() {
     let back: SolverSpec = serde_json::from_str(&serde_json::to_string(&s).unwrap()).unwrap();
     assert_eq!(back.stepping.path_tolerance, 0.125);
     for (bad, rule) in [
-        ("0.0", "must be in (0, 1)"),
-        ("1.5", "must be in (0, 1)"),
-        ("-inf", "must be in (0, 1)"),
-        ("nan", "must be in (0, 1)"),
+        ("0.0", "must be in [0.001, 1)"),
+        ("1e-300", "must be in [0.001, 1)"),
+        ("1.5", "must be in [0.001, 1)"),
+        ("-inf", "must be in [0.001, 1)"),
+        ("nan", "must be in [0.001, 1)"),
     ] {
         let s = parse(&format!("[stepping]\npath_tolerance = {bad}"));
         let e = s.validate("solver").unwrap_err().to_string();

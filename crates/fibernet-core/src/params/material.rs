@@ -98,14 +98,22 @@ impl Section {
     }
 }
 
+/// The smallest fiber modulus accepted, Pa.
+pub const MIN_MODULUS_PA: f64 = 1e-3;
+/// The largest fiber modulus accepted, Pa.
+pub const MAX_MODULUS_PA: f64 = 1e15;
+
 impl Material {
     /// Check every field; `path` prefixes the field names in errors.
     pub fn validate(&self, path: &str) -> Result<(), CoreError> {
         let e = self.young_modulus_pa;
-        if !(e.is_finite() && e > 0.0) {
+        if !(e.is_finite() && (MIN_MODULUS_PA..=MAX_MODULUS_PA).contains(&e)) {
             return Err(CoreError::invalid(
                 format!("{path}.young_modulus_pa"),
-                format!("must be a positive finite number, got {e}"),
+                format!(
+                    "must lie in [{MIN_MODULUS_PA:e}, {MAX_MODULUS_PA:e}] Pa (collagen fibers are about 1e8-1e9, \
+                     the stiffest solids 1e12; outside, the stiffnesses leave the range the solver's tolerances are set for), got {e}"
+                ),
             ));
         }
         let nu = self.poisson_ratio;

@@ -195,6 +195,9 @@ impl Default for StrainSpec {
     }
 }
 
+/// The most output steps of a load path.
+pub const MAX_STEPS: usize = 10_000;
+
 /// The smallest first strain of graded steps, relative to the largest.
 pub const MIN_FIRST_STRAIN_RATIO: f64 = 1e-6;
 
@@ -299,6 +302,15 @@ impl ContractionSpec {
             ));
         }
         let k = (m.max / m.step).round();
+        if k > MAX_STEPS as f64 {
+            return Err(CoreError::invalid(
+                format!("{path}.step"),
+                format!(
+                    "must give at most {MAX_STEPS} steps ({path}.max / {path}.step), got {:e} steps",
+                    k
+                ),
+            ));
+        }
         if (k * m.step - m.max).abs() > 1e-9 * m.max {
             return Err(CoreError::invalid(
                 format!("{path}.step"),

@@ -34,6 +34,10 @@ pub struct SolverSpec {
     pub fallback: bool,
 }
 
+/// The smallest path tolerance accepted (the study measured 0.0625 as
+/// converged to 2e-9 on the quick pair; far below, increments only shrink).
+pub const MIN_PATH_TOLERANCE: f64 = 1e-3;
+
 impl Default for SolverSpec {
     fn default() -> Self {
         SolverSpec {
@@ -139,10 +143,12 @@ impl SolverSpec {
             }
         }
         let eta = self.stepping.path_tolerance;
-        if !(eta > 0.0 && (eta < 1.0 || eta == f64::INFINITY)) {
+        if !(eta >= MIN_PATH_TOLERANCE && (eta < 1.0 || eta == f64::INFINITY)) {
             return Err(crate::CoreError::invalid(
                 format!("{path}.stepping.path_tolerance"),
-                format!("must be in (0, 1), or inf for no path control, got {eta}"),
+                format!(
+                    "must be in [{MIN_PATH_TOLERANCE}, 1) (below, every increment is cut to the floor and the path crawls), or inf for no path control, got {eta:e}"
+                ),
             ));
         }
         if self.stepping.max_cuts > 60 {

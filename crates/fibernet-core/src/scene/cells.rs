@@ -44,7 +44,7 @@ use super::boundary::{band_elements, check, BoundaryCheck};
 use super::traction::{mean_contraction, Surface};
 use super::{Description, IdSet, KindSpec, LoadPath, Measure, Meta, Scene};
 pub use super::{FIBER, NETWORK_STATS, PRUNE_REPORT, SEED};
-use crate::error::CoreError;
+use crate::error::{num, CoreError};
 use crate::frame::Frame;
 use crate::geometry::Ellipse;
 use crate::loads::{Loads, THETA, UX, UY};
@@ -136,8 +136,14 @@ impl CellsSpec {
     }
 
     /// Check the cell fields and that the cells with `margin_um` around
-    /// them (a fiber length for networks) fit in `domain`.
-    pub fn validate_in(&self, domain: &DomainSpec, margin_um: f64) -> Result<(), CoreError> {
+    /// them fit in `domain`; `margin` says what the margin is ("one fiber
+    /// length", "one far-field element").
+    pub fn validate_in(
+        &self,
+        domain: &DomainSpec,
+        margin_um: f64,
+        margin: &str,
+    ) -> Result<(), CoreError> {
         let c = self;
         if !(c.aspect_ratio.is_finite() && c.aspect_ratio >= 1.0) {
             return Err(CoreError::invalid(
@@ -211,8 +217,8 @@ impl CellsSpec {
                 return Err(CoreError::invalid(
                     "cells",
                     format!(
-                        "cell {k} (half extents {ex:.2} x {ey:.2} um at ({:.2}, {:.2})) plus a margin of {l} um (one fiber length for networks) does not fit in the domain of {} x {} um",
-                        p[0], p[1], domain.width_um, domain.height_um
+                        "cell {k} (half extents {} x {} um at ({}, {})) plus a margin of {} um ({margin}) does not fit in the domain (domain.width_um x domain.height_um) of {} x {} um",
+                        num(ex), num(ey), num(p[0]), num(p[1]), num(l), num(domain.width_um), num(domain.height_um)
                     ),
                 ));
             }
@@ -299,8 +305,11 @@ impl CellSceneSpec {
         self.network.validate()?;
         self.material.validate("material")?;
         self.solver.validate("solver")?;
-        self.cells
-            .validate_in(&self.domain, self.network.fiber_length_um)?;
+        self.cells.validate_in(
+            &self.domain,
+            self.network.fiber_length_um,
+            "one fiber length, network.fiber_length_um",
+        )?;
         self.contraction.validate("contraction", 1.0)?;
         Ok(())
     }

@@ -210,8 +210,11 @@ impl NeoHookeanSceneSpec {
             ));
         }
         // The cell rules (aspect ratio, count, separation, fitting) are the cell kind's.
-        self.cells
-            .validate_in(&self.domain, self.mesh.h_far_r0 * self.cells.r0())?;
+        self.cells.validate_in(
+            &self.domain,
+            self.mesh.h_far_r0 * self.cells.r0(),
+            "one far-field element, mesh.h_far_r0 r0",
+        )?;
         self.contraction.validate("contraction", 1.0)?;
         self.solver.validate("solver")
     }

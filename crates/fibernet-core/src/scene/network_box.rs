@@ -107,7 +107,11 @@ impl ShearSceneSpec {
         if (w - h).abs() > 1e-9 * w {
             return Err(CoreError::invalid(
                 "domain",
-                format!("a shear box is square, got {w} x {h} um"),
+                format!(
+                    "a shear box is square, got {} x {} um",
+                    crate::error::num(w),
+                    crate::error::num(h)
+                ),
             ));
         }
         let l = s.network.fiber_length_um;
