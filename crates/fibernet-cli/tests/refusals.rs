@@ -65,6 +65,22 @@ max = 0.1
 step = 0.05
 "#;
 
+/// [`SCENE`] with a cell of 0.5 um^2.
+const TINY_CELL: &str = r#"
+[domain]
+width_um = 40.0
+height_um = 40.0
+[network]
+concentration_mg_ml = 3.0
+seed = 3
+[cells]
+aspect_ratio = 2.0
+area_um2 = 0.5
+[contraction]
+max = 0.1
+step = 0.05
+"#;
+
 /// The smoke sweep, a valid input for `sweep`.
 const SWEEP: &str = include_str!("../../../data/sweeps/smoke.toml");
 
@@ -180,6 +196,14 @@ const ROWS: &[Row] = &[
         base: "kind = \"shear\"\n[domain]\nwidth_um = 100.0\nheight_um = 100.0\n[network]\nconcentration_mg_ml = 3.0\n[strain]\nmax = 0.01\nfirst = 1e-200\nsteps = 3\n",
         extra: "",
         says: "strain.first: must lie in [1e-8, strain.max = 0.01) (at least 1e-6 of it), got 1e-200",
+    },
+    // A cell too small for any fiber to reach is blamed on its size, not
+    // on the network's rigidity.
+    Row {
+        args: &["run", "SCENE", "-o", "OUT", "-q"],
+        base: TINY_CELL,
+        extra: "",
+        says: "cells.area_um2: no fiber path joins the cell",
     },
     // A study axis that cannot change the model.
     Row {

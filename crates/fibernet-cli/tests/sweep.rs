@@ -230,6 +230,7 @@ fn bad_sweep_input() {
     std::fs::write(&truncated, &bytes[..bytes.len() / 2]).unwrap();
     let (code, err) = sweep(&spec, &truncated, &[]);
     assert_eq!(code, 1, "{err}");
+    assert!(err.contains("it is truncated"), "{err}");
     assert_eq!(
         std::fs::read(&truncated).unwrap(),
         &bytes[..bytes.len() / 2]

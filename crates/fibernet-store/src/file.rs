@@ -35,7 +35,8 @@ pub(crate) fn open_read(path: &Path) -> Result<File, StoreError> {
         .with_metadata_cache(hdf5_pure::MetadataCacheConfig::new(METADATA_CACHE_BYTES));
     File::open_streaming_with_options(path, props).map_err(|e| StoreError::NotAResultFile {
         path: shown,
-        reason: format!("it cannot be read as HDF5 ({e})"),
+        reason: crate::error::truncation(&e.to_string())
+            .unwrap_or_else(|| format!("it cannot be read as HDF5 ({e})")),
     })
 }
 
@@ -49,7 +50,10 @@ pub(crate) fn check_format(file: &File, shown: &str) -> Result<(), StoreError> {
         path: shown.to_string(),
         reason,
     };
-    let attrs = file.root().attrs().map_err(|e| bad(e.to_string()))?;
+    let attrs = file
+        .root()
+        .attrs()
+        .map_err(|e| bad(crate::error::hdf5_message(&e)))?;
     if attr_str(&attrs, FORMAT_ATTR).as_deref() != Some(FORMAT) {
         return Err(bad("its root attribute `format` is not \"fibernet\"".into()));
     }

@@ -447,6 +447,13 @@ pub fn cells_json(cells: &[Ellipse]) -> String {
     serde_json::Value::Array(v).to_string()
 }
 
+/// Below this many expected fiber crossings of a cell surface, a network
+/// that does not reach the cell is blamed on the cell's size.
+const FEW_CROSSINGS: f64 = 8.0;
+/// ... where the network is well above its rigidity threshold (`L / l_c`
+/// near 3.6): below this, the network is blamed.
+const RIGID_L_OVER_LC: f64 = 5.0;
+
 /// The refusal of a network with no fiber path from its moving nodes to its
 /// clamps, with the measured `L / l_c` and what to change.
 pub(crate) fn below_rigidity(what: &str, seed: u64, stats: &NetworkStats) -> CoreError {
@@ -498,6 +505,27 @@ impl CellScene {
             } else {
                 "the cell to the domain edge"
             };
+            // In a rigid network, a cell whose surface meets only a few
+            // fibers (an isotropic line field of length density rho crosses
+            // a curve of length P about 2 rho P / pi times) is the cause.
+            let crossings = cells
+                .iter()
+                .map(|e| 2.0 * stats.line_density_per_um * e.perimeter() / std::f64::consts::PI)
+                .fold(f64::INFINITY, f64::min);
+            if crossings < FEW_CROSSINGS && stats.length_over_spacing >= RIGID_L_OVER_LC {
+                return Err(CoreError::invalid(
+                    "cells.area_um2",
+                    format!(
+                        "no fiber path joins {what} in this network (seed {}): a cell surface meets about {} fibers \
+                         (2 rho P / pi with rho = {:.4} 1/um), too few to hold it; give the cells a larger area \
+                         (got {} um^2) or raise the density",
+                        net.seed,
+                        crate::error::num(crossings),
+                        stats.line_density_per_um,
+                        crate::error::num(spec.cells.area_um2)
+                    ),
+                ));
+            }
             return Err(below_rigidity(what, net.seed, &stats));
         }
         let radius = spec.material.radius_um;
