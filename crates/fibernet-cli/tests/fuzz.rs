@@ -179,17 +179,16 @@ struct Outcome {
 }
 
 fn run(scene: &Path, out: &Path) -> Outcome {
+    run_args(&["run", scene.to_str().unwrap()], out)
+}
+
+/// `fibernet <first> -o OUT -q --max-memory-gb 1` within [`BOUND`].
+fn run_args(first: &[&str], out: &Path) -> Outcome {
     let start = Instant::now();
+    let mut args: Vec<&str> = first.to_vec();
+    args.extend(["-o", out.to_str().unwrap(), "-q", "--max-memory-gb", "1"]);
     let mut child = Command::new(env!("CARGO_BIN_EXE_fibernet"))
-        .args([
-            "run",
-            scene.to_str().unwrap(),
-            "-o",
-            out.to_str().unwrap(),
-            "-q",
-            "--max-memory-gb",
-            "1",
-        ])
+        .args(&args)
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
         .spawn()
@@ -227,13 +226,12 @@ fn run(scene: &Path, out: &Path) -> Outcome {
 fn judge(o: &Outcome, changed: &[String], out: &Path) -> Option<String> {
     match o.code {
         Some(1) => {
-            // A field named: the changed key (its last part), its table (a
-            // rule between fields of it, such as a square shear box), or a
-            // whole-scene rule.
+            // A field named: the changed key by its dotted path, its table
+            // (a rule between fields of it, such as a square shear box), or
+            // a whole-scene rule.
             let named = changed.iter().any(|p| {
-                let last = p.rsplit('.').next().unwrap();
                 let table = p.split('.').next().unwrap();
-                o.stderr.contains(last) || o.stderr.contains(&format!("{table}:"))
+                o.stderr.contains(p.as_str()) || o.stderr.contains(&format!("{table}:"))
             }) || ["scene size", "rigid"].iter().any(|w| o.stderr.contains(w));
             (!named).then(|| format!("exit 1 without a named field: {}", o.stderr.trim()))
         }
@@ -245,7 +243,11 @@ fn judge(o: &Outcome, changed: &[String], out: &Path) -> Option<String> {
                 Ok(f) => f,
                 Err(e) => return Some(format!("exit 0 but the output cannot be read: {e}")),
             };
-            let rec = match f.record("f", false) {
+            let id = match f.scene_ids().ok().and_then(|ids| ids.into_iter().next()) {
+                Some(id) => id,
+                None => return Some("exit 0 but no scene in the output".into()),
+            };
+            let rec = match f.record(&id, false) {
                 Ok(r) => r,
                 Err(e) => return Some(format!("exit 0 but no record: {e}")),
             };
@@ -368,6 +370,97 @@ fn hostile_numbers_in_every_key_end_cleanly() {
         "{runs} runs in {:.0} s: {refused} refused, {failed} named failures, {solved} solved",
         start.elapsed().as_secs_f64()
     );
+    assert!(
+        failures.is_empty(),
+        "{} of {runs} runs:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+    std::fs::remove_dir_all(dir).ok();
+}
+
+/// Every numeric leaf of a JSON value, as paths of keys and indices.
+fn json_leaves(v: &serde_json::Value, path: &mut Vec<String>, out: &mut Vec<Vec<String>>) {
+    match v {
+        serde_json::Value::Object(m) => {
+            for (k, x) in m {
+                path.push(k.clone());
+                json_leaves(x, path, out);
+                path.pop();
+            }
+        }
+        serde_json::Value::Array(a) => {
+            for (i, x) in a.iter().enumerate() {
+                path.push(i.to_string());
+                json_leaves(x, path, out);
+                path.pop();
+            }
+        }
+        serde_json::Value::Number(_) => out.push(path.clone()),
+        _ => {}
+    }
+}
+
+/// The same for a network in the JSON format (`run --network`): every
+/// numeric leaf of the snap-through arch example (node coordinates,
+/// element and node indices, material, loads, steps) set to 0, -1, 1e300,
+/// 1e-300, 0.5 and a huge integer (JSON has no NaN or infinity). A refusal
+/// must name the table or list the value sits in.
+#[test]
+fn hostile_numbers_in_a_json_network_end_cleanly() {
+    let dir = scratch("fuzz", "json");
+    let start = Instant::now();
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../data/examples/snap-through-arch.json"
+    ))
+    .unwrap();
+    let base: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let mut paths = Vec::new();
+    json_leaves(&base, &mut Vec::new(), &mut paths);
+    let values = [
+        serde_json::json!(0),
+        serde_json::json!(-1),
+        serde_json::json!(1e300),
+        serde_json::json!(1e-300),
+        serde_json::json!(0.5),
+        serde_json::json!(1u64 << 40),
+    ];
+    let mut failures = Vec::new();
+    let mut runs = 0;
+    for p in &paths {
+        for v in &values {
+            let mut j = base.clone();
+            let mut cur = &mut j;
+            for k in p {
+                cur = match cur {
+                    serde_json::Value::Object(m) => m.get_mut(k).unwrap(),
+                    serde_json::Value::Array(a) => &mut a[k.parse::<usize>().unwrap()],
+                    _ => unreachable!(),
+                };
+            }
+            *cur = v.clone();
+            let net = dir.join(format!("n{runs}.json"));
+            let out = dir.join(format!("n{runs}.h5"));
+            std::fs::write(&net, j.to_string()).unwrap();
+            let o = run_args(&["run", "--network", net.to_str().unwrap()], &out);
+            runs += 1;
+            let table = p[0].clone();
+            let why = match o.code {
+                // The list or table named, or the structure's own rule (a
+                // part of the frame free to move rigidly names its nodes).
+                Some(1) => (!(o.stderr.contains(&table) || o.stderr.contains("floppy structure")))
+                    .then(|| format!("exit 1 without naming {table}: {}", o.stderr.trim())),
+                _ => judge(&o, &[table], &out),
+            };
+            if let Some(why) = why {
+                failures.push(format!("{} = {v}: {why}", p.join(".")));
+            }
+            std::fs::remove_file(&out).ok();
+            std::fs::remove_file(fibernet_store::xdmf::path_for(&out)).ok();
+        }
+    }
+    eprintln!("{runs} JSON runs in {:.0} s", start.elapsed().as_secs_f64());
     assert!(
         failures.is_empty(),
         "{} of {runs} runs:\n{}",

@@ -407,7 +407,15 @@ fn a_traction_cell_through_its_centre_fails_with_the_cause() {
         .record("tiny", false)
         .unwrap();
     let f = rec.failure.expect("the failure is stored");
+    // Read back, the failure says what the run said, word for word.
+    assert!(err.contains(&f.to_string()), "stored: {f}\nprinted: {err}");
     assert!(f.to_string().contains("passed its centre"), "{f}");
+    // Nothing of the rejected step is kept: no step, no limit point of it.
+    let fibernet_core::record::Failure::Solve(s) = &f else {
+        panic!("not a solve failure: {f}")
+    };
+    assert_eq!(rec.steps.len(), s.step - 1);
+    assert!(rec.limit_points.iter().all(|p| p.step < s.step));
 }
 
 /// `export-network` refuses a scene with `network.refine` (its refined

@@ -320,7 +320,7 @@ fn bad_input_is_refused_with_a_clear_error() {
             |v| {
                 v["material"]["radius_um"] = 0.0.into();
             },
-            "material.radius_um: must be a positive",
+            "material.radius_um: must lie in (0, 1000] um",
         ),
         (
             "poisson",
@@ -334,7 +334,7 @@ fn bad_input_is_refused_with_a_clear_error() {
             |v| {
                 v["steps"] = 0.into();
             },
-            "steps: must be >= 1, got 0",
+            "steps: must lie in [1, 10000], got 0",
         ),
         (
             "fixed-range",

@@ -54,19 +54,21 @@ pub fn hdf5_message(e: &hdf5_pure::Error) -> String {
              wait for it to finish, or write to another file"
                 .to_string()
         }
-        other => truncation(&other.to_string()).unwrap_or_else(|| other.to_string()),
+        other => other.to_string(),
     }
 }
 
-/// "it is truncated ..." for hdf5-pure's `unexpected EOF: need N bytes,
-/// have M` (a file cut short by an interrupted copy or write), else None.
-pub fn truncation(message: &str) -> Option<String> {
+/// "it is truncated ..." where hdf5-pure's `unexpected EOF: need N bytes`
+/// asks for more bytes than the file of `file_bytes` holds (a file cut
+/// short by an interrupted copy or write); None otherwise (the same error
+/// of a short buffer inside an intact file is corruption, not truncation).
+pub fn truncation(message: &str, file_bytes: u64) -> Option<String> {
     let rest = message.split("unexpected EOF: need ").nth(1)?;
-    let (need, rest) = rest.split_once(" bytes, have ")?;
-    let have: String = rest.chars().take_while(|c| c.is_ascii_digit()).collect();
-    let (need, have): (u64, u64) = (need.trim().parse().ok()?, have.parse().ok()?);
-    Some(format!(
-        "it is truncated ({have} bytes; it needs at least {need}): an interrupted copy, download or write; \
-         copy it again, or rerun the command that wrote it (sweeps resume)"
-    ))
+    let need: u64 = rest.split_once(" bytes")?.0.trim().parse().ok()?;
+    (need > file_bytes).then(|| {
+        format!(
+            "it is truncated ({file_bytes} bytes; its superblock asks for at least {need}): an interrupted copy, \
+             download or write; copy it again, or rerun the command that wrote it (sweeps resume)"
+        )
+    })
 }

@@ -35,9 +35,15 @@ pub(crate) fn open_read(path: &Path) -> Result<File, StoreError> {
         .with_metadata_cache(hdf5_pure::MetadataCacheConfig::new(METADATA_CACHE_BYTES));
     File::open_streaming_with_options(path, props).map_err(|e| StoreError::NotAResultFile {
         path: shown,
-        reason: crate::error::truncation(&e.to_string())
+        reason: truncated(path, &e.to_string())
             .unwrap_or_else(|| format!("it cannot be read as HDF5 ({e})")),
     })
+}
+
+/// The truncation message for `path` if `message` asks for bytes past its end.
+fn truncated(path: &Path, message: &str) -> Option<String> {
+    let len = std::fs::metadata(path).ok()?.len();
+    crate::error::truncation(message, len)
 }
 
 /// Budget of the metadata cache of a streaming read (object headers, heaps,
@@ -50,10 +56,10 @@ pub(crate) fn check_format(file: &File, shown: &str) -> Result<(), StoreError> {
         path: shown.to_string(),
         reason,
     };
-    let attrs = file
-        .root()
-        .attrs()
-        .map_err(|e| bad(crate::error::hdf5_message(&e)))?;
+    let attrs = file.root().attrs().map_err(|e| {
+        let m = crate::error::hdf5_message(&e);
+        bad(truncated(Path::new(shown), &m).unwrap_or(m))
+    })?;
     if attr_str(&attrs, FORMAT_ATTR).as_deref() != Some(FORMAT) {
         return Err(bad("its root attribute `format` is not \"fibernet\"".into()));
     }

@@ -445,6 +445,22 @@ fn failure_tree(f: &Failure) -> Tree {
                 vstr("zero_pivot: the pivot column; indefinite: the largest shift; linear_residual: the residual; time_limit: the budget in s; left_branch: the leash in um; else NaN"),
             );
             t.dataset(
+                &name("reason"),
+                Data::Str(
+                    c.iter()
+                        .map(|x| match &x.failure {
+                            LevelFailure::Unphysical(why) => why.clone(),
+                            _ => String::new(),
+                        })
+                        .collect(),
+                ),
+                vec![nc],
+            )
+            .attr(
+                DEFINITION,
+                vstr("unphysical: why the scene rejected the converged state; else empty"),
+            );
+            t.dataset(
                 &name("load_factor"),
                 Data::F64(c.iter().map(|x| x.load_factor).collect()),
                 vec![nc],
@@ -929,10 +945,20 @@ fn read_failure(r: &Reader<'_>, g: &str) -> Result<Option<Failure>, StoreError> 
     let res = r.f64s(&col("residual"))?.0;
     let de = r.f64s(&col("energy_change"))?.0;
     let np = r.u32s(&col("negative_pivots"))?.0;
+    // Files before the unphysical cause have no reasons.
+    let reasons = if r.exists(&col("reason")) {
+        r.strings(&col("reason"))?
+    } else {
+        vec![String::new(); methods.len()]
+    };
     let causes = (0..methods.len())
         .map(|k| Cause {
             method: methods[k].clone(),
-            failure: failure_from(&codes[k], detail[k], &text),
+            failure: if codes[k] == "unphysical" {
+                LevelFailure::Unphysical(reasons[k].clone())
+            } else {
+                failure_from(&codes[k], detail[k], &text)
+            },
             load_factor: lf[k],
             extrapolated: ex[k] != 0,
             iterations: it[k] as usize,

@@ -184,13 +184,13 @@ pub fn describe_path(tolerance: f64) -> String {
          critical contractions identical, dS 2e-10, shear stress 3e-11 %"
     } else if tolerance <= 0.75 {
         "measured at 0.5 and 0.75 against 0.0625: rings 1-3 E_R within 0.004 %, first-ring SED 0.0006 %, \
-         zones and critical contractions identical, dS 2e-4, shear stress 3e-11 %"
+         zones and critical contractions identical, dS 2.2e-4, shear stress 3e-11 %"
     } else {
         return format!("{head} The path error was not measured above 0.75; at 0.75 the truss test's snap was missed.");
     };
     format!(
         "{head} Path error ({measured}; the quick preset's scenes over four seeds, BENCHMARKS.md, \
-         the path-tolerance study); tighter tolerances are at least as close."
+         the path-tolerance study)."
     )
 }
 

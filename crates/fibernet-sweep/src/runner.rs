@@ -343,7 +343,7 @@ fn solve_once(
                         steps: targets.len(),
                         load_factor: r.load_factor,
                         converged_load_factor: before,
-                        smallest_increment: r.load_factor - before,
+                        smallest_increment: f64::NAN,
                         causes: vec![Cause {
                             method: r.method.to_string(),
                             failure: LevelFailure::Unphysical(why),
@@ -351,11 +351,13 @@ fn solve_once(
                             extrapolated: false,
                             iterations: r.iterations,
                             residual: r.residual,
-                            energy_change: 0.0,
+                            energy_change: r.energy_change,
                             negative_pivots: r.negative_pivots,
                         }],
                         residual_history: Vec::new(),
                     });
+                    // The rejected step's limit points go with it.
+                    path.limit_points.retain(|p| p.step != r.step);
                     break;
                 }
                 on_step(&r);

@@ -185,7 +185,6 @@ impl StudySpec {
                     "cannot be a study axis: the study sets names and seeds itself (`seeds`, `base_seeds`), so its variants would solve the base again",
                 ));
             }
-            let last = path.rsplit('.').next().unwrap_or(path);
             for v in values {
                 out.push(Variant {
                     label: format!("{last}-{}", text(v)),

@@ -191,9 +191,13 @@ fn crossed_in(counts: &[usize]) -> String {
     }
 }
 
-/// Each member with step `k` (or its last, if shorter).
+/// Each member that reached step `k`, with `k` (the members a value at
+/// step `k` pools).
 fn at_step<'a>(m: &[&'a SceneAnalysis], k: usize) -> Vec<(&'a SceneAnalysis, usize)> {
-    m.iter().map(|&s| (s, k)).collect()
+    m.iter()
+        .filter(|s| s.contraction.len() > k)
+        .map(|&s| (s, k))
+        .collect()
 }
 
 /// `x` with `digits` decimals and `unit`, or "none".
@@ -457,11 +461,14 @@ fn critical_claim(fa: &FileAnalysis, ar: f64, paper: f64) -> Claim {
         t.max_contraction[i][j],
         fmt_spread(&t.spread[i][j], 3, "", "a tract")
     );
+    // The pairs the two-cell diagram pools (a study's base point only).
+    let variants = fa.scenes.iter().any(|s| !crate::study::is_base(&s.id));
     let pairs: Vec<_> = fa
         .scenes
         .iter()
         .filter(|s| {
-            (s.aspect_ratio - ar).abs() < 1e-9
+            (!variants || crate::study::is_base(&s.id))
+                && (s.aspect_ratio - ar).abs() < 1e-9
                 && s.separation_um.is_some_and(|d| (d - 50.0).abs() < 1e-9)
         })
         .map(|s| (s, s.contraction.len().saturating_sub(1)))

@@ -32,7 +32,7 @@ pub struct StudyArgs {
     /// Scenes solved at once (default: the number of cores).
     #[arg(short, long)]
     jobs: Option<usize>,
-    /// Analyse this file (made by `fibernet sweep STUDY.toml` and `merge`) instead of solving.
+    /// Analyse this file (made by `fibernet sweep STUDY.toml` and `merge`, of this study's configuration) instead of solving; like `analyze`, it writes the analysis and the atlas (`/study`) into the file, its scenes untouched.
     #[arg(long, value_name = "RESULTS.h5")]
     from: Option<PathBuf>,
     /// Refuse the study when a scene's estimated memory exceeds this, GB.

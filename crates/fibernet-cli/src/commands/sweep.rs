@@ -101,7 +101,7 @@ pub fn run(args: SweepArgs) -> Result<ExitCode> {
     let selected = shard.map(|s| s.select(&plan).len()).unwrap_or(plan.len());
     // No more jobs than scenes: an idle job only holds a thread.
     let capped = jobs.min(selected.max(1));
-    if capped < jobs {
+    if capped < jobs && args.jobs.is_some() {
         eprintln!(
             "sweep {}: -j {jobs} capped at {capped}, the number of scenes",
             spec.name()

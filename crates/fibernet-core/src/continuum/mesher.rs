@@ -143,10 +143,7 @@ impl MeshSpec {
             .holes
             .iter()
             .map(|e| {
-                // Ramanujan's perimeter of the ellipse.
-                let (a, b) = (e.a, e.b);
-                let p =
-                    std::f64::consts::PI * (3.0 * (a + b) - ((3.0 * a + b) * (a + 3.0 * b)).sqrt());
+                let p = e.perimeter();
                 ((p - two_pi * h0 / g) * (1.0 / h0 - 1.0 / h1) + two_pi / g * (h1 / h0).ln()) / g
             })
             .sum();

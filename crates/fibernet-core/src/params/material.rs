@@ -102,6 +102,8 @@ impl Section {
 pub const MIN_MODULUS_PA: f64 = 1e-3;
 /// The largest fiber modulus accepted, Pa.
 pub const MAX_MODULUS_PA: f64 = 1e15;
+/// The largest fiber radius accepted, um.
+pub const MAX_RADIUS_UM: f64 = 1e3;
 
 impl Material {
     /// Check every field; `path` prefixes the field names in errors.
@@ -124,10 +126,13 @@ impl Material {
             ));
         }
         let r = self.radius_um;
-        if !(r.is_finite() && r > 0.0) {
+        if !(r.is_finite() && r > 0.0 && r <= MAX_RADIUS_UM) {
             return Err(CoreError::invalid(
                 format!("{path}.radius_um"),
-                format!("must be a positive finite number, got {r}"),
+                format!(
+                    "must lie in (0, {MAX_RADIUS_UM}] um (collagen fibers are 0.05-0.5 um; far thicker sections leave the range the solver's tolerances are set for), got {}",
+                    crate::error::num(r)
+                ),
             ));
         }
         Ok(())

@@ -93,17 +93,28 @@ pub struct NetworkSpec {
 }
 
 impl NetworkSpec {
-    /// Parse from JSON text; serde's messages name missing and unknown fields.
+    /// Parse from JSON text; serde's messages name missing and unknown
+    /// fields, and a value of the wrong type is named by its path
+    /// (`elements[3][1]`, from the error's position).
     pub fn from_json(text: &str) -> Result<Self, CoreError> {
-        serde_json::from_str(text).map_err(|e| CoreError::invalid("network file", e.to_string()))
+        serde_json::from_str(text).map_err(|e| {
+            let field = json_path_at(text, e.line(), e.column())
+                .filter(|p| !p.is_empty())
+                .unwrap_or_else(|| "network file".to_string());
+            CoreError::invalid(field, e.to_string())
+        })
     }
 
     /// Validate everything and build the frame model.
     pub fn to_model(&self) -> Result<FrameModel, CoreError> {
         self.material.validate("material")?;
         self.solver.validate("solver")?;
-        if self.steps == 0 {
-            return Err(CoreError::invalid("steps", "must be >= 1, got 0"));
+        let max = crate::params::scene::MAX_STEPS;
+        if !(1..=max).contains(&self.steps) {
+            return Err(CoreError::invalid(
+                "steps",
+                format!("must lie in [1, {max}], got {}", self.steps),
+            ));
         }
         let n = self.nodes.len();
         let frame = Frame::uniform(
@@ -180,5 +191,103 @@ impl NetworkSpec {
             }
         }
         FrameModel::new(frame, loads)
+    }
+}
+
+/// The path (`material.radius_um`, `elements[3][1]`) of the JSON value at
+/// 1-based `line` and `column` of `text`, by scanning the containers open
+/// there; None past the end or inside no container.
+pub fn json_path_at(text: &str, line: usize, column: usize) -> Option<String> {
+    enum Open {
+        Object(Option<String>),
+        Array(usize),
+    }
+    let mut stack: Vec<Open> = Vec::new();
+    let (mut l, mut c) = (1, 0);
+    let mut chars = text.chars().peekable();
+    let mut key: Option<String> = None;
+    while let Some(ch) = chars.next() {
+        if ch == '\n' {
+            l += 1;
+            c = 0;
+        } else {
+            c += 1;
+        }
+        if l > line || (l == line && c >= column) {
+            break;
+        }
+        match ch {
+            '{' => stack.push(Open::Object(None)),
+            '[' => stack.push(Open::Array(0)),
+            '}' | ']' => {
+                stack.pop();
+            }
+            ',' => {
+                if let Some(Open::Array(i)) = stack.last_mut() {
+                    *i += 1;
+                }
+            }
+            ':' => {
+                if let Some(Open::Object(k)) = stack.last_mut() {
+                    *k = key.take();
+                }
+            }
+            '"' => {
+                let mut s = String::new();
+                while let Some(x) = chars.next() {
+                    c += 1;
+                    match x {
+                        '\\' => {
+                            if let Some(y) = chars.next() {
+                                c += 1;
+                                s.push(y);
+                            }
+                        }
+                        '"' => break,
+                        _ => s.push(x),
+                    }
+                }
+                key = Some(s);
+            }
+            _ => {}
+        }
+    }
+    if stack.is_empty() {
+        return None;
+    }
+    let mut out = String::new();
+    for o in &stack {
+        match o {
+            Open::Object(Some(k)) => {
+                if !out.is_empty() {
+                    out.push('.');
+                }
+                out.push_str(k);
+            }
+            Open::Object(None) => {}
+            Open::Array(i) => out.push_str(&format!("[{i}]")),
+        }
+    }
+    Some(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::json_path_at;
+
+    /// The path of the value at an error's position, through objects,
+    /// arrays, strings with escaped quotes and several lines.
+    #[test]
+    fn json_paths_at_positions() {
+        let text = "{\"a\": {\"b\\\"\": [1, [2, 3]]},\n \"c\": [{\"d\": 5}, {\"e\": 6.5}]}";
+        let at = |needle: &str| {
+            let k = text.find(needle).unwrap();
+            let line = text[..k].matches('\n').count() + 1;
+            let col = k - text[..k].rfind('\n').map_or(0, |i| i + 1) + 1;
+            json_path_at(text, line, col + needle.len() - 1)
+        };
+        assert_eq!(at("3").as_deref(), Some("a.b\"[1][1]"));
+        assert_eq!(at("5").as_deref(), Some("c[0].d"));
+        assert_eq!(at("6.5").as_deref(), Some("c[1].e"));
     }
 }

@@ -67,10 +67,21 @@ impl SceneSpec {
         let table: toml::Table =
             toml::from_str(text).map_err(|e| CoreError::invalid("scene file", e.to_string()))?;
         if !table.contains_key("kind") {
-            // Parsed from the text itself, so messages keep line numbers.
-            return toml::from_str(text)
-                .map(SceneSpec::Cell)
-                .map_err(|e| CoreError::invalid("scene file", e.to_string()));
+            // Parsed from the text itself, so messages keep line numbers;
+            // the key's dotted path comes from the same parse of the table
+            // (whose messages end "in `network.n_el`").
+            return toml::from_str(text).map(SceneSpec::Cell).map_err(|e| {
+                let from_table = toml::Value::Table(table.clone())
+                    .try_into::<cells::CellSceneSpec>()
+                    .err()
+                    .map(|t| t.to_string());
+                let key = from_table
+                    .as_deref()
+                    .and_then(|m| m.rsplit_once("in `"))
+                    .and_then(|(_, k)| k.split_once('`'))
+                    .map(|(k, _)| k.to_string());
+                CoreError::invalid(key.unwrap_or_else(|| "scene file".into()), e.to_string())
+            });
         }
         Self::from_table(table)
     }

@@ -377,14 +377,18 @@ pub struct SolveFailure {
 
 impl std::fmt::Display for SolveFailure {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let smallest = if self.smallest_increment.is_finite() {
+            format!("; smallest increment {:.3e}", self.smallest_increment)
+        } else {
+            String::new()
+        };
         write!(
             f,
-            "solver failed at step {} of {} (load factor {:.6}; last converged {:.6}; smallest increment {:.3e}): {}; residual history [",
+            "solver failed at step {} of {} (load factor {:.6}; last converged {:.6}{smallest}): {}; residual history [",
             self.step,
             self.steps,
             self.load_factor,
             self.converged_load_factor,
-            self.smallest_increment,
             self.causes
                 .iter()
                 .map(|c| c.to_string())
