@@ -278,7 +278,37 @@ def sweep_checks():
                 check(f"{sid} iterations attr", int(g.attrs["iterations_total"]) == int(g["steps/iterations"][:].sum()))
             check("two cells", json.loads(f["scenes/two-ar4-d30-seed1"].attrs["cells"])[1]["centre_um"] == [15.0, 0.0])
             check("separation attr", float(f["scenes/two-ar4-d30-seed1"].attrs["separation_um"]) == 30.0)
+        nan_checks(out)
         xdmf_checks(out, ids[-1])
+
+
+def nan_checks(h5):
+    """After `analyze`: NaN appears only where the file says what it means.
+    Every floating dataset holding a NaN has an attribute (its own, or its
+    group's for table columns) that names NaN and its meaning."""
+    subprocess.run([BIN, "analyze", h5], check=True, capture_output=True)
+
+    def says_nan(obj):
+        for o in (obj, obj.parent):
+            for v in o.attrs.values():
+                text = v.decode() if isinstance(v, bytes) else str(v)
+                if "NaN" in text:
+                    return True
+        return False
+
+    undocumented = []
+    seen = [0]
+
+    def walk(name, obj):
+        if isinstance(obj, h5py.Dataset) and obj.dtype.kind == "f":
+            seen[0] += 1
+            if np.isnan(obj[()]).any() and not says_nan(obj):
+                undocumented.append(name)
+
+    with h5py.File(h5, "r") as f:
+        f.visititems(walk)
+    check("float datasets read", seen[0] > 50, str(seen[0]))
+    check("NaN only where documented", not undocumented, ", ".join(undocumented[:20]))
 
 
 def xdmf_checks(h5, last_scene):

@@ -117,16 +117,23 @@ fn profile_datasets(t: &mut Tree, prefix: &str, steps: &[Vec<Ring>], sed: &[Vec<
     let flat =
         |f: &dyn Fn(&Ring) -> f64| Data::F64(steps.iter().flat_map(|p| p.iter().map(f)).collect());
     t.dataset(&format!("{prefix}_er"), flat(&|x| x.ratio()), vec![s, r])
-        .attr(DEFINITION, vstr("sum E_stretch / sum E_bend per ring"));
+        .attr(
+            DEFINITION,
+            vstr("sum E_stretch / sum E_bend per ring; NaN: a ring without elements"),
+        );
     t.dataset(
         &format!("{prefix}_er_median"),
         flat(&|x| x.median),
         vec![s, r],
+    )
+    .attr(
+        DEFINITION,
+        vstr("median of per-element ratios; NaN: a ring without elements"),
     );
     t.dataset(&format!("{prefix}_er_mean"), flat(&|x| x.mean), vec![s, r])
         .attr(
             DEFINITION,
-            vstr("mean of per-element ratios (the paper's wording)"),
+            vstr("mean of per-element ratios (the paper's wording); NaN: a ring without elements"),
         );
     t.dataset(
         &format!("{prefix}_stretch"),
@@ -157,7 +164,11 @@ fn profile_datasets(t: &mut Tree, prefix: &str, steps: &[Vec<Ring>], sed: &[Vec<
         Data::F64(sed.iter().flatten().copied().collect()),
         vec![s, r],
     )
-    .attr(UNITS, vstr("J/m^3"));
+    .attr(UNITS, vstr("J/m^3"))
+    .attr(
+        DEFINITION,
+        vstr("ring energy / (sector area outside the cell x h_ref); NaN: no area, or not computed (la_cone)"),
+    );
 }
 
 fn series<'a>(t: &'a mut Tree, name: &str, v: Vec<f64>) -> &'a mut crate::tree::Dataset {
@@ -203,7 +214,11 @@ pub fn scene_tree(a: &SceneAnalysis, o: &Options) -> Tree {
                 .map(|z| nan(z.map(|z| z.from_surface_um)))
                 .collect(),
         )
-        .attr(UNITS, vstr("um"));
+        .attr(UNITS, vstr("um"))
+        .attr(
+            "none",
+            vstr("NaN: the first ring is not stretching dominated"),
+        );
         t.dataset(
             &format!("zone_{name}_rings"),
             Data::U32(z.iter().map(|z| z.map_or(0, |z| z.rings as u32)).collect()),
@@ -331,7 +346,7 @@ pub fn scene_tree(a: &SceneAnalysis, o: &Options) -> Tree {
         )
         .attr(
             DEFINITION,
-            vstr("E_R of the 2 um bins of the 2 um strip joining the cells"),
+            vstr("E_R of the 2 um bins of the 2 um strip joining the cells; NaN: a bin without elements"),
         );
         t.dataset("strip_stretch", col(&|b| b.0), vec![s, bins])
             .attr(UNITS, vstr("pN um"));
@@ -578,16 +593,27 @@ fn single_tree(g: &mut Tree, p: &SingleCellPhase) {
         "zone_sa_r_over_r0",
         Data::F64(p.zone_sa.iter().flatten().copied().collect()),
         vec![na, nc],
+    )
+    .attr(
+        DEFINITION,
+        vstr("as zone_la_r_over_r0, along SA; NaN: none"),
     );
     g.dataset("zone_la_cone_r_over_r0", Data::F64(p.zone_la_cone.iter().flatten().copied().collect()), vec![na, nc])
-        .attr(DEFINITION, vstr("as zone_la_r_over_r0, with rings by distance from the surface in the tip cone (nearest-surface normal within 45 degrees of LA); (a + distance) / r0"));
+        .attr(DEFINITION, vstr("as zone_la_r_over_r0, with rings by distance from the surface in the tip cone (nearest-surface normal within 45 degrees of LA); (a + distance) / r0; NaN: none"));
     let sp = |f: &dyn Fn(&fibernet_analysis::ensemble::Spread) -> f64| {
         Data::F64(p.spread_la.iter().flatten().map(f).collect())
     };
-    g.dataset("seed_zone_la_mean", sp(&|s| s.mean), vec![na, nc]);
-    g.dataset("seed_zone_la_min", sp(&|s| s.min), vec![na, nc]);
-    g.dataset("seed_zone_la_max", sp(&|s| s.max), vec![na, nc]);
-    g.dataset("seed_zone_la_std", sp(&|s| s.std), vec![na, nc]);
+    for (name, f) in [
+        ("seed_zone_la_mean", (|s| s.mean) as fn(&Spread) -> f64),
+        ("seed_zone_la_min", |s| s.min),
+        ("seed_zone_la_max", |s| s.max),
+        ("seed_zone_la_std", |s| s.std),
+    ] {
+        g.dataset(name, sp(&f), vec![na, nc]).attr(
+            DEFINITION,
+            vstr("over the seeds with a zone (seed_zone_la_none have none); NaN: no seed has one (std: fewer than two)"),
+        );
+    }
     g.dataset(
         "seed_zone_la_none",
         Data::U32(
@@ -632,9 +658,18 @@ fn two_tree(g: &mut Tree, p: &TwoCellPhase) {
     let sp = |f: &dyn Fn(&fibernet_analysis::ensemble::Spread) -> f64| {
         Data::F64(p.spread.iter().flatten().map(f).collect())
     };
-    g.dataset("seed_critical_mean", sp(&|s| s.mean), vec![na, nd]);
-    g.dataset("seed_critical_min", sp(&|s| s.min), vec![na, nd]);
-    g.dataset("seed_critical_max", sp(&|s| s.max), vec![na, nd]);
+    for (name, f) in [
+        ("seed_critical_mean", (|s| s.mean) as fn(&Spread) -> f64),
+        ("seed_critical_min", |s| s.min),
+        ("seed_critical_max", |s| s.max),
+    ] {
+        g.dataset(name, sp(&f), vec![na, nd]).attr(
+            DEFINITION,
+            vstr(
+                "over the seeds with a tract (seed_critical_none have none); NaN: no seed has one",
+            ),
+        );
+    }
     g.dataset(
         "seed_critical_none",
         Data::U32(p.spread.iter().flatten().map(|s| s.n_none as u32).collect()),
@@ -666,15 +701,24 @@ fn table_tree(g: &mut Tree, rows: &[SceneEntry]) {
     );
     g.dataset("id", strs(&|r| r.id.clone()), vec![n]);
     g.dataset(KIND, strs(&|r| r.kind.clone()), vec![n]);
-    g.dataset(ASPECT_RATIO, f64s(&|r| r.aspect_ratio), vec![n]);
-    g.dataset(SEPARATION, f64s(&|r| r.separation_um), vec![n]);
+    g.dataset(ASPECT_RATIO, f64s(&|r| r.aspect_ratio), vec![n])
+        .attr(DEFINITION, vstr("of the cells; NaN: a kind without cells"));
+    g.dataset(SEPARATION, f64s(&|r| r.separation_um), vec![n])
+        .attr(
+            DEFINITION,
+            vstr("centre separation of two cells, um; NaN: one cell or none"),
+        );
     g.dataset(SEED, u32s(&|r| r.seed as usize), vec![n]);
     g.dataset("steps_stored", u32s(&|r| r.steps.0), vec![n]);
     g.dataset("steps_requested", u32s(&|r| r.steps.1), vec![n]);
     g.dataset("last_load", f64s(&|r| r.last_load), vec![n]);
     g.dataset("saddle_steps", u32s(&|r| r.saddle_steps), vec![n]);
     g.dataset(LIMIT_POINTS_CROSSED, u32s(&|r| r.limit_points), vec![n]);
-    g.dataset("boundary_share", f64s(&|r| r.boundary_share), vec![n]);
+    g.dataset("boundary_share", f64s(&|r| r.boundary_share), vec![n])
+        .attr(
+            DEFINITION,
+            vstr("largest share of the strain energy within one fiber length of the edge over the steps; NaN: not measured for this kind"),
+        );
     g.dataset("wall_time_s", f64s(&|r| r.wall_time_s), vec![n])
         .attr(UNITS, vstr("s"));
     g.dataset("use", strs(&|r| r.used.label().to_string()), vec![n]);
