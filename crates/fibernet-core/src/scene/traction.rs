@@ -111,27 +111,38 @@ impl Surface {
     }
 }
 
+/// The radial contraction `-u . (p - c) / |p - c|^2` of each node at
+/// `points` (reference) displaced by `u`, about its own cell's centre,
+/// with that cell.
+fn radial_contractions<'a>(
+    cells: &'a [Ellipse],
+    points: &'a [P2],
+    cell_of: &'a [u8],
+    u: &'a [P2],
+) -> impl Iterator<Item = (f64, u8)> + 'a {
+    points.iter().zip(cell_of).zip(u).map(|((p, &c), u)| {
+        let cc = cells[c as usize].centre;
+        let d = [p[0] - cc[0], p[1] - cc[1]];
+        (
+            -(u[0] * d[0] + u[1] * d[1]) / (d[0] * d[0] + d[1] * d[1]),
+            c,
+        )
+    })
+}
+
 /// Mean contraction of the nodes at `points` (reference) displaced by `u`
 /// about their cells' centres: `mean_i -u_i . (p_i - c) / |p_i - c|^2`.
 pub fn mean_contraction(cells: &[Ellipse], points: &[P2], cell_of: &[u8], u: &[P2]) -> f64 {
     if points.is_empty() {
         return 0.0;
     }
-    let sum: f64 = points
-        .iter()
-        .zip(cell_of)
-        .zip(u)
-        .map(|((p, &c), u)| {
-            let cc = cells[c as usize].centre;
-            let d = [p[0] - cc[0], p[1] - cc[1]];
-            -(u[0] * d[0] + u[1] * d[1]) / (d[0] * d[0] + d[1] * d[1])
-        })
+    let sum: f64 = radial_contractions(cells, points, cell_of, u)
+        .map(|(x, _)| x)
         .sum();
     sum / points.len() as f64
 }
 
-/// The largest radial contraction `-u . (p - c) / |p - c|^2` over the
-/// surface points (each against its own cell's centre) and the cell it
+/// The largest radial contraction over the surface points and the cell it
 /// belongs to; 1 means a point has reached its centre.
 pub fn largest_contraction(
     cells: &[Ellipse],
@@ -139,19 +150,13 @@ pub fn largest_contraction(
     cell_of: &[u8],
     u: &[P2],
 ) -> (f64, u8) {
-    points
-        .iter()
-        .zip(cell_of)
-        .zip(u)
-        .map(|((p, &c), u)| {
-            let cc = cells[c as usize].centre;
-            let d = [p[0] - cc[0], p[1] - cc[1]];
-            (
-                -(u[0] * d[0] + u[1] * d[1]) / (d[0] * d[0] + d[1] * d[1]),
-                c,
-            )
-        })
-        .fold((f64::NEG_INFINITY, 0), |a, b| if b.0 > a.0 { b } else { a })
+    radial_contractions(cells, points, cell_of, u).fold((f64::NEG_INFINITY, 0), |a, b| {
+        if b.0 > a.0 {
+            b
+        } else {
+            a
+        }
+    })
 }
 
 #[cfg(test)]
