@@ -134,12 +134,12 @@ impl Minimizer for Fire {
         let start = std::time::Instant::now();
         for it in 0..=o.max_iterations {
             if it % 64 == 0 && it > 0 && start.elapsed().as_secs_f64() > o.max_seconds {
-                return Err(LevelError {
-                    failure: LevelFailure::TimeLimit {
+                return Err(LevelError::new(
+                    LevelFailure::TimeLimit {
                         seconds: o.max_seconds,
                     },
-                    stats: Box::new(stats),
-                });
+                    stats,
+                ));
             }
             let t = std::time::Instant::now();
             if it % o.mass_refresh.max(1) == 0 {
@@ -149,10 +149,7 @@ impl Minimizer for Fire {
             super::timing::lap(&mut stats.time.assembly_s, t);
             let rn = norm(&self.g);
             if !(rn.is_finite() && ev.energy.is_finite()) {
-                return Err(LevelError {
-                    failure: LevelFailure::Diverged,
-                    stats: Box::new(stats),
-                });
+                return Err(LevelError::new(LevelFailure::Diverged, stats));
             }
             let scale = ev.force_scale.max(floor);
             stats.iterations = it;
@@ -209,9 +206,6 @@ impl Minimizer for Fire {
                 u[k] += dt * self.v[k] * self.inv_sqrt_m[k];
             }
         }
-        Err(LevelError {
-            failure: LevelFailure::MaxIterations,
-            stats: Box::new(stats),
-        })
+        Err(LevelError::new(LevelFailure::MaxIterations, stats))
     }
 }

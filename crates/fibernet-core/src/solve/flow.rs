@@ -122,6 +122,19 @@ pub struct Flow {
 }
 
 impl Flow {
+    /// `du` from the held factorisation and `rhs`, timed into `stats`;
+    /// the relative residual of the linear solve.
+    fn solve_du(&mut self, stats: &mut LevelStats) -> f64 {
+        let t = Instant::now();
+        let lin = self
+            .solver
+            .as_mut()
+            .expect("prepared")
+            .solve(&self.rhs, &mut self.du);
+        lap(&mut stats.time.solve_s, t);
+        lin
+    }
+
     /// A flow with these options.
     pub fn new(options: FlowOptions) -> Self {
         Flow {
@@ -274,12 +287,7 @@ impl Minimizer for Flow {
         u: &mut [f64],
     ) -> Result<LevelStats, LevelError> {
         let mut stats = LevelStats::default();
-        let fail = |failure: LevelFailure, stats: LevelStats| {
-            Err(LevelError {
-                failure,
-                stats: Box::new(stats),
-            })
-        };
+        let fail = |failure: LevelFailure, stats: LevelStats| Err(LevelError::new(failure, stats));
         if let Err(f) = self.prepare(model) {
             return fail(f, stats);
         }
@@ -337,13 +345,7 @@ impl Minimizer for Flow {
                     for i in 0..n {
                         self.rhs[i] = -self.g[i];
                     }
-                    let t = Instant::now();
-                    let lin = self
-                        .solver
-                        .as_mut()
-                        .expect("prepared")
-                        .solve(&self.rhs, &mut self.du);
-                    lap(&mut stats.time.solve_s, t);
+                    let lin = self.solve_du(&mut stats);
                     let slope = dot(&self.g, &self.du);
                     let escale = ev.energy.abs().max(floor * model.length_scale());
                     stats.energy_change = slope.abs();
@@ -417,13 +419,7 @@ impl Minimizer for Flow {
                     redone = true;
                     continue;
                 }
-                let t = Instant::now();
-                let lin = self
-                    .solver
-                    .as_mut()
-                    .expect("prepared")
-                    .solve(&self.rhs, &mut self.du);
-                lap(&mut stats.time.solve_s, t);
+                let lin = self.solve_du(&mut stats);
                 if !(lin < 1e-6 && self.du.iter().all(|v| v.is_finite())) {
                     tau *= 0.25;
                     redone = true;

@@ -307,6 +307,16 @@ pub struct LevelError {
     pub stats: Box<LevelStats>,
 }
 
+impl LevelError {
+    /// The failure `failure` with the statistics up to it.
+    pub fn new(failure: LevelFailure, stats: LevelStats) -> Self {
+        LevelError {
+            failure,
+            stats: Box::new(stats),
+        }
+    }
+}
+
 /// A method that minimises a model's energy at its current load factor,
 /// starting from and overwriting `u`.
 pub trait Minimizer {

@@ -636,12 +636,7 @@ impl Minimizer for Newton {
         u: &mut [f64],
     ) -> Result<LevelStats, LevelError> {
         let mut stats = LevelStats::default();
-        let fail = |failure: LevelFailure, stats: LevelStats| {
-            Err(LevelError {
-                failure,
-                stats: Box::new(stats),
-            })
-        };
+        let fail = |failure: LevelFailure, stats: LevelStats| Err(LevelError::new(failure, stats));
         self.factor_at_solution = false;
         if let Err(f) = self.prepare(model) {
             return fail(f, stats);

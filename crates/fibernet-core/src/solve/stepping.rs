@@ -728,11 +728,10 @@ impl PathFollower {
             if outcome.is_ok() {
                 let moved = self.largest_between(&self.u, &self.u_pred);
                 if moved > leash {
-                    let stats = Box::new(outcome.unwrap_or_default());
-                    outcome = Err(LevelError {
-                        failure: LevelFailure::LeftBranch { radius_um: leash },
-                        stats,
-                    });
+                    outcome = Err(LevelError::new(
+                        LevelFailure::LeftBranch { radius_um: leash },
+                        outcome.unwrap_or_default(),
+                    ));
                 }
             }
             match outcome {
