@@ -361,9 +361,9 @@ strain = { max = 0.02, first = 0.005, steps = 2 }
     ]);
     assert_eq!(code, 1, "{err}");
     assert!(
-        err.contains("2 shear ensembles at 3 mg/ml")
-            && err.contains("L 10 um")
-            && err.contains("L 12 um"),
+        err.contains("2 shear ensembles at 3 mg/ml, which differ in network.fiber_length_um (")
+            && err.contains("network.fiber_length_um = 10.0")
+            && err.contains("network.fiber_length_um = 12.0"),
         "{err}"
     );
     assert_eq!(std::fs::read(&results).unwrap(), before);

@@ -67,20 +67,29 @@ fn mu_from(spec: &mut SceneSpec, from: &Path, concentration: f64) -> Result<()> 
         })
         .collect();
     if at.len() > 1 {
+        // What the ensembles differ in: the dotted paths whose values differ
+        // between their scene parameters.
+        let parsed: Vec<serde_json::Value> = at
+            .iter()
+            .map(|g| serde_json::from_str(&g.network.key).unwrap_or_default())
+            .collect();
+        let mut paths = Vec::new();
+        differing(&parsed, "", &mut paths);
         bail!(
-            "--mu-from {}: {} shear ensembles at {concentration} mg/ml ({}); which G0 is meant is ambiguous: give a file with one of them",
+            "--mu-from {}: {} shear ensembles at {concentration} mg/ml, which differ in {} ({}); which G0 is meant is ambiguous: give a file with one of them",
             from.display(),
             at.len(),
-            at.iter()
-                .map(|g| format!(
-                    "L {} um, r {} um, E {} MPa, box {} um, {} seed{}",
-                    g.network.fiber_length_um,
-                    g.network.radius_um,
-                    g.network.young_modulus_pa / 1e6,
-                    g.network.width_um,
-                    g.ids.len(),
-                    if g.ids.len() == 1 { "" } else { "s" }
-                ))
+            if paths.is_empty() { "nothing stored".to_string() } else { paths.join(", ") },
+            parsed
+                .iter()
+                .zip(&at)
+                .map(|(v, g)| {
+                    let vals: Vec<String> = paths
+                        .iter()
+                        .map(|p| format!("{p} = {}", lookup(v, p)))
+                        .collect();
+                    format!("{} ({} seed{})", vals.join(", "), g.ids.len(), if g.ids.len() == 1 { "" } else { "s" })
+                })
                 .collect::<Vec<_>>()
                 .join("; ")
         );
@@ -110,6 +119,44 @@ fn mu_from(spec: &mut SceneSpec, from: &Path, concentration: f64) -> Result<()> 
         from.display()
     );
     Ok(())
+}
+
+/// The dotted paths below `prefix` at which the JSON values `vs` differ.
+fn differing(vs: &[serde_json::Value], prefix: &str, out: &mut Vec<String>) {
+    let Some(first) = vs.first() else { return };
+    if vs.iter().all(|v| v == first) {
+        return;
+    }
+    match first {
+        serde_json::Value::Object(m) if vs.iter().all(|v| v.is_object()) => {
+            let mut keys: Vec<&String> = m.keys().collect();
+            for v in vs {
+                keys.extend(v.as_object().into_iter().flat_map(|o| o.keys()));
+            }
+            keys.sort();
+            keys.dedup();
+            for k in keys {
+                let sub: Vec<serde_json::Value> = vs
+                    .iter()
+                    .map(|v| v.get(k.as_str()).cloned().unwrap_or_default())
+                    .collect();
+                let p = if prefix.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{prefix}.{k}")
+                };
+                differing(&sub, &p, out);
+            }
+        }
+        _ => out.push(prefix.to_string()),
+    }
+}
+
+/// The value at dotted path `p` of `v`, as JSON text.
+fn lookup(v: &serde_json::Value, p: &str) -> String {
+    p.split('.')
+        .try_fold(v, |cur, k| cur.get(k))
+        .map_or("-".to_string(), |x| x.to_string())
 }
 
 /// A progress printer for converged steps of a load path.
