@@ -248,20 +248,24 @@ pub fn analyze_record(
     if rec.steps.is_empty() {
         return Ok(None);
     }
-    Ok(match rec.spec.kind() {
-        "cell" => {
+    use fibernet_core::scene::SceneSpec;
+    // Matched on the kind itself, so a new kind cannot go unanalysed
+    // silently: it does not compile until it says what its analysis is.
+    Ok(match &rec.spec {
+        SceneSpec::Cell(_) => {
             let mut a = analyze_scene(&SceneData::from_record(rec)?, o);
             a.limit_points = rec.steps.iter().map(|s| s.limit_points).collect();
             Some(KindAnalysis::Cell(Box::new(a)))
         }
-        "stretch" | "shear" => Some(KindAnalysis::Box(analyze_box(rec)?)),
-        "fiber" => Some(KindAnalysis::Fiber(analyze_fiber(rec)?)),
-        "neo_hookean" => Some(KindAnalysis::Sheet(Box::new(analyze_sheet(
+        SceneSpec::Stretch(_) | SceneSpec::Shear(_) => Some(KindAnalysis::Box(analyze_box(rec)?)),
+        SceneSpec::Fiber(_) => Some(KindAnalysis::Fiber(analyze_fiber(rec)?)),
+        SceneSpec::NeoHookean(_) => Some(KindAnalysis::Sheet(Box::new(analyze_sheet(
             rec,
             o.pixel_um,
             o.displacement_threshold_um,
         )?))),
-        _ => None,
+        // A network given node by node has no measure of the paper's.
+        SceneSpec::Network(_) => None,
     })
 }
 
