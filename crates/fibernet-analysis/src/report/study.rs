@@ -7,7 +7,7 @@
 use std::fmt::Write;
 use std::path::PathBuf;
 
-use crate::study::{Atlas, AtlasRow, Quantity, Value, BASE, QUANTITIES};
+use crate::study::{Atlas, AtlasRow, Quantity, Value, BASE, QUANTITIES, VARIANT_SEP};
 
 fn cell(v: &Value) -> String {
     if !v.available {
@@ -175,4 +175,78 @@ pub fn markdown(a: &Atlas, figures: &[PathBuf]) -> String {
         let _ = writeln!(s, "![{}]({})\n", f.display(), f.display());
     }
     s
+}
+
+/// The chapter's section on what of the planned grid the file holds:
+/// `planned` scene ids, `complete` those complete in the file, the missing
+/// ones grouped by variant (`<label>--<scene>`), and `exceptions`, the
+/// scenes left out of the pooled measures or truncated, with the reason.
+pub fn coverage(
+    planned: &[&str],
+    complete: &dyn Fn(&str) -> bool,
+    exceptions: &[String],
+) -> String {
+    let missing: Vec<&str> = planned.iter().copied().filter(|id| !complete(id)).collect();
+    let mut s = format!(
+        "## Coverage\n\n{} of the {} planned scenes are complete in the file; every number below comes from those alone.",
+        planned.len() - missing.len(),
+        planned.len()
+    );
+    if missing.is_empty() {
+        s.push_str(" None is missing.\n");
+    } else {
+        s.push_str(&format!(
+            " Missing ({}: not yet solved or failed; rerun the study to resume), by variant:\n\n",
+            missing.len()
+        ));
+        let mut groups: std::collections::BTreeMap<&str, Vec<&str>> = Default::default();
+        for id in &missing {
+            let (label, scene) = id.split_once(VARIANT_SEP).unwrap_or(("", id));
+            groups.entry(label).or_default().push(scene);
+        }
+        for (label, scenes) in groups {
+            let _ = writeln!(s, "- `{label}`: {}", scenes.join(", "));
+        }
+    }
+    if !exceptions.is_empty() {
+        s.push_str("\nLeft out of the pooled measures or truncated:\n\n");
+        for e in exceptions {
+            let _ = writeln!(s, "- {e}");
+        }
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::coverage;
+
+    /// Missing scenes are grouped by their variant label, in label order;
+    /// a complete grid says none is missing.
+    #[test]
+    fn coverage_groups_the_missing_by_variant() {
+        let planned = [
+            "base--single-ar1-seed1",
+            "base--single-ar1-seed2",
+            "n_el-4--single-ar1-seed1",
+        ];
+        let done = |id: &str| id == "base--single-ar1-seed1";
+        let s = coverage(&planned, &done, &["x (AR 1, ...): excluded".into()]);
+        assert!(s.contains("1 of the 3 planned scenes are complete"), "{s}");
+        assert!(
+            s.contains("- `base`: single-ar1-seed2\n- `n_el-4`: single-ar1-seed1\n"),
+            "{s}"
+        );
+        assert!(
+            s.contains(
+                "Left out of the pooled measures or truncated:\n\n- x (AR 1, ...): excluded"
+            ),
+            "{s}"
+        );
+        let all = coverage(&planned, &|_| true, &[]);
+        assert!(
+            all.contains("3 of the 3") && all.contains("None is missing."),
+            "{all}"
+        );
+    }
 }

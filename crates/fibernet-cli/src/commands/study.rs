@@ -52,44 +52,15 @@ pub struct StudyArgs {
     quiet: bool,
 }
 
-/// The study.md section on what of the planned grid the file holds: the
-/// complete scenes, the missing ones by variant, and those left out of the
-/// pooled measures with the reason.
+/// The study.md section on what of the planned grid the file holds
+/// (written by `fibernet_analysis::report::study::coverage`).
 fn coverage(plan: &[Planned], results: &Path, exceptions: &[String]) -> Result<String> {
     let status = SweepFile::open(results)?.statuses()?;
-    let missing: Vec<&str> = plan
-        .iter()
-        .map(|p| p.id.as_str())
-        .filter(|id| status.get(*id).map(String::as_str) != Some(COMPLETE))
-        .collect();
-    let mut s = format!(
-        "## Coverage\n\n{} of the {} planned scenes are complete in the file; every number below comes from those alone.",
-        plan.len() - missing.len(),
-        plan.len()
-    );
-    if missing.is_empty() {
-        s.push_str(" None is missing.\n");
-    } else {
-        s.push_str(&format!(
-            " Missing ({}: not yet solved or failed; rerun the study to resume), by variant:\n\n",
-            missing.len()
-        ));
-        let mut groups: std::collections::BTreeMap<&str, Vec<&str>> = Default::default();
-        for id in &missing {
-            let (label, scene) = id.split_once("--").unwrap_or(("", id));
-            groups.entry(label).or_default().push(scene);
-        }
-        for (label, scenes) in groups {
-            s.push_str(&format!("- `{label}`: {}\n", scenes.join(", ")));
-        }
-    }
-    if !exceptions.is_empty() {
-        s.push_str("\nLeft out of the pooled measures or truncated:\n\n");
-        for e in exceptions {
-            s.push_str(&format!("- {e}\n"));
-        }
-    }
-    Ok(s)
+    let planned: Vec<&str> = plan.iter().map(|p| p.id.as_str()).collect();
+    let complete = |id: &str| status.get(id).map(String::as_str) == Some(COMPLETE);
+    Ok(fibernet_analysis::report::study::coverage(
+        &planned, &complete, exceptions,
+    ))
 }
 
 /// Run the command.
