@@ -8,7 +8,8 @@
 //! density ([`sed`]), displacement zones ([`displacement`]), ensembles over
 //! seeds ([`ensemble`]) and phase diagrams ([`phase`]); network boxes
 //! ([`network_box`]), single fibers ([`fiber`]), shear ensembles
-//! ([`rheology`]) and the calibration map over them ([`calibration`]); the analysis of a whole file ([`file`]); figures as
+//! ([`rheology`]) and the calibration map over them ([`calibration`]); the
+//! discretisation indicator of a state ([`rotation`]); the analysis of a whole file ([`file`]); figures as
 //! values drawn with plotters ([`figures`]) and the report ([`report`]).
 
 pub mod analysis;
@@ -27,6 +28,7 @@ pub mod phase;
 pub mod report;
 pub mod rheology;
 pub mod rings;
+pub mod rotation;
 pub mod sed;
 pub mod sheet;
 pub mod study;

@@ -18,7 +18,7 @@ use anyhow::{Context, Result};
 use clap::Args;
 use fibernet_core::solve::{PhaseTimes, StepRecord};
 
-use super::local_rotation::RotationSummary;
+use fibernet_analysis::rotation::RotationSummary;
 use fibernet_store::write::{write_file, FileMeta};
 use serde_json::json;
 

@@ -9,7 +9,7 @@ use fibernet_store::keys::*;
 use fibernet_store::{attr_str, ResultFile};
 use fibernet_sweep::plan::SweepSpec;
 
-use super::local_rotation::RotationSummary;
+use fibernet_analysis::rotation::RotationSummary;
 
 /// Arguments of `fibernet info`.
 #[derive(Args)]

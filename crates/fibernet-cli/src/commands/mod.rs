@@ -5,7 +5,6 @@ pub mod bench;
 pub mod export;
 pub mod info;
 pub mod input;
-pub mod local_rotation;
 pub mod merge;
 pub mod plot;
 pub mod reproduce;
