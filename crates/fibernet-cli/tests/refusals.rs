@@ -205,6 +205,19 @@ const ROWS: &[Row] = &[
         extra: "",
         says: "cells.area_um2: no fiber path joins the cell",
     },
+    // export-network writes only what the JSON format can hold.
+    Row {
+        args: &["export-network", "SCENE", "--contraction", "0.1", "-o", "OUT"],
+        base: "[domain]\nwidth_um = 40.0\nheight_um = 40.0\n[network]\nconcentration_mg_ml = 3.0\nseed = 3\ncrosslinks = \"pinned\"\n[cells]\naspect_ratio = 2.0\n",
+        extra: "",
+        says: "network.crosslinks: the JSON network format shares every node's rotation, so only welded networks export",
+    },
+    Row {
+        args: &["export-network", "SCENE", "--contraction", "0.1", "-o", "OUT"],
+        base: "[domain]\nwidth_um = 40.0\nheight_um = 40.0\n[network]\nconcentration_mg_ml = 3.0\nseed = 3\n[cells]\naspect_ratio = 2.0\nboundary = \"traction\"\npressure_pa = 30.0\n",
+        extra: "",
+        says: "cells.boundary: export-network writes cells of prescribed contraction",
+    },
     // A study axis that cannot change the model.
     Row {
         args: &["study", "SCENE", "-o", "OUT", "-q"],

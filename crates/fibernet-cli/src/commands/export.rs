@@ -38,25 +38,8 @@ pub fn run(args: ExportArgs) -> Result<()> {
                 other.kind()
             ),
         };
-    if spec.network.crosslinks != fibernet_core::params::scene::Crosslink::Welded {
-        anyhow::bail!(
-            "in {}: network.crosslinks: the JSON network format shares every node's rotation, so only welded networks export, got {:?}",
-            path.display(),
-            spec.network.crosslinks
-        );
-    }
-    if spec.cells.boundary != fibernet_core::scene::cells::CellBoundary::Displacement {
-        anyhow::bail!(
-            "in {}: cells.boundary: export-network writes cells of prescribed contraction (the --contraction it asks for), got a traction cell",
-            path.display()
-        );
-    }
-    if spec.network.refine.is_some() {
-        bail!(
-            "in {}: network.refine: export-network writes the network as generated, and the refined one is known only after a first solve; remove network.refine (or set network.n_el) to export",
-            path.display()
-        );
-    }
+    spec.check_exportable()
+        .with_context(|| format!("in {}", path.display()))?;
     super::check_output(&args.output)?;
     super::check_not_input(&args.output, &[path.as_path()])?;
     let scene = CellScene::build(&spec).with_context(|| format!("in {}", path.display()))?;

@@ -267,6 +267,36 @@ pub struct CellSceneSpec {
 }
 
 impl CellSceneSpec {
+    /// Whether [`CellScene::to_network_spec`] can write this scene as the
+    /// same problem in the JSON network format: welded crosslinks (the
+    /// format shares every node's rotation), cells of prescribed
+    /// contraction, and no `network.refine` (the refined mesh exists only
+    /// after a first solve).
+    pub fn check_exportable(&self) -> Result<(), CoreError> {
+        if self.network.crosslinks != crate::params::scene::Crosslink::Welded {
+            return Err(CoreError::invalid(
+                "network.crosslinks",
+                format!(
+                    "the JSON network format shares every node's rotation, so only welded networks export, got {:?}",
+                    self.network.crosslinks
+                ),
+            ));
+        }
+        if self.cells.boundary != CellBoundary::Displacement {
+            return Err(CoreError::invalid(
+                "cells.boundary",
+                "export-network writes cells of prescribed contraction (the --contraction it asks for), got a traction cell",
+            ));
+        }
+        if self.network.refine.is_some() {
+            return Err(CoreError::invalid(
+                "network.refine",
+                "export-network writes the network as generated, and the refined one is known only after a first solve; remove network.refine (or set network.n_el) to export",
+            ));
+        }
+        Ok(())
+    }
+
     /// Parse TOML text; serde's messages name missing and unknown keys.
     pub fn from_toml(text: &str) -> Result<Self, CoreError> {
         toml::from_str(text).map_err(|e| CoreError::invalid("scene file", e.to_string()))
