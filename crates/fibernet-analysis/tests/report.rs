@@ -182,11 +182,10 @@ fn another_runs_answers_go_beside() {
     assert!(md.contains("beside: the other run") && md.contains("2.1 r0 (2 seeds) (agrees)"));
 }
 
-/// A truncated scene takes part in the steps it reached: the phase diagram
-/// keeps the longest contraction axis and says how many seeds each cell pools.
-#[test]
-fn truncated_scenes_pool_the_steps_they_reached() {
-    let mut s = SceneData {
+/// Scene "a": a circular cell of radius 4 um and one element just outside
+/// it (no steps yet).
+fn one_element_cell() -> SceneData {
+    SceneData {
         id: "a".into(),
         aspect_ratio: 1.0,
         r0_um: 4.0,
@@ -198,10 +197,17 @@ fn truncated_scenes_pool_the_steps_they_reached() {
             b: 4.0,
             angle: 0.0,
         }],
+        nodes: vec![[4.9, 0.0], [5.1, 0.0]],
+        elements: vec![[0, 1]],
         ..Default::default()
-    };
-    s.nodes = vec![[4.9, 0.0], [5.1, 0.0]];
-    s.elements = vec![[0, 1]];
+    }
+}
+
+/// A truncated scene takes part in the steps it reached: the phase diagram
+/// keeps the longest contraction axis and says how many seeds each cell pools.
+#[test]
+fn truncated_scenes_pool_the_steps_they_reached() {
+    let mut s = one_element_cell();
     s.contraction = vec![0.1, 0.2];
     s.energy = vec![vec![[2.0, 1.0, 0.0]], vec![[3.0, 1.0, 0.0]]];
     let mut t = s.clone();
@@ -227,22 +233,7 @@ fn truncated_scenes_pool_the_steps_they_reached() {
 /// SED at 25 % only the first step; scenes that stored none say so.
 #[test]
 fn claims_count_the_limit_points_behind_their_step() {
-    let mut s = SceneData {
-        id: "a".into(),
-        aspect_ratio: 1.0,
-        r0_um: 4.0,
-        h_ref_um: 25.0,
-        domain_um: [100.0, 100.0],
-        cells: vec![Ellipse {
-            centre: [0.0, 0.0],
-            a: 4.0,
-            b: 4.0,
-            angle: 0.0,
-        }],
-        ..Default::default()
-    };
-    s.nodes = vec![[4.9, 0.0], [5.1, 0.0]];
-    s.elements = vec![[0, 1]];
+    let mut s = one_element_cell();
     s.contraction = vec![0.25, 0.5, 0.55];
     s.energy = vec![vec![[2.0, 1.0, 0.0]]; 3];
     let mut t = s.clone();

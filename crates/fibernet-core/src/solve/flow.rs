@@ -125,14 +125,12 @@ impl Flow {
     /// `du` from the held factorisation and `rhs`, timed into `stats`;
     /// the relative residual of the linear solve.
     fn solve_du(&mut self, stats: &mut LevelStats) -> f64 {
-        let t = Instant::now();
-        let lin = self
-            .solver
-            .as_mut()
-            .expect("prepared")
-            .solve(&self.rhs, &mut self.du);
-        lap(&mut stats.time.solve_s, t);
-        lin
+        super::timing::timed_solve(
+            self.solver.as_mut().expect("prepared"),
+            &self.rhs,
+            &mut self.du,
+            &mut stats.time.solve_s,
+        )
     }
 
     /// A flow with these options.

@@ -461,13 +461,12 @@ impl Newton {
             }
         }
         self.factor_at_solution = false;
-        let t = Instant::now();
-        let lin = self
-            .solver
-            .as_mut()
-            .expect("prepared")
-            .solve(&self.rhs, &mut self.du);
-        lap(&mut stats.time.solve_s, t);
+        let lin = super::timing::timed_solve(
+            self.solver.as_mut().expect("prepared"),
+            &self.rhs,
+            &mut self.du,
+            &mut stats.time.solve_s,
+        );
         lin < 1e-6 && self.du.iter().all(|v| v.is_finite())
     }
 

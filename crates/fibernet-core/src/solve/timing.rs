@@ -45,3 +45,17 @@ impl PhaseTimes {
 pub(crate) fn lap(slot: &mut f64, t: Instant) {
     *slot += t.elapsed().as_secs_f64();
 }
+
+/// `x` from the held factorisation of `solver` and `b`, its time added to
+/// `solve_s`; the relative residual of the linear solve.
+pub(crate) fn timed_solve(
+    solver: &mut super::linear::SparseSolver,
+    b: &[f64],
+    x: &mut [f64],
+    solve_s: &mut f64,
+) -> f64 {
+    let t = Instant::now();
+    let lin = solver.solve(b, x);
+    lap(solve_s, t);
+    lin
+}
