@@ -133,7 +133,7 @@ impl MeshSpec {
     /// `(1/g) [(P - 2 pi h_hole / g)(1/h_hole - 1/h_far) + (2 pi / g)
     /// ln(h_far / h_hole)]` times `4 / sqrt 3`; the whole domain at `h_far`
     /// is added on top (an upper bound for the rest). 1.04-1.47 times the
-    /// mesher's counts (tests/mesher.rs); what `--max-memory-gb` is
+    /// mesher's counts (tests/it/mesher.rs); what `--max-memory-gb` is
     /// compared with before meshing.
     pub fn expected_triangles(&self) -> f64 {
         let per_area = 4.0 / 3f64.sqrt();

@@ -2,7 +2,7 @@
 //! cantilevers (Euler-Bernoulli and Timoshenko), the large-deflection
 //! elastica, and Euler buckling of a clamped-free column.
 
-mod common;
+use crate::common;
 
 use common::{elastica_tip, line, material, run};
 use fibernet_core::loads::{Loads, THETA, UX, UY};

@@ -1,7 +1,7 @@
 //! The corotational kernel and the assembled model against finite differences,
 //! rigid-body motion and the energy split identity.
 
-mod common;
+use crate::common;
 
 use common::{material, random_frame, Rng};
 use fibernet_core::beam::corotate;

@@ -2,7 +2,7 @@
 //! Euler-Bernoulli networks on which Newton used to stall, FIRE's time
 //! budget, and the reuse of a held factor (same path, fewer factorisations).
 
-mod common;
+use crate::common;
 
 use fibernet_core::beam::corotate;
 use fibernet_core::model::EnergyModel;

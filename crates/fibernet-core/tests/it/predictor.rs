@@ -6,7 +6,7 @@
 //! undeformed free nodes leaves the whole jump of the prescribed ones; and
 //! with or without the predictor the converged state is the same.
 
-mod common;
+use crate::common;
 
 use fibernet_core::model::EnergyModel;
 use fibernet_core::scene::{CellScene, CellSceneSpec};

@@ -1,6 +1,6 @@
 //! `fibernet reproduce --preset smoke` end to end, `analyze` twice, `plot`.
 
-mod common;
+use crate::common;
 use common::{fibernet, scratch};
 
 use std::path::Path;

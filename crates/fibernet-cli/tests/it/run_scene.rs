@@ -1,6 +1,6 @@
 //! `fibernet run SCENE.toml` and `fibernet export-network` end to end.
 
-mod common;
+use crate::common;
 use common::{fibernet, field_path, info, quiet, scratch};
 
 use fibernet_store::{attr_str, ResultFile};

@@ -13,7 +13,7 @@
 //!
 //! Never a panic (101), an abort (134), a signal, or a run past the bound.
 
-mod common;
+use crate::common;
 use common::scratch;
 
 use std::path::Path;

@@ -1,7 +1,7 @@
 //! `fibernet sweep`, `merge` and `info` end to end: resume, kill and resume,
 //! shards and merge, and bad input that must leave files untouched.
 
-mod common;
+use crate::common;
 use common::{fibernet, info, scratch};
 
 use std::path::{Path, PathBuf};

@@ -2,7 +2,7 @@
 //! its rule, the input left untouched (issue 25's table; every new option
 //! adds its rows here).
 
-mod common;
+use crate::common;
 use common::{fibernet, scratch};
 
 const SCENE: &str = r#"
@@ -82,7 +82,7 @@ step = 0.05
 "#;
 
 /// The smoke sweep, a valid input for `sweep`.
-const SWEEP: &str = include_str!("../../../data/sweeps/smoke.toml");
+const SWEEP: &str = include_str!("../../../../data/sweeps/smoke.toml");
 
 /// One row: the arguments (`SCENE` stands for the input file: `base`, or
 /// [`SCENE`] where empty, with `extra` appended), and a piece of the

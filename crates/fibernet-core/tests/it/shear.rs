@@ -3,7 +3,7 @@
 //! derivative, energy = work, the small-strain modulus below the affine
 //! bound and rising with concentration, and isotropy (x against y shear).
 
-mod common;
+use crate::common;
 
 use common::solve_scene;
 use fibernet_core::scene::network_box::MEASURES;

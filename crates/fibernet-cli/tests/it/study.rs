@@ -2,7 +2,7 @@
 //! read back, its rows, and properties of the measure variants that must
 //! hold whatever the numbers (they read the same scenes as the base).
 
-mod common;
+use crate::common;
 use common::{fibernet, scratch};
 
 use fibernet_analysis::study::{Quantity, QUANTITIES};

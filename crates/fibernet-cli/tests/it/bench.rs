@@ -1,7 +1,7 @@
 //! `fibernet bench` end to end: the JSON summary of a small scene, `--set`,
 //! and its input errors.
 
-mod common;
+use crate::common;
 use common::{fibernet, scratch};
 
 const SCENE: &str = r#"

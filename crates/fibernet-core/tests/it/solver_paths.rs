@@ -1,7 +1,7 @@
 //! Solver paths: where plain Newton fails, Newton against FIRE, energy
 //! against boundary work, and structures that cannot be solved.
 
-mod common;
+use crate::common;
 
 use common::{material, random_frame, run};
 use fibernet_core::frame::Frame;

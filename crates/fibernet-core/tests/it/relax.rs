@@ -2,7 +2,7 @@
 //! whole energy as a function of the chosen unknowns, and a local solve
 //! leaves the whole model's residual zero on them.
 
-mod common;
+use crate::common;
 
 use fibernet_core::loads::{Loads, THETA, UX, UY};
 use fibernet_core::model::{EnergyModel, FrameModel};

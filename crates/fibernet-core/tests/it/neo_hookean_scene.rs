@@ -3,7 +3,7 @@
 //! its edge is clamped, it solves with the scene machinery, two cells get
 //! meshed alike, and bad input is named.
 
-mod common;
+use crate::common;
 
 use common::solve_scene;
 use fibernet_core::scene::neo_hookean::{NeoHookeanScene, NeoHookeanSceneSpec};

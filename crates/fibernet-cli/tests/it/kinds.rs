@@ -2,7 +2,7 @@
 //! through the same commands as cell scenes: `run`, `sweep`, `analyze`,
 //! `info`, with nothing kind-specific in the command files.
 
-mod common;
+use crate::common;
 use common::{fibernet, field_path, info, quiet, scratch};
 
 use fibernet_store::{attr_str, ResultFile};

@@ -3,7 +3,7 @@
 //! balance `sum r . n = p h_ref P` on networks, and the measures of a
 //! displacement-controlled cell (its mean contraction is the prescribed one).
 
-mod common;
+use crate::common;
 
 use common::{material, run, solve_scene};
 use fibernet_core::frame::Frame;

@@ -3,7 +3,7 @@
 //! over other text (bounding boxes of every SVG text), colour bars over the
 //! values shown (never below zero for quantities that cannot be).
 
-mod common;
+use crate::common;
 use common::{fibernet, scratch};
 
 use fibernet_analysis::figures::{paper, Chart};

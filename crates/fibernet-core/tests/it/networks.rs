@@ -2,7 +2,7 @@
 //! exact pruning, determinism, objectivity, export, and the physics of a
 //! contracting elongated cell.
 
-mod common;
+use crate::common;
 
 use std::collections::HashMap;
 

@@ -2,7 +2,7 @@
 //! shearable elastica solved by shooting, over its whole strain sweep; its
 //! knee against the reference and the small-strain estimate.
 
-mod common;
+use crate::common;
 
 use common::reissner;
 use common::solve_scene;

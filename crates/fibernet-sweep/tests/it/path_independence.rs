@@ -11,7 +11,7 @@
 //! tests use small domains (25 um of network around the cells; too small
 //! for results, as in the smoke preset); the quick preset's own cells and
 //! pairs are the ignored tests, run with `cargo test --release -p
-//! fibernet-sweep --test path_independence -- --ignored` (BENCHMARKS.md).
+//! fibernet-sweep --test it path_independence -- --ignored` (BENCHMARKS.md).
 
 use fibernet_analysis::analysis::{Options, SceneAnalysis};
 use fibernet_analysis::file::{analyze_record, KindAnalysis};

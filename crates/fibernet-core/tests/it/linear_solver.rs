@@ -4,7 +4,7 @@
 //! default for frames, also with padded and tied nodes) and on both the
 //! simplicial and the supernodal path of faer.
 
-mod common;
+use crate::common;
 
 use common::{material, random_frame, Rng};
 use fibernet_core::model::{EnergyModel, FrameModel};

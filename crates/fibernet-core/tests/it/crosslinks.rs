@@ -1,7 +1,7 @@
 //! Pinned crosslinks: the fibers through a crossing share its position and
 //! keep their own rotations, so the crossing transmits forces and no moment.
 
-mod common;
+use crate::common;
 
 use common::{material, run, solve_scene};
 use fibernet_core::frame::Frame;

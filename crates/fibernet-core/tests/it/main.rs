@@ -1,0 +1,23 @@
+//! The integration tests of `fibernet-core` in one binary: one link for all of
+//! them, and the test threads share the files' tests (`cargo test --test it
+//! <file>::<test>` runs one).
+
+mod assembly_generic;
+mod beam_kernel;
+mod closed_form;
+mod common;
+mod crosslinks;
+mod fiber;
+mod linear_solver;
+mod mesher;
+mod neo_hookean_scene;
+mod network_box;
+mod networks;
+mod path;
+mod predictor;
+mod relax;
+mod shear;
+mod sheet;
+mod solver_paths;
+mod stopping;
+mod traction;

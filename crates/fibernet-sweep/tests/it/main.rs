@@ -1,0 +1,8 @@
+//! The integration tests of `fibernet-sweep` in one binary: one link for all of
+//! them, and the test threads share the files' tests (`cargo test --test it
+//! <file>::<test>` runs one).
+
+mod path_independence;
+mod presets;
+mod record_codec;
+mod refinement;
