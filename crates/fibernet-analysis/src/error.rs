@@ -13,17 +13,18 @@ pub enum AnalysisError {
         /// What is missing or wrong.
         reason: String,
     },
-    /// Drawing or writing a figure failed.
-    #[error("figure {name}: {reason}")]
+    /// A backend could not draw or write a figure.
+    #[error("figure {name}")]
     Figure {
         /// Figure file name.
         name: String,
-        /// The cause.
-        reason: String,
+        /// The backend's error.
+        #[source]
+        cause: crate::figures::DrawError,
     },
-    /// Reading results failed.
-    #[error("{0}")]
-    Source(String),
+    /// The source of the records could not give one.
+    #[error("reading the results")]
+    Source(#[source] Box<dyn std::error::Error + Send + Sync>),
     /// Writing a report failed.
     #[error("{path}: {cause}")]
     Io {

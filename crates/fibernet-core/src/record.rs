@@ -105,10 +105,43 @@ impl std::fmt::Display for Failure {
     }
 }
 
-/// The status of a scene whose every requested step converged.
-pub const COMPLETE: &str = "complete";
-/// The status of a scene that could not be built or whose solver stopped early.
-pub const FAILED: &str = "failed";
+/// Where a scene of a result file stands (its `status` attribute).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Status {
+    /// Begun: its converged steps are being written (a run stopped while
+    /// it was `running` left it half written; a resumed sweep redoes it).
+    Running,
+    /// Every requested step converged.
+    Complete,
+    /// It could not be built, or its solver stopped early (the converged
+    /// steps are kept).
+    Failed,
+}
+
+impl Status {
+    /// Every status, in the order above.
+    pub const ALL: [Status; 3] = [Status::Running, Status::Complete, Status::Failed];
+
+    /// The attribute's text: `running`, `complete` or `failed`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Status::Running => "running",
+            Status::Complete => "complete",
+            Status::Failed => "failed",
+        }
+    }
+
+    /// The status an attribute's text names, if any.
+    pub fn parse(text: &str) -> Option<Status> {
+        Status::ALL.into_iter().find(|s| s.as_str() == text)
+    }
+}
+
+impl std::fmt::Display for Status {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
 
 /// Everything recorded of one scene.
 #[derive(Debug, Clone, PartialEq)]
@@ -153,12 +186,12 @@ pub struct SceneRecord {
 }
 
 impl SceneRecord {
-    /// `"complete"` or `"failed"`.
-    pub fn status(&self) -> &'static str {
+    /// [`Status::Complete`] or [`Status::Failed`].
+    pub fn status(&self) -> Status {
         if self.failure.is_none() {
-            COMPLETE
+            Status::Complete
         } else {
-            FAILED
+            Status::Failed
         }
     }
 

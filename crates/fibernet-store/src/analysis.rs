@@ -56,15 +56,13 @@ use fibernet_analysis::analysis::{Options, SceneAnalysis};
 use fibernet_analysis::displacement::DisplacementZone;
 use fibernet_analysis::ensemble::Spread;
 use fibernet_analysis::fiber::FiberAnalysis;
-use fibernet_analysis::file::{analyze_all, FileAnalysis, Parts, SceneEntry, Source, Use};
+use fibernet_analysis::file::{FileAnalysis, Parts, SceneEntry, Use};
 use fibernet_analysis::network_box::BoxAnalysis;
 use fibernet_analysis::orientation::Orientation;
 use fibernet_analysis::phase::{SingleCellPhase, TwoCellPhase};
 use fibernet_analysis::rheology::{CurveSummary, RheologyGroup};
 use fibernet_analysis::rings::Ring;
 use fibernet_analysis::zone::Zone;
-use fibernet_analysis::AnalysisError;
-use fibernet_core::record::SceneRecord;
 use fibernet_core::scene::cells::{ASPECT_RATIO, CONTRACTION, R0, SEPARATION};
 use fibernet_core::scene::SEED;
 
@@ -874,34 +872,6 @@ pub fn store(path: &Path, fa: &FileAnalysis) -> Result<(), StoreError> {
     }
     f.replace_group(PHASE_DIAGRAMS, &phase_tree(fa))?;
     Ok(())
-}
-
-impl Source for ResultFile {
-    fn scene_ids(&self) -> Result<Vec<String>, AnalysisError> {
-        ResultFile::scene_ids(self).map_err(|e| AnalysisError::Source(e.to_string()))
-    }
-    fn record(&self, id: &str, fields: bool) -> Result<SceneRecord, AnalysisError> {
-        ResultFile::record(self, id, fields).map_err(|e| AnalysisError::Source(e.to_string()))
-    }
-}
-
-/// Analyse every scene of the file at `path` with options `o` and store
-/// the analysis in it; `progress` sees every scene analysed.
-pub fn analyze_file(
-    path: &Path,
-    o: &Options,
-    progress: &mut dyn FnMut(&str),
-) -> Result<FileAnalysis, StoreError> {
-    let fa = {
-        let f = ResultFile::open(path)?;
-        analyze_all(&f, o, progress).map_err(|e| StoreError::Layout {
-            path: path.display().to_string(),
-            scene: String::new(),
-            reason: e.to_string(),
-        })?
-    };
-    store(path, &fa)?;
-    Ok(fa)
 }
 
 fn rows<T: Clone>(v: Vec<T>, width: usize) -> Vec<Vec<T>> {

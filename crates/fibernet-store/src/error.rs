@@ -34,7 +34,7 @@ pub enum StoreError {
         reason: String,
     },
     /// A scene group lacks something the layout requires.
-    #[error("{path}: scene {scene}: {reason}")]
+    #[error("{}: {}{}", .path, scene_part(.scene), .reason)]
     Layout {
         /// File concerned.
         path: String,
@@ -71,4 +71,13 @@ pub fn truncation(message: &str, file_bytes: u64) -> Option<String> {
              download or write; copy it again, or rerun the command that wrote it (sweeps resume)"
         )
     })
+}
+
+/// `scene <id>: ` for a scene's group, nothing for the file's own groups.
+fn scene_part(scene: &str) -> String {
+    if scene.is_empty() {
+        String::new()
+    } else {
+        format!("scene {scene}: ")
+    }
 }

@@ -4,7 +4,7 @@ use std::path::Path;
 
 use hdf5_pure::{AttrValue, File};
 
-use fibernet_core::record::SceneRecord;
+use fibernet_core::record::{SceneRecord, Status};
 
 use crate::error::StoreError;
 use crate::keys::*;
@@ -127,8 +127,14 @@ impl ResultFile {
     }
 
     fn is_running(&self, id: &str) -> Result<bool, StoreError> {
+        Ok(self.status(id)? == Status::Running)
+    }
+
+    /// The status of scene `id`; a scene without a status the layout knows
+    /// is an error that names it.
+    pub fn status(&self, id: &str) -> Result<Status, StoreError> {
         let a = self.reader().attrs(&format!("{SCENES}/{id}"))?;
-        Ok(attr_str(&a, STATUS).as_deref() == Some(RUNNING))
+        status_of(&self.path, id, &a)
     }
 
     /// Attributes of a group or dataset at `path`.
@@ -191,4 +197,25 @@ impl ResultFile {
     ) -> Result<fibernet_core::model::Fields, StoreError> {
         crate::record::read_fields(&self.reader(), &format!("{SCENES}/{}", rec.id), k, rec)
     }
+}
+
+/// The status in a scene group's attributes `a` (file `path`, scene `id`).
+pub fn status_of(
+    path: &str,
+    id: &str,
+    a: &std::collections::HashMap<String, hdf5_pure::AttrValue>,
+) -> Result<Status, StoreError> {
+    let text = attr_str(a, STATUS);
+    text.as_deref()
+        .and_then(Status::parse)
+        .ok_or_else(|| StoreError::Layout {
+            path: path.to_string(),
+            scene: id.to_string(),
+            reason: match text {
+                Some(t) => format!(
+                    "its attribute `{STATUS}` is {t:?}: must be running, complete or failed"
+                ),
+                None => format!("it has no attribute `{STATUS}`"),
+            },
+        })
 }

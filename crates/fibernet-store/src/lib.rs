@@ -48,6 +48,7 @@
 //! `str`.
 
 pub mod analysis;
+pub mod attrs;
 pub mod error;
 pub mod file;
 pub mod keys;

@@ -15,6 +15,7 @@ use fibernet_core::record::{Failure, SceneRecord, Series, StepStats};
 use fibernet_core::scene::{IdSet, Meta, SceneSpec};
 use fibernet_core::solve::{Cause, LevelFailure, LimitPoint, SingularCause, SolveFailure};
 
+use crate::attrs::Attrs;
 use crate::error::StoreError;
 use crate::keys::*;
 use crate::tree::{vstr, Data, Tree};
@@ -70,7 +71,7 @@ pub fn scene_tree(sc: &SceneRecord, p: FieldPrecision) -> Tree {
     let params = serde_json::to_string(&sc.spec).expect("a scene spec serialises");
     let sum = |f: &dyn Fn(&StepStats) -> usize| sc.steps.iter().map(f).sum::<usize>() as i64;
     g.attr(KIND, vstr(sc.spec.kind()))
-        .attr(STATUS, vstr(sc.status()))
+        .attr(STATUS, vstr(sc.status().as_str()))
         .attr(
             ERROR,
             vstr(
@@ -681,15 +682,14 @@ pub(crate) fn read_record(
         reason,
     };
     let a = r.attrs(&g)?;
-    let text = attr_str(&a, PARAMS).unwrap_or_default();
+    let at = Attrs::new(&a, r.shown, id);
+    let text = at.str(PARAMS)?;
     let spec: SceneSpec = serde_json::from_str(&text)
         .map_err(|e| layout(format!("its parameters do not parse as a scene ({e})")))?;
-    let int = |k: &str| a.get(k).and_then(|v| v.as_i64()).unwrap_or(0) as usize;
-    let dof_names = list(&attr_str(&a, DOF_NAMES).unwrap_or_default());
-    let energy_parts = list(&attr_str(&a, ENERGY_PARTS).unwrap_or_default());
-    let load_name = attr_str(&a, LOAD_NAME).unwrap_or_default();
-    let element_type = attr_str(&a, ELEMENT_TYPE)
-        .and_then(|t| ElementType::from_name(&t))
+    let dof_names = list(&at.str(DOF_NAMES)?);
+    let energy_parts = list(&at.str(ENERGY_PARTS)?);
+    let load_name = at.str(LOAD_NAME)?;
+    let element_type = ElementType::from_name(&at.str(ELEMENT_TYPE)?)
         .ok_or_else(|| layout("no valid element_type attribute".into()))?;
     let attrs = a
         .iter()
@@ -712,7 +712,7 @@ pub(crate) fn read_record(
         prescribed: Vec::new(),
         sets: Vec::new(),
         attrs,
-        steps_requested: int(STEPS_REQUESTED),
+        steps_requested: at.count(STEPS_REQUESTED)?,
         steps: Vec::new(),
         load: Series {
             name: load_name.clone(),
@@ -723,13 +723,10 @@ pub(crate) fn read_record(
         measures: Vec::new(),
         fields: Vec::new(),
         limit_points: Vec::new(),
-        warnings: list_lines(&attr_str(&a, WARNINGS).unwrap_or_default()),
+        warnings: list_lines(&at.str(WARNINGS)?),
         failure,
-        n_free: int(N_FREE_DOFS),
-        wall_time_s: a
-            .get(WALL_TIME)
-            .and_then(|v| v.as_f64())
-            .unwrap_or(f64::NAN),
+        n_free: at.count(N_FREE_DOFS)?,
+        wall_time_s: at.f64(WALL_TIME)?,
     };
     if !r.exists(&format!("{g}/{MESH}")) {
         return Ok(rec);
@@ -929,12 +926,12 @@ fn read_failure(r: &Reader<'_>, g: &str) -> Result<Option<Failure>, StoreError> 
         return Ok(None);
     }
     let a = r.attrs(&path)?;
-    let text = attr_str(&a, ERROR).unwrap_or_default();
-    if attr_str(&a, STAGE).as_deref() != Some("solve") {
+    let scene = g.rsplit('/').next().unwrap_or(g);
+    let at = Attrs::new(&a, r.shown, scene);
+    let text = at.str(ERROR)?;
+    if at.str(STAGE)? != "solve" {
         return Ok(Some(Failure::Build(text)));
     }
-    let int = |k: &str| a.get(k).and_then(|v| v.as_i64()).unwrap_or(0) as usize;
-    let num = |k: &str| a.get(k).and_then(|v| v.as_f64()).unwrap_or(f64::NAN);
     let col = |x: &str| format!("{path}/{CAUSE}{x}");
     let methods = r.strings(&col("method"))?;
     let codes = r.strings(&col("failure"))?;
@@ -968,11 +965,11 @@ fn read_failure(r: &Reader<'_>, g: &str) -> Result<Option<Failure>, StoreError> 
         })
         .collect();
     Ok(Some(Failure::Solve(SolveFailure {
-        step: int(STEP),
-        steps: int(STEPS_ATTR),
-        load_factor: num(FAILED_LOAD_FACTOR),
-        converged_load_factor: num(CONVERGED_LOAD_FACTOR),
-        smallest_increment: num(SMALLEST_INCREMENT),
+        step: at.count(STEP)?,
+        steps: at.count(STEPS_ATTR)?,
+        load_factor: at.f64(FAILED_LOAD_FACTOR)?,
+        converged_load_factor: at.f64(CONVERGED_LOAD_FACTOR)?,
+        smallest_increment: at.f64(SMALLEST_INCREMENT)?,
         causes,
         residual_history: r.f64s(&format!("{path}/{RESIDUAL_HISTORY}"))?.0,
     })))

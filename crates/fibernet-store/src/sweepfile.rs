@@ -15,10 +15,12 @@ use std::path::{Path, PathBuf};
 
 use hdf5_pure::{AttrValue, File};
 
+use fibernet_core::record::Status;
+
+use crate::attrs::Attrs;
 use crate::error::StoreError;
 use crate::file::{check_format, open_read};
 use crate::keys::*;
-use crate::record::attr_str;
 use crate::tree::{into_staged, read_tree, vstr, Tree};
 use crate::write::{root_tree, write_tree_file, FileMeta};
 
@@ -75,10 +77,12 @@ pub fn read_identity(path: &Path) -> Result<(SweepIdentity, String), StoreError>
         path: path.display().to_string(),
         reason: "it has no /sweep group (a `fibernet run` file, not a sweep)".into(),
     })?;
-    let name = attr_str(&a, SWEEP_NAME).unwrap_or_default();
-    let config_hash = attr_str(&a, CONFIG_HASH).unwrap_or_default();
-    let total_scenes = a.get(TOTAL_SCENES).and_then(|v| v.as_i64()).unwrap_or(0) as usize;
-    let config = attr_str(&rf.attrs(CONFIG)?, JSON).unwrap_or_default();
+    let shown = path.display().to_string();
+    let at = Attrs::new(&a, &shown, "");
+    let name = at.str(SWEEP_NAME)?;
+    let config_hash = at.str(CONFIG_HASH)?;
+    let total_scenes = at.count(TOTAL_SCENES)?;
+    let config = Attrs::new(&rf.attrs(CONFIG)?, &shown, "").str(JSON)?;
     Ok((
         SweepIdentity {
             name,
@@ -125,8 +129,8 @@ impl SweepFile {
         Ok(self.file.as_ref().expect("opened"))
     }
 
-    /// Status of every scene in the file (`complete` or `failed`).
-    pub fn statuses(&mut self) -> Result<BTreeMap<String, String>, StoreError> {
+    /// Status of every scene in the file.
+    pub fn statuses(&mut self) -> Result<BTreeMap<String, Status>, StoreError> {
         let path = self.path.clone();
         let f = self.file()?;
         let g = f.group(SCENES).map_err(|e| h5(&path, e))?;
@@ -136,7 +140,8 @@ impl SweepFile {
                 .group(&format!("{SCENES}/{id}"))
                 .and_then(|s| s.attrs())
                 .map_err(|e| h5(&path, e))?;
-            out.insert(id, attr_str(&a, STATUS).unwrap_or_default());
+            let status = crate::file::status_of(&path.display().to_string(), &id, &a)?;
+            out.insert(id, status);
         }
         Ok(out)
     }
@@ -162,7 +167,7 @@ impl SweepFile {
         let made = f
             .root()
             .create_group_with(&format!("{SCENES}/{id}"), |g| {
-                g.set_attr(STATUS, vstr(RUNNING));
+                g.set_attr(STATUS, vstr(Status::Running.as_str()));
                 g.create_group_with(FIELDS, |_| {});
             })
             .map(|_| ());

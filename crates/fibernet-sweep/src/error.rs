@@ -11,6 +11,15 @@ pub enum SweepError {
     /// Writing or reading a result file failed.
     #[error(transparent)]
     Store(#[from] fibernet_store::StoreError),
+    /// Analysing the scenes of a result file failed.
+    #[error("analysing {path}")]
+    Analysis {
+        /// The result file.
+        path: String,
+        /// Why.
+        #[source]
+        cause: fibernet_analysis::AnalysisError,
+    },
     /// Plain I/O failed.
     #[error("{path}: {cause}")]
     Io {

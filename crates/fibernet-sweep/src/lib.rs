@@ -1,13 +1,14 @@
 //! # fibernet-sweep
 //!
 //! Running scenes of any kind and grids of scenes into result files
-//! (written by `fibernet-store`): one scene ([`runner`]), one scene into a
+//! (written by `fibernet-store`), and analysing them ([`analyze`]): one scene ([`runner`]), one scene into a
 //! file of its own ([`single`]), sweep files and
 //! their plans ([`plan`]: cell grids in [`grid`], parameter axes of any
 //! kind in [`axes`], studies of model choices in [`study`]), parallel runs with resume ([`schedule`]), shards and
 //! merging ([`merge`]), Slurm job arrays ([`slurm`]) and progress
 //! ([`progress`]).
 
+pub mod analyze;
 pub mod axes;
 pub mod error;
 pub mod grid;

@@ -8,11 +8,10 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use fibernet_core::record::COMPLETE;
-use fibernet_store::keys::{SCENES, STATUS};
+use fibernet_core::record::Status;
 use fibernet_store::sweepfile::{read_identity, read_scene_tree, SweepFile};
 use fibernet_store::write::FileMeta;
-use fibernet_store::{attr_str, ResultFile, StoreError};
+use fibernet_store::{ResultFile, StoreError};
 
 use crate::error::SweepError;
 
@@ -64,8 +63,7 @@ pub fn merge(inputs: &[PathBuf], output: &Path, command: &str) -> Result<MergeSu
         }
         let rf = ResultFile::open(p)?;
         for sid in rf.scene_ids()? {
-            let a = rf.attrs(&format!("{SCENES}/{sid}"))?;
-            let complete = attr_str(&a, STATUS).as_deref() == Some(COMPLETE);
+            let complete = rf.status(&sid)? == Status::Complete;
             match chosen.get(&sid) {
                 Some((_, true)) => {}
                 Some((_, false)) if !complete => {}

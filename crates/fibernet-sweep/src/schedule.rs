@@ -7,7 +7,7 @@ use std::path::Path;
 use std::sync::mpsc;
 
 use fibernet_core::model::Fields;
-use fibernet_core::record::{SceneRecord, COMPLETE};
+use fibernet_core::record::{SceneRecord, Status};
 use fibernet_store::record::{scene_tree, step_fields_tree, FieldLayout, FieldPrecision};
 use fibernet_store::sweepfile::{fnv1a_hex, read_identity, SweepFile, SweepIdentity};
 use fibernet_store::tree::Tree;
@@ -177,8 +177,8 @@ pub fn run_sweep(
     };
     let mut todo = Vec::new();
     for p in selected {
-        match status.get(&p.id).map(String::as_str) {
-            Some(COMPLETE) => summary.skipped += 1,
+        match status.get(&p.id) {
+            Some(Status::Complete) => summary.skipped += 1,
             Some(_) => {
                 file.remove_scene(&p.id)?;
                 summary.redone += 1;

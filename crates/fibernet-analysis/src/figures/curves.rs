@@ -3,6 +3,8 @@
 //! (Figure 11) and orientation histograms (Figure 10). The legend stands in
 //! a column beside the data, never over it.
 
+use crate::figures::DrawError;
+
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -114,7 +116,10 @@ fn visible(p: &Plot, x: f64, y: f64) -> bool {
 }
 
 /// Draw a line plot into `area`.
-pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Plot) -> Result<(), String> {
+pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
+    area: &DrawingArea<DB, Shift>,
+    p: &Plot,
+) -> Result<(), DrawError> {
     let (x0, x1, y0, y1) = bounds(p);
     let body = area.titled(&p.title, (FONT, 21)).map_err(err)?;
     let (w, _) = body.dim_in_pixel();

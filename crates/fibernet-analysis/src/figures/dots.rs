@@ -3,6 +3,8 @@
 //! the paper's as a dashed one (the study's per-quantity figures: how far
 //! each model choice moves a number, against its seed spread).
 
+use crate::figures::DrawError;
+
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -44,7 +46,10 @@ const PAPER_COLOUR: RGBColor = RGBColor(214, 39, 40);
 const DOT: RGBColor = RGBColor(31, 119, 180);
 
 /// Draw a dot plot into `area`.
-pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, d: &Dots) -> Result<(), String> {
+pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
+    area: &DrawingArea<DB, Shift>,
+    d: &Dots,
+) -> Result<(), DrawError> {
     // On a log axis every value is drawn at its log10.
     let tf = |x: f64| if d.log_x { x.log10() } else { x };
     let mut xs: Vec<f64> = d

@@ -6,6 +6,8 @@
 //! the colour-bar column, clear of the axes. A reference level (a paper's
 //! value) may be drawn as a contour through the cell centres.
 
+use crate::figures::DrawError;
+
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -82,7 +84,10 @@ fn wrap(text: &str, width: usize) -> Vec<String> {
 }
 
 /// Draw a heat map into `area`.
-pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, h: &Heatmap) -> Result<(), String> {
+pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
+    area: &DrawingArea<DB, Shift>,
+    h: &Heatmap,
+) -> Result<(), DrawError> {
     let (nx, ny) = (h.x_labels.len(), h.y_labels.len());
     let (lo, hi) = h.colour_range();
     let body = area.titled(&h.title, (FONT, 21)).map_err(err)?;

@@ -1,6 +1,8 @@
 //! Layout shared by the figures: maps with equal scales on both axes, a
 //! legend column beside the data, colour bars over the range shown.
 
+use crate::figures::DrawError;
+
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -16,7 +18,7 @@ pub const MAP_MARGIN: u32 = 15;
 /// The part of `area` on which a chart with label areas `x_labels`
 /// (bottom) and `y_labels` (left) and margin `margin` has a plotting area
 /// of the aspect of the data `x x y` (equal scales on both axes), centred.
-pub fn equal_aspect<DB: DrawingBackend>(
+pub fn equal_aspect<DB: DrawingBackend<ErrorType: 'static>>(
     area: &DrawingArea<DB, Shift>,
     x: (f64, f64),
     y: (f64, f64),
@@ -54,11 +56,11 @@ pub enum Mark {
 }
 
 /// A legend as a column of entries in `area` (beside the data, never over it).
-pub fn legend<DB: DrawingBackend>(
+pub fn legend<DB: DrawingBackend<ErrorType: 'static>>(
     area: &DrawingArea<DB, Shift>,
     top: i32,
     entries: &[(Mark, String)],
-) -> Result<(), String> {
+) -> Result<(), DrawError> {
     for (k, (mark, label)) in entries.iter().enumerate() {
         let y = top + 24 * k as i32;
         match *mark {
@@ -106,14 +108,14 @@ pub fn legend<DB: DrawingBackend>(
 }
 
 /// A vertical colour bar of `cmap` over `[lo, hi]` in `area`, with its description.
-pub fn colour_bar<DB: DrawingBackend>(
+pub fn colour_bar<DB: DrawingBackend<ErrorType: 'static>>(
     area: &DrawingArea<DB, Shift>,
     lo: f64,
     hi: f64,
     desc: &str,
     margin_bottom: u32,
     cmap: &dyn Fn(f64) -> RGBColor,
-) -> Result<(), String> {
+) -> Result<(), DrawError> {
     let mut cb = ChartBuilder::on(area)
         .margin_top(60)
         .margin_bottom(margin_bottom)

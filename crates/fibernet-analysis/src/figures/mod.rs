@@ -47,17 +47,24 @@ pub fn register_font() {
 /// Pixel size of every figure.
 pub const SIZE: (u32, u32) = (1000, 750);
 
-/// A drawing error as a string (its message, not its debug form).
-pub fn err<E: std::fmt::Display>(e: E) -> String {
-    e.to_string()
+/// Why a backend could not draw: its own error, kept as the cause of
+/// [`AnalysisError::Figure`].
+pub type DrawError = Box<dyn std::error::Error + Send + Sync>;
+
+/// A backend's drawing error as a [`DrawError`].
+pub fn err<E: std::error::Error + Send + Sync + 'static>(e: E) -> DrawError {
+    Box::new(e)
 }
 
 /// Check that `path` can be written before a backend draws into it (the
 /// backends' own I/O errors read as debug text).
-fn writable(path: &Path) -> Result<(), String> {
+fn writable(path: &Path) -> Result<(), AnalysisError> {
     std::fs::File::create(path)
         .map(|_| ())
-        .map_err(|e| format!("cannot write {}: {e}", path.display()))
+        .map_err(|cause| AnalysisError::Io {
+            path: path.display().to_string(),
+            cause,
+        })
 }
 
 /// What a figure draws.
@@ -86,7 +93,10 @@ pub struct Figure {
 
 impl Figure {
     /// Draw the figure on any backend.
-    pub fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<(), String> {
+    pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+    ) -> Result<(), DrawError> {
         match &self.chart {
             Chart::Curves(p) => curves::draw(area, p),
             Chart::Heatmap(h) => heatmap::draw(area, h),
@@ -101,13 +111,14 @@ impl Figure {
 pub fn render(dir: &Path, figure: &Figure) -> Result<Vec<PathBuf>, AnalysisError> {
     register_font();
     let name = &figure.name;
-    let fail = |reason: String| AnalysisError::Figure {
+    let fail = |cause: DrawError| AnalysisError::Figure {
         name: name.to_string(),
-        reason,
+        cause,
     };
     let p = dir.join(format!("{name}.png"));
     let s = dir.join(format!("{name}.svg"));
-    writable(&p).and_then(|_| writable(&s)).map_err(fail)?;
+    writable(&p)?;
+    writable(&s)?;
     {
         let root = BitMapBackend::new(&p, SIZE).into_drawing_area();
         root.fill(&WHITE).map_err(|e| fail(err(e)))?;

@@ -4,6 +4,8 @@
 //! drawn as a contour over the field (the field stays visible), the cells'
 //! reference outlines on top; equal scales on both axes.
 
+use crate::figures::DrawError;
+
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -74,10 +76,10 @@ impl RasterMap {
 }
 
 /// Draw a raster map into `area`.
-pub fn draw<DB: DrawingBackend>(
+pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
     area: &DrawingArea<DB, Shift>,
     m: &RasterMap,
-) -> Result<(), String> {
+) -> Result<(), DrawError> {
     let r = &m.raster;
     let (lo, hi) = m.colour_range();
     let body = area.titled(&m.title, (FONT, 21)).map_err(err)?;

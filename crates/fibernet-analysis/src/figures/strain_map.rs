@@ -4,6 +4,8 @@
 //! graded, near zero light grey) with a colour bar; the cells' reference
 //! outlines in black; equal scales on both axes.
 
+use crate::figures::DrawError;
+
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -105,10 +107,10 @@ impl StrainMap {
 }
 
 /// Draw a strain map into `area`.
-pub fn draw<DB: DrawingBackend>(
+pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
     area: &DrawingArea<DB, Shift>,
     m: &StrainMap,
-) -> Result<(), String> {
+) -> Result<(), DrawError> {
     let body = area.titled(&m.title, (FONT, 21)).map_err(err)?;
     let (w, _) = body.dim_in_pixel();
     let (main, side) = body.split_horizontally((w as f64 * 0.8) as u32);

@@ -25,7 +25,7 @@ pub fn run(args: AnalyzeArgs) -> Result<()> {
         include_saddles: args.include_saddles,
         ..Options::default()
     };
-    let fa = fibernet_store::analysis::analyze_file(&args.file, &options, &mut |line| {
+    let fa = fibernet_sweep::analyze::analyze_file(&args.file, &options, &mut |line| {
         eprintln!("{line}")
     })?;
     let written = |b: bool| if b { "written" } else { "none" };

@@ -4,9 +4,10 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use clap::Args;
-use fibernet_core::record::COMPLETE;
+use fibernet_core::record::Status;
+use fibernet_store::attrs::Attrs;
 use fibernet_store::keys::*;
-use fibernet_store::{attr_str, ResultFile};
+use fibernet_store::ResultFile;
 use fibernet_sweep::plan::SweepSpec;
 
 use fibernet_analysis::rotation::RotationSummary;
@@ -21,8 +22,8 @@ pub struct InfoArgs {
 
 /// The discretisation indicator at the last stored step of scene `id`
 /// (`None` without the field: other kinds, older files).
-fn local_rotation(f: &ResultFile, id: &str, steps: i64) -> Option<RotationSummary> {
-    let last = usize::try_from(steps).ok()?.checked_sub(1)?;
+fn local_rotation(f: &ResultFile, id: &str, steps: usize) -> Option<RotationSummary> {
+    let last = steps.checked_sub(1)?;
     let path = format!(
         "{SCENES}/{id}/fields/{}/{}",
         field_group(last),
@@ -37,23 +38,24 @@ fn local_rotation(f: &ResultFile, id: &str, steps: i64) -> Option<RotationSummar
 /// Run the command.
 pub fn run(args: InfoArgs) -> Result<()> {
     let f = ResultFile::open(&args.file)?;
+    let shown = args.file.display().to_string();
     let root = f.attrs("/")?;
-    let get = |k: &str| attr_str(&root, k).unwrap_or_default();
+    let root = Attrs::new(&root, &shown, "");
     println!(
-        "{}: fibernet {} file, created {}",
-        args.file.display(),
-        get(FIBERNET_VERSION),
-        get(CREATED)
+        "{shown}: fibernet {} file, created {}",
+        root.str(FIBERNET_VERSION)?,
+        root.str(CREATED)?
     );
-    println!("command: {}", get(COMMAND));
-    let config = attr_str(&f.attrs(CONFIG)?, JSON).unwrap_or_default();
-    let sweep = f.attrs(SWEEP).ok();
-    if let Some(s) = &sweep {
+    println!("command: {}", root.str(COMMAND)?);
+    let sweep = if f.exists(SWEEP) {
+        Some(fibernet_store::sweepfile::read_identity(&args.file)?)
+    } else {
+        None
+    };
+    if let Some((s, _)) = &sweep {
         println!(
             "sweep {} (config hash {}), {} scenes in all",
-            attr_str(s, SWEEP_NAME).unwrap_or_default(),
-            attr_str(s, CONFIG_HASH).unwrap_or_default(),
-            s.get(TOTAL_SCENES).and_then(|v| v.as_i64()).unwrap_or(0)
+            s.name, s.config_hash, s.total_scenes
         );
     }
     let ids = f.scene_ids()?;
@@ -75,21 +77,19 @@ pub fn run(args: InfoArgs) -> Result<()> {
         let a = f
             .attrs(&format!("{SCENES}/{id}"))
             .with_context(|| format!("scene {id}"))?;
-        let status = attr_str(&a, STATUS).unwrap_or_default();
-        if status == COMPLETE {
+        let status = f.status(id)?;
+        if status == Status::Complete {
             complete += 1;
         } else {
             failed += 1;
         }
-        let int = |k: &str| a.get(k).and_then(|v| v.as_i64()).unwrap_or(0);
-        let wall = a
-            .get(WALL_TIME)
-            .and_then(|v| v.as_f64())
-            .unwrap_or(f64::NAN);
-        let warnings = attr_str(&a, WARNINGS).unwrap_or_default();
-        let saddles = int(SADDLE_STEPS);
+        let at = Attrs::new(&a, &shown, id);
+        let int = |k: &str| at.count(k);
+        let wall = at.f64(WALL_TIME)?;
+        let warnings = at.str(WARNINGS)?;
+        let saddles = int(SADDLE_STEPS)?;
         saddled += usize::from(saddles > 0);
-        let (rot_max, rot_share) = match local_rotation(&f, id, int(STEPS_COMPLETED)) {
+        let (rot_max, rot_share) = match local_rotation(&f, id, int(STEPS_COMPLETED)?) {
             Some(r) => (
                 format!("{:.3}", r.max_rad),
                 format!("{:.2} %", 100.0 * r.share_above_01),
@@ -99,12 +99,12 @@ pub fn run(args: InfoArgs) -> Result<()> {
         println!(
             "{:<34} {:<8} {:<9} {:>9} {:>3}/{:<3} {:>8} {:>10.2} {:>7} {:>9} {:>8}  {}",
             id,
-            attr_str(&a, KIND).unwrap_or_default(),
+            at.str(KIND)?,
             status,
-            int(N_FREE_DOFS),
-            int(STEPS_COMPLETED),
-            int(STEPS_REQUESTED),
-            int(ITERATIONS_TOTAL),
+            int(N_FREE_DOFS)?,
+            int(STEPS_COMPLETED)?,
+            int(STEPS_REQUESTED)?,
+            int(ITERATIONS_TOTAL)?,
             wall,
             saddles,
             rot_max,
@@ -112,24 +112,24 @@ pub fn run(args: InfoArgs) -> Result<()> {
             if warnings.is_empty() { "-" } else { "WARNING" }
         );
         if a.contains_key(REFINED_SEGMENTS) {
-            let float = |k: &str| a.get(k).and_then(|v| v.as_f64()).unwrap_or(f64::NAN);
+            let float = |k: &str| at.f64(k);
             println!(
                 "    refined by the indicator: {} segments above {} rad got {} elements (first pass: \
                  {} elements, {} steps, {} iterations, {:.2} s)",
-                int(REFINED_SEGMENTS),
-                float(REFINE_ABOVE_RAD),
-                int(REFINE_N_EL),
-                int(FIRST_PASS_ELEMENTS),
-                int(REFINE_FIRST_PASS_STEPS),
-                int(FIRST_PASS_ITERATIONS),
-                float(FIRST_PASS_WALL_TIME)
+                int(REFINED_SEGMENTS)?,
+                float(REFINE_ABOVE_RAD)?,
+                int(REFINE_N_EL)?,
+                int(FIRST_PASS_ELEMENTS)?,
+                int(REFINE_FIRST_PASS_STEPS)?,
+                int(FIRST_PASS_ITERATIONS)?,
+                float(FIRST_PASS_WALL_TIME)?
             );
         }
         for w in warnings.lines() {
             println!("    warning: {w}");
         }
-        if status != COMPLETE {
-            println!("    error: {}", attr_str(&a, ERROR).unwrap_or_default());
+        if status != Status::Complete {
+            println!("    error: {}", at.str(ERROR)?);
         }
     }
     println!(
@@ -144,8 +144,8 @@ pub fn run(args: InfoArgs) -> Result<()> {
             running.join(" ")
         );
     }
-    if sweep.is_some() {
-        if let Ok(spec) = serde_json::from_str::<SweepSpec>(&config) {
+    if let Some((_, config)) = &sweep {
+        if let Ok(spec) = serde_json::from_str::<SweepSpec>(config) {
             if let Ok(plan) = spec.plan() {
                 let missing: Vec<&str> = plan
                     .iter()

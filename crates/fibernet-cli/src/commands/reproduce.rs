@@ -18,8 +18,6 @@ use fibernet_store::write::FileMeta;
 use fibernet_sweep::plan::SweepSpec;
 use fibernet_sweep::schedule::{run_sweep, RunOptions};
 
-use super::plot;
-
 /// A reproduce preset.
 #[derive(Clone, Copy, Debug, ValueEnum)]
 pub enum Preset {
@@ -134,8 +132,8 @@ pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
         include_saddles: args.include_saddles,
         ..Options::default()
     };
-    let fa = fibernet_store::analysis::analyze_file(&results, &options, &mut |_| {})?;
-    let figures = plot::plot_all(&results, &fa, &out.join("figures"))?;
+    let fa = fibernet_sweep::analyze::analyze_file(&results, &options, &mut |_| {})?;
+    let figures = fibernet_sweep::analyze::plot_file(&results, &fa, &out.join("figures"))?;
     let mut claims = report::claims(&fa);
     if let Some(p) = &args.beside {
         let text =

@@ -13,7 +13,7 @@ use fibernet_analysis::analysis::Options;
 use fibernet_analysis::figures::{render, study as study_figures};
 use fibernet_analysis::report::study::markdown;
 use fibernet_analysis::study::{atlas, VariantRef};
-use fibernet_core::record::COMPLETE;
+use fibernet_core::record::Status;
 use fibernet_store::sweepfile::SweepFile;
 use fibernet_store::write::FileMeta;
 use fibernet_sweep::plan::{Planned, SweepSpec};
@@ -57,7 +57,7 @@ pub struct StudyArgs {
 fn coverage(plan: &[Planned], results: &Path, exceptions: &[String]) -> Result<String> {
     let status = SweepFile::open(results)?.statuses()?;
     let planned: Vec<&str> = plan.iter().map(|p| p.id.as_str()).collect();
-    let complete = |id: &str| status.get(id).map(String::as_str) == Some(COMPLETE);
+    let complete = |id: &str| status.get(id) == Some(&Status::Complete);
     Ok(fibernet_analysis::report::study::coverage(
         &planned, &complete, exceptions,
     ))
@@ -121,7 +121,7 @@ pub fn run(args: StudyArgs) -> Result<ExitCode> {
             results
         }
     };
-    let fa = fibernet_store::analysis::analyze_file(&results, &Options::default(), &mut |_| {})?;
+    let fa = fibernet_sweep::analyze::analyze_file(&results, &Options::default(), &mut |_| {})?;
     let (_, n_figures) = write_chapter(&spec, &variants, &study.name, &results, &args.output, &fa)?;
     for line in fa.exceptions() {
         eprintln!("study: {line}");

@@ -167,7 +167,7 @@ fn smoke_figures_are_fit_to_print() {
     let results = out.join("results.h5");
     let fa = fibernet_store::analysis::read(&results).unwrap();
     let src = ResultFile::open(&results).unwrap();
-    for f in paper::figures(&fa, &src).unwrap() {
+    for f in paper::figures(&fa, &fibernet_sweep::analyze::FileSource(&src)).unwrap() {
         match &f.chart {
             Chart::Heatmap(h) => {
                 let (lo, hi) = h.colour_range();
