@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""h5py round trip of the result file layout (README, "Result files"), and
+"""h5py round trip of the result file layout (docs/file-layout.md), and
 the XDMF description beside every file read by meshio.
 
 Runs `fibernet run --network` on a verification example and checks, in h5py

@@ -46,7 +46,7 @@ def section(mat):
 
 
 def energy(net, u):
-    """Total strain energy of displacements u (N x 3) with fibernet's beam (README, docs)."""
+    """Total strain energy of displacements u (N x 3) with fibernet's beam (docs/model.md, section 2)."""
     E, A, I, G, ks, eb = section(net["material"])
     X = np.asarray(net["nodes"], float)
     el = np.asarray(net["elements"], int)

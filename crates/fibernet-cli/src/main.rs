@@ -59,7 +59,7 @@ enum Command {
     #[command(after_help = "Examples:
   fibernet reproduce                      # preset quick: a few minutes, every figure
   fibernet reproduce --preset smoke -o ci
-  fibernet reproduce --preset paper -j 2  # the full grids: ~25 min on 2 cores
+  fibernet reproduce --preset paper -j 2  # the full grids: over 30 min on 2 cores
   fibernet reproduce --preset calibrated --beside reproduce-paper/claims.json")]
     Reproduce(commands::reproduce::ReproduceArgs),
     /// A study of model choices: every headline number of the paper against

@@ -1,52 +1,10 @@
 //! The stored analysis: `/scenes/<id>/analysis` of every analysed scene and
 //! `/phase_diagrams`, written by `fibernet analyze` and read back by `plot`
-//! and `reproduce` (so figures never recompute the measures).
-//!
-//! Cell scenes (`S` steps, `R` rings; `<p>` is `la`, `sa` or `la_cone`):
-//! attrs `ring_width_um`, `r0_um`, `aspect_ratio`, `seed`, `separation_um`,
-//! `a_um`, `b_um`, `critical_contraction`, `s_la_initial`, `s_sa_initial`,
-//! `aligned_la_initial`, `aligned_sa_initial`; `contraction` (S);
-//! `<p>_r_inner`, `<p>_r_outer` (R); `<p>_er` (ratio of sums), `<p>_er_median`,
-//! `<p>_er_mean`, `<p>_stretch`, `<p>_bend`, `<p>_total`, `<p>_count`, `<p>_sed`
-//! (S, R); `zone_<p>_r_over_r0`, `zone_<p>_from_surface_um`, `zone_<p>_rings` (S);
-//! `s_la`, `s_sa`, `ds_la`, `ds_sa`, `aligned_la`, `aligned_sa` (S);
-//! `histogram_la`, `histogram_sa` (S, 18) and their `_initial` (18);
-//! `displacement_zone_r_over_r0`, `displacement_la_extent_r_over_r0`,
-//! `displacement_sa_extent_r_over_r0` (S); `limit_points` (S, the limit
-//! points the path crossed in each step); two cells: `strip_er`,
-//! `strip_stretch`, `strip_bend`, `strip_count` (S, bins).
-//!
-//! Network boxes: named per-step series (`strain`, `stress_pa`,
-//! `tangent_modulus_pa`, `energy_density_j_m3`, `stretch_share`,
-//! `bend_share`, `shear_share`, `stretch_dominated_share`), each with its
-//! unit, and the summary as attributes (`g0_pa`, `g0_fit_max_strain`,
-//! `knee_energy_strain`, `knee_modulus_strain`, `w10_j_m3`; NaN: none).
-//! Single fibers: `strain`, `top_force_x_pn`, `energy_pn_um` and the shares,
-//! with `g0_pn`, the knees and `knee_estimate`.
-//!
-//! `/phase_diagrams/calibration` (when the file holds shear ensembles of
-//! networks given by line density over at least two `L / l_c` and two
-//! `kappa`): axes `length_over_spacing`, `kappa`; maps (kappa x L/l_c)
-//! `knee_energy_strain`, `knee_modulus_strain`, `w10_sim_j_m3`,
-//! `w10_3mg_j_m3`, `young_for_50_pa`, `spacing_3mg_um`, `radius_3mg_um`,
-//! `length_3mg_um`, `seeds` (`fibernet_analysis::calibration`).
-//!
-//! `/phase_diagrams/rheology/<gNN>`: one shear ensemble per network (sorted
-//! by concentration): attrs `label`, `concentration_mg_ml`,
-//! `line_density_per_um`, `fiber_length_um`, `radius_um`,
-//! `young_modulus_pa`, `crosslink_spacing_um`, `length_over_spacing`,
-//! `kappa`, `affine_modulus_pa`, `members`; the pooled curve's `g0_pa`
-//! (the neo-Hookean twin reads it as its `mu`), knees and `w10_j_m3`, and
-//! the per-seed spread of each (`<name>_seed_mean`, `_seed_std`, `_seed_min`,
-//! `_seed_max`, `_seed_none`); datasets `strain`, `count`, `stress_mean_pa`,
-//! `stress_std_pa`, `energy_density_mean_j_m3`, `stretch_share`,
-//! `bend_share`, `shear_share` (per step), `seeds`, `ids`.
-//!
-//! `/phase_diagrams/single_cell` and `two_cell` hold the assembled
-//! diagrams (with the seeds each cell pools), `/phase_diagrams/scenes` the
-//! table of every scene and how it was used. The diagrams are pure
-//! functions of the scene analyses: reading a file back assembles them
-//! again from the stored scene analyses.
+//! and `reproduce` (so figures never recompute the measures). Every group,
+//! dataset and attribute, with its shape and unit: docs/file-layout.md,
+//! "The analysis" and "The phase diagrams". The diagrams are pure functions
+//! of the scene analyses: reading a file back assembles them again from the
+//! stored scene analyses.
 
 use std::path::Path;
 

@@ -5,7 +5,7 @@
 //! stored analysis of every scene, the phase diagrams, and an XDMF
 //! description beside every file for ParaView and meshio.
 //!
-//! Layout version 2 (tabled in the README; `S` stored steps, `N` nodes, `M`
+//! Layout version 2 (tabled in docs/file-layout.md; `S` stored steps, `N` nodes, `M`
 //! elements of `k` nodes, `D` DOFs per node, `P` energy parts):
 //!
 //! ```text

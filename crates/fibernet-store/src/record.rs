@@ -65,7 +65,7 @@ fn meta_value(m: &Meta) -> AttrValue {
     }
 }
 
-/// The group of one scene in the layout of the README, fields at precision `p`.
+/// The group of one scene in the layout of docs/file-layout.md, fields at precision `p`.
 pub fn scene_tree(sc: &SceneRecord, p: FieldPrecision) -> Tree {
     let mut g = Tree::default();
     let params = serde_json::to_string(&sc.spec).expect("a scene spec serialises");

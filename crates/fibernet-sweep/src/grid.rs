@@ -46,7 +46,7 @@ use crate::plan::{invalid, validate_seeds, OutputSpec, Planned};
 /// `m = margin_um + margin_per_semi_axis * a`; rounded up to `round_to_um`.
 /// With the defaults (60 um, 3) an AR 1 cell gets 160 x 160 um, AR 4 190 x 180
 /// um, AR 16 250 x 220 um; the boundary checks at those sizes held 0.5 to 1.9 %
-/// of the energy near the edge (seed 1, BENCHMARKS.md).
+/// of the energy near the edge (seed 1, docs/history/benchmarks-log.md).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Sizing {

@@ -28,7 +28,7 @@ pub struct BenchArgs {
     /// A scene file (TOML, any kind).
     #[arg(value_name = "SCENE.toml", conflicts_with = "network")]
     scene: Option<PathBuf>,
-    /// A network in the JSON format of the README.
+    /// A network in the JSON format of docs/guide.md.
     #[arg(long, value_name = "FILE.json")]
     network: Option<PathBuf>,
     /// Set a scene parameter by its dotted path before the run (repeatable),

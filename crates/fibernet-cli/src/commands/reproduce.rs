@@ -25,7 +25,7 @@ pub enum Preset {
     Smoke,
     /// Laptop size: every figure and claim in a few minutes.
     Quick,
-    /// The paper's full grids, four seeds: about 25 minutes on 2 cores.
+    /// The paper's full grids, four seeds: over 30 minutes on 2 cores.
     Paper,
     /// The paper's full grids in the network calibrated on its shear data.
     Calibrated,

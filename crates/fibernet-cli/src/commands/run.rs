@@ -19,7 +19,7 @@ pub struct RunArgs {
     /// A scene file (TOML, as in `data/scenes/`; `kind` selects the scene kind).
     #[arg(value_name = "SCENE.toml", conflicts_with = "network")]
     scene: Option<PathBuf>,
-    /// A network in the JSON format of the README (nodes, elements, material, loads, steps).
+    /// A network in the JSON format of docs/guide.md (nodes, elements, material, loads, steps).
     #[arg(long, value_name = "FILE.json")]
     network: Option<PathBuf>,
     /// The HDF5 file to write (replaced if it exists).

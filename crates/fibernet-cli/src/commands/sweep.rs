@@ -55,7 +55,7 @@ pub struct SweepArgs {
     quiet: bool,
 }
 
-/// Run the command: exit code 2 when some scene failed.
+/// Run the command: exit code 3 when some scene failed.
 pub fn run(args: SweepArgs) -> Result<ExitCode> {
     let text = std::fs::read_to_string(&args.sweep)
         .with_context(|| format!("cannot read {}", args.sweep.display()))?;

@@ -4,11 +4,11 @@
 
 mod bench;
 mod common;
+mod docs;
 mod figures;
 mod fuzz;
 mod h5py;
 mod kinds;
-mod readme;
 mod refusals;
 mod reproduce;
 mod run_network;

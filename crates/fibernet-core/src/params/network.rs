@@ -1,4 +1,4 @@
-//! The JSON network format of `fibernet run --network` (documented in the README).
+//! The JSON network format of `fibernet run --network` (documented in docs/guide.md).
 //!
 //! ```json
 //! {

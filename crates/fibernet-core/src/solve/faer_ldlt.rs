@@ -8,7 +8,7 @@
 //! there, and analyses it with the identity ordering. A factorisation then
 //! scatters the values through the map instead of faer permuting and
 //! re-sorting the matrix at every call (measured: 11-13 % of the
-//! factorisation time, BENCHMARKS.md).
+//! factorisation time, docs/history/benchmarks-log.md).
 
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::cholesky::ldlt::factor::{LdltParams, LdltRegularization};

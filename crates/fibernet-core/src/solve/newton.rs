@@ -17,7 +17,7 @@
 //!   other equilibrium branches (two AR 16 cells past 65 %: 0.9 % higher
 //!   energy) and more iterations; with `f = 1` every step's energy equalled
 //!   the shifted path's to 1e-14 with 364 factorisations instead of 533
-//!   (BENCHMARKS.md). Where its line search stalls, always at a converged
+//!   (docs/history/benchmarks-log.md). Where its line search stalls, always at a converged
 //!   residual (saddles below), and for the rest of a level once it has left
 //!   a saddle (floored steps along the tiny negative curvature of a limit
 //!   point move too little, and a snap-through arch test crept back to its
@@ -45,7 +45,7 @@
 //!   by inverse iteration with the shifted factor, `w <- (K + mu D)^-1 D w`,
 //!   and the energy is decreased along it before Newton resumes;
 //! - reuse of a held factorisation (off by default; measured slower on the
-//!   networks of BENCHMARKS.md, where a triangular solve costs a fifth to a
+//!   networks of docs/history/benchmarks-log.md, where a triangular solve costs a fifth to a
 //!   third of a factorisation and 7-16 Krylov iterations were needed): while the residual has not converged,
 //!   the step `K du = -R` is first sought by conjugate gradients on the
 //!   current tangent preconditioned with the last factor that had no negative

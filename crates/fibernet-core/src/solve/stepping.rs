@@ -62,7 +62,7 @@ use super::{Cause, LevelError, LevelFailure, LevelStats, Minimizer, SolveFailure
 use crate::model::EnergyModel;
 
 /// The path tolerance of [`StepOptions::default`] (docs/model.md: chosen by
-/// the convergence study in BENCHMARKS.md).
+/// the path-tolerance study in BENCHMARKS.md).
 pub const DEFAULT_PATH_TOLERANCE: f64 = 0.25;
 
 /// Options of the load stepping.

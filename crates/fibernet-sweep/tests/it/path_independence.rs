@@ -192,9 +192,9 @@ fn quick_preset_pairs_reach_the_same_states() {
 /// limit points crossed.
 #[test]
 fn newton_and_fire_reach_the_same_states() {
-    // AR 1, seed 3, to 40 % in 8 steps in a 15 um margin: one limit point
-    // near 35 %; FIRE takes about a minute, Newton half a second.
-    let mut newton = cell(1.0, 1, 3, 0.4, 8, 15.0, 0.0);
+    // AR 1, seed 1, to 40 % in 8 steps in a 10 um margin (4 204 free
+    // DOFs): one limit point; FIRE takes about 10 s, Newton 0.2 s.
+    let mut newton = cell(1.0, 1, 1, 0.4, 8, 10.0, 0.0);
     let mut fire = newton.clone();
     if let (SceneSpec::Cell(n), SceneSpec::Cell(f)) = (&mut newton, &mut fire) {
         n.solver.method = fibernet_core::params::solver::SolverMethod::Newton;

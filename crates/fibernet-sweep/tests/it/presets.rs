@@ -1,5 +1,5 @@
 //! Every sweep preset of `data/sweeps/` parses and plans, with the scene
-//! counts the README states, and every scene validates.
+//! counts docs/guide.md states, and every scene validates.
 
 use fibernet_sweep::plan::SweepSpec;
 
@@ -35,7 +35,7 @@ fn every_sweep_preset_plans() {
             seen += 1;
         }
     }
-    assert_eq!(seen, expected.len(), "a preset of the README is missing");
+    assert_eq!(seen, expected.len(), "a preset of docs/guide.md is missing");
 }
 
 /// Every scene preset of `data/scenes/` parses and validates.
