@@ -3,6 +3,7 @@
 //! read through [`Source`] (implemented by `fibernet-store`), so this crate
 //! knows no file format.
 
+use fibernet_core::scene::Kind;
 use serde::{Deserialize, Serialize};
 
 use fibernet_core::record::{Failure, SceneRecord};
@@ -284,7 +285,7 @@ pub fn analyze_all(
         let mut e = entry(&head);
         let kind = head.spec.kind();
         e.used = match &head.failure {
-            _ if kind == "network" => Use::Excluded("a given network: no pooled measure".into()),
+            _ if kind == Kind::Network => Use::Excluded("a given network: no pooled measure".into()),
             _ if is_traction(&head) => Use::Excluded(
                 "a traction cell: its contraction is measured (cell_contraction), not prescribed, and the ring, zone and phase analyses pool prescribed contractions".into(),
             ),

@@ -21,6 +21,7 @@
 //! energy per area is `rho EA <sin^2 cos^2> gamma^2 / 2 = rho EA gamma^2 / 16`,
 //! so `G_affine = rho EA / (8 h_ref)` per slab depth (docs/model.md).
 
+use fibernet_core::scene::Kind;
 use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
@@ -210,7 +211,7 @@ pub struct RheologyGroup {
 /// sorted by concentration (or line density), fiber length and radius.
 pub fn ensembles(boxes: &[BoxAnalysis]) -> Vec<RheologyGroup> {
     let mut groups: BTreeMap<String, Vec<&BoxAnalysis>> = BTreeMap::new();
-    for b in boxes.iter().filter(|b| b.kind == "shear") {
+    for b in boxes.iter().filter(|b| b.kind == Kind::Shear.name()) {
         groups.entry(b.network.key.clone()).or_default().push(b);
     }
     let mut out: Vec<RheologyGroup> = groups.into_values().map(|m| group(&m)).collect();

@@ -105,7 +105,7 @@ fn main() {
     let t = Instant::now();
     let stats = newton.minimize(&mut model, &mut uu).unwrap();
     let t_level = t.elapsed().as_secs_f64();
-    let iters = stats.iterations.max(1);
+    let iters = stats.counts.iterations.max(1);
     // The next level, with the symbolic analysis already held.
     model.set_load_factor(0.10);
     let t = Instant::now();
@@ -124,17 +124,17 @@ fn main() {
     println!("solve + residual check      {:8.1} ms", 1e3 * t_solve);
     println!(
         "Newton level: {} iterations, {} factorisations, {:.1} ms per iteration = {:.2} x one numeric LDL^T",
-        stats.iterations,
-        stats.factorizations,
+        stats.counts.iterations,
+        stats.counts.factorizations,
         1e3 * t_level / iters as f64,
         t_level / iters as f64 / t_ldlt
     );
     println!(
         "next level (symbolic reused): {} iterations, {} factorisations, {:.1} ms per iteration = {:.2} x one numeric LDL^T",
-        stats2.iterations,
-        stats2.factorizations,
-        1e3 * t_level2 / stats2.iterations.max(1) as f64,
-        t_level2 / stats2.iterations.max(1) as f64 / t_ldlt
+        stats2.counts.iterations,
+        stats2.counts.factorizations,
+        1e3 * t_level2 / stats2.counts.iterations.max(1) as f64,
+        t_level2 / stats2.counts.iterations.max(1) as f64 / t_ldlt
     );
     // The factorisation paths on the same tangent (same pattern, same values).
     println!("path        symbolic   LDL^T    solve   factor values  block flop ratio");

@@ -1110,7 +1110,18 @@ pub fn read(path: &Path) -> Result<FileAnalysis, StoreError> {
                     FiberAnalysis::from_series(&rec, &cols).ok_or_else(|| lacks(&id, "fiber"))?;
                 parts.fibers.push(b);
             }
-            _ => {}
+            other => {
+                return Err(StoreError::Layout {
+                    path: path.display().to_string(),
+                    scene: id.clone(),
+                    reason: match other {
+                        Some(k) => format!(
+                            "its analysis has `{ANALYSIS_KIND}` {k:?}: must be cell, {BOX}, {SHEET_ANALYSIS} or {FIBER_ANALYSIS}"
+                        ),
+                        None => format!("its analysis has no attribute `{ANALYSIS_KIND}`"),
+                    },
+                })
+            }
         }
     }
     Ok(FileAnalysis::assemble(options, parts, table))

@@ -70,7 +70,7 @@ pub fn scene_tree(sc: &SceneRecord, p: FieldPrecision) -> Tree {
     let mut g = Tree::default();
     let params = serde_json::to_string(&sc.spec).expect("a scene spec serialises");
     let sum = |f: &dyn Fn(&StepStats) -> usize| sc.steps.iter().map(f).sum::<usize>() as i64;
-    g.attr(KIND, vstr(sc.spec.kind()))
+    g.attr(KIND, vstr(sc.spec.kind().name()))
         .attr(STATUS, vstr(sc.status().as_str()))
         .attr(
             ERROR,

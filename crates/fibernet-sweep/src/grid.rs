@@ -28,6 +28,7 @@
 //! axes = { "network.concentration_mg_ml" = [2.0, 3.0, 4.0, 5.0] }
 //! ```
 
+use fibernet_core::scene::Kind;
 use serde::{Deserialize, Serialize};
 
 use fibernet_core::params::material::Material;
@@ -303,7 +304,7 @@ impl CellSweep {
         }
         let mut out = Vec::new();
         for (k, s) in self.sweeps.iter().enumerate() {
-            if s.kind == "cell" || s.kind == "network" {
+            if s.kind == Kind::Cell.name() || s.kind == Kind::Network.name() {
                 return Err(invalid(
                     &format!("sweeps[{k}].kind"),
                     format!(

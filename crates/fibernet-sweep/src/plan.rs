@@ -6,6 +6,7 @@
 //! - any other kind ([`SceneSweep`]): a base scene crossed with axes of its
 //!   parameters.
 
+use fibernet_core::scene::Kind;
 use serde::{Deserialize, Serialize};
 
 use fibernet_core::scene::SceneSpec;
@@ -90,7 +91,7 @@ impl SweepSpec {
         let mut raw: toml::Table =
             toml::from_str(text).map_err(|e| invalid("sweep file", e.to_string()))?;
         let kind = match raw.remove("kind") {
-            None => "cell".to_string(),
+            None => Kind::DEFAULT.name().to_string(),
             Some(toml::Value::String(k)) => k,
             Some(other) => {
                 return Err(invalid(
@@ -100,8 +101,13 @@ impl SweepSpec {
             }
         };
         let bad = |e: toml::de::Error| invalid("sweep file", e.to_string());
-        match kind.as_str() {
-            "cell" => {
+        if kind == "study" {
+            return Ok(SweepSpec::Study(Box::new(
+                crate::study::StudySpec::from_table(raw)?,
+            )));
+        }
+        match Kind::from_name(&kind).filter(|k| Kind::IN_FILES.contains(k)) {
+            Some(Kind::Cell) => {
                 if raw.get("network").and_then(|n| n.get("seed")).is_some() {
                     return Err(invalid(
                         "network.seed",
@@ -117,18 +123,13 @@ impl SweepSpec {
                 };
                 Ok(SweepSpec::Cell(Box::new(spec)))
             }
-            "study" => Ok(SweepSpec::Study(Box::new(
-                crate::study::StudySpec::from_table(raw)?,
-            ))),
-            other if fibernet_core::scene::KINDS.contains(&other) => {
-                Ok(SweepSpec::Scenes(SceneSweep::from_table(other, raw)?))
-            }
-            other => Err(invalid(
+            Some(other) => Ok(SweepSpec::Scenes(SceneSweep::from_table(
+                other.name(),
+                raw,
+            )?)),
+            None => Err(invalid(
                 "kind",
-                format!(
-                    "must be one of {}, study, got {other:?}",
-                    fibernet_core::scene::KINDS.join(", ")
-                ),
+                format!("must be one of {}, study, got {kind:?}", Kind::file_names()),
             )),
         }
     }

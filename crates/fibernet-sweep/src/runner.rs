@@ -349,7 +349,7 @@ fn solve_once(
                             failure: LevelFailure::Unphysical(why),
                             load_factor: r.load_factor,
                             extrapolated: false,
-                            iterations: r.iterations,
+                            iterations: r.counts.iterations,
                             residual: r.residual,
                             energy_change: r.energy_change,
                             negative_pivots: r.negative_pivots,

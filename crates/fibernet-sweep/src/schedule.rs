@@ -228,7 +228,12 @@ pub fn run_sweep(
                             &p.id,
                             &p.spec,
                             &mut |r| {
-                                sp.step(r.step, load.name, load.at(r.load_factor), r.iterations)
+                                sp.step(
+                                    r.step,
+                                    load.name,
+                                    load.at(r.load_factor),
+                                    r.counts.iterations,
+                                )
                             },
                             Some(&mut sink),
                         )

@@ -14,6 +14,7 @@
 mod rheology;
 pub mod study;
 
+use fibernet_core::scene::Kind;
 use serde::{Deserialize, Serialize};
 
 use crate::analysis::SceneAnalysis;
@@ -149,11 +150,11 @@ pub fn path_at(parts: &[(&SceneAnalysis, usize)]) -> String {
 
 /// The limit points crossed over the whole stored path of every scene of
 /// `kind` in the file (from the scene table).
-pub fn path_of_kind(fa: &FileAnalysis, kind: &str) -> String {
+pub fn path_of_kind(fa: &FileAnalysis, kind: Kind) -> String {
     let counts: Vec<usize> = fa
         .table
         .iter()
-        .filter(|e| e.kind == kind && !matches!(e.used, Use::Excluded(_)) && e.steps.0 > 0)
+        .filter(|e| e.kind == kind.name() && !matches!(e.used, Use::Excluded(_)) && e.steps.0 > 0)
         .map(|e| e.limit_points)
         .collect();
     crossed_in(&counts)
@@ -334,7 +335,7 @@ pub fn claims(fa: &FileAnalysis) -> Vec<Claim> {
     ] {
         out.push(sed_claim(scenes, ar, la, paper));
     }
-    let sheet_path = path_of_kind(fa, "neo_hookean");
+    let sheet_path = path_of_kind(fa, Kind::NeoHookean);
     out.extend(
         continuum_claims(&fa.sheets)
             .into_iter()

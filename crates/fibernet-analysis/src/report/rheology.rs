@@ -6,6 +6,7 @@ use crate::calibration::{CalibrationMap, CalibrationPoint, FEW_100_MPA};
 use crate::ensemble::Spread;
 use crate::file::FileAnalysis;
 use crate::rheology::{CurveSummary, RheologyGroup};
+use fibernet_core::scene::Kind;
 
 /// A knee of a curve summary.
 type KneeOf = fn(&CurveSummary) -> Option<f64>;
@@ -330,7 +331,7 @@ pub fn claims(fa: &FileAnalysis) -> Vec<Claim> {
             .into_iter()
             .map(|c| c.on_path(series.clone())),
     );
-    out.push(fiber_claim(fa).on_path(super::path_of_kind(fa, "fiber")));
+    out.push(fiber_claim(fa).on_path(super::path_of_kind(fa, Kind::Fiber)));
     out.extend(
         calibration_claims(fa.calibration.as_ref())
             .into_iter()

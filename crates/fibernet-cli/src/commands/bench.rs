@@ -16,7 +16,7 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use clap::Args;
-use fibernet_core::solve::{PhaseTimes, StepRecord};
+use fibernet_core::solve::{Counts, PhaseTimes, StepRecord};
 
 use fibernet_analysis::rotation::RotationSummary;
 use fibernet_store::write::{write_file, FileMeta};
@@ -79,21 +79,7 @@ fn local_rotation_summary(rec: &fibernet_core::record::SceneRecord) -> serde_jso
 /// What is summed over the converged steps.
 #[derive(Default)]
 struct Sums {
-    iterations: usize,
-    factorizations: usize,
-    reused: usize,
-    held: usize,
-    flipped: usize,
-    chord: usize,
-    quadratic: usize,
-    local_solves: usize,
-    local_iterations: usize,
-    local_factorizations: usize,
-    krylov: usize,
-    levels: usize,
-    cuts: usize,
-    limit_points: usize,
-    flow_steps: usize,
+    counts: Counts,
     time: PhaseTimes,
     last_step_at: f64,
 }
@@ -120,21 +106,7 @@ pub fn run(args: BenchArgs) -> Result<ExitCode> {
     let t_solve = Instant::now();
     let mut sums = Sums::default();
     let mut on_step = |r: &StepRecord| {
-        sums.iterations += r.iterations;
-        sums.factorizations += r.factorizations;
-        sums.reused += r.reused;
-        sums.held += r.held_acceptances;
-        sums.flipped += r.flipped_steps;
-        sums.chord += r.chord_steps;
-        sums.quadratic += r.quadratic_starts;
-        sums.krylov += r.krylov_iterations;
-        sums.local_solves += r.local_solves;
-        sums.local_iterations += r.local_iterations;
-        sums.local_factorizations += r.local_factorizations;
-        sums.levels += r.levels;
-        sums.limit_points += r.limit_points;
-        sums.flow_steps += r.flow_steps;
-        sums.cuts += r.cuts;
+        sums.counts += &r.counts;
         sums.time.add(&r.time);
         sums.last_step_at = t_solve.elapsed().as_secs_f64();
     };
@@ -163,17 +135,17 @@ pub fn run(args: BenchArgs) -> Result<ExitCode> {
     }
     let total = start.elapsed().as_secs_f64();
     let steps = rec.steps.len().max(1) as f64;
-    let iters = sums.iterations.max(1) as f64;
     let t = sums.time;
+    let c = sums.counts;
+    let iters = c.iterations.max(1) as f64;
     let stepping = (t_path - t.total()).max(0.0);
     // Time of an iteration in units of one numeric factorisation (None:
     // the run factorised nothing, e.g. no iteration at all).
-    let per_fact =
-        (sums.factorizations > 0).then(|| t.factorization_s / sums.factorizations as f64);
+    let per_fact = (c.factorizations > 0).then(|| t.factorization_s / c.factorizations as f64);
     let iter_cost = per_fact.map(|f| (t.total() / iters) / f);
     let summary = json!({
         "scene": id,
-        "kind": spec.kind(),
+        "kind": spec.kind().name(),
         "settings": args.set,
         "free_dofs": rec.n_free,
         "elements": rec.mesh.n_elements(),
@@ -181,29 +153,29 @@ pub fn run(args: BenchArgs) -> Result<ExitCode> {
         "steps_requested": rec.steps_requested,
         "steps_converged": rec.steps.len(),
         "complete": rec.failure.is_none(),
-        "newton_iterations": sums.iterations,
-        "factorizations": sums.factorizations,
-        "reused_factor_iterations": sums.reused,
-        "accepted_on_held_factor": sums.held,
-        "flipped_pivot_steps": sums.flipped,
-        "chord_steps": sums.chord,
-        "quadratic_predictor_starts": sums.quadratic,
-        "krylov_iterations": sums.krylov,
+        "newton_iterations": c.iterations,
+        "factorizations": c.factorizations,
+        "reused_factor_iterations": c.reused,
+        "accepted_on_held_factor": c.held_acceptances,
+        "flipped_pivot_steps": c.flipped_steps,
+        "chord_steps": c.chord_steps,
+        "quadratic_predictor_starts": c.quadratic_starts,
+        "krylov_iterations": c.krylov_iterations,
         "local_solves": {
-            "count": sums.local_solves,
-            "iterations": sums.local_iterations,
-            "factorizations": sums.local_factorizations,
+            "count": c.local_solves,
+            "iterations": c.local_iterations,
+            "factorizations": c.local_factorizations,
         },
-        "levels": sums.levels,
-        "cuts": sums.cuts,
-        "limit_points": sums.limit_points,
-        "flow_steps": sums.flow_steps,
+        "levels": c.levels,
+        "cuts": c.cuts,
+        "limit_points": c.limit_points,
+        "flow_steps": c.flow_steps,
         "per_step": {
-            "iterations": sums.iterations as f64 / steps,
-            "factorizations": sums.factorizations as f64 / steps,
+            "iterations": c.iterations as f64 / steps,
+            "factorizations": c.factorizations as f64 / steps,
         },
         "per_iteration": {
-            "factorizations": sums.factorizations as f64 / iters,
+            "factorizations": c.factorizations as f64 / iters,
             "cost_in_factorizations": iter_cost,
         },
         "time_s": {
@@ -234,23 +206,23 @@ pub fn run(args: BenchArgs) -> Result<ExitCode> {
         rec.mesh.n_elements(),
         rec.steps.len(),
         rec.steps_requested,
-        sums.iterations,
-        sums.iterations as f64 / steps,
-        sums.factorizations,
-        sums.factorizations as f64 / steps,
-        sums.factorizations as f64 / iters,
-        sums.reused,
-        sums.krylov,
-        sums.chord,
-        sums.held,
-        sums.quadratic,
-        sums.local_solves,
-        sums.local_iterations,
-        sums.local_factorizations,
-        sums.levels,
-        sums.cuts,
-        sums.limit_points,
-        sums.flow_steps
+        c.iterations,
+        c.iterations as f64 / steps,
+        c.factorizations,
+        c.factorizations as f64 / steps,
+        c.factorizations as f64 / iters,
+        c.reused,
+        c.krylov_iterations,
+        c.chord_steps,
+        c.held_acceptances,
+        c.quadratic_starts,
+        c.local_solves,
+        c.local_iterations,
+        c.local_factorizations,
+        c.levels,
+        c.cuts,
+        c.limit_points,
+        c.flow_steps
     );
     eprintln!(
         "{id}: wall {total:.3} s = generation {t_gen:.3} + assembly {:.3} + factorisation {:.3} \

@@ -170,7 +170,7 @@ fn progress(quiet: bool, steps: usize, load: LoadPath) -> impl FnMut(&StepRecord
                 load.name,
                 load.at(r.load_factor),
                 r.method,
-                r.iterations,
+                r.counts.iterations,
                 r.residual,
                 r.energy,
                 if r.negative_pivots > 0 { "  (passed an instability)" } else { "" }

@@ -19,6 +19,7 @@
 pub mod boundary;
 pub mod cells;
 pub mod fiber;
+pub mod kind;
 pub mod neo_hookean;
 pub mod network;
 pub mod network_box;
@@ -27,6 +28,7 @@ pub mod traction;
 pub use boundary::BoundaryCheck;
 pub use cells::{CellScene, CellSceneSpec, CellsSpec, NetworkStats};
 pub use fiber::{FiberScene, FiberSceneSpec};
+pub use kind::Kind;
 pub use network::NetworkScene;
 pub use network_box::{BoxScene, BoxSceneSpec, ShearSceneSpec};
 
@@ -57,9 +59,6 @@ pub enum SceneSpec {
     NeoHookean(neo_hookean::NeoHookeanSceneSpec),
 }
 
-/// The kind tag of a scene whose file omits `kind`.
-pub const DEFAULT_KIND: &str = "cell";
-
 impl SceneSpec {
     /// Parse a scene file (TOML). Without a `kind` key it is a cell scene.
     /// Every kind refuses unknown keys; messages name the key.
@@ -89,7 +88,7 @@ impl SceneSpec {
     /// A scene from a parsed TOML table (without `kind`: a cell scene).
     pub fn from_table(mut table: toml::Table) -> Result<Self, CoreError> {
         let kind = match table.remove("kind") {
-            None => DEFAULT_KIND.to_string(),
+            None => Kind::DEFAULT.name().to_string(),
             Some(toml::Value::String(k)) => k,
             Some(other) => {
                 return Err(CoreError::invalid(
@@ -100,19 +99,19 @@ impl SceneSpec {
         };
         let value = toml::Value::Table(table);
         let bad = |e: toml::de::Error| CoreError::invalid("scene file", e.to_string());
-        match kind.as_str() {
-            "cell" => Ok(SceneSpec::Cell(value.try_into().map_err(bad)?)),
-            "stretch" => Ok(SceneSpec::Stretch(value.try_into().map_err(bad)?)),
-            "shear" => Ok(SceneSpec::Shear(value.try_into().map_err(bad)?)),
-            "fiber" => Ok(SceneSpec::Fiber(value.try_into().map_err(bad)?)),
-            "neo_hookean" => Ok(SceneSpec::NeoHookean(value.try_into().map_err(bad)?)),
-            "network" => Err(CoreError::invalid(
+        match Kind::from_name(&kind) {
+            Some(Kind::Cell) => Ok(SceneSpec::Cell(value.try_into().map_err(bad)?)),
+            Some(Kind::Stretch) => Ok(SceneSpec::Stretch(value.try_into().map_err(bad)?)),
+            Some(Kind::Shear) => Ok(SceneSpec::Shear(value.try_into().map_err(bad)?)),
+            Some(Kind::Fiber) => Ok(SceneSpec::Fiber(value.try_into().map_err(bad)?)),
+            Some(Kind::NeoHookean) => Ok(SceneSpec::NeoHookean(value.try_into().map_err(bad)?)),
+            Some(Kind::Network) => Err(CoreError::invalid(
                 "kind",
                 "network scenes come from the JSON network format: use `fibernet run --network FILE.json`",
             )),
-            other => Err(CoreError::invalid(
+            None => Err(CoreError::invalid(
                 "kind",
-                format!("must be one of {}, got {other:?}", KINDS.join(", ")),
+                format!("must be one of {}, got {kind:?}", Kind::file_names()),
             )),
         }
     }
@@ -126,15 +125,15 @@ impl SceneSpec {
         }
     }
 
-    /// The kind tag (`cell`, `network`, `stretch`).
-    pub fn kind(&self) -> &'static str {
+    /// The kind.
+    pub fn kind(&self) -> Kind {
         match self {
-            SceneSpec::Cell(_) => "cell",
-            SceneSpec::Network(_) => "network",
-            SceneSpec::Stretch(_) => "stretch",
-            SceneSpec::Shear(_) => "shear",
-            SceneSpec::Fiber(_) => "fiber",
-            SceneSpec::NeoHookean(_) => "neo_hookean",
+            SceneSpec::Cell(_) => Kind::Cell,
+            SceneSpec::Network(_) => Kind::Network,
+            SceneSpec::Stretch(_) => Kind::Stretch,
+            SceneSpec::Shear(_) => Kind::Shear,
+            SceneSpec::Fiber(_) => Kind::Fiber,
+            SceneSpec::NeoHookean(_) => Kind::NeoHookean,
         }
     }
 
@@ -295,9 +294,6 @@ pub const PRUNE_REPORT: &str = "prune_report";
 pub const NETWORK_STATS: &str = "network_stats";
 /// Id set of random-network kinds: the fiber of every element.
 pub const FIBER: &str = "fiber";
-
-/// The kinds a scene file may name.
-pub const KINDS: [&str; 5] = ["cell", "stretch", "shear", "fiber", "neo_hookean"];
 
 /// What the load factor `lambda` of an output step means: the value
 /// `lambda * full` of a named quantity (a contraction, a strain).

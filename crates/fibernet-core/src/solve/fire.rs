@@ -152,7 +152,7 @@ impl Minimizer for Fire {
                 return Err(LevelError::new(LevelFailure::Diverged, stats));
             }
             let scale = ev.force_scale.max(floor);
-            stats.iterations = it;
+            stats.counts.iterations = it;
             stats.energy = ev.energy;
             stats.residual = rn / scale;
             stats.residual_floor = ev.force_noise / scale;

@@ -239,12 +239,12 @@ impl Flow {
     /// met with the shift `1e-13 diag|K|`, as Newton does).
     fn factor_unshifted(&mut self, stats: &mut LevelStats) -> Result<usize, LevelFailure> {
         let solver = self.solver.as_mut().expect("prepared");
-        stats.factorizations += 1;
+        stats.counts.factorizations += 1;
         match solver.factor_ldlt(&self.h, 0.0) {
             Ok(i) => Ok(i.negative),
             Err(SingularCause::ZeroPivot { .. }) => {
-                stats.factorizations += 1;
-                stats.zero_pivots += 1;
+                stats.counts.factorizations += 1;
+                stats.counts.zero_pivots += 1;
                 solver
                     .factor_ldlt(&self.h, 1e-13)
                     .map(|i| i.negative)
@@ -264,7 +264,7 @@ impl Flow {
         let solver = self.solver.as_mut().expect("prepared");
         let mut mu = 1e-6;
         while mu <= 1e8 {
-            stats.factorizations += 1;
+            stats.counts.factorizations += 1;
             if matches!(solver.factor_ldlt(&self.h, mu), Ok(i) if i.negative == 0) {
                 return negative_curvature(solver, model.pattern(), &self.h);
             }
@@ -312,7 +312,7 @@ impl Minimizer for Flow {
             stats.energy = ev.energy;
             stats.residual = rn / scale;
             stats.residual_floor = ev.force_noise / scale;
-            stats.iterations = steps;
+            stats.counts.iterations = steps;
             let r0 = *first_rn.get_or_insert(rn);
             if rn > 1e8 * r0.max(floor) {
                 return fail(LevelFailure::Diverged, stats);
@@ -375,7 +375,7 @@ impl Minimizer for Flow {
                         u[i] += sign * tol_le / wmax * w[i];
                     }
                     escapes += 1;
-                    stats.escapes += 1;
+                    stats.counts.escapes += 1;
                     tau = 0.0;
                     have_prev = false;
                     let t = Instant::now();
@@ -409,7 +409,7 @@ impl Minimizer for Flow {
                 }
                 steps += 1;
                 let t = Instant::now();
-                stats.factorizations += 1;
+                stats.counts.factorizations += 1;
                 let pd = self.factor_shifted(model, tau);
                 lap(&mut stats.time.factorization_s, t);
                 if !pd {

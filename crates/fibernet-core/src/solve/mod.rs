@@ -16,6 +16,7 @@
 //! - [`timing`]: wall time per phase (assembly, factorisation, solves, line search).
 
 mod block_ldlt;
+pub mod counts;
 mod curvature;
 mod faer_ldlt;
 pub mod fire;
@@ -27,6 +28,7 @@ pub mod relax;
 pub mod stepping;
 pub mod timing;
 
+pub use counts::Counts;
 pub use fire::{Fire, FireOptions};
 pub use flow::{Flow, FlowOptions};
 pub use linear::Inertia;
@@ -64,8 +66,10 @@ impl Default for Tolerances {
 /// Statistics of one solved load level.
 #[derive(Debug, Clone, Default)]
 pub struct LevelStats {
-    /// Iterations taken.
-    pub iterations: usize,
+    /// The work of the level: iterations, factorisations, Krylov and local
+    /// solves, acceptances on a held factor, flipped and chord steps,
+    /// saddle escapes.
+    pub counts: Counts,
     /// Relative residual `|R| / force_scale` at every iterate.
     pub residual_history: Vec<f64>,
     /// Final energy, pN um.
@@ -81,33 +85,6 @@ pub struct LevelStats {
     /// Negative pivots of the tangent at the accepted state (> 0: the state is
     /// an unstable equilibrium, a saddle).
     pub final_negative_pivots: usize,
-    /// Steps taken along a direction of negative curvature to leave a saddle.
-    pub escapes: usize,
-    /// Factorisations performed.
-    pub factorizations: usize,
-    /// Factorisations that met an exactly zero pivot (a singular tangent).
-    pub zero_pivots: usize,
-    /// Newton iterations whose step came from Krylov iterations preconditioned
-    /// with a held factor instead of a fresh factorisation.
-    pub reused: usize,
-    /// Converged iterates accepted on the held factor of the iterate before
-    /// (no factorisation of their own; 0 or 1).
-    pub held_acceptances: usize,
-    /// Newton iterations on an indefinite tangent whose step came from its
-    /// own factor with the negative pivots flipped (`L |D| L^T`).
-    pub flipped_steps: usize,
-    /// Newton iterations near convergence whose step came from the held
-    /// positive definite factor of an earlier iterate (chord steps, no
-    /// assembly of the tangent and no factorisation).
-    pub chord_steps: usize,
-    /// Krylov (preconditioned conjugate gradient) iterations, summed.
-    pub krylov_iterations: usize,
-    /// Local solves of a concentrated residual ([`relax`]).
-    pub local_solves: usize,
-    /// Newton iterations of the local solves, summed.
-    pub local_iterations: usize,
-    /// Factorisations of the local solves' (small) tangents, summed.
-    pub local_factorizations: usize,
     /// Relative round-off level of the residual at the last iterate
     /// (`force_noise / force_scale`): the floor the stopping test allows.
     pub residual_floor: f64,

@@ -383,7 +383,7 @@ impl Newton {
         }
         stats.energy_change = slope.abs();
         stats.final_negative_pivots = 0;
-        stats.held_acceptances += 1;
+        stats.counts.held_acceptances += 1;
         true
     }
 
@@ -410,7 +410,7 @@ impl Newton {
             return None;
         }
         u.copy_from_slice(&self.trial);
-        stats.chord_steps += 1;
+        stats.counts.chord_steps += 1;
         Some(e_full)
     }
 
@@ -450,7 +450,7 @@ impl Newton {
         if !held {
             let t = Instant::now();
             let factored = self.factor_unshifted(stats);
-            stats.factorizations += 1;
+            stats.counts.factorizations += 1;
             lap(&mut stats.time.factorization_s, t);
             match factored {
                 Ok(0) => self.stable_factor = true,
@@ -526,14 +526,14 @@ impl Newton {
     ) -> Result<(usize, bool), LevelFailure> {
         let solver = self.solver.as_mut().expect("prepared");
         if !self.options.regularize {
-            stats.factorizations += 1;
+            stats.counts.factorizations += 1;
             return if solver.factor_llt(&self.h) {
                 Ok((0, false))
             } else {
                 Err(LevelFailure::NonPositivePivot)
             };
         }
-        stats.factorizations += 1;
+        stats.counts.factorizations += 1;
         let negative = self.factor_unshifted(stats)?;
         if negative == 0 {
             self.last_mu = 0.0;
@@ -543,7 +543,7 @@ impl Newton {
         let solver = self.solver.as_mut().expect("prepared");
         if flip {
             solver.flip_negative_pivots(self.options.flip_floor);
-            stats.flipped_steps += 1;
+            stats.counts.flipped_steps += 1;
             return Ok((negative, true));
         }
         let mut mu = if self.last_mu > 0.0 {
@@ -552,7 +552,7 @@ impl Newton {
             self.options.mu0
         };
         loop {
-            stats.factorizations += 1;
+            stats.counts.factorizations += 1;
             let ok = solver
                 .factor_ldlt(&self.h, mu)
                 .map(|i| i.negative == 0 && i.zero == 0)
@@ -578,8 +578,8 @@ impl Newton {
         match solver.factor_ldlt(&self.h, 0.0) {
             Ok(i) => Ok(i.negative),
             Err(SingularCause::ZeroPivot { .. }) => {
-                stats.factorizations += 1;
-                stats.zero_pivots += 1;
+                stats.counts.factorizations += 1;
+                stats.counts.zero_pivots += 1;
                 let i = solver
                     .factor_ldlt(&self.h, ZERO_PIVOT_SHIFT)
                     .map_err(LevelFailure::Singular)?;
@@ -675,7 +675,7 @@ impl Minimizer for Newton {
                 && !held_accepts
                 && relaxed == 0
                 && !must_backtrack
-                && stats.local_solves < opts.relax.max_per_level;
+                && stats.counts.local_solves < opts.relax.max_per_level;
             let t = Instant::now();
             let mut ev = if held_accepts || may_relax {
                 model.gradient(u, &mut self.g)
@@ -703,7 +703,7 @@ impl Minimizer for Newton {
             stats.energy = ev.energy;
             stats.residual = rn / scale;
             stats.residual_floor = ev.force_noise / scale;
-            stats.iterations = it;
+            stats.counts.iterations = it;
             let r0 = *first_rn.get_or_insert(rn);
             if rn > 1e8 * r0.max(floor) {
                 return fail(LevelFailure::Diverged, stats);
@@ -748,8 +748,8 @@ impl Minimizer for Newton {
                 let t = Instant::now();
                 if let Some(k) = self.krylov(model) {
                     reused = true;
-                    stats.reused += 1;
-                    stats.krylov_iterations += k;
+                    stats.counts.reused += 1;
+                    stats.counts.krylov_iterations += k;
                 }
                 lap(&mut stats.time.solve_s, t);
             }
@@ -761,7 +761,7 @@ impl Minimizer for Newton {
                 let flip = !res_ok
                     && !shift_asked
                     && opts.indefinite_step == IndefiniteStep::Flip
-                    && stats.escapes == 0;
+                    && stats.counts.escapes == 0;
                 let factored = self.factor(&mut stats, flip);
                 lap(&mut stats.time.factorization_s, t);
                 let negative = match factored {
@@ -801,7 +801,7 @@ impl Minimizer for Newton {
             let slope = dot(&self.g, &self.du);
             stats.energy_change = slope.abs();
             if res_ok && !reused && slope.abs() <= tol.energy_rel * escale {
-                if negative > 0 && opts.escape_saddles && stats.escapes < 8 {
+                if negative > 0 && opts.escape_saddles && stats.counts.escapes < 8 {
                     // Converged onto a saddle: leave it along negative curvature.
                     let t = Instant::now();
                     let w = super::curvature::negative_curvature(
@@ -816,7 +816,7 @@ impl Minimizer for Newton {
                         lap(&mut stats.time.line_search_s, t);
                         if left {
                             self.stable_factor = false;
-                            stats.escapes += 1;
+                            stats.counts.escapes += 1;
                             continue;
                         }
                     }

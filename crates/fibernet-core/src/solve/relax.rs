@@ -224,13 +224,13 @@ pub fn relax(
     options.max_iterations = max_iterations;
     let mut solver = Newton::new(options);
     let (iterations, factorizations) = match solver.minimize(r.model.as_mut(), &mut local) {
-        Ok(s) => (s.iterations, s.factorizations),
-        Err(e) => (e.stats.iterations, e.stats.factorizations),
+        Ok(s) => (s.counts.iterations, s.counts.factorizations),
+        Err(e) => (e.stats.counts.iterations, e.stats.counts.factorizations),
     };
     let e1 = r.model.energy(&local);
-    stats.local_solves += 1;
-    stats.local_iterations += iterations;
-    stats.local_factorizations += factorizations;
+    stats.counts.local_solves += 1;
+    stats.counts.local_iterations += iterations;
+    stats.counts.local_factorizations += factorizations;
     let kept = e1.is_finite() && e1 < e0;
     if kept {
         for (&f, &v) in r.free.iter().zip(&local) {

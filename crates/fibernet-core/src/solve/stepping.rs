@@ -58,7 +58,7 @@
 //! is tried from `u_c` before giving up.
 
 use super::flow::{Flow, FlowOptions};
-use super::{Cause, LevelError, LevelFailure, LevelStats, Minimizer, SolveFailure};
+use super::{Cause, Counts, LevelError, LevelFailure, LevelStats, Minimizer, SolveFailure};
 use crate::model::EnergyModel;
 
 /// The path tolerance of [`StepOptions::default`] (docs/model.md: chosen by
@@ -172,54 +172,19 @@ pub struct StepRecord {
     pub residual: f64,
     /// Final energy change measure (see `LevelStats::energy_change`), pN um.
     pub energy_change: f64,
-    /// Iterations summed over the sub-increments of this step, rejected ones
-    /// and flows included (Newton, FIRE or flow steps).
-    pub iterations: usize,
-    /// Sub-increments accepted to reach this step (1 when the output step
-    /// was one increment).
-    pub levels: usize,
-    /// Increments rejected within this step (path error, instability or no
-    /// convergence) and retried smaller.
-    pub cuts: usize,
-    /// Limit points crossed in this step (each followed by a gradient flow).
-    pub limit_points: usize,
-    /// Energy released by the snaps at those limit points, pN um.
+    /// The step's work, summed over its sub-increments (rejected ones and
+    /// flows included): iterations, factorisations, sub-increments accepted
+    /// (`levels`) and rejected (`cuts`), limit points crossed, flow steps.
+    pub counts: Counts,
+    /// Energy released by the snaps at the limit points crossed, pN um.
     pub snap_energy: f64,
     /// Largest path error of an accepted increment of the step (0 when every
     /// increment was a flow or the control is off).
     pub path_error: f64,
-    /// Steps of the gradient flows in this step (limit points and
-    /// unpredicted levels).
-    pub flow_steps: usize,
     /// Most negative pivots met in the step (> 0: an instability was passed).
     pub negative_pivots: usize,
     /// Negative pivots at the accepted state (> 0: an unstable equilibrium).
     pub final_negative_pivots: usize,
-    /// Saddle escapes in the step.
-    pub escapes: usize,
-    /// Factorisations in the step (failed attempts included).
-    pub factorizations: usize,
-    /// Newton iterations solved by Krylov iterations with a held factor.
-    pub reused: usize,
-    /// Sub-levels accepted on the held factor of their last iterate but one.
-    pub held_acceptances: usize,
-    /// Newton iterations stepped with the flipped-pivot factor of an
-    /// indefinite tangent.
-    pub flipped_steps: usize,
-    /// Newton iterations stepped with a held factor of an earlier iterate
-    /// near convergence (chord steps).
-    pub chord_steps: usize,
-    /// Sub-levels started from the quadratic predictor (its energy below the
-    /// tangent predictor's).
-    pub quadratic_starts: usize,
-    /// Krylov iterations in the step.
-    pub krylov_iterations: usize,
-    /// Local solves of a concentrated residual in the step (nonlinear elimination).
-    pub local_solves: usize,
-    /// Newton iterations of those local solves.
-    pub local_iterations: usize,
-    /// Factorisations of the local solves' small tangents.
-    pub local_factorizations: usize,
     /// Relative round-off floor of the residual at the accepted state.
     pub residual_floor: f64,
     /// Wall time of the step's minimisations by phase (failed attempts included).
@@ -239,26 +204,11 @@ impl StepRecord {
             energy: 0.0,
             residual: 0.0,
             energy_change: 0.0,
-            iterations: 0,
-            levels: 0,
-            cuts: 0,
-            limit_points: 0,
+            counts: Counts::default(),
             snap_energy: 0.0,
             path_error: 0.0,
-            flow_steps: 0,
             negative_pivots: 0,
             final_negative_pivots: 0,
-            escapes: 0,
-            factorizations: 0,
-            reused: 0,
-            held_acceptances: 0,
-            flipped_steps: 0,
-            chord_steps: 0,
-            quadratic_starts: 0,
-            krylov_iterations: 0,
-            local_solves: 0,
-            local_iterations: 0,
-            local_factorizations: 0,
             residual_floor: 0.0,
             time: super::PhaseTimes::default(),
             method,
@@ -268,30 +218,21 @@ impl StepRecord {
 
     /// Add the work of a minimisation (accepted or not).
     fn add_work(&mut self, st: &LevelStats, method: &str) {
-        self.iterations += st.iterations;
-        self.factorizations += st.factorizations;
-        self.reused += st.reused;
-        self.krylov_iterations += st.krylov_iterations;
-        self.local_solves += st.local_solves;
-        self.local_iterations += st.local_iterations;
-        self.local_factorizations += st.local_factorizations;
+        self.counts.add_work(&st.counts);
         self.negative_pivots = self.negative_pivots.max(st.negative_pivots);
         self.time.add(&st.time);
         if method == "flow" {
-            self.flow_steps += st.iterations;
+            self.counts.flow_steps += st.counts.iterations;
         }
     }
 
     /// Take the accepted level `st` as the step's current state.
     fn accept(&mut self, st: LevelStats, method: &'static str) {
         self.add_work(&st, method);
-        self.held_acceptances += st.held_acceptances;
-        self.flipped_steps += st.flipped_steps;
-        self.chord_steps += st.chord_steps;
+        self.counts.add_accepted(&st.counts);
         self.residual_floor = st.residual_floor;
-        self.levels += 1;
+        self.counts.levels += 1;
         self.final_negative_pivots = st.final_negative_pivots;
-        self.escapes += st.escapes;
         self.energy = st.energy;
         self.residual = st.residual;
         self.energy_change = st.energy_change;
@@ -571,7 +512,7 @@ impl PathFollower {
                 );
                 if model.energy(&self.u_q) < model.energy(&self.u) {
                     std::mem::swap(&mut self.u, &mut self.u_q);
-                    acc.quadratic_starts += 1;
+                    acc.counts.quadratic_starts += 1;
                 }
                 acc.time.line_search_s += t.elapsed().as_secs_f64();
             }
@@ -707,13 +648,13 @@ impl PathFollower {
             let st = match flow.minimize(r.model.as_mut(), &mut local) {
                 Ok(st) => st,
                 Err(e) => {
-                    acc.flow_steps += e.stats.iterations;
-                    acc.local_factorizations += e.stats.factorizations;
+                    acc.counts.flow_steps += e.stats.counts.iterations;
+                    acc.counts.local_factorizations += e.stats.counts.factorizations;
                     return None;
                 }
             };
-            acc.flow_steps += st.iterations;
-            acc.local_factorizations += st.factorizations;
+            acc.counts.flow_steps += st.counts.iterations;
+            acc.counts.local_factorizations += st.counts.factorizations;
             acc.time.local_s += st.time.total();
             for (&f, &v) in r.free.iter().zip(&local) {
                 self.u[f as usize] = v;
@@ -735,7 +676,7 @@ impl PathFollower {
                 }
             }
             match outcome {
-                Ok(polish) if polish.final_negative_pivots == 0 && polish.escapes == 0 => {
+                Ok(polish) if polish.final_negative_pivots == 0 && polish.counts.escapes == 0 => {
                     return Some(polish);
                 }
                 Ok(polish) => {
@@ -819,7 +760,7 @@ impl PathFollower {
                 failure: e.failure.clone(),
                 load_factor: lam_t,
                 extrapolated: predicted,
-                iterations: e.stats.iterations,
+                iterations: e.stats.counts.iterations,
                 residual: e.stats.residual,
                 energy_change: e.stats.energy_change,
                 negative_pivots: e.stats.negative_pivots,
@@ -854,7 +795,7 @@ impl PathFollower {
             let shrink = match outcome {
                 Ok(st) => {
                     let e = if predicted { self.path_error() } else { 0.0 };
-                    let stable = st.final_negative_pivots == 0 && st.escapes == 0;
+                    let stable = st.final_negative_pivots == 0 && st.counts.escapes == 0;
                     if !control || (stable && e <= eta) {
                         let grow = if e > 0.0 {
                             (0.9 * (eta / e).sqrt()).clamp(0.5, 2.0)
@@ -894,7 +835,7 @@ impl PathFollower {
             self.cruise.get_or_insert(0.5 * dl);
             if dl > fold_inc * (1.0 + 1e-9) {
                 self.inc = (dl * shrink).max(fold_inc);
-                acc.cuts += 1;
+                acc.counts.cuts += 1;
                 continue;
             }
             // A limit point within the smallest increment: the flow from
@@ -902,7 +843,7 @@ impl PathFollower {
             // fallback.
             let seeds = self.moved_most();
             let e_before = self.branch_energy(model, lam_t);
-            let flow_steps_before = acc.flow_steps;
+            let flow_steps_before = acc.counts.flow_steps;
             // (stats, the method of the last level, the method past the point)
             let mut reached: Option<(LevelStats, &'static str, &'static str)> = None;
             if control {
@@ -956,9 +897,9 @@ impl PathFollower {
             let released = e_before - st.energy;
             let largest_move = self.largest_move();
             acc.accept(st, method);
-            let flow_steps = acc.flow_steps - flow_steps_before;
+            let flow_steps = acc.counts.flow_steps - flow_steps_before;
             if control {
-                acc.limit_points += 1;
+                acc.counts.limit_points += 1;
                 acc.snap_energy += released;
                 self.limit_points.push(LimitPoint {
                     step: k,

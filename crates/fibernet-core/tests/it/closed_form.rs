@@ -335,7 +335,7 @@ fn perfect_column_leaves_the_saddle() {
     assert!(res
         .steps
         .iter()
-        .any(|s| s.escapes > 0 && s.negative_pivots > 0));
+        .any(|s| s.counts.escapes > 0 && s.negative_pivots > 0));
     assert_eq!(last.final_negative_pivots, 0);
 }
 

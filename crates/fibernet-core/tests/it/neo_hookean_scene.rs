@@ -7,7 +7,7 @@ use crate::common;
 
 use common::solve_scene;
 use fibernet_core::scene::neo_hookean::{NeoHookeanScene, NeoHookeanSceneSpec};
-use fibernet_core::scene::{SceneSpec, KINDS};
+use fibernet_core::scene::SceneSpec;
 
 const SHEET: &str = r#"
 kind = "neo_hookean"
@@ -36,7 +36,7 @@ fn spec(text: &str) -> NeoHookeanSceneSpec {
 
 #[test]
 fn the_sheet_follows_its_cells_and_solves() {
-    assert!(KINDS.contains(&"neo_hookean"));
+    assert!(fibernet_core::scene::Kind::IN_FILES.contains(&fibernet_core::scene::Kind::NeoHookean));
     let s = spec(SHEET);
     let scene = NeoHookeanScene::build(&s).unwrap();
     let cell = scene.cells[0];
@@ -76,7 +76,7 @@ fn the_sheet_follows_its_cells_and_solves() {
         assert!(res
             .steps
             .iter()
-            .all(|s| s.local_solves == 0 && s.time.local_s == 0.0));
+            .all(|s| s.counts.local_solves == 0 && s.time.local_s == 0.0));
         model.state(&res.steps[1].u, 1.0)
     };
     for &(i, _) in &scene.hole_nodes {

@@ -53,7 +53,7 @@ fn solve(scene: &mut dyn Scene) -> (Vec<f64>, Vec<Vec<f64>>) {
 #[test]
 fn stress_from_reactions_is_the_energy_derivative() {
     let spec = SceneSpec::from_toml(BOX).unwrap();
-    assert_eq!(spec.kind(), "stretch");
+    assert_eq!(spec.kind().name(), "stretch");
     let mut scene = spec.build().unwrap();
     assert_eq!(scene.load().name, "strain");
     assert_eq!(scene.measures().len(), MEASURES.len());

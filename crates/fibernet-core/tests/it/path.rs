@@ -192,7 +192,7 @@ fn von_mises_truss_snaps_through_at_its_fold() {
                 "{steps} steps, fire {fire}: released {}",
                 p.energy_released
             );
-            let crossed: usize = r.steps.iter().map(|s| s.limit_points).sum();
+            let crossed: usize = r.steps.iter().map(|s| s.counts.limit_points).sum();
             assert_eq!(crossed, r.limit_points.len());
         }
     }

@@ -100,7 +100,7 @@ fn quadratic_predictor_error_is_third_order_in_the_increment() {
         let spec = scene(max, max / 2.0);
         let a = path(&spec, 2, tangent);
         let b = path(&spec, 2, quadratic);
-        assert_eq!(b.steps[1].quadratic_starts, 1, "{max}");
+        assert_eq!(b.steps[1].counts.quadratic_starts, 1, "{max}");
         let (ra, rb) = (
             a.steps[1].residual_history[0],
             b.steps[1].residual_history[0],

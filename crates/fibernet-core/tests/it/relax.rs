@@ -129,7 +129,7 @@ fn local_solve_zeroes_the_residual_on_its_unknowns() {
     )
     .expect("the energy falls");
     assert!(done.energy_drop > 0.0 && done.iterations > 0);
-    assert_eq!(stats.local_solves, 1);
+    assert_eq!(stats.counts.local_solves, 1);
     let ev = m.gradient(&u, &mut g);
     assert!(ev.energy < e0);
     assert!(((e0 - ev.energy) - done.energy_drop).abs() <= 1e-9 * e0.abs());

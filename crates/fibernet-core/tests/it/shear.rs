@@ -45,7 +45,7 @@ fn shear_stress_is_the_energy_derivative_and_energy_is_work() {
         "max = 0.3\nfirst = 0.002\nsteps = 10",
     ))
     .unwrap();
-    assert_eq!(spec.kind(), "shear");
+    assert_eq!(spec.kind().name(), "shear");
     let mut scene = spec.build().unwrap();
     let outputs = scene.load_factors().unwrap();
     let h = 1e-3;

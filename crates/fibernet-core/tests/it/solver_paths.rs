@@ -142,7 +142,7 @@ fn newton_and_fire_agree_on_a_random_frame() {
     );
     println!(
         "energy Newton {en}, FIRE {ef}; FIRE iterations {}",
-        rf.steps.iter().map(|s| s.iterations).sum::<usize>()
+        rf.steps.iter().map(|s| s.counts.iterations).sum::<usize>()
     );
     assert!(((en - ef) / en).abs() < 1e-6, "{en} vs {ef}");
     let (un, uf) = (&rn.steps.last().unwrap().u, &rf.steps.last().unwrap().u);
@@ -268,9 +268,12 @@ fn long_chain_converges_at_its_round_off_floor() {
         None,
     );
     assert!(
-        res.steps.iter().all(|s| s.iterations <= 3),
+        res.steps.iter().all(|s| s.counts.iterations <= 3),
         "{:?}",
-        res.steps.iter().map(|s| s.iterations).collect::<Vec<_>>()
+        res.steps
+            .iter()
+            .map(|s| s.counts.iterations)
+            .collect::<Vec<_>>()
     );
     let f = model.fields(&res.steps[1].u, 1.0);
     let expected = 0.7 / (0.01 * n as f64);

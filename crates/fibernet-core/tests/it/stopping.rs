@@ -123,7 +123,7 @@ fn euler_bernoulli_networks_converge_at_their_floor() {
         if let Some(f) = &res.failure {
             panic!("{width} um AR {ar}: {f}");
         }
-        let iterations: usize = res.steps.iter().map(|r| r.iterations).sum();
+        let iterations: usize = res.steps.iter().map(|r| r.counts.iterations).sum();
         let worst_floor = res
             .steps
             .iter()
@@ -225,7 +225,7 @@ fn held_factors_follow_the_same_path() {
     };
     let full = run(base);
     let factorizations =
-        |r: &PathResult| -> usize { r.steps.iter().map(|s| s.factorizations).sum() };
+        |r: &PathResult| -> usize { r.steps.iter().map(|s| s.counts.factorizations).sum() };
     let passed: usize = full.steps.iter().map(|s| s.negative_pivots).max().unwrap();
     println!(
         "baseline: {} factorisations, up to {passed} negative pivots",
@@ -274,9 +274,9 @@ fn held_factors_follow_the_same_path() {
         ),
     ] {
         let other = run(options);
-        let reused: usize = other.steps.iter().map(|s| s.reused).sum();
-        let held: usize = other.steps.iter().map(|s| s.held_acceptances).sum();
-        let chords: usize = other.steps.iter().map(|s| s.chord_steps).sum();
+        let reused: usize = other.steps.iter().map(|s| s.counts.reused).sum();
+        let held: usize = other.steps.iter().map(|s| s.counts.held_acceptances).sum();
+        let chords: usize = other.steps.iter().map(|s| s.counts.chord_steps).sum();
         println!(
             "{name}: {} factorisations, {reused} Krylov steps, {chords} chord steps, {held} levels accepted on a held factor",
             factorizations(&other)
@@ -285,7 +285,7 @@ fn held_factors_follow_the_same_path() {
             assert!(chords > 0, "{name}: no chord step");
         }
         assert!(factorizations(&other) < factorizations(&full), "{name}");
-        let local: usize = other.steps.iter().map(|s| s.local_solves).sum();
+        let local: usize = other.steps.iter().map(|s| s.counts.local_solves).sum();
         if options.relax.enabled {
             println!("{name}: {local} local solves");
             assert!(local > 0, "{name}: no local solve");
@@ -293,7 +293,7 @@ fn held_factors_follow_the_same_path() {
         if options.inertia_residual > 0.0 {
             assert!(held > 0, "{name}: no level was accepted on a held factor");
         }
-        let flipped: usize = other.steps.iter().map(|s| s.flipped_steps).sum();
+        let flipped: usize = other.steps.iter().map(|s| s.counts.flipped_steps).sum();
         if options.indefinite_step == IndefiniteStep::Flip {
             println!("{name}: {flipped} steps on a flipped-pivot factor");
             assert!(flipped > 0, "{name}: no step on a flipped-pivot factor");
