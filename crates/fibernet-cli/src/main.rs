@@ -16,7 +16,7 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Solve one scene (a cell scene in TOML, or a network in JSON) into an HDF5 file.
+    /// Solve one scene (a scene file of any kind in TOML, or a network in JSON) into an HDF5 file.
     #[command(after_help = "Examples:
   fibernet run data/scenes/single-cell-ar4.toml -o ar4.h5
   fibernet run --network data/examples/elastica.json -o elastica.h5

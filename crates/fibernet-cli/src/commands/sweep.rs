@@ -41,7 +41,7 @@ pub struct SweepArgs {
     /// Write Slurm scripts (job array over shards plus a merge job) instead of running.
     #[arg(long)]
     slurm: bool,
-    /// Shards of the Slurm job array.
+    /// Shards of the Slurm job array (at most one per scene: more are cut to the scene count).
     #[arg(long, default_value_t = 8, requires = "slurm")]
     shards: usize,
     /// CPUs per Slurm task.
