@@ -76,6 +76,44 @@ impl Assembled<'_> {
     }
 }
 
+/// The [`EnergyModel`] methods an element model derives from its DOF map
+/// (`dofs`), load factor (`lambda`), sparsity `pattern`, `force_floor`,
+/// `length_scale` and one evaluation `evaluate(u, gradient, tangent)` of
+/// the energy with the gradient and the tangent where asked: the frame and
+/// the sheet, written once.
+macro_rules! element_model_methods {
+    () => {
+        fn n_free(&self) -> usize {
+            self.dofs.n_free()
+        }
+        fn set_load_factor(&mut self, lambda: f64) {
+            self.lambda = lambda;
+        }
+        fn load_factor(&self) -> f64 {
+            self.lambda
+        }
+        fn energy(&mut self, u: &[f64]) -> f64 {
+            self.evaluate(u, None, None).energy
+        }
+        fn gradient(&mut self, u: &[f64], g: &mut [f64]) -> Eval {
+            self.evaluate(u, Some(g), None)
+        }
+        fn hessian(&mut self, u: &[f64], g: &mut [f64], h: &mut [f64]) -> Eval {
+            self.evaluate(u, Some(g), Some(h))
+        }
+        fn pattern(&self) -> &Pattern {
+            &self.pattern
+        }
+        fn force_floor(&self) -> f64 {
+            self.force_floor
+        }
+        fn length_scale(&self) -> f64 {
+            self.length_scale
+        }
+    };
+}
+pub(crate) use element_model_methods;
+
 /// An energy to be minimised over free unknowns at a load factor.
 pub trait EnergyModel {
     /// Number of free unknowns.
@@ -478,33 +516,7 @@ impl FieldModel for FrameModel {
 }
 
 impl EnergyModel for FrameModel {
-    fn n_free(&self) -> usize {
-        self.dofs.n_free()
-    }
-    fn set_load_factor(&mut self, lambda: f64) {
-        self.lambda = lambda;
-    }
-    fn load_factor(&self) -> f64 {
-        self.lambda
-    }
-    fn energy(&mut self, u: &[f64]) -> f64 {
-        self.evaluate(u, None, None).energy
-    }
-    fn gradient(&mut self, u: &[f64], g: &mut [f64]) -> Eval {
-        self.evaluate(u, Some(g), None)
-    }
-    fn hessian(&mut self, u: &[f64], g: &mut [f64], h: &mut [f64]) -> Eval {
-        self.evaluate(u, Some(g), Some(h))
-    }
-    fn pattern(&self) -> &Pattern {
-        &self.pattern
-    }
-    fn force_floor(&self) -> f64 {
-        self.force_floor
-    }
-    fn length_scale(&self) -> f64 {
-        self.length_scale
-    }
+    element_model_methods!();
     fn restrict(&self, u: &[f64], inside: &[bool]) -> Option<Restriction> {
         self.restricted(u, inside)
     }

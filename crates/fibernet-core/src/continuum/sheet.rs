@@ -12,7 +12,7 @@ use crate::assembly::{DofMap, Pattern};
 use crate::error::CoreError;
 use crate::loads::{Loads, PLANE_DOFS};
 use crate::mesh::{ElementType, MeshRef};
-use crate::model::{ElementField, EnergyModel, Eval, FieldModel, Fields};
+use crate::model::{element_model_methods, ElementField, EnergyModel, Eval, FieldModel, Fields};
 
 use super::triangle::{self, Tri3, Tri6};
 
@@ -263,33 +263,7 @@ fn scatter_force(fint: &mut [f64], fabs: &mut [f64], ids: &[u32], f: &[f64]) {
 }
 
 impl EnergyModel for SheetModel {
-    fn n_free(&self) -> usize {
-        self.dofs.n_free()
-    }
-    fn set_load_factor(&mut self, lambda: f64) {
-        self.lambda = lambda;
-    }
-    fn load_factor(&self) -> f64 {
-        self.lambda
-    }
-    fn energy(&mut self, u: &[f64]) -> f64 {
-        self.evaluate(u, None, None).energy
-    }
-    fn gradient(&mut self, u: &[f64], g: &mut [f64]) -> Eval {
-        self.evaluate(u, Some(g), None)
-    }
-    fn hessian(&mut self, u: &[f64], g: &mut [f64], h: &mut [f64]) -> Eval {
-        self.evaluate(u, Some(g), Some(h))
-    }
-    fn pattern(&self) -> &Pattern {
-        &self.pattern
-    }
-    fn force_floor(&self) -> f64 {
-        self.force_floor
-    }
-    fn length_scale(&self) -> f64 {
-        self.length_scale
-    }
+    element_model_methods!();
     /// A uniform drag per unit area (`int_A |v|^2 dA`), diagonalised by the
     /// HRZ rule: a Tri3's nodes take `A / 3`; a Tri6's corners `A / 19` and
     /// its mid-side nodes `16 A / 57` (the consistent diagonal `A / 30`,

@@ -41,8 +41,9 @@
 use serde::{Deserialize, Serialize};
 
 use super::boundary::{band_elements, check, BoundaryCheck};
+use super::random_network::{self, id_set, RandomNetwork};
 use super::traction::{mean_contraction, Surface};
-use super::{Description, IdSet, KindSpec, LoadPath, Measure, Meta, Scene};
+use super::{Description, KindSpec, LoadPath, Measure, Meta, Scene};
 pub use super::{FIBER, NETWORK_STATS, PRUNE_REPORT, SEED};
 use crate::error::{num, CoreError};
 use crate::frame::Frame;
@@ -50,7 +51,7 @@ use crate::geometry::Ellipse;
 use crate::loads::{Loads, THETA, UX, UY};
 use crate::model::{FieldModel, Fields, FrameModel, StateFields, AXIAL_STRAIN};
 pub use crate::network::NetworkStats;
-use crate::network::{discretize, prune, NodeKind, PruneReport, Refinement, Restraint};
+use crate::network::{prune, NodeKind, Refinement, Restraint};
 use crate::params::material::Material;
 use crate::params::network::{NetworkSpec, PrescribedSpec};
 use crate::params::scene::{positive, ContractionSpec, DomainSpec, NetworkGenSpec, RefineSpec};
@@ -447,10 +448,8 @@ pub struct CellScene {
     pub spec: CellSceneSpec,
     /// The frame with its boundary conditions (load factor = eps / eps_max).
     pub model: FrameModel,
-    /// Fiber of every element.
-    pub fiber: Vec<u32>,
-    /// Segment of every element (index into the pruned network's segments).
-    pub segment: Vec<u32>,
+    /// The network's element maps and facts.
+    pub network: RandomNetwork,
     /// Clamped nodes (domain edge).
     pub fixed_nodes: Vec<u32>,
     /// Nodes on cell surfaces.
@@ -459,10 +458,6 @@ pub struct CellScene {
     pub cell_of: Vec<u8>,
     /// The cells.
     pub cells: Vec<Ellipse>,
-    /// What pruning removed.
-    pub prune: PruneReport,
-    /// Network facts.
-    pub stats: NetworkStats,
     /// The cell surfaces as their nodes see them (arcs and normals).
     pub surface: Surface,
     in_band: Vec<bool>,
@@ -558,13 +553,7 @@ impl CellScene {
             }
             return Err(below_rigidity(what, net.seed, &stats));
         }
-        let radius = spec.material.radius_um;
-        let rule = Refinement::rule(
-            refinement,
-            crate::params::NetworkGenSpec::stub_length_um(radius),
-            |l| net.elements_per_segment(l, radius),
-        );
-        let d = discretize(&g, &rule, net.crosslinks);
+        let mut d = random_network::elements(&g, net, spec.material.radius_um, refinement);
         let eps = spec.contraction.max;
         let mut loads = Loads::default();
         let (mut fixed_nodes, mut cell_nodes, mut cell_of) = (Vec::new(), Vec::new(), Vec::new());
@@ -598,9 +587,8 @@ impl CellScene {
                 loads.force(i, UX, f[0]).force(i, UY, f[1]);
             }
         }
-        for &(node, master) in &d.ties {
-            loads.tie(node, UX, master).tie(node, UY, master);
-        }
+        random_network::tie_translations(&mut loads, &d.ties);
+        let network = RandomNetwork::new(&mut d, report, stats);
         let l = net.fiber_length_um;
         let in_band = band_elements(&d.nodes, &d.elements, wx, wy, l);
         let frame = Frame::uniform(d.nodes, d.elements, spec.material.section());
@@ -608,14 +596,11 @@ impl CellScene {
         Ok(CellScene {
             spec: spec.clone(),
             model,
-            fiber: d.fiber,
-            segment: d.segment,
+            network,
             fixed_nodes,
             cell_nodes,
             cell_of,
             cells,
-            prune: report,
-            stats,
             surface,
             in_band,
         })
@@ -767,7 +752,7 @@ impl Scene for CellScene {
         let mut attrs = vec![
             (ASPECT_RATIO.to_string(), Meta::F64(c.aspect_ratio)),
             (CELL_BOUNDARY.to_string(), Meta::Str(boundary.to_string())),
-            (SEED.to_string(), Meta::I64(self.spec.network.seed as i64)),
+            RandomNetwork::seed_attr(self.spec.network.seed),
             (CELL_COUNT.to_string(), Meta::I64(c.count as i64)),
         ];
         if let Some(d) = c.separation_um {
@@ -775,23 +760,12 @@ impl Scene for CellScene {
         }
         attrs.push((R0.to_string(), Meta::F64(c.r0())));
         attrs.push((CELLS.to_string(), Meta::Str(cells_json(&self.cells))));
-        attrs.push((
-            PRUNE_REPORT.to_string(),
-            Meta::Str(serde_json::to_string(&self.prune).expect("serialises")),
-        ));
-        attrs.push((
-            NETWORK_STATS.to_string(),
-            Meta::Str(serde_json::to_string(&self.stats).expect("serialises")),
-        ));
-        let set = |name: &str, doc: &str, values: Vec<u32>| IdSet {
-            name: name.to_string(),
-            doc: doc.to_string(),
-            values,
-        };
+        attrs.extend(self.network.attrs());
+        let set = id_set;
         Description {
             attrs,
             sets: vec![
-                set(FIBER, "fiber of each element", self.fiber.clone()),
+                self.network.fiber_set(),
                 set(
                     FIXED,
                     "clamped nodes (domain edge)",
@@ -814,14 +788,14 @@ impl Scene for CellScene {
         &self.spec.solver
     }
     fn element_segments(&self) -> Option<&[u32]> {
-        Some(&self.segment)
+        Some(&self.network.segment)
     }
     fn summary(&self) -> String {
         format!(
             "{} elements, {} free DOFs; pruned (exact) {}",
             self.model.frame.n_elements(),
             crate::model::EnergyModel::n_free(&self.model),
-            serde_json::to_string(&self.prune).expect("serialises")
+            serde_json::to_string(&self.network.prune).expect("serialises")
         )
     }
 }

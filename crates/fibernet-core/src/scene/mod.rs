@@ -23,6 +23,7 @@ pub mod kind;
 pub mod neo_hookean;
 pub mod network;
 pub mod network_box;
+pub mod random_network;
 pub mod traction;
 
 pub use boundary::BoundaryCheck;

@@ -37,13 +37,13 @@
 use serde::{Deserialize, Serialize};
 
 use super::cells::below_rigidity;
-use super::{Description, IdSet, KindSpec, LoadPath, Measure, Meta, Scene};
-use super::{FIBER, NETWORK_STATS, PRUNE_REPORT, SEED};
+use super::random_network::{self, id_set, RandomNetwork};
+use super::{Description, KindSpec, LoadPath, Measure, Scene};
 use crate::error::CoreError;
 use crate::frame::Frame;
 use crate::loads::{Loads, THETA, UX, UY};
 use crate::model::{EnergyModel, FieldModel, Fields, FrameModel};
-use crate::network::{discretize, prune, NetworkStats, NodeKind, PruneReport, Refinement};
+use crate::network::{prune, NodeKind, Refinement};
 use crate::params::material::Material;
 use crate::params::scene::{DomainSpec, NetworkGenSpec, RefineSpec, StrainSpec};
 use crate::params::solver::SolverSpec;
@@ -299,18 +299,12 @@ pub struct BoxScene {
     pub load: BoxLoad,
     /// The frame with its boundary conditions.
     pub model: FrameModel,
-    /// Fiber of every element.
-    pub fiber: Vec<u32>,
-    /// Segment of every element (index into the pruned network's segments).
-    pub segment: Vec<u32>,
+    /// The network's element maps and facts.
+    pub network: RandomNetwork,
     /// Clamped-edge nodes.
     pub bottom: Vec<u32>,
     /// Moving-edge nodes.
     pub top: Vec<u32>,
-    /// What pruning removed.
-    pub prune: PruneReport,
-    /// Network facts.
-    pub stats: NetworkStats,
 }
 
 impl BoxScene {
@@ -368,13 +362,7 @@ impl BoxScene {
                 &stats,
             ));
         }
-        let radius = spec.material.radius_um;
-        let rule = Refinement::rule(
-            refinement,
-            crate::params::NetworkGenSpec::stub_length_um(radius),
-            |l| net.elements_per_segment(l, radius),
-        );
-        let d = discretize(&g, &rule, net.crosslinks);
+        let mut d = random_network::elements(&g, net, spec.material.radius_um, refinement);
         let d_max = spec.strain.max * dist;
         let motion = match (load, spec.loaded_edge) {
             (BoxLoad::Stretch, Edge::Top) | (BoxLoad::Shear, Edge::Right) => (0.0, d_max),
@@ -399,21 +387,17 @@ impl BoxScene {
                 _ => {}
             }
         }
-        for &(node, master) in &d.ties {
-            loads.tie(node, UX, master).tie(node, UY, master);
-        }
+        random_network::tie_translations(&mut loads, &d.ties);
+        let network = RandomNetwork::new(&mut d, report, stats);
         let frame = Frame::uniform(d.nodes, d.elements, spec.material.section());
         let model = FrameModel::new(frame, loads)?;
         Ok(BoxScene {
             spec: spec.clone(),
             load,
             model,
-            fiber: d.fiber,
-            segment: d.segment,
+            network,
             bottom,
             top,
-            prune: report,
-            stats,
         })
     }
 
@@ -500,25 +484,13 @@ impl Scene for BoxScene {
         Vec::new()
     }
     fn describe(&self) -> Description {
-        let set = |name: &str, doc: &str, values: Vec<u32>| IdSet {
-            name: name.to_string(),
-            doc: doc.to_string(),
-            values,
-        };
+        let set = id_set;
+        let mut attrs = vec![RandomNetwork::seed_attr(self.spec.network.seed)];
+        attrs.extend(self.network.attrs());
         Description {
-            attrs: vec![
-                (SEED.to_string(), Meta::I64(self.spec.network.seed as i64)),
-                (
-                    PRUNE_REPORT.to_string(),
-                    Meta::Str(serde_json::to_string(&self.prune).expect("serialises")),
-                ),
-                (
-                    NETWORK_STATS.to_string(),
-                    Meta::Str(serde_json::to_string(&self.stats).expect("serialises")),
-                ),
-            ],
+            attrs,
             sets: vec![
-                set(FIBER, "fiber of each element", self.fiber.clone()),
+                self.network.fiber_set(),
                 set(BOTTOM, "clamped-edge nodes", self.bottom.clone()),
                 set(TOP, "moving-edge nodes", self.top.clone()),
             ],
@@ -528,7 +500,7 @@ impl Scene for BoxScene {
         &self.spec.solver
     }
     fn element_segments(&self) -> Option<&[u32]> {
-        Some(&self.segment)
+        Some(&self.network.segment)
     }
     fn summary(&self) -> String {
         format!(

@@ -109,7 +109,7 @@ fn rigidity_threshold() {
         other => panic!("expected the rigidity error, got {:?}", other.map(|_| ())),
     }
     let ok = CellScene::build(&scene("")).unwrap();
-    assert!((ok.stats.length_over_spacing - 7.1).abs() < 0.05);
+    assert!((ok.network.stats.length_over_spacing - 7.1).abs() < 0.05);
     assert!(!ok.fixed_nodes.is_empty() && !ok.cell_nodes.is_empty());
 }
 
@@ -119,7 +119,7 @@ fn rigidity_threshold() {
 fn pruning_is_exact() {
     let mut pruned = CellScene::build(&scene("")).unwrap();
     let mut full = CellScene::build(&scene("prune_dangling = false")).unwrap();
-    assert!(pruned.prune.dangling_segments_removed > 0);
+    assert!(pruned.network.prune.dangling_segments_removed > 0);
     assert!(full.model.frame.n_elements() > pruned.model.frame.n_elements());
     let rp = solve(&mut pruned.model, 5);
     let rf = solve(&mut full.model, 5);
@@ -380,7 +380,7 @@ fn size_estimate_before_building() {
         let spec = SceneSpec::from_toml(&text).unwrap();
         let est = spec.estimate().unwrap();
         let s = CellScene::build(&spec).unwrap();
-        let before = (s.model.frame.n_elements() + s.prune.elements_removed) as f64;
+        let before = (s.model.frame.n_elements() + s.network.prune.elements_removed) as f64;
         assert!(
             (est.elements / before - 1.0).abs() < 0.05,
             "{w} um, {c} mg/ml: estimate {} vs {before} elements",
