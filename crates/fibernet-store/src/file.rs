@@ -137,6 +137,16 @@ impl ResultFile {
         status_of(&self.path, id, &a)
     }
 
+    /// The field `name` of scene `id` at stored step `k` (0-based), if the
+    /// file holds it (`None`: another kind, an older file, no such step).
+    pub fn field_of_step(&self, id: &str, k: usize, name: &str) -> Option<Vec<f64>> {
+        let path = format!("{SCENES}/{id}/{FIELDS}/{}/{name}", field_group(k));
+        if !self.exists(&path) {
+            return None;
+        }
+        self.f64s(&path).ok().map(|(v, _)| v)
+    }
+
     /// Attributes of a group or dataset at `path`.
     pub fn attrs(
         &self,

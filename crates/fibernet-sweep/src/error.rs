@@ -20,6 +20,23 @@ pub enum SweepError {
         #[source]
         cause: fibernet_analysis::AnalysisError,
     },
+    /// A sheet's modulus cannot be taken from this result file.
+    #[error("{path}: {reason}")]
+    MuFrom {
+        /// The result file.
+        path: String,
+        /// Why.
+        reason: String,
+    },
+    /// Another run's answers do not read as a `claims.json`.
+    #[error("{path}: not a claims.json of fibernet reproduce")]
+    Claims {
+        /// The file.
+        path: String,
+        /// Why.
+        #[source]
+        cause: serde_json::Error,
+    },
     /// Plain I/O failed.
     #[error("{path}: {cause}")]
     Io {

@@ -10,11 +10,16 @@
 
 pub mod analyze;
 pub mod axes;
+pub mod bench;
+pub mod chapter;
 pub mod error;
 pub mod grid;
 pub mod merge;
+pub mod mu_from;
 pub mod plan;
+pub mod presets;
 pub mod progress;
+pub mod report;
 pub mod runner;
 pub mod schedule;
 pub mod single;

@@ -85,6 +85,19 @@ pub(crate) fn sorted_unique(mut out: Vec<Planned>) -> Result<Vec<Planned>, Sweep
 }
 
 impl SweepSpec {
+    /// The planned scenes of the sweep whose canonical JSON is `config`
+    /// that are not among `ids` (`None` when `config` is not a sweep's).
+    pub fn missing(config: &str, ids: &[String]) -> Option<Vec<String>> {
+        let spec: SweepSpec = serde_json::from_str(config).ok()?;
+        let plan = spec.plan().ok()?;
+        Some(
+            plan.into_iter()
+                .map(|p| p.id)
+                .filter(|id| !ids.contains(id))
+                .collect(),
+        )
+    }
+
     /// Parse a sweep file (TOML); unknown keys are errors, and so is a seed
     /// in the scene (seeds come from `seeds`).
     pub fn from_toml(text: &str) -> Result<Self, SweepError> {

@@ -20,21 +20,6 @@ pub struct InfoArgs {
     file: PathBuf,
 }
 
-/// The discretisation indicator at the last stored step of scene `id`
-/// (`None` without the field: other kinds, older files).
-fn local_rotation(f: &ResultFile, id: &str, steps: usize) -> Option<RotationSummary> {
-    let last = steps.checked_sub(1)?;
-    let path = format!(
-        "{SCENES}/{id}/fields/{}/{}",
-        field_group(last),
-        fibernet_core::model::LOCAL_ROTATION
-    );
-    if !f.exists(&path) {
-        return None;
-    }
-    RotationSummary::of(&f.f64s(&path).ok()?.0)
-}
-
 /// Run the command.
 pub fn run(args: InfoArgs) -> Result<()> {
     let f = ResultFile::open(&args.file)?;
@@ -89,7 +74,10 @@ pub fn run(args: InfoArgs) -> Result<()> {
         let warnings = at.str(WARNINGS)?;
         let saddles = int(SADDLE_STEPS)?;
         saddled += usize::from(saddles > 0);
-        let (rot_max, rot_share) = match local_rotation(&f, id, int(STEPS_COMPLETED)?) {
+        let last = int(STEPS_COMPLETED)?.checked_sub(1);
+        let rotation =
+            last.and_then(|k| f.field_of_step(id, k, fibernet_core::model::LOCAL_ROTATION));
+        let (rot_max, rot_share) = match rotation.as_deref().and_then(RotationSummary::of) {
             Some(r) => (
                 format!("{:.3}", r.max_rad),
                 format!("{:.2} %", 100.0 * r.share_above_01),
@@ -144,22 +132,9 @@ pub fn run(args: InfoArgs) -> Result<()> {
             running.join(" ")
         );
     }
-    if let Some((_, config)) = &sweep {
-        if let Ok(spec) = serde_json::from_str::<SweepSpec>(config) {
-            if let Ok(plan) = spec.plan() {
-                let missing: Vec<&str> = plan
-                    .iter()
-                    .map(|p| p.id.as_str())
-                    .filter(|id| !ids.iter().any(|x| x == id))
-                    .collect();
-                println!(
-                    "{} missing{}{}",
-                    missing.len(),
-                    if missing.is_empty() { "" } else { ": " },
-                    missing.join(" ")
-                );
-            }
-        }
+    if let Some(missing) = sweep.and_then(|(_, config)| SweepSpec::missing(&config, &ids)) {
+        let sep = if missing.is_empty() { "" } else { ": " };
+        println!("{} missing{sep}{}", missing.len(), missing.join(" "));
     }
     Ok(())
 }

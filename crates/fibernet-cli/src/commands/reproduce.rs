@@ -11,51 +11,22 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::{Context, Result};
-use clap::{Args, ValueEnum};
+use clap::Args;
 use fibernet_analysis::analysis::Options;
-use fibernet_analysis::report;
 use fibernet_store::write::FileMeta;
 use fibernet_sweep::plan::SweepSpec;
+use fibernet_sweep::presets::{self, NAMES as PRESET_NAMES};
 use fibernet_sweep::schedule::{run_sweep, RunOptions};
-
-/// A reproduce preset.
-#[derive(Clone, Copy, Debug, ValueEnum)]
-pub enum Preset {
-    /// CI size: every path in seconds (domains too small for results).
-    Smoke,
-    /// Laptop size: every figure and claim in a few minutes.
-    Quick,
-    /// The paper's full grids, four seeds: over 30 minutes on 2 cores.
-    Paper,
-    /// The paper's full grids in the network calibrated on its shear data.
-    Calibrated,
-}
-
-impl Preset {
-    fn text(self) -> &'static str {
-        match self {
-            Preset::Smoke => include_str!("../../../../data/sweeps/smoke.toml"),
-            Preset::Quick => include_str!("../../../../data/sweeps/quick.toml"),
-            Preset::Paper => include_str!("../../../../data/sweeps/paper.toml"),
-            Preset::Calibrated => include_str!("../../../../data/sweeps/calibrated.toml"),
-        }
-    }
-    fn name(self) -> &'static str {
-        match self {
-            Preset::Smoke => "smoke",
-            Preset::Quick => "quick",
-            Preset::Paper => "paper",
-            Preset::Calibrated => "calibrated",
-        }
-    }
-}
 
 /// Arguments of `fibernet reproduce`.
 #[derive(Args)]
 pub struct ReproduceArgs {
-    /// Which grids to run.
-    #[arg(long, value_enum, default_value = "quick")]
-    preset: Preset,
+    /// Which grids to run: smoke (CI size, domains too small for results),
+    /// quick (every figure and claim in minutes), paper (the paper's full
+    /// grids, four seeds: over 30 minutes on 2 cores), calibrated (the full
+    /// grids in the network calibrated on the paper's shear data).
+    #[arg(long, default_value = "quick", value_parser = clap::builder::PossibleValuesParser::new(PRESET_NAMES))]
+    preset: String,
     /// Output folder (default: reproduce-<preset>).
     #[arg(short, long, value_name = "DIR")]
     output: Option<PathBuf>,
@@ -86,8 +57,10 @@ pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
             p.display().to_string(),
         ),
         None => (
-            args.preset.text().to_string(),
-            args.preset.name().to_string(),
+            presets::text(&args.preset)
+                .expect("clap admits only preset names")
+                .to_string(),
+            args.preset.clone(),
         ),
     };
     let spec = SweepSpec::from_toml(&text).with_context(|| format!("in {label}"))?;
@@ -134,71 +107,20 @@ pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
     };
     let fa = fibernet_sweep::analyze::analyze_file(&results, &options, &mut |_| {})?;
     let figures = fibernet_sweep::analyze::plot_file(&results, &fa, &out.join("figures"))?;
-    let mut claims = report::claims(&fa);
-    if let Some(p) = &args.beside {
-        let text =
-            std::fs::read_to_string(p).with_context(|| format!("cannot read {}", p.display()))?;
-        let other: Vec<report::Claim> = serde_json::from_str(&text)
-            .with_context(|| format!("{}: not a claims.json of fibernet reproduce", p.display()))?;
-        report::set_beside(&mut claims, &other);
-    }
-    let facts = report::RunFacts {
-        preset: spec.name().to_string(),
-        seeds: spec.seeds().to_vec(),
-        model: match &spec {
-            SweepSpec::Cell(c) => match &c.provenance {
-                Some(p) => format!(
-                    "{} Provenance: {p}",
-                    c.describe_model(options.rings.width_um)
-                ),
-                None => c.describe_model(options.rings.width_um),
-            },
-            SweepSpec::Scenes(s) => format!("scenes of kind {}.", s.kind),
-            SweepSpec::Study(s) => format!(
-                "study {}: model choices varied one at a time around a base cell sweep (phase diagrams from the base point).",
-                s.name
-            ),
+    let claims = fibernet_sweep::report::write_report(
+        &fibernet_sweep::report::ReportRun {
+            spec: &spec,
+            results: &results,
+            out: &out,
+            options: &options,
+            beside: args.beside.as_deref(),
+            scenes: summary.total,
+            failed_now: summary.failed.len(),
+            started: start,
         },
-        scenes: summary.total,
-        failed_now: summary.failed.len(),
-        wall_time_s: start.elapsed().as_secs_f64(),
-        file_bytes: std::fs::metadata(&results).map(|m| m.len()).unwrap_or(0),
-    };
-    let mut preamble = report::preamble(&facts, &fa);
-    if let Some(p) = &args.beside {
-        preamble.push(format!(
-            "Beside each claim: the answers of another run, read from `{}`{}.",
-            p.display(),
-            describe_run(p)
-        ));
-    }
-    // A study's chapter (what each model choice does to each claim) goes
-    // into the report and into study.md beside it.
-    let mut chapter = String::new();
-    if let SweepSpec::Study(study) = &spec {
-        let variants = study.variants().with_context(|| format!("in {label}"))?;
-        let (md, _) =
-            super::study::write_chapter(&spec, &variants, &study.name, &results, &out, &fa)?;
-        preamble.push(
-            "Model choices: the study's chapter closes this report (also in `study.md`, with its figures in `figures/`)."
-                .to_string(),
-        );
-        chapter = format!("\n\n{}\n", demote_headings(&md));
-    }
-    let title = format!("fibernet reproduce: Nair et al., preset {}", spec.name());
-    for (name, text) in [
-        (
-            "report.md",
-            report::markdown(&title, &preamble, &claims, &fa, &figures) + &chapter,
-        ),
-        (
-            "report.html",
-            report::html(&title, &preamble, &claims, &fa, &figures),
-        ),
-        ("claims.json", serde_json::to_string_pretty(&claims)?),
-    ] {
-        std::fs::write(out.join(name), text).with_context(|| format!("cannot write {name}"))?;
-    }
+        &fa,
+        &figures,
+    )?;
     for line in fa.exceptions() {
         eprintln!("reproduce: {line}");
     }
@@ -219,33 +141,4 @@ pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
     } else {
         ExitCode::from(super::EXIT_SOLVER)
     })
-}
-
-/// Markdown with every heading one level deeper (`# T` becomes `## T`), to
-/// nest a chapter under a section of the report.
-fn demote_headings(md: &str) -> String {
-    md.lines()
-        .map(|l| {
-            if l.starts_with('#') {
-                format!("#{l}")
-            } else {
-                l.to_string()
-            }
-        })
-        .collect::<Vec<_>>()
-        .join("\n")
-}
-
-/// What the run whose `claims.json` is `claims` was (from the `sweep.toml`
-/// that `reproduce` leaves beside it): `" (preset quick, seeds [1, 2])"`,
-/// or nothing when that file is missing or unreadable.
-fn describe_run(claims: &std::path::Path) -> String {
-    let Some(dir) = claims.parent() else {
-        return String::new();
-    };
-    std::fs::read_to_string(dir.join("sweep.toml"))
-        .ok()
-        .and_then(|t| SweepSpec::from_toml(&t).ok())
-        .map(|s| format!(" (preset {}, seeds {:?})", s.name(), s.seeds()))
-        .unwrap_or_default()
 }

@@ -5,7 +5,7 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
 use clap::Args;
 use fibernet_core::scene::{LoadPath, SceneSpec};
 use fibernet_core::solve::StepRecord;
@@ -46,119 +46,6 @@ pub struct RunArgs {
     concentration: f64,
 }
 
-/// Set a sheet's `mu` to the G0 of the shear ensemble at `concentration`
-/// in the analysed file `from`, with its source.
-fn mu_from(spec: &mut SceneSpec, from: &Path, concentration: f64) -> Result<()> {
-    let SceneSpec::NeoHookean(s) = spec else {
-        bail!(
-            "--mu-from applies to neo_hookean scenes, got a {} scene",
-            spec.kind()
-        );
-    };
-    let fa = fibernet_store::analysis::read(from)
-        .with_context(|| format!("--mu-from {}", from.display()))?;
-    let at: Vec<_> = fa
-        .rheology
-        .iter()
-        .filter(|g| {
-            g.network
-                .concentration_mg_ml
-                .is_some_and(|c| (c - concentration).abs() < 1e-9)
-        })
-        .collect();
-    if at.len() > 1 {
-        // What the ensembles differ in: the dotted paths whose values differ
-        // between their scene parameters.
-        let parsed: Vec<serde_json::Value> = at
-            .iter()
-            .map(|g| serde_json::from_str(&g.network.key).unwrap_or_default())
-            .collect();
-        let mut paths = Vec::new();
-        differing(&parsed, "", &mut paths);
-        bail!(
-            "--mu-from {}: {} shear ensembles at {concentration} mg/ml, which differ in {} ({}); which G0 is meant is ambiguous: give a file with one of them",
-            from.display(),
-            at.len(),
-            if paths.is_empty() { "nothing stored".to_string() } else { paths.join(", ") },
-            parsed
-                .iter()
-                .zip(&at)
-                .map(|(v, g)| {
-                    let vals: Vec<String> = paths
-                        .iter()
-                        .map(|p| format!("{p} = {}", lookup(v, p)))
-                        .collect();
-                    format!("{} ({} seed{})", vals.join(", "), g.ids.len(), if g.ids.len() == 1 { "" } else { "s" })
-                })
-                .collect::<Vec<_>>()
-                .join("; ")
-        );
-    }
-    let g = at.first().copied().with_context(|| {
-        format!(
-            "--mu-from {}: no shear ensemble at {concentration} mg/ml (it has {})",
-            from.display(),
-            fa.rheology
-                .iter()
-                .map(|g| g.network.label())
-                .collect::<Vec<_>>()
-                .join(", ")
-        )
-    })?;
-    let g0 = g.pooled.g0;
-    if !(g0.is_finite() && g0 > 0.0) {
-        bail!(
-            "--mu-from {}: the {concentration} mg/ml ensemble has no positive G0 (got {g0})",
-            from.display()
-        );
-    }
-    s.material.mu_pa = Some(g0);
-    s.material.mu_source = format!(
-        "G0 of the {concentration} mg/ml shear ensemble ({} seeds, mean curve) in {}",
-        g.ids.len(),
-        from.display()
-    );
-    Ok(())
-}
-
-/// The dotted paths below `prefix` at which the JSON values `vs` differ.
-fn differing(vs: &[serde_json::Value], prefix: &str, out: &mut Vec<String>) {
-    let Some(first) = vs.first() else { return };
-    if vs.iter().all(|v| v == first) {
-        return;
-    }
-    match first {
-        serde_json::Value::Object(m) if vs.iter().all(|v| v.is_object()) => {
-            let mut keys: Vec<&String> = m.keys().collect();
-            for v in vs {
-                keys.extend(v.as_object().into_iter().flat_map(|o| o.keys()));
-            }
-            keys.sort();
-            keys.dedup();
-            for k in keys {
-                let sub: Vec<serde_json::Value> = vs
-                    .iter()
-                    .map(|v| v.get(k.as_str()).cloned().unwrap_or_default())
-                    .collect();
-                let p = if prefix.is_empty() {
-                    k.clone()
-                } else {
-                    format!("{prefix}.{k}")
-                };
-                differing(&sub, &p, out);
-            }
-        }
-        _ => out.push(prefix.to_string()),
-    }
-}
-
-/// The value at dotted path `p` of `v`, as JSON text.
-fn lookup(v: &serde_json::Value, p: &str) -> String {
-    p.split('.')
-        .try_fold(v, |cur, k| cur.get(k))
-        .map_or("-".to_string(), |x| x.to_string())
-}
-
 /// A progress printer for converged steps of a load path.
 fn progress(quiet: bool, steps: usize, load: LoadPath) -> impl FnMut(&StepRecord) {
     let tty = std::io::stderr().is_terminal();
@@ -188,7 +75,8 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
         mut config_json,
     } = super::input::read(args.scene.as_deref(), args.network.as_deref(), &[])?;
     if let Some(from) = &args.mu_from {
-        mu_from(&mut spec, from, args.concentration)?;
+        fibernet_sweep::mu_from::set_mu_from(&mut spec, from, args.concentration)
+            .context("--mu-from")?;
         config_json = serde_json::to_string(&spec)?;
         if let SceneSpec::NeoHookean(s) = &spec {
             eprintln!("{id}: mu = {:.1} Pa: {}", s.mu_pa(), s.material.mu_source);

@@ -4,21 +4,15 @@
 //! file), analysed, and written as the atlas: `/study` in the file,
 //! `study.md` and the figures.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use fibernet_analysis::analysis::Options;
-use fibernet_analysis::figures::{render, study as study_figures};
-use fibernet_analysis::report::study::markdown;
-use fibernet_analysis::study::{atlas, VariantRef};
-use fibernet_core::record::Status;
-use fibernet_store::sweepfile::SweepFile;
 use fibernet_store::write::FileMeta;
-use fibernet_sweep::plan::{Planned, SweepSpec};
+use fibernet_sweep::plan::SweepSpec;
 use fibernet_sweep::schedule::{run_sweep, RunOptions};
-use fibernet_sweep::study::Change;
 
 /// Arguments of `fibernet study`.
 #[derive(Args)]
@@ -50,17 +44,6 @@ pub struct StudyArgs {
     /// No progress output.
     #[arg(short, long)]
     quiet: bool,
-}
-
-/// The study.md section on what of the planned grid the file holds
-/// (written by `fibernet_analysis::report::study::coverage`).
-fn coverage(plan: &[Planned], results: &Path, exceptions: &[String]) -> Result<String> {
-    let status = SweepFile::open(results)?.statuses()?;
-    let planned: Vec<&str> = plan.iter().map(|p| p.id.as_str()).collect();
-    let complete = |id: &str| status.get(id) == Some(&Status::Complete);
-    Ok(fibernet_analysis::report::study::coverage(
-        &planned, &complete, exceptions,
-    ))
 }
 
 /// Run the command.
@@ -122,7 +105,14 @@ pub fn run(args: StudyArgs) -> Result<ExitCode> {
         }
     };
     let fa = fibernet_sweep::analyze::analyze_file(&results, &Options::default(), &mut |_| {})?;
-    let (_, n_figures) = write_chapter(&spec, &variants, &study.name, &results, &args.output, &fa)?;
+    let (_, n_figures) = fibernet_sweep::chapter::write_chapter(
+        &spec,
+        &variants,
+        &study.name,
+        &results,
+        &args.output,
+        &fa,
+    )?;
     for line in fa.exceptions() {
         eprintln!("study: {line}");
     }
@@ -139,51 +129,4 @@ pub fn run(args: StudyArgs) -> Result<ExitCode> {
     } else {
         ExitCode::from(super::EXIT_SOLVER)
     })
-}
-
-/// Analyse the study's scenes in `results` (already read into `fa`) and
-/// write its chapter: the atlas into `/study` of the file, the figures into
-/// `output/figures` and `output/study.md`. Returns the chapter's Markdown
-/// and the number of figures. Shared by `fibernet study` and `reproduce
-/// --sweep STUDY.toml`.
-pub(crate) fn write_chapter(
-    spec: &SweepSpec,
-    variants: &[fibernet_sweep::study::Variant],
-    name: &str,
-    results: &Path,
-    output: &Path,
-    fa: &fibernet_analysis::file::FileAnalysis,
-) -> Result<(String, usize)> {
-    let refs: Vec<VariantRef> = variants
-        .iter()
-        .map(|v| VariantRef {
-            label: v.label.clone(),
-            axis: v.axis.clone(),
-            value: match &v.change {
-                Change::Base => "-".into(),
-                Change::Model(_, x) | Change::Measure(_, x, _) => x.clone(),
-                Change::Point(note) => note.clone(),
-            },
-            scenes: v.scenes().to_string(),
-            rule: v.rule(),
-        })
-        .collect();
-    let a = atlas(name, &fa.scenes, &refs);
-    fibernet_store::study::store_atlas(results, &a)?;
-    let dir = output.join("figures");
-    std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    let mut files = Vec::new();
-    for f in study_figures::figures(&a) {
-        for p in render(&dir, &f)? {
-            files.push(p.strip_prefix(output).map(|q| q.to_path_buf()).unwrap_or(p));
-        }
-    }
-    let mut md = markdown(&a, &files);
-    let cover = coverage(&spec.plan()?, results, &fa.exceptions())?;
-    md = match md.find("## Quantities") {
-        Some(k) => format!("{}{cover}\n{}", &md[..k], &md[k..]),
-        None => format!("{md}\n{cover}"),
-    };
-    std::fs::write(output.join("study.md"), &md).context("cannot write study.md")?;
-    Ok((md, files.len() / 2))
 }
