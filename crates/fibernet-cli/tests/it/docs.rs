@@ -151,21 +151,10 @@ fn the_scene_reference_lists_exactly_the_keys_of_the_types() {
     );
     let is_read = |key: &str| {
         bases.iter().any(|base| {
-            let mut table: toml::Table = toml::from_str(base).unwrap();
-            let parts: Vec<&str> = key.split('.').collect();
-            let mut t = &mut table;
-            for p in &parts[..parts.len() - 1] {
-                t = t
-                    .entry(p.to_string())
-                    .or_insert_with(|| toml::Value::Table(toml::Table::new()))
-                    .as_table_mut()
-                    .unwrap();
-            }
             // A value no key accepts: a table of an unknown key.
             let mut bad = toml::Table::new();
             bad.insert("x_not_a_key".into(), toml::Value::Integer(1));
-            t.insert(parts[parts.len() - 1].to_string(), toml::Value::Table(bad));
-            let text = toml::to_string(&table).unwrap();
+            let text = with_key(base, key, toml::Value::Table(bad));
             match SceneSpec::from_toml(&text) {
                 Ok(_) => false,
                 // Refused for its value (a table where a number or a
