@@ -22,9 +22,10 @@ pub enum AnalysisError {
         #[source]
         cause: crate::figures::DrawError,
     },
-    /// The source of the records could not give one.
-    #[error("reading the results")]
-    Source(#[source] Box<dyn std::error::Error + Send + Sync>),
+    /// The source of the records could not give one (its own error, which
+    /// names the file).
+    #[error(transparent)]
+    Source(Box<dyn std::error::Error + Send + Sync>),
     /// Writing a report failed.
     #[error("{path}: {cause}")]
     Io {

@@ -1,12 +1,13 @@
 //! The analysis of a whole result file: every scene's measures by kind,
 //! the phase diagrams, and what was left out and why. The file itself is
-//! read through [`Source`] (implemented by `fibernet-store`), so this crate
+//! read through [`Source`] (implemented by `fibernet_sweep::analyze::FileSource`
+//! over the store's result file), so this crate
 //! knows no file format.
 
-use fibernet_core::scene::Kind;
 use serde::{Deserialize, Serialize};
 
 use fibernet_core::record::{Failure, SceneRecord};
+use fibernet_core::scene::Kind;
 
 use crate::analysis::{analyze_scene, Options, SceneAnalysis};
 use crate::data::SceneData;

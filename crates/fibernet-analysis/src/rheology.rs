@@ -21,10 +21,11 @@
 //! energy per area is `rho EA <sin^2 cos^2> gamma^2 / 2 = rho EA gamma^2 / 16`,
 //! so `G_affine = rho EA / (8 h_ref)` per slab depth (docs/model.md).
 
-use fibernet_core::scene::Kind;
 use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
+
+use fibernet_core::scene::Kind;
 
 use crate::ensemble::{spread, Spread};
 use crate::network_box::BoxAnalysis;

@@ -31,7 +31,7 @@ use crate::record::attr_str;
 use crate::sweepfile::SweepFile;
 use crate::tree::{vstr, Data, Tree};
 
-/// Attribute: which analysis the group holds (`cell` or `box`).
+/// Attribute: which analysis the group holds (`cell`, `box`, `fiber` or `sheet`).
 const ANALYSIS_KIND: &str = "analysis_kind";
 /// The analysis kind of network boxes.
 const BOX: &str = "box";

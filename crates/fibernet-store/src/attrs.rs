@@ -67,12 +67,23 @@ impl<'a> Attrs<'a> {
         self.need(name, "a number", AttrValue::as_f64)
     }
 
-    /// An optional string attribute (one the layout writes only for some
-    /// groups, such as a dataset's `units`).
-    pub fn opt_str(&self, name: &str) -> Option<String> {
-        self.map
-            .get(name)
-            .and_then(|v| v.as_str().map(str::to_string))
+    /// An optional attribute as text for people (one older files may lack):
+    /// its value, or `-` where it is absent.
+    pub fn show(&self, name: &str) -> String {
+        match self.map.get(name) {
+            None => "-".to_string(),
+            Some(v) => {
+                if let Some(s) = v.as_str() {
+                    s.to_string()
+                } else if let Some(i) = v.as_i64() {
+                    i.to_string()
+                } else if let Some(x) = v.as_f64() {
+                    format!("{x}")
+                } else {
+                    format!("{v:?}")
+                }
+            }
+        }
     }
 }
 
@@ -102,6 +113,8 @@ mod tests {
         assert!(e.contains("`s` is not an integer"), "{e}");
         let e = a.count("n").unwrap_err().to_string();
         assert!(e.contains("`n` is -2: must be >= 0"), "{e}");
-        assert_eq!(a.opt_str("units"), None);
+        assert_eq!(a.show("units"), "-");
+        assert_eq!(a.show("n"), "-2");
+        assert_eq!(a.show("f"), "1.5");
     }
 }

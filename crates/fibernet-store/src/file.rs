@@ -127,14 +127,12 @@ impl ResultFile {
     }
 
     fn is_running(&self, id: &str) -> Result<bool, StoreError> {
-        Ok(self.status(id)? == Status::Running)
+        Ok(self.status(id)? == Some(Status::Running))
     }
 
-    /// The status of scene `id`; a scene without a status the layout knows
-    /// is an error that names it.
-    pub fn status(&self, id: &str) -> Result<Status, StoreError> {
-        let a = self.reader().attrs(&format!("{SCENES}/{id}"))?;
-        status_of(&self.path, id, &a)
+    /// The status of scene `id` ([`status_in`]: `None` where it names none).
+    pub fn status(&self, id: &str) -> Result<Option<Status>, StoreError> {
+        Ok(status_in(&self.reader().attrs(&format!("{SCENES}/{id}"))?))
     }
 
     /// The field `name` of scene `id` at stored step `k` (0-based), if the
@@ -209,23 +207,9 @@ impl ResultFile {
     }
 }
 
-/// The status in a scene group's attributes `a` (file `path`, scene `id`).
-pub fn status_of(
-    path: &str,
-    id: &str,
-    a: &std::collections::HashMap<String, hdf5_pure::AttrValue>,
-) -> Result<Status, StoreError> {
-    let text = attr_str(a, STATUS);
-    text.as_deref()
-        .and_then(Status::parse)
-        .ok_or_else(|| StoreError::Layout {
-            path: path.to_string(),
-            scene: id.to_string(),
-            reason: match text {
-                Some(t) => format!(
-                    "its attribute `{STATUS}` is {t:?}: must be running, complete or failed"
-                ),
-                None => format!("it has no attribute `{STATUS}`"),
-            },
-        })
+/// The status in a scene group's attributes `a`: `None` where the
+/// attribute is missing or names no status (a group a stopped run left
+/// half written, or one this layout does not know): not complete.
+pub fn status_in(a: &std::collections::HashMap<String, hdf5_pure::AttrValue>) -> Option<Status> {
+    attr_str(a, STATUS).as_deref().and_then(Status::parse)
 }

@@ -115,9 +115,6 @@ pub const FLOW_STEPS: &str = "flow_steps";
 pub const LIMIT_POINTS: &str = "limit_points";
 /// Scene attribute: limit points crossed over all stored steps.
 pub const LIMIT_POINTS_TOTAL: &str = "limit_points_total";
-/// Scene status of a scene whose steps are being written (a run killed
-/// while solving leaves it; a resumed sweep redoes the scene).
-pub const RUNNING: &str = "running";
 /// Series: factorisations.
 pub const FACTORIZATIONS: &str = "factorizations";
 /// Series: local solves of a concentrated residual.

@@ -129,8 +129,9 @@ impl SweepFile {
         Ok(self.file.as_ref().expect("opened"))
     }
 
-    /// Status of every scene in the file.
-    pub fn statuses(&mut self) -> Result<BTreeMap<String, Status>, StoreError> {
+    /// Status of every scene in the file (`None`: a group whose status
+    /// names none, redone on resume).
+    pub fn statuses(&mut self) -> Result<BTreeMap<String, Option<Status>>, StoreError> {
         let path = self.path.clone();
         let f = self.file()?;
         let g = f.group(SCENES).map_err(|e| h5(&path, e))?;
@@ -140,8 +141,7 @@ impl SweepFile {
                 .group(&format!("{SCENES}/{id}"))
                 .and_then(|s| s.attrs())
                 .map_err(|e| h5(&path, e))?;
-            let status = crate::file::status_of(&path.display().to_string(), &id, &a)?;
-            out.insert(id, status);
+            out.insert(id, crate::file::status_in(&a));
         }
         Ok(out)
     }

@@ -11,6 +11,7 @@ use fibernet_analysis::file::{analyze_all, FileAnalysis, Source};
 use fibernet_analysis::AnalysisError;
 use fibernet_core::record::SceneRecord;
 use fibernet_store::file::ResultFile;
+use fibernet_store::StoreError;
 
 use crate::error::SweepError;
 
@@ -40,9 +41,19 @@ pub fn analyze_file(
 ) -> Result<FileAnalysis, SweepError> {
     let fa = {
         let f = ResultFile::open(path)?;
-        analyze_all(&FileSource(&f), o, progress).map_err(|cause| SweepError::Analysis {
-            path: path.display().to_string(),
-            cause,
+        analyze_all(&FileSource(&f), o, progress).map_err(|cause| match cause {
+            // The file's own error, not a measure's: as the store gave it.
+            AnalysisError::Source(e) => match e.downcast::<StoreError>() {
+                Ok(e) => SweepError::Store(*e),
+                Err(e) => SweepError::Analysis {
+                    path: path.display().to_string(),
+                    cause: AnalysisError::Source(e),
+                },
+            },
+            cause => SweepError::Analysis {
+                path: path.display().to_string(),
+                cause,
+            },
         })?
     };
     fibernet_store::analysis::store(path, &fa)?;
@@ -57,8 +68,8 @@ pub fn plot_file(path: &Path, fa: &FileAnalysis, dir: &Path) -> Result<Vec<Strin
         cause,
     })?;
     let f = ResultFile::open(path)?;
-    let analysis = |cause| SweepError::Analysis {
-        path: path.display().to_string(),
+    let analysis = |cause| SweepError::Figures {
+        dir: dir.display().to_string(),
         cause,
     };
     let figures = paper::figures(fa, &FileSource(&f)).map_err(analysis)?;

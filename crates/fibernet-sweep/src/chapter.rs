@@ -28,7 +28,7 @@ fn io(path: &Path, cause: std::io::Error) -> SweepError {
 fn coverage(plan: &[Planned], results: &Path, exceptions: &[String]) -> Result<String, SweepError> {
     let status = SweepFile::open(results)?.statuses()?;
     let planned: Vec<&str> = plan.iter().map(|p| p.id.as_str()).collect();
-    let complete = |id: &str| status.get(id) == Some(&Status::Complete);
+    let complete = |id: &str| status.get(id) == Some(&Some(Status::Complete));
     Ok(fibernet_analysis::report::study::coverage(
         &planned, &complete, exceptions,
     ))
@@ -67,8 +67,8 @@ pub fn write_chapter(
     std::fs::create_dir_all(&dir).map_err(|cause| io(&dir, cause))?;
     let mut files = Vec::new();
     for f in study_figures::figures(&a) {
-        let drawn = render(&dir, &f).map_err(|cause| SweepError::Analysis {
-            path: results.display().to_string(),
+        let drawn = render(&dir, &f).map_err(|cause| SweepError::Figures {
+            dir: dir.display().to_string(),
             cause,
         })?;
         for p in drawn {

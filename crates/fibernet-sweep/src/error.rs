@@ -20,6 +20,15 @@ pub enum SweepError {
         #[source]
         cause: fibernet_analysis::AnalysisError,
     },
+    /// Drawing the figures failed.
+    #[error("drawing the figures into {dir}")]
+    Figures {
+        /// The folder of the figures.
+        dir: String,
+        /// Why.
+        #[source]
+        cause: fibernet_analysis::AnalysisError,
+    },
     /// A sheet's modulus cannot be taken from this result file.
     #[error("{path}: {reason}")]
     MuFrom {

@@ -28,13 +28,13 @@
 //! axes = { "network.concentration_mg_ml" = [2.0, 3.0, 4.0, 5.0] }
 //! ```
 
-use fibernet_core::scene::Kind;
 use serde::{Deserialize, Serialize};
 
 use fibernet_core::params::material::Material;
 use fibernet_core::params::scene::{ContractionSpec, DomainSpec, NetworkGenSpec};
 use fibernet_core::params::SolverSpec;
 use fibernet_core::scene::cells::CellBoundary;
+use fibernet_core::scene::Kind;
 use fibernet_core::scene::{CellSceneSpec, CellsSpec, SceneSpec};
 
 use crate::error::SweepError;

@@ -6,7 +6,10 @@
 //! their plans ([`plan`]: cell grids in [`grid`], parameter axes of any
 //! kind in [`axes`], studies of model choices in [`study`]), parallel runs with resume ([`schedule`]), shards and
 //! merging ([`merge`]), Slurm job arrays ([`slurm`]) and progress
-//! ([`progress`]).
+//! ([`progress`]); analysing a file and drawing its figures ([`analyze`]),
+//! the report of `reproduce` ([`report`]) and a study's chapter
+//! ([`chapter`]), timing one scene ([`bench`]), the compiled-in presets
+//! ([`presets`]) and a sheet's modulus from a file ([`mu_from`]).
 
 pub mod analyze;
 pub mod axes;

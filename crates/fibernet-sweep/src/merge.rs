@@ -63,7 +63,7 @@ pub fn merge(inputs: &[PathBuf], output: &Path, command: &str) -> Result<MergeSu
         }
         let rf = ResultFile::open(p)?;
         for sid in rf.scene_ids()? {
-            let complete = rf.status(&sid)? == Status::Complete;
+            let complete = rf.status(&sid)? == Some(Status::Complete);
             match chosen.get(&sid) {
                 Some((_, true)) => {}
                 Some((_, false)) if !complete => {}

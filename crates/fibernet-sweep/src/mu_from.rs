@@ -22,9 +22,12 @@ pub fn set_mu_from(
         reason,
     };
     let SceneSpec::NeoHookean(s) = spec else {
-        return Err(refuse(format!(
-            "a sheet's modulus applies to neo_hookean scenes, got a {} scene",
-            spec.kind()
+        return Err(SweepError::Core(fibernet_core::CoreError::invalid(
+            "kind",
+            format!(
+                "a modulus from a file applies to neo_hookean scenes, got a {} scene",
+                spec.kind()
+            ),
         )));
     };
     let fa = fibernet_store::analysis::read(from)?;

@@ -6,9 +6,9 @@
 //! - any other kind ([`SceneSweep`]): a base scene crossed with axes of its
 //!   parameters.
 
-use fibernet_core::scene::Kind;
 use serde::{Deserialize, Serialize};
 
+use fibernet_core::scene::Kind;
 use fibernet_core::scene::SceneSpec;
 
 pub use crate::axes::SceneSweep;
@@ -86,7 +86,8 @@ pub(crate) fn sorted_unique(mut out: Vec<Planned>) -> Result<Vec<Planned>, Sweep
 
 impl SweepSpec {
     /// The planned scenes of the sweep whose canonical JSON is `config`
-    /// that are not among `ids` (`None` when `config` is not a sweep's).
+    /// that are not among `ids` (`None` when `config` is not a sweep's or
+    /// does not plan).
     pub fn missing(config: &str, ids: &[String]) -> Option<Vec<String>> {
         let spec: SweepSpec = serde_json::from_str(config).ok()?;
         let plan = spec.plan().ok()?;

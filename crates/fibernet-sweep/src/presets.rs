@@ -21,3 +21,17 @@ pub const NAMES: [&str; 4] = ["smoke", "quick", "paper", "calibrated"];
 pub fn text(name: &str) -> Option<&'static str> {
     PRESETS.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_names_are_the_presets_and_each_is_named_as_its_file_says() {
+        assert_eq!(NAMES, PRESETS.map(|(n, _)| n));
+        for (name, text) in PRESETS {
+            let spec = crate::plan::SweepSpec::from_toml(text).unwrap();
+            assert_eq!(spec.name(), name);
+        }
+    }
+}

@@ -178,7 +178,7 @@ pub fn run_sweep(
     let mut todo = Vec::new();
     for p in selected {
         match status.get(&p.id) {
-            Some(Status::Complete) => summary.skipped += 1,
+            Some(Some(Status::Complete)) => summary.skipped += 1,
             Some(_) => {
                 file.remove_scene(&p.id)?;
                 summary.redone += 1;

@@ -14,8 +14,9 @@
 mod rheology;
 pub mod study;
 
-use fibernet_core::scene::Kind;
 use serde::{Deserialize, Serialize};
+
+use fibernet_core::scene::Kind;
 
 use crate::analysis::SceneAnalysis;
 use crate::ensemble::{pool_rings, spread, zone_ensemble, zone_of, Profile, Spread};

@@ -2,11 +2,12 @@
 //! 50 J/m^3 of Sec. 3.1) against this run's shear ensembles and fiber.
 
 use super::{claim, fmt_opt, fmt_spread, Claim, Expect};
+use fibernet_core::scene::Kind;
+
 use crate::calibration::{CalibrationMap, CalibrationPoint, FEW_100_MPA};
 use crate::ensemble::Spread;
 use crate::file::FileAnalysis;
 use crate::rheology::{CurveSummary, RheologyGroup};
-use fibernet_core::scene::Kind;
 
 /// A knee of a curve summary.
 type KneeOf = fn(&CurveSummary) -> Option<f64>;

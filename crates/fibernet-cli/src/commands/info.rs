@@ -62,8 +62,8 @@ pub fn run(args: InfoArgs) -> Result<()> {
         let a = f
             .attrs(&format!("{SCENES}/{id}"))
             .with_context(|| format!("scene {id}"))?;
-        let status = f.status(id)?;
-        if status == Status::Complete {
+        let status = fibernet_store::file::status_in(&a);
+        if status == Some(Status::Complete) {
             complete += 1;
         } else {
             failed += 1;
@@ -88,7 +88,7 @@ pub fn run(args: InfoArgs) -> Result<()> {
             "{:<34} {:<8} {:<9} {:>9} {:>3}/{:<3} {:>8} {:>10.2} {:>7} {:>9} {:>8}  {}",
             id,
             at.str(KIND)?,
-            status,
+            status.map_or("-", Status::as_str),
             int(N_FREE_DOFS)?,
             int(STEPS_COMPLETED)?,
             int(STEPS_REQUESTED)?,
@@ -100,23 +100,25 @@ pub fn run(args: InfoArgs) -> Result<()> {
             if warnings.is_empty() { "-" } else { "WARNING" }
         );
         if a.contains_key(REFINED_SEGMENTS) {
-            let float = |k: &str| at.f64(k);
+            // Files of the first refinement lack some of these: `-`.
+            let show = |k: &str| at.show(k);
             println!(
                 "    refined by the indicator: {} segments above {} rad got {} elements (first pass: \
-                 {} elements, {} steps, {} iterations, {:.2} s)",
-                int(REFINED_SEGMENTS)?,
-                float(REFINE_ABOVE_RAD)?,
-                int(REFINE_N_EL)?,
-                int(FIRST_PASS_ELEMENTS)?,
-                int(REFINE_FIRST_PASS_STEPS)?,
-                int(FIRST_PASS_ITERATIONS)?,
-                float(FIRST_PASS_WALL_TIME)?
+                 {} elements, {} steps, {} iterations, {} s)",
+                show(REFINED_SEGMENTS),
+                show(REFINE_ABOVE_RAD),
+                show(REFINE_N_EL),
+                show(FIRST_PASS_ELEMENTS),
+                show(REFINE_FIRST_PASS_STEPS),
+                show(FIRST_PASS_ITERATIONS),
+                at.f64(FIRST_PASS_WALL_TIME)
+                    .map_or("-".to_string(), |t| format!("{t:.2}"))
             );
         }
         for w in warnings.lines() {
             println!("    warning: {w}");
         }
-        if status != Status::Complete {
+        if status != Some(Status::Complete) {
             println!("    error: {}", at.str(ERROR)?);
         }
     }

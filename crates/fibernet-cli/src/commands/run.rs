@@ -75,6 +75,12 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
         mut config_json,
     } = super::input::read(args.scene.as_deref(), args.network.as_deref(), &[])?;
     if let Some(from) = &args.mu_from {
+        if !matches!(spec, SceneSpec::NeoHookean(_)) {
+            anyhow::bail!(
+                "--mu-from applies to neo_hookean scenes, got a {} scene",
+                spec.kind()
+            );
+        }
         fibernet_sweep::mu_from::set_mu_from(&mut spec, from, args.concentration)
             .context("--mu-from")?;
         config_json = serde_json::to_string(&spec)?;

@@ -13,8 +13,8 @@
 //! - its description for the result file (attributes and node or element sets).
 //!
 //! The runner (`fibernet-sweep`), the file codec (`fibernet-store`) and the
-//! analysis see only these, so adding a kind means one module here and one
-//! variant of [`SceneSpec`].
+//! analysis see only these, so adding a kind means one module here, its
+//! name in [`Kind`] and one variant of [`SceneSpec`] (ARCHITECTURE.md).
 
 pub mod boundary;
 pub mod cells;

@@ -64,8 +64,7 @@ impl RandomNetwork {
         }
     }
 
-    /// The attributes a scene records of its network: the seed, what
-    /// pruning removed and the facts (JSON).
+    /// The attribute of the network's seed.
     pub(crate) fn seed_attr(seed: u64) -> (String, Meta) {
         (SEED.to_string(), Meta::I64(seed as i64))
     }

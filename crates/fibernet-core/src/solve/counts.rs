@@ -6,7 +6,7 @@
 use std::ops::AddAssign;
 
 /// Counts of the solver's work, summed over a level, a step or a run.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct Counts {
     /// Iterations (Newton, FIRE or flow steps), failed attempts included.
     pub iterations: usize,
@@ -50,10 +50,11 @@ pub struct Counts {
 
 impl Counts {
     /// Add the work of a minimisation, accepted or not: its iterations and
-    /// factorisations, its Krylov and local solves.
+    /// factorisations (zero pivots included), its Krylov and local solves.
     pub fn add_work(&mut self, o: &Counts) {
         self.iterations += o.iterations;
         self.factorizations += o.factorizations;
+        self.zero_pivots += o.zero_pivots;
         self.reused += o.reused;
         self.krylov_iterations += o.krylov_iterations;
         self.local_solves += o.local_solves;
@@ -76,7 +77,6 @@ impl AddAssign<&Counts> for Counts {
     fn add_assign(&mut self, o: &Counts) {
         self.add_work(o);
         self.add_accepted(o);
-        self.zero_pivots += o.zero_pivots;
         self.levels += o.levels;
         self.cuts += o.cuts;
         self.limit_points += o.limit_points;

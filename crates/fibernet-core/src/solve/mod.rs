@@ -13,7 +13,8 @@
 //! - [`stepping`]: load factor from 0 to 1 on one quasi-static path, with
 //!   sub-increments by a path-error estimate, limit points and fallback;
 //! - [`floppy`]: unrestrained rigid-body modes, found before any solve;
-//! - [`timing`]: wall time per phase (assembly, factorisation, solves, line search).
+//! - [`timing`]: wall time per phase (assembly, factorisation, solves, line search);
+//! - [`counts`]: the solver's work as counts, from a level to a run.
 
 mod block_ldlt;
 pub mod counts;

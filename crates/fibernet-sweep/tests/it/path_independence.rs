@@ -145,26 +145,46 @@ fn check(
     points
 }
 
-/// Single cells of AR 1, 4 and 16 to 55 % in 11 and 22 steps, two seeds,
+/// Single cells of AR 1, 4 and 16 to 55 % in 11 and 22 steps, seed `seed`,
 /// 25 um of network around them.
-#[test]
-fn single_cells_reach_the_same_states_in_11_and_22_steps() {
+fn single_cells(seed: u64) {
     let points: usize = [1.0, 4.0, 16.0]
         .iter()
-        .map(|&ar| check(ar, 1, &[1, 2], 0.55, 11, 25.0, 0.0))
+        .map(|&ar| check(ar, 1, &[seed], 0.55, 11, 25.0, 0.0))
         .sum();
     assert!(points > 0, "no limit point crossed: the test means nothing");
 }
 
 /// Pairs of AR 1 and AR 16 cells 50 um apart to 90 % in 18 and 36 steps,
-/// two seeds, 25 um of network around them.
-#[test]
-fn pairs_reach_the_same_states_in_18_and_36_steps() {
+/// seed `seed`, 25 um of network around them.
+fn pairs(seed: u64) {
     let points: usize = [1.0, 16.0]
         .iter()
-        .map(|&ar| check(ar, 2, &[1, 2], 0.9, 18, 25.0, 0.0))
+        .map(|&ar| check(ar, 2, &[seed], 0.9, 18, 25.0, 0.0))
         .sum();
     assert!(points > 0, "no limit point crossed: the test means nothing");
+}
+
+// One test per seed, so that the test threads share the work.
+
+#[test]
+fn single_cells_of_seed_1_reach_the_same_states_in_11_and_22_steps() {
+    single_cells(1);
+}
+
+#[test]
+fn single_cells_of_seed_2_reach_the_same_states_in_11_and_22_steps() {
+    single_cells(2);
+}
+
+#[test]
+fn pairs_of_seed_1_reach_the_same_states_in_18_and_36_steps() {
+    pairs(1);
+}
+
+#[test]
+fn pairs_of_seed_2_reach_the_same_states_in_18_and_36_steps() {
+    pairs(2);
 }
 
 /// The quick preset's single cells (60 um + 3 semi-axes of network), both
