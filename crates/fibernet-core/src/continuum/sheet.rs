@@ -27,6 +27,7 @@ pub struct SheetMaterial {
     /// Small-strain shear modulus, Pa (= pN/um^2).
     pub mu_pa: f64,
     /// Thickness (the networks' slab depth `h_ref`), um.
+    /// Default: `25.0`.
     pub thickness_um: f64,
 }
 

@@ -30,12 +30,16 @@ pub enum BeamTheory {
 #[serde(deny_unknown_fields, default)]
 pub struct Material {
     /// Young's modulus `E`, Pa (= pN/um^2).
+    /// Default: `2.0e8`.
     pub young_modulus_pa: f64,
     /// Poisson ratio `nu`, in (-1, 0.5).
+    /// Default: `0.3`.
     pub poisson_ratio: f64,
     /// Fiber radius `r_f`, um.
+    /// Default: `0.125`.
     pub radius_um: f64,
     /// Local beam theory.
+    /// Default: `"timoshenko"`.
     #[serde(default)]
     pub beam: BeamTheory,
 }

@@ -24,6 +24,7 @@ pub struct DomainSpec {
 #[serde(deny_unknown_fields)]
 pub struct NetworkGenSpec {
     /// Fiber length `L`, um.
+    /// Default: `10.0`.
     #[serde(default = "default_fiber_length")]
     pub fiber_length_um: f64,
     /// Collagen concentration `c`, mg/ml (mapped to a line density, see [`NetworkGenSpec::line_density`]).
@@ -33,13 +34,16 @@ pub struct NetworkGenSpec {
     #[serde(default)]
     pub line_density_per_um: Option<f64>,
     /// Depth of the slab whose fibers are laid into the plane, um.
+    /// Default: `25.0`.
     #[serde(default = "default_h_ref")]
     pub h_ref_um: f64,
     /// Seed of the network's random generator.
+    /// Default: `1`.
     #[serde(default = "default_seed")]
     pub seed: u64,
     /// Beam elements per segment (>= 2 in cell scenes: one cannot buckle);
     /// with `element_length_um`, the most per segment.
+    /// Default: `4`.
     #[serde(default = "default_n_el")]
     pub n_el: usize,
     /// Elements by segment length (adaptive), um: a segment of length `L`
@@ -50,9 +54,11 @@ pub struct NetworkGenSpec {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub element_length_um: Option<f64>,
     /// Crossings closer than this fraction of `L` along a fiber merge into one node.
+    /// Default: `0.001`.
     #[serde(default = "default_merge")]
     pub merge_tolerance: f64,
     /// Remove dangling ends (exact: they carry no load).
+    /// Default: `true`.
     #[serde(default = "yes")]
     pub prune_dangling: bool,
     /// Generate the fibers over this box (um, centred, at least the domain)
@@ -61,6 +67,7 @@ pub struct NetworkGenSpec {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub generation_box_um: Option<[f64; 2]>,
     /// How fibers join at a crossing.
+    /// Default: `"welded"`.
     #[serde(default, skip_serializing_if = "Crosslink::is_welded")]
     pub crosslinks: Crosslink,
     /// Refinement by the discretisation indicator: the load path is solved
@@ -81,10 +88,12 @@ pub struct RefineSpec {
     /// exceeded this at a stored step of the first pass, rad.
     pub above_rad: f64,
     /// Elements of a refined segment (more than the first pass gave it).
+    /// Default: `8`.
     #[serde(default = "default_refine_n_el")]
     pub n_el: usize,
     /// Equal load steps of the first pass (it only finds the segments:
     /// measured, two steps flag the same segments as the scene's eleven).
+    /// Default: `2`.
     #[serde(default = "default_first_pass_steps")]
     pub first_pass_steps: usize,
 }
@@ -138,8 +147,10 @@ fn yes() -> bool {
 #[serde(deny_unknown_fields, default)]
 pub struct ContractionSpec {
     /// Largest contraction strain, in (0, 1).
+    /// Default: `0.55`.
     pub max: f64,
     /// Step, in (0, max].
+    /// Default: `0.025`.
     pub step: f64,
 }
 

@@ -23,6 +23,7 @@ pub enum SolverMethod {
 #[serde(deny_unknown_fields, default)]
 pub struct SolverSpec {
     /// Which minimiser.
+    /// Default: `"newton"`.
     pub method: SolverMethod,
     /// Newton options.
     pub newton: NewtonOptions,
@@ -31,6 +32,7 @@ pub struct SolverSpec {
     /// Load stepping options.
     pub stepping: StepOptions,
     /// Try FIRE where Newton fails at the smallest increment (Newton only).
+    /// Default: `true`.
     pub fallback: bool,
 }
 

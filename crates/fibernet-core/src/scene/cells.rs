@@ -71,15 +71,18 @@ pub struct CellsSpec {
     /// Aspect ratio `a / b` (>= 1).
     pub aspect_ratio: f64,
     /// Cell area `pi a b`, um^2.
+    /// Default: `50.0`.
     #[serde(default = "default_area")]
     pub area_um2: f64,
     /// One cell at the centre, or two on the x axis.
+    /// Default: `1`.
     #[serde(default = "default_count")]
     pub count: usize,
     /// Centre-to-centre separation of two cells, um.
     #[serde(default)]
     pub separation_um: Option<f64>,
     /// Direction of the long axes from x, degrees.
+    /// Default: `0.0`.
     #[serde(default)]
     pub angle_deg: f64,
     /// Clamp the rotation of the nodes on the cell surface (default: free).

@@ -48,12 +48,15 @@ pub struct FiberSceneSpec {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub name: Option<String>,
     /// Fiber length `L`, um.
+    /// Default: `4.0`.
     #[serde(default = "default_length")]
     pub length_um: f64,
     /// Angle of the fiber to the x axis, degrees in `(0, 180)` (90: vertical).
+    /// Default: `90.0`.
     #[serde(default = "default_angle")]
     pub angle_deg: f64,
     /// Elements along the fiber.
+    /// Default: `32`.
     #[serde(default = "default_n_el")]
     pub n_el: usize,
     /// Fiber material.

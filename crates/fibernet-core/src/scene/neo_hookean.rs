@@ -93,14 +93,19 @@ pub enum SheetElement {
 #[serde(deny_unknown_fields, default)]
 pub struct SheetMeshSpec {
     /// Edge length at the cells, in `r0` (and at most a quarter of the short semi-axis).
+    /// Default: `0.1`.
     pub h_hole_r0: f64,
     /// Edge length far from the cells, in `r0`.
+    /// Default: `2.0`.
     pub h_far_r0: f64,
     /// Growth of the edge length per unit distance.
+    /// Default: `0.3`.
     pub grading: f64,
     /// Smallest angle, degrees.
+    /// Default: `25.0`.
     pub min_angle_deg: f64,
     /// Element type.
+    /// Default: `"tri6"`.
     pub element: SheetElement,
 }
 

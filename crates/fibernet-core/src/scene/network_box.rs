@@ -63,6 +63,7 @@ pub struct BoxSceneSpec {
     #[serde(default)]
     pub material: Material,
     /// The moving edge (the opposite one is clamped).
+    /// Default: `"top"`.
     #[serde(default, skip_serializing_if = "Edge::is_top")]
     pub loaded_edge: Edge,
     /// Nominal strain steps (`max` below 2).

@@ -33,25 +33,35 @@ pub struct FireOptions {
     /// Convergence tolerances.
     pub tolerances: Tolerances,
     /// Iteration limit per level (a fallback that needs more is not converging).
+    /// Default: `200000`.
     pub max_iterations: usize,
     /// Time budget per level, s: past it the level fails with
     /// [`LevelFailure::TimeLimit`] and what converged before it is kept.
+    /// Default: `300.0`.
     pub max_seconds: f64,
     /// Initial time step (scaled units).
+    /// Default: `0.05`.
     pub dt_start: f64,
     /// Largest time step.
+    /// Default: `0.5`.
     pub dt_max: f64,
     /// Steps with `P > 0` before `dt` may grow.
+    /// Default: `5`.
     pub n_delay: usize,
     /// Growth factor of `dt`.
+    /// Default: `1.1`.
     pub f_inc: f64,
     /// Reduction factor of `dt`.
+    /// Default: `0.5`.
     pub f_dec: f64,
     /// Initial mixing parameter.
+    /// Default: `0.1`.
     pub alpha_start: f64,
     /// Decay of the mixing parameter.
+    /// Default: `0.99`.
     pub f_alpha: f64,
     /// Iterations between recomputations of the masses.
+    /// Default: `2000`.
     pub mass_refresh: usize,
 }
 

@@ -49,9 +49,11 @@ use crate::model::EnergyModel;
 pub struct Tolerances {
     /// Relative residual: `|R| <= residual_rel * force_scale` (force scale: the
     /// norm of all internal forces, reactions included, plus applied loads).
+    /// Default: `1e-9`.
     pub residual_rel: f64,
     /// Energy change: `|dU| <= energy_rel * max(|U|, floor)` (Newton: the
     /// Newton decrement `|R . du|`; FIRE: the change over one iteration).
+    /// Default: `1e-12`.
     pub energy_rel: f64,
 }
 

@@ -112,45 +112,59 @@ pub struct NewtonOptions {
     /// Convergence tolerances.
     pub tolerances: Tolerances,
     /// Iteration limit per level.
+    /// Default: `50`.
     pub max_iterations: usize,
     /// Backtracking line search on the energy.
+    /// Default: `true`.
     pub line_search: bool,
     /// `LDL^T` with inertia and the `K + mu D` shift (else plain `LL^T`).
+    /// Default: `true`.
     pub regularize: bool,
     /// Full steps allowed without energy decrease before backtracking (0: monotone).
+    /// Default: `4`.
     pub watchdog: usize,
     /// Leave saddles along negative curvature.
+    /// Default: `true`.
     pub escape_saddles: bool,
     /// First shift tried.
+    /// Default: `1e-6`.
     pub mu0: f64,
     /// Largest shift before giving up.
+    /// Default: `1e8`.
     pub mu_max: f64,
     /// Seek steps by Krylov iterations preconditioned with a held stable
     /// factor before factoring afresh.
+    /// Default: `false`.
     pub reuse_factor: bool,
     /// Krylov iterations per Newton iteration before a fresh factorisation.
+    /// Default: `20`.
     pub krylov_max_iterations: usize,
     /// Relative linear residual of a Krylov step, `|K du + R| / |R|`.
+    /// Default: `1e-10`.
     pub krylov_tolerance: f64,
     /// An iterate whose residual has converged is accepted on the held
     /// factor, without a factorisation of its own, when that factor is
     /// positive definite, belongs to an iterate at most `1 + chord_steps`
     /// corrections before, and that iterate's relative residual was at most
     /// this (0: always factor the converged iterate afresh).
+    /// Default: `1e-3`.
     pub inertia_residual: f64,
     /// Chord steps per level: an iterate after a full step from such a held
     /// factor, whose residual has not converged but fell at least tenfold
     /// over the last step, is stepped with the held factor instead of a
     /// fresh one (0: never).
+    /// Default: `2`.
     pub chord_steps: usize,
     /// The step where the tangent has negative pivots and the residual has
     /// not converged.
+    /// Default: `"flip"`.
     pub indefinite_step: IndefiniteStep,
     /// With [`IndefiniteStep::Flip`], a negative pivot `d_j` becomes
     /// `max(|d_j|, flip_floor |K_jj|)`: along the unstable modes the step is
     /// then no longer than a diagonally scaled gradient step (1: measured to
     /// follow the shifted steps' path; 0 flips only, and tiny pivots give
     /// long steps that reached other branches).
+    /// Default: `1.0`.
     pub flip_floor: f64,
     /// Local solves of a concentrated residual before a global
     /// factorisation (nonlinear elimination, [`super::relax`]).

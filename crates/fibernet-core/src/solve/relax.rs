@@ -37,22 +37,30 @@ use crate::model::EnergyModel;
 #[serde(deny_unknown_fields, default)]
 pub struct RelaxOptions {
     /// Relax before a global factorisation where the conditions below hold.
+    /// Default: `true`.
     pub enabled: bool,
     /// Only where the relative residual is above this.
+    /// Default: `1e-6`.
     pub above_rel: f64,
     /// The seeds carry this share of `|R|^2`.
+    /// Default: `0.999`.
     pub share: f64,
     /// At most this many seed DOFs (the largest, where more would be needed
     /// for `share`).
+    /// Default: `5000`.
     pub max_seeds: usize,
     /// Rings of neighbours added around the seeds.
+    /// Default: `10`.
     pub hops: usize,
     /// The local unknowns are at most this share of the free DOFs (the
     /// rings stop growing there).
+    /// Default: `0.05`.
     pub max_unknowns_share: f64,
     /// Local solves per load level at most.
+    /// Default: `16`.
     pub max_per_level: usize,
     /// Iteration limit of a local solve.
+    /// Default: `30`.
     pub max_iterations: usize,
 }
 
