@@ -49,6 +49,7 @@
 
 pub mod analysis;
 pub mod attrs;
+pub mod codec;
 pub mod error;
 pub mod file;
 pub mod keys;
