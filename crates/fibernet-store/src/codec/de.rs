@@ -12,13 +12,18 @@ pub fn from_node<T: DeserializeOwned>(node: Node) -> Result<T, Error> {
     T::deserialize(node)
 }
 
-/// The number of rows of a group of columns (its first column's length).
+/// The number of rows of a group of columns (its first column's length;
+/// attributes beside the columns, such as `units`, are not columns).
 fn rows(node: &Node) -> Option<usize> {
     match node {
         Node::Seq(v) => Some(v.len()),
         Node::Map(entries) => entries.iter().find_map(|(_, n)| rows(n)),
         _ => None,
     }
+}
+
+fn is_column(n: &Node) -> bool {
+    matches!(n, Node::Seq(_) | Node::Map(_))
 }
 
 /// Row `i` of a group of columns.
@@ -31,9 +36,13 @@ fn row(node: &Node, i: usize) -> Result<Node, Error> {
         Node::Map(entries) => Ok(Node::Map(
             entries
                 .iter()
-                .map(|(k, n)| row(n, i).map(|r| (k.clone(), r)))
-                .collect::<Result<_, _>>()
-                .map_err(|e| Error(format!("column `{}`: {e}", entries[0].0)))?,
+                .filter(|(_, n)| is_column(n))
+                .map(|(k, n)| {
+                    row(n, i)
+                        .map(|r| (k.clone(), r))
+                        .map_err(|e| Error(format!("column `{k}`: {e}")))
+                })
+                .collect::<Result<_, _>>()?,
         )),
         other => Err(Error(format!(
             "a group of columns holds {}, not a column",
@@ -42,7 +51,8 @@ fn row(node: &Node, i: usize) -> Result<Node, Error> {
     }
 }
 
-struct Seq(std::vec::IntoIter<Node>);
+/// The elements of a sequence, and the index of the next.
+struct Seq(std::vec::IntoIter<Node>, usize);
 
 impl<'de> de::SeqAccess<'de> for Seq {
     type Error = Error;
@@ -50,7 +60,15 @@ impl<'de> de::SeqAccess<'de> for Seq {
         &mut self,
         seed: T,
     ) -> Result<Option<T::Value>, Error> {
-        self.0.next().map(|n| seed.deserialize(n)).transpose()
+        let i = self.1;
+        self.1 += 1;
+        self.0
+            .next()
+            .map(|n| {
+                seed.deserialize(n)
+                    .map_err(|e| Error(format!("element {i}: {e}")))
+            })
+            .transpose()
     }
     fn size_hint(&self) -> Option<usize> {
         Some(self.0.len())
@@ -59,7 +77,7 @@ impl<'de> de::SeqAccess<'de> for Seq {
 
 struct Map {
     entries: std::vec::IntoIter<(String, Node)>,
-    value: Option<Node>,
+    value: Option<(String, Node)>,
 }
 
 impl<'de> de::MapAccess<'de> for Map {
@@ -70,18 +88,20 @@ impl<'de> de::MapAccess<'de> for Map {
     ) -> Result<Option<K::Value>, Error> {
         match self.entries.next() {
             Some((k, v)) => {
-                self.value = Some(v);
-                seed.deserialize(k.into_deserializer()).map(Some)
+                let key = seed.deserialize(Key(k.clone())).map(Some);
+                self.value = Some((k, v));
+                key
             }
             None => Ok(None),
         }
     }
     fn next_value_seed<V: de::DeserializeSeed<'de>>(&mut self, seed: V) -> Result<V::Value, Error> {
-        let v = self
+        let (k, v) = self
             .value
             .take()
             .ok_or_else(|| Error("a value without its key".into()))?;
         seed.deserialize(v)
+            .map_err(|e| Error(format!("`{k}`: {e}")))
     }
 }
 
@@ -135,7 +155,7 @@ impl<'de> de::Deserializer<'de> for Node {
             Node::UInt(u) => visitor.visit_u64(u),
             Node::Float(x) => visitor.visit_f64(x),
             Node::Str(s) => visitor.visit_string(s),
-            Node::Seq(v) => visitor.visit_seq(Seq(v.into_iter())),
+            Node::Seq(v) => visitor.visit_seq(Seq(v.into_iter(), 0)),
             Node::Map(entries) => visitor.visit_map(Map {
                 entries: entries.into_iter(),
                 value: None,
@@ -161,6 +181,44 @@ impl<'de> de::Deserializer<'de> for Node {
 
     fn deserialize_f32<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value, Error> {
         self.deserialize_f64(visitor)
+    }
+
+    fn deserialize_u64<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value, Error> {
+        match self {
+            // An integer stored beside floats (a tuple `(usize, f64)`).
+            Node::Float(x) if x.fract() == 0.0 && x >= 0.0 && x <= u64::MAX as f64 => {
+                visitor.visit_u64(x as u64)
+            }
+            other => other.deserialize_any(visitor),
+        }
+    }
+
+    fn deserialize_i64<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value, Error> {
+        match self {
+            Node::Float(x) if x.fract() == 0.0 && x.abs() <= i64::MAX as f64 => {
+                visitor.visit_i64(x as i64)
+            }
+            other => other.deserialize_any(visitor),
+        }
+    }
+
+    fn deserialize_u8<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value, Error> {
+        self.deserialize_u64(visitor)
+    }
+    fn deserialize_u16<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value, Error> {
+        self.deserialize_u64(visitor)
+    }
+    fn deserialize_u32<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value, Error> {
+        self.deserialize_u64(visitor)
+    }
+    fn deserialize_i8<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value, Error> {
+        self.deserialize_i64(visitor)
+    }
+    fn deserialize_i16<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value, Error> {
+        self.deserialize_i64(visitor)
+    }
+    fn deserialize_i32<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value, Error> {
+        self.deserialize_i64(visitor)
     }
 
     fn deserialize_option<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value, Error> {
@@ -197,7 +255,7 @@ impl<'de> de::Deserializer<'de> for Node {
                 let items = (0..n)
                     .map(|i| row(&self, i))
                     .collect::<Result<Vec<_>, _>>()?;
-                visitor.visit_seq(Seq(items.into_iter()))
+                visitor.visit_seq(Seq(items.into_iter(), 0))
             }
             other => other.deserialize_any(visitor),
         }
@@ -242,7 +300,46 @@ impl<'de> de::Deserializer<'de> for Node {
     }
 
     forward_to_deserialize_any! {
-        i8 i16 i32 i64 i128 u8 u16 u32 u64 u128 char str string
+        i128 u128 char str string
         bytes byte_buf map struct identifier ignored_any
+    }
+}
+
+/// A map key: text, or an integer written as text.
+struct Key(String);
+
+impl<'de> de::Deserializer<'de> for Key {
+    type Error = Error;
+
+    fn deserialize_any<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value, Error> {
+        visitor.visit_string(self.0)
+    }
+
+    fn deserialize_u64<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value, Error> {
+        match self.0.parse::<u64>() {
+            Ok(u) => visitor.visit_u64(u),
+            Err(_) => visitor.visit_string(self.0),
+        }
+    }
+
+    fn deserialize_i64<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value, Error> {
+        match self.0.parse::<i64>() {
+            Ok(i) => visitor.visit_i64(i),
+            Err(_) => visitor.visit_string(self.0),
+        }
+    }
+
+    fn deserialize_u32<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value, Error> {
+        self.deserialize_u64(visitor)
+    }
+
+    fn deserialize_i32<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value, Error> {
+        self.deserialize_i64(visitor)
+    }
+
+    forward_to_deserialize_any! {
+        bool i8 i16 i128 u8 u16 u128 f32 f64 char str string bytes byte_buf option
+        unit unit_struct newtype_struct seq tuple tuple_struct map struct enum
+        identifier ignored_any
     }
 }

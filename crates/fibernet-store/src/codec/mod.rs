@@ -13,8 +13,14 @@
 //! - a sequence of structs is a group of columns: one dataset per field,
 //!   row `i` of each the `i`-th struct (nested structs: nested groups of
 //!   columns);
-//! - a nested struct is a subgroup; a variant with content is a group
-//!   holding one entry named for the variant.
+//! - a nested struct is a subgroup (a unit or a unit struct an empty
+//!   one); a variant with content is a group holding one entry named for
+//!   the variant, a variant without (`V`, `V(None)`) its name as text.
+//!
+//! Not supported: `None` inside a sequence, negative integers and integers
+//! above `u32::MAX` inside a sequence, text in two dimensions, three or more
+//! dimensions, and what serde buffers through `deserialize_any`
+//! (`#[serde(flatten)]`, internally tagged and untagged enums).
 
 mod de;
 mod node;
@@ -56,8 +62,10 @@ fn map_tree(entries: Vec<(String, Node)>) -> Result<Tree, Error> {
                 t.attr(&k, AttrValue::I64(i));
             }
             Node::UInt(u) => {
-                let i = i64::try_from(u).map_err(|_| at(Error(format!("{u} exceeds i64"))))?;
-                t.attr(&k, AttrValue::I64(i));
+                t.attr(
+                    &k,
+                    i64::try_from(u).map_or(AttrValue::U64(u), AttrValue::I64),
+                );
             }
             Node::Float(x) => {
                 t.attr(&k, AttrValue::F64(x));
@@ -96,26 +104,33 @@ fn scalars(items: &[Node]) -> Result<Data, Error> {
     let float = items.iter().any(|n| matches!(n, Node::Float(_)));
     let mut f = Vec::with_capacity(items.len());
     let mut u = Vec::with_capacity(items.len());
-    for n in items {
+    for (i, n) in items.iter().enumerate() {
         match *n {
             Node::Float(x) => f.push(x),
-            Node::Int(i) if float => f.push(i as f64),
+            Node::Int(v) if float => f.push(v as f64),
             Node::UInt(v) if float => f.push(v as f64),
-            Node::Int(i) => {
-                u.push(u32::try_from(i).map_err(|_| {
-                    Error(format!("integer datasets hold 0 to {}, got {i}", u32::MAX))
-                })?)
-            }
-            Node::UInt(v) => {
-                u.push(u32::try_from(v).map_err(|_| {
-                    Error(format!("integer datasets hold 0 to {}, got {v}", u32::MAX))
-                })?)
-            }
+            Node::Int(v) => u.push(u32::try_from(v).map_err(|_| {
+                Error(format!(
+                    "element {i}: integer datasets hold 0 to {}, got {v}",
+                    u32::MAX
+                ))
+            })?),
+            Node::UInt(v) => u.push(u32::try_from(v).map_err(|_| {
+                Error(format!(
+                    "element {i}: integer datasets hold 0 to {}, got {v}",
+                    u32::MAX
+                ))
+            })?),
             ref other => {
+                let none = if *other == Node::Absent {
+                    " (None has no stored form inside a sequence)"
+                } else {
+                    ""
+                };
                 return Err(Error(format!(
-                    "a dataset holds numbers, flags or text alike, got {} among them",
+                    "element {i}: a dataset holds numbers, flags or text alike, got {} among them{none}",
                     other.what()
-                )))
+                )));
             }
         }
     }
@@ -133,23 +148,27 @@ fn seq_into(t: &mut Tree, k: &str, items: Vec<Node>) -> Result<(), Error> {
         let Node::Map(first) = &items[0] else {
             unreachable!()
         };
-        let keys: Vec<String> = first.iter().map(|(k, _)| k.clone()).collect();
         let mut columns: Vec<(String, Vec<Node>)> =
-            keys.iter().map(|k| (k.clone(), Vec::new())).collect();
+            first.iter().map(|(k, _)| (k.clone(), Vec::new())).collect();
         for (i, item) in items.into_iter().enumerate() {
-            let Node::Map(entries) = item else {
+            let Node::Map(mut entries) = item else {
                 unreachable!()
             };
-            if entries.len() != keys.len() || entries.iter().zip(&keys).any(|((a, _), b)| a != b) {
-                return Err(Error(format!(
-                    "element {i} has other fields than the first"
-                )));
-            }
-            for ((_, v), (_, col)) in entries.into_iter().zip(columns.iter_mut()) {
-                if v == Node::Absent {
-                    return Err(Error(format!("element {i} leaves a field out")));
+            for (k, col) in columns.iter_mut() {
+                let at = entries.iter().position(|(e, _)| e == k);
+                match at.map(|p| entries.swap_remove(p).1) {
+                    Some(Node::Absent) | None => {
+                        return Err(Error(format!(
+                            "element {i} has no `{k}` (a column needs every row; None has no stored form inside a sequence)"
+                        )))
+                    }
+                    Some(v) => col.push(v),
                 }
-                col.push(v);
+            }
+            if let Some((k, _)) = entries.first() {
+                return Err(Error(format!(
+                    "element {i} has a field `{k}` the first element has not"
+                )));
             }
         }
         let group = map_tree(
@@ -177,6 +196,12 @@ fn seq_into(t: &mut Tree, k: &str, items: Vec<Node>) -> Result<(), Error> {
             }
             flat.extend(r);
         }
+        if flat.iter().any(|x| matches!(x, Node::Str(_))) {
+            return Err(Error(
+                "text datasets are one-dimensional: a sequence of sequences of text has no stored form"
+                    .into(),
+            ));
+        }
         t.dataset(k, scalars(&flat)?, vec![n, m as u64]);
         return Ok(());
     }
@@ -189,9 +214,15 @@ fn attr_node(v: &AttrValue) -> Node {
     if let Some(s) = v.as_str() {
         return Node::Str(s.to_string());
     }
+    let seq = Node::Seq;
     match v {
-        AttrValue::U8(b) => Node::Bool(*b != 0),
+        AttrValue::U8(b) => Node::UInt(u64::from(*b)),
         AttrValue::F64(x) => Node::Float(*x),
+        AttrValue::F64Array(v) => seq(v.iter().map(|&x| Node::Float(x)).collect()),
+        AttrValue::I64Array(v) => seq(v.iter().map(|&x| Node::Int(x)).collect()),
+        AttrValue::I32Array(v) => seq(v.iter().map(|&x| Node::Int(x.into())).collect()),
+        AttrValue::U32Array(v) => seq(v.iter().map(|&x| Node::UInt(x.into())).collect()),
+        AttrValue::U64Array(v) => seq(v.iter().map(|&x| Node::UInt(x)).collect()),
         AttrValue::F32(x) => Node::Float(f64::from(*x)),
         AttrValue::U16(u) => Node::UInt(u64::from(*u)),
         AttrValue::U32(u) => Node::UInt(u64::from(*u)),
@@ -211,7 +242,7 @@ fn data_nodes(d: &Data) -> Vec<Node> {
         Data::F64(v) => v.iter().map(|&x| Node::Float(x)).collect(),
         Data::F32(v) => v.iter().map(|&x| Node::Float(f64::from(x))).collect(),
         Data::U32(v) => v.iter().map(|&x| Node::UInt(u64::from(x))).collect(),
-        Data::U8(v) => v.iter().map(|&x| Node::Bool(x != 0)).collect(),
+        Data::U8(v) => v.iter().map(|&x| Node::UInt(u64::from(x))).collect(),
         Data::Str(v) => v.iter().map(|s| Node::Str(s.clone())).collect(),
     }
 }

@@ -28,10 +28,22 @@ pub struct MapBuilder {
 }
 
 fn wrap(variant: Option<&'static str>, content: Node) -> Node {
-    match variant {
-        Some(v) => Node::Map(vec![(v.to_string(), content)]),
-        None => content,
+    match (variant, content) {
+        // A variant with nothing inside (`V(None)`) is its name alone.
+        (Some(v), Node::Absent) => Node::Str(v.to_string()),
+        (Some(v), content) => Node::Map(vec![(v.to_string(), content)]),
+        (None, content) => content,
     }
+}
+
+/// A group or dataset name the tree can hold.
+fn name(k: &str) -> Result<String, Error> {
+    if k.is_empty() || k == "." || k.contains('/') {
+        return Err(Error(format!(
+            "{k:?} cannot name an HDF5 group, dataset or attribute"
+        )));
+    }
+    Ok(k.to_string())
 }
 
 impl ser::Serializer for NodeSerializer {
@@ -94,10 +106,10 @@ impl ser::Serializer for NodeSerializer {
         v.serialize(self)
     }
     fn serialize_unit(self) -> Result<Node, Error> {
-        Ok(Node::Absent)
+        Ok(Node::Map(Vec::new()))
     }
     fn serialize_unit_struct(self, _: &'static str) -> Result<Node, Error> {
-        Ok(Node::Absent)
+        Ok(Node::Map(Vec::new()))
     }
     fn serialize_unit_variant(
         self,
@@ -176,7 +188,9 @@ impl ser::SerializeSeq for SeqBuilder {
     type Ok = Node;
     type Error = Error;
     fn serialize_element<T: Serialize + ?Sized>(&mut self, v: &T) -> Result<(), Error> {
-        self.items.push(to_node(v)?);
+        let i = self.items.len();
+        self.items
+            .push(to_node(v).map_err(|e| Error(format!("element {i}: {e}")))?);
         Ok(())
     }
     fn end(self) -> Result<Node, Error> {
@@ -211,7 +225,7 @@ impl ser::SerializeMap for MapBuilder {
     type Error = Error;
     fn serialize_key<T: Serialize + ?Sized>(&mut self, k: &T) -> Result<(), Error> {
         match to_node(k)? {
-            Node::Str(s) => self.key = Some(s),
+            Node::Str(s) => self.key = Some(name(&s)?),
             Node::Int(i) => self.key = Some(i.to_string()),
             Node::UInt(i) => self.key = Some(i.to_string()),
             other => {
@@ -228,7 +242,8 @@ impl ser::SerializeMap for MapBuilder {
             .key
             .take()
             .ok_or_else(|| Error("a map value without its key".into()))?;
-        self.entries.push((key, to_node(v)?));
+        let value = to_node(v).map_err(|e| Error(format!("`{key}`: {e}")))?;
+        self.entries.push((key, value));
         Ok(())
     }
     fn end(self) -> Result<Node, Error> {
@@ -244,7 +259,9 @@ impl ser::SerializeStruct for MapBuilder {
         name: &'static str,
         v: &T,
     ) -> Result<(), Error> {
-        self.entries.push((name.to_string(), to_node(v)?));
+        let key = self::name(name)?;
+        let value = to_node(v).map_err(|e| Error(format!("`{key}`: {e}")))?;
+        self.entries.push((key, value));
         Ok(())
     }
     fn end(self) -> Result<Node, Error> {

@@ -173,3 +173,93 @@ fn a_missing_field_or_a_ragged_grid_is_named() {
     let e = to_tree(&1.5).unwrap_err().to_string();
     assert!(e.contains("a struct or a map"), "{e}");
 }
+
+#[test]
+fn the_edge_cases_a_reviewer_named_come_back_or_are_refused_by_name() {
+    use std::collections::{BTreeMap, HashMap};
+    #[derive(Debug, PartialEq, Serialize, Deserialize)]
+    enum Maybe {
+        V(Option<f64>),
+    }
+    #[derive(Debug, PartialEq, Serialize, Deserialize)]
+    struct Edge {
+        by_seed: HashMap<u32, f64>,
+        pair: (usize, f64),
+        rows: Vec<HashMap<String, f64>>,
+        variant_of_none: Maybe,
+        big: u64,
+        unit: (),
+    }
+    let mut a = HashMap::new();
+    a.insert("x".to_string(), 1.0);
+    a.insert("y".to_string(), 2.0);
+    let mut b = HashMap::new();
+    b.insert("y".to_string(), 4.0);
+    b.insert("x".to_string(), 3.0);
+    let e = Edge {
+        by_seed: [(1, 0.5), (2, 0.25)].into_iter().collect(),
+        pair: (11, 0.5),
+        rows: vec![a, b],
+        variant_of_none: Maybe::V(None),
+        big: u64::MAX,
+        unit: (),
+    };
+    let back: Edge = from_tree(&to_tree(&e).unwrap()).unwrap();
+    assert_eq!(back, e);
+    // A u8 attribute (as h5py writes a small integer) reads into an integer.
+    #[derive(Debug, Deserialize)]
+    struct Small {
+        x: u8,
+        flag: bool,
+    }
+    let mut t = Tree::default();
+    t.attr("x", AttrValue::U8(2)).attr("flag", AttrValue::U8(1));
+    let s: Small = from_tree(&t).unwrap();
+    assert_eq!((s.x, s.flag), (2, true));
+    // A column group with an attribute beside its columns.
+    let mut t = to_tree(&sample()).unwrap();
+    t.groups
+        .iter_mut()
+        .find(|(k, _)| k == "rings")
+        .unwrap()
+        .1
+        .attr("units", vstr("um"));
+    let back: Stored = from_tree(&t).unwrap();
+    assert_eq!(back.rings, sample().rings);
+    // Refusals name what and where.
+    #[derive(Serialize)]
+    struct Text2 {
+        labels: Vec<Vec<String>>,
+    }
+    let err = to_tree(&Text2 {
+        labels: vec![vec!["a".into()]],
+    })
+    .unwrap_err()
+    .to_string();
+    assert!(
+        err.contains("`labels`") && err.contains("one-dimensional"),
+        "{err}"
+    );
+    #[derive(Serialize)]
+    struct Holes {
+        v: Vec<Option<f64>>,
+    }
+    let err = to_tree(&Holes {
+        v: vec![Some(1.0), None],
+    })
+    .unwrap_err()
+    .to_string();
+    assert!(err.contains("`v`") && err.contains("element 1"), "{err}");
+    let mut t = to_tree(&sample()).unwrap();
+    let inner = &mut t.groups.iter_mut().find(|(k, _)| k == "inner").unwrap().1;
+    inner.attrs.retain(|(k, _)| k != "label");
+    let err = from_tree::<Stored>(&t).unwrap_err().to_string();
+    assert!(
+        err.contains("`inner`") && err.contains("missing field `label`"),
+        "{err}"
+    );
+    let mut bad = BTreeMap::new();
+    bad.insert("a/b".to_string(), 1.0);
+    let err = to_tree(&bad).unwrap_err().to_string();
+    assert!(err.contains("cannot name"), "{err}");
+}
