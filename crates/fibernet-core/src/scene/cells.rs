@@ -764,22 +764,21 @@ impl Scene for CellScene {
         attrs.push((R0.to_string(), Meta::F64(c.r0())));
         attrs.push((CELLS.to_string(), Meta::Str(cells_json(&self.cells))));
         attrs.extend(self.network.attrs());
-        let set = id_set;
         Description {
             attrs,
             sets: vec![
                 self.network.fiber_set(),
-                set(
+                id_set(
                     FIXED,
                     "clamped nodes (domain edge)",
                     self.fixed_nodes.clone(),
                 ),
-                set(
+                id_set(
                     CELL_NODES,
                     "nodes on the cell surfaces",
                     self.cell_nodes.clone(),
                 ),
-                set(
+                id_set(
                     CELL_OF,
                     "cell of each of cell_nodes",
                     self.cell_of.iter().map(|&c| c as u32).collect(),

@@ -485,15 +485,14 @@ impl Scene for BoxScene {
         Vec::new()
     }
     fn describe(&self) -> Description {
-        let set = id_set;
         let mut attrs = vec![RandomNetwork::seed_attr(self.spec.network.seed)];
         attrs.extend(self.network.attrs());
         Description {
             attrs,
             sets: vec![
                 self.network.fiber_set(),
-                set(BOTTOM, "clamped-edge nodes", self.bottom.clone()),
-                set(TOP, "moving-edge nodes", self.top.clone()),
+                id_set(BOTTOM, "clamped-edge nodes", self.bottom.clone()),
+                id_set(TOP, "moving-edge nodes", self.top.clone()),
             ],
         }
     }
