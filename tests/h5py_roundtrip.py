@@ -50,7 +50,7 @@ def main():
             for a in ["format", "fibernet_version", "created", "command"]:
                 check(f"root attr {a} is str", isinstance(f.attrs[a], str), repr(f.attrs.get(a)))
             check("format", f.attrs["format"] == "fibernet")
-            check("format_version", int(f.attrs["format_version"]) == 2)
+            check("format_version", int(f.attrs["format_version"]) == 3)
             cfg = json.loads(f["config"].attrs["json"])
             check("config round trip", cfg["nodes"] == spec["nodes"] and cfg["steps"] == s)
             g = f["scenes/euler-buckling"]

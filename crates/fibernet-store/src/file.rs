@@ -9,7 +9,7 @@ use fibernet_core::record::{SceneRecord, Status};
 use crate::error::StoreError;
 use crate::keys::*;
 use crate::record::{attr_str, read_record, Reader};
-use crate::{FORMAT, FORMAT_VERSION};
+use crate::{FORMAT, FORMAT_VERSION, OLDEST_FORMAT_VERSION};
 
 /// An open result file whose `format` and `format_version` have been checked.
 pub struct ResultFile {
@@ -67,9 +67,9 @@ pub(crate) fn check_format(file: &File, shown: &str) -> Result<(), StoreError> {
         .get(FORMAT_VERSION_ATTR)
         .and_then(|v| v.as_i64())
         .unwrap_or(0);
-    if version != FORMAT_VERSION {
+    if !(OLDEST_FORMAT_VERSION..=FORMAT_VERSION).contains(&version) {
         return Err(bad(format!(
-            "it has layout version {version} (written by fibernet {}), and this fibernet {} reads version {FORMAT_VERSION} only; \
+            "it has layout version {version} (written by fibernet {}), and this fibernet {} reads versions {OLDEST_FORMAT_VERSION} to {FORMAT_VERSION}; \
              rerun the scenes (`fibernet run` or `fibernet sweep` into a new file) to get the current layout",
             attr_str(&attrs, FIBERNET_VERSION).unwrap_or_else(|| "?".into()),
             env!("CARGO_PKG_VERSION")
@@ -180,6 +180,11 @@ impl ResultFile {
     /// A string dataset.
     pub fn strings(&self, path: &str) -> Result<Vec<String>, StoreError> {
         self.reader().strings(path)
+    }
+
+    /// The group at `path` as a tree (for the codec).
+    pub fn tree(&self, path: &str) -> Result<crate::tree::Tree, StoreError> {
+        crate::tree::read_tree(&self.file, path).map_err(|e| self.reader().err(path, e))
     }
 
     /// Datasets of the group at `path`, sorted.

@@ -5,11 +5,11 @@
 //! stored analysis of every scene, the phase diagrams, and an XDMF
 //! description beside every file for ParaView and meshio.
 //!
-//! Layout version 2 (tabled in docs/file-layout.md; `S` stored steps, `N` nodes, `M`
+//! Layout version 3 (tabled in docs/file-layout.md; `S` stored steps, `N` nodes, `M`
 //! elements of `k` nodes, `D` DOFs per node, `P` energy parts):
 //!
 //! ```text
-//! /                       attrs format = "fibernet", format_version = 2, fibernet_version,
+//! /                       attrs format = "fibernet", format_version = 3, fibernet_version,
 //!                               created (UTC, ISO 8601), command
 //! /config                 attr json: the whole input of the run
 //! /sweep                  (sweeps) attrs name, config_hash, total_scenes
@@ -66,5 +66,10 @@ pub use record::{attr_str, FieldPrecision};
 
 /// Value of the root attribute `format`.
 pub const FORMAT: &str = "fibernet";
-/// Version of this layout (1: before scene kinds, per-step fields in (S, N, 3) arrays).
-pub const FORMAT_VERSION: i64 = 2;
+/// Version of this layout (1: before scene kinds, per-step fields in (S, N,
+/// 3) arrays; 2: a sheet's analysis also as one JSON attribute; 3: a sheet's
+/// analysis as its columns, like a cell scene's).
+pub const FORMAT_VERSION: i64 = 3;
+/// The oldest layout this version reads (2 differs from 3 only in the
+/// stored analysis of sheets, which is read either way).
+pub const OLDEST_FORMAT_VERSION: i64 = 2;

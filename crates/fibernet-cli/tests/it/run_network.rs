@@ -216,7 +216,10 @@ fn file_layout_has_the_documented_shapes() {
     assert!((lf[0] - 1.0 / 8.0).abs() < 1e-15 && (lf[7] - 1.0).abs() < 1e-15);
     let root = f.attrs("/").unwrap();
     assert_eq!(attr_str(&root, "format").as_deref(), Some("fibernet"));
-    assert_eq!(root.get("format_version").and_then(|v| v.as_i64()), Some(2));
+    assert_eq!(
+        root.get("format_version").and_then(|v| v.as_i64()),
+        Some(fibernet_store::FORMAT_VERSION)
+    );
     assert!(attr_str(&f.attrs("config").unwrap(), "json")
         .unwrap()
         .contains("\"elements\""));

@@ -22,6 +22,7 @@
 //! dimensions, and what serde buffers through `deserialize_any`
 //! (`#[serde(flatten)]`, internally tagged and untagged enums).
 
+pub mod columns;
 mod de;
 mod node;
 mod ser;

@@ -118,7 +118,9 @@ fn other_layout_versions_are_refused() {
     write_tree_file(&path, &t).unwrap();
     let e = ResultFile::open(&path).err().unwrap().to_string();
     assert!(
-        e.contains("layout version 1") && e.contains("reads version 2") && e.contains("rerun"),
+        e.contains("layout version 1")
+            && e.contains("reads versions 2 to 3")
+            && e.contains("rerun"),
         "{e}"
     );
     std::fs::remove_dir_all(dir).ok();
