@@ -132,29 +132,108 @@ pub struct Pattern {
     pub diag_pos: Vec<u32>,
 }
 
+/// A block of elements in a pattern: a mesh and the DOF components its
+/// elements use at each node (all of them for the mesh's own model; `[0, 1]`
+/// for a continuum block on nodes that carry a rotation too). Its element
+/// vector holds, node by node, the listed components.
+#[derive(Debug, Clone, Copy)]
+pub struct Block<'a> {
+    /// The elements.
+    pub mesh: MeshRef<'a>,
+    /// The DOF components of each node, in the element vector's order.
+    pub components: &'a [usize],
+}
+
+/// The scatter positions of one element block in a pattern's value array.
+#[derive(Debug, Clone, Default)]
+pub struct Positions {
+    /// Entries of an element vector (`arity * components`).
+    pub element_dofs: usize,
+    /// Per element, `element_dofs^2` positions (local entry `(a, b)` at
+    /// `element_dofs * a + b`), or [`NONE`].
+    pub element_pos: Vec<u32>,
+}
+
+impl Positions {
+    /// The scatter positions of element `e`.
+    #[inline]
+    pub fn positions(&self, e: usize) -> &[u32] {
+        let kk = self.element_dofs * self.element_dofs;
+        &self.element_pos[e * kk..(e + 1) * kk]
+    }
+
+    /// Add the dense element matrix `ke` of element `e` into `values`.
+    #[inline]
+    pub fn scatter(&self, e: usize, ke: impl Fn(usize, usize) -> f64, values: &mut [f64]) {
+        let k = self.element_dofs;
+        let pos = self.positions(e);
+        for a in 0..k {
+            for b in 0..k {
+                let p = pos[k * a + b];
+                if p != NONE {
+                    values[p as usize] += ke(a, b);
+                }
+            }
+        }
+    }
+}
+
+/// The free indices (or [`NONE`]) of the element vector of `nodes` in a
+/// block using `components` of each node.
+fn block_free(dofs: &DofMap, nodes: &[u32], components: &[usize], out: &mut [u32]) {
+    let (d, c) = (dofs.dofs_per_node, components.len());
+    for (a, &n) in nodes.iter().enumerate() {
+        for (j, &k) in components.iter().enumerate() {
+            out[c * a + j] = dofs.free_of[d * n as usize + k];
+        }
+    }
+}
+
+const ALL_COMPONENTS: [usize; 8] = [0, 1, 2, 3, 4, 5, 6, 7];
+
 impl Pattern {
     /// Build the pattern of `mesh` under the numbering `dofs`.
     pub fn new(mesh: MeshRef<'_>, dofs: &DofMap) -> Self {
+        let block = Block {
+            mesh,
+            components: &ALL_COMPONENTS[..dofs.dofs_per_node],
+        };
+        let (mut p, mut pos) = Pattern::with_blocks(&[block], dofs);
+        let own = pos.pop().expect("one block");
+        p.element_dofs = own.element_dofs;
+        p.element_pos = own.element_pos;
+        p
+    }
+
+    /// The pattern of several element blocks over one numbering, with the
+    /// scatter positions of each block (the pattern's own `element_pos` is
+    /// left empty).
+    pub fn with_blocks(blocks: &[Block<'_>], dofs: &DofMap) -> (Self, Vec<Positions>) {
         let n = dofs.n_free();
-        let k = mesh.arity() * dofs.dofs_per_node;
-        let m = mesh.n_elements();
         // Every free DOF gets a diagonal entry, so a node without elements
         // still has a (zero) pivot for the floppiness checks to report.
         // Rows of every column, duplicates included, in one flat buffer
         // (counted first), then sorted and deduplicated column by column.
-        let mut l = vec![NONE; k];
         let mut count = vec![1u32; n + 1];
         count[n] = 0;
-        for e in 0..m {
-            dofs.element_free(mesh.element(e), &mut l);
-            for &a in &l {
-                for &b in &l {
+        let each_element = |f: &mut dyn FnMut(&[u32])| {
+            for b in blocks {
+                let mut l = vec![NONE; b.mesh.arity() * b.components.len()];
+                for e in 0..b.mesh.n_elements() {
+                    block_free(dofs, b.mesh.element(e), b.components, &mut l);
+                    f(&l);
+                }
+            }
+        };
+        each_element(&mut |l| {
+            for &a in l {
+                for &b in l {
                     if a != NONE && b != NONE && a <= b {
                         count[b as usize] += 1;
                     }
                 }
             }
-        }
+        });
         let mut start = vec![0usize; n + 1];
         for j in 0..n {
             start[j + 1] = start[j] + count[j] as usize;
@@ -165,17 +244,16 @@ impl Pattern {
             rows[next[j]] = j as u32;
             next[j] += 1;
         }
-        for e in 0..m {
-            dofs.element_free(mesh.element(e), &mut l);
-            for &a in &l {
-                for &b in &l {
+        each_element(&mut |l| {
+            for &a in l {
+                for &b in l {
                     if a != NONE && b != NONE && a <= b {
                         rows[next[b as usize]] = a;
                         next[b as usize] += 1;
                     }
                 }
             }
-        }
+        });
         let mut col_ptr = Vec::with_capacity(n + 1);
         let mut row_idx = Vec::with_capacity(start[n] / 2);
         col_ptr.push(0u32);
@@ -202,27 +280,42 @@ impl Pattern {
                 .expect("entry is in the pattern by construction");
             (s + k) as u32
         };
-        let mut element_pos = vec![NONE; m * k * k];
-        for e in 0..m {
-            dofs.element_free(mesh.element(e), &mut l);
-            let pos = &mut element_pos[e * k * k..(e + 1) * k * k];
-            for a in 0..k {
-                for b in 0..k {
-                    let (ra, cb) = (l[a], l[b]);
-                    if ra != NONE && cb != NONE && ra <= cb {
-                        pos[k * a + b] = find(ra, cb);
+        let positions = blocks
+            .iter()
+            .map(|b| {
+                let k = b.mesh.arity() * b.components.len();
+                let m = b.mesh.n_elements();
+                let mut l = vec![NONE; k];
+                let mut element_pos = vec![NONE; m * k * k];
+                for e in 0..m {
+                    block_free(dofs, b.mesh.element(e), b.components, &mut l);
+                    let pos = &mut element_pos[e * k * k..(e + 1) * k * k];
+                    for a in 0..k {
+                        for c in 0..k {
+                            let (ra, cb) = (l[a], l[c]);
+                            if ra != NONE && cb != NONE && ra <= cb {
+                                pos[k * a + c] = find(ra, cb);
+                            }
+                        }
                     }
                 }
-            }
-        }
+                Positions {
+                    element_dofs: k,
+                    element_pos,
+                }
+            })
+            .collect();
         let diag_pos = (0..n as u32).map(|j| find(j, j)).collect();
-        Pattern {
-            col_ptr,
-            row_idx,
-            element_dofs: k,
-            element_pos,
-            diag_pos,
-        }
+        (
+            Pattern {
+                col_ptr,
+                row_idx,
+                element_dofs: 0,
+                element_pos: Vec::new(),
+                diag_pos,
+            },
+            positions,
+        )
     }
 
     /// The scatter positions of element `e`.

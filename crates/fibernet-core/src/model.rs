@@ -5,11 +5,12 @@
 //! residual `R = f_int - lambda f_ext` on the free DOFs) and its Hessian (the
 //! tangent, symmetric, upper triangle in a fixed [`Pattern`]).
 
-use crate::assembly::{DofMap, Pattern};
+use crate::assembly::{Block, DofMap, Pattern};
 use crate::beam::{corotate, EnergySplit};
+use crate::continuum::attached::AttachedSheet;
 use crate::error::CoreError;
 use crate::frame::Frame;
-use crate::loads::{Loads, FRAME_DOFS};
+use crate::loads::{Loads, FRAME_DOFS, THETA};
 use crate::mesh::MeshRef;
 
 /// What an evaluation returns besides the gradient.
@@ -289,6 +290,8 @@ pub struct FrameModel {
     pub loads: Loads,
     /// DOF numbering.
     pub dofs: DofMap,
+    /// Continuum elements on the frame's nodes (a far field), if any.
+    pub sheet: Option<AttachedSheet>,
     pattern: Pattern,
     lambda: f64,
     full: Vec<f64>,
@@ -331,15 +334,84 @@ impl FrameModel {
             ));
         }
         crate::solve::floppy::check_restrained(frame.mesh(), &loads)?;
-        Ok(Self::from_checked(frame, loads))
+        Ok(Self::from_checked(frame, loads, None))
+    }
+
+    /// A frame with continuum elements on its nodes (a far field): the
+    /// sheet's energy adds to the frame's. Nodes of the sheet alone must
+    /// have their rotation prescribed (they have no rotational stiffness).
+    /// The rigid-body check runs on the beams and the sheet's edges
+    /// together.
+    pub fn with_sheet(frame: Frame, loads: Loads, sheet: AttachedSheet) -> Result<Self, CoreError> {
+        frame.validate()?;
+        loads.validate(frame.n_nodes())?;
+        if loads.dofs_per_node != 3 {
+            return Err(CoreError::invalid(
+                "loads",
+                format!(
+                    "a beam frame has 3 DOFs per node, got loads for {}",
+                    loads.dofs_per_node
+                ),
+            ));
+        }
+        let mut in_beam = vec![false; frame.n_nodes()];
+        for &[i, j] in &frame.elements {
+            in_beam[i as usize] = true;
+            in_beam[j as usize] = true;
+        }
+        if let Some(n) = sheet.connectivity.iter().find(|&&n| {
+            !in_beam[n as usize] && !loads.prescribed.contains_key(&(3 * n + THETA as u32))
+        }) {
+            return Err(CoreError::invalid(
+                "far_field",
+                format!("node {n} belongs to the sheet alone and its rotation is free (it has no stiffness): prescribe it"),
+            ));
+        }
+        let mut edges: Vec<u32> = frame.elements.iter().flatten().copied().collect();
+        let arity = sheet.element_type.arity();
+        for ids in sheet.connectivity.chunks_exact(arity) {
+            for &j in &ids[1..] {
+                edges.extend([ids[0], j]);
+            }
+        }
+        let joined = MeshRef {
+            nodes: &frame.nodes,
+            element_type: crate::mesh::ElementType::Beam2,
+            connectivity: &edges,
+        };
+        crate::solve::floppy::check_restrained(joined, &loads)?;
+        Ok(Self::from_checked(frame, loads, Some(sheet)))
+    }
+
+    /// The sheet's strain energy at the full displacement `full` (3 entries
+    /// per node), pN um; 0 without a sheet.
+    pub fn sheet_energy(&self, full: &[f64]) -> f64 {
+        self.sheet
+            .as_ref()
+            .map_or(0.0, |s| s.energy(&self.frame.nodes, full))
     }
 
     /// The model of a frame and loads already checked (a restriction of a
     /// checked model: every part of it touches a held node or holds the
     /// whole model's prescribed DOFs, so it is restrained).
-    fn from_checked(frame: Frame, loads: Loads) -> Self {
+    fn from_checked(frame: Frame, loads: Loads, mut sheet: Option<AttachedSheet>) -> Self {
         let dofs = DofMap::new(frame.n_nodes(), &loads);
-        let pattern = Pattern::new(frame.mesh(), &dofs);
+        let pattern = match sheet.as_mut() {
+            None => Pattern::new(frame.mesh(), &dofs),
+            Some(sheet) => {
+                let beams = Block {
+                    mesh: frame.mesh(),
+                    components: &[0, 1, 2],
+                };
+                let (mut p, mut pos) =
+                    Pattern::with_blocks(&[beams, sheet.block(&frame.nodes)], &dofs);
+                sheet.positions = pos.pop().expect("two blocks");
+                let own = pos.pop().expect("two blocks");
+                p.element_dofs = own.element_dofs;
+                p.element_pos = own.element_pos;
+                p
+            }
+        };
         let n_dof = dofs.n_dof();
         let mut fext = vec![0.0; n_dof];
         for (&dof, &v) in &loads.forces {
@@ -354,6 +426,7 @@ impl FrameModel {
             frame,
             loads,
             dofs,
+            sheet,
             pattern,
             lambda: 0.0,
             full: vec![0.0; n_dof],
@@ -422,6 +495,19 @@ impl FrameModel {
                 let k = st.tangent();
                 self.pattern.scatter(e, |a, b| k[(a, b)], h);
             }
+        }
+        if let Some(sheet) = &self.sheet {
+            energy += if want_force || h.is_some() {
+                sheet.add(
+                    &self.frame.nodes,
+                    &self.full,
+                    &mut self.fint,
+                    &mut self.fabs,
+                    h,
+                )
+            } else {
+                sheet.energy(&self.frame.nodes, &self.full)
+            };
         }
         let state = Assembled {
             dofs: &self.dofs,
@@ -518,14 +604,21 @@ impl FieldModel for FrameModel {
 impl EnergyModel for FrameModel {
     element_model_methods!();
     fn restrict(&self, u: &[f64], inside: &[bool]) -> Option<Restriction> {
+        // The local solves restrict the beams only.
+        if self.sheet.is_some() {
+            return None;
+        }
         self.restricted(u, inside)
     }
     fn can_restrict(&self) -> bool {
-        true
+        self.sheet.is_none()
     }
     fn drag(&self, d: &mut [f64]) {
         let mut full = vec![0.0; self.dofs.n_dof()];
         beam_drag(&self.frame, &mut full);
+        if let Some(sheet) = &self.sheet {
+            sheet.drag(&self.frame.nodes, self.length_scale, &mut full);
+        }
         gather_lumped(&self.dofs, &full, d);
     }
     fn translations(&self, t: &mut [bool]) {
@@ -602,7 +695,7 @@ impl FrameModel {
                 }
             }
         }
-        let mut model = FrameModel::from_checked(frame, loads);
+        let mut model = FrameModel::from_checked(frame, loads, None);
         model.lambda = 1.0;
         let free = model
             .dofs

@@ -204,14 +204,14 @@ fn offset_point(e: &Ellipse, t: f64, d: f64) -> P2 {
 }
 
 /// Points kept apart by at least `0.6 h(p)`, on a hash grid.
-struct Spaced {
+pub(crate) struct Spaced {
     cell: f64,
     bins: HashMap<(i64, i64), Vec<usize>>,
-    points: Vec<P2>,
+    pub(crate) points: Vec<P2>,
 }
 
 impl Spaced {
-    fn new(cell: f64) -> Self {
+    pub(crate) fn new(cell: f64) -> Self {
         Spaced {
             cell,
             bins: HashMap::new(),
@@ -225,7 +225,7 @@ impl Spaced {
         )
     }
     /// Add `p` unless a point lies within `r` (`r <= cell`); forced points are always added.
-    fn add(&mut self, p: P2, r: f64, force: bool) -> Option<usize> {
+    pub(crate) fn add(&mut self, p: P2, r: f64, force: bool) -> Option<usize> {
         let (i, j) = self.key(p);
         if !force {
             for di in -1..=1 {

@@ -8,9 +8,17 @@
 //! - [`mesher`]: graded constrained Delaunay meshes of a rectangle with
 //!   elliptical holes (spade);
 //! - [`sheet`]: a triangulated sheet with its boundary conditions as an
-//!   energy model (assembly through the generic [`crate::assembly`]).
+//!   energy model (assembly through the generic [`crate::assembly`]);
+//! - [`attached`]: sheet elements on the nodes of a frame (the far field
+//!   around a network), assembled into the frame's model;
+//! - [`annulus`]: graded meshes between a given polygon (a network's edge,
+//!   its vertices where the fibers cross it) and a distant rectangle;
+//! - [`surround`]: that mesh around a rectangular network, in its numbering.
 
+pub mod annulus;
+pub mod attached;
 pub mod mesher;
 pub mod neo_hookean;
 pub mod sheet;
+pub mod surround;
 pub mod triangle;

@@ -7,6 +7,7 @@ mod beam_kernel;
 mod closed_form;
 mod common;
 mod crosslinks;
+mod far_field;
 mod fiber;
 mod linear_solver;
 mod mesher;

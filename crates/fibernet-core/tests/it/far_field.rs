@@ -1,0 +1,342 @@
+//! The continuum far field around a network: the annulus mesh keeps every
+//! fiber end on the interface, the coupled model's energy is the sum of its
+//! parts with a consistent gradient and tangent, and the interface passes
+//! the fibers' forces to the sheet's clamped outer edge.
+
+use fibernet_core::beam::corotate;
+use fibernet_core::continuum::annulus::{self, AnnulusSpec};
+use fibernet_core::continuum::attached::AttachedSheet;
+use fibernet_core::continuum::sheet::SheetMaterial;
+use fibernet_core::continuum::surround::{surround, FarFieldGrid};
+use fibernet_core::continuum::triangle::{self, Tri6};
+use fibernet_core::frame::Frame;
+use fibernet_core::loads::{Loads, THETA, UX, UY};
+use fibernet_core::model::{EnergyModel, FrameModel};
+use fibernet_core::params::material::BeamTheory;
+use fibernet_core::solve::{Newton, NewtonOptions};
+
+use crate::common::{material, run};
+
+/// A lattice of straight fibers across `[-10, 10]^2` at uneven offsets,
+/// with one diagonal: nodes at crossings, fiber ends on the edge.
+fn network() -> (Frame, Vec<u32>) {
+    let h = 10.0;
+    let at = [-7.0, -2.5, 1.0, 6.0];
+    let mut nodes: Vec<[f64; 2]> = Vec::new();
+    let id = |p: [f64; 2], nodes: &mut Vec<[f64; 2]>| -> u32 {
+        if let Some(k) = nodes
+            .iter()
+            .position(|q| (q[0] - p[0]).abs() < 1e-12 && (q[1] - p[1]).abs() < 1e-12)
+        {
+            return k as u32;
+        }
+        nodes.push(p);
+        (nodes.len() - 1) as u32
+    };
+    let mut elements = Vec::new();
+    for &c in &at {
+        for horizontal in [true, false] {
+            let mut line: Vec<[f64; 2]> = std::iter::once(-h)
+                .chain(at.iter().copied())
+                .chain(std::iter::once(h))
+                .map(|s| if horizontal { [s, c] } else { [c, s] })
+                .collect();
+            line.dedup();
+            let ids: Vec<u32> = line.iter().map(|&p| id(p, &mut nodes)).collect();
+            for w in ids.windows(2) {
+                elements.push([w[0], w[1]]);
+            }
+        }
+    }
+    // A diagonal from the bottom edge to the right edge through no crossing.
+    let (a, b) = (id([4.0, -h], &mut nodes), id([h, -4.5], &mut nodes));
+    elements.push([a, b]);
+    let edge = (0..nodes.len() as u32)
+        .filter(|&i| {
+            let p = nodes[i as usize];
+            (p[0].abs() - h).abs() < 1e-12 || (p[1].abs() - h).abs() < 1e-12
+        })
+        .collect();
+    let section = material(0.2, BeamTheory::Timoshenko).section();
+    (Frame::uniform(nodes, elements, section), edge)
+}
+
+const GRID: FarFieldGrid = FarFieldGrid {
+    size_factor: 6.0,
+    h_inner_um: None,
+    h_far_over_width: 1.0,
+    grading: 0.3,
+    min_angle_deg: 25.0,
+    quadratic: true,
+};
+
+const SHEET: SheetMaterial = SheetMaterial {
+    mu_pa: 100.0,
+    thickness_um: 1.0,
+};
+
+/// The network with its far field, the loaded node pulled by `pull` um in x.
+fn coupled(pull: f64) -> (FrameModel, Vec<u32>, Vec<u32>, u32) {
+    let (mut frame, edge) = network();
+    let n_network = frame.nodes.len();
+    let far = surround(&frame.nodes, &edge, [10.0, 10.0], &GRID).unwrap();
+    frame.nodes.extend(&far.new_nodes);
+    let mut loads = Loads::new(3);
+    for n in n_network as u32..frame.nodes.len() as u32 {
+        loads.prescribe(n, THETA, 0.0);
+    }
+    for &n in &far.outer_nodes {
+        loads.prescribe(n, UX, 0.0).prescribe(n, UY, 0.0);
+    }
+    let pulled = frame
+        .nodes
+        .iter()
+        .position(|p| (p[0] - 1.0).abs() < 1e-12 && (p[1] - 1.0).abs() < 1e-12)
+        .unwrap() as u32;
+    loads
+        .prescribe(pulled, UX, pull)
+        .prescribe(pulled, UY, 0.0)
+        .prescribe(pulled, THETA, 0.0);
+    let sheet =
+        AttachedSheet::new(&frame.nodes, far.element_type, far.connectivity, SHEET).unwrap();
+    let model = FrameModel::with_sheet(frame, loads, sheet).unwrap();
+    (model, edge, far.outer_nodes, pulled)
+}
+
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+#[test]
+fn the_annulus_keeps_every_interface_vertex_and_fills_the_ring() {
+    // Interface vertices along a 20 x 20 square, some 0.01 um apart.
+    let mut rng = Rng(7);
+    let mut inner = Vec::new();
+    let h = 10.0;
+    for side in 0..4 {
+        let mut s: Vec<f64> = (0..9).map(|_| -h + 2.0 * h * rng.next()).collect();
+        s.push(s[0] + 0.01);
+        s.sort_by(f64::total_cmp);
+        for t in s {
+            inner.push(match side {
+                0 => [t, -h],
+                1 => [h, t],
+                2 => [-t, h],
+                _ => [-h, -t],
+            });
+        }
+        inner.push(match side {
+            0 => [h, -h],
+            1 => [h, h],
+            2 => [-h, h],
+            _ => [-h, -h],
+        });
+    }
+    inner.rotate_right(1);
+    let spec = AnnulusSpec {
+        inner: inner.clone(),
+        outer_half_um: [80.0, 80.0],
+        h_inner_um: 2.0,
+        h_far_um: 20.0,
+        grading: 0.3,
+        min_angle_deg: 25.0,
+        quadratic: true,
+    };
+    let m = annulus::mesh(&spec).unwrap();
+    assert_eq!(m.inner_nodes.len(), inner.len());
+    for (k, &n) in m.inner_nodes.iter().enumerate() {
+        assert_eq!(m.nodes[n as usize], inner[k], "vertex {k}");
+    }
+    // The elements fill the ring exactly: outer area minus the square.
+    let area: f64 = m
+        .connectivity
+        .chunks_exact(6)
+        .map(|ids| {
+            let x: [[f64; 2]; 6] = std::array::from_fn(|a| m.nodes[ids[a] as usize]);
+            triangle::area::<Tri6, 6>(&x)
+        })
+        .sum();
+    let expected = 160.0 * 160.0 - 20.0 * 20.0;
+    assert!(
+        (area - expected).abs() < 1e-9 * expected,
+        "area {area}, expected {expected}"
+    );
+    // No element inside the square.
+    for ids in m.connectivity.chunks_exact(6) {
+        let c: Vec<[f64; 2]> = ids[..3].iter().map(|&i| m.nodes[i as usize]).collect();
+        let centroid = [
+            (c[0][0] + c[1][0] + c[2][0]) / 3.0,
+            (c[0][1] + c[1][1] + c[2][1]) / 3.0,
+        ];
+        assert!(
+            centroid[0].abs() > h || centroid[1].abs() > h,
+            "element inside at {centroid:?}"
+        );
+    }
+    assert!(m.min_angle_deg >= 20.0, "min angle {}", m.min_angle_deg);
+    let outer_ok = m.outer_nodes.iter().all(|&i| {
+        let p = m.nodes[i as usize];
+        ((p[0].abs() - 80.0).abs() < 1e-9) || ((p[1].abs() - 80.0).abs() < 1e-9)
+    });
+    assert!(outer_ok && m.outer_nodes.len() >= 4 * 8);
+}
+
+#[test]
+fn the_coupled_energy_is_its_parts_with_a_consistent_gradient_and_tangent() {
+    let (mut model, _, _, _) = coupled(0.5);
+    model.set_load_factor(0.3);
+    let n = model.n_free();
+    let mut rng = Rng(3);
+    let u: Vec<f64> = (0..n).map(|_| 0.05 * (rng.next() - 0.5)).collect();
+    // The parts, from the kernels directly.
+    let mut full = vec![0.0; model.dofs.n_dof()];
+    model.dofs.expand(&u, 0.3, &mut full);
+    let f = &model.frame;
+    let beams: f64 = (0..f.n_elements())
+        .map(|e| {
+            let [i, j] = f.elements[e].map(|k| k as usize);
+            let d = [
+                full[3 * i],
+                full[3 * i + 1],
+                full[3 * i + 2],
+                full[3 * j],
+                full[3 * j + 1],
+                full[3 * j + 2],
+            ];
+            corotate(f.section(e), f.nodes[i], f.nodes[j], &d).energy_total()
+        })
+        .sum();
+    let sheet = model.sheet.as_ref().unwrap();
+    let sheet_energy: f64 = sheet
+        .connectivity
+        .chunks_exact(6)
+        .map(|ids| {
+            let x: [[f64; 2]; 6] = std::array::from_fn(|a| f.nodes[ids[a] as usize]);
+            let d: [[f64; 2]; 6] = std::array::from_fn(|a| {
+                let i = ids[a] as usize;
+                [full[3 * i], full[3 * i + 1]]
+            });
+            triangle::energy::<Tri6, 6>(&x, &d, SHEET.mu_pa, SHEET.thickness_um)
+        })
+        .sum();
+    assert!(beams > 0.0 && sheet_energy > 0.0);
+    let total = model.energy(&u);
+    assert!(
+        (total - beams - sheet_energy).abs() <= 1e-12 * total,
+        "energy {total}, parts {beams} + {sheet_energy}"
+    );
+    // Gradient against central differences of the energy, tangent against
+    // central differences of the gradient, on a few DOFs of each kind.
+    let mut g = vec![0.0; n];
+    let mut values = vec![0.0; model.pattern().nnz()];
+    let e0 = model.hessian(&u, &mut g, &mut values).energy;
+    assert!((e0 - total).abs() <= 1e-12 * total);
+    let p = model.pattern().clone();
+    let column = |j: usize| -> Vec<f64> {
+        // K e_j from the upper triangle.
+        let mut x = vec![0.0; n];
+        x[j] = 1.0;
+        let mut y = vec![0.0; n];
+        p.sym_mul(&values, &x, &mut y);
+        y
+    };
+    let step = 1e-6;
+    let mut checked = 0;
+    for j in (0..n).step_by((n / 40).max(1)) {
+        let mut up = u.clone();
+        up[j] += step;
+        let mut dn = u.clone();
+        dn[j] -= step;
+        let fd = (model.energy(&up) - model.energy(&dn)) / (2.0 * step);
+        assert!(
+            (fd - g[j]).abs()
+                <= 1e-5 * (g[j].abs() + 1e-3 * g.iter().fold(0.0, |m: f64, v| m.max(v.abs()))),
+            "gradient {j}: {} vs fd {fd}",
+            g[j]
+        );
+        let (mut gp, mut gm) = (vec![0.0; n], vec![0.0; n]);
+        model.gradient(&up, &mut gp);
+        model.gradient(&dn, &mut gm);
+        let k = column(j);
+        let scale = k.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        for i in 0..n {
+            let fd = (gp[i] - gm[i]) / (2.0 * step);
+            assert!(
+                (fd - k[i]).abs() <= 1e-5 * scale,
+                "tangent ({i}, {j}): {} vs fd {fd}",
+                k[i]
+            );
+        }
+        checked += 1;
+    }
+    assert!(checked >= 20);
+}
+
+#[test]
+fn the_interface_passes_the_fibers_forces_to_the_outer_edge() {
+    let (mut model, edge, outer, pulled) = coupled(1.0);
+    let res = run(
+        &mut model,
+        2,
+        &mut Newton::new(NewtonOptions::default()),
+        None,
+    );
+    let u = &res.steps.last().unwrap().u;
+    let fields = model.fields(u, 1.0);
+    let full: Vec<f64> = fields.displacement.iter().flatten().copied().collect();
+    // The fibers' forces on the interface nodes, from the beam kernel.
+    let f = &model.frame;
+    let mut on_edge = [0.0f64; 2];
+    for e in 0..f.n_elements() {
+        let [i, j] = f.elements[e].map(|k| k as usize);
+        let d = [
+            full[3 * i],
+            full[3 * i + 1],
+            full[3 * i + 2],
+            full[3 * j],
+            full[3 * j + 1],
+            full[3 * j + 2],
+        ];
+        let force = corotate(f.section(e), f.nodes[i], f.nodes[j], &d).force();
+        for (a, node) in [i, j].into_iter().enumerate() {
+            if edge.contains(&(node as u32)) {
+                on_edge[0] += force[3 * a];
+                on_edge[1] += force[3 * a + 1];
+            }
+        }
+    }
+    let mut at_outer = [0.0f64; 2];
+    for &n in &outer {
+        at_outer[0] += fields.reaction[n as usize][0];
+        at_outer[1] += fields.reaction[n as usize][1];
+    }
+    let pull = fields.reaction[pulled as usize];
+    assert!(
+        pull[0] > 0.0,
+        "the pulled node needs a force along x: {pull:?}"
+    );
+    // The fibers push on the interface what the sheet's clamped edge holds,
+    // and the outer edge holds what the pulled node gets.
+    for c in 0..2 {
+        assert!(
+            (on_edge[c] - at_outer[c]).abs() <= 1e-8 * pull[0],
+            "component {c}: fibers on the interface {}, outer reaction {}",
+            on_edge[c],
+            at_outer[c]
+        );
+        assert!(
+            (at_outer[c] + pull[c]).abs() <= 1e-8 * pull[0],
+            "component {c}: outer {} against pulled {}",
+            at_outer[c],
+            pull[c]
+        );
+    }
+    assert!(model.sheet_energy(&full) > 0.0);
+}
