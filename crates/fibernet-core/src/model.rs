@@ -604,14 +604,10 @@ impl FieldModel for FrameModel {
 impl EnergyModel for FrameModel {
     element_model_methods!();
     fn restrict(&self, u: &[f64], inside: &[bool]) -> Option<Restriction> {
-        // The local solves restrict the beams only.
-        if self.sheet.is_some() {
-            return None;
-        }
         self.restricted(u, inside)
     }
     fn can_restrict(&self) -> bool {
-        self.sheet.is_none()
+        true
     }
     fn drag(&self, d: &mut [f64]) {
         let mut full = vec![0.0; self.dofs.n_dof()];
@@ -632,7 +628,7 @@ impl EnergyModel for FrameModel {
 }
 
 impl FrameModel {
-    /// The sub-frame of the elements with a DOF in `inside`, its other DOFs
+    /// The sub-frame of the elements (beams and sheet) with a DOF in `inside`, its other DOFs
     /// prescribed at their current values (load factor 1 of the sub-model),
     /// ties among the unknowns kept, and the loads on them at the current
     /// load factor.
@@ -664,6 +660,37 @@ impl FrameModel {
         if elements.is_empty() {
             return None;
         }
+        // The sheet elements with a DOF inside, on the same sub-numbering.
+        let sheet = self.sheet.as_ref().map(|sheet| {
+            let arity = sheet.element_type.arity();
+            let mut connectivity = Vec::new();
+            for ids in sheet.connectivity.chunks_exact(arity) {
+                let touches = ids.iter().any(|&n| {
+                    (0..2).any(|c| {
+                        let f = self.dofs.free_of[3 * n as usize + c];
+                        f != NONE && inside[f as usize]
+                    })
+                });
+                if !touches {
+                    continue;
+                }
+                for &n in ids {
+                    let s = &mut sub_of[n as usize];
+                    if *s == NONE {
+                        *s = global.len() as u32;
+                        global.push(n);
+                    }
+                    connectivity.push(*s);
+                }
+            }
+            AttachedSheet {
+                element_type: sheet.element_type,
+                connectivity,
+                material: sheet.material,
+                positions: Default::default(),
+            }
+        });
+        let sheet = sheet.filter(|s| !s.connectivity.is_empty());
         let frame = Frame {
             nodes: global
                 .iter()
@@ -695,7 +722,7 @@ impl FrameModel {
                 }
             }
         }
-        let mut model = FrameModel::from_checked(frame, loads, None);
+        let mut model = FrameModel::from_checked(frame, loads, sheet);
         model.lambda = 1.0;
         let free = model
             .dofs

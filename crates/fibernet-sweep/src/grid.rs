@@ -156,6 +156,10 @@ pub struct CellSweep {
     /// Solver options.
     #[serde(default)]
     pub solver: SolverSpec,
+    /// A continuum far field around every cell scene's network (the
+    /// scene's `[far_field]`). Default: none (clamped edges).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub far_field: Option<fibernet_core::scene::far_field::FarFieldSpec>,
     /// What is stored.
     #[serde(default)]
     pub output: OutputSpec,
@@ -344,6 +348,7 @@ impl CellSweep {
                     },
                     contraction,
                     solver: self.solver,
+                    far_field: self.far_field,
                 };
                 spec.validate()
                     .map_err(|e| invalid(&format!("scene {id}"), e.to_string()))?;

@@ -131,6 +131,7 @@ fn the_scene_reference_lists_exactly_the_keys_of_the_types() {
         "shear-3mg.toml",
         "fiber.toml",
         "neo-hookean-ar1.toml",
+        "single-cell-ar4-far-field.toml",
     ];
     let mut serialised = BTreeSet::new();
     let mut bases = Vec::new();
@@ -238,6 +239,7 @@ fn the_scene_reference_gives_the_defaults_of_the_types() {
         "[domain]\nwidth_um = 100.0\nheight_um = 100.0\n[network]\nconcentration_mg_ml = 3.0\n[cells]\naspect_ratio = 1.0\n",
         "[domain]\nwidth_um = 100.0\nheight_um = 100.0\n[network]\nconcentration_mg_ml = 3.0\nrefine = { above_rad = 0.1 }\n[cells]\naspect_ratio = 1.0\n",
         "kind = \"shear\"\n[domain]\nwidth_um = 100.0\nheight_um = 100.0\n[network]\nconcentration_mg_ml = 3.0\n",
+        "[domain]\nwidth_um = 100.0\nheight_um = 100.0\n[network]\nconcentration_mg_ml = 3.0\n[cells]\naspect_ratio = 1.0\n[far_field]\nmu_pa = 975.0\n",
         "kind = \"fiber\"\n",
         "kind = \"neo_hookean\"\n[domain]\nwidth_um = 100.0\nheight_um = 100.0\n[cells]\naspect_ratio = 1.0\n[material]\nmu_pa = 100.0\n",
     ];

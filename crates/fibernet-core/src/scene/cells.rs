@@ -41,6 +41,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::boundary::{band_elements, check, BoundaryCheck};
+use super::far_field::{self, BuiltFarField, FarFieldSpec};
 use super::random_network::{self, id_set, RandomNetwork};
 use super::traction::{mean_contraction, Surface};
 use super::{Description, KindSpec, LoadPath, Measure, Meta, Scene};
@@ -268,6 +269,10 @@ pub struct CellSceneSpec {
     /// Solver options.
     #[serde(default)]
     pub solver: SolverSpec,
+    /// A continuum far field around the network instead of a clamped edge.
+    /// Default: none (the domain edge is clamped).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub far_field: Option<FarFieldSpec>,
 }
 
 impl CellSceneSpec {
@@ -290,6 +295,12 @@ impl CellSceneSpec {
             return Err(CoreError::invalid(
                 "cells.boundary",
                 "export-network writes cells of prescribed contraction (the --contraction it asks for), got a traction cell",
+            ));
+        }
+        if self.far_field.is_some() {
+            return Err(CoreError::invalid(
+                "far_field",
+                "the JSON network format holds beams only; remove [far_field] to export (the edge is then clamped)",
             ));
         }
         if self.network.refine.is_some() {
@@ -345,6 +356,9 @@ impl CellSceneSpec {
             "one fiber length, network.fiber_length_um",
         )?;
         self.contraction.validate("contraction", 1.0)?;
+        if let Some(f) = &self.far_field {
+            f.validate()?;
+        }
         Ok(())
     }
 }
@@ -439,6 +453,19 @@ pub const MEASURES: [Measure; 4] = [
         doc: "mean inward pressure the cells exert: sum of the surface nodes' forces along the inward normal / (h_ref x perimeter)",
     },
 ];
+/// The per-step measures of a cell scene with a far field: those of
+/// [`MEASURES`] and the far field's share of the strain energy.
+pub const MEASURES_FAR_FIELD: [Measure; 5] = [
+    MEASURES[0],
+    MEASURES[1],
+    MEASURES[2],
+    MEASURES[3],
+    Measure {
+        name: "far_field_energy_share",
+        unit: "",
+        doc: "share of the strain energy held by the continuum far field",
+    },
+];
 /// Measure: the cells' mean contraction.
 pub const CELL_CONTRACTION: &str = "cell_contraction";
 /// Measure: the mean inward pressure the cells exert, Pa.
@@ -463,6 +490,8 @@ pub struct CellScene {
     pub cells: Vec<Ellipse>,
     /// The cell surfaces as their nodes see them (arcs and normals).
     pub surface: Surface,
+    /// The continuum far field, if the scene has one.
+    pub far_field: Option<BuiltFarField>,
     in_band: Vec<bool>,
 }
 
@@ -560,8 +589,10 @@ impl CellScene {
         let eps = spec.contraction.max;
         let mut loads = Loads::default();
         let (mut fixed_nodes, mut cell_nodes, mut cell_of) = (Vec::new(), Vec::new(), Vec::new());
+        let mut edge_nodes = Vec::new();
         for (i, k) in d.kind.iter().enumerate() {
             match *k {
+                NodeKind::Boundary if spec.far_field.is_some() => edge_nodes.push(i as u32),
                 NodeKind::Boundary => {
                     loads.clamp(i as u32);
                     fixed_nodes.push(i as u32);
@@ -594,8 +625,22 @@ impl CellScene {
         let network = RandomNetwork::new(&mut d, report, stats);
         let l = net.fiber_length_um;
         let in_band = band_elements(&d.nodes, &d.elements, wx, wy, l);
-        let frame = Frame::uniform(d.nodes, d.elements, spec.material.section());
-        let model = FrameModel::new(frame, loads)?;
+        let section = spec.material.section();
+        let (model, far_field) = match &spec.far_field {
+            None => (
+                FrameModel::new(Frame::uniform(d.nodes, d.elements, section), loads)?,
+                None,
+            ),
+            Some(ff) => {
+                let mut nodes = d.nodes;
+                let half = [wx / 2.0, wy / 2.0];
+                let (sheet, built) =
+                    far_field::attach(ff, net.h_ref_um, &mut nodes, &edge_nodes, half, &mut loads)?;
+                fixed_nodes = built.outer_nodes.clone();
+                let frame = Frame::uniform(nodes, d.elements, section);
+                (FrameModel::with_sheet(frame, loads, sheet)?, Some(built))
+            }
+        };
         Ok(CellScene {
             spec: spec.clone(),
             model,
@@ -605,6 +650,7 @@ impl CellScene {
             cell_of,
             cells,
             surface,
+            far_field,
             in_band,
         })
     }
@@ -697,13 +743,24 @@ impl Scene for CellScene {
         self.spec.load_path()
     }
     fn measures(&self) -> &'static [Measure] {
-        &MEASURES
+        if self.far_field.is_some() {
+            &MEASURES_FAR_FIELD
+        } else {
+            &MEASURES
+        }
     }
     fn measure(&self, fields: &Fields) -> Vec<f64> {
         let strain = fields.element_field(AXIAL_STRAIN).unwrap_or(&[]);
         let c = check(&self.in_band, &fields.energy, 3, strain);
         let (contraction, pressure) = self.cell_measures(&fields.displacement, &fields.reaction);
-        vec![c.energy_share, c.max_strain, contraction, pressure]
+        let mut m = vec![c.energy_share, c.max_strain, contraction, pressure];
+        if self.far_field.is_some() {
+            let sheet = self.model.sheet_energy(&fields.displacement);
+            let network: f64 = fields.energy.iter().sum();
+            let total = sheet + network;
+            m.push(if total > 0.0 { sheet / total } else { 0.0 });
+        }
+        m
     }
     /// A traction cell's surface node that reached its centre (radial
     /// contraction at least 1) ends the path: the pressure exceeds what the
@@ -736,7 +793,13 @@ impl Scene for CellScene {
             energy_share: worst,
             max_strain: 0.0,
         };
-        if check.warns() {
+        if check.warns() && self.far_field.is_some() {
+            vec![format!(
+                "boundary check failed: up to {:.1} % of the network's strain energy lies within one fiber length of its edge, where the far field takes over (limit {:.0} %): the continuum stands in for the network at small strains only; check the rings against a larger domain",
+                100.0 * worst,
+                100.0 * super::boundary::BOUNDARY_ENERGY_WARNING
+            )]
+        } else if check.warns() {
             vec![format!(
                 "boundary check failed: up to {:.1} % of the strain energy lies within one fiber length of the domain edge (limit {:.0} %); enlarge the domain",
                 100.0 * worst,
@@ -764,15 +827,23 @@ impl Scene for CellScene {
         attrs.push((R0.to_string(), Meta::F64(c.r0())));
         attrs.push((CELLS.to_string(), Meta::Str(cells_json(&self.cells))));
         attrs.extend(self.network.attrs());
+        let fixed_doc = match &self.far_field {
+            Some(_) => "clamped nodes (the far field's outer edge)",
+            None => "clamped nodes (domain edge)",
+        };
+        let mut sets = vec![
+            self.network.fiber_set(),
+            id_set(FIXED, fixed_doc, self.fixed_nodes.clone()),
+        ];
+        if let (Some(f), Some(spec)) = (&self.far_field, &self.spec.far_field) {
+            attrs.extend(f.attrs(spec));
+            sets.push(f.element_set());
+        }
         Description {
             attrs,
             sets: vec![
-                self.network.fiber_set(),
-                id_set(
-                    FIXED,
-                    "clamped nodes (domain edge)",
-                    self.fixed_nodes.clone(),
-                ),
+                sets.remove(0),
+                sets.remove(0),
                 id_set(
                     CELL_NODES,
                     "nodes on the cell surfaces",
@@ -783,7 +854,10 @@ impl Scene for CellScene {
                     "cell of each of cell_nodes",
                     self.cell_of.iter().map(|&c| c as u32).collect(),
                 ),
-            ],
+            ]
+            .into_iter()
+            .chain(sets)
+            .collect(),
         }
     }
     fn solver(&self) -> &SolverSpec {
@@ -793,8 +867,11 @@ impl Scene for CellScene {
         Some(&self.network.segment)
     }
     fn summary(&self) -> String {
+        let far = self.model.sheet.as_ref().map_or(String::new(), |s| {
+            format!(" and {} far-field triangles", s.n_elements())
+        });
         format!(
-            "{} elements, {} free DOFs; pruned (exact) {}",
+            "{} elements{far}, {} free DOFs; pruned (exact) {}",
             self.model.frame.n_elements(),
             crate::model::EnergyModel::n_free(&self.model),
             serde_json::to_string(&self.network.prune).expect("serialises")

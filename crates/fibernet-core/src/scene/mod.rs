@@ -18,6 +18,7 @@
 
 pub mod boundary;
 pub mod cells;
+pub mod far_field;
 pub mod fiber;
 pub mod kind;
 pub mod neo_hookean;

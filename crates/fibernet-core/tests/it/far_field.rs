@@ -340,3 +340,83 @@ fn the_interface_passes_the_fibers_forces_to_the_outer_edge() {
     }
     assert!(model.sheet_energy(&full) > 0.0);
 }
+
+/// A cell scene with a far field of modulus `mu_pa` (none: clamped edge),
+/// solved to 5 % contraction: its measures and the built scene.
+fn cell_scene(mu_pa: Option<f64>) -> (Vec<f64>, fibernet_core::scene::CellScene) {
+    use fibernet_core::scene::{CellScene, CellSceneSpec};
+    let mut text = crate::common::ar4_scene_toml(0.05, 0.05).replace("60.0", "40.0");
+    if let Some(mu) = mu_pa {
+        text.push_str(&format!(
+            "[far_field]\nmu_pa = {mu}\nsize_factor = 8.0\nelement = \"tri3\"\n"
+        ));
+    }
+    let spec = CellSceneSpec::from_toml(&text).unwrap();
+    let mut scene = CellScene::build(&spec).unwrap();
+    let (_, measures) = crate::common::solve_scene(&mut scene);
+    (measures.last().unwrap().clone(), scene)
+}
+
+#[test]
+fn a_cell_scene_hands_its_network_edge_to_the_far_field() {
+    use fibernet_core::scene::Scene;
+    let (clamped, plain) = cell_scene(None);
+    let (soft, scene) = cell_scene(Some(975.0));
+    let far = scene.far_field.as_ref().unwrap();
+    let sheet = scene.model.sheet.as_ref().unwrap();
+    // Every node the clamped scene held on the edge is a node of the sheet,
+    // and its rotation is free.
+    assert_eq!(far.network_nodes, plain.model.frame.n_nodes());
+    for &n in &plain.fixed_nodes {
+        assert!(
+            sheet.connectivity.contains(&n),
+            "edge node {n} is not in the sheet"
+        );
+        assert_ne!(scene.model.dofs.free_of[3 * n as usize + 2], u32::MAX);
+    }
+    // A soft far field lets the cell contract against less: the pressure the
+    // cell needs for the same contraction drops, and the sheet holds energy.
+    let (p_clamped, p_soft) = (clamped[3], soft[3]);
+    assert!(
+        p_soft > 0.0 && p_soft < p_clamped,
+        "pressure {p_soft} Pa, clamped {p_clamped} Pa"
+    );
+    assert!(
+        soft[4] > 0.0 && soft[4] < 1.0,
+        "far-field share {}",
+        soft[4]
+    );
+    assert_eq!(scene.measures().len(), 5);
+    // A far field 10^4 times stiffer than the network holds its edge as
+    // pins do (translations held, rotations free): the same network with
+    // its edge pinned needs the same cell pressure, to 1 %.
+    let mut loads = plain.model.loads.clone();
+    for &n in &plain.fixed_nodes {
+        loads.prescribed.remove(&(3 * n + 2));
+    }
+    let mut pinned = FrameModel::new(plain.model.frame.clone(), loads).unwrap();
+    let res = run(
+        &mut pinned,
+        1,
+        &mut Newton::new(NewtonOptions::default()),
+        None,
+    );
+    let f = pinned.fields(&res.steps[0].u, 1.0);
+    let flat = |v: &[[f64; 3]]| v.iter().flatten().copied().collect::<Vec<f64>>();
+    let (_, p_pinned) = plain.cell_measures(&flat(&f.displacement), &flat(&f.reaction));
+    let (stiff, _) = cell_scene(Some(1e7));
+    assert!(
+        p_soft < p_pinned && p_pinned < p_clamped,
+        "pinned {p_pinned} Pa between soft {p_soft} and clamped {p_clamped}"
+    );
+    assert!(
+        (stiff[3] - p_pinned).abs() < 1e-2 * p_pinned,
+        "stiff far field {} Pa, pinned edge {p_pinned} Pa",
+        stiff[3]
+    );
+    assert!(
+        stiff[4] < 1e-2,
+        "a stiff far field holds {} of the energy",
+        stiff[4]
+    );
+}
