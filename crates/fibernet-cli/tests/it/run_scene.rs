@@ -247,3 +247,65 @@ fn refined_scene_is_stored_and_reported() {
     );
     std::fs::remove_dir_all(dir).ok();
 }
+
+/// A scene with a far field runs, stores the sheet beside the network (its
+/// triangles on nodes after the network's, the network's edge free), is
+/// analysed over the network only, and refuses to export as beams alone.
+#[test]
+fn a_far_field_scene_is_stored_analysed_and_not_exported() {
+    let dir = scratch("scene", "far-field");
+    let toml = dir.join("far.toml");
+    let scene = SCENE
+        .replace("small-ar4", "far")
+        .replace("60.0", "40.0")
+        .replace("max = 0.25", "max = 0.1")
+        + "[far_field]\nmu_pa = 975.0\nsize_factor = 6.0\nelement = \"tri3\"\n";
+    std::fs::write(&toml, scene).unwrap();
+    let out = dir.join("far.h5");
+    let (code, err) = quiet("run", toml.to_str().unwrap(), out.to_str().unwrap());
+    assert_eq!(code, 0, "{err}");
+    let f = ResultFile::open(&out).unwrap();
+    let g = "scenes/far";
+    let a = f.attrs(g).unwrap();
+    let network_nodes = a["far_field_network_nodes"].as_i64().unwrap() as u32;
+    assert_eq!(
+        attr_str(&a, "far_field_element_type").as_deref(),
+        Some("tri3")
+    );
+    let (nodes, shape) = f.f64s(&format!("{g}/mesh/nodes")).unwrap();
+    let n_nodes = shape[0] as u32;
+    assert!(n_nodes > network_nodes);
+    let (tri, _) = f.u32s(&format!("{g}/mesh/far_field_elements")).unwrap();
+    assert_eq!(tri.len() % 3, 0);
+    assert!(tri.iter().any(|&n| n < network_nodes) && tri.iter().all(|&n| n < n_nodes));
+    // The beams stay on the network's nodes; the clamped nodes are the
+    // sheet's outer edge, 6 x 20 um out.
+    let (beams, _) = f.u32s(&format!("{g}/mesh/elements")).unwrap();
+    assert!(beams.iter().all(|&n| n < network_nodes));
+    let (fixed, _) = f.u32s(&format!("{g}/mesh/fixed")).unwrap();
+    assert!(!fixed.is_empty());
+    for &n in &fixed {
+        let (x, y) = (nodes[2 * n as usize], nodes[2 * n as usize + 1]);
+        assert!(
+            (x.abs().max(y.abs()) - 120.0).abs() < 1e-6,
+            "fixed node at ({x}, {y})"
+        );
+    }
+    let (share, _) = f
+        .f64s(&format!("{g}/steps/far_field_energy_share"))
+        .unwrap();
+    assert!(share.iter().all(|&s| s > 0.0 && s < 1.0), "{share:?}");
+    let (code, err) = fibernet(&["analyze", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(info(&out).contains("far"));
+    let (code, err) = fibernet(&[
+        "export-network",
+        toml.to_str().unwrap(),
+        "--contraction",
+        "0.05",
+        "-o",
+        dir.join("far.json").to_str().unwrap(),
+    ]);
+    assert_ne!(code, 0);
+    assert!(err.contains("far_field"), "{err}");
+}

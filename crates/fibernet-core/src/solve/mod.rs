@@ -365,6 +365,9 @@ pub struct SolveFailure {
     pub residual_history: Vec<f64>,
 }
 
+/// Entries of a residual history shown at each end in a failure's message.
+const HISTORY_SHOWN: usize = 10;
+
 impl std::fmt::Display for SolveFailure {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         let smallest = if self.smallest_increment.is_finite() {
@@ -385,13 +388,28 @@ impl std::fmt::Display for SolveFailure {
                 .collect::<Vec<_>>()
                 .join("; "),
         )?;
-        for (k, r) in self.residual_history.iter().enumerate() {
-            if k > 0 {
-                write!(f, ", ")?;
-            }
-            write!(f, "{r:.3e}")?;
-        }
-        write!(f, "]")
+        // A long history (a flow's thousands of iterations) is shown by its
+        // first and last entries; the result file's failure group keeps it
+        // whole.
+        let h = &self.residual_history;
+        let shown: Vec<String> = if h.len() > 2 * HISTORY_SHOWN {
+            h[..HISTORY_SHOWN]
+                .iter()
+                .map(|r| format!("{r:.3e}"))
+                .chain(std::iter::once(format!(
+                    "... {} more ...",
+                    h.len() - 2 * HISTORY_SHOWN
+                )))
+                .chain(
+                    h[h.len() - HISTORY_SHOWN..]
+                        .iter()
+                        .map(|r| format!("{r:.3e}")),
+                )
+                .collect()
+        } else {
+            h.iter().map(|r| format!("{r:.3e}")).collect()
+        };
+        write!(f, "{}]", shown.join(", "))
     }
 }
 
@@ -401,4 +419,36 @@ pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
 
 pub(crate) fn converged_residual(rn: f64, scale: f64, floor: f64, tol: &Tolerances) -> bool {
     rn <= tol.residual_rel * scale || rn <= floor
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn failure(n: usize) -> SolveFailure {
+        SolveFailure {
+            step: 2,
+            steps: 4,
+            load_factor: 0.5,
+            converged_load_factor: 0.25,
+            smallest_increment: f64::INFINITY,
+            causes: Vec::new(),
+            residual_history: (0..n).map(|k| k as f64).collect(),
+        }
+    }
+
+    #[test]
+    fn a_long_residual_history_is_shown_by_its_ends() {
+        let short = failure(20).to_string();
+        assert!(
+            short.contains("1.900e1]") && !short.contains("more"),
+            "{short}"
+        );
+        let long = failure(5000).to_string();
+        assert!(
+            long.contains("9.000e0, ... 4980 more ..., 4.990e3"),
+            "{long}"
+        );
+        assert!(long.ends_with("4.999e3]") && long.len() < 400, "{long}");
+    }
 }

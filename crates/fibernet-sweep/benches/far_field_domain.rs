@@ -1,0 +1,146 @@
+//! Domain convergence with and without the continuum far field: the same
+//! network (generated over one 200 um box and clipped to each domain)
+//! around one cell, in square domains of growing size, with its edge
+//! clamped and with a far field of shear modulus `mu` (`[far_field]`),
+//! contracted to `max` in steps of 5 %. Per domain: the cell pressure at
+//! the last step and the ring `E_R` (ratio of sums) of the first three LA
+//! and SA rings, with the largest change against the largest domain's
+//! values with the same edge (clamped or far field).
+//!
+//! Run: `cargo bench -p fibernet-sweep --bench far_field_domain`; narrow or
+//! widen it with `FIBERNET_FAR_ARS=1,4,16`, `..._SEEDS=1,2`,
+//! `..._DOMAINS=60,100,180`, `..._MU=975`, `..._MAX=0.2`.
+
+use rayon::prelude::*;
+
+use fibernet_analysis::analysis::{analyze_scene, Options};
+use fibernet_analysis::SceneData;
+use fibernet_core::scene::cells::CELL_PRESSURE;
+use fibernet_core::scene::SceneSpec;
+use fibernet_sweep::runner::run_scene;
+
+fn list(var: &str, default: &[f64]) -> Vec<f64> {
+    std::env::var(var)
+        .ok()
+        .map(|v| v.split(',').filter_map(|x| x.trim().parse().ok()).collect())
+        .unwrap_or_else(|| default.to_vec())
+}
+
+fn scene(ar: f64, seed: u64, w: f64, max: f64, mu: Option<f64>) -> SceneSpec {
+    let far = mu.map_or(String::new(), |mu| format!("[far_field]\nmu_pa = {mu}\n"));
+    SceneSpec::from_toml(&format!(
+        "[domain]\nwidth_um = {w}\nheight_um = {w}\n[network]\nconcentration_mg_ml = 3.0\nseed = {seed}\nn_el = 4\n\
+         generation_box_um = [200.0, 200.0]\n[cells]\naspect_ratio = {ar}\n[contraction]\nmax = {max}\nstep = 0.05\n{far}"
+    ))
+    .expect("a valid scene")
+}
+
+struct Outcome {
+    pressure: f64,
+    /// LA then SA ring E_R of the first three rings at the last step.
+    rings: [f64; 6],
+    dofs: usize,
+    seconds: f64,
+}
+
+fn solve(spec: &SceneSpec) -> Outcome {
+    let t = std::time::Instant::now();
+    let rec = run_scene("far", spec, &mut |_| {}, None).expect("builds");
+    assert!(rec.failure.is_none(), "{:?}", rec.failure);
+    let data = SceneData::from_record(&rec).expect("a cell scene");
+    let a = analyze_scene(&data, &Options::default());
+    let (la, sa) = (a.la.last().expect("steps"), a.sa.last().expect("steps"));
+    Outcome {
+        pressure: *rec
+            .measure(CELL_PRESSURE)
+            .and_then(|v| v.last())
+            .expect("a pressure"),
+        rings: [0.0; 6],
+        dofs: rec.n_free,
+        seconds: t.elapsed().as_secs_f64(),
+    }
+    .with_rings(la, sa)
+}
+
+impl Outcome {
+    fn with_rings(
+        mut self,
+        la: &[fibernet_analysis::rings::Ring],
+        sa: &[fibernet_analysis::rings::Ring],
+    ) -> Self {
+        for j in 0..3 {
+            self.rings[j] = la[j].ratio();
+            self.rings[3 + j] = sa[j].ratio();
+        }
+        self
+    }
+}
+
+fn main() {
+    let ars = list("FIBERNET_FAR_ARS", &[1.0, 4.0, 16.0]);
+    let seeds: Vec<u64> = list("FIBERNET_FAR_SEEDS", &[1.0, 2.0])
+        .into_iter()
+        .map(|s| s as u64)
+        .collect();
+    let domains = list("FIBERNET_FAR_DOMAINS", &[60.0, 100.0, 180.0]);
+    let mu = list("FIBERNET_FAR_MU", &[975.0])[0];
+    let max = list("FIBERNET_FAR_MAX", &[0.2])[0];
+    let mut jobs = Vec::new();
+    for &ar in &ars {
+        for &seed in &seeds {
+            for &w in &domains {
+                for far in [false, true] {
+                    jobs.push((ar, seed, w, far));
+                }
+            }
+        }
+    }
+    jobs.sort_by(|x, y| y.2.total_cmp(&x.2));
+    let outcomes: Vec<_> = jobs
+        .par_iter()
+        .map(|&(ar, seed, w, far)| {
+            let spec = scene(ar, seed, w, max, far.then_some(mu));
+            ((ar, seed, w as u64, far), solve(&spec))
+        })
+        .collect();
+    let find =
+        |k: (f64, u64, u64, bool)| &outcomes.iter().find(|(j, _)| *j == k).expect("solved").1;
+    let largest = domains.iter().copied().fold(0.0, f64::max) as u64;
+    println!("mu = {mu} Pa, contraction {max}; changes against the {largest} um domain with the same edge");
+    println!();
+    println!("| AR | seed | domain (um) | edge | DOFs | cell pressure (Pa) | change | LA E_R rings 1-3 | SA E_R rings 1-3 | largest ring change | wall (s) |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|");
+    for &ar in &ars {
+        for &seed in &seeds {
+            for far in [false, true] {
+                let reference = find((ar, seed, largest, far));
+                for &w in &domains {
+                    let o = find((ar, seed, w as u64, far));
+                    let ring_change = (0..6)
+                        .map(|j| ((o.rings[j] - reference.rings[j]) / reference.rings[j]).abs())
+                        .filter(|x| x.is_finite())
+                        .fold(0.0f64, f64::max);
+                    let r = |k: usize| {
+                        format!(
+                            "{:.2} {:.2} {:.2}",
+                            o.rings[k],
+                            o.rings[k + 1],
+                            o.rings[k + 2]
+                        )
+                    };
+                    println!(
+                        "| {ar} | {seed} | {w} | {} | {} | {:.0} | {:+.1} % | {} | {} | {:.0} % | {:.1} |",
+                        if far { "far field" } else { "clamped" },
+                        o.dofs,
+                        o.pressure,
+                        100.0 * (o.pressure / reference.pressure - 1.0),
+                        r(0),
+                        r(3),
+                        100.0 * ring_change,
+                        o.seconds
+                    );
+                }
+            }
+        }
+    }
+}
