@@ -211,12 +211,13 @@ fn mesh_tree(g: &mut Tree, sc: &SceneRecord) {
         vstr(format!("node, component ({})", comps.join(", "))),
     );
     for s in &sc.sets {
-        mesh.dataset(
-            &s.name,
-            Data::U32(s.values.clone()),
-            vec![s.values.len() as u64],
-        )
-        .attr(DEFINITION, vstr(s.doc.clone()));
+        let shape = if s.width > 1 {
+            vec![(s.values.len() / s.width) as u64, s.width as u64]
+        } else {
+            vec![s.values.len() as u64]
+        };
+        mesh.dataset(&s.name, Data::U32(s.values.clone()), shape)
+            .attr(DEFINITION, vstr(s.doc.clone()));
     }
 }
 
@@ -744,10 +745,12 @@ pub(crate) fn read_record(
         }
         let path = format!("{mesh}/{name}");
         let doc = attr_str(&r.attrs(&path)?, DEFINITION).unwrap_or_default();
+        let (values, shape) = r.u32s(&path)?;
         rec.sets.push(IdSet {
             name,
             doc,
-            values: r.u32s(&path)?.0,
+            values,
+            width: shape.get(1).map_or(1, |&w| w as usize),
         });
     }
     let st = format!("{g}/{STEPS}");

@@ -21,6 +21,7 @@ use std::path::{Path, PathBuf};
 use hdf5_pure::DType;
 
 use fibernet_core::mesh::ElementType;
+use fibernet_core::scene::far_field::{FAR_FIELD_ELEMENT, FAR_FIELD_ELEMENTS};
 
 use crate::error::StoreError;
 use crate::file::ResultFile;
@@ -90,62 +91,112 @@ pub fn describe(f: &ResultFile, h5name: &str) -> Result<String, StoreError> {
         } else {
             f.f64s(&format!("{g}/{STEPS}/{load_name}"))?.0
         };
-        let (eshape, _) = f.shape_dtype(&format!("{g}/{MESH}/{ELEMENTS}"))?;
-        let m = eshape.first().copied().unwrap_or(0);
-        let topo = item(f, h5name, &format!("{g}/{MESH}/{ELEMENTS}"))?;
-        let geo = item(f, h5name, &format!("{g}/{MESH}/{NODES}"))?;
-        let _ = writeln!(
-            x,
-            "    <Grid Name=\"{}\" GridType=\"Collection\" CollectionType=\"Temporal\">",
-            esc(&id)
-        );
         let steps = f.groups(&format!("{g}/{FIELDS}"))?;
-        for (k, step) in steps.iter().enumerate() {
-            let fg = format!("{g}/{FIELDS}/{step}");
-            let _ = writeln!(
-                x,
-                "      <Grid Name=\"{} step {}\" GridType=\"Uniform\">",
-                esc(&id),
-                k + 1
-            );
-            let _ = writeln!(
-                x,
-                "        <Time Value=\"{:e}\"/>",
-                time.get(k).copied().unwrap_or(k as f64)
-            );
-            let _ = writeln!(
-                x,
-                "        <Topology TopologyType=\"{}\" NumberOfElements=\"{m}\" NodesPerElement=\"{}\">{topo}</Topology>",
-                et.xdmf_topology(),
-                et.arity()
-            );
-            let _ = writeln!(x, "        <Geometry GeometryType=\"XY\">{geo}</Geometry>");
-            for name in f.datasets(&fg)? {
-                let path = format!("{fg}/{name}");
-                let (shape, _) = f.shape_dtype(&path)?;
-                let cell = !node_fields.contains(&name);
-                // VTK's XDMF readers take 2 and 3 columns as a vector (2
-                // padded with z = 0, so ParaView can warp by displacement),
-                // one column as a scalar; more would be one long tuple.
-                let kind = match shape.get(1).copied().unwrap_or(1) {
-                    1 => "Scalar",
-                    2 | 3 => "Vector",
-                    _ => "Matrix",
-                };
-                let _ = writeln!(
-                    x,
-                    "        <Attribute Name=\"{}\" AttributeType=\"{kind}\" Center=\"{}\">{}</Attribute>",
-                    esc(&name),
-                    if cell { "Cell" } else { "Node" },
-                    item(f, h5name, &path)?
-                );
-            }
-            x.push_str("      </Grid>\n");
+        // A far field: its triangles on the same nodes, with the node
+        // fields, before the network's grid (readers that take one grid,
+        // such as meshio's, take the last: the network).
+        let far = format!("{g}/{MESH}/{FAR_FIELD_ELEMENTS}");
+        let far_type = attr_str(&a, FAR_FIELD_ELEMENT).and_then(|t| ElementType::from_name(&t));
+        if let (true, Some(ft)) = (f.exists(&far), far_type) {
+            let sheet = Mesh {
+                name: format!("{id} far field"),
+                element_type: ft,
+                elements: far,
+                cell_fields: false,
+            };
+            temporal_grid(&mut x, f, h5name, &g, &sheet, &steps, &time, &node_fields)?;
         }
-        x.push_str("    </Grid>\n");
+        let network = Mesh {
+            name: id.clone(),
+            element_type: et,
+            elements: format!("{g}/{MESH}/{ELEMENTS}"),
+            cell_fields: true,
+        };
+        temporal_grid(&mut x, f, h5name, &g, &network, &steps, &time, &node_fields)?;
     }
     x.push_str("  </Domain>\n</Xdmf>\n");
     Ok(x)
+}
+
+/// The elements of one grid of a scene.
+struct Mesh {
+    name: String,
+    element_type: ElementType,
+    /// The connectivity dataset, `(M, k)`.
+    elements: String,
+    /// Whether the per-element fields belong to these elements.
+    cell_fields: bool,
+}
+
+/// One temporal collection: a uniform grid per stored step, on the scene's
+/// nodes, with its node fields (and its element fields when `cell_fields`).
+#[allow(clippy::too_many_arguments)]
+fn temporal_grid(
+    x: &mut String,
+    f: &ResultFile,
+    h5name: &str,
+    g: &str,
+    mesh: &Mesh,
+    steps: &[String],
+    time: &[f64],
+    node_fields: &[String],
+) -> Result<(), StoreError> {
+    let (eshape, _) = f.shape_dtype(&mesh.elements)?;
+    let m = eshape.first().copied().unwrap_or(0);
+    let topo = item(f, h5name, &mesh.elements)?;
+    let geo = item(f, h5name, &format!("{g}/{MESH}/{NODES}"))?;
+    let _ = writeln!(
+        x,
+        "    <Grid Name=\"{}\" GridType=\"Collection\" CollectionType=\"Temporal\">",
+        esc(&mesh.name)
+    );
+    for (k, step) in steps.iter().enumerate() {
+        let fg = format!("{g}/{FIELDS}/{step}");
+        let _ = writeln!(
+            x,
+            "      <Grid Name=\"{} step {}\" GridType=\"Uniform\">",
+            esc(&mesh.name),
+            k + 1
+        );
+        let _ = writeln!(
+            x,
+            "        <Time Value=\"{:e}\"/>",
+            time.get(k).copied().unwrap_or(k as f64)
+        );
+        let _ = writeln!(
+            x,
+            "        <Topology TopologyType=\"{}\" NumberOfElements=\"{m}\" NodesPerElement=\"{}\">{topo}</Topology>",
+            mesh.element_type.xdmf_topology(),
+            mesh.element_type.arity()
+        );
+        let _ = writeln!(x, "        <Geometry GeometryType=\"XY\">{geo}</Geometry>");
+        for name in f.datasets(&fg)? {
+            let path = format!("{fg}/{name}");
+            let (shape, _) = f.shape_dtype(&path)?;
+            let cell = !node_fields.contains(&name);
+            if cell && !mesh.cell_fields {
+                continue;
+            }
+            // VTK's XDMF readers take 2 and 3 columns as a vector (2
+            // padded with z = 0, so ParaView can warp by displacement),
+            // one column as a scalar; more would be one long tuple.
+            let kind = match shape.get(1).copied().unwrap_or(1) {
+                1 => "Scalar",
+                2 | 3 => "Vector",
+                _ => "Matrix",
+            };
+            let _ = writeln!(
+                x,
+                "        <Attribute Name=\"{}\" AttributeType=\"{kind}\" Center=\"{}\">{}</Attribute>",
+                esc(&name),
+                if cell { "Cell" } else { "Node" },
+                item(f, h5name, &path)?
+            );
+        }
+        x.push_str("      </Grid>\n");
+    }
+    x.push_str("    </Grid>\n");
+    Ok(())
 }
 
 /// Write the XDMF description of the result file `h5` beside it (atomically).

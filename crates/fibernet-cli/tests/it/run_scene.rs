@@ -275,8 +275,20 @@ fn a_far_field_scene_is_stored_analysed_and_not_exported() {
     let (nodes, shape) = f.f64s(&format!("{g}/mesh/nodes")).unwrap();
     let n_nodes = shape[0] as u32;
     assert!(n_nodes > network_nodes);
-    let (tri, _) = f.u32s(&format!("{g}/mesh/far_field_elements")).unwrap();
-    assert_eq!(tri.len() % 3, 0);
+    let (tri, tshape) = f.u32s(&format!("{g}/mesh/far_field_elements")).unwrap();
+    assert_eq!(tshape, vec![tri.len() as u64 / 3, 3]);
+    // ParaView sees the sheet as a second grid on the same nodes.
+    let xmf = std::fs::read_to_string(dir.join("far.xmf")).unwrap();
+    let sheet = xmf
+        .split("<Grid Name=\"far far field\"")
+        .nth(1)
+        .and_then(|rest| rest.split("<Grid Name=\"far\" ").next())
+        .expect("a far-field grid before the network's");
+    assert!(sheet.contains(&format!(
+        "TopologyType=\"Triangle\" NumberOfElements=\"{}\"",
+        tshape[0]
+    )));
+    assert!(sheet.contains("Name=\"displacement\"") && !sheet.contains("Name=\"energy\""));
     assert!(tri.iter().any(|&n| n < network_nodes) && tri.iter().all(|&n| n < n_nodes));
     // The beams stay on the network's nodes; the clamped nodes are the
     // sheet's outer edge, 6 x 20 um out.

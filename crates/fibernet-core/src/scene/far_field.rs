@@ -211,12 +211,15 @@ impl BuiltFarField {
         ]
     }
 
-    /// The sheet's elements as an id set.
+    /// The sheet's elements as an id set, one row per triangle.
     pub fn element_set(&self) -> IdSet {
-        id_set(
-            FAR_FIELD_ELEMENTS,
-            "the far field's triangles: node ids, 6 per element (tri6) or 3 (tri3), corners counter-clockwise first",
-            self.connectivity.clone(),
-        )
+        IdSet {
+            width: self.element_type.arity(),
+            ..id_set(
+                FAR_FIELD_ELEMENTS,
+                "the far field's triangles: node ids, one row each, corners counter-clockwise first (then the mid-side nodes of tri6)",
+                self.connectivity.clone(),
+            )
+        }
     }
 }

@@ -31,7 +31,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{Description, IdSet, KindSpec, LoadPath, Measure, Meta, Scene};
+use super::{Description, KindSpec, LoadPath, Measure, Meta, Scene};
 use crate::error::CoreError;
 use crate::frame::Frame;
 use crate::loads::{Loads, THETA, UX, UY};
@@ -283,11 +283,11 @@ impl Scene for FiberScene {
                 "knee_estimate".to_string(),
                 Meta::F64(self.spec.knee_estimate()),
             )],
-            sets: vec![IdSet {
-                name: ENDS.to_string(),
-                doc: "clamped base node, moved top node".to_string(),
-                values: vec![0, self.top],
-            }],
+            sets: vec![super::random_network::id_set(
+                ENDS,
+                "clamped base node, moved top node",
+                vec![0, self.top],
+            )],
         }
     }
     fn solver(&self) -> &SolverSpec {

@@ -348,6 +348,9 @@ pub struct IdSet {
     pub doc: String,
     /// The values.
     pub values: Vec<u32>,
+    /// Values per row: 1 for a list, `k` for a table of `k` columns
+    /// (stored `(len / k, k)`, as a mesh's elements).
+    pub width: usize,
 }
 
 /// What a kind adds to the common record: attributes and id sets.

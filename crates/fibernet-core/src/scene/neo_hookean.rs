@@ -36,7 +36,7 @@ use serde::{Deserialize, Serialize};
 use super::cells::{
     CellBoundary, CellsSpec, ASPECT_RATIO, CELLS, CELL_COUNT, CONTRACTION, FIXED, R0, SEPARATION,
 };
-use super::{Description, IdSet, KindSpec, LoadPath, Measure, Meta, Scene};
+use super::{Description, KindSpec, LoadPath, Measure, Meta, Scene};
 use crate::continuum::mesher::{self, MeshSpec};
 use crate::continuum::sheet::{SheetMaterial, SheetModel};
 use crate::error::CoreError;
@@ -386,11 +386,7 @@ impl Scene for NeoHookeanScene {
             CELLS.to_string(),
             Meta::Str(super::cells::cells_json(&self.cells)),
         ));
-        let set = |name: &str, doc: &str, values: Vec<u32>| IdSet {
-            name: name.to_string(),
-            doc: doc.to_string(),
-            values,
-        };
+        let set = super::random_network::id_set;
         Description {
             attrs,
             sets: vec![

@@ -50,6 +50,7 @@ pub(crate) fn id_set(name: &str, doc: &str, values: Vec<u32>) -> IdSet {
         name: name.to_string(),
         doc: doc.to_string(),
         values,
+        width: 1,
     }
 }
 
