@@ -5,6 +5,7 @@ use fibernet_core::geometry::{Ellipse, P2};
 use fibernet_core::mesh::ElementType;
 use fibernet_core::model::{AXIAL_STRAIN, BEAM_ENERGY_PARTS};
 use fibernet_core::record::SceneRecord;
+use fibernet_core::scene::far_field::FAR_FIELD_NETWORK_NODES;
 use fibernet_core::scene::SceneSpec;
 
 use crate::error::AnalysisError;
@@ -68,6 +69,18 @@ impl SceneData {
             .collect::<Result<_, _>>()?;
         let np = rec.energy_parts.len();
         let d = rec.dof_names.len();
+        // With a far field the sheet's nodes follow the network's: the
+        // measures see the network only.
+        let n_network = rec
+            .attrs
+            .iter()
+            .find(|(k, _)| k == FAR_FIELD_NETWORK_NODES)
+            .and_then(|(_, m)| match m {
+                fibernet_core::scene::Meta::I64(n) => usize::try_from(*n).ok(),
+                _ => None,
+            })
+            .unwrap_or(rec.mesh.nodes.len())
+            .min(rec.mesh.nodes.len());
         let energy = rec
             .fields
             .iter()
@@ -84,6 +97,7 @@ impl SceneData {
             .map(|f| {
                 f.displacement
                     .chunks_exact(d)
+                    .take(n_network)
                     .map(|u| [u[0], u[1], if d > 2 { u[2] } else { 0.0 }])
                     .collect()
             })
@@ -106,7 +120,7 @@ impl SceneData {
             h_ref_um: spec.network.h_ref_um,
             domain_um: [spec.domain.width_um, spec.domain.height_um],
             cells: spec.cells.ellipses(),
-            nodes: rec.mesh.nodes.clone(),
+            nodes: rec.mesh.nodes[..n_network].to_vec(),
             elements: rec
                 .mesh
                 .connectivity

@@ -158,21 +158,30 @@ impl Positions {
     /// The scatter positions of element `e`.
     #[inline]
     pub fn positions(&self, e: usize) -> &[u32] {
-        let kk = self.element_dofs * self.element_dofs;
-        &self.element_pos[e * kk..(e + 1) * kk]
+        element_positions(&self.element_pos, self.element_dofs, e)
     }
 
     /// Add the dense element matrix `ke` of element `e` into `values`.
     #[inline]
     pub fn scatter(&self, e: usize, ke: impl Fn(usize, usize) -> f64, values: &mut [f64]) {
-        let k = self.element_dofs;
-        let pos = self.positions(e);
-        for a in 0..k {
-            for b in 0..k {
-                let p = pos[k * a + b];
-                if p != NONE {
-                    values[p as usize] += ke(a, b);
-                }
+        scatter_at(self.positions(e), self.element_dofs, ke, values);
+    }
+}
+
+/// The `k^2` positions of element `e` in a block's position table.
+#[inline]
+fn element_positions(table: &[u32], k: usize, e: usize) -> &[u32] {
+    &table[e * k * k..(e + 1) * k * k]
+}
+
+/// Add `ke(a, b)` at the positions `pos` (row-major, `k x k`; [`NONE`] skipped).
+#[inline]
+fn scatter_at(pos: &[u32], k: usize, ke: impl Fn(usize, usize) -> f64, values: &mut [f64]) {
+    for a in 0..k {
+        for b in 0..k {
+            let p = pos[k * a + b];
+            if p != NONE {
+                values[p as usize] += ke(a, b);
             }
         }
     }
@@ -321,23 +330,13 @@ impl Pattern {
     /// The scatter positions of element `e`.
     #[inline]
     pub fn positions(&self, e: usize) -> &[u32] {
-        let kk = self.element_dofs * self.element_dofs;
-        &self.element_pos[e * kk..(e + 1) * kk]
+        element_positions(&self.element_pos, self.element_dofs, e)
     }
 
     /// Add the dense element matrix `ke` (row-major, `element_dofs^2`) of element `e` into `values`.
     #[inline]
     pub fn scatter(&self, e: usize, ke: impl Fn(usize, usize) -> f64, values: &mut [f64]) {
-        let k = self.element_dofs;
-        let pos = self.positions(e);
-        for a in 0..k {
-            for b in 0..k {
-                let p = pos[k * a + b];
-                if p != NONE {
-                    values[p as usize] += ke(a, b);
-                }
-            }
-        }
+        scatter_at(self.positions(e), self.element_dofs, ke, values);
     }
 
     /// Number of stored entries (upper triangle).

@@ -318,21 +318,27 @@ pub struct StateFields {
     pub local_rotation: Vec<f64>,
 }
 
+/// The frame valid, and its loads valid with 3 DOFs per node.
+fn check_frame_loads(frame: &Frame, loads: &Loads) -> Result<(), CoreError> {
+    frame.validate()?;
+    loads.validate(frame.n_nodes())?;
+    if loads.dofs_per_node != 3 {
+        return Err(CoreError::invalid(
+            "loads",
+            format!(
+                "a beam frame has 3 DOFs per node, got loads for {}",
+                loads.dofs_per_node
+            ),
+        ));
+    }
+    Ok(())
+}
+
 impl FrameModel {
     /// Build the model; validates the frame and loads and checks that no
     /// rigid-body mode is left free.
     pub fn new(frame: Frame, loads: Loads) -> Result<Self, CoreError> {
-        frame.validate()?;
-        loads.validate(frame.n_nodes())?;
-        if loads.dofs_per_node != 3 {
-            return Err(CoreError::invalid(
-                "loads",
-                format!(
-                    "a beam frame has 3 DOFs per node, got loads for {}",
-                    loads.dofs_per_node
-                ),
-            ));
-        }
+        check_frame_loads(&frame, &loads)?;
         crate::solve::floppy::check_restrained(frame.mesh(), &loads)?;
         Ok(Self::from_checked(frame, loads, None))
     }
@@ -343,14 +349,17 @@ impl FrameModel {
     /// The rigid-body check runs on the beams and the sheet's edges
     /// together.
     pub fn with_sheet(frame: Frame, loads: Loads, sheet: AttachedSheet) -> Result<Self, CoreError> {
-        frame.validate()?;
-        loads.validate(frame.n_nodes())?;
-        if loads.dofs_per_node != 3 {
+        check_frame_loads(&frame, &loads)?;
+        if let Some(&n) = sheet
+            .connectivity
+            .iter()
+            .find(|&&n| n as usize >= frame.n_nodes())
+        {
             return Err(CoreError::invalid(
-                "loads",
+                "far_field",
                 format!(
-                    "a beam frame has 3 DOFs per node, got loads for {}",
-                    loads.dofs_per_node
+                    "node id {n} out of range ({} nodes in the frame)",
+                    frame.n_nodes()
                 ),
             ));
         }
@@ -418,10 +427,26 @@ impl FrameModel {
             fext[dof as usize] = v;
         }
         let max_ea = frame.sections.iter().map(|s| s.ea).fold(0.0, f64::max);
-        let mean_len = (0..frame.n_elements())
-            .map(|e| frame.element_length(e))
-            .sum::<f64>()
-            / frame.n_elements() as f64;
+        let (n_beams, n_sheet) = (
+            frame.n_elements(),
+            sheet.as_ref().map_or(0, AttachedSheet::n_elements),
+        );
+        // The mean beam length; a sub-model of triangles alone takes their
+        // mean size.
+        let mean_len = if n_beams > 0 {
+            (0..n_beams).map(|e| frame.element_length(e)).sum::<f64>() / n_beams as f64
+        } else {
+            let s = sheet.as_ref().expect("a model has elements");
+            (0..n_sheet)
+                .map(|e| s.area(&frame.nodes, e).sqrt())
+                .sum::<f64>()
+                / n_sheet as f64
+        };
+        // The round-off floor of the forces: the stiffer of the beams' and
+        // the sheet's (its stress `mu (F - J^-2 F^-T)` cancels at small strain).
+        let sheet_floor = sheet.as_ref().map_or(0.0, |s| {
+            1e-13 * s.material.mu_pa * s.material.thickness_um * mean_len
+        });
         FrameModel {
             frame,
             loads,
@@ -434,7 +459,7 @@ impl FrameModel {
             fabs: vec![0.0; n_dof],
             fext,
             net: vec![0.0; n_dof],
-            force_floor: 1e-13 * max_ea,
+            force_floor: (1e-13 * max_ea).max(sheet_floor),
             length_scale: mean_len,
         }
     }
@@ -613,7 +638,7 @@ impl EnergyModel for FrameModel {
         let mut full = vec![0.0; self.dofs.n_dof()];
         beam_drag(&self.frame, &mut full);
         if let Some(sheet) = &self.sheet {
-            sheet.drag(&self.frame.nodes, self.length_scale, &mut full);
+            sheet.drag(&self.frame.nodes, &mut full);
         }
         gather_lumped(&self.dofs, &full, d);
     }
@@ -657,9 +682,6 @@ impl FrameModel {
             elements.push(pair);
             element_section.push(self.frame.element_section[e]);
         }
-        if elements.is_empty() {
-            return None;
-        }
         // The sheet elements with a DOF inside, on the same sub-numbering.
         let sheet = self.sheet.as_ref().map(|sheet| {
             let arity = sheet.element_type.arity();
@@ -691,6 +713,9 @@ impl FrameModel {
             }
         });
         let sheet = sheet.filter(|s| !s.connectivity.is_empty());
+        if elements.is_empty() && sheet.is_none() {
+            return None;
+        }
         let frame = Frame {
             nodes: global
                 .iter()

@@ -309,7 +309,7 @@ fn a_far_field_scene_is_stored_analysed_and_not_exported() {
     assert!(share.iter().all(|&s| s > 0.0 && s < 1.0), "{share:?}");
     let (code, err) = fibernet(&["analyze", out.to_str().unwrap()]);
     assert_eq!(code, 0, "{err}");
-    assert!(info(&out).contains("far"));
+    assert!(info(&out).contains("1 complete, 0 failed"));
     let (code, err) = fibernet(&[
         "export-network",
         toml.to_str().unwrap(),

@@ -19,13 +19,13 @@
 //! of the polygon excluded. Quadratic meshes
 //! get a mid-side node per edge at the chord's midpoint.
 
-use std::collections::{HashMap, HashSet};
+use std::collections::HashMap;
 
 use spade::{
     AngleLimit, ConstrainedDelaunayTriangulation, Point2, RefinementParameters, Triangulation,
 };
 
-use super::mesher::{min_angle, Spaced};
+use super::mesher::{kept_triangles, min_angle, rectangle_outline, Spaced};
 use crate::error::CoreError;
 use crate::geometry::P2;
 use crate::mesh::ElementType;
@@ -49,6 +49,28 @@ pub struct AnnulusSpec {
     pub min_angle_deg: f64,
     /// Six-node triangles (else three-node).
     pub quadratic: bool,
+}
+
+/// `h(d) = min(h_far, h_inner + g d)` at distance `d` outside a box.
+struct Sizing {
+    bbox: [f64; 4],
+    h_inner: f64,
+    h_far: f64,
+    grading: f64,
+}
+
+impl Sizing {
+    /// Distance of `p` outside the inner bounding box (0 inside).
+    fn gap(&self, p: P2) -> f64 {
+        let b = self.bbox;
+        let dx = (b[0] - p[0]).max(p[0] - b[2]).max(0.0);
+        let dy = (b[1] - p[1]).max(p[1] - b[3]).max(0.0);
+        dx.hypot(dy)
+    }
+
+    fn size_at(&self, p: P2) -> f64 {
+        self.h_far.min(self.h_inner + self.grading * self.gap(p))
+    }
 }
 
 /// A meshed annulus.
@@ -89,17 +111,14 @@ impl AnnulusSpec {
         )
     }
 
-    /// Distance of `p` outside the inner bounding box (0 inside).
-    fn gap(&self, p: P2) -> f64 {
-        let b = self.bbox();
-        let dx = (b[0] - p[0]).max(p[0] - b[2]).max(0.0);
-        let dy = (b[1] - p[1]).max(p[1] - b[3]).max(0.0);
-        dx.hypot(dy)
-    }
-
-    fn size_at(&self, p: P2) -> f64 {
-        self.h_far_um
-            .min(self.h_inner_um + self.grading * self.gap(p))
+    /// The sizing of the mesh (the bounding box computed once).
+    fn sizing(&self) -> Sizing {
+        Sizing {
+            bbox: self.bbox(),
+            h_inner: self.h_inner_um,
+            h_far: self.h_far_um,
+            grading: self.grading,
+        }
     }
 
     /// Twice the signed area of the inner polygon (positive: counter-clockwise).
@@ -125,8 +144,11 @@ impl AnnulusSpec {
             ));
         }
         for (name, v) in [
-            ("far_field.h_inner_um", self.h_inner_um),
-            ("far_field.h_far_um", self.h_far_um),
+            (
+                "far_field (the edge length at the network)",
+                self.h_inner_um,
+            ),
+            ("far_field.h_far_over_width", self.h_far_um),
             ("far_field.grading", self.grading),
         ] {
             if !(v.is_finite() && v > 0.0) {
@@ -161,7 +183,7 @@ impl AnnulusSpec {
         let [wx, wy] = self.outer_half_um;
         if !(b[0] > -wx && b[2] < wx && b[1] > -wy && b[3] < wy) {
             return Err(CoreError::invalid(
-                "far_field.size",
+                "far_field.size_factor",
                 format!(
                     "the outer boundary (half size {wx} x {wy} um) must enclose the network (x {}..{}, y {}..{} um)",
                     b[0], b[2], b[1], b[3]
@@ -176,7 +198,8 @@ impl AnnulusSpec {
 pub fn mesh(spec: &AnnulusSpec) -> Result<AnnulusMesh, CoreError> {
     spec.validate()?;
     let [wx, wy] = spec.outer_half_um;
-    let b = spec.bbox();
+    let sizing = spec.sizing();
+    let b = sizing.bbox;
     let mut pts = Spaced::new(spec.h_far_um);
     // The polygon, every vertex kept.
     let inner: Vec<usize> = spec
@@ -186,30 +209,12 @@ pub fn mesh(spec: &AnnulusSpec) -> Result<AnnulusMesh, CoreError> {
         .collect();
     // The outer rectangle at the local size.
     let corners = [[-wx, -wy], [wx, -wy], [wx, wy], [-wx, wy]];
-    let mut outline: Vec<usize> = Vec::new();
-    for k in 0..4 {
-        let (a, c) = (corners[k], corners[(k + 1) % 4]);
-        let len = (c[0] - a[0]).hypot(c[1] - a[1]);
-        let mut s = 0.0;
-        while s < len - 1e-9 * len {
-            let p = [
-                a[0] + (c[0] - a[0]) * s / len,
-                a[1] + (c[1] - a[1]) * s / len,
-            ];
-            outline.push(pts.add(p, 0.0, true).expect("forced"));
-            let step = spec.size_at(p).min(len - s);
-            s += if len - s - step < 0.5 * step {
-                len - s
-            } else {
-                step
-            };
-        }
-    }
+    let outline = rectangle_outline(&mut pts, corners, |p| sizing.size_at(p));
     let inside_outer = |p: P2, margin: f64| p[0].abs() < wx - margin && p[1].abs() < wy - margin;
     // Offset rectangles of the bounding box.
     let mut d = 0.0;
     loop {
-        d += spec.size_at([b[2] + d, 0.5 * (b[1] + b[3])]);
+        d += sizing.size_at([b[2] + d, 0.5 * (b[1] + b[3])]);
         let h = spec.h_far_um.min(spec.h_inner_um + spec.grading * d);
         let (x0, y0, x1, y1) = (b[0] - d, b[1] - d, b[2] + d, b[3] + d);
         let ring = [[x0, y0], [x1, y0], [x1, y1], [x0, y1]];
@@ -220,7 +225,7 @@ pub fn mesh(spec: &AnnulusSpec) -> Result<AnnulusMesh, CoreError> {
             for j in 0..n {
                 let t = j as f64 / n as f64;
                 let p = [a[0] + (c[0] - a[0]) * t, a[1] + (c[1] - a[1]) * t];
-                let hp = spec.size_at(p);
+                let hp = sizing.size_at(p);
                 if inside_outer(p, 0.5 * hp) {
                     pts.add(p, 0.6 * hp, false);
                 }
@@ -238,8 +243,8 @@ pub fn mesh(spec: &AnnulusSpec) -> Result<AnnulusMesh, CoreError> {
         for i in 0..=nx {
             let x = -wx + h * (i as f64 + if j % 2 == 1 { 0.5 } else { 0.0 });
             let p = [x, -wy + dy * j as f64];
-            if inside_outer(p, 0.5 * h) && spec.gap(p) > 0.5 * spec.size_at(p) {
-                pts.add(p, 0.6 * spec.size_at(p), false);
+            if inside_outer(p, 0.5 * h) && sizing.gap(p) > 0.5 * sizing.size_at(p) {
+                pts.add(p, 0.6 * sizing.size_at(p), false);
             }
         }
     }
@@ -281,28 +286,7 @@ pub fn mesh(spec: &AnnulusSpec) -> Result<AnnulusMesh, CoreError> {
             "refinement ran out of vertices (smaller min_angle_deg or larger sizes)",
         ));
     }
-    let excluded: HashSet<_> = result.excluded_faces.into_iter().collect();
-    let mut id_of: HashMap<usize, u32> = HashMap::new();
-    let mut nodes: Vec<P2> = Vec::new();
-    let mut corners_of: Vec<[u32; 3]> = Vec::new();
-    for f in cdt.inner_faces() {
-        if excluded.contains(&f.fix()) {
-            continue;
-        }
-        let mut tri = [0u32; 3];
-        for (k, v) in f.vertices().iter().enumerate() {
-            tri[k] = *id_of.entry(v.fix().index()).or_insert_with(|| {
-                let p = v.position();
-                nodes.push([p.x, p.y]);
-                (nodes.len() - 1) as u32
-            });
-        }
-        let [a, c, e] = tri.map(|i| nodes[i as usize]);
-        if (c[0] - a[0]) * (e[1] - a[1]) - (e[0] - a[0]) * (c[1] - a[1]) < 0.0 {
-            tri.swap(1, 2);
-        }
-        corners_of.push(tri);
-    }
+    let (mut nodes, corners_of, id_of) = kept_triangles(&cdt, result.excluded_faces);
     let inner_nodes = inner
         .iter()
         .map(|&k| {

@@ -15,7 +15,7 @@ use crate::error::CoreError;
 use crate::geometry::P2;
 use crate::mesh::{ElementType, MeshRef};
 
-use super::sheet::SheetMaterial;
+use super::sheet::{gather, scatter_force, SheetMaterial};
 use super::triangle::{self, Tri3, Tri6};
 
 /// The DOF components a sheet element uses at each node.
@@ -42,52 +42,13 @@ impl AttachedSheet {
         connectivity: Vec<u32>,
         material: SheetMaterial,
     ) -> Result<Self, CoreError> {
-        if !matches!(element_type, ElementType::Tri3 | ElementType::Tri6) {
-            return Err(CoreError::invalid(
-                "far_field.element",
-                "a sheet is made of Tri3 or Tri6 elements",
-            ));
-        }
-        let arity = element_type.arity();
-        if connectivity.is_empty() || !connectivity.len().is_multiple_of(arity) {
-            return Err(CoreError::invalid(
-                "far_field",
-                format!("connectivity must hold {arity} node ids per element"),
-            ));
-        }
-        if let Some(&bad) = connectivity.iter().find(|&&i| i as usize >= nodes.len()) {
-            return Err(CoreError::invalid(
-                "far_field",
-                format!("node id {bad} out of range ({} nodes)", nodes.len()),
-            ));
-        }
-        for (field, v) in [
-            ("far_field.mu_pa", material.mu_pa),
-            ("far_field.thickness_um", material.thickness_um),
-        ] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(CoreError::invalid(
-                    field,
-                    format!("must be a positive finite number, got {v}"),
-                ));
-            }
-        }
-        let sheet = AttachedSheet {
+        super::sheet::check_mesh(nodes, element_type, &connectivity, material, "far_field.")?;
+        Ok(AttachedSheet {
             element_type,
             connectivity,
             material,
             positions: Positions::default(),
-        };
-        for e in 0..sheet.n_elements() {
-            let a = sheet.area(nodes, e);
-            if a.is_nan() || a <= 0.0 {
-                return Err(CoreError::invalid(
-                    "far_field",
-                    format!("element {e} has reference area {a} (must be positive: nodes counter-clockwise)"),
-                ));
-            }
-        }
-        Ok(sheet)
+        })
     }
 
     /// Number of elements.
@@ -137,11 +98,11 @@ impl AttachedSheet {
                 let ids = self.ids(e);
                 match self.element_type {
                     ElementType::Tri3 => {
-                        let (x, d) = gather::<3>(nodes, full, ids);
+                        let (x, d) = gather::<3>(nodes, full, ids, 3);
                         triangle::energy::<Tri3, 3>(&x, &d, mu, t)
                     }
                     _ => {
-                        let (x, d) = gather::<6>(nodes, full, ids);
+                        let (x, d) = gather::<6>(nodes, full, ids, 3);
                         triangle::energy::<Tri6, 6>(&x, &d, mu, t)
                     }
                 }
@@ -166,20 +127,20 @@ impl AttachedSheet {
             let ids = self.ids(e);
             let ok = match self.element_type {
                 ElementType::Tri3 => {
-                    let (x, d) = gather::<3>(nodes, full, ids);
+                    let (x, d) = gather::<3>(nodes, full, ids, 3);
                     triangle::element::<Tri3, 3, 6>(&x, &d, mu, t).map(|(en, f, k)| {
                         energy += en;
-                        scatter_force(fint, fabs, ids, f.as_slice());
+                        scatter_force(fint, fabs, ids, f.as_slice(), 3);
                         if let Some(h) = h.as_deref_mut() {
                             self.positions.scatter(e, |a, b| k[(a, b)], h);
                         }
                     })
                 }
                 _ => {
-                    let (x, d) = gather::<6>(nodes, full, ids);
+                    let (x, d) = gather::<6>(nodes, full, ids, 3);
                     triangle::element::<Tri6, 6, 12>(&x, &d, mu, t).map(|(en, f, k)| {
                         energy += en;
-                        scatter_force(fint, fabs, ids, f.as_slice());
+                        scatter_force(fint, fabs, ids, f.as_slice(), 3);
                         if let Some(h) = h.as_deref_mut() {
                             self.positions.scatter(e, |a, b| k[(a, b)], h);
                         }
@@ -193,43 +154,19 @@ impl AttachedSheet {
         energy
     }
 
-    /// Add a drag per unit area, lumped by the HRZ rule (as
-    /// [`super::sheet::SheetModel`] does) and divided by `length_um` so it
-    /// is a drag per unit length like the fibers', to the translations of
-    /// `full` (3 entries per node).
-    pub(crate) fn drag(&self, nodes: &[P2], length_um: f64, full: &mut [f64]) {
+    /// Add a drag of an element's size `sqrt(A)` (a length, as the fibers'
+    /// drag per unit length gives), shared among its nodes by the HRZ rule
+    /// (as [`super::sheet::SheetModel`] lumps its area), to the translations
+    /// of `full` (3 entries per node).
+    pub(crate) fn drag(&self, nodes: &[P2], full: &mut [f64]) {
         for e in 0..self.n_elements() {
-            let a = self.area(nodes, e) / length_um;
+            let area = self.area(nodes, e);
+            let a = area / area.sqrt();
             for (k, &n) in self.ids(e).iter().enumerate() {
-                let w = match (self.element_type, k) {
-                    (ElementType::Tri3, _) => a / 3.0,
-                    (_, 0..=2) => a / 19.0,
-                    _ => 16.0 * a / 57.0,
-                };
+                let w = super::sheet::hrz_weight(self.element_type, k, a);
                 full[3 * n as usize] += w;
                 full[3 * n as usize + 1] += w;
             }
-        }
-    }
-}
-
-fn gather<const N: usize>(nodes: &[P2], full: &[f64], ids: &[u32]) -> ([P2; N], [[f64; 2]; N]) {
-    let mut x = [[0.0; 2]; N];
-    let mut d = [[0.0; 2]; N];
-    for a in 0..N {
-        let i = ids[a] as usize;
-        x[a] = nodes[i];
-        d[a] = [full[3 * i], full[3 * i + 1]];
-    }
-    (x, d)
-}
-
-fn scatter_force(fint: &mut [f64], fabs: &mut [f64], ids: &[u32], f: &[f64]) {
-    for (a, &i) in ids.iter().enumerate() {
-        for c in 0..2 {
-            let dof = 3 * i as usize + c;
-            fint[dof] += f[2 * a + c];
-            fabs[dof] += f[2 * a + c].abs();
         }
     }
 }

@@ -248,15 +248,13 @@ impl Spaced {
     }
 }
 
-/// Mesh the rectangle minus the holes.
-pub fn mesh(spec: &MeshSpec) -> Result<SheetMesh, CoreError> {
-    spec.validate()?;
-    let (wx, wy) = (spec.width_um / 2.0, spec.height_um / 2.0);
-    let mut pts = Spaced::new(spec.h_far_um);
-    let inside = |p: P2, margin: f64| p[0].abs() < wx - margin && p[1].abs() < wy - margin;
-    let clear_of_holes = |p: P2, margin: f64| spec.holes.iter().all(|e| e.radial_gap(p) > margin);
-    // The rectangle, corners first, then each edge at the local size.
-    let corners = [[-wx, -wy], [wx, -wy], [wx, wy], [-wx, wy]];
+/// The rectangle `corners` (counter-clockwise) as forced points of `pts`
+/// at the local size, corners first: the indices in order around it.
+pub(crate) fn rectangle_outline(
+    pts: &mut Spaced,
+    corners: [P2; 4],
+    size_at: impl Fn(P2) -> f64,
+) -> Vec<usize> {
     let mut outline: Vec<usize> = Vec::new();
     for k in 0..4 {
         let (a, b) = (corners[k], corners[(k + 1) % 4]);
@@ -268,7 +266,7 @@ pub fn mesh(spec: &MeshSpec) -> Result<SheetMesh, CoreError> {
                 a[1] + (b[1] - a[1]) * s / len,
             ];
             outline.push(pts.add(p, 0.0, true).expect("forced"));
-            let step = spec.size_at(p).min(len - s);
+            let step = size_at(p).min(len - s);
             // Keep the last step on the edge from being a sliver.
             s += if len - s - step < 0.5 * step {
                 len - s
@@ -277,6 +275,51 @@ pub fn mesh(spec: &MeshSpec) -> Result<SheetMesh, CoreError> {
             };
         }
     }
+    outline
+}
+
+/// The triangles of `cdt` not in `excluded`: the nodes (every vertex of a
+/// kept face, numbered as first met), the corners of each triangle
+/// counter-clockwise, and the node of each spade vertex index.
+pub(crate) fn kept_triangles(
+    cdt: &ConstrainedDelaunayTriangulation<Point2<f64>>,
+    excluded: Vec<spade::handles::FixedFaceHandle<spade::handles::InnerTag>>,
+) -> (Vec<P2>, Vec<[u32; 3]>, HashMap<usize, u32>) {
+    let excluded: HashSet<_> = excluded.into_iter().collect();
+    let mut id_of: HashMap<usize, u32> = HashMap::new();
+    let mut nodes: Vec<P2> = Vec::new();
+    let mut corners_of: Vec<[u32; 3]> = Vec::new();
+    for f in cdt.inner_faces() {
+        if excluded.contains(&f.fix()) {
+            continue;
+        }
+        let mut tri = [0u32; 3];
+        for (k, v) in f.vertices().iter().enumerate() {
+            tri[k] = *id_of.entry(v.fix().index()).or_insert_with(|| {
+                let p = v.position();
+                nodes.push([p.x, p.y]);
+                (nodes.len() - 1) as u32
+            });
+        }
+        let [a, b, c] = tri.map(|i| nodes[i as usize]);
+        if (b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]) < 0.0 {
+            tri.swap(1, 2);
+        }
+        corners_of.push(tri);
+    }
+    (nodes, corners_of, id_of)
+}
+
+/// Mesh the rectangle minus the holes.
+pub fn mesh(spec: &MeshSpec) -> Result<SheetMesh, CoreError> {
+    spec.validate()?;
+    let (wx, wy) = (spec.width_um / 2.0, spec.height_um / 2.0);
+    let mut pts = Spaced::new(spec.h_far_um);
+    let inside = |p: P2, margin: f64| p[0].abs() < wx - margin && p[1].abs() < wy - margin;
+    let clear_of_holes = |p: P2, margin: f64| spec.holes.iter().all(|e| e.radial_gap(p) > margin);
+    // The rectangle, corners first, then each edge at the local size.
+    let corners = [[-wx, -wy], [wx, -wy], [wx, wy], [-wx, wy]];
+    let outline = rectangle_outline(&mut pts, corners, |p| spec.size_at(p));
     // The holes and their offset layers.
     let mut hole_polys: Vec<Vec<usize>> = Vec::new();
     for e in &spec.holes {
@@ -353,31 +396,7 @@ pub fn mesh(spec: &MeshSpec) -> Result<SheetMesh, CoreError> {
             "refinement ran out of vertices (smaller min_angle_deg or larger sizes)",
         ));
     }
-    let excluded: HashSet<_> = result.excluded_faces.into_iter().collect();
-    // Nodes: every vertex of a kept face.
-    let mut id_of: HashMap<usize, u32> = HashMap::new();
-    let mut nodes: Vec<P2> = Vec::new();
-    let mut corners_of: Vec<[u32; 3]> = Vec::new();
-    for f in cdt.inner_faces() {
-        if excluded.contains(&f.fix()) {
-            continue;
-        }
-        let vs = f.vertices();
-        let mut tri = [0u32; 3];
-        for (k, v) in vs.iter().enumerate() {
-            let key = v.fix().index();
-            tri[k] = *id_of.entry(key).or_insert_with(|| {
-                let p = v.position();
-                nodes.push([p.x, p.y]);
-                (nodes.len() - 1) as u32
-            });
-        }
-        let [a, b, c] = tri.map(|i| nodes[i as usize]);
-        if (b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]) < 0.0 {
-            tri.swap(1, 2);
-        }
-        corners_of.push(tri);
-    }
+    let (mut nodes, corners_of, _) = kept_triangles(&cdt, result.excluded_faces);
     // Which nodes lie on which hole, and on the edge.
     let on_hole = |p: P2| {
         spec.holes

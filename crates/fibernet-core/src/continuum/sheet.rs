@@ -67,36 +67,7 @@ impl SheetModel {
         material: SheetMaterial,
         loads: Loads,
     ) -> Result<Self, CoreError> {
-        if !matches!(element_type, ElementType::Tri3 | ElementType::Tri6) {
-            return Err(CoreError::invalid(
-                "mesh",
-                "a sheet is made of Tri3 or Tri6 elements",
-            ));
-        }
-        let arity = element_type.arity();
-        if connectivity.is_empty() || !connectivity.len().is_multiple_of(arity) {
-            return Err(CoreError::invalid(
-                "mesh",
-                format!("connectivity must hold {arity} node ids per element"),
-            ));
-        }
-        if let Some(&bad) = connectivity.iter().find(|&&i| i as usize >= nodes.len()) {
-            return Err(CoreError::invalid(
-                "mesh",
-                format!("node id {bad} out of range ({} nodes)", nodes.len()),
-            ));
-        }
-        for (field, v) in [
-            ("mu_pa", material.mu_pa),
-            ("thickness_um", material.thickness_um),
-        ] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(CoreError::invalid(
-                    field,
-                    format!("must be a positive finite number, got {v}"),
-                ));
-            }
-        }
+        check_mesh(&nodes, element_type, &connectivity, material, "")?;
         if loads.dofs_per_node != 2 {
             return Err(CoreError::invalid(
                 "loads",
@@ -112,17 +83,9 @@ impl SheetModel {
             element_type,
             connectivity: &connectivity,
         };
-        let mut total_area = 0.0;
-        for e in 0..mesh.n_elements() {
-            let a = element_area(&nodes, element_type, mesh.element(e));
-            if a.is_nan() || a <= 0.0 {
-                return Err(CoreError::invalid(
-                    "mesh",
-                    format!("element {e} has reference area {a} (must be positive: nodes counter-clockwise)"),
-                ));
-            }
-            total_area += a;
-        }
+        let total_area: f64 = (0..mesh.n_elements())
+            .map(|e| element_area(&nodes, element_type, mesh.element(e)))
+            .sum();
         crate::solve::floppy::check_restrained(mesh, &loads)?;
         let dofs = DofMap::new(nodes.len(), &loads);
         let pattern = Pattern::new(mesh, &dofs);
@@ -182,11 +145,11 @@ impl SheetModel {
             if !want_force {
                 energy += match self.element_type {
                     ElementType::Tri3 => {
-                        let (x, d) = gather::<3>(&self.nodes, &self.full, ids);
+                        let (x, d) = gather::<3>(&self.nodes, &self.full, ids, 2);
                         triangle::energy::<Tri3, 3>(&x, &d, mu, t)
                     }
                     _ => {
-                        let (x, d) = gather::<6>(&self.nodes, &self.full, ids);
+                        let (x, d) = gather::<6>(&self.nodes, &self.full, ids, 2);
                         triangle::energy::<Tri6, 6>(&x, &d, mu, t)
                     }
                 };
@@ -194,20 +157,20 @@ impl SheetModel {
             }
             let ok = match self.element_type {
                 ElementType::Tri3 => {
-                    let (x, d) = gather::<3>(&self.nodes, &self.full, ids);
+                    let (x, d) = gather::<3>(&self.nodes, &self.full, ids, 2);
                     triangle::element::<Tri3, 3, 6>(&x, &d, mu, t).map(|(en, f, k)| {
                         energy += en;
-                        scatter_force(&mut self.fint, &mut self.fabs, ids, f.as_slice());
+                        scatter_force(&mut self.fint, &mut self.fabs, ids, f.as_slice(), 2);
                         if let Some(h) = h.as_deref_mut() {
                             self.pattern.scatter(e, |a, b| k[(a, b)], h);
                         }
                     })
                 }
                 _ => {
-                    let (x, d) = gather::<6>(&self.nodes, &self.full, ids);
+                    let (x, d) = gather::<6>(&self.nodes, &self.full, ids, 2);
                     triangle::element::<Tri6, 6, 12>(&x, &d, mu, t).map(|(en, f, k)| {
                         energy += en;
-                        scatter_force(&mut self.fint, &mut self.fabs, ids, f.as_slice());
+                        scatter_force(&mut self.fint, &mut self.fabs, ids, f.as_slice(), 2);
                         if let Some(h) = h.as_deref_mut() {
                             self.pattern.scatter(e, |a, b| k[(a, b)], h);
                         }
@@ -231,35 +194,116 @@ impl SheetModel {
     }
 }
 
-fn element_area(nodes: &[[f64; 2]], t: ElementType, ids: &[u32]) -> f64 {
+/// Check a sheet's elements against its `nodes`: Tri3 or Tri6, whole
+/// elements, node ids in range, a valid material and a positive reference
+/// area per element; error fields are prefixed with `prefix` (`far_field.`
+/// for a far field) and name the mesh `mesh` (or the prefix itself).
+pub(crate) fn check_mesh(
+    nodes: &[[f64; 2]],
+    element_type: ElementType,
+    connectivity: &[u32],
+    material: SheetMaterial,
+    prefix: &str,
+) -> Result<(), CoreError> {
+    let mesh = if prefix.is_empty() {
+        "mesh".to_string()
+    } else {
+        prefix.trim_end_matches('.').to_string()
+    };
+    if !matches!(element_type, ElementType::Tri3 | ElementType::Tri6) {
+        return Err(CoreError::invalid(
+            mesh,
+            "a sheet is made of Tri3 or Tri6 elements",
+        ));
+    }
+    let arity = element_type.arity();
+    if connectivity.is_empty() || !connectivity.len().is_multiple_of(arity) {
+        return Err(CoreError::invalid(
+            mesh,
+            format!("connectivity must hold {arity} node ids per element"),
+        ));
+    }
+    if let Some(&bad) = connectivity.iter().find(|&&i| i as usize >= nodes.len()) {
+        return Err(CoreError::invalid(
+            mesh,
+            format!("node id {bad} out of range ({} nodes)", nodes.len()),
+        ));
+    }
+    for (field, v) in [
+        ("mu_pa", material.mu_pa),
+        ("thickness_um", material.thickness_um),
+    ] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(CoreError::invalid(
+                format!("{prefix}{field}"),
+                format!("must be a positive finite number, got {v}"),
+            ));
+        }
+    }
+    for (e, ids) in connectivity.chunks_exact(arity).enumerate() {
+        let a = element_area(nodes, element_type, ids);
+        if a.is_nan() || a <= 0.0 {
+            return Err(CoreError::invalid(
+                mesh,
+                format!("element {e} has reference area {a} (must be positive: nodes counter-clockwise)"),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Reference area of the element `ids`, um^2.
+pub(crate) fn element_area(nodes: &[[f64; 2]], t: ElementType, ids: &[u32]) -> f64 {
     match t {
         ElementType::Tri3 => triangle::area::<Tri3, 3>(&[0, 1, 2].map(|k| nodes[ids[k] as usize])),
         _ => triangle::area::<Tri6, 6>(&[0, 1, 2, 3, 4, 5].map(|k| nodes[ids[k] as usize])),
     }
 }
 
-fn gather<const N: usize>(
+/// Reference positions and translations of the nodes `ids` from a full
+/// displacement vector of `stride` entries per node (2 for a sheet, 3 on a
+/// frame's nodes).
+pub(crate) fn gather<const N: usize>(
     nodes: &[[f64; 2]],
     full: &[f64],
     ids: &[u32],
+    stride: usize,
 ) -> ([[f64; 2]; N], [[f64; 2]; N]) {
     let mut x = [[0.0; 2]; N];
     let mut d = [[0.0; 2]; N];
     for a in 0..N {
         let i = ids[a] as usize;
         x[a] = nodes[i];
-        d[a] = [full[2 * i], full[2 * i + 1]];
+        d[a] = [full[stride * i], full[stride * i + 1]];
     }
     (x, d)
 }
 
-fn scatter_force(fint: &mut [f64], fabs: &mut [f64], ids: &[u32], f: &[f64]) {
+/// Add an element's nodal forces `f` (`(fx, fy)` per node) and their
+/// magnitudes into full vectors of `stride` entries per node.
+pub(crate) fn scatter_force(
+    fint: &mut [f64],
+    fabs: &mut [f64],
+    ids: &[u32],
+    f: &[f64],
+    stride: usize,
+) {
     for (a, &i) in ids.iter().enumerate() {
         for c in 0..2 {
-            let dof = 2 * i as usize + c;
+            let dof = stride * i as usize + c;
             fint[dof] += f[2 * a + c];
             fabs[dof] += f[2 * a + c].abs();
         }
+    }
+}
+
+/// The HRZ-lumped share of node `k` of an element of area `a`: a Tri3's
+/// nodes `a / 3`; a Tri6's corners `a / 19`, its mid-side nodes `16 a / 57`.
+pub(crate) fn hrz_weight(t: ElementType, k: usize, a: f64) -> f64 {
+    match (t, k) {
+        (ElementType::Tri3, _) => a / 3.0,
+        (_, 0..=2) => a / 19.0,
+        _ => 16.0 * a / 57.0,
     }
 }
 
@@ -275,11 +319,7 @@ impl EnergyModel for SheetModel {
         for ids in self.connectivity.chunks_exact(arity) {
             let a = element_area(&self.nodes, self.element_type, ids);
             for (k, &n) in ids.iter().enumerate() {
-                let w = match (self.element_type, k) {
-                    (ElementType::Tri3, _) => a / 3.0,
-                    (_, 0..=2) => a / 19.0,
-                    _ => 16.0 * a / 57.0,
-                };
+                let w = hrz_weight(self.element_type, k, a);
                 full[2 * n as usize] += w;
                 full[2 * n as usize + 1] += w;
             }
@@ -328,14 +368,14 @@ impl FieldModel for SheetModel {
             let ids = &self.connectivity[arity * e..arity * (e + 1)];
             let (en, a) = match self.element_type {
                 ElementType::Tri3 => {
-                    let (x, d) = gather::<3>(&self.nodes, &self.full, ids);
+                    let (x, d) = gather::<3>(&self.nodes, &self.full, ids, 2);
                     (
                         triangle::energy::<Tri3, 3>(&x, &d, mu, t),
                         triangle::area::<Tri3, 3>(&x),
                     )
                 }
                 _ => {
-                    let (x, d) = gather::<6>(&self.nodes, &self.full, ids);
+                    let (x, d) = gather::<6>(&self.nodes, &self.full, ids, 2);
                     (
                         triangle::energy::<Tri6, 6>(&x, &d, mu, t),
                         triangle::area::<Tri6, 6>(&x),

@@ -50,17 +50,19 @@ pub struct FarField {
 }
 
 /// Position of `p` along the rectangle `[-hx, hx] x [-hy, hy]`'s edge,
-/// counter-clockwise from `(-hx, -hy)`.
-fn along_edge(p: P2, hx: f64, hy: f64) -> f64 {
-    let tol = 1e-9 * (hx + hy);
+/// counter-clockwise from `(-hx, -hy)`; `None` off the edge (by more than
+/// `tol`).
+fn along_edge(p: P2, hx: f64, hy: f64, tol: f64) -> Option<f64> {
     if (p[1] + hy).abs() < tol {
-        p[0] + hx
+        Some(p[0] + hx)
     } else if (p[0] - hx).abs() < tol {
-        2.0 * hx + p[1] + hy
+        Some(2.0 * hx + p[1] + hy)
     } else if (p[1] - hy).abs() < tol {
-        2.0 * hx + 2.0 * hy + hx - p[0]
+        Some(2.0 * hx + 2.0 * hy + hx - p[0])
+    } else if (p[0] + hx).abs() < tol {
+        Some(4.0 * hx + 2.0 * hy + hy - p[1])
     } else {
-        4.0 * hx + 2.0 * hy + hy - p[1]
+        None
     }
 }
 
@@ -85,20 +87,29 @@ pub fn surround(
             format!("must be positive, got {}", grid.h_far_over_width),
         ));
     }
-    let tol = 1e-9 * (hx + hy);
-    let mut ring: Vec<(f64, Option<u32>, P2)> = edge
-        .iter()
-        .map(|&n| {
-            let p = nodes[n as usize];
-            (along_edge(p, hx, hy), Some(n), p)
-        })
-        .collect();
+    // The network's own tolerance for a node on the edge (graph::build).
+    let tol = 2e-9 * (hx + hy);
+    let mut ring: Vec<(f64, Option<u32>, P2)> = Vec::with_capacity(edge.len() + 4);
+    for &n in edge {
+        let p = nodes[n as usize];
+        let t = along_edge(p, hx, hy, tol).ok_or_else(|| {
+            CoreError::invalid(
+                "far_field",
+                format!(
+                    "edge node {n} at ({}, {}) um is not on the domain's edge",
+                    p[0], p[1]
+                ),
+            )
+        })?;
+        ring.push((t, Some(n), p));
+    }
     for c in [[-hx, -hy], [hx, -hy], [hx, hy], [-hx, hy]] {
         let taken = ring
             .iter()
             .any(|(_, _, p)| (p[0] - c[0]).abs() < tol && (p[1] - c[1]).abs() < tol);
         if !taken {
-            ring.push((along_edge(c, hx, hy), None, c));
+            let t = along_edge(c, hx, hy, tol).expect("a corner is on the edge");
+            ring.push((t, None, c));
         }
     }
     ring.sort_by(|a, b| a.0.total_cmp(&b.0));

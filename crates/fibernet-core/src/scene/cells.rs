@@ -358,6 +358,15 @@ impl CellSceneSpec {
         self.contraction.validate("contraction", 1.0)?;
         if let Some(f) = &self.far_field {
             f.validate()?;
+            // Pruning keeps a cluster held by the edge alone when its cells
+            // hold nothing (traction): a clamped edge holds it, an edge node
+            // shared with the far field only pins it, and it could turn.
+            if self.cells.boundary == CellBoundary::Traction {
+                return Err(CoreError::invalid(
+                    "far_field",
+                    "is not available with traction cells (cells.boundary = \"traction\"): their network's clusters may hang from one edge node; use displacement cells or remove [far_field]",
+                ));
+            }
         }
         Ok(())
     }
@@ -834,31 +843,22 @@ impl Scene for CellScene {
         let mut sets = vec![
             self.network.fiber_set(),
             id_set(FIXED, fixed_doc, self.fixed_nodes.clone()),
+            id_set(
+                CELL_NODES,
+                "nodes on the cell surfaces",
+                self.cell_nodes.clone(),
+            ),
+            id_set(
+                CELL_OF,
+                "cell of each of cell_nodes",
+                self.cell_of.iter().map(|&c| c as u32).collect(),
+            ),
         ];
         if let (Some(f), Some(spec)) = (&self.far_field, &self.spec.far_field) {
             attrs.extend(f.attrs(spec));
             sets.push(f.element_set());
         }
-        Description {
-            attrs,
-            sets: vec![
-                sets.remove(0),
-                sets.remove(0),
-                id_set(
-                    CELL_NODES,
-                    "nodes on the cell surfaces",
-                    self.cell_nodes.clone(),
-                ),
-                id_set(
-                    CELL_OF,
-                    "cell of each of cell_nodes",
-                    self.cell_of.iter().map(|&c| c as u32).collect(),
-                ),
-            ]
-            .into_iter()
-            .chain(sets)
-            .collect(),
-        }
+        Description { attrs, sets }
     }
     fn solver(&self) -> &SolverSpec {
         &self.spec.solver

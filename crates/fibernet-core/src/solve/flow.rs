@@ -9,7 +9,8 @@
 //! ```
 //!
 //! with `D` the model's drag ([`crate::model::EnergyModel::drag`]: a uniform
-//! drag per unit fiber length, lumped). The energy falls along the flow, and
+//! drag per unit fiber length, lumped; a far field's triangles add one of
+//! their size `sqrt(A)`). The energy falls along the flow, and
 //! its end is the minimum whose basin of attraction holds the start: that
 //! minimum, not whichever one a long Newton step reaches, is the state the
 //! path continues from (docs/model.md, section 4).

@@ -190,7 +190,7 @@ fn the_annulus_keeps_every_interface_vertex_and_fills_the_ring() {
 
 #[test]
 fn the_coupled_energy_is_its_parts_with_a_consistent_gradient_and_tangent() {
-    let (mut model, _, _, _) = coupled(0.5);
+    let (mut model, edge, _, _) = coupled(0.5);
     model.set_load_factor(0.3);
     let n = model.n_free();
     let mut rng = Rng(3);
@@ -249,7 +249,17 @@ fn the_coupled_energy_is_its_parts_with_a_consistent_gradient_and_tangent() {
     };
     let step = 1e-6;
     let mut checked = 0;
-    for j in (0..n).step_by((n / 40).max(1)) {
+    // Every free DOF of the interface nodes, and a sample of the rest.
+    let interface: Vec<usize> = edge
+        .iter()
+        .flat_map(|&nd| (0..3).map(move |c| 3 * nd as usize + c))
+        .map(|d| model.dofs.free_of[d])
+        .filter(|&f| f != u32::MAX)
+        .map(|f| f as usize)
+        .collect();
+    assert!(interface.len() >= 3 * edge.len() - 3);
+    let sample: Vec<usize> = (0..n).step_by((n / 40).max(1)).collect();
+    for j in interface.into_iter().chain(sample) {
         let mut up = u.clone();
         up[j] += step;
         let mut dn = u.clone();
@@ -276,7 +286,91 @@ fn the_coupled_energy_is_its_parts_with_a_consistent_gradient_and_tangent() {
         }
         checked += 1;
     }
-    assert!(checked >= 20);
+    assert!(checked >= 20 + 3 * edge.len() - 3);
+}
+
+#[test]
+fn a_local_solve_sees_the_triangles_it_touches() {
+    // The restriction to the unknowns near the interface (beams and
+    // triangles touching them) has the whole model's gradient there.
+    let (mut model, edge, _, _) = coupled(0.5);
+    model.set_load_factor(0.6);
+    let n = model.n_free();
+    let mut rng = Rng(11);
+    let u: Vec<f64> = (0..n).map(|_| 0.05 * (rng.next() - 0.5)).collect();
+    let mut inside = vec![false; n];
+    for (f, &dof) in model.dofs.free_dofs.iter().enumerate() {
+        let p = model.frame.nodes[dof as usize / 3];
+        inside[f] = p[0] > 6.0 && p[0] < 14.0 && p[1].abs() < 8.0;
+    }
+    assert!(edge
+        .iter()
+        .any(|&nd| inside[model.dofs.free_of[3 * nd as usize] as usize]));
+    let r = model.restrict(&u, &inside).expect("a restriction");
+    assert_eq!(r.free.len(), inside.iter().filter(|&&b| b).count());
+    let mut g = vec![0.0; n];
+    model.gradient(&u, &mut g);
+    let mut sub = r.model;
+    let us: Vec<f64> = r.free.iter().map(|&f| u[f as usize]).collect();
+    let mut gs = vec![0.0; us.len()];
+    sub.gradient(&us, &mut gs);
+    let scale = g.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    for (k, &f) in r.free.iter().enumerate() {
+        assert!(
+            (gs[k] - g[f as usize]).abs() <= 1e-9 * scale,
+            "unknown {f}: restricted {} against whole {}",
+            gs[k],
+            g[f as usize]
+        );
+    }
+}
+
+#[test]
+fn bad_far_fields_are_refused_with_the_field_and_the_rule() {
+    use fibernet_core::scene::CellSceneSpec;
+    let base = crate::common::ar4_scene_toml(0.05, 0.05).replace("60.0", "40.0");
+    let refused = |extra: &str| {
+        let text = format!("{base}{extra}");
+        CellSceneSpec::from_toml(&text)
+            .and_then(|s| s.validate().map(|_| s))
+            .and_then(|s| fibernet_core::scene::CellScene::build(&s).map(|_| ()))
+            .unwrap_err()
+            .to_string()
+    };
+    let e = refused("[far_field]\nmu_pa = -5.0\n");
+    assert!(e.contains("far_field.mu_pa") && e.contains("> 0"), "{e}");
+    let e = refused("[far_field]\nmu_pa = 975.0\nsize_factor = 1.5\n");
+    assert!(
+        e.contains("far_field.size_factor") && e.contains("[2, 1000]"),
+        "{e}"
+    );
+    let e = refused("[far_field]\nmu_pa = 975.0\nelement = \"quad\"\n");
+    assert!(e.contains("element") || e.contains("quad"), "{e}");
+    let traction = base.replace(
+        "aspect_ratio = 4.0",
+        "aspect_ratio = 4.0\nboundary = \"traction\"\npressure_pa = 10.0",
+    );
+    let e = CellSceneSpec::from_toml(&format!("{traction}[far_field]\nmu_pa = 975.0\n"))
+        .unwrap()
+        .validate()
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("far_field") && e.contains("traction"), "{e}");
+    // A sheet node of its own whose rotation is left free has no stiffness.
+    let (frame, edge) = network();
+    let mut frame = frame;
+    let far = surround(&frame.nodes, &edge, [10.0, 10.0], &GRID).unwrap();
+    frame.nodes.extend(&far.new_nodes);
+    let mut loads = Loads::new(3);
+    for &nd in &far.outer_nodes {
+        loads.prescribe(nd, UX, 0.0).prescribe(nd, UY, 0.0);
+    }
+    let sheet =
+        AttachedSheet::new(&frame.nodes, far.element_type, far.connectivity, SHEET).unwrap();
+    let e = FrameModel::with_sheet(frame, loads, sheet)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("rotation is free"), "{e}");
 }
 
 #[test]
