@@ -103,6 +103,12 @@ fn coupled(pull: f64) -> (FrameModel, Vec<u32>, Vec<u32>, u32) {
     (model, edge, far.outer_nodes, pulled)
 }
 
+/// The element vector `(ux, uy, theta)` of nodes `i` and `j` of a full
+/// displacement vector.
+fn element_dofs(full: &[f64], i: usize, j: usize) -> [f64; 6] {
+    std::array::from_fn(|k| full[3 * if k < 3 { i } else { j } + k % 3])
+}
+
 struct Rng(u64);
 impl Rng {
     fn next(&mut self) -> f64 {
@@ -202,14 +208,7 @@ fn the_coupled_energy_is_its_parts_with_a_consistent_gradient_and_tangent() {
     let beams: f64 = (0..f.n_elements())
         .map(|e| {
             let [i, j] = f.elements[e].map(|k| k as usize);
-            let d = [
-                full[3 * i],
-                full[3 * i + 1],
-                full[3 * i + 2],
-                full[3 * j],
-                full[3 * j + 1],
-                full[3 * j + 2],
-            ];
+            let d = element_dofs(&full, i, j);
             corotate(f.section(e), f.nodes[i], f.nodes[j], &d).energy_total()
         })
         .sum();
@@ -390,14 +389,7 @@ fn the_interface_passes_the_fibers_forces_to_the_outer_edge() {
     let mut on_edge = [0.0f64; 2];
     for e in 0..f.n_elements() {
         let [i, j] = f.elements[e].map(|k| k as usize);
-        let d = [
-            full[3 * i],
-            full[3 * i + 1],
-            full[3 * i + 2],
-            full[3 * j],
-            full[3 * j + 1],
-            full[3 * j + 2],
-        ];
+        let d = element_dofs(&full, i, j);
         let force = corotate(f.section(e), f.nodes[i], f.nodes[j], &d).force();
         for (a, node) in [i, j].into_iter().enumerate() {
             if edge.contains(&(node as u32)) {
