@@ -9,7 +9,8 @@
 //!
 //! Run: `cargo bench -p fibernet-sweep --bench far_field_domain`; narrow or
 //! widen it with `FIBERNET_FAR_ARS=1,4,16`, `..._SEEDS=1,2`,
-//! `..._DOMAINS=60,100,180`, `..._MU=975`, `..._MAX=0.2`.
+//! `..._DOMAINS=60,100,180`, `..._MU=975`, `..._MAX=0.2`,
+//! `FIBERNET_FAR_ELEMENT=tri6` (default: the scene's, tri3).
 
 use rayon::prelude::*;
 
@@ -27,7 +28,10 @@ fn list(var: &str, default: &[f64]) -> Vec<f64> {
 }
 
 fn scene(ar: f64, seed: u64, w: f64, max: f64, mu: Option<f64>) -> SceneSpec {
-    let far = mu.map_or(String::new(), |mu| format!("[far_field]\nmu_pa = {mu}\n"));
+    let element = std::env::var("FIBERNET_FAR_ELEMENT").unwrap_or_else(|_| "tri3".into());
+    let far = mu.map_or(String::new(), |mu| {
+        format!("[far_field]\nmu_pa = {mu}\nelement = \"{element}\"\n")
+    });
     SceneSpec::from_toml(&format!(
         "[domain]\nwidth_um = {w}\nheight_um = {w}\n[network]\nconcentration_mg_ml = 3.0\nseed = {seed}\nn_el = 4\n\
          generation_box_um = [200.0, 200.0]\n[cells]\naspect_ratio = {ar}\n[contraction]\nmax = {max}\nstep = 0.05\n{far}"

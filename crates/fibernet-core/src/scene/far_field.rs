@@ -49,9 +49,11 @@ pub struct FarFieldSpec {
     /// Default: `25.0`.
     #[serde(default = "default_min_angle")]
     pub min_angle_deg: f64,
-    /// Element type.
-    /// Default: `"tri6"`.
-    #[serde(default)]
+    /// Element type: linear triangles by default (against quadratic ones
+    /// they move the cell pressure by at most 2 % and the near-cell rings
+    /// by at most 4 % at a third of the cost, BENCHMARKS).
+    /// Default: `"tri3"`.
+    #[serde(default = "default_element")]
     pub element: SheetElement,
 }
 
@@ -66,6 +68,9 @@ fn default_grading() -> f64 {
 }
 fn default_min_angle() -> f64 {
     25.0
+}
+fn default_element() -> SheetElement {
+    SheetElement::Tri3
 }
 
 impl FarFieldSpec {
