@@ -348,7 +348,7 @@ impl CellSweep {
                     },
                     contraction,
                     solver: self.solver,
-                    far_field: self.far_field,
+                    far_field: self.far_field.clone(),
                 };
                 spec.validate()
                     .map_err(|e| invalid(&format!("scene {id}"), e.to_string()))?;

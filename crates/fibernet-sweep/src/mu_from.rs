@@ -1,4 +1,5 @@
-//! A neo-Hookean sheet's shear modulus from a result file: the
+//! A neo-Hookean sheet's (or a cell scene's far field's) shear modulus from
+//! a result file: the
 //! small-strain shear modulus `G0` of the shear ensemble at a concentration
 //! (`/phase_diagrams/rheology`), with its source recorded in the scene
 //! (`material.mu_source`). Two ensembles at that concentration are refused,
@@ -10,8 +11,9 @@ use fibernet_core::scene::SceneSpec;
 
 use crate::error::SweepError;
 
-/// Set a sheet's `mu` to the G0 of the shear ensemble at `concentration`
-/// (mg/ml) in the analysed file `from`, with its source.
+/// Set a sheet's `mu` (or a cell scene's `far_field.mu_pa`) to the G0 of the
+/// shear ensemble at `concentration` (mg/ml) in the analysed file `from`,
+/// with its source.
 pub fn set_mu_from(
     spec: &mut SceneSpec,
     from: &Path,
@@ -21,15 +23,21 @@ pub fn set_mu_from(
         path: from.display().to_string(),
         reason,
     };
-    let SceneSpec::NeoHookean(s) = spec else {
+    let takes = match spec {
+        SceneSpec::NeoHookean(_) => true,
+        SceneSpec::Cell(c) => c.far_field.is_some(),
+        _ => false,
+    };
+    if !takes {
         return Err(SweepError::Core(fibernet_core::CoreError::invalid(
             "kind",
             format!(
-                "a modulus from a file applies to neo_hookean scenes, got a {} scene",
-                spec.kind()
+                "a modulus from a file applies to neo_hookean scenes and to cell scenes with a [far_field] table, got a {} scene{}",
+                spec.kind(),
+                if matches!(spec, SceneSpec::Cell(_)) { " without one" } else { "" }
             ),
         )));
-    };
+    }
     let fa = fibernet_store::analysis::read(from)?;
     let at: Vec<_> = fa
         .rheology
@@ -83,12 +91,23 @@ pub fn set_mu_from(
             "the {concentration} mg/ml ensemble has no positive G0 (got {g0})"
         )));
     }
-    s.material.mu_pa = Some(g0);
-    s.material.mu_source = format!(
+    let source = format!(
         "G0 of the {concentration} mg/ml shear ensemble ({} seeds, mean curve) in {}",
         g.ids.len(),
         from.display()
     );
+    match spec {
+        SceneSpec::NeoHookean(s) => {
+            s.material.mu_pa = Some(g0);
+            s.material.mu_source = source;
+        }
+        SceneSpec::Cell(c) => {
+            let f = c.far_field.as_mut().expect("checked above");
+            f.mu_pa = Some(g0);
+            f.mu_source = source;
+        }
+        _ => unreachable!("checked above"),
+    }
     Ok(())
 }
 

@@ -31,9 +31,10 @@ pub struct RunArgs {
     /// Refuse scenes whose estimated memory exceeds this, GB.
     #[arg(long, default_value_t = super::MAX_MEMORY_GB, value_name = "GB")]
     max_memory_gb: f64,
-    /// A neo-Hookean sheet takes its `mu` from the small-strain shear
-    /// modulus G0 of a shear ensemble in this analysed result file
-    /// (`/phase_diagrams/rheology`), replacing `material.mu_pa`.
+    /// A neo-Hookean sheet (or a cell scene's `[far_field]`) takes its `mu`
+    /// from the small-strain shear modulus G0 of a shear ensemble in this
+    /// analysed result file (`/phase_diagrams/rheology`), replacing
+    /// `material.mu_pa` (`far_field.mu_pa`).
     #[arg(long, value_name = "RESULTS.h5")]
     mu_from: Option<PathBuf>,
     /// The concentration whose ensemble `--mu-from` reads, mg/ml.
@@ -75,17 +76,23 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
         mut config_json,
     } = super::input::read(args.scene.as_deref(), args.network.as_deref(), &[])?;
     if let Some(from) = &args.mu_from {
-        if !matches!(spec, SceneSpec::NeoHookean(_)) {
-            anyhow::bail!(
-                "--mu-from applies to neo_hookean scenes, got a {} scene",
-                spec.kind()
-            );
-        }
         fibernet_sweep::mu_from::set_mu_from(&mut spec, from, args.concentration)
             .context("--mu-from")?;
         config_json = serde_json::to_string(&spec)?;
-        if let SceneSpec::NeoHookean(s) = &spec {
-            eprintln!("{id}: mu = {:.1} Pa: {}", s.mu_pa(), s.material.mu_source);
+        match &spec {
+            SceneSpec::NeoHookean(s) => {
+                eprintln!("{id}: mu = {:.1} Pa: {}", s.mu_pa(), s.material.mu_source)
+            }
+            SceneSpec::Cell(c) => {
+                if let Some(f) = &c.far_field {
+                    eprintln!(
+                        "{id}: far field mu = {:.1} Pa: {}",
+                        f.mu_pa.unwrap_or(f64::NAN),
+                        f.mu_source
+                    );
+                }
+            }
+            _ => {}
         }
     }
     spec.validate()

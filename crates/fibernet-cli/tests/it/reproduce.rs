@@ -273,6 +273,55 @@ fn reproduce_smoke_end_to_end() {
         (mu - g0).abs() < 1e-9 * g0 && g0 > 0.0,
         "mu {mu} Pa, G0 {g0} Pa"
     );
+    // A cell scene's far field takes it too (its table needs no mu_pa).
+    let cell = dir.join("far.toml");
+    std::fs::write(
+        &cell,
+        "[domain]\nwidth_um = 40.0\nheight_um = 40.0\n[network]\nconcentration_mg_ml = 3.0\nseed = 3\n\
+         [cells]\naspect_ratio = 1.0\n[contraction]\nmax = 0.05\nstep = 0.05\n\
+         [far_field]\nsize_factor = 6.0\n",
+    )
+    .unwrap();
+    let far_h5 = dir.join("far.h5");
+    let (code, err) = fibernet(&[
+        "run",
+        cell.to_str().unwrap(),
+        "-o",
+        far_h5.to_str().unwrap(),
+        "--mu-from",
+        results.to_str().unwrap(),
+        "-q",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let far_attrs = fibernet_store::ResultFile::open(&far_h5)
+        .unwrap()
+        .attrs("scenes/far")
+        .unwrap();
+    let mu = far_attrs
+        .get("far_field_mu_pa")
+        .and_then(|v| v.as_f64())
+        .unwrap();
+    assert!(
+        (mu - g0).abs() < 1e-9 * g0,
+        "far field mu {mu} Pa, G0 {g0} Pa"
+    );
+    let source = fibernet_store::attr_str(&far_attrs, "far_field_mu_source").unwrap();
+    assert!(source.contains("3 mg/ml shear ensemble"), "{source}");
+    // Without the table there is nothing to set.
+    let plain = dir.join("plain.toml");
+    let text = std::fs::read_to_string(&cell).unwrap();
+    std::fs::write(&plain, text.split("[far_field]").next().unwrap()).unwrap();
+    let (code, err) = fibernet(&[
+        "run",
+        plain.to_str().unwrap(),
+        "-o",
+        dir.join("plain.h5").to_str().unwrap(),
+        "--mu-from",
+        results.to_str().unwrap(),
+        "-q",
+    ]);
+    assert_ne!(code, 0);
+    assert!(err.contains("[far_field]"), "{err}");
     let src = fibernet_store::attr_str(&a, "mu_source").unwrap();
     assert!(src.contains("3 mg/ml shear ensemble"), "{src}");
     let (code, err) = fibernet(&[

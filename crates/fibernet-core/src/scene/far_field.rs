@@ -10,7 +10,7 @@
 //!
 //! ```toml
 //! [far_field]
-//! mu_pa = 13500.0        # the network's G0
+//! mu_pa = 975.0          # the network's G0, Pa (or `run --mu-from FILE`)
 //! size_factor = 20.0     # outer boundary: 20 domain widths
 //! ```
 
@@ -28,11 +28,16 @@ use crate::loads::{Loads, THETA, UX, UY};
 use crate::mesh::ElementType;
 
 /// The `[far_field]` table.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FarFieldSpec {
-    /// Shear modulus of the sheet, Pa: the network's `G0`. Required.
-    pub mu_pa: f64,
+    /// Shear modulus of the sheet, Pa: the network's `G0`. Required, unless
+    /// the caller sets it (`fibernet run --mu-from`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mu_pa: Option<f64>,
+    /// Where `mu_pa` comes from (set with it by `--mu-from`).
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub mu_source: String,
     /// The outer boundary's width and height over the domain's.
     /// Default: `20.0`.
     #[serde(default = "default_size_factor")]
@@ -76,8 +81,14 @@ fn default_element() -> SheetElement {
 impl FarFieldSpec {
     /// Check every field; errors name it and the rule.
     pub fn validate(&self) -> Result<(), CoreError> {
+        let Some(mu) = self.mu_pa else {
+            return Err(CoreError::invalid(
+                "far_field.mu_pa",
+                "is required: the network's G0 in Pa (or `fibernet run --mu-from FILE` with a shear ensemble)",
+            ));
+        };
         let rules: [(&str, f64, bool, &str); 5] = [
-            ("far_field.mu_pa", self.mu_pa, self.mu_pa > 0.0, "> 0"),
+            ("far_field.mu_pa", mu, mu > 0.0, "> 0"),
             (
                 "far_field.size_factor",
                 self.size_factor,
@@ -162,7 +173,7 @@ pub fn attach(
         loads.prescribe(n, UX, 0.0).prescribe(n, UY, 0.0);
     }
     let material = SheetMaterial {
-        mu_pa: spec.mu_pa,
+        mu_pa: spec.mu_pa.expect("validated"),
         thickness_um: h_ref_um,
     };
     let sheet = AttachedSheet::new(nodes, far.element_type, far.connectivity.clone(), material)?;
@@ -181,6 +192,8 @@ pub fn attach(
 
 /// Attribute: the sheet's shear modulus, Pa.
 pub const FAR_FIELD_MU: &str = "far_field_mu_pa";
+/// Attribute: where the sheet's shear modulus comes from (empty: given).
+pub const FAR_FIELD_MU_SOURCE: &str = "far_field_mu_source";
 /// Attribute: the outer rectangle's half size, um (JSON pair).
 pub const FAR_FIELD_OUTER: &str = "far_field_outer_half_um";
 /// Attribute: the sheet's element type.
@@ -196,7 +209,14 @@ impl BuiltFarField {
     /// The scene attributes of the far field.
     pub fn attrs(&self, spec: &FarFieldSpec) -> Vec<(String, Meta)> {
         vec![
-            (FAR_FIELD_MU.into(), Meta::F64(spec.mu_pa)),
+            (
+                FAR_FIELD_MU.into(),
+                Meta::F64(spec.mu_pa.unwrap_or(f64::NAN)),
+            ),
+            (
+                FAR_FIELD_MU_SOURCE.into(),
+                Meta::Str(spec.mu_source.clone()),
+            ),
             (
                 FAR_FIELD_OUTER.into(),
                 Meta::Str(format!(

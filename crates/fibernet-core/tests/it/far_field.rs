@@ -336,6 +336,11 @@ fn bad_far_fields_are_refused_with_the_field_and_the_rule() {
             .unwrap_err()
             .to_string()
     };
+    let e = refused("[far_field]\nsize_factor = 10.0\n");
+    assert!(
+        e.contains("far_field.mu_pa") && e.contains("--mu-from"),
+        "{e}"
+    );
     let e = refused("[far_field]\nmu_pa = -5.0\n");
     assert!(e.contains("far_field.mu_pa") && e.contains("> 0"), "{e}");
     let e = refused("[far_field]\nmu_pa = 975.0\nsize_factor = 1.5\n");
