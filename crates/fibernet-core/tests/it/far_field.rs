@@ -511,3 +511,95 @@ fn a_cell_scene_hands_its_network_edge_to_the_far_field() {
         stiff[4]
     );
 }
+
+#[test]
+fn the_attached_sheet_alone_is_the_plain_sheet() {
+    // The ring around a square hole whose edge vertices are pulled inward:
+    // as the far field of a frame (3 DOFs per node, the sheet's rotations
+    // held, one beam with both ends clamped and so no energy) and as a
+    // plain sheet (2 DOFs per node), the same states and energies.
+    use fibernet_core::continuum::sheet::SheetModel;
+    use fibernet_core::solve::solve_path;
+    let h = 10.0;
+    let n = 8;
+    let mut inner = Vec::new();
+    for side in 0..4 {
+        for k in 0..n {
+            let t = -h + 2.0 * h * k as f64 / n as f64;
+            inner.push(match side {
+                0 => [t, -h],
+                1 => [h, t],
+                2 => [-t, h],
+                _ => [-h, -t],
+            });
+        }
+    }
+    let m = annulus::mesh(&AnnulusSpec {
+        inner,
+        outer_half_um: [40.0, 40.0],
+        h_inner_um: 2.5,
+        h_far_um: 10.0,
+        grading: 0.3,
+        min_angle_deg: 25.0,
+        quadratic: true,
+    })
+    .unwrap();
+    let pull = |p: [f64; 2]| [-0.1 * p[0], -0.05 * p[1]];
+    let (mut sheet_loads, mut frame_loads) = (Loads::new(2), Loads::new(3));
+    for &nd in &m.inner_nodes {
+        let u = pull(m.nodes[nd as usize]);
+        sheet_loads.prescribe(nd, UX, u[0]).prescribe(nd, UY, u[1]);
+        frame_loads.prescribe(nd, UX, u[0]).prescribe(nd, UY, u[1]);
+    }
+    for &nd in &m.outer_nodes {
+        sheet_loads.prescribe(nd, UX, 0.0).prescribe(nd, UY, 0.0);
+        frame_loads.clamp(nd);
+    }
+    for nd in 0..m.nodes.len() as u32 {
+        frame_loads.prescribe(nd, THETA, 0.0);
+    }
+    let mut plain = SheetModel::new(
+        m.nodes.clone(),
+        m.element_type,
+        m.connectivity.clone(),
+        SHEET,
+        sheet_loads,
+    )
+    .unwrap();
+    let (a, b) = (m.outer_nodes[0], m.outer_nodes[1]);
+    let section = material(0.2, BeamTheory::Timoshenko).section();
+    let frame = Frame::uniform(m.nodes.clone(), vec![[a, b]], section);
+    let sheet =
+        AttachedSheet::new(&m.nodes, m.element_type, m.connectivity.clone(), SHEET).unwrap();
+    let mut attached = FrameModel::with_sheet(frame, frame_loads, sheet).unwrap();
+    assert_eq!(attached.n_free(), plain.n_free());
+    let solve = |model: &mut dyn fibernet_core::model::EnergyModel| {
+        let u0 = vec![0.0; model.n_free()];
+        let res = solve_path(
+            model,
+            2,
+            &u0,
+            &mut Newton::new(NewtonOptions::default()),
+            None,
+            &fibernet_core::solve::StepOptions::default(),
+            &mut |_| {},
+        );
+        assert!(res.failure.is_none(), "{:?}", res.failure);
+        res.steps
+    };
+    let (sp, sa) = (solve(&mut plain), solve(&mut attached));
+    for (p, q) in sp.iter().zip(&sa) {
+        assert!(p.energy > 0.0);
+        assert!(
+            (p.energy - q.energy).abs() <= 1e-10 * p.energy,
+            "energy {} against {}",
+            p.energy,
+            q.energy
+        );
+        let scale = p.u.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        // Both number the free translations in increasing node order.
+        for (x, y) in p.u.iter().zip(&q.u) {
+            assert!((x - y).abs() <= 1e-8 * scale, "{x} against {y}");
+        }
+    }
+}
