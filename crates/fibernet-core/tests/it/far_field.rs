@@ -603,3 +603,88 @@ fn the_attached_sheet_alone_is_the_plain_sheet() {
         }
     }
 }
+
+#[test]
+fn the_far_field_decays_as_the_plane_solution() {
+    // A circular network edge (radius a, 96 vertices) contracted radially
+    // by eps in a far field 40 times larger: in plane elasticity the ring
+    // carries u_r = B (1 / r - r / R^2), B = -eps a / (1 / a - a / R^2)
+    // (pure shear, whatever the bulk modulus: the strain B / r^2 is
+    // traceless), so u_r r = -eps a^2 far from the outer edge. Between 2 a
+    // and 4 a the sheet's nodes follow that law to 1 % (one strength for
+    // every node); the strength is that of the held circle within 3 %: the
+    // edge is held at its vertices only, the sheet between them free, as
+    // between fiber ends (2 % softer at this spacing).
+    use fibernet_core::continuum::sheet::SheetModel;
+    use fibernet_core::solve::solve_path;
+    let (a, eps, half) = (10.0, 1e-3, 400.0);
+    let inner: Vec<[f64; 2]> = (0..96)
+        .map(|k| {
+            let t = 2.0 * std::f64::consts::PI * k as f64 / 96.0;
+            [a * t.cos(), a * t.sin()]
+        })
+        .collect();
+    let m = annulus::mesh(&AnnulusSpec {
+        inner,
+        outer_half_um: [half, half],
+        h_inner_um: 0.7,
+        h_far_um: 40.0,
+        grading: 0.2,
+        min_angle_deg: 25.0,
+        quadratic: true,
+    })
+    .unwrap();
+    let mut loads = Loads::new(2);
+    for &nd in &m.inner_nodes {
+        let p = m.nodes[nd as usize];
+        loads
+            .prescribe(nd, UX, -eps * p[0])
+            .prescribe(nd, UY, -eps * p[1]);
+    }
+    for &nd in &m.outer_nodes {
+        loads.prescribe(nd, UX, 0.0).prescribe(nd, UY, 0.0);
+    }
+    let mut sheet = SheetModel::new(
+        m.nodes.clone(),
+        m.element_type,
+        m.connectivity.clone(),
+        SHEET,
+        loads,
+    )
+    .unwrap();
+    let u0 = vec![0.0; fibernet_core::model::EnergyModel::n_free(&sheet)];
+    let res = solve_path(
+        &mut sheet,
+        1,
+        &u0,
+        &mut Newton::new(NewtonOptions::default()),
+        None,
+        &fibernet_core::solve::StepOptions::default(),
+        &mut |_| {},
+    );
+    assert!(res.failure.is_none(), "{:?}", res.failure);
+    let f = fibernet_core::model::FieldModel::state(&mut sheet, &res.steps[0].u, 1.0);
+    let b = -eps * a / (1.0 / a - a / (half * half));
+    let mut ratios = Vec::new();
+    for (i, p) in m.nodes.iter().enumerate() {
+        let r = p[0].hypot(p[1]);
+        if !(2.0 * a..=4.0 * a).contains(&r) {
+            continue;
+        }
+        let u = [f.displacement[2 * i], f.displacement[2 * i + 1]];
+        let ur = (u[0] * p[0] + u[1] * p[1]) / r;
+        ratios.push((r, ur / (b * (1.0 / r - r / (half * half)))));
+    }
+    assert!(ratios.len() > 50, "{} nodes checked", ratios.len());
+    let mean = ratios.iter().map(|x| x.1).sum::<f64>() / ratios.len() as f64;
+    for &(r, q) in &ratios {
+        assert!(
+            (q / mean - 1.0).abs() <= 0.01,
+            "r = {r:.2} um: {q:.4} of the law, mean {mean:.4}"
+        );
+    }
+    assert!(
+        (mean - 1.0).abs() <= 0.03,
+        "strength {mean:.4} of the held circle's"
+    );
+}
