@@ -160,9 +160,9 @@ impl AnnulusSpec {
         }
         if self.h_far_um < self.h_inner_um {
             return Err(CoreError::invalid(
-                "far_field.h_far_um",
+                "far_field.h_far_over_width",
                 format!(
-                    "must be >= the edge length at the network ({}), got {}",
+                    "must give an edge length far out >= the one at the network ({} um), got {} um",
                     self.h_inner_um, self.h_far_um
                 ),
             ));

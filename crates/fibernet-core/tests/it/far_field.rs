@@ -109,6 +109,22 @@ fn element_dofs(full: &[f64], i: usize, j: usize) -> [f64; 6] {
     std::array::from_fn(|k| full[3 * if k < 3 { i } else { j } + k % 3])
 }
 
+/// The converged steps of `model` along `steps` equal steps, by Newton.
+fn newton_path(model: &mut dyn EnergyModel, steps: usize) -> Vec<fibernet_core::solve::StepRecord> {
+    let u0 = vec![0.0; model.n_free()];
+    let res = fibernet_core::solve::solve_path(
+        model,
+        steps,
+        &u0,
+        &mut Newton::new(NewtonOptions::default()),
+        None,
+        &fibernet_core::solve::StepOptions::default(),
+        &mut |_| {},
+    );
+    assert!(res.failure.is_none(), "{:?}", res.failure);
+    res.steps
+}
+
 struct Rng(u64);
 impl Rng {
     fn next(&mut self) -> f64 {
@@ -519,7 +535,6 @@ fn the_attached_sheet_alone_is_the_plain_sheet() {
     // held, one beam with both ends clamped and so no energy) and as a
     // plain sheet (2 DOFs per node), the same states and energies.
     use fibernet_core::continuum::sheet::SheetModel;
-    use fibernet_core::solve::solve_path;
     let h = 10.0;
     let n = 8;
     let mut inner = Vec::new();
@@ -573,21 +588,7 @@ fn the_attached_sheet_alone_is_the_plain_sheet() {
         AttachedSheet::new(&m.nodes, m.element_type, m.connectivity.clone(), SHEET).unwrap();
     let mut attached = FrameModel::with_sheet(frame, frame_loads, sheet).unwrap();
     assert_eq!(attached.n_free(), plain.n_free());
-    let solve = |model: &mut dyn fibernet_core::model::EnergyModel| {
-        let u0 = vec![0.0; model.n_free()];
-        let res = solve_path(
-            model,
-            2,
-            &u0,
-            &mut Newton::new(NewtonOptions::default()),
-            None,
-            &fibernet_core::solve::StepOptions::default(),
-            &mut |_| {},
-        );
-        assert!(res.failure.is_none(), "{:?}", res.failure);
-        res.steps
-    };
-    let (sp, sa) = (solve(&mut plain), solve(&mut attached));
+    let (sp, sa) = (newton_path(&mut plain, 2), newton_path(&mut attached, 2));
     for (p, q) in sp.iter().zip(&sa) {
         assert!(p.energy > 0.0);
         assert!(
@@ -616,7 +617,6 @@ fn the_far_field_decays_as_the_plane_solution() {
     // edge is held at its vertices only, the sheet between them free, as
     // between fiber ends (2 % softer at this spacing).
     use fibernet_core::continuum::sheet::SheetModel;
-    use fibernet_core::solve::solve_path;
     let (a, eps, half) = (10.0, 1e-3, 400.0);
     let inner: Vec<[f64; 2]> = (0..96)
         .map(|k| {
@@ -652,18 +652,8 @@ fn the_far_field_decays_as_the_plane_solution() {
         loads,
     )
     .unwrap();
-    let u0 = vec![0.0; fibernet_core::model::EnergyModel::n_free(&sheet)];
-    let res = solve_path(
-        &mut sheet,
-        1,
-        &u0,
-        &mut Newton::new(NewtonOptions::default()),
-        None,
-        &fibernet_core::solve::StepOptions::default(),
-        &mut |_| {},
-    );
-    assert!(res.failure.is_none(), "{:?}", res.failure);
-    let f = fibernet_core::model::FieldModel::state(&mut sheet, &res.steps[0].u, 1.0);
+    let steps = newton_path(&mut sheet, 1);
+    let f = fibernet_core::model::FieldModel::state(&mut sheet, &steps[0].u, 1.0);
     let b = -eps * a / (1.0 / a - a / (half * half));
     let mut ratios = Vec::new();
     for (i, p) in m.nodes.iter().enumerate() {
