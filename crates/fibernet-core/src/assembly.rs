@@ -116,18 +116,16 @@ impl DofMap {
 }
 
 /// The upper-triangular CSC pattern of the free-DOF tangent, with the
-/// scatter positions of every element.
+/// scatter positions of every element of every block (block 0: the model's
+/// own mesh).
 #[derive(Debug, Clone)]
 pub struct Pattern {
     /// Column pointers (length `n_free + 1`).
     pub col_ptr: Vec<u32>,
     /// Row indices, sorted within each column.
     pub row_idx: Vec<u32>,
-    /// Entries of an element vector (`arity * dofs_per_node`).
-    pub element_dofs: usize,
-    /// Per element, `element_dofs^2` positions in the value array: local
-    /// entry `(a, b)` at `element_dofs * a + b`, or [`NONE`].
-    pub element_pos: Vec<u32>,
+    /// The scatter positions of each element block, in the order given.
+    pub blocks: Vec<Positions>,
     /// Position of each diagonal entry in the value array.
     pub diag_pos: Vec<u32>,
 }
@@ -158,30 +156,21 @@ impl Positions {
     /// The scatter positions of element `e`.
     #[inline]
     pub fn positions(&self, e: usize) -> &[u32] {
-        element_positions(&self.element_pos, self.element_dofs, e)
+        let kk = self.element_dofs * self.element_dofs;
+        &self.element_pos[e * kk..(e + 1) * kk]
     }
 
     /// Add the dense element matrix `ke` of element `e` into `values`.
     #[inline]
     pub fn scatter(&self, e: usize, ke: impl Fn(usize, usize) -> f64, values: &mut [f64]) {
-        scatter_at(self.positions(e), self.element_dofs, ke, values);
-    }
-}
-
-/// The `k^2` positions of element `e` in a block's position table.
-#[inline]
-fn element_positions(table: &[u32], k: usize, e: usize) -> &[u32] {
-    &table[e * k * k..(e + 1) * k * k]
-}
-
-/// Add `ke(a, b)` at the positions `pos` (row-major, `k x k`; [`NONE`] skipped).
-#[inline]
-fn scatter_at(pos: &[u32], k: usize, ke: impl Fn(usize, usize) -> f64, values: &mut [f64]) {
-    for a in 0..k {
-        for b in 0..k {
-            let p = pos[k * a + b];
-            if p != NONE {
-                values[p as usize] += ke(a, b);
+        let k = self.element_dofs;
+        let pos = self.positions(e);
+        for a in 0..k {
+            for b in 0..k {
+                let p = pos[k * a + b];
+                if p != NONE {
+                    values[p as usize] += ke(a, b);
+                }
             }
         }
     }
@@ -200,24 +189,25 @@ fn block_free(dofs: &DofMap, nodes: &[u32], components: &[usize], out: &mut [u32
 
 const ALL_COMPONENTS: [usize; 8] = [0, 1, 2, 3, 4, 5, 6, 7];
 
+impl<'a> Block<'a> {
+    /// `mesh` with every DOF of each node.
+    pub fn whole(mesh: MeshRef<'a>, dofs: &DofMap) -> Self {
+        Block {
+            mesh,
+            components: &ALL_COMPONENTS[..dofs.dofs_per_node],
+        }
+    }
+}
+
 impl Pattern {
     /// Build the pattern of `mesh` under the numbering `dofs`.
     pub fn new(mesh: MeshRef<'_>, dofs: &DofMap) -> Self {
-        let block = Block {
-            mesh,
-            components: &ALL_COMPONENTS[..dofs.dofs_per_node],
-        };
-        let (mut p, mut pos) = Pattern::with_blocks(&[block], dofs);
-        let own = pos.pop().expect("one block");
-        p.element_dofs = own.element_dofs;
-        p.element_pos = own.element_pos;
-        p
+        Pattern::with_blocks(&[Block::whole(mesh, dofs)], dofs)
     }
 
     /// The pattern of several element blocks over one numbering, with the
-    /// scatter positions of each block (the pattern's own `element_pos` is
-    /// left empty).
-    pub fn with_blocks(blocks: &[Block<'_>], dofs: &DofMap) -> (Self, Vec<Positions>) {
+    /// scatter positions of each block.
+    pub fn with_blocks(blocks: &[Block<'_>], dofs: &DofMap) -> Self {
         let n = dofs.n_free();
         // Every free DOF gets a diagonal entry, so a node without elements
         // still has a (zero) pivot for the floppiness checks to report.
@@ -315,28 +305,30 @@ impl Pattern {
             })
             .collect();
         let diag_pos = (0..n as u32).map(|j| find(j, j)).collect();
-        (
-            Pattern {
-                col_ptr,
-                row_idx,
-                element_dofs: 0,
-                element_pos: Vec::new(),
-                diag_pos,
-            },
-            positions,
-        )
+        Pattern {
+            col_ptr,
+            row_idx,
+            blocks: positions,
+            diag_pos,
+        }
     }
 
-    /// The scatter positions of element `e`.
+    /// Entries of an element vector of the model's own mesh (block 0).
+    pub fn element_dofs(&self) -> usize {
+        self.blocks[0].element_dofs
+    }
+
+    /// The scatter positions of element `e` of the model's own mesh.
     #[inline]
     pub fn positions(&self, e: usize) -> &[u32] {
-        element_positions(&self.element_pos, self.element_dofs, e)
+        self.blocks[0].positions(e)
     }
 
-    /// Add the dense element matrix `ke` (row-major, `element_dofs^2`) of element `e` into `values`.
+    /// Add the dense element matrix `ke` (row-major, `element_dofs^2`) of
+    /// element `e` of the model's own mesh into `values`.
     #[inline]
     pub fn scatter(&self, e: usize, ke: impl Fn(usize, usize) -> f64, values: &mut [f64]) {
-        scatter_at(self.positions(e), self.element_dofs, ke, values);
+        self.blocks[0].scatter(e, ke, values);
     }
 
     /// Number of stored entries (upper triangle).

@@ -403,23 +403,14 @@ impl FrameModel {
     /// The model of a frame and loads already checked (a restriction of a
     /// checked model: every part of it touches a held node or holds the
     /// whole model's prescribed DOFs, so it is restrained).
-    fn from_checked(frame: Frame, loads: Loads, mut sheet: Option<AttachedSheet>) -> Self {
+    fn from_checked(frame: Frame, loads: Loads, sheet: Option<AttachedSheet>) -> Self {
         let dofs = DofMap::new(frame.n_nodes(), &loads);
-        let pattern = match sheet.as_mut() {
+        let pattern = match &sheet {
             None => Pattern::new(frame.mesh(), &dofs),
-            Some(sheet) => {
-                let beams = Block {
-                    mesh: frame.mesh(),
-                    components: &[0, 1, 2],
-                };
-                let (mut p, mut pos) =
-                    Pattern::with_blocks(&[beams, sheet.block(&frame.nodes)], &dofs);
-                sheet.positions = pos.pop().expect("two blocks");
-                let own = pos.pop().expect("two blocks");
-                p.element_dofs = own.element_dofs;
-                p.element_pos = own.element_pos;
-                p
-            }
+            Some(sheet) => Pattern::with_blocks(
+                &[Block::whole(frame.mesh(), &dofs), sheet.block(&frame.nodes)],
+                &dofs,
+            ),
         };
         let n_dof = dofs.n_dof();
         let mut fext = vec![0.0; n_dof];
@@ -528,7 +519,7 @@ impl FrameModel {
                     &self.full,
                     &mut self.fint,
                     &mut self.fabs,
-                    h,
+                    h.map(|h| (&self.pattern.blocks[1], h)),
                 )
             } else {
                 sheet.energy(&self.frame.nodes, &self.full)
@@ -709,7 +700,6 @@ impl FrameModel {
                 element_type: sheet.element_type,
                 connectivity,
                 material: sheet.material,
-                positions: Default::default(),
             }
         });
         let sheet = sheet.filter(|s| !s.connectivity.is_empty());

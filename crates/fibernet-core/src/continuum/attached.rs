@@ -30,7 +30,6 @@ pub struct AttachedSheet {
     pub connectivity: Vec<u32>,
     /// Material and thickness.
     pub material: SheetMaterial,
-    pub(crate) positions: Positions,
 }
 
 impl AttachedSheet {
@@ -47,7 +46,6 @@ impl AttachedSheet {
             element_type,
             connectivity,
             material,
-            positions: Positions::default(),
         })
     }
 
@@ -111,15 +109,16 @@ impl AttachedSheet {
     }
 
     /// Add the sheet's internal forces (and their magnitudes, for the
-    /// round-off floor) into `fint`, `fabs` and its tangent into `h`;
-    /// returns its energy (infinite when an element inverts).
+    /// round-off floor) into `fint`, `fabs` and its tangent into `h` at the
+    /// sheet block's positions; returns its energy (infinite when an element
+    /// inverts).
     pub(crate) fn add(
         &self,
         nodes: &[P2],
         full: &[f64],
         fint: &mut [f64],
         fabs: &mut [f64],
-        mut h: Option<&mut [f64]>,
+        mut h: Option<(&Positions, &mut [f64])>,
     ) -> f64 {
         let (mu, t) = (self.material.mu_pa, self.material.thickness_um);
         let mut energy = 0.0;
@@ -131,8 +130,8 @@ impl AttachedSheet {
                     triangle::element::<Tri3, 3, 6>(&x, &d, mu, t).map(|(en, f, k)| {
                         energy += en;
                         scatter_force(fint, fabs, ids, f.as_slice(), 3);
-                        if let Some(h) = h.as_deref_mut() {
-                            self.positions.scatter(e, |a, b| k[(a, b)], h);
+                        if let Some((pos, h)) = h.as_mut() {
+                            pos.scatter(e, |a, b| k[(a, b)], h);
                         }
                     })
                 }
@@ -141,8 +140,8 @@ impl AttachedSheet {
                     triangle::element::<Tri6, 6, 12>(&x, &d, mu, t).map(|(en, f, k)| {
                         energy += en;
                         scatter_force(fint, fabs, ids, f.as_slice(), 3);
-                        if let Some(h) = h.as_deref_mut() {
-                            self.positions.scatter(e, |a, b| k[(a, b)], h);
+                        if let Some((pos, h)) = h.as_mut() {
+                            pos.scatter(e, |a, b| k[(a, b)], h);
                         }
                     })
                 }

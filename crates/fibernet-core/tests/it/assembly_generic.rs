@@ -215,7 +215,7 @@ fn pattern_matches_dense_assembly_for_triangles() {
             from_pattern[(j, i)] = h[k];
         }
     }
-    assert_eq!(m.pattern.element_dofs, 6);
+    assert_eq!(m.pattern.element_dofs(), 6);
     assert!((&from_pattern - &dense).abs().max() <= 1e-12 * dense.abs().max());
 }
 
