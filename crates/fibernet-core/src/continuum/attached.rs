@@ -90,18 +90,18 @@ impl AttachedSheet {
     /// The strain energy of the sheet, pN um, at the full displacement
     /// `full` (3 entries per node; infinite when an element inverts).
     pub fn energy(&self, nodes: &[P2], full: &[f64]) -> f64 {
-        let (mu, t) = (self.material.mu_pa, self.material.thickness_um);
+        let (law, t) = (self.material.law(), self.material.thickness_um);
         (0..self.n_elements())
             .map(|e| {
                 let ids = self.ids(e);
                 match self.element_type {
                     ElementType::Tri3 => {
                         let (x, d) = gather::<3>(nodes, full, ids, 3);
-                        triangle::energy::<Tri3, 3>(&x, &d, mu, t)
+                        triangle::energy::<Tri3, 3>(&x, &d, law, t)
                     }
                     _ => {
                         let (x, d) = gather::<6>(nodes, full, ids, 3);
-                        triangle::energy::<Tri6, 6>(&x, &d, mu, t)
+                        triangle::energy::<Tri6, 6>(&x, &d, law, t)
                     }
                 }
             })
@@ -120,14 +120,14 @@ impl AttachedSheet {
         fabs: &mut [f64],
         mut h: Option<(&Positions, &mut [f64])>,
     ) -> f64 {
-        let (mu, t) = (self.material.mu_pa, self.material.thickness_um);
+        let (law, t) = (self.material.law(), self.material.thickness_um);
         let mut energy = 0.0;
         for e in 0..self.n_elements() {
             let ids = self.ids(e);
             let ok = match self.element_type {
                 ElementType::Tri3 => {
                     let (x, d) = gather::<3>(nodes, full, ids, 3);
-                    triangle::element::<Tri3, 3, 6>(&x, &d, mu, t).map(|(en, f, k)| {
+                    triangle::element::<Tri3, 3, 6>(&x, &d, law, t).map(|(en, f, k)| {
                         energy += en;
                         scatter_force(fint, fabs, ids, f.as_slice(), 3);
                         if let Some((pos, h)) = h.as_mut() {
@@ -137,7 +137,7 @@ impl AttachedSheet {
                 }
                 _ => {
                     let (x, d) = gather::<6>(nodes, full, ids, 3);
-                    triangle::element::<Tri6, 6, 12>(&x, &d, mu, t).map(|(en, f, k)| {
+                    triangle::element::<Tri6, 6, 12>(&x, &d, law, t).map(|(en, f, k)| {
                         energy += en;
                         scatter_force(fint, fabs, ids, f.as_slice(), 3);
                         if let Some((pos, h)) = h.as_mut() {

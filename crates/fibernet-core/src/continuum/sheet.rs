@@ -14,6 +14,7 @@ use crate::loads::{Loads, PLANE_DOFS};
 use crate::mesh::{ElementType, MeshRef};
 use crate::model::{element_model_methods, ElementField, EnergyModel, Eval, FieldModel, Fields};
 
+use super::neo_hookean::Law;
 use super::triangle::{self, Tri3, Tri6};
 
 /// Names of the energy parts of a sheet element.
@@ -26,9 +27,23 @@ pub const ENERGY_DENSITY: &str = "energy_density";
 pub struct SheetMaterial {
     /// Small-strain shear modulus, Pa (= pN/um^2).
     pub mu_pa: f64,
+    /// Small-strain in-plane bulk modulus, Pa: the compressible law of
+    /// [`super::neo_hookean`] when given, the plane-stress incompressible
+    /// one (whose bulk modulus is `3 mu`) when `None`.
+    pub bulk_modulus_pa: Option<f64>,
     /// Thickness (the networks' slab depth `h_ref`), um.
     /// Default: `25.0`.
     pub thickness_um: f64,
+}
+
+impl SheetMaterial {
+    /// The strain-energy law.
+    pub fn law(&self) -> Law {
+        match self.bulk_modulus_pa {
+            None => Law::Incompressible { mu: self.mu_pa },
+            Some(k) => Law::Compressible { mu: self.mu_pa, k },
+        }
+    }
 }
 
 /// A triangulated sheet with its boundary conditions.
@@ -137,7 +152,7 @@ impl SheetModel {
         if let Some(h) = h.as_deref_mut() {
             h.iter_mut().for_each(|v| *v = 0.0);
         }
-        let (mu, t) = (self.material.mu_pa, self.material.thickness_um);
+        let (law, t) = (self.material.law(), self.material.thickness_um);
         let arity = self.element_type.arity();
         let mut energy = 0.0;
         for e in 0..self.n_elements() {
@@ -146,11 +161,11 @@ impl SheetModel {
                 energy += match self.element_type {
                     ElementType::Tri3 => {
                         let (x, d) = gather::<3>(&self.nodes, &self.full, ids, 2);
-                        triangle::energy::<Tri3, 3>(&x, &d, mu, t)
+                        triangle::energy::<Tri3, 3>(&x, &d, law, t)
                     }
                     _ => {
                         let (x, d) = gather::<6>(&self.nodes, &self.full, ids, 2);
-                        triangle::energy::<Tri6, 6>(&x, &d, mu, t)
+                        triangle::energy::<Tri6, 6>(&x, &d, law, t)
                     }
                 };
                 continue;
@@ -158,7 +173,7 @@ impl SheetModel {
             let ok = match self.element_type {
                 ElementType::Tri3 => {
                     let (x, d) = gather::<3>(&self.nodes, &self.full, ids, 2);
-                    triangle::element::<Tri3, 3, 6>(&x, &d, mu, t).map(|(en, f, k)| {
+                    triangle::element::<Tri3, 3, 6>(&x, &d, law, t).map(|(en, f, k)| {
                         energy += en;
                         scatter_force(&mut self.fint, &mut self.fabs, ids, f.as_slice(), 2);
                         if let Some(h) = h.as_deref_mut() {
@@ -168,7 +183,7 @@ impl SheetModel {
                 }
                 _ => {
                     let (x, d) = gather::<6>(&self.nodes, &self.full, ids, 2);
-                    triangle::element::<Tri6, 6, 12>(&x, &d, mu, t).map(|(en, f, k)| {
+                    triangle::element::<Tri6, 6, 12>(&x, &d, law, t).map(|(en, f, k)| {
                         energy += en;
                         scatter_force(&mut self.fint, &mut self.fabs, ids, f.as_slice(), 2);
                         if let Some(h) = h.as_deref_mut() {
@@ -232,6 +247,7 @@ pub(crate) fn check_mesh(
     for (field, v) in [
         ("mu_pa", material.mu_pa),
         ("thickness_um", material.thickness_um),
+        ("bulk_modulus_pa", material.bulk_modulus_pa.unwrap_or(1.0)),
     ] {
         if !(v.is_finite() && v > 0.0) {
             return Err(CoreError::invalid(
@@ -360,7 +376,7 @@ impl FieldModel for SheetModel {
         {
             reaction[dof as usize] = self.fint[dof as usize];
         }
-        let (mu, t) = (self.material.mu_pa, self.material.thickness_um);
+        let (law, t) = (self.material.law(), self.material.thickness_um);
         let arity = self.element_type.arity();
         let mut energy = Vec::with_capacity(self.n_elements());
         let mut density = Vec::with_capacity(self.n_elements());
@@ -370,14 +386,14 @@ impl FieldModel for SheetModel {
                 ElementType::Tri3 => {
                     let (x, d) = gather::<3>(&self.nodes, &self.full, ids, 2);
                     (
-                        triangle::energy::<Tri3, 3>(&x, &d, mu, t),
+                        triangle::energy::<Tri3, 3>(&x, &d, law, t),
                         triangle::area::<Tri3, 3>(&x),
                     )
                 }
                 _ => {
                     let (x, d) = gather::<6>(&self.nodes, &self.full, ids, 2);
                     (
-                        triangle::energy::<Tri6, 6>(&x, &d, mu, t),
+                        triangle::energy::<Tri6, 6>(&x, &d, law, t),
                         triangle::area::<Tri6, 6>(&x),
                     )
                 }

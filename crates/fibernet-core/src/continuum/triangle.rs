@@ -25,7 +25,7 @@
 
 use nalgebra::{Matrix2, SMatrix, SVector};
 
-use super::neo_hookean;
+use super::neo_hookean::{self, Law};
 
 /// A triangle type: its nodes' shape functions and a quadrature rule.
 pub trait Shape<const N: usize> {
@@ -147,18 +147,19 @@ pub fn area<S: Shape<N>, const N: usize>(x: &[[f64; 2]; N]) -> f64 {
 }
 
 /// Energy of the element (pN um) with nodes `x` (um) displaced by `u`, for
-/// shear modulus `mu` (Pa) and thickness `h` (um); infinite when inverted.
+/// the material `law` (moduli in Pa) and thickness `h` (um); infinite when
+/// inverted.
 pub fn energy<S: Shape<N>, const N: usize>(
     x: &[[f64; 2]; N],
     u: &[[f64; 2]; N],
-    mu: f64,
+    law: Law,
     h: f64,
 ) -> f64 {
     let Some(q) = gradients::<S, N>(x) else {
         return f64::INFINITY;
     };
     q.iter()
-        .map(|(w, g)| h * w * neo_hookean::energy(mu, &deformation(g, u)))
+        .map(|(w, g)| h * w * neo_hookean::energy(law, &deformation(g, u)))
         .sum()
 }
 
@@ -167,9 +168,9 @@ pub fn energy<S: Shape<N>, const N: usize>(
 pub fn mean_energy_density<S: Shape<N>, const N: usize>(
     x: &[[f64; 2]; N],
     u: &[[f64; 2]; N],
-    mu: f64,
+    law: Law,
 ) -> f64 {
-    energy::<S, N>(x, u, mu, 1.0) / area::<S, N>(x)
+    energy::<S, N>(x, u, law, 1.0) / area::<S, N>(x)
 }
 
 /// Energy, nodal force (DOF `2 a + i`) and tangent of the element; `None`
@@ -177,7 +178,7 @@ pub fn mean_energy_density<S: Shape<N>, const N: usize>(
 pub fn element<S: Shape<N>, const N: usize, const K: usize>(
     x: &[[f64; 2]; N],
     u: &[[f64; 2]; N],
-    mu: f64,
+    law: Law,
     h: f64,
 ) -> Option<(f64, SVector<f64, K>, SMatrix<f64, K, K>)> {
     assert_eq!(K, 2 * N, "K = 2 N");
@@ -186,7 +187,7 @@ pub fn element<S: Shape<N>, const N: usize, const K: usize>(
     let mut f = SVector::<f64, K>::zeros();
     let mut k = SMatrix::<f64, K, K>::zeros();
     for (w, g) in &q {
-        let r = neo_hookean::response(mu, &deformation(g, u))?;
+        let r = neo_hookean::response(law, &deformation(g, u))?;
         let s = h * w;
         e += s * r.energy;
         for a in 0..N {
@@ -220,6 +221,7 @@ mod tests {
     use super::*;
 
     const MU: f64 = 250.0;
+    const LAW: Law = Law::Incompressible { mu: MU };
     const H: f64 = 25.0;
 
     /// A curved Tri6 (mid-side nodes moved off the chords) and a Tri3.
@@ -250,24 +252,24 @@ mod tests {
         u
     }
 
-    fn fd_check<S: Shape<N>, const N: usize, const K: usize>(x: &[[f64; 2]; N]) {
+    fn fd_check<S: Shape<N>, const N: usize, const K: usize>(x: &[[f64; 2]; N], law: Law) {
         let u = disp::<N>(0.2);
-        let (e, f, k) = element::<S, N, K>(x, &u, MU, H).unwrap();
-        assert!((e - energy::<S, N>(x, &u, MU, H)).abs() < 1e-12 * e.abs());
+        let (e, f, k) = element::<S, N, K>(x, &u, law, H).unwrap();
+        assert!((e - energy::<S, N>(x, &u, law, H)).abs() < 1e-12 * e.abs());
         let h = 1e-6;
-        let scale = MU * H;
+        let scale = law.bulk().max(law.mu()) * H;
         for d in 0..K {
             let (mut up, mut um) = (u, u);
             up[d / 2][d % 2] += h;
             um[d / 2][d % 2] -= h;
-            let de = (energy::<S, N>(x, &up, MU, H) - energy::<S, N>(x, &um, MU, H)) / (2.0 * h);
+            let de = (energy::<S, N>(x, &up, law, H) - energy::<S, N>(x, &um, law, H)) / (2.0 * h);
             assert!(
                 (de - f[d]).abs() < 1e-6 * scale,
                 "f[{d}] {} against {de}",
                 f[d]
             );
-            let (_, fp, _) = element::<S, N, K>(x, &up, MU, H).unwrap();
-            let (_, fm, _) = element::<S, N, K>(x, &um, MU, H).unwrap();
+            let (_, fp, _) = element::<S, N, K>(x, &up, law, H).unwrap();
+            let (_, fm, _) = element::<S, N, K>(x, &um, law, H).unwrap();
             for c in 0..K {
                 let dk = (fp[c] - fm[c]) / (2.0 * h);
                 assert!(
@@ -282,9 +284,17 @@ mod tests {
 
     #[test]
     fn force_and_tangent_are_derivatives_of_the_energy() {
-        fd_check::<Tri6, 6, 12>(&tri6());
-        let t = tri6();
-        fd_check::<Tri3, 3, 6>(&[t[0], t[1], t[2]]);
+        for law in [
+            LAW,
+            Law::Compressible {
+                mu: MU,
+                k: 0.7 * MU,
+            },
+        ] {
+            fd_check::<Tri6, 6, 12>(&tri6(), law);
+            let t = tri6();
+            fd_check::<Tri3, 3, 6>(&[t[0], t[1], t[2]], law);
+        }
     }
 
     #[test]
@@ -330,8 +340,8 @@ mod tests {
                 fm[(1, 0)] * p[0] + (fm[(1, 1)] - 1.0) * p[1],
             ];
         }
-        let want = neo_hookean::energy(MU, &fm) * H * area::<Tri6, 6>(&x);
-        let e = energy::<Tri6, 6>(&x, &u, MU, H);
+        let want = neo_hookean::energy(LAW, &fm) * H * area::<Tri6, 6>(&x);
+        let e = energy::<Tri6, 6>(&x, &u, LAW, H);
         assert!((e - want).abs() < 1e-12 * want, "{e} against {want}");
         let (s, c) = 0.9f64.sin_cos();
         let rigid: [[f64; 2]; 6] = x.map(|p| {
@@ -340,10 +350,10 @@ mod tests {
                 s * p[0] + c * p[1] - p[1] - 1.0,
             ]
         });
-        let (e, f, _) = element::<Tri6, 6, 12>(&x, &rigid, MU, H).unwrap();
+        let (e, f, _) = element::<Tri6, 6, 12>(&x, &rigid, LAW, H).unwrap();
         assert!(e.abs() < 1e-10 * MU * H && f.norm() < 1e-10 * MU * H);
         let flip: [[f64; 2]; 6] = x.map(|p| [0.0, -2.0 * p[1]]);
-        assert_eq!(energy::<Tri6, 6>(&x, &flip, MU, H), f64::INFINITY);
-        assert!(element::<Tri6, 6, 12>(&x, &flip, MU, H).is_none());
+        assert_eq!(energy::<Tri6, 6>(&x, &flip, LAW, H), f64::INFINITY);
+        assert!(element::<Tri6, 6, 12>(&x, &flip, LAW, H).is_none());
     }
 }

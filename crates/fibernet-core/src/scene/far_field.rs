@@ -1,6 +1,7 @@
 //! The continuum far field of a cell scene (`[far_field]`): instead of
 //! clamping the network's edge, a neo-Hookean sheet of shear modulus
-//! `mu_pa` and the network's slab depth `h_ref` surrounds it out to a
+//! `mu_pa` (and, given, bulk modulus `bulk_modulus_pa`) and the network's
+//! slab depth `h_ref` surrounds it out to a
 //! rectangle `size_factor` times the domain, clamped there. Every node where
 //! a fiber crosses the domain edge is a node of the sheet too
 //! ([`crate::continuum::surround`]), with its rotation free; the sheet's own
@@ -35,6 +36,12 @@ pub struct FarFieldSpec {
     /// the caller sets it (`fibernet run --mu-from`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mu_pa: Option<f64>,
+    /// In-plane bulk modulus of the sheet, Pa: the network's `K` (an
+    /// equibiaxial box ensemble measures it, `loaded_edge = "all"`). Given,
+    /// the sheet is the compressible neo-Hookean law with both moduli;
+    /// absent, the plane-stress incompressible one, whose `K` is `3 mu`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bulk_modulus_pa: Option<f64>,
     /// Where `mu_pa` comes from (set with it by `--mu-from`).
     #[serde(default, skip_serializing_if = "String::is_empty")]
     pub mu_source: String,
@@ -87,8 +94,10 @@ impl FarFieldSpec {
                 "is required: the network's G0 in Pa (or `fibernet run --mu-from FILE` with a shear ensemble)",
             ));
         };
-        let rules: [(&str, f64, bool, &str); 5] = [
+        let k = self.bulk_modulus_pa.unwrap_or(1.0);
+        let rules: [(&str, f64, bool, &str); 6] = [
             ("far_field.mu_pa", mu, mu > 0.0, "> 0"),
+            ("far_field.bulk_modulus_pa", k, k > 0.0, "> 0"),
             (
                 "far_field.size_factor",
                 self.size_factor,
@@ -174,6 +183,7 @@ pub fn attach(
     }
     let material = SheetMaterial {
         mu_pa: spec.mu_pa.expect("validated"),
+        bulk_modulus_pa: spec.bulk_modulus_pa,
         thickness_um: h_ref_um,
     };
     let sheet = AttachedSheet::new(nodes, far.element_type, far.connectivity.clone(), material)?;
@@ -192,6 +202,8 @@ pub fn attach(
 
 /// Attribute: the sheet's shear modulus, Pa.
 pub const FAR_FIELD_MU: &str = "far_field_mu_pa";
+/// Attribute: the sheet's in-plane bulk modulus, Pa (`3 mu`: incompressible).
+pub const FAR_FIELD_BULK: &str = "far_field_bulk_modulus_pa";
 /// Attribute: where the sheet's shear modulus comes from (empty: given).
 pub const FAR_FIELD_MU_SOURCE: &str = "far_field_mu_source";
 /// Attribute: the outer rectangle's half size, um (JSON pair).
@@ -212,6 +224,13 @@ impl BuiltFarField {
             (
                 FAR_FIELD_MU.into(),
                 Meta::F64(spec.mu_pa.unwrap_or(f64::NAN)),
+            ),
+            (
+                FAR_FIELD_BULK.into(),
+                Meta::F64(
+                    spec.bulk_modulus_pa
+                        .unwrap_or(3.0 * spec.mu_pa.unwrap_or(f64::NAN)),
+                ),
             ),
             (
                 FAR_FIELD_MU_SOURCE.into(),

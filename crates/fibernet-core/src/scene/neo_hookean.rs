@@ -333,6 +333,7 @@ impl NeoHookeanScene {
         }
         let material = SheetMaterial {
             mu_pa: spec.mu_pa(),
+            bulk_modulus_pa: None,
             thickness_um: spec.material.thickness_um,
         };
         let model = SheetModel::new(m.nodes, m.element_type, m.connectivity, material, loads)?;

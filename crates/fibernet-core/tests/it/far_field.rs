@@ -72,7 +72,14 @@ const GRID: FarFieldGrid = FarFieldGrid {
 
 const SHEET: SheetMaterial = SheetMaterial {
     mu_pa: 100.0,
+    bulk_modulus_pa: None,
     thickness_um: 1.0,
+};
+
+/// A compressible sheet: bulk modulus half the shear modulus (`lambda < 0`).
+const COMPRESSIBLE: SheetMaterial = SheetMaterial {
+    bulk_modulus_pa: Some(50.0),
+    ..SHEET
 };
 
 /// The network with its far field, the loaded node pulled by `pull` um in x.
@@ -238,7 +245,7 @@ fn the_coupled_energy_is_its_parts_with_a_consistent_gradient_and_tangent() {
                 let i = ids[a] as usize;
                 [full[3 * i], full[3 * i + 1]]
             });
-            triangle::energy::<Tri6, 6>(&x, &d, SHEET.mu_pa, SHEET.thickness_um)
+            triangle::energy::<Tri6, 6>(&x, &d, SHEET.law(), SHEET.thickness_um)
         })
         .sum();
     assert!(beams > 0.0 && sheet_energy > 0.0);
@@ -359,6 +366,11 @@ fn bad_far_fields_are_refused_with_the_field_and_the_rule() {
     );
     let e = refused("[far_field]\nmu_pa = -5.0\n");
     assert!(e.contains("far_field.mu_pa") && e.contains("> 0"), "{e}");
+    let e = refused("[far_field]\nmu_pa = 975.0\nbulk_modulus_pa = 0.0\n");
+    assert!(
+        e.contains("far_field.bulk_modulus_pa") && e.contains("> 0"),
+        "{e}"
+    );
     let e = refused("[far_field]\nmu_pa = 975.0\nsize_factor = 1.5\n");
     assert!(
         e.contains("far_field.size_factor") && e.contains("[2, 1000]"),
@@ -533,7 +545,14 @@ fn the_attached_sheet_alone_is_the_plain_sheet() {
     // The ring around a square hole whose edge vertices are pulled inward:
     // as the far field of a frame (3 DOFs per node, the sheet's rotations
     // held, one beam with both ends clamped and so no energy) and as a
-    // plain sheet (2 DOFs per node), the same states and energies.
+    // plain sheet (2 DOFs per node), the same states and energies, for the
+    // incompressible and a compressible law.
+    for sheet_material in [SHEET, COMPRESSIBLE] {
+        attached_equals_plain(sheet_material);
+    }
+}
+
+fn attached_equals_plain(sheet_material: SheetMaterial) {
     use fibernet_core::continuum::sheet::SheetModel;
     let h = 10.0;
     let n = 8;
@@ -577,15 +596,20 @@ fn the_attached_sheet_alone_is_the_plain_sheet() {
         m.nodes.clone(),
         m.element_type,
         m.connectivity.clone(),
-        SHEET,
+        sheet_material,
         sheet_loads,
     )
     .unwrap();
     let (a, b) = (m.outer_nodes[0], m.outer_nodes[1]);
     let section = material(0.2, BeamTheory::Timoshenko).section();
     let frame = Frame::uniform(m.nodes.clone(), vec![[a, b]], section);
-    let sheet =
-        AttachedSheet::new(&m.nodes, m.element_type, m.connectivity.clone(), SHEET).unwrap();
+    let sheet = AttachedSheet::new(
+        &m.nodes,
+        m.element_type,
+        m.connectivity.clone(),
+        sheet_material,
+    )
+    .unwrap();
     let mut attached = FrameModel::with_sheet(frame, frame_loads, sheet).unwrap();
     assert_eq!(attached.n_free(), plain.n_free());
     let (sp, sa) = (newton_path(&mut plain, 2), newton_path(&mut attached, 2));
@@ -615,7 +639,22 @@ fn the_far_field_decays_as_the_plane_solution() {
     // and 4 a the sheet's nodes follow that law to 1 % (one strength for
     // every node); the strength is that of the held circle within 3 %: the
     // edge is held at its vertices only, the sheet between them free, as
-    // between fiber ends (2 % softer at this spacing).
+    // between fiber ends (2 % softer at this spacing). The same for a
+    // compressible sheet whose bulk modulus is half its shear modulus, and
+    // one 20 times stiffer in bulk: the decay does not see the bulk modulus.
+    for sheet_material in [
+        SHEET,
+        COMPRESSIBLE,
+        SheetMaterial {
+            bulk_modulus_pa: Some(20.0 * SHEET.mu_pa),
+            ..SHEET
+        },
+    ] {
+        decays_as_the_plane_solution(sheet_material);
+    }
+}
+
+fn decays_as_the_plane_solution(sheet_material: SheetMaterial) {
     use fibernet_core::continuum::sheet::SheetModel;
     let (a, eps, half) = (10.0, 1e-3, 400.0);
     let inner: Vec<[f64; 2]> = (0..96)
@@ -648,7 +687,7 @@ fn the_far_field_decays_as_the_plane_solution() {
         m.nodes.clone(),
         m.element_type,
         m.connectivity.clone(),
-        SHEET,
+        sheet_material,
         loads,
     )
     .unwrap();
@@ -670,11 +709,11 @@ fn the_far_field_decays_as_the_plane_solution() {
     for &(r, q) in &ratios {
         assert!(
             (q / mean - 1.0).abs() <= 0.01,
-            "r = {r:.2} um: {q:.4} of the law, mean {mean:.4}"
+            "{sheet_material:?}: r = {r:.2} um: {q:.4} of the law, mean {mean:.4}"
         );
     }
     assert!(
         (mean - 1.0).abs() <= 0.03,
-        "strength {mean:.4} of the held circle's"
+        "{sheet_material:?}: strength {mean:.4} of the held circle's"
     );
 }

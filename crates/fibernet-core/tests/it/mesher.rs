@@ -161,6 +161,7 @@ fn contracting_hole_on_a_graded_mesh() {
     }
     let material = SheetMaterial {
         mu_pa: 300.0,
+        bulk_modulus_pa: None,
         thickness_um: 25.0,
     };
     let mut model = SheetModel::new(

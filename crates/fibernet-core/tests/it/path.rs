@@ -366,6 +366,7 @@ fn drag_lumps_length_and_area() {
         vec![0, 1, 2, 3, 4, 5],
         SheetMaterial {
             mu_pa: 1.0,
+            bulk_modulus_pa: None,
             thickness_um: 1.0,
         },
         loads,

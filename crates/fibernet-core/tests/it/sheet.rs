@@ -17,6 +17,7 @@ const H: f64 = 25.0;
 fn material() -> SheetMaterial {
     SheetMaterial {
         mu_pa: MU,
+        bulk_modulus_pa: None,
         thickness_um: H,
     }
 }
