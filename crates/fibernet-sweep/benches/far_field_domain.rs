@@ -10,7 +10,10 @@
 //! Run: `cargo bench -p fibernet-sweep --bench far_field_domain`; narrow or
 //! widen it with `FIBERNET_FAR_ARS=1,4,16`, `..._SEEDS=1,2`,
 //! `..._DOMAINS=60,100,180`, `..._MU=975`, `..._MAX=0.2`,
-//! `FIBERNET_FAR_ELEMENT=tri6` (default: the scene's, tri3).
+//! `FIBERNET_FAR_ELEMENT=tri6` (default: the scene's, tri3),
+//! `FIBERNET_FAR_BULK=5700` (the sheet's bulk modulus, Pa: the compressible
+//! law; default: the incompressible sheet, `K = 3 mu`),
+//! `FIBERNET_FAR_PAIR_UM=50` (two cells this far apart on the x axis).
 
 use rayon::prelude::*;
 
@@ -29,12 +32,18 @@ fn list(var: &str, default: &[f64]) -> Vec<f64> {
 
 fn scene(ar: f64, seed: u64, w: f64, max: f64, mu: Option<f64>) -> SceneSpec {
     let element = std::env::var("FIBERNET_FAR_ELEMENT").unwrap_or_else(|_| "tri3".into());
+    let bulk = std::env::var("FIBERNET_FAR_BULK")
+        .map(|k| format!("bulk_modulus_pa = {k}\n"))
+        .unwrap_or_default();
+    let pair = std::env::var("FIBERNET_FAR_PAIR_UM")
+        .map(|d| format!("count = 2\nseparation_um = {d}\n"))
+        .unwrap_or_default();
     let far = mu.map_or(String::new(), |mu| {
-        format!("[far_field]\nmu_pa = {mu}\nelement = \"{element}\"\n")
+        format!("[far_field]\nmu_pa = {mu}\nelement = \"{element}\"\n{bulk}")
     });
     SceneSpec::from_toml(&format!(
         "[domain]\nwidth_um = {w}\nheight_um = {w}\n[network]\nconcentration_mg_ml = 3.0\nseed = {seed}\nn_el = 4\n\
-         generation_box_um = [200.0, 200.0]\n[cells]\naspect_ratio = {ar}\n[contraction]\nmax = {max}\nstep = 0.05\n{far}"
+         generation_box_um = [200.0, 200.0]\n[cells]\naspect_ratio = {ar}\n{pair}[contraction]\nmax = {max}\nstep = 0.05\n{far}"
     ))
     .expect("a valid scene")
 }
@@ -126,14 +135,14 @@ fn main() {
                         .fold(0.0f64, f64::max);
                     let r = |k: usize| {
                         format!(
-                            "{:.2} {:.2} {:.2}",
+                            "{:.3} {:.3} {:.3}",
                             o.rings[k],
                             o.rings[k + 1],
                             o.rings[k + 2]
                         )
                     };
                     println!(
-                        "| {ar} | {seed} | {w} | {} | {} | {:.0} | {:+.1} % | {} | {} | {:.0} % | {:.1} |",
+                        "| {ar} | {seed} | {w} | {} | {} | {:.1} | {:+.1} % | {} | {} | {:.0} % | {:.1} |",
                         if far { "far field" } else { "clamped" },
                         o.dofs,
                         o.pressure,

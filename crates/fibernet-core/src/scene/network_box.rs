@@ -4,7 +4,10 @@
 //! and the top edge moves; with `"right"` the left edge is clamped and the
 //! right edge moves (the same box turned by 90 degrees with its load). The
 //! `stretch` kind moves the loaded edge away by `eps` times the distance `D`
-//! between the two edges (uniaxial tension); the `shear` kind moves it along
+//! between the two edges (uniaxial tension); with `loaded_edge = "all"` it
+//! moves every edge node `p` (from the box centre) by `eps p`, rotations
+//! held (equibiaxial strain, for the in-plane bulk modulus). The `shear`
+//! kind moves it along
 //! itself by `gamma D` in a square box at least ten fiber lengths wide
 //! (simple shear, the paper's Appendix A and B).
 //!
@@ -29,7 +32,11 @@
 //! Per step it measures, with `U` the strain energy, `W x H` the box and
 //! `h_ref` the slab depth of the concentration mapping:
 //! - the nominal stress `sum of the loaded-edge reactions along its motion /
-//!   (edge length h_ref)` (the shear stress `tau` in shear), Pa;
+//!   (edge length h_ref)` (the shear stress `tau` in shear), Pa; in the
+//!   equibiaxial box the mean in-plane normal stress
+//!   `sigma_m = sum_i r_i . p_i / (2 W H h_ref) = (dU / d eps) / (2 W H h_ref)`,
+//!   so that the small-strain in-plane bulk modulus is `K = sigma_m / (2 eps)`
+//!   (for a linear isotropic solid `U = 2 K eps^2 W H h_ref`);
 //! - the nominal strain energy density `U / (W H h_ref)`, J/m^3;
 //! - the stretching, bending and shear shares of `U`;
 //! - the share of elements whose `E_stretch / E_bend > 1`.
@@ -41,6 +48,7 @@ use super::random_network::{self, id_set, RandomNetwork};
 use super::{Description, KindSpec, LoadPath, Measure, Scene};
 use crate::error::CoreError;
 use crate::frame::Frame;
+use crate::geometry::P2;
 use crate::loads::{Loads, THETA, UX, UY};
 use crate::model::{EnergyModel, FieldModel, Fields, FrameModel};
 use crate::network::{prune, NodeKind, Refinement};
@@ -113,6 +121,12 @@ impl ShearSceneSpec {
                     crate::error::num(w),
                     crate::error::num(h)
                 ),
+            ));
+        }
+        if s.loaded_edge == Edge::All {
+            return Err(CoreError::invalid(
+                "loaded_edge",
+                "a shear box moves one edge, \"top\" or \"right\", got \"all\"",
             ));
         }
         let l = s.network.fiber_length_um;
@@ -233,6 +247,9 @@ pub enum Edge {
     Top,
     /// The right edge moves, the left edge is clamped.
     Right,
+    /// Every edge moves with the box's equibiaxial strain: `u = eps p`
+    /// (`stretch` only).
+    All,
 }
 
 impl Edge {
@@ -254,7 +271,7 @@ pub enum BoxLoad {
 pub const STRAIN: &str = "strain";
 /// Id set: clamped-edge nodes (the bottom edge unless `loaded_edge = "right"`).
 pub const BOTTOM: &str = "bottom_nodes";
-/// Id set: moving-edge nodes (the top edge unless `loaded_edge = "right"`).
+/// Id set: moving-edge nodes (the top edge unless `loaded_edge = "right"`; every edge with `"all"`).
 pub const TOP: &str = "top_nodes";
 
 /// The per-step measures of a box scene.
@@ -262,7 +279,7 @@ pub const MEASURES: [Measure; 6] = [
     Measure {
         name: "nominal_stress_pa",
         unit: "Pa",
-        doc: "sum of the loaded-edge reactions along its motion / (edge length h_ref)",
+        doc: "sum of the loaded-edge reactions along its motion / (edge length h_ref); equibiaxial (loaded_edge all): mean in-plane normal stress sum r.p / (2 W H h_ref)",
     },
     Measure {
         name: "energy_density_j_m3",
@@ -333,13 +350,16 @@ impl BoxScene {
         // nodes), the other two free.
         let (w, h) = (spec.domain.width_um, spec.domain.height_um);
         let (axis, half, dist) = match spec.loaded_edge {
-            Edge::Top => (1, h / 2.0, h),
+            Edge::Top | Edge::All => (1, h / 2.0, h),
             Edge::Right => (0, w / 2.0, w),
         };
+        let all = spec.loaded_edge == Edge::All;
         let tol = 1e-9 * (w + h);
         for (k, p) in g.kind.iter_mut().zip(&g.nodes) {
             if *k == NodeKind::Boundary {
-                *k = if p[axis] <= -half + tol {
+                *k = if all {
+                    NodeKind::Cell(0)
+                } else if p[axis] <= -half + tol {
                     NodeKind::Boundary
                 } else if p[axis] >= half - tol {
                     NodeKind::Cell(0)
@@ -354,7 +374,7 @@ impl BoxScene {
             prune::Restraint::PositionAndRotation,
             net.n_el,
         );
-        let held = g.kind.contains(&NodeKind::Boundary);
+        let held = all || g.kind.contains(&NodeKind::Boundary);
         let pulled = g.kind.contains(&NodeKind::Cell(0));
         if g.segments.is_empty() || !held || !pulled {
             return Err(below_rigidity(
@@ -365,9 +385,10 @@ impl BoxScene {
         }
         let mut d = random_network::elements(&g, net, spec.material.radius_um, refinement);
         let d_max = spec.strain.max * dist;
-        let motion = match (load, spec.loaded_edge) {
+        let motion = |p: P2| match (load, spec.loaded_edge) {
             (BoxLoad::Stretch, Edge::Top) | (BoxLoad::Shear, Edge::Right) => (0.0, d_max),
             (BoxLoad::Stretch, Edge::Right) | (BoxLoad::Shear, Edge::Top) => (d_max, 0.0),
+            (_, Edge::All) => (spec.strain.max * p[0], spec.strain.max * p[1]),
         };
         let mut loads = Loads::default();
         let (mut bottom, mut top) = (Vec::new(), Vec::new());
@@ -378,7 +399,7 @@ impl BoxScene {
                     bottom.push(i as u32);
                 }
                 NodeKind::Cell(_) => {
-                    let (ux, uy) = motion;
+                    let (ux, uy) = motion(d.nodes[i]);
                     loads
                         .prescribe(i as u32, UX, ux)
                         .prescribe(i as u32, UY, uy)
@@ -402,19 +423,32 @@ impl BoxScene {
         })
     }
 
-    /// The component of the loaded edge's motion.
-    fn pull_component(&self) -> usize {
+    /// The nominal stress, Pa: the loaded edge's reactions along its motion
+    /// over `edge length h_ref`, or in the equibiaxial box the mean in-plane
+    /// normal stress `sum_i r_i . p_i / (2 W H h_ref)`.
+    fn nominal_stress(&self, fields: &Fields) -> f64 {
+        let (w, h) = (self.spec.domain.width_um, self.spec.domain.height_um);
+        let h_ref = self.spec.network.h_ref_um;
+        let r = |i: u32, c: usize| fields.reaction[3 * i as usize + c];
+        let along =
+            |c: usize, edge: f64| self.top.iter().map(|&i| r(i, c)).sum::<f64>() / (edge * h_ref);
         match (self.load, self.spec.loaded_edge) {
-            (BoxLoad::Stretch, Edge::Top) | (BoxLoad::Shear, Edge::Right) => UY,
-            (BoxLoad::Stretch, Edge::Right) | (BoxLoad::Shear, Edge::Top) => UX,
-        }
-    }
-
-    /// The length of the loaded edge, um.
-    fn edge_length(&self) -> f64 {
-        match self.spec.loaded_edge {
-            Edge::Top => self.spec.domain.width_um,
-            Edge::Right => self.spec.domain.height_um,
+            (BoxLoad::Stretch, Edge::Top) => along(UY, w),
+            (BoxLoad::Shear, Edge::Right) => along(UY, h),
+            (BoxLoad::Stretch, Edge::Right) => along(UX, h),
+            (BoxLoad::Shear, Edge::Top) => along(UX, w),
+            (_, Edge::All) => {
+                let nodes = &self.model.frame.nodes;
+                let work: f64 = self
+                    .top
+                    .iter()
+                    .map(|&i| {
+                        let p = nodes[i as usize];
+                        r(i, UX) * p[0] + r(i, UY) * p[1]
+                    })
+                    .sum();
+                work / (2.0 * w * h * h_ref)
+            }
         }
     }
 }
@@ -464,16 +498,10 @@ impl Scene for BoxScene {
     fn measure(&self, fields: &Fields) -> Vec<f64> {
         let (w, h) = (self.spec.domain.width_um, self.spec.domain.height_um);
         let h_ref = self.spec.network.h_ref_um;
-        let c = self.pull_component();
-        let force: f64 = self
-            .top
-            .iter()
-            .map(|&i| fields.reaction[3 * i as usize + c])
-            .sum();
         let energy: f64 = fields.energy.iter().sum();
         let (shares, dominated) = energy_shares(&fields.energy);
         vec![
-            force / (self.edge_length() * h_ref),
+            self.nominal_stress(fields),
             energy / (w * h * h_ref),
             shares[0],
             shares[1],

@@ -137,3 +137,58 @@ fn scene_specs_round_trip_through_json() {
         assert_eq!(back, spec);
     }
 }
+
+/// The equibiaxial box (`loaded_edge = "all"`, every edge node `p` moved by
+/// `eps p`): the mean in-plane stress from the reactions, `sum r.p / (2 W H
+/// h_ref)`, is half the derivative of the energy density (`dU / d eps` is
+/// the reactions' work) within 1 %; and the solved energy lies below the
+/// energy of the affine field `u = eps p` (interior nodes too, rotations
+/// zero), which is admissible, by the minimum principle, while the network
+/// relaxes non-affinely (more than 1 % below it).
+#[test]
+fn equibiaxial_box_stress_and_the_affine_bound() {
+    use fibernet_core::model::EnergyModel;
+    use fibernet_core::scene::network_box::{BoxScene, Edge};
+    let text = BOX.replace("[domain]", "loaded_edge = \"all\"\n[domain]");
+    let spec = SceneSpec::from_toml(&text).unwrap();
+    let mut scene = spec.build().unwrap();
+    let (eps, m) = solve(scene.as_mut());
+    for k in 1..eps.len() - 1 {
+        let dw = (m[k + 1][1] - m[k - 1][1]) / (eps[k + 1] - eps[k - 1]);
+        let sigma = m[k][0];
+        assert!(sigma > 0.0, "expansion at step {k}: {sigma}");
+        assert!(
+            (dw / (2.0 * sigma) - 1.0).abs() < 0.01,
+            "step {k}: dW/deps {dw} vs 2 sigma_m {} Pa",
+            2.0 * sigma
+        );
+    }
+    // The affine bound at the last step.
+    let SceneSpec::Stretch(box_spec) = spec else {
+        panic!("a stretch scene");
+    };
+    assert_eq!(box_spec.loaded_edge, Edge::All);
+    let mut b = BoxScene::build(&box_spec).unwrap();
+    assert!(b.bottom.is_empty() && !b.top.is_empty());
+    let e_max = box_spec.strain.max;
+    let nodes = b.model.frame.nodes.clone();
+    let affine: Vec<f64> = b
+        .model
+        .dofs
+        .free_dofs
+        .iter()
+        .map(|&d| match d % 3 {
+            2 => 0.0,
+            c => e_max * nodes[d as usize / 3][c as usize],
+        })
+        .collect();
+    b.model.set_load_factor(1.0);
+    let u_affine = b.model.energy(&affine);
+    let (w, h, h_ref) = (40.0, 40.0, box_spec.network.h_ref_um);
+    let u_solved = m.last().unwrap()[1] * w * h * h_ref;
+    assert!(
+        u_solved < 0.99 * u_affine,
+        "solved {u_solved} pN um against the affine field's {u_affine}"
+    );
+    assert!(u_solved > 0.0);
+}
