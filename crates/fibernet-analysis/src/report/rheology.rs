@@ -1,7 +1,8 @@
 //! The rheology claims of the paper (Appendix A and B, Figures 8 and 9, the
 //! 50 J/m^3 of Sec. 3.1) against this run's shear ensembles and fiber.
 
-use super::{claim, fmt_opt, fmt_spread, Claim, Expect};
+use super::format::{fmt_opt, fmt_spread};
+use super::{claim, Claim, Expect};
 use fibernet_core::scene::Kind;
 
 use crate::calibration::{CalibrationMap, CalibrationPoint, FEW_100_MPA};
