@@ -175,14 +175,14 @@ pub struct CellSweep {
 pub fn describe_path(tolerance: f64) -> String {
     let head = format!(
         "Load path: the defined quasi-static path (path tolerance {tolerance}; limit points crossed by \
-         gradient flow, docs/model.md section 4; the claims' path column counts those behind each number)."
+         gradient flow, fibernet docs/model.md section 4; the claims' path column counts those behind each number)."
     );
     // The largest differences from the path at 0.0625 measured in the
     // path-tolerance study (BENCHMARKS.md), four seeds of the quick preset's
     // cells, AR 16 pair and 3 mg/ml shear box, every stored step.
     let measured = if !tolerance.is_finite() {
         return "Load path: uncontrolled (path_tolerance = inf): each output step solved as it comes, which put \
-                rings 1-3 E_R of the quick preset's AR 16 pair up to 21 % off the converged path (BENCHMARKS.md)."
+                rings 1-3 E_R of the quick preset's AR 16 pair up to 21 % off the converged path (fibernet BENCHMARKS.md, path tolerance)."
             .to_string();
     } else if tolerance <= 0.25 {
         "measured at 0.25 against 0.0625: rings 1-3 E_R within 3e-7 %, first-ring SED 4e-9 %, zones and \
@@ -194,7 +194,7 @@ pub fn describe_path(tolerance: f64) -> String {
         return format!("{head} The path error was not measured above 0.75; at 0.75 the truss test's snap was missed.");
     };
     format!(
-        "{head} Path error ({measured}; the quick preset's scenes over four seeds, BENCHMARKS.md, \
+        "{head} Path error ({measured}; the quick preset's scenes over four seeds, fibernet BENCHMARKS.md, \
          the path-tolerance study)."
     )
 }

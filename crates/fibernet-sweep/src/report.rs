@@ -109,7 +109,9 @@ pub fn write_report(
         ),
         (
             "report.html",
-            report::html(&title, &preamble, &claims, fa, figures),
+            report::html(&title, &preamble, &claims, fa, figures, &|name| {
+                std::fs::read(out.join("figures").join(format!("{name}.png"))).ok()
+            }),
         ),
         (
             "claims.json",

@@ -5,7 +5,7 @@
 
 use fibernet_core::scene::Kind;
 
-use super::format::{fmt_opt, fmt_spread};
+use super::format::{fmt_opt, fmt_spread, pct, per_seed, sig};
 use super::{at_step, claim, path_at, path_of_kind, rheology, Claim, Expect};
 use crate::analysis::SceneAnalysis;
 use crate::ensemble::{pool_rings, spread, zone_ensemble, zone_of, Profile, Spread};
@@ -40,14 +40,34 @@ fn zone_claim(scenes: &[SceneAnalysis], ar: f64, eps: f64, c: Claim, which: Prof
         return c.missing(&format!("no AR {ar} scene at {:.0} %", 100.0 * eps));
     };
     let (z, sp) = zone_of(&m, k, which);
-    let v = z.map(|z| z.r_over_r0);
+    let pooled = z.map(|z| z.r_over_r0);
+    let per: Vec<Option<f64>> = m
+        .iter()
+        .filter(|s| s.contraction.len() > k)
+        .map(|s| {
+            let rings = match which {
+                Profile::La => &s.la[k],
+                Profile::Sa => &s.sa[k],
+                Profile::LaCone => &s.la_cone[k],
+            };
+            crate::zone::zone(rings, s.r0_um).map(|z| z.r_over_r0)
+        })
+        .collect();
+    let r0 = |x: f64| format!("{} r0", sig(x, 2));
     let text = format!(
-        "{} at {:.1} % ({})",
-        fmt_opt(v, 2, "r0"),
-        100.0 * longest(&m)[k],
-        fmt_spread(&sp, 2, "r0", "a zone")
+        "{} at {} (rings pooled over the seeds: {})",
+        per_seed(&per, &r0, "no zone", "r0", "a zone"),
+        pct(longest(&m)[k]),
+        fmt_opt(pooled, "r0", "no zone")
     );
-    c.answer(v, text).on_path(path_at(&at_step(&m, k)))
+    c.answer_seeds(every_seed(&sp), sp, text)
+        .on_path(path_at(&at_step(&m, k)))
+}
+
+/// The headline number of an ensemble: the mean over the seeds when every
+/// seed has a value, else none (the text gives the seeds).
+fn every_seed(sp: &Spread) -> Option<f64> {
+    (sp.n > 0 && sp.n_none == 0).then_some(sp.mean)
 }
 
 /// The claims of the paper, answered by this run.
@@ -91,13 +111,19 @@ pub fn claims(fa: &FileAnalysis) -> Vec<Claim> {
             Profile::LaCone,
         ),
     ];
-    out.push(onset_claim(scenes));
-    out.push(sa_bending_claim(scenes));
+    for (c, key) in out
+        .iter_mut()
+        .zip(["zone_ar1", "zone_ar16", "zone_ar16_cone"])
+    {
+        c.key = key.into();
+    }
+    out.push(onset_claim(scenes).keyed("onset_ar1"));
+    out.push(sa_bending_claim(scenes).keyed("sa_bending"));
     for (ar, paper) in [(16.0, 0.10), (1.0, 0.80)] {
-        out.push(critical_claim(fa, ar, paper));
+        out.push(critical_claim(fa, ar, paper).keyed(&format!("critical_ar{ar}")));
     }
     for la in [true, false] {
-        out.push(alignment_claim(scenes, la));
+        out.push(alignment_claim(scenes, la).keyed(if la { "ds_la" } else { "ds_sa" }));
     }
     for la in [true, false] {
         out.push(aligned_fraction_claim(scenes, la));
@@ -111,7 +137,8 @@ pub fn claims(fa: &FileAnalysis) -> Vec<Claim> {
         (16.0, true, 400.0),
         (16.0, false, 30.0),
     ] {
-        out.push(sed_claim(scenes, ar, la, paper));
+        let key = format!("sed_ar{ar}_{}", if la { "la" } else { "sa" });
+        out.push(sed_claim(scenes, ar, la, paper).keyed(&key));
     }
     let sheet_path = path_of_kind(fa, Kind::NeoHookean);
     out.extend(
@@ -127,7 +154,7 @@ fn onset_claim(scenes: &[SceneAnalysis]) -> Claim {
     let c = claim(
         "A circular cell stays bending dominated up to this contraction",
         "Sec. 3.2, Fig. 5",
-        "~0.35",
+        "~35 %",
         Expect::About(0.35),
     );
     let m = members(scenes, 1.0);
@@ -147,13 +174,23 @@ fn onset_claim(scenes: &[SceneAnalysis]) -> Claim {
                 .map(|k| s.contraction[k])
         })
         .collect();
+    let last = axis.last().copied().unwrap_or(f64::NAN);
+    let first = axis.first().copied().unwrap_or(f64::NAN);
+    let sp = spread(&per);
+    let word = |x: f64| {
+        if x == first {
+            format!("from the first step ({})", pct(x))
+        } else {
+            pct(x)
+        }
+    };
+    let not_reached = format!("not reached by {}", pct(last));
     let text = format!(
-        "first stretching-dominated ring (pooled) at {} up to {:.2} ({})",
-        fmt_opt(onset, 3, "contraction"),
-        axis.last().copied().unwrap_or(f64::NAN),
-        fmt_spread(&spread(&per), 3, "", "an onset")
+        "first stretching-dominated ring at the surface, {} (rings pooled over the seeds: {})",
+        per_seed(&per, &word, &not_reached, "%", "an onset"),
+        onset.map_or(not_reached.clone(), word)
     );
-    c.answer(onset, text)
+    c.answer_seeds(every_seed(&sp), sp, text)
         .on_path(path_at(&at_step(&m, axis.len().saturating_sub(1))))
 }
 
@@ -196,7 +233,8 @@ fn sa_bending_claim(scenes: &[SceneAnalysis]) -> Claim {
             .fold((f64::NEG_INFINITY, 0), |a, b| if b.0 > a.0 { b } else { a });
         holds &= worst < 1.0;
         parts.push(format!(
-            "AR {ar}: largest SA ring E_R {worst:.2} (ring {}, {} seeds)",
+            "AR {ar}: largest SA ring E_R {} (ring {}, {} seeds)",
+            sig(worst, 2),
             at + 1,
             profiles.len()
         ));
@@ -219,7 +257,7 @@ fn critical_claim(fa: &FileAnalysis, ar: f64, paper: f64) -> Claim {
     let c = claim(
         &format!("Critical contraction for two AR {ar} cells 50 um apart"),
         "Sec. 3.3, Fig. 6e",
-        &format!("~{paper}"),
+        &format!("~{}", pct(paper)),
         Expect::About(paper),
     );
     let Some(t) = &fa.two else {
@@ -233,26 +271,42 @@ fn critical_claim(fa: &FileAnalysis, ar: f64, paper: f64) -> Claim {
     let (Some(i), Some(j)) = (i, j) else {
         return c.missing(&format!("no AR {ar} pair 50 um apart"));
     };
-    let v = Some(t.critical[i][j]).filter(|x| x.is_finite());
+    let pooled = Some(t.critical[i][j]).filter(|x| x.is_finite());
+    let sp = t.spread[i][j];
+    let not_reached = format!("no tract by {}", pct(t.max_contraction[i][j]));
+    let per: Vec<Option<f64>> = pair_scenes(fa, ar)
+        .iter()
+        .map(|s| s.critical_contraction)
+        .collect();
+    let seeds_text = if per.len() == sp.n + sp.n_none {
+        per_seed(&per, &pct, &not_reached, "%", "a tract")
+    } else {
+        fmt_spread(&sp, "%", "a tract")
+    };
     let text = format!(
-        "{} up to {:.2} (strip energies pooled bin by bin, so the pool can join before any single seed does; {})",
-        fmt_opt(v, 3, ""),
-        t.max_contraction[i][j],
-        fmt_spread(&t.spread[i][j], 3, "", "a tract")
+        "{seeds_text} (strip energies pooled over the seeds bin by bin: {}; a pool can join before any single seed does)",
+        pooled.map_or(not_reached.clone(), pct)
     );
-    // The pairs the two-cell diagram pools (a study's base point only).
+    let pairs: Vec<_> = pair_scenes(fa, ar)
+        .into_iter()
+        .map(|s| (s, s.contraction.len().saturating_sub(1)))
+        .collect();
+    c.answer_seeds(every_seed(&sp), sp, text)
+        .on_path(path_at(&pairs))
+}
+
+/// The pairs of AR `ar` 50 um apart that the two-cell diagram pools (a
+/// study's base point only).
+fn pair_scenes(fa: &FileAnalysis, ar: f64) -> Vec<&SceneAnalysis> {
     let variants = fa.scenes.iter().any(|s| !crate::study::is_base(&s.id));
-    let pairs: Vec<_> = fa
-        .scenes
+    fa.scenes
         .iter()
         .filter(|s| {
             (!variants || crate::study::is_base(&s.id))
                 && (s.aspect_ratio - ar).abs() < 1e-9
                 && s.separation_um.is_some_and(|d| (d - 50.0).abs() < 1e-9)
         })
-        .map(|s| (s, s.contraction.len().saturating_sub(1)))
-        .collect();
-    c.answer(v, text).on_path(path_at(&pairs))
+        .collect()
 }
 
 /// The AR 16 members at their largest contraction, if it is at least 50 %.
@@ -273,7 +327,7 @@ fn spindle_orientation_change(
     scenes: &[SceneAnalysis],
     la: bool,
     change: &dyn Fn(&Orientation, &Orientation) -> f64,
-) -> Result<(Option<f64>, Spread, f64, String), String> {
+) -> Result<(Option<f64>, Spread, f64, super::PathOf), String> {
     let (m, k, eps) = spindle_at_large(scenes)?;
     let vals: Vec<Option<f64>> = m
         .iter()
@@ -305,12 +359,12 @@ fn alignment_claim(scenes: &[SceneAnalysis], la: bool) -> Claim {
         Err(why) => c.missing(&why),
         Ok((v, sp, eps, path)) => {
             let text = format!(
-                "{} (mean over seeds) at {:.0} % ({})",
-                fmt_opt(v, 3, ""),
-                100.0 * eps,
-                fmt_spread(&sp, 3, "", "a value")
+                "{} (mean over seeds) at {} ({})",
+                fmt_opt(v, "", "none"),
+                pct(eps),
+                fmt_spread(&sp, "", "a value")
             );
-            c.answer(v, text).on_path(path)
+            c.answer_seeds(v, sp, text).on_path(path)
         }
     }
 }
@@ -335,12 +389,12 @@ fn aligned_fraction_claim(scenes: &[SceneAnalysis], la: bool) -> Claim {
         Err(why) => c.missing(&why),
         Ok((v, sp, eps, path)) => {
             let text = format!(
-                "{} at {:.0} % (mean over seeds; {})",
-                v.map_or("none".into(), |x| format!("{:.2} %", 100.0 * x)),
-                100.0 * eps,
-                fmt_spread(&sp, 4, "", "a value")
+                "{} at {} (mean over seeds; {})",
+                fmt_opt(v, "%", "none"),
+                pct(eps),
+                fmt_spread(&sp, "%", "a value")
             );
-            c.answer(v, text).on_path(path)
+            c.answer_seeds(v, sp, text).on_path(path)
         }
     }
 }
@@ -374,14 +428,15 @@ fn displacement_claim(scenes: &[SceneAnalysis]) -> Claim {
     );
     let v = (la.n > 0).then_some(la.mean);
     let text = format!(
-        "{} along LA, {:.2} r0 along SA (means over seeds; LA {}); the farthest single node above 1 um at {:.2} r0; at {:.0} %",
-        fmt_opt(v, 2, "r0"),
-        sa.mean,
-        fmt_spread(&la, 2, "r0", "a region"),
-        far.mean,
-        100.0 * axis[k]
+        "{} along LA, {} r0 along SA (means over seeds; LA {}); the farthest single node above 1 um at {} r0; at {}",
+        fmt_opt(v, "r0", "none"),
+        sig(sa.mean, 2),
+        fmt_spread(&la, "r0", "a region"),
+        sig(far.mean, 2),
+        pct(axis[k])
     );
-    c.answer(v, text).on_path(path_at(&at_step(&m, k)))
+    c.answer_seeds(v, la, text)
+        .on_path(path_at(&at_step(&m, k)))
 }
 
 /// Fig. 7c: the displacement fields of two cells 50 um apart overlap in
@@ -447,11 +502,12 @@ fn sed_claim(scenes: &[SceneAnalysis], ar: f64, la: bool, paper: f64) -> Claim {
     // The path error is the preamble's (measured per tolerance in the
     // path-tolerance study); the domain error is not converged.
     let text = format!(
-        "{} (mean over seeds; {}); near-cell value, not converged in the domain: rings 1-3 E_R moved up to 35 % in a 25 % larger domain (BENCHMARKS.md); the spread is the seeds'",
-        fmt_opt(v, 1, "J/m^3"),
-        fmt_spread(&sp, 1, "J/m^3", "a value")
+        "{} (mean over seeds; {}); a near-cell value: with a clamped edge rings 1-3 E_R moved by up to 35 % in a 25 % larger domain (fibernet BENCHMARKS.md, domain-size check); the spread is the seeds'",
+        fmt_opt(v, "J/m^3", "none"),
+        fmt_spread(&sp, "J/m^3", "a value")
     );
-    c.answer(v, text).on_path(path_at(&at_step(&m, k)))
+    c.answer_seeds(v, sp, text)
+        .on_path(path_at(&at_step(&m, k)))
 }
 
 /// Claims that need scene kinds this report does not run yet.
@@ -484,13 +540,13 @@ fn continuum_claims(sheets: &[crate::sheet::SheetAnalysis]) -> Vec<Claim> {
         );
         let s = circles[0];
         let text = format!(
-            "{:.2} r0 along LA, {:.2} r0 along SA at {:.0} % ({} sheet{}; mu = {} Pa: {})",
-            la.mean,
-            sa.mean,
-            100.0 * s.contraction.last().copied().unwrap_or(f64::NAN),
+            "{} r0 along LA, {} r0 along SA at {} ({} sheet{}; mu = {} Pa: {})",
+            sig(la.mean, 2),
+            sig(sa.mean, 2),
+            pct(s.contraction.last().copied().unwrap_or(f64::NAN)),
             circles.len(),
             if circles.len() == 1 { "" } else { "s" },
-            s.mu_pa,
+            sig(s.mu_pa, 3),
             if s.mu_source.is_empty() {
                 "source not given"
             } else {
@@ -531,4 +587,3 @@ fn continuum_claims(sheets: &[crate::sheet::SheetAnalysis]) -> Vec<Claim> {
     };
     vec![single, pair]
 }
-

@@ -3,30 +3,37 @@
 //! were pooled, which were left out or truncated and why, and each scene's
 //! boundary share.
 //!
-//! Verdict rule ([`verdict`]): a claim "about" a value agrees when this
-//! run's number lies within 30 % of it (the paper's values are read off
-//! figures and text, often as "~"); a bound ("below") agrees when the
-//! number is under it; a statement ("holds") agrees when it holds here.
-//! "none" (no zone, no tract) against a value disagrees. A claim the run
-//! has no data for (a scene kind, an aspect ratio or a contraction it did
-//! not run) is "not in this run". Nothing is tuned to match.
+//! Verdict rule ([`verdict`], [`verdict_of_seeds`]): a claim "about" a
+//! value agrees when this run's number lies within 30 % of it (the paper's
+//! values are read off figures and text, often as "~"); a bound ("below")
+//! agrees when the number is under it; a statement ("holds") agrees when it
+//! holds here. "none" (no zone, no tract) against a value disagrees. Where
+//! the number is an ensemble, the verdict is the seeds': it agrees when
+//! every seed's value lies in the band, disagrees when none does (a seed
+//! without a value counts as outside), and is "undetermined" when the range
+//! of the seeds' values straddles the band's edge. A claim the run has no
+//! data for (a scene kind, an aspect ratio or a contraction it did not run)
+//! is "not in this run". Nothing is tuned to match.
 
 mod cells;
-mod format;
+pub mod format;
 mod preamble;
 mod render;
 mod rheology;
 pub mod study;
+mod summary;
 
 pub use cells::claims;
 pub use preamble::{preamble, RunFacts};
 pub use render::{html, markdown};
+pub use summary::summary;
 
 use serde::{Deserialize, Serialize};
 
 use fibernet_core::scene::Kind;
 
 use crate::analysis::SceneAnalysis;
+use crate::ensemble::Spread;
 use crate::file::{FileAnalysis, Use};
 
 /// What the paper claims about a number.
@@ -44,6 +51,10 @@ pub enum Expect {
 /// One claim of the paper and this run's answer.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Claim {
+    /// A stable name of the claim for the summary (`zone_ar1`, `sed_ar4_sa`,
+    /// ...); empty for claims the summary does not read.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub key: String,
     /// What is claimed.
     pub claim: String,
     /// Where in the paper.
@@ -56,8 +67,15 @@ pub struct Claim {
     pub value: Option<f64>,
     /// This run's answer as text, with its spread over seeds.
     pub this_run: String,
-    /// "agrees", "disagrees" or "not in this run".
+    /// "agrees", "disagrees", "undetermined" or "not in this run".
     pub verdict: String,
+    /// The per-seed values behind an ensemble number, when the verdict is
+    /// the seeds' ([`verdict_of_seeds`]).
+    #[serde(default, skip_serializing_if = "Option::is_none", with = "spread_json")]
+    pub seeds: Option<Spread>,
+    /// The scenes behind the number (ids), for the boundary-check marks.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub scenes: Vec<String>,
     /// Another run's answer and verdict, shown beside this one (e.g. the
     /// default model's beside a calibrated one); see [`set_beside`].
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -66,6 +84,52 @@ pub struct Claim {
     /// in the scenes it pools, up to the step it reads ([`path_at`]).
     #[serde(default)]
     pub path: String,
+}
+
+/// `Option<Spread>` in JSON with its NaN (no value, or one seed's standard
+/// deviation) as `null`, read back as NaN: `claims.json` round-trips.
+mod spread_json {
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    use crate::ensemble::Spread;
+
+    #[derive(Serialize, Deserialize)]
+    struct Json {
+        n: usize,
+        n_none: usize,
+        mean: Option<f64>,
+        std: Option<f64>,
+        min: Option<f64>,
+        max: Option<f64>,
+    }
+
+    fn some(x: f64) -> Option<f64> {
+        x.is_finite().then_some(x)
+    }
+
+    pub fn serialize<S: Serializer>(v: &Option<Spread>, s: S) -> Result<S::Ok, S::Error> {
+        v.map(|sp| Json {
+            n: sp.n,
+            n_none: sp.n_none,
+            mean: some(sp.mean),
+            std: some(sp.std),
+            min: some(sp.min),
+            max: some(sp.max),
+        })
+        .serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Spread>, D::Error> {
+        let nan = |x: Option<f64>| x.unwrap_or(f64::NAN);
+        Ok(Option::<Json>::deserialize(d)?.map(|j| Spread {
+            n: j.n,
+            n_none: j.n_none,
+            mean: nan(j.mean),
+            std: nan(j.std),
+            min: nan(j.min),
+            max: nan(j.max),
+        }))
+    }
 }
 
 /// Put `other`'s answer (matched by claim text) beside each of `claims`,
@@ -80,6 +144,38 @@ pub fn set_beside(claims: &mut [Claim], other: &[Claim]) {
                     format!("{} ({})", o.this_run, o.verdict)
                 }),
         );
+    }
+}
+
+/// The verdict on the seeds' values `sp` of an ensemble number against
+/// `expect`: "agrees" when every seed lies in the band, "disagrees" when
+/// none does (seeds without a value count as outside: no zone, no tract),
+/// "undetermined" when the range of the seeds straddles the band's edge.
+/// A statement (`Holds`) has no band: it falls back to [`verdict`] on
+/// `value`.
+pub fn verdict_of_seeds(expect: Expect, value: Option<f64>, sp: &Spread) -> &'static str {
+    let (lo, hi) = match expect {
+        Expect::About(p) => (p - 0.3 * p.abs(), p + 0.3 * p.abs()),
+        // Strictly below b: the band is (-inf, b).
+        Expect::Below(b) => (f64::NEG_INFINITY, b),
+        Expect::Holds => return verdict(expect, value, true),
+    };
+    let inside = |v: f64| match expect {
+        Expect::Below(b) => v < b,
+        _ => (lo..=hi).contains(&v),
+    };
+    if sp.n == 0 {
+        return "disagrees";
+    }
+    let all_in = sp.n_none == 0 && inside(sp.min) && inside(sp.max);
+    let all_out =
+        sp.max < lo || (sp.min > hi || (matches!(expect, Expect::Below(_)) && sp.min >= hi));
+    if all_in {
+        "agrees"
+    } else if all_out {
+        "disagrees"
+    } else {
+        "undetermined"
     }
 }
 
@@ -104,6 +200,7 @@ pub fn verdict(expect: Expect, value: Option<f64>, available: bool) -> &'static 
 
 fn claim(claim: &str, source: &str, paper: &str, expect: Expect) -> Claim {
     Claim {
+        key: String::new(),
         claim: claim.into(),
         source: source.into(),
         paper: paper.into(),
@@ -111,6 +208,8 @@ fn claim(claim: &str, source: &str, paper: &str, expect: Expect) -> Claim {
         value: None,
         this_run: "not in this run".into(),
         verdict: verdict(expect, None, false).into(),
+        seeds: None,
+        scenes: Vec::new(),
         beside: None,
         path: "-".into(),
     }
@@ -124,17 +223,36 @@ impl Claim {
         self
     }
 
+    /// The answer of an ensemble: the headline `value`, the seeds' values
+    /// `sp` that decide the verdict, and the text.
+    fn answer_seeds(mut self, value: Option<f64>, sp: Spread, this_run: String) -> Self {
+        self.verdict = verdict_of_seeds(self.expect, value, &sp).into();
+        self.value = value;
+        self.seeds = Some(sp);
+        self.this_run = this_run;
+        self
+    }
+
+    /// Name the claim for the summary.
+    fn keyed(mut self, key: &str) -> Self {
+        self.key = key.into();
+        self
+    }
+
     fn missing(mut self, why: &str) -> Self {
         self.this_run = format!("not in this run: {why}");
         self
     }
 
-    /// Set the path column, unless the run has no data for the claim.
-    fn on_path(mut self, path: String) -> Self {
+    /// Set the path column and the scenes behind the number, unless the
+    /// run has no data for the claim.
+    fn on_path(mut self, path: impl Into<PathOf>) -> Self {
+        let path = path.into();
         if self.this_run.starts_with("not in this run") {
             self.path = "-".into();
         } else {
-            self.path = path;
+            self.path = path.text;
+            self.scenes = path.ids;
         }
         self
     }
@@ -146,37 +264,64 @@ impl Claim {
 /// defined path). Each was crossed by gradient flow (docs/model.md
 /// section 4), so the number says how many instabilities lie behind a
 /// value, not that the value is off.
-pub fn path_at(parts: &[(&SceneAnalysis, usize)]) -> String {
+pub fn path_at(parts: &[(&SceneAnalysis, usize)]) -> PathOf {
     let counts: Vec<usize> = parts
         .iter()
         .filter(|(s, _)| !s.limit_points.is_empty())
         .map(|(s, k)| s.limit_points.iter().take(k + 1).sum())
         .collect();
-    crossed_in(&counts)
+    PathOf {
+        text: crossed_in(&counts),
+        ids: parts.iter().map(|(s, _)| s.id.clone()).collect(),
+    }
+}
+
+/// The path column of a claim (the limit points behind its number) and the
+/// scenes it reads.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct PathOf {
+    /// "none crossed in 2 scenes", "25 limit points crossed in 2 scenes (12-13 each)".
+    pub text: String,
+    /// Ids of the scenes behind the number.
+    pub ids: Vec<String>,
+}
+
+impl From<String> for PathOf {
+    fn from(text: String) -> Self {
+        PathOf {
+            text,
+            ids: Vec::new(),
+        }
+    }
 }
 
 /// The limit points crossed over the whole stored path of every scene of
 /// `kind` in the file (from the scene table).
-pub fn path_of_kind(fa: &FileAnalysis, kind: Kind) -> String {
-    let counts: Vec<usize> = fa
+pub fn path_of_kind(fa: &FileAnalysis, kind: Kind) -> PathOf {
+    let used: Vec<_> = fa
         .table
         .iter()
         .filter(|e| e.kind == kind.name() && !matches!(e.used, Use::Excluded(_)) && e.steps.0 > 0)
-        .map(|e| e.limit_points)
         .collect();
-    crossed_in(&counts)
+    PathOf {
+        text: crossed_in(&used.iter().map(|e| e.limit_points).collect::<Vec<_>>()),
+        ids: used.iter().map(|e| e.id.clone()).collect(),
+    }
 }
 
 /// The limit points crossed over the whole stored path of the scenes `ids`
 /// (from the scene table; ids not in it are skipped).
-pub fn path_of_ids(fa: &FileAnalysis, ids: &[String]) -> String {
+pub fn path_of_ids(fa: &FileAnalysis, ids: &[String]) -> PathOf {
     let counts: Vec<usize> = fa
         .table
         .iter()
         .filter(|e| ids.contains(&e.id))
         .map(|e| e.limit_points)
         .collect();
-    crossed_in(&counts)
+    PathOf {
+        text: crossed_in(&counts),
+        ids: ids.to_vec(),
+    }
 }
 
 fn crossed_in(counts: &[usize]) -> String {
@@ -207,4 +352,3 @@ fn at_step<'a>(m: &[&'a SceneAnalysis], k: usize) -> Vec<(&'a SceneAnalysis, usi
         .map(|&s| (s, k))
         .collect()
 }
-

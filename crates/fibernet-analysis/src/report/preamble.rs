@@ -85,12 +85,13 @@ pub fn preamble(f: &RunFacts, fa: &FileAnalysis) -> Vec<String> {
             fa.rheology
                 .iter()
                 .map(|g| format!(
-                    "{} in {} um boxes, L/l_c {:.1}, kappa {:.1e}, {} seeds",
+                    "{} in {} um boxes, L/l_c {:.1}, kappa {:.1e}, {} seed{}",
                     g.network.label(),
                     g.network.width_um,
                     g.network.length_over_spacing(),
                     g.network.kappa(),
-                    g.ids.len()
+                    g.ids.len(),
+                    if g.ids.len() == 1 { "" } else { "s" }
                 ))
                 .collect::<Vec<_>>()
                 .join("; ")
@@ -98,4 +99,3 @@ pub fn preamble(f: &RunFacts, fa: &FileAnalysis) -> Vec<String> {
     }
     lines
 }
-

@@ -1,7 +1,64 @@
 //! The report rendered to Markdown and to HTML from one list of blocks.
 
-use super::Claim;
+use super::{summary, Claim};
 use crate::file::{FileAnalysis, Use};
+
+/// The groups of claims, by the paper's figures: a group's title and the
+/// figures (by number) whose claims it holds; claims citing no figure are
+/// the rheology's (its footnote and the calibration's modulus).
+const GROUPS: [(&str, &[u32]); 6] = [
+    ("Strain energy density near the cells (Fig. 3)", &[3]),
+    ("Zones of influence (Figs. 4-5)", &[4, 5]),
+    ("Two cells (Fig. 6)", &[6]),
+    ("Displacement, network and continuum (Fig. 7)", &[7]),
+    ("Alignment (Figs. 10-11, App. C)", &[10, 11]),
+    (
+        "Rheology and the single fiber (Figs. 8-9, App. A-B)",
+        &[8, 9],
+    ),
+];
+
+/// The first figure number a claim's source cites ("Sec. 3.2, Fig. 4a": 4).
+fn figure_of(source: &str) -> Option<u32> {
+    let i = source.find("Fig. ")? + 5;
+    let digits: String = source[i..]
+        .chars()
+        .take_while(|c| c.is_ascii_digit())
+        .collect();
+    digits.parse().ok()
+}
+
+/// The index into [`GROUPS`] of a claim.
+fn group_of(c: &Claim) -> usize {
+    figure_of(&c.source)
+        .and_then(|f| GROUPS.iter().position(|(_, figs)| figs.contains(&f)))
+        .unwrap_or(GROUPS.len() - 1)
+}
+
+/// The boundary-check column: the scenes behind the claim whose energy
+/// within one fiber length of the domain edge exceeded 2 %.
+fn boundary_mark(c: &Claim, fa: &FileAnalysis) -> String {
+    if c.scenes.is_empty() {
+        return "-".into();
+    }
+    let warned: Vec<&str> = fa
+        .table
+        .iter()
+        .filter(|e| e.boundary_share > 0.02 && c.scenes.contains(&e.id))
+        .map(|e| e.id.as_str())
+        .collect();
+    if warned.is_empty() {
+        let n = c.scenes.len();
+        format!("passed ({n} scene{})", if n == 1 { "" } else { "s" })
+    } else {
+        format!(
+            "{} of {} scenes warned (!): {}",
+            warned.len(),
+            c.scenes.len(),
+            warned.join(", ")
+        )
+    }
+}
 
 /// Inline code: text between backticks.
 fn html_inline(t: &str) -> String {
@@ -25,6 +82,7 @@ fn html_inline(t: &str) -> String {
 /// A block of the report, rendered to Markdown and to HTML from one value.
 enum Block {
     Heading(String),
+    Subheading(String),
     Para(String),
     Table(Vec<String>, Vec<Vec<String>>),
     Bullets(Vec<String>),
@@ -39,20 +97,38 @@ fn blocks(
     figures: &[String],
 ) -> Vec<Block> {
     let mut b = vec![Block::Heading(title.to_string())];
+    b.push(Block::Heading("Summary".into()));
+    b.push(Block::Bullets(summary(claims, fa)));
+    b.push(Block::Heading("The run".into()));
     b.extend(preamble.iter().cloned().map(Block::Para));
     b.push(Block::Heading("The paper's claims beside this run".into()));
+    b.push(Block::Para(
+        "Verdicts: within 30 % of the paper's value (or as stated) in every seed agrees, in none disagrees, \
+         seeds on both sides of the band undetermined; a seed without a zone or tract counts as outside. \
+         Numbers carry two significant figures (three where the standard error allows); contractions and \
+         strains are percentages. \"Not reached by X %\": the threshold was not crossed within the \
+         contractions (strains) run; \"from the first step\": crossed before the first step measured."
+            .into(),
+    ));
     let beside = claims.iter().any(|c| c.beside.is_some());
-    let mut head: Vec<String> = ["claim", "paper", "this run", "verdict", "path"]
-        .map(String::from)
-        .to_vec();
+    let mut head: Vec<String> = [
+        "claim",
+        "paper",
+        "this run",
+        "verdict",
+        "path",
+        "boundary check",
+    ]
+    .map(String::from)
+    .to_vec();
     if beside {
         head.push("beside: the other run".into());
     }
     head.push("source".into());
-    b.push(Block::Table(
-        head,
-        claims
+    for (g, (group, _)) in GROUPS.iter().enumerate() {
+        let rows: Vec<Vec<String>> = claims
             .iter()
+            .filter(|c| group_of(c) == g)
             .map(|c| {
                 let mut row = vec![
                     c.claim.clone(),
@@ -60,6 +136,7 @@ fn blocks(
                     c.this_run.clone(),
                     c.verdict.clone(),
                     c.path.clone(),
+                    boundary_mark(c, fa),
                 ];
                 if beside {
                     row.push(c.beside.clone().unwrap_or_else(|| "-".into()));
@@ -67,26 +144,20 @@ fn blocks(
                 row.push(c.source.clone());
                 row
             })
-            .collect(),
-    ));
-    let count = |v: &str| claims.iter().filter(|c| c.verdict == v).count();
-    b.push(Block::Para(format!(
-        "{} of {} claims agree (within 30 % of the paper's value, or as stated), {} disagree, {} are not in this run.",
-        count("agrees"),
-        claims.len(),
-        count("disagrees"),
-        count("not in this run")
-    )));
-    b.push(Block::Para(
-        "Where this model disagrees with the paper it is reported as it is; no parameter was tuned to a number of the paper.".into(),
-    ));
+            .collect();
+        if rows.is_empty() {
+            continue;
+        }
+        b.push(Block::Subheading((*group).into()));
+        b.push(Block::Table(head.clone(), rows));
+    }
     b.push(Block::Heading("Scenes".into()));
     let exceptions = fa.exceptions();
     b.push(Block::Para(format!(
         "{} scenes in the file: {} pooled whole, {} truncated (their converged steps pooled), {} left out. \
          Scenes whose accepted state is a saddle are left out{}. Boundary share: the largest share of a scene's \
          strain energy within one fiber length of the domain edge over its steps (above 2 % the domain may be too small). \
-         Limit points: the instabilities its path crossed, each by gradient flow (docs/model.md section 4); the claims' \
+         Limit points: the instabilities its path crossed, each by gradient flow (fibernet docs/model.md section 4); the claims' \
          path column counts those behind each number.",
         fa.table.len(),
         fa.table.iter().filter(|e| e.used == Use::Pooled).count(),
@@ -172,6 +243,11 @@ pub fn markdown(
                 s.push_str(&h);
                 s.push_str("\n\n");
             }
+            Block::Subheading(h) => {
+                s.push_str("### ");
+                s.push_str(&h);
+                s.push_str("\n\n");
+            }
             Block::Para(p) => {
                 s.push_str(&p);
                 s.push_str("\n\n");
@@ -197,14 +273,39 @@ pub fn markdown(
     s
 }
 
-/// The same report as a self-contained HTML page (figures referenced beside
-/// it): every sentence of the Markdown one, inline code rendered.
+/// Standard base64 (RFC 4648, with padding) of `bytes`.
+fn base64(bytes: &[u8]) -> String {
+    const A: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
+    for chunk in bytes.chunks(3) {
+        let b = [
+            chunk[0],
+            chunk.get(1).copied().unwrap_or(0),
+            chunk.get(2).copied().unwrap_or(0),
+        ];
+        let n = (u32::from(b[0]) << 16) | (u32::from(b[1]) << 8) | u32::from(b[2]);
+        for k in 0..4 {
+            if k <= chunk.len() {
+                out.push(A[(n >> (18 - 6 * k) & 63) as usize] as char);
+            } else {
+                out.push('=');
+            }
+        }
+    }
+    out
+}
+
+/// The same report as a self-contained HTML page: every sentence of the
+/// Markdown one, inline code rendered, and each figure embedded as a PNG
+/// data URI from `png(name)` (so the page can be mailed alone); a figure
+/// whose PNG is not given is linked by its relative path.
 pub fn html(
     title: &str,
     preamble: &[String],
     claims: &[Claim],
     fa: &FileAnalysis,
     figures: &[String],
+    png: &dyn Fn(&str) -> Option<Vec<u8>>,
 ) -> String {
     let mut s = format!(
         "<!doctype html><html><head><meta charset=\"utf-8\"><title>{}</title><style>body{{font-family:sans-serif;max-width:1100px;margin:auto}}table{{border-collapse:collapse}}td,th{{border:1px solid #ccc;padding:4px 8px}}.agrees{{color:#070}}.disagrees{{color:#b00}}img{{max-width:100%}}code{{background:#f3f3f3}}</style></head><body>",
@@ -219,6 +320,7 @@ pub fn html(
                 let tag = if k == 0 { "h1" } else { "h2" };
                 s.push_str(&format!("<{tag}>{}</{tag}>", html_inline(&h)));
             }
+            Block::Subheading(h) => s.push_str(&format!("<h3>{}</h3>", html_inline(&h))),
             Block::Para(p) => s.push_str(&format!("<p>{}</p>", html_inline(&p))),
             Block::Table(head, rows) => {
                 s.push_str("<table><tr>");
@@ -251,12 +353,42 @@ pub fn html(
                 }
                 s.push_str("</ul>");
             }
-            Block::Figure(f) => s.push_str(&format!(
-                "<h3>{f}</h3><img src=\"figures/{f}.png\" alt=\"{f}\">"
-            )),
+            Block::Figure(f) => {
+                let src = png(&f).map_or(format!("figures/{f}.png"), |bytes| {
+                    format!("data:image/png;base64,{}", base64(&bytes))
+                });
+                s.push_str(&format!("<h3>{f}</h3><img src=\"{src}\" alt=\"{f}\">"));
+            }
         }
     }
     s.push_str("</body></html>\n");
     s
 }
 
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn base64_of_rfc4648_vectors() {
+        for (raw, enc) in [
+            ("", ""),
+            ("f", "Zg=="),
+            ("fo", "Zm8="),
+            ("foo", "Zm9v"),
+            ("foob", "Zm9vYg=="),
+            ("fooba", "Zm9vYmE="),
+            ("foobar", "Zm9vYmFy"),
+        ] {
+            assert_eq!(base64(raw.as_bytes()), enc);
+        }
+        assert_eq!(base64(&[0xff, 0xfe, 0x00]), "//4A");
+    }
+
+    #[test]
+    fn claims_group_by_the_figure_they_cite() {
+        assert_eq!(figure_of("Sec. 3.2, Fig. 4a"), Some(4));
+        assert_eq!(figure_of("App. C, Fig. 11b"), Some(11));
+        assert_eq!(figure_of("Sec. 3.1, footnote 1"), None);
+    }
+}

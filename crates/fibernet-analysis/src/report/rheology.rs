@@ -1,7 +1,7 @@
 //! The rheology claims of the paper (Appendix A and B, Figures 8 and 9, the
 //! 50 J/m^3 of Sec. 3.1) against this run's shear ensembles and fiber.
 
-use super::format::{fmt_opt, fmt_spread};
+use super::format::{fmt_opt, fmt_spread, sig};
 use super::{claim, Claim, Expect};
 use fibernet_core::scene::Kind;
 
@@ -52,18 +52,17 @@ fn at_3(groups: &[RheologyGroup]) -> Option<&RheologyGroup> {
         .find(|g| g.network.concentration_mg_ml == Some(3.0))
 }
 
-fn pct(v: Option<f64>) -> Option<f64> {
+fn to_pct(v: Option<f64>) -> Option<f64> {
     v.map(|x| 100.0 * x)
 }
 
-/// A knee in words: the pooled value, or why there is none.
+/// A knee in words: the value, "from the first step" (stretching dominates
+/// at the first strain measured) or "not reached by 50 %".
 fn knee_words(k: Option<f64>, s: &CurveSummary, sweep_max: f64) -> String {
     match k {
-        Some(_) => fmt_opt(pct(k), 1, "%"),
-        None if s.stretch_dominated_from_start => {
-            "none: stretching dominates from the first step".into()
-        }
-        None => format!("none up to {:.0} %", 100.0 * sweep_max),
+        Some(x) => format!("{} %", sig(100.0 * x, 2)),
+        None if s.stretch_dominated_from_start => "from the first step".into(),
+        None => format!("not reached by {} %", sig(100.0 * sweep_max, 2)),
     }
 }
 
@@ -102,9 +101,9 @@ fn knee_claims(groups: &[RheologyGroup]) -> Vec<Claim> {
             let text = format!(
                 "{} (mean curve); {}",
                 knee_words(k, &g.pooled, max),
-                fmt_spread(&spread_pct(spread_of(g)), 1, "%", "a knee")
+                fmt_spread(spread_of(g), "%", "a knee")
             );
-            c.answer(pct(k), text)
+            c.answer_seeds(to_pct(k), spread_pct(spread_of(g)), text)
         })
         .collect()
 }
@@ -120,12 +119,12 @@ fn w10_claim(groups: &[RheologyGroup]) -> Claim {
         return c.missing("no 3 mg/ml shear ensemble");
     };
     let text = format!(
-        "{} (mean over seeds); {}; fiber E = {:.0} MPa (W at fixed geometry scales with E)",
-        fmt_opt(g.pooled.w10, 1, "J/m^3"),
-        fmt_spread(&g.w10_j_m3, 1, "J/m^3", "a value"),
-        g.network.young_modulus_pa / 1e6
+        "{} (mean over seeds); {}; fiber E = {} MPa (W at fixed geometry scales with E)",
+        fmt_opt(g.pooled.w10, "J/m^3", "none"),
+        fmt_spread(&g.w10_j_m3, "J/m^3", "a value"),
+        sig(g.network.young_modulus_pa / 1e6, 3)
     );
-    c.answer(g.pooled.w10, text)
+    c.answer_seeds(g.pooled.w10, g.w10_j_m3, text)
 }
 
 /// A knee for ordering: below the sweep when stretching dominates from
@@ -157,10 +156,7 @@ fn trend_claims(groups: &[RheologyGroup]) -> Vec<Claim> {
         let holds = g0.windows(2).all(|w| w[1] > w[0]);
         let text = format!(
             "G0 {} Pa at {} mg/ml (mean curves of {} seeds); affine bound {} Pa",
-            g0.iter()
-                .map(|v| format!("{v:.1}"))
-                .collect::<Vec<_>>()
-                .join(", "),
+            g0.iter().map(|&v| sig(v, 2)).collect::<Vec<_>>().join(", "),
             names.join(", "),
             series
                 .iter()
@@ -169,7 +165,7 @@ fn trend_claims(groups: &[RheologyGroup]) -> Vec<Claim> {
                 .join(", "),
             series
                 .iter()
-                .map(|g| format!("{:.0}", g.network.affine_modulus_pa()))
+                .map(|g| sig(g.network.affine_modulus_pa(), 2))
                 .collect::<Vec<_>>()
                 .join(", ")
         );
@@ -212,26 +208,56 @@ fn trend_claims(groups: &[RheologyGroup]) -> Vec<Claim> {
     out
 }
 
+/// App. B, Fig. 9a, at the network's own fiber length (that of the 3 mg/ml
+/// shear ensemble): the paper does not give its fiber's length, and the
+/// knee scales as `r / L`, so the claim is read where the network is; the
+/// other lengths of the run show the `r / L` law beside it.
 fn fiber_claim(fa: &FileAnalysis) -> Claim {
     let c = claim(
-        "One fiber, top moved sideways: stretching overtakes bending at this strain",
+        "One fiber of the network's length, top moved sideways: stretching overtakes bending at this strain",
         "App. B, Fig. 9a",
         "~10 %",
         Expect::About(10.0),
     );
-    let Some(f) = fa.fibers.first() else {
+    if fa.fibers.is_empty() {
         return c.missing("no fiber scene");
+    }
+    let Some(l) = at_3(&fa.rheology).map(|g| g.network.fiber_length_um) else {
+        return c.missing("no 3 mg/ml shear ensemble to give the network's fiber length");
     };
-    let k = f.summary.knee_energy_strain;
-    let max = f.strain.last().copied().unwrap_or(f64::NAN);
+    let Some(f) = fa
+        .fibers
+        .iter()
+        .find(|f| (f.length_um - l).abs() < 1e-9 * l)
+    else {
+        return c.missing(&format!("no fiber of the network's length, {l} um"));
+    };
+    let words = |f: &crate::fiber::FiberAnalysis| {
+        let max = f.strain.last().copied().unwrap_or(f64::NAN);
+        knee_words(f.summary.knee_energy_strain, &f.summary, max)
+    };
+    let mut others: Vec<_> = fa.fibers.iter().filter(|o| o.length_um != l).collect();
+    others.sort_by(|a, b| a.length_um.total_cmp(&b.length_um));
+    let law = |f: &crate::fiber::FiberAnalysis| format!("{} %", sig(100.0 * f.knee_estimate, 2));
     let text = format!(
-        "{} for L = {} um (the paper does not give its length; the knee scales as r / L, \
-         small-strain estimate sqrt(25/3) r / L = {:.1} %)",
-        knee_words(k, &f.summary, max),
-        f.length_um,
-        100.0 * f.knee_estimate
+        "{} at L = {} um, the network's fiber length (small-strain estimate sqrt(25/3) r / L = {}){}",
+        words(f),
+        sig(l, 2),
+        law(f),
+        if others.is_empty() {
+            String::new()
+        } else {
+            format!(
+                "; the knee scales as r / L: {}",
+                others
+                    .iter()
+                    .map(|o| format!("{} at {} um (estimate {})", words(o), sig(o.length_um, 2), law(o)))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
+        }
     );
-    c.answer(pct(k), text)
+    c.answer(to_pct(f.summary.knee_energy_strain), text)
 }
 
 fn point_words(p: &CalibrationPoint) -> String {
@@ -240,14 +266,14 @@ fn point_words(p: &CalibrationPoint) -> String {
         p.length_over_spacing,
         p.kappa,
         fmt_opt(
-            p.knee_energy.is_finite().then_some(100.0 * p.knee_energy),
-            1,
-            "%"
+            p.knee_energy.is_finite().then_some(p.knee_energy),
+            "%",
+            "none"
         ),
         fmt_opt(
-            p.knee_modulus.is_finite().then_some(100.0 * p.knee_modulus),
-            1,
-            "%"
+            p.knee_modulus.is_finite().then_some(p.knee_modulus),
+            "%",
+            "none"
         ),
     )
 }
@@ -277,9 +303,9 @@ fn calibration_claims(map: Option<&CalibrationMap>) -> Vec<Claim> {
                         hits.len(),
                         hits.iter()
                             .map(|p| format!(
-                                "{}, E for 50 J/m^3 {:.0} MPa",
+                                "{}, E for 50 J/m^3 {} MPa",
                                 point_words(p),
-                                p.young_for_paper_w10_pa() / 1e6
+                                sig(p.young_for_paper_w10_pa() / 1e6, 2)
                             ))
                             .collect::<Vec<_>>()
                             .join("; ")
@@ -301,8 +327,8 @@ fn calibration_claims(map: Option<&CalibrationMap>) -> Vec<Claim> {
             let e = p.young_for_paper_w10_pa();
             let holds = e >= FEW_100_MPA.0 && e <= FEW_100_MPA.1;
             let text = format!(
-                "{:.0} MPa at {}; at 3 mg/ml that network has r = {:.3} um, L = {:.1} um, l_c = {:.2} um",
-                e / 1e6,
+                "{} MPa at {}; at 3 mg/ml that network has r = {:.3} um, L = {:.1} um, l_c = {:.2} um",
+                sig(e / 1e6, 2),
                 point_words(p),
                 p.radius_3mg_um(),
                 p.length_3mg_um(),
@@ -325,7 +351,8 @@ pub fn claims(fa: &FileAnalysis) -> Vec<Claim> {
     let all = super::path_of_ids(fa, &ids(&groups.iter().collect::<Vec<_>>()));
     let mut out: Vec<Claim> = knee_claims(groups)
         .into_iter()
-        .map(|c| c.on_path(at3.clone()))
+        .zip(["knee_energy", "knee_stiffening"])
+        .map(|(c, key)| c.on_path(at3.clone()).keyed(key))
         .collect();
     out.push(w10_claim(groups).on_path(at3.clone()));
     out.extend(

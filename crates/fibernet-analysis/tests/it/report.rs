@@ -2,9 +2,10 @@
 //! out, on constructed cases.
 
 use fibernet_analysis::analysis::{analyze_scene, Options};
+use fibernet_analysis::ensemble::Spread;
 use fibernet_analysis::file::{analyze_all, FileAnalysis, Parts, Source, Use};
 use fibernet_analysis::interaction::{empty_bins, joined};
-use fibernet_analysis::report::{verdict, Expect};
+use fibernet_analysis::report::{verdict, verdict_of_seeds, Expect};
 use fibernet_analysis::{AnalysisError, SceneData};
 use fibernet_core::geometry::Ellipse;
 use fibernet_core::mesh::{ElementType, Mesh};
@@ -30,6 +31,75 @@ fn verdicts_on_constructed_cases() {
     assert_eq!(verdict(Expect::Holds, Some(1.0), true), "agrees");
     assert_eq!(verdict(Expect::Holds, Some(0.0), true), "disagrees");
     assert_eq!(verdict(Expect::Holds, None, false), "not in this run");
+}
+
+/// Ensemble verdicts are the seeds': all seeds in the 30 % band agree, none
+/// in it disagrees (a seed without a value counts as outside), a range
+/// across the band's edge is undetermined, whatever the pooled value says.
+#[test]
+fn ensemble_verdicts_are_the_seeds() {
+    let sp = |n: usize, n_none: usize, min: f64, max: f64| Spread {
+        n,
+        n_none,
+        mean: 0.5 * (min + max),
+        std: 0.0,
+        min,
+        max,
+    };
+    let about = Expect::About(10.0);
+    assert_eq!(
+        verdict_of_seeds(about, None, &sp(2, 0, 7.0, 13.0)),
+        "agrees"
+    );
+    assert_eq!(
+        verdict_of_seeds(about, Some(10.0), &sp(2, 0, 5.0, 6.9)),
+        "disagrees"
+    );
+    assert_eq!(
+        verdict_of_seeds(about, None, &sp(2, 0, 13.1, 20.0)),
+        "disagrees"
+    );
+    // Pooled value in the band, one seed out of it: undetermined.
+    assert_eq!(
+        verdict_of_seeds(about, Some(10.0), &sp(2, 0, 5.0, 12.0)),
+        "undetermined"
+    );
+    // A range spanning the whole band is undetermined too.
+    assert_eq!(
+        verdict_of_seeds(about, None, &sp(2, 0, 1.0, 50.0)),
+        "undetermined"
+    );
+    // One seed in the band, one without a value.
+    assert_eq!(
+        verdict_of_seeds(about, None, &sp(1, 1, 9.0, 9.0)),
+        "undetermined"
+    );
+    // One seed far off, one without: both outside.
+    assert_eq!(
+        verdict_of_seeds(about, None, &sp(1, 1, 75.0, 75.0)),
+        "disagrees"
+    );
+    assert_eq!(
+        verdict_of_seeds(about, None, &sp(0, 2, f64::NAN, f64::NAN)),
+        "disagrees"
+    );
+    let below = Expect::Below(0.025);
+    assert_eq!(
+        verdict_of_seeds(below, None, &sp(2, 0, 0.01, 0.02)),
+        "agrees"
+    );
+    assert_eq!(
+        verdict_of_seeds(below, None, &sp(2, 0, 0.02, 0.03)),
+        "undetermined"
+    );
+    assert_eq!(
+        verdict_of_seeds(below, None, &sp(2, 0, 0.025, 0.03)),
+        "disagrees"
+    );
+    assert_eq!(
+        verdict_of_seeds(Expect::Holds, Some(1.0), &sp(0, 0, 0.0, 0.0)),
+        "agrees"
+    );
 }
 
 /// Empty strip bins are skipped and counted: one empty bin among stretched

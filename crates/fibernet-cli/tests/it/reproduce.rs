@@ -113,7 +113,7 @@ fn reproduce_smoke_end_to_end() {
         "The gel stiffens with concentration",
         "The knee falls with concentration (energy definition)",
         "The knee falls with concentration (stiffening definition)",
-        "One fiber, top moved sideways",
+        "One fiber of the network's length, top moved sideways",
     ] {
         let row = claims
             .iter()
@@ -121,9 +121,22 @@ fn reproduce_smoke_end_to_end() {
             .unwrap_or_else(|| panic!("claims.json lacks: {claim}"));
         let verdict = row["verdict"].as_str().unwrap();
         assert!(
-            ["agrees", "disagrees", "not in this run"].contains(&verdict),
+            ["agrees", "disagrees", "undetermined", "not in this run"].contains(&verdict),
             "{claim}: {verdict}"
         );
+        // The verdict follows from the stored numbers by the 30 % rule: the
+        // seeds' range where the claim is an ensemble, else the value.
+        if verdict != "not in this run" {
+            let parsed: fibernet_analysis::report::Claim =
+                serde_json::from_value(row.clone()).unwrap();
+            let want = match &parsed.seeds {
+                Some(sp) => {
+                    fibernet_analysis::report::verdict_of_seeds(parsed.expect, parsed.value, sp)
+                }
+                None => fibernet_analysis::report::verdict(parsed.expect, parsed.value, true),
+            };
+            assert_eq!(verdict, want, "{claim}: {row}");
+        }
         assert!(
             md.contains(&claim.replace('|', "\\|")),
             "report.md lacks: {claim}"
@@ -147,11 +160,37 @@ fn reproduce_smoke_end_to_end() {
         }
     }
     for sentence in [
-        "no parameter was tuned",
+        "Nothing was tuned to a number of the paper",
         "claims agree",
         "scenes in the file",
     ] {
         assert!(md.contains(sentence), "report.md lacks: {sentence}");
+    }
+    // The summary and its tally open the report (its first 25 lines), and
+    // the tally counts the claims of claims.json.
+    let head: String = md.lines().take(25).collect::<Vec<_>>().join("\n");
+    let count = |v: &str| claims.iter().filter(|c| c["verdict"] == v).count();
+    let tally = format!("**{} of {} claims agree**", count("agrees"), claims.len());
+    assert!(
+        head.contains("## Summary") && head.contains(&tally),
+        "{head}"
+    );
+    assert!(
+        head.contains(&format!("{} disagree", count("disagrees"))),
+        "{head}"
+    );
+    // No claim row prints a number with more than three significant figures
+    // (years, seeds and ids aside, numbers with a decimal point carry at most
+    // three digits).
+    for row in claims {
+        let text = row["this_run"].as_str().unwrap();
+        for word in text.split(|c: char| !(c.is_ascii_digit() || c == '.')) {
+            let w = word.trim_matches('.');
+            if w.contains('.') {
+                let digits = w.trim_start_matches(['0', '.']).replace('.', "");
+                assert!(digits.len() <= 3, "{}: {w} in {text}", row["claim"]);
+            }
+        }
     }
     for f in FIGURES {
         assert!(
@@ -160,10 +199,20 @@ fn reproduce_smoke_end_to_end() {
         );
     }
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
-    assert!(html.contains("<table>") && html.contains("fig5_zone_of_influence.png"));
+    // Self-contained: every figure embedded, none linked by a relative path.
+    assert!(html.contains("<table>") && html.contains("alt=\"fig5_zone_of_influence\""));
+    assert_eq!(
+        html.matches("src=\"data:image/png;base64,").count(),
+        FIGURES.len(),
+        "figures not embedded"
+    );
+    assert!(
+        !html.contains("src=\"figures/"),
+        "a figure is linked, not embedded"
+    );
     // The HTML carries every sentence of the Markdown, inline code rendered.
     for sentence in [
-        "no parameter was tuned",
+        "Nothing was tuned to a number of the paper",
         "claims agree",
         "scenes in the file",
         "Model: ",
@@ -205,11 +254,7 @@ fn reproduce_smoke_end_to_end() {
             && !t.contains("Fiber modulus")
     }) {
         let verdict = row["verdict"].as_str().unwrap();
-        assert!(
-            verdict == "agrees" || verdict == "disagrees",
-            "{}: {verdict}",
-            row["claim"]
-        );
+        assert!(verdict != "not in this run", "{}: {verdict}", row["claim"]);
     }
     // plot draws from the stored analysis: the same figures, byte for byte.
     let figs = dir.join("plotted");
@@ -353,7 +398,7 @@ fn reproduce_smoke_end_to_end() {
         other.join("claims.json").to_str().unwrap(),
     ]);
     assert_eq!(code, 0, "{err}");
-    assert!(err.contains("0 scenes complete now, 12 already"), "{err}");
+    assert!(err.contains("0 scenes complete now, 13 already"), "{err}");
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(
         report.contains("Beside each claim: the answers of another run, read from")

@@ -1,0 +1,195 @@
+//! The summary that opens the report: at most eight lines, each computed
+//! from the claims below it.
+//!
+//! 1. The tally of verdicts.
+//! 2. The qualitative findings, one sentence each, written only when the
+//!    numbers show them: no zone around a circular cell; the first-ring SED
+//!    higher along SA than along LA (the paper's order reversed); alignment
+//!    about equal along LA and SA; the shear knee depending on its
+//!    definition; no tract between two circular cells.
+//! 3. How many seeds the ensembles pool, and what that can and cannot
+//!    settle.
+
+use super::format::sig;
+use super::Claim;
+use crate::ensemble::Spread;
+use crate::file::FileAnalysis;
+
+/// A finding: its sentence when the claims show it.
+type Finding = fn(&[Claim]) -> Option<String>;
+
+fn by_key<'a>(claims: &'a [Claim], key: &str) -> Option<&'a Claim> {
+    claims
+        .iter()
+        .find(|c| c.key == key && !c.this_run.starts_with("not in this run"))
+}
+
+/// The seeds behind a claim: with a value, and in all.
+fn seeds(c: &Claim) -> Option<Spread> {
+    c.seeds
+}
+
+/// The paper's value of a claim "about" a number.
+fn about(c: &Claim) -> String {
+    match c.expect {
+        super::Expect::About(v) | super::Expect::Below(v) => sig(v, 2),
+        super::Expect::Holds => "-".into(),
+    }
+}
+
+/// Do the seed ranges of two ensembles overlap?
+fn overlap(a: &Spread, b: &Spread) -> bool {
+    a.n > 0 && b.n > 0 && a.min <= b.max && b.min <= a.max
+}
+
+/// The tally line.
+fn tally(claims: &[Claim]) -> String {
+    let count = |v: &str| claims.iter().filter(|c| c.verdict == v).count();
+    format!(
+        "**{} of {} claims agree** with the paper (within 30 % of its value, or as stated, in every seed), \
+         {} disagree (in every seed), {} are undetermined (the seeds fall on both sides of the 30 % band) \
+         and {} are not in this run. Nothing was tuned to a number of the paper.",
+        count("agrees"),
+        claims.len(),
+        count("disagrees"),
+        count("undetermined"),
+        count("not in this run")
+    )
+}
+
+/// No zone around a circular cell in any seed.
+fn absent_zone(claims: &[Claim]) -> Option<String> {
+    let c = by_key(claims, "zone_ar1")?;
+    let sp = seeds(c)?;
+    (sp.n == 0).then(|| {
+        format!(
+            "There is no zone of influence around a circular cell: none of {} seeds has a stretching-dominated ring at the surface at 50 % contraction (the paper: ~2.5 r0).",
+            sp.n_none
+        )
+    })
+}
+
+/// The first-ring SED is higher along SA than along LA at 25 %.
+fn sed_reversal(claims: &[Claim]) -> Option<String> {
+    let mut parts = Vec::new();
+    for ar in [4, 16] {
+        let (Some(la), Some(sa)) = (
+            by_key(claims, &format!("sed_ar{ar}_la")),
+            by_key(claims, &format!("sed_ar{ar}_sa")),
+        ) else {
+            continue;
+        };
+        let (Some(l), Some(s)) = (la.value, sa.value) else {
+            continue;
+        };
+        if s > l {
+            parts.push(format!(
+                "AR {ar}: {} against {} J/m^3, the paper {} against {}",
+                sig(s, 2),
+                sig(l, 2),
+                about(sa),
+                about(la)
+            ));
+        }
+    }
+    (!parts.is_empty()).then(|| {
+        format!(
+            "Near elongated cells the paper's order is reversed: at 25 % the first-ring strain energy density is higher along SA than along LA (SA against LA, means over seeds; {}).",
+            parts.join("; ")
+        )
+    })
+}
+
+/// Alignment about equal along LA and SA.
+fn equal_alignment(claims: &[Claim]) -> Option<String> {
+    let (la, sa) = (by_key(claims, "ds_la")?, by_key(claims, "ds_sa")?);
+    let (l, s) = (seeds(la)?, seeds(sa)?);
+    overlap(&l, &s).then(|| {
+        format!(
+            "Alignment is about the same along LA and SA around an AR 16 cell (dS {} and {}, seed ranges overlapping), where the paper has {} against {}.",
+            sig(l.mean, 2),
+            sig(s.mean, 2),
+            about(la),
+            about(sa)
+        )
+    })
+}
+
+/// The shear knee depends on its definition.
+fn knee(claims: &[Claim]) -> Option<String> {
+    let (e, m) = (
+        by_key(claims, "knee_energy")?,
+        by_key(claims, "knee_stiffening")?,
+    );
+    if e.verdict == m.verdict {
+        return None;
+    }
+    let word = |c: &Claim| {
+        c.value
+            .map_or("no knee".to_string(), |v| format!("{} %", sig(v, 2)))
+    };
+    Some(format!(
+        "The shear knee at 3 mg/ml depends on its definition: {} where total stretching overtakes bending ({}), {} where the tangent modulus reaches 2 G0 ({}), against the paper's ~10 %.",
+        word(e),
+        e.verdict,
+        word(m),
+        m.verdict
+    ))
+}
+
+/// No tract between two circular cells 50 um apart.
+fn no_tract(claims: &[Claim]) -> Option<String> {
+    let c = by_key(claims, "critical_ar1")?;
+    let sp = seeds(c)?;
+    (sp.n == 0).then(|| {
+        format!(
+            "Two circular cells 50 um apart never form a stretching-dominated tract within the contractions run, in {} of {} seeds (the paper: at ~80 %).",
+            sp.n_none, sp.n_none
+        )
+    })
+}
+
+/// What the seeds can settle.
+fn seed_line(fa: &FileAnalysis) -> String {
+    let mut counts: Vec<usize> = Vec::new();
+    let mut ars: Vec<f64> = fa
+        .scenes
+        .iter()
+        .filter(|s| s.separation_um.is_none())
+        .map(|s| s.aspect_ratio)
+        .collect();
+    ars.sort_by(f64::total_cmp);
+    ars.dedup();
+    for ar in &ars {
+        counts.push(
+            fa.scenes
+                .iter()
+                .filter(|s| s.separation_um.is_none() && s.aspect_ratio == *ar)
+                .count(),
+        );
+    }
+    let (lo, hi) = (
+        counts.iter().min().copied().unwrap_or(0),
+        counts.iter().max().copied().unwrap_or(0),
+    );
+    let n = if lo == hi {
+        format!("{lo}")
+    } else {
+        format!("{lo}-{hi}")
+    };
+    format!(
+        "Each cell ensemble pools {n} random networks (seeds). That settles a verdict only where every seed falls on the same side of the 30 % band; it cannot resolve differences smaller than the seed spread, which the claims table gives as ranges."
+    )
+}
+
+/// The summary lines (at most eight), from the claims and the analysis.
+pub fn summary(claims: &[Claim], fa: &FileAnalysis) -> Vec<String> {
+    let mut lines = vec![tally(claims)];
+    let findings: [Finding; 5] = [absent_zone, sed_reversal, equal_alignment, knee, no_tract];
+    lines.extend(findings.iter().filter_map(|f| f(claims)));
+    if !fa.scenes.is_empty() {
+        lines.push(seed_line(fa));
+    }
+    lines.truncate(8);
+    lines
+}
