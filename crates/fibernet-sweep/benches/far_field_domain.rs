@@ -5,7 +5,9 @@
 //! contracted to `max` in steps of 5 %. Per domain: the cell pressure at
 //! the last step and the ring `E_R` (ratio of sums) of the first three LA
 //! and SA rings, with the largest change against the largest domain's
-//! values with the same edge (clamped or far field).
+//! values with the same edge (clamped or far field), the LA zone at the
+//! last step and a pair's critical contraction; scenes that cannot be built
+//! or fail are named in the table with why.
 //!
 //! Run: `cargo bench -p fibernet-sweep --bench far_field_domain`; narrow or
 //! widen it with `FIBERNET_FAR_ARS=1,4,16`, `..._SEEDS=1,2`,
@@ -13,7 +15,10 @@
 //! `FIBERNET_FAR_ELEMENT=tri6` (default: the scene's, tri3),
 //! `FIBERNET_FAR_BULK=5700` (the sheet's bulk modulus, Pa: the compressible
 //! law; default: the incompressible sheet, `K = 3 mu`),
-//! `FIBERNET_FAR_PAIR_UM=50` (two cells this far apart on the x axis).
+//! `FIBERNET_FAR_PAIR_UM=50` (two cells this far apart on the x axis),
+//! `FIBERNET_FAR_NETWORK=FILE.toml` (the `[network]` and `[material]`
+//! tables of another network, with a `generation_box_um` that holds the
+//! largest domain; default: 3 mg/ml, 10 um fibers, `n_el = 4`, over 200 um).
 
 use rayon::prelude::*;
 
@@ -41,38 +46,61 @@ fn scene(ar: f64, seed: u64, w: f64, max: f64, mu: Option<f64>) -> SceneSpec {
     let far = mu.map_or(String::new(), |mu| {
         format!("[far_field]\nmu_pa = {mu}\nelement = \"{element}\"\n{bulk}")
     });
-    SceneSpec::from_toml(&format!(
-        "[domain]\nwidth_um = {w}\nheight_um = {w}\n[network]\nconcentration_mg_ml = 3.0\nseed = {seed}\nn_el = 4\n\
-         generation_box_um = [200.0, 200.0]\n[cells]\naspect_ratio = {ar}\n{pair}[contraction]\nmax = {max}\nstep = 0.05\n{far}"
+    let network = std::env::var("FIBERNET_FAR_NETWORK").map_or_else(
+        |_| {
+            "[network]\nconcentration_mg_ml = 3.0\nn_el = 4\ngeneration_box_um = [200.0, 200.0]\n"
+                .to_string()
+        },
+        |path| std::fs::read_to_string(&path).expect("FIBERNET_FAR_NETWORK: a readable file"),
+    );
+    let mut spec = SceneSpec::from_toml(&format!(
+        "[domain]\nwidth_um = {w}\nheight_um = {w}\n{network}\n[cells]\naspect_ratio = {ar}\n{pair}[contraction]\nmax = {max}\nstep = 0.05\n{far}"
     ))
-    .expect("a valid scene")
+    .expect("a valid scene");
+    spec.set_seed(seed).expect("a seeded kind");
+    spec
 }
 
 struct Outcome {
     pressure: f64,
     /// LA then SA ring E_R of the first three rings at the last step.
     rings: [f64; 6],
+    /// The LA zone at the last step, r / r0 (none: 0).
+    zone_la: f64,
+    /// A pair's critical contraction (none within the run: NaN).
+    critical: f64,
     dofs: usize,
     seconds: f64,
 }
 
-fn solve(spec: &SceneSpec) -> Outcome {
+/// Solve one scene; a scene that cannot be built or fails to converge is
+/// named with its reason (the table says so instead of a number).
+fn solve(spec: &SceneSpec) -> Result<Outcome, String> {
     let t = std::time::Instant::now();
-    let rec = run_scene("far", spec, &mut |_| {}, None).expect("builds");
-    assert!(rec.failure.is_none(), "{:?}", rec.failure);
+    let rec = run_scene("far", spec, &mut |_| {}, None).map_err(|e| format!("not built: {e}"))?;
+    if let Some(f) = &rec.failure {
+        return Err(format!("failed: {f:?}"));
+    }
     let data = SceneData::from_record(&rec).expect("a cell scene");
     let a = analyze_scene(&data, &Options::default());
     let (la, sa) = (a.la.last().expect("steps"), a.sa.last().expect("steps"));
-    Outcome {
+    Ok(Outcome {
         pressure: *rec
             .measure(CELL_PRESSURE)
             .and_then(|v| v.last())
             .expect("a pressure"),
         rings: [0.0; 6],
+        zone_la: a
+            .zone_la
+            .last()
+            .copied()
+            .flatten()
+            .map_or(0.0, |z| z.r_over_r0),
+        critical: a.critical_contraction.unwrap_or(f64::NAN),
         dofs: rec.n_free,
         seconds: t.elapsed().as_secs_f64(),
     }
-    .with_rings(la, sa)
+    .with_rings(la, sa))
 }
 
 impl Outcome {
@@ -121,14 +149,22 @@ fn main() {
     let largest = domains.iter().copied().fold(0.0, f64::max) as u64;
     println!("mu = {mu} Pa, contraction {max}; changes against the {largest} um domain with the same edge");
     println!();
-    println!("| AR | seed | domain (um) | edge | DOFs | cell pressure (Pa) | change | LA E_R rings 1-3 | SA E_R rings 1-3 | largest ring change | wall (s) |");
-    println!("|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("| AR | seed | domain (um) | edge | DOFs | cell pressure (Pa) | change | LA E_R rings 1-3 | SA E_R rings 1-3 | largest ring change | LA zone (r / r0) | critical contraction | wall (s) |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for &ar in &ars {
         for &seed in &seeds {
             for far in [false, true] {
+                let edge = if far { "far field" } else { "clamped" };
                 let reference = find((ar, seed, largest, far));
                 for &w in &domains {
-                    let o = find((ar, seed, w as u64, far));
+                    let o = match (find((ar, seed, w as u64, far)), reference) {
+                        (Ok(o), Ok(reference)) => (o, reference),
+                        (Err(e), _) | (_, Err(e)) => {
+                            println!("| {ar} | {seed} | {w} | {edge} | {} |", e.replace('|', "/"));
+                            continue;
+                        }
+                    };
+                    let (o, reference) = o;
                     let ring_change = (0..6)
                         .map(|j| ((o.rings[j] - reference.rings[j]) / reference.rings[j]).abs())
                         .filter(|x| x.is_finite())
@@ -142,14 +178,15 @@ fn main() {
                         )
                     };
                     println!(
-                        "| {ar} | {seed} | {w} | {} | {} | {:.1} | {:+.1} % | {} | {} | {:.0} % | {:.1} |",
-                        if far { "far field" } else { "clamped" },
+                        "| {ar} | {seed} | {w} | {edge} | {} | {:.1} | {:+.1} % | {} | {} | {:.0} % | {:.1} | {:.2} | {:.1} |",
                         o.dofs,
                         o.pressure,
                         100.0 * (o.pressure / reference.pressure - 1.0),
                         r(0),
                         r(3),
                         100.0 * ring_change,
+                        o.zone_la,
+                        o.critical,
                         o.seconds
                     );
                 }
