@@ -15,6 +15,7 @@
 //! data for (a scene kind, an aspect ratio or a contraction it did not run)
 //! is "not in this run". Nothing is tuned to match.
 
+mod captions;
 mod cells;
 pub mod format;
 mod preamble;

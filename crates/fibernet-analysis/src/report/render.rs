@@ -1,6 +1,6 @@
 //! The report rendered to Markdown and to HTML from one list of blocks.
 
-use super::{summary, Claim};
+use super::{captions::caption, summary, Claim};
 use crate::file::{FileAnalysis, Use};
 
 /// The groups of claims, by the paper's figures: a group's title and the
@@ -267,7 +267,13 @@ pub fn markdown(
                 }
                 s.push('\n');
             }
-            Block::Figure(f) => s.push_str(&format!("![{f}](figures/{f}.png)\n\n")),
+            Block::Figure(f) => {
+                s.push_str(&format!("![{f}](figures/{f}.png)\n\n"));
+                let c = caption(&f, fa);
+                if !c.is_empty() {
+                    s.push_str(&format!("*{f}.* {c}\n\n"));
+                }
+            }
         }
     }
     s
@@ -308,7 +314,7 @@ pub fn html(
     png: &dyn Fn(&str) -> Option<Vec<u8>>,
 ) -> String {
     let mut s = format!(
-        "<!doctype html><html><head><meta charset=\"utf-8\"><title>{}</title><style>body{{font-family:sans-serif;max-width:1100px;margin:auto}}table{{border-collapse:collapse}}td,th{{border:1px solid #ccc;padding:4px 8px}}.agrees{{color:#070}}.disagrees{{color:#b00}}img{{max-width:100%}}code{{background:#f3f3f3}}</style></head><body>",
+        "<!doctype html><html><head><meta charset=\"utf-8\"><title>{}</title><style>body{{font-family:sans-serif;max-width:1100px;margin:auto}}table{{border-collapse:collapse}}td,th{{border:1px solid #ccc;padding:4px 8px}}.agrees{{color:#070}}.disagrees{{color:#b00}}img{{max-width:100%}}figure{{margin:1em 0}}figcaption{{font-size:90%;color:#333}}code{{background:#f3f3f3}}</style></head><body>",
         html_inline(title)
     );
     for (k, block) in blocks(title, preamble, claims, fa, figures)
@@ -357,7 +363,10 @@ pub fn html(
                 let src = png(&f).map_or(format!("figures/{f}.png"), |bytes| {
                     format!("data:image/png;base64,{}", base64(&bytes))
                 });
-                s.push_str(&format!("<h3>{f}</h3><img src=\"{src}\" alt=\"{f}\">"));
+                s.push_str(&format!(
+                    "<figure><img src=\"{src}\" alt=\"{f}\"><figcaption><b>{f}.</b> {}</figcaption></figure>",
+                    html_inline(&caption(&f, fa))
+                ));
             }
         }
     }

@@ -197,6 +197,15 @@ fn reproduce_smoke_end_to_end() {
             md.contains(&format!("figures/{f}.png")),
             "report.md does not embed {f}"
         );
+        // Every figure has a caption naming the paper's panel.
+        let at = md
+            .find(&format!("*{f}.* "))
+            .unwrap_or_else(|| panic!("{f}: no caption"));
+        let line = md[at..].lines().next().unwrap();
+        assert!(
+            line.contains("Fig. ") || line.contains("calibration map"),
+            "{line}"
+        );
     }
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
     // Self-contained: every figure embedded, none linked by a relative path.

@@ -1,0 +1,144 @@
+//! One caption per figure of the report: the paper's panel it stands for,
+//! what it draws, the contraction or strain, and the seeds behind it (read
+//! from the analysis, not assumed).
+
+use crate::file::FileAnalysis;
+
+/// The seeds of the single cells of aspect ratio `ar` ("2 seeds").
+fn single_seeds(fa: &FileAnalysis, ar: f64) -> String {
+    let n = fa
+        .scenes
+        .iter()
+        .filter(|s| s.separation_um.is_none() && (s.aspect_ratio - ar).abs() < 1e-9)
+        .count();
+    seeds(n)
+}
+
+fn seeds(n: usize) -> String {
+    format!("{n} seed{}", if n == 1 { "" } else { "s" })
+}
+
+/// The seeds per aspect ratio of the single cells ("AR 1: 2 seeds, AR 16: 2 seeds").
+fn all_single_seeds(fa: &FileAnalysis) -> String {
+    let mut ars: Vec<f64> = fa
+        .scenes
+        .iter()
+        .filter(|s| s.separation_um.is_none())
+        .map(|s| s.aspect_ratio)
+        .collect();
+    ars.sort_by(f64::total_cmp);
+    ars.dedup();
+    ars.iter()
+        .map(|&a| format!("AR {a}: {}", single_seeds(fa, a)))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The aspect ratio in a figure name ending `_ar{X}`.
+fn ar_of(name: &str) -> Option<f64> {
+    name.rsplit_once("_ar").and_then(|(_, a)| a.parse().ok())
+}
+
+/// The caption of the figure `name`, or an empty string for a figure this
+/// table does not know (the report then shows its name alone).
+pub fn caption(name: &str, fa: &FileAnalysis) -> String {
+    let pairs = seeds(
+        fa.scenes
+            .iter()
+            .filter(|s| s.separation_um.is_some())
+            .count(),
+    );
+    let shear: usize = fa.rheology.iter().map(|g| g.ids.len()).sum();
+    let ar = ar_of(name);
+    let one = |what: &str| {
+        format!(
+            "{what} One network of the {} the AR {} cells pool (the scene is named in the title).",
+            ar.map_or("?".into(), |a| single_seeds(fa, a)),
+            ar.map_or("?".into(), |a| a.to_string())
+        )
+    };
+    match name {
+        "fig3_sed_profiles" => format!(
+            "Paper Fig. 3 j-l. Strain energy density of the 2 um rings along LA and SA against r / r0 from the cell centre, at 25 % contraction; means over the seeds ({}).",
+            all_single_seeds(fa)
+        ),
+        "fig5_zone_of_influence" => format!(
+            "Paper Fig. 5. Zone of influence along LA (r / r0 of the last stretching-dominated ring adjoining the cell) over aspect ratio and contraction, from rings pooled over the seeds ({}); under each value the seeds that have a zone.",
+            all_single_seeds(fa)
+        ),
+        "fig5_zone_spread" => format!(
+            "Beside paper Fig. 5. Spread (largest minus smallest) of the per-seed zones of Fig. 5 ({}).",
+            all_single_seeds(fa)
+        ),
+        "fig6_strain_two_cells" => format!(
+            "Paper Fig. 6 a-d. Fiber strain between two cells at the largest contraction; one network of the pairs run ({pairs} in all)."
+        ),
+        "fig6e_critical_contraction" => format!(
+            "Paper Fig. 6e. Critical contraction at which a stretching-dominated tract joins two cells, over aspect ratio and separation, from strip energies pooled over the seeds ({pairs} in all)."
+        ),
+        "fig10_orientation" => format!(
+            "Paper Fig. 10. Fiber orientation distribution around the AR 16 cell before and at the largest contraction, and the sector within 5 degrees of the axes that the alignment claims read ({}).",
+            single_seeds(fa, 16.0)
+        ),
+        "fig11_alignment" => format!(
+            "Paper Fig. 11. Alignment dS = S - S_initial along LA and SA against contraction, means over the seeds ({}).",
+            all_single_seeds(fa)
+        ),
+        "fig7a_network_ar1" | "fig7b_sheet_ar1" => format!(
+            "Paper Fig. 7a-b. Displacement |u| around a circular cell at the largest contraction in the network (one of {}) and in the neo-Hookean sheet of the networks' G0, with the |u| = 1 um contour.",
+            single_seeds(fa, 1.0)
+        ),
+        "fig7c_network_pair_ar1" | "fig7d_sheet_pair_ar1" => {
+            "Paper Fig. 7c-d. Displacement |u| around two circular cells 50 um apart at the largest contraction, in the network (one network) and in the neo-Hookean sheet, with the |u| = 1 um contour.".into()
+        }
+        "fig7e_displacement_decay" => format!(
+            "Paper Fig. 7e. Decay of |u| with r / r0 from the centre of a circular cell at the largest contraction: the networks ({}) and the sheet.",
+            single_seeds(fa, 1.0)
+        ),
+        "fig7f_displacement_extent" => format!(
+            "Paper Fig. 7f. Extent (r / r0) of the connected |u| > 1 um region around a circular cell against contraction: the networks ({}, with their range) and the sheet.",
+            single_seeds(fa, 1.0)
+        ),
+        "fig8_shear_stress" | "fig8_shear_stress_loglog" => format!(
+            "Paper Fig. 8. Shear stress against strain of square boxes in simple shear at each concentration run ({} boxes in all), linear{} axes.",
+            shear,
+            if name.ends_with("loglog") { " and logarithmic" } else { "" }
+        ),
+        "fig9a_fiber_energy" | "fig9a_fiber_force" => {
+            "Paper Fig. 9a. One fiber clamped at its base, its top moved sideways: stretching and bending energy (or force) against strain, for each fiber length run.".into()
+        }
+        "fig9b_network_energy" | "fig9b_network_stress" => format!(
+            "Paper Fig. 9b. The 3 mg/ml networks in simple shear: energy shares (or stress with the small-strain fit and both knees) against strain ({shear} boxes in all)."
+        ),
+        _ if name.starts_with("fig3_strain_ar") => one(
+            "Paper Fig. 3 a-c. Fiber strain around the cell at 25 % contraction.",
+        ),
+        _ if name.starts_with("fig3_sed_map_ar") => one(
+            "Paper Fig. 3 d-i. Strain energy density around the cell at 25 % contraction.",
+        ),
+        _ if name.starts_with("fig7_displacement_ar") => one(
+            "Paper Fig. 7. Displacement |u| around the cell at the largest contraction, with the |u| = 1 um contour.",
+        ),
+        _ if name.starts_with("fig4_energy_ratio_ar") => format!(
+            "Paper Fig. 4. Ring E_R = E_stretch / E_bend along LA and SA against r / r0 from the cell centre, at 10, 25, 40 and 50 % contraction, rings pooled over {} of AR {}.",
+            ar.map_or("?".into(), |a| single_seeds(fa, a)),
+            ar.map_or("?".into(), |a| a.to_string())
+        ),
+        _ if name.starts_with("calibration_") => {
+            "This model's calibration map (beside paper Fig. 9b): each point one shear box at its L / l_c and kappa, mapped to 3 mg/ml.".into()
+        }
+        _ => String::new(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn aspect_ratio_from_the_name() {
+        assert_eq!(ar_of("fig3_strain_ar16"), Some(16.0));
+        assert_eq!(ar_of("fig4_energy_ratio_ar1"), Some(1.0));
+        assert_eq!(ar_of("fig5_zone_of_influence"), None);
+    }
+}
