@@ -178,7 +178,9 @@ pub fn analyze_sheet(
         let mut sum: Vec<(f64, usize)> = Vec::new();
         for (p, d) in data.nodes.iter().zip(u) {
             let (r, _) = polar(&data.cells[0], *p);
-            let b = (r / r0 / bin) as usize;
+            // Nodes on the hole's surface sit at r / r0 = 1 to round-off
+            // (0.999999...): they belong to the first bin outside the cell.
+            let b = (r / r0 / bin + 1e-6) as usize;
             if sum.len() <= b {
                 sum.resize(b + 1, (0.0, 0));
             }

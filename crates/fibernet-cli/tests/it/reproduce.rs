@@ -7,6 +7,11 @@ use std::path::Path;
 
 use fibernet_store::sweepfile::read_group_tree;
 
+/// The sheet analyses stored in a result file.
+fn fa_sheets(results: &Path) -> Vec<fibernet_analysis::sheet::SheetAnalysis> {
+    fibernet_store::analysis::read(results).unwrap().sheets
+}
+
 /// Decode a PNG: (width, height, share of pixels that are not white).
 fn png_stats(p: &Path) -> (u32, u32, f64) {
     let dec = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(p).unwrap()));
@@ -264,6 +269,11 @@ fn reproduce_smoke_end_to_end() {
     }) {
         let verdict = row["verdict"].as_str().unwrap();
         assert!(verdict != "not in this run", "{}: {verdict}", row["claim"]);
+    }
+    // The sheet's decay bins start at the hole: no bin centre inside the cell.
+    for sheet in &fa_sheets(&results) {
+        let first = sheet.decay_r_over_r0.first().copied().unwrap();
+        assert!(first > 1.0, "{}: first decay bin at {first} r0", sheet.id);
     }
     // plot draws from the stored analysis: the same figures, byte for byte.
     let figs = dir.join("plotted");
