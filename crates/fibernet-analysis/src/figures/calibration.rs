@@ -55,6 +55,7 @@ fn heatmap(m: &CalibrationMap, title: &str, bar: &str, none: &str) -> Heatmap {
         nonnegative: true,
         contour: None,
         colour_cap: None,
+        range: None,
     }
 }
 
@@ -142,6 +143,7 @@ pub fn figures(fa: &FileAnalysis, out: &mut Vec<Figure>) {
             // 2 GPa so that range is readable (larger values keep their numbers).
             contour: Some((1000.0, "1 GPa: the top of a few 100 MPa".into())),
             colour_cap: Some(2000.0),
+            range: None,
             ..heatmap(
                 m,
                 "Calibration: fiber E giving W(10 %) = 50 J/m^3 at 3 mg/ml",

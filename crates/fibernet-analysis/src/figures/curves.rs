@@ -52,6 +52,11 @@ pub struct Plot {
     pub series: Vec<Series>,
     /// Shaded bands, drawn under the curves.
     pub bands: Vec<Band>,
+    /// Lines of text under the legend (e.g. where a curve has no data).
+    pub notes: Vec<String>,
+    /// Vertical spans `(x0, x1)` shaded light grey with their legend text
+    /// (e.g. the sector a claim uses).
+    pub spans: Vec<(f64, f64, String)>,
 }
 
 fn bounds(p: &Plot) -> (f64, f64, f64, f64) {
@@ -59,6 +64,11 @@ fn bounds(p: &Plot) -> (f64, f64, f64, f64) {
         .series
         .iter()
         .flat_map(|s| s.points.iter().copied())
+        .chain(
+            p.bands
+                .iter()
+                .flat_map(|b| b.points.iter().flat_map(|&(x, l, h)| [(x, l), (x, h)])),
+        )
         .filter(|&(x, y)| visible(p, x, y))
         .collect();
     let (mut x0, mut x1, mut y0, mut y1) = pts.iter().fold(
@@ -135,7 +145,7 @@ pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
                 .y_desc(&p.y_desc)
                 .x_label_formatter(&|v| tick(*v))
                 .y_label_formatter(&|v| tick(*v))
-                .label_style((FONT, 16))
+                .label_style((FONT, 17))
                 .axis_desc_style((FONT, 18))
                 .light_line_style(RGBColor(235, 235, 235))
                 .draw()
@@ -168,25 +178,41 @@ pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
                         .map_err(err)?;
                 }
             }
+            for &(a, b, _) in &p.spans {
+                chart
+                    .draw_series(std::iter::once(Rectangle::new(
+                        [(a.max(x0), y0), (b.min(x1), y1)],
+                        SPAN.filled(),
+                    )))
+                    .map_err(err)?;
+            }
             for s in &p.series {
-                let pts: Vec<(f64, f64)> = s
+                // A point without data (NaN) breaks the line: no data is never drawn.
+                let runs: Vec<Vec<(f64, f64)>> = s
                     .points
-                    .iter()
-                    .copied()
-                    .filter(|&(x, y)| visible(p, x, y))
+                    .split(|&(x, y)| !visible(p, x, y))
+                    .filter(|r| !r.is_empty())
+                    .map(|r| r.to_vec())
                     .collect();
                 let c = s.color;
-                if s.dashed {
-                    chart
-                        .draw_series(LineSeries::new(pts.clone(), c.stroke_width(1)))
-                        .map_err(err)?;
-                    chart
-                        .draw_series(pts.iter().map(|&q| Circle::new(q, 3, c.filled())))
-                        .map_err(err)?;
-                } else {
-                    chart
-                        .draw_series(LineSeries::new(pts, c.stroke_width(3)))
-                        .map_err(err)?;
+                for pts in runs {
+                    if s.dashed {
+                        chart
+                            .draw_series(LineSeries::new(pts.clone(), c.stroke_width(1)))
+                            .map_err(err)?;
+                        chart
+                            .draw_series(pts.iter().map(|&q| Circle::new(q, 4, c.filled())))
+                            .map_err(err)?;
+                    } else {
+                        chart
+                            .draw_series(LineSeries::new(pts.clone(), c.stroke_width(3)))
+                            .map_err(err)?;
+                        if pts.len() == 1 {
+                            chart
+                                .draw_series(pts.iter().map(|&q| Circle::new(q, 4, c.filled())))
+                                .map_err(err)?;
+                        }
+                    }
                 }
             }
         }};
@@ -223,8 +249,21 @@ pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
             "E_R > 1: stretching".into(),
         ));
     }
-    legend(&side, 40, &entries)
+    if !p.bands.is_empty() {
+        entries.push((
+            Mark::Fill(RGBColor(200, 215, 230)),
+            "shaded: range of the seeds".into(),
+        ));
+    }
+    for (_, _, label) in &p.spans {
+        entries.push((Mark::Fill(SPAN), label.clone()));
+    }
+    let bottom = legend(&side, 40, &entries)?;
+    super::layout::text_lines(&side, bottom + 10, &p.notes).map(|_| ())
 }
+
+/// Colour of the shaded spans.
+const SPAN: RGBColor = RGBColor(225, 225, 225);
 
 /// Colours for a family of curves.
 pub fn palette(k: usize) -> RGBColor {

@@ -181,5 +181,5 @@ pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
     if d.paper.is_some() {
         entries.push((Mark::Line(PAPER_COLOUR), "paper (dashed)".into()));
     }
-    legend(&side, 40, &entries)
+    legend(&side, 40, &entries).map(|_| ())
 }

@@ -12,7 +12,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::layout::{colour_bar, value_range};
-use super::{err, viridis, FONT};
+use super::{err, viridis, FONT, MIN_FONT};
 
 /// What a heat map shows.
 #[derive(Debug, Clone)]
@@ -45,15 +45,23 @@ pub struct Heatmap {
     /// Colours stop at this value (larger values take the top colour and
     /// keep their printed number), for maps with a few outliers.
     pub colour_cap: Option<f64>,
+    /// A fixed colour range shared by the maps it is compared with (a
+    /// physical range: values beyond it take the end colours and keep their
+    /// printed number); `None`: the range of the values shown.
+    pub range: Option<(f64, f64)>,
 }
 
-/// Colour of "none".
-const NONE: RGBColor = RGBColor(40, 40, 40);
+/// Colour of "none" (no value): a light grey, far from every viridis colour
+/// (whose zero end is dark purple), so no value never reads as zero.
+pub const NONE: RGBColor = RGBColor(205, 205, 205);
 
 impl Heatmap {
     /// The colour range: the finite values shown, widened when they are all
     /// equal, never below zero for a non-negative quantity.
     pub fn colour_range(&self) -> (f64, f64) {
+        if let Some(r) = self.range {
+            return r;
+        }
         let cap = self.colour_cap.unwrap_or(f64::INFINITY);
         value_range(
             self.values.iter().flatten().map(|v| v.min(cap)),
@@ -63,6 +71,18 @@ impl Heatmap {
                 f64::NEG_INFINITY
             },
         )
+    }
+}
+
+/// A cell's value at three significant figures at most ("4.50", "25.0", "312").
+pub fn value_text(v: f64) -> String {
+    let a = v.abs();
+    if a >= 100.0 {
+        format!("{v:.0}")
+    } else if a >= 10.0 {
+        format!("{v:.1}")
+    } else {
+        format!("{v:.2}")
     }
 }
 
@@ -134,7 +154,10 @@ pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
     // Text sized to the cells, so values never run into their neighbours.
     let cell_h = ph as f64 / ny.max(1) as f64;
     let cell_w = pw as f64 / nx.max(1) as f64;
-    let size = (cell_h * 0.32).min(cell_w / 4.0).clamp(8.0, 16.0) as u32;
+    let size = (cell_h * 0.32).min(cell_w / 4.0).min(18.0);
+    // Text never below the print minimum: cells too small for it go unannotated.
+    let annotate = h.annotate && size >= MIN_FONT as f64;
+    let size = size.max(MIN_FONT as f64) as u32;
     for (j, row) in h.values.iter().enumerate() {
         for (i, &v) in row.iter().enumerate() {
             let color = if v.is_finite() {
@@ -148,24 +171,28 @@ pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
                     color.filled(),
                 )))
                 .map_err(err)?;
-            if !h.annotate {
+            if !annotate {
                 continue;
             }
             let text = if v.is_finite() {
-                format!("{v:.2}")
+                value_text(v)
             } else {
                 "none".into()
             };
-            let c = if v.is_finite() && (v - lo) / (hi - lo) > 0.6 {
+            let c = if !v.is_finite() || (v - lo) / (hi - lo) > 0.6 {
                 BLACK
             } else {
                 WHITE
+            };
+            // A note is drawn only where it fits the cell at the print minimum.
+            let note_size = |n: &str| {
+                (cell_w * 0.92 / (0.6 * n.chars().count() as f64)).min(size as f64 * 0.85)
             };
             let note = h
                 .notes
                 .get(j)
                 .and_then(|r| r.get(i))
-                .filter(|n| !n.is_empty());
+                .filter(|n| !n.is_empty() && note_size(n) >= MIN_FONT as f64);
             let style =
                 (FONT, size)
                     .into_font()
@@ -185,12 +212,13 @@ pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
                 )))
                 .map_err(err)?;
             if let Some(n) = note {
-                let small = (FONT, (size * 4 / 5).max(8)).into_font().color(&c).pos(
-                    plotters::style::text_anchor::Pos::new(
+                let small = (FONT, note_size(n).max(MIN_FONT as f64))
+                    .into_font()
+                    .color(&c)
+                    .pos(plotters::style::text_anchor::Pos::new(
                         plotters::style::text_anchor::HPos::Center,
                         plotters::style::text_anchor::VPos::Center,
-                    ),
-                );
+                    ));
                 chart
                     .draw_series(std::iter::once(Text::new(
                         n.clone(),
@@ -221,6 +249,8 @@ pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
     let (bar, key) = side.split_vertically((bh as f64 * 0.72) as u32);
     colour_bar(&bar, lo, hi, &h.bar_desc, 20, &viridis)?;
     key.draw(&Rectangle::new([(10, 5), (28, 21)], NONE.filled()))
+        .map_err(err)?;
+    key.draw(&Rectangle::new([(10, 5), (28, 21)], BLACK.stroke_width(1)))
         .map_err(err)?;
     let none_lines: Vec<String> = std::iter::once("none:".to_string())
         .chain(wrap(&h.none_label, 24))

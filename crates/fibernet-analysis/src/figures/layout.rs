@@ -55,14 +55,65 @@ pub enum Mark {
     Halo(RGBColor),
 }
 
-/// A legend as a column of entries in `area` (beside the data, never over it).
+/// Font size of legends and notes, design pixels.
+pub const LEGEND_FONT: u32 = 14;
+/// Line height of legends and notes, design pixels.
+const LINE: i32 = 18;
+
+/// `text` in lines of at most `width` characters, split at spaces.
+pub fn wrap(text: &str, width: usize) -> Vec<String> {
+    let mut lines = vec![String::new()];
+    for word in text.split_whitespace() {
+        let last = lines.last_mut().expect("one line");
+        if !last.is_empty() && last.chars().count() + 1 + word.chars().count() > width {
+            lines.push(word.to_string());
+        } else {
+            if !last.is_empty() {
+                last.push(' ');
+            }
+            last.push_str(word);
+        }
+    }
+    lines
+}
+
+/// Characters of legend text that fit from `x` to the right edge of `area`
+/// (DejaVu Sans: about 0.6 em a character).
+fn chars_fitting<DB: DrawingBackend<ErrorType: 'static>>(
+    area: &DrawingArea<DB, Shift>,
+    x: i32,
+) -> usize {
+    let (w, _) = area.dim_in_pixel();
+    (((w as i32 - x - 4).max(40)) as f64 / (0.6 * LEGEND_FONT as f64)) as usize
+}
+
+/// Lines of text in `area` from `top`, wrapped to its width; returns the
+/// bottom of the last line.
+pub fn text_lines<DB: DrawingBackend<ErrorType: 'static>>(
+    area: &DrawingArea<DB, Shift>,
+    top: i32,
+    lines: &[String],
+) -> Result<i32, DrawError> {
+    let width = chars_fitting(area, 5);
+    let mut y = top;
+    for line in lines.iter().flat_map(|l| wrap(l, width)) {
+        area.draw(&Text::new(line, (5, y), (FONT, LEGEND_FONT)))
+            .map_err(err)?;
+        y += LINE;
+    }
+    Ok(y)
+}
+
+/// A legend as a column of entries in `area` (beside the data, never over
+/// it), each label wrapped to the column; returns the bottom of the last entry.
 pub fn legend<DB: DrawingBackend<ErrorType: 'static>>(
     area: &DrawingArea<DB, Shift>,
     top: i32,
     entries: &[(Mark, String)],
-) -> Result<(), DrawError> {
-    for (k, (mark, label)) in entries.iter().enumerate() {
-        let y = top + 24 * k as i32;
+) -> Result<i32, DrawError> {
+    let width = chars_fitting(area, 36);
+    let mut y = top;
+    for (mark, label) in entries.iter() {
         match *mark {
             Mark::Line(c) => area
                 .draw(&PathElement::new(
@@ -101,10 +152,18 @@ pub fn legend<DB: DrawingBackend<ErrorType: 'static>>(
                 .map_err(err)?;
             }
         }
-        area.draw(&Text::new(label.clone(), (36, y), (FONT, 14)))
+        let lines = wrap(label, width);
+        for (k, line) in lines.iter().enumerate() {
+            area.draw(&Text::new(
+                line.clone(),
+                (36, y + LINE * k as i32),
+                (FONT, LEGEND_FONT),
+            ))
             .map_err(err)?;
+        }
+        y += LINE * lines.len() as i32 + 6;
     }
-    Ok(())
+    Ok(y)
 }
 
 /// A vertical colour bar of `cmap` over `[lo, hi]` in `area`, with its description.
@@ -127,7 +186,8 @@ pub fn colour_bar<DB: DrawingBackend<ErrorType: 'static>>(
         .disable_mesh()
         .disable_x_axis()
         .y_desc(desc)
-        .label_style((FONT, 14))
+        .y_label_formatter(&|v| bar_tick(*v, hi - lo))
+        .label_style((FONT, 15))
         .axis_desc_style((FONT, 16))
         .draw()
         .map_err(err)?;
@@ -144,6 +204,28 @@ pub fn colour_bar<DB: DrawingBackend<ErrorType: 'static>>(
         .map_err(err)?;
     }
     Ok(())
+}
+
+/// A colour-bar tick label at the precision of the bar's span (about ten
+/// ticks): distinct ticks never print alike ("0", "0.00005", not "0.0, 0.0").
+pub fn bar_tick(v: f64, span: f64) -> String {
+    let step = (span / 10.0).abs();
+    let digits = if step > 0.0 && step.is_finite() {
+        (-step.log10().floor()).clamp(0.0, 9.0) as usize
+    } else {
+        3
+    };
+    let t = format!("{v:.digits$}");
+    let t = if t.contains('.') {
+        t.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        t
+    };
+    if t == "-0" {
+        "0".into()
+    } else {
+        t
+    }
 }
 
 /// The range `[lo, hi]` of the finite values, widened to a visible span when

@@ -17,6 +17,7 @@ pub mod layout;
 pub mod paper;
 pub mod raster;
 pub mod rheology;
+pub mod scale;
 pub mod strain_map;
 pub mod study;
 pub mod twin;
@@ -44,8 +45,24 @@ pub fn register_font() {
     });
 }
 
-/// Pixel size of every figure.
+/// The design canvas every figure is laid out on, in design pixels.
 pub const SIZE: (u32, u32) = (1000, 750);
+
+/// Output pixels per design pixel: PNG and SVG are `SCALE * SIZE`
+/// (2400 x 1800 px: 180 mm wide at 339 dpi).
+pub const SCALE: f64 = 2.4;
+
+/// The output size of every figure in pixels.
+pub fn output_size() -> (u32, u32) {
+    (
+        (SIZE.0 as f64 * SCALE).round() as u32,
+        (SIZE.1 as f64 * SCALE).round() as u32,
+    )
+}
+
+/// The smallest font size in design pixels: 7 pt at 180 mm width is
+/// 7 / 72 in / (180 / 25.4 in) = 1.37 % of the width, 13.7 design pixels.
+pub const MIN_FONT: u32 = 14;
 
 /// Why a backend could not draw: its own error, kept as the cause of
 /// [`AnalysisError::Figure`].
@@ -120,13 +137,15 @@ pub fn render(dir: &Path, figure: &Figure) -> Result<Vec<PathBuf>, AnalysisError
     writable(&p)?;
     writable(&s)?;
     {
-        let root = BitMapBackend::new(&p, SIZE).into_drawing_area();
+        let root =
+            scale::Scaled::new(BitMapBackend::new(&p, output_size()), SCALE).into_drawing_area();
         root.fill(&WHITE).map_err(|e| fail(err(e)))?;
         figure.draw(&root).map_err(fail)?;
         root.present().map_err(|e| fail(err(e)))?;
     }
     {
-        let root = SVGBackend::new(&s, SIZE).into_drawing_area();
+        let root =
+            scale::Scaled::new(SVGBackend::new(&s, output_size()), SCALE).into_drawing_area();
         root.fill(&WHITE).map_err(|e| fail(err(e)))?;
         figure.draw(&root).map_err(fail)?;
         root.present().map_err(|e| fail(err(e)))?;

@@ -2,13 +2,13 @@
 //! steps are shown, the windows and titles. Maps of single scenes need their
 //! fields, read through the [`Source`] (one scene per map group, once).
 
-use super::curves::{palette, Plot, Series};
+use super::curves::{palette, Band, Plot, Series};
 use super::heatmap::Heatmap;
 use super::raster::RasterMap;
 use super::strain_map::StrainMap;
-use super::{Chart, Figure, RGBColor};
+use super::{Chart, Figure};
 use crate::analysis::SceneAnalysis;
-use crate::data::SceneData;
+use crate::data::{in_la_quadrant, polar, SceneData};
 use crate::ensemble::pool_rings;
 use crate::error::AnalysisError;
 use crate::file::{FileAnalysis, Source};
@@ -29,18 +29,71 @@ pub fn step_near(c: &[f64], eps: f64) -> usize {
         .unwrap_or(0)
 }
 
-fn er_series(rings: &[Ring], label: String, color: RGBColor, dashed: bool) -> Series {
-    let s0 = rings.first().map(|r| r.r_inner).unwrap_or(0.0);
-    Series {
-        label,
-        points: rings
-            .iter()
-            .filter(|r| r.count > 0)
-            .map(|r| (0.5 * (r.r_inner + r.r_outer) - s0, r.ratio()))
-            .collect(),
-        color,
-        dashed,
+/// The fixed colour range of zone maps, r / r0 from the centre (Figure 5).
+pub const ZONE_RANGE: (f64, f64) = (0.0, 10.0);
+/// The fixed colour range of critical contraction maps, % (Figure 6e).
+pub const CRITICAL_RANGE_PCT: (f64, f64) = (0.0, 90.0);
+
+/// The radial axis every profile uses: r / r0 from the cell centre.
+fn radial_desc(r0: f64) -> String {
+    format!(
+        "r / r0 from the cell centre (r0 = {} um)",
+        super::curves::tick(r0)
+    )
+}
+
+/// `(r / r0, E_R)` of the rings with elements (ring midpoints from the centre).
+fn er_points(rings: &[Ring], r0: f64) -> Vec<(f64, f64)> {
+    rings
+        .iter()
+        .filter(|r| r.count > 0)
+        .map(|r| (0.5 * (r.r_inner + r.r_outer) / r0, r.ratio()))
+        .collect()
+}
+
+/// The range of the seeds' values at each `x` (the per-seed curves share
+/// their `x`); only where at least two seeds have a finite value.
+fn seed_band(curves: &[Vec<(f64, f64)>], positive: bool) -> Vec<(f64, f64, f64)> {
+    if curves.len() < 2 {
+        return Vec::new();
     }
+    let n = curves.iter().map(|c| c.len()).max().unwrap_or(0);
+    (0..n)
+        .filter_map(|i| {
+            let v: Vec<(f64, f64)> = curves
+                .iter()
+                .filter_map(|c| c.get(i).copied())
+                .filter(|&(x, y)| x.is_finite() && y.is_finite() && (!positive || y > 0.0))
+                .collect();
+            if v.len() < 2 {
+                return None;
+            }
+            let lo = v.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
+            let hi = v.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max);
+            Some((v[0].0, lo, hi))
+        })
+        .collect()
+}
+
+/// The mean over seeds of curves that share their `x` (NaN where no seed
+/// has a finite value; seeds without one are left out of that mean).
+fn seed_mean(curves: &[Vec<(f64, f64)>]) -> Vec<(f64, f64)> {
+    let n = curves.iter().map(|c| c.len()).max().unwrap_or(0);
+    (0..n)
+        .filter_map(|i| {
+            let pts: Vec<(f64, f64)> = curves.iter().filter_map(|c| c.get(i).copied()).collect();
+            let x = pts.first()?.0;
+            let v: Vec<f64> = pts.iter().map(|p| p.1).filter(|y| y.is_finite()).collect();
+            Some((
+                x,
+                if v.is_empty() {
+                    f64::NAN
+                } else {
+                    v.iter().sum::<f64>() / v.len() as f64
+                },
+            ))
+        })
+        .collect()
 }
 
 pub(crate) fn figure(name: impl Into<String>, chart: Chart) -> Figure {
@@ -53,6 +106,9 @@ pub(crate) fn figure(name: impl Into<String>, chart: Chart) -> Figure {
 /// Figure 5: the zone of influence and the spread of the per-seed zones.
 fn fig5(fa: &FileAnalysis, out: &mut Vec<Figure>) {
     let Some(p) = &fa.single else { return };
+    let r0 = members(fa, p.aspect_ratios[0])
+        .first()
+        .map_or(f64::NAN, |s| s.r0_um);
     let xl: Vec<String> = p.aspect_ratios.iter().map(|a| format!("{a}")).collect();
     let yl: Vec<String> = p
         .contraction
@@ -84,35 +140,39 @@ fn fig5(fa: &FileAnalysis, out: &mut Vec<Figure>) {
         y_desc: "contraction (%)".into(),
         values: t(&p.zone_la),
         notes,
-        bar_desc: "zone r / r0 (from the centre)".into(),
+        bar_desc: format!(
+            "zone r / r0 from the centre (r0 = {} um)",
+            super::curves::tick(r0)
+        ),
         none_label: "E_R < 1 in the first ring at the surface".into(),
         annotate: p.aspect_ratios.len() * p.contraction.len() <= 120,
         nonnegative: true,
         contour: None,
         colour_cap: None,
+        range: Some(ZONE_RANGE),
     };
     let spread: Vec<Vec<f64>> = p
         .spread_la
         .iter()
         .map(|row| {
             row.iter()
-                .map(|s| if s.n > 0 { s.max - s.min } else { f64::NAN })
+                .map(|s| if s.n > 1 { s.max - s.min } else { f64::NAN })
                 .collect()
         })
         .collect();
     let sz = Heatmap {
         title: "Fig. 5, second panel: spread of the per-seed zones (max - min)".into(),
         values: t(&spread),
-        bar_desc: "spread of r / r0".into(),
-        none_label: "no seed has a zone".into(),
-        notes: Vec::new(),
+        bar_desc: "spread of r / r0 (max - min over seeds)".into(),
+        none_label: "no spread: fewer than two seeds have a zone".into(),
         ..z.clone()
     };
     out.push(figure("fig5_zone_of_influence", Chart::Heatmap(z)));
     out.push(figure("fig5_zone_spread", Chart::Heatmap(sz)));
 }
 
-/// Figure 4: E_R profiles for the least and most elongated cells.
+/// Figure 4: E_R profiles for the least and most elongated cells (rings
+/// pooled over seeds, the per-seed range shaded).
 fn fig4(fa: &FileAnalysis, out: &mut Vec<Figure>) {
     let Some(p) = &fa.single else { return };
     let (lo, hi) = (
@@ -122,40 +182,62 @@ fn fig4(fa: &FileAnalysis, out: &mut Vec<Figure>) {
     for ar in if lo == hi { vec![lo] } else { vec![lo, hi] } {
         let m = members(fa, ar);
         let c = &m[0].contraction;
+        let r0 = m[0].r0_um;
         let mut series = Vec::new();
+        let mut bands = Vec::new();
         let mut steps: Vec<usize> = [0.1, 0.25, 0.4, 0.5]
             .iter()
             .map(|&e| step_near(c, e))
             .collect();
         steps.dedup();
         for (k, &s) in steps.iter().enumerate() {
-            let la: Vec<&[Ring]> = m.iter().map(|x| x.la[s].as_slice()).collect();
-            let sa: Vec<&[Ring]> = m.iter().map(|x| x.sa[s].as_slice()).collect();
-            series.push(er_series(
-                &pool_rings(&la),
-                format!("LA {:.0} %", 100.0 * c[s]),
-                palette(k),
-                false,
-            ));
-            series.push(er_series(
-                &pool_rings(&sa),
-                format!("SA {:.0} %", 100.0 * c[s]),
-                palette(k),
-                true,
-            ));
+            for (axis, dashed) in [("LA", false), ("SA", true)] {
+                let pick = |x: &SceneAnalysis| -> Vec<Ring> {
+                    if dashed {
+                        x.sa[s].clone()
+                    } else {
+                        x.la[s].clone()
+                    }
+                };
+                let per: Vec<Vec<Ring>> = m.iter().map(|x| pick(x)).collect();
+                let refs: Vec<&[Ring]> = per.iter().map(|r| r.as_slice()).collect();
+                series.push(Series {
+                    label: format!("{axis} {:.0} %", 100.0 * c[s]),
+                    points: er_points(&pool_rings(&refs), r0),
+                    color: palette(k),
+                    dashed,
+                });
+                let curves: Vec<Vec<(f64, f64)>> = per
+                    .iter()
+                    .map(|r| {
+                        r.iter()
+                            .map(|q| (0.5 * (q.r_inner + q.r_outer) / r0, q.ratio()))
+                            .collect()
+                    })
+                    .collect();
+                let band = seed_band(&curves, true);
+                if !band.is_empty() {
+                    bands.push(Band {
+                        points: band,
+                        color: palette(k),
+                    });
+                }
+            }
         }
         let plot = Plot {
             title: format!(
                 "Fig. 4: E_R = E_stretch / E_bend, AR {ar} ({} seeds pooled)",
                 m.len()
             ),
-            x_desc: "distance from the cell surface (um)".into(),
+            x_desc: radial_desc(r0),
             y_desc: "E_R".into(),
             log_x: false,
             log_y: true,
             unit_line: true,
             series,
-            bands: Vec::new(),
+            bands,
+            notes: vec!["LA solid, SA dotted".into()],
+            spans: Vec::new(),
         };
         out.push(figure(
             format!("fig4_energy_ratio_ar{ar}"),
@@ -164,96 +246,158 @@ fn fig4(fa: &FileAnalysis, out: &mut Vec<Figure>) {
     }
 }
 
-/// Figure 3 j-l: SED profiles at 25 % (mean over seeds).
+/// Figure 3 j-l: SED profiles at 25 % (mean over seeds, their range shaded).
 fn fig3_profiles(fa: &FileAnalysis, out: &mut Vec<Figure>) {
     let Some(p) = &fa.single else { return };
     let mut series = Vec::new();
+    let mut bands = Vec::new();
+    let mut r0 = f64::NAN;
+    let mut eps = f64::NAN;
     for (k, &ar) in p.aspect_ratios.iter().enumerate() {
         let m = members(fa, ar);
         let s = step_near(&m[0].contraction, 0.25);
-        let mean = |v: &dyn Fn(&SceneAnalysis) -> &Vec<Vec<f64>>| -> Vec<(f64, f64)> {
-            let rings = &m[0].la[s];
-            let n = v(m[0])[s].len();
-            (0..n)
-                .map(|j| {
-                    let y = m
+        eps = m[0].contraction[s];
+        r0 = m[0].r0_um;
+        for (axis, dashed) in [("LA", false), ("SA", true)] {
+            let curves: Vec<Vec<(f64, f64)>> = m
+                .iter()
+                .map(|x| {
+                    let (rings, sed) = if dashed {
+                        (&x.sa[s], &x.sed_sa[s])
+                    } else {
+                        (&x.la[s], &x.sed_la[s])
+                    };
+                    rings
                         .iter()
-                        .map(|x| v(x)[s][j])
-                        .filter(|y| y.is_finite())
-                        .sum::<f64>()
-                        / m.len() as f64;
-                    (j as f64 * (rings[0].r_outer - rings[0].r_inner) + 1.0, y)
+                        .zip(sed)
+                        .map(|(q, &v)| (0.5 * (q.r_inner + q.r_outer) / x.r0_um, v))
+                        .collect()
                 })
-                .collect()
-        };
-        series.push(Series {
-            label: format!("AR {ar} LA"),
-            points: mean(&|x| &x.sed_la),
-            color: palette(k),
-            dashed: false,
-        });
-        series.push(Series {
-            label: format!("AR {ar} SA"),
-            points: mean(&|x| &x.sed_sa),
-            color: palette(k),
-            dashed: true,
-        });
+                .collect();
+            series.push(Series {
+                label: format!("AR {ar} {axis}"),
+                points: seed_mean(&curves),
+                color: palette(k),
+                dashed,
+            });
+            let band = seed_band(&curves, true);
+            if !band.is_empty() {
+                bands.push(Band {
+                    points: band,
+                    color: palette(k),
+                });
+            }
+        }
     }
     let plot = Plot {
-        title: "Fig. 3 j-l: strain energy density at 25 % contraction".into(),
-        x_desc: "distance from the cell surface (um)".into(),
+        title: format!(
+            "Fig. 3 j-l: strain energy density at {:.0} % contraction (mean over seeds)",
+            100.0 * eps
+        ),
+        x_desc: radial_desc(r0),
         y_desc: "SED (J/m^3)".into(),
         log_x: false,
         log_y: true,
         unit_line: false,
         series,
-        bands: Vec::new(),
+        bands,
+        notes: vec!["LA solid, SA dotted".into()],
+        spans: Vec::new(),
     };
     out.push(figure("fig3_sed_profiles", Chart::Curves(plot)));
 }
 
+/// Orientation histogram bin width, degrees.
+const HIST_BIN_DEG: f64 = 5.0;
+
+/// Length-weighted histogram (fractions) of the fibers' angle from the
+/// sector's axis, folded to [0, 90] degrees in bins of [`HIST_BIN_DEG`],
+/// for the LA and SA sectors of `scene` (elements whose reference midpoint
+/// lies within `radius` of the centre, as the orientation measure); the
+/// first bin is the aligned sector (within 5 degrees of the axis).
+fn folded_histograms(scene: &SceneData, disp: Option<&[[f64; 3]]>, radius: f64) -> [Vec<f64>; 2] {
+    let nb = (90.0 / HIST_BIN_DEG).round() as usize;
+    let cell = scene.cells[0];
+    let mut h = [vec![0.0; nb], vec![0.0; nb]];
+    let mut w = [0.0; 2];
+    for (e, &[i, j]) in scene.elements.iter().enumerate() {
+        let (r, phi) = polar(&cell, scene.midpoint(e));
+        if r > radius {
+            continue;
+        }
+        let (mut a, mut b) = (scene.nodes[i as usize], scene.nodes[j as usize]);
+        if let Some(d) = disp {
+            a = [a[0] + d[i as usize][0], a[1] + d[i as usize][1]];
+            b = [b[0] + d[j as usize][0], b[1] + d[j as usize][1]];
+        }
+        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+        let len = dx.hypot(dy);
+        let la = in_la_quadrant(phi);
+        let mut theta = dy.atan2(dx) - cell.angle;
+        if !la {
+            theta -= std::f64::consts::FRAC_PI_2;
+        }
+        let t = theta.rem_euclid(std::f64::consts::PI);
+        let dev = t.min(std::f64::consts::PI - t).to_degrees();
+        let k = usize::from(!la);
+        h[k][((dev / HIST_BIN_DEG) as usize).min(nb - 1)] += len;
+        w[k] += len;
+    }
+    for k in 0..2 {
+        for v in h[k].iter_mut() {
+            *v = if w[k] > 0.0 { *v / w[k] } else { f64::NAN };
+        }
+    }
+    h
+}
+
 /// Figures 11 (dS against contraction) and 10 (orientation histograms).
-fn fig10_11(fa: &FileAnalysis, out: &mut Vec<Figure>) {
-    let Some(p) = &fa.single else { return };
+fn fig10_11(
+    fa: &FileAnalysis,
+    src: &dyn Source,
+    out: &mut Vec<Figure>,
+) -> Result<(), AnalysisError> {
+    let Some(p) = &fa.single else { return Ok(()) };
     let mut series = Vec::new();
+    let mut bands = Vec::new();
     for (k, &ar) in p.aspect_ratios.iter().enumerate() {
         let m = members(fa, ar);
         if m[0].orientation.is_empty() {
             continue;
         }
-        let pts = |la: bool| -> Vec<(f64, f64)> {
-            (0..m[0].contraction.len())
-                .map(|s| {
-                    let d: f64 = m
-                        .iter()
-                        .map(|x| {
-                            if la {
-                                x.orientation[s].0.s - x.orientation_initial.0.s
-                            } else {
+        for (axis, dashed) in [("LA", false), ("SA", true)] {
+            let curves: Vec<Vec<(f64, f64)>> = m
+                .iter()
+                .map(|x| {
+                    (0..x.contraction.len().min(x.orientation.len()))
+                        .map(|s| {
+                            let d = if dashed {
                                 x.orientation[s].1.s - x.orientation_initial.1.s
-                            }
+                            } else {
+                                x.orientation[s].0.s - x.orientation_initial.0.s
+                            };
+                            (100.0 * x.contraction[s], d)
                         })
-                        .sum::<f64>()
-                        / m.len() as f64;
-                    (100.0 * m[0].contraction[s], d)
+                        .collect()
                 })
-                .collect()
-        };
-        series.push(Series {
-            label: format!("AR {ar} LA"),
-            points: pts(true),
-            color: palette(k),
-            dashed: false,
-        });
-        series.push(Series {
-            label: format!("AR {ar} SA"),
-            points: pts(false),
-            color: palette(k),
-            dashed: true,
-        });
+                .collect();
+            series.push(Series {
+                label: format!("AR {ar} {axis}"),
+                points: seed_mean(&curves),
+                color: palette(k),
+                dashed,
+            });
+            let band = seed_band(&curves, false);
+            if !band.is_empty() {
+                bands.push(Band {
+                    points: band,
+                    color: palette(k),
+                });
+            }
+        }
     }
     if series.is_empty() {
-        return;
+        return Ok(());
     }
     let plot = Plot {
         title: "Fig. 11: alignment dS = S - S_initial (mean over seeds)".into(),
@@ -263,69 +407,116 @@ fn fig10_11(fa: &FileAnalysis, out: &mut Vec<Figure>) {
         log_y: false,
         unit_line: false,
         series,
-        bands: Vec::new(),
+        bands,
+        notes: vec!["LA solid, SA dotted".into()],
+        spans: Vec::new(),
     };
     out.push(figure("fig11_alignment", Chart::Curves(plot)));
+    // Figure 10: the most elongated cell, every seed, before and at the last step.
     let hi = *p.aspect_ratios.last().expect("non-empty");
     let m = members(fa, hi);
-    let hist = |h: &[f64]| -> Vec<(f64, f64)> {
-        h.iter()
-            .enumerate()
-            .map(|(k, v)| (10.0 * k as f64 + 5.0, 100.0 * v))
-            .collect()
-    };
-    let last = m[0].orientation.last().expect("steps");
-    let series = vec![
-        Series {
-            label: "LA sector, before".into(),
-            points: hist(&m[0].orientation_initial.0.histogram),
-            color: palette(7),
-            dashed: true,
-        },
-        Series {
-            label: format!(
-                "LA sector, at {:.0} %",
-                100.0 * m[0].contraction.last().copied().unwrap_or(0.0)
-            ),
-            points: hist(&last.0.histogram),
-            color: palette(1),
-            dashed: false,
-        },
-        Series {
-            label: "SA sector, before".into(),
-            points: hist(&m[0].orientation_initial.1.histogram),
-            color: palette(6),
-            dashed: true,
-        },
-        Series {
-            label: format!(
-                "SA sector, at {:.0} %",
-                100.0 * m[0].contraction.last().copied().unwrap_or(0.0)
-            ),
-            points: hist(&last.1.histogram),
-            color: palette(0),
-            dashed: false,
-        },
-    ];
+    let reach = m[0].semi_axes_um[0] + fa.options.orientation_reach_um;
+    let mut hists: [[Vec<Vec<(f64, f64)>>; 2]; 2] = Default::default();
+    let mut eps = f64::INFINITY;
+    for x in &m {
+        let data = load(src, &x.id)?;
+        let Some(last) = data.displacement.last() else {
+            continue;
+        };
+        eps = eps.min(data.contraction.last().copied().unwrap_or(f64::NAN));
+        for (when, disp) in [(0, None), (1, Some(last.as_slice()))] {
+            let h = folded_histograms(&data, disp, reach);
+            for sector in 0..2 {
+                hists[sector][when].push(
+                    h[sector]
+                        .iter()
+                        .enumerate()
+                        .map(|(b, v)| ((b as f64 + 0.5) * HIST_BIN_DEG, 100.0 * v))
+                        .collect(),
+                );
+            }
+        }
+    }
+    if hists[0][0].is_empty() {
+        return Ok(());
+    }
+    let n = hists[0][0].len();
+    let mut series = Vec::new();
+    let mut bands = Vec::new();
+    let mut notes = Vec::new();
+    for (sector, name, colours) in [(0, "LA", (7, 1)), (1, "SA", (6, 0))] {
+        for (when, label, colour, dashed) in [
+            (0, "before".to_string(), colours.0, true),
+            (1, format!("at {:.0} %", 100.0 * eps), colours.1, false),
+        ] {
+            let curves = &hists[sector][when];
+            series.push(Series {
+                label: format!("{name} sector, {label}"),
+                points: seed_mean(curves),
+                color: palette(colour),
+                dashed,
+            });
+            let band = seed_band(curves, false);
+            if !band.is_empty() {
+                bands.push(Band {
+                    points: band,
+                    color: palette(colour),
+                });
+            }
+        }
+        // The claim's quantity as the analysis stored it (mean over seeds).
+        let mean = |f: &dyn Fn(&SceneAnalysis) -> f64| {
+            m.iter().map(|x| f(x)).sum::<f64>() / m.len() as f64
+        };
+        let before = mean(&|x| {
+            if sector == 0 {
+                x.orientation_initial.0.aligned_fraction
+            } else {
+                x.orientation_initial.1.aligned_fraction
+            }
+        });
+        let after = mean(&|x| {
+            x.orientation.last().map_or(f64::NAN, |o| {
+                if sector == 0 {
+                    o.0.aligned_fraction
+                } else {
+                    o.1.aligned_fraction
+                }
+            })
+        });
+        notes.push(format!(
+            "{name}, within 5 deg: {:.2} % -> {:.2} % (mean of {n} seeds)",
+            100.0 * before,
+            100.0 * after
+        ));
+    }
     let plot = Plot {
         title: format!(
-            "Fig. 10: fiber orientation around an AR {hi} cell ({})",
-            m[0].id
+            "Fig. 10: fiber orientation within r <= a + {} um of an AR {hi} cell ({n} seed{})",
+            super::curves::tick(fa.options.orientation_reach_um),
+            if n == 1 { "" } else { "s" }
         ),
-        x_desc: "angle from the sector's axis (degrees)".into(),
-        y_desc: "length fraction (%)".into(),
+        x_desc: format!(
+            "angle from the sector's axis (degrees, {} degree bins)",
+            super::curves::tick(HIST_BIN_DEG)
+        ),
+        y_desc: "length fraction per bin (%)".into(),
         log_x: false,
         log_y: false,
         unit_line: false,
         series,
-        bands: Vec::new(),
+        bands,
+        notes,
+        spans: vec![(0.0, 5.0, "within 5 deg of the axis (the claim)".into())],
     };
     out.push(figure("fig10_orientation", Chart::Curves(plot)));
+    Ok(())
 }
 
-/// Figure 6e: the critical contraction over aspect ratio x separation.
+/// Figure 6e: the critical contraction (%) over aspect ratio x separation.
 fn fig6e(fa: &FileAnalysis, out: &mut Vec<Figure>) {
     let Some(p) = &fa.two else { return };
+    let pct = |v: f64| format!("{:.0}", 100.0 * v);
     let notes = p
         .spread
         .iter()
@@ -333,7 +524,11 @@ fn fig6e(fa: &FileAnalysis, out: &mut Vec<Figure>) {
         .map(|(row, n)| {
             row.iter()
                 .zip(n)
-                .map(|(s, n)| format!("{}/{n} seeds", s.n))
+                .map(|(s, n)| match s.n {
+                    0 => format!("0/{n} seeds"),
+                    1 => format!("1/{n} seeds: {} %", pct(s.min)),
+                    _ => format!("{}/{n}: {}-{} %", s.n, pct(s.min), pct(s.max)),
+                })
                 .collect()
         })
         .collect();
@@ -344,14 +539,19 @@ fn fig6e(fa: &FileAnalysis, out: &mut Vec<Figure>) {
         x_desc: "centre separation (um)".into(),
         y_labels: p.aspect_ratios.iter().map(|a| format!("{a}")).collect(),
         y_desc: "cell aspect ratio a/b".into(),
-        values: p.critical.clone(),
+        values: p
+            .critical
+            .iter()
+            .map(|r| r.iter().map(|v| 100.0 * v).collect())
+            .collect(),
         notes,
-        bar_desc: "critical contraction".into(),
+        bar_desc: "critical contraction (%), pooled; per-seed values under it".into(),
         none_label: "no tract up to the largest contraction reached".into(),
         annotate: true,
         nonnegative: true,
         contour: None,
         colour_cap: None,
+        range: Some(CRITICAL_RANGE_PCT),
     };
     out.push(figure("fig6e_critical_contraction", Chart::Heatmap(z)));
 }
@@ -389,7 +589,8 @@ fn maps(fa: &FileAnalysis, src: &dyn Source, out: &mut Vec<Figure>) -> Result<()
             format!("fig3_strain_ar{}", s.aspect_ratio),
             Chart::Strain(StrainMap::of(&data, k, half, title)),
         ));
-        let sed = crate::sed::map(&data, &data.energy[k], 1.0, half).filled();
+        let mut sed = crate::sed::map(&data, &data.energy[k], 1.0, half).filled();
+        mask_cells(&mut sed, &data.cells);
         out.push(figure(
             format!("fig3_sed_map_ar{}", s.aspect_ratio),
             Chart::Raster(RasterMap {
@@ -406,12 +607,13 @@ fn maps(fa: &FileAnalysis, src: &dyn Source, out: &mut Vec<Figure>) -> Result<()
                 threshold: None,
                 threshold_label: String::new(),
                 range: None,
-                empty_label: Some("no fibers within 1 pixel".into()),
+                empty_label: Some("no data: no fibers within 1 pixel, or the cell".into()),
             }),
         ));
         let last = data.contraction.len() - 1;
-        let u =
+        let mut u =
             crate::displacement::magnitude_map(&data, &data.displacement[last], 1.0, half).filled();
+        mask_cells(&mut u, &data.cells);
         out.push(figure(
             format!("fig7_displacement_ar{}", s.aspect_ratio),
             Chart::Raster(RasterMap {
@@ -428,10 +630,11 @@ fn maps(fa: &FileAnalysis, src: &dyn Source, out: &mut Vec<Figure>) -> Result<()
                 threshold: Some(1.0),
                 threshold_label: "|u| = 1 um".into(),
                 range: None,
-                empty_label: Some("no fibers within 1 pixel".into()),
+                empty_label: Some("no data: no fibers within 1 pixel, or the cell".into()),
             }),
         ));
     }
+    share_sed_range(out);
     if let Some(s) = fa
         .scenes
         .iter()
@@ -464,13 +667,64 @@ fn maps(fa: &FileAnalysis, src: &dyn Source, out: &mut Vec<Figure>) -> Result<()
     Ok(())
 }
 
+/// Pixels whose centre lies inside a cell hold no data (the network ends
+/// at the cell surface; a value there is interpolation across the hole).
+pub fn mask_cells(r: &mut crate::sed::Raster, cells: &[fibernet_core::geometry::Ellipse]) {
+    for j in 0..r.ny {
+        for i in 0..r.nx {
+            let p = [
+                r.origin[0] + (i as f64 + 0.5) * r.pixel,
+                r.origin[1] + (j as f64 + 0.5) * r.pixel,
+            ];
+            let inside = cells.iter().any(|c| {
+                let q = c.local(p);
+                (q[0] / c.a).powi(2) + (q[1] / c.b).powi(2) < 1.0
+            });
+            if inside {
+                r.values[j * r.nx + i] = f64::NAN;
+            }
+        }
+    }
+}
+
+/// One colour range for every SED map (Figure 3 g-i), so the panels
+/// compare: log10 from the largest value over all of them down at most
+/// five decades, to the smallest positive value shown.
+fn share_sed_range(out: &mut [Figure]) {
+    let maps = || {
+        out.iter()
+            .filter(|f| f.name.starts_with("fig3_sed_map_"))
+            .filter_map(|f| match &f.chart {
+                Chart::Raster(r) => Some(r),
+                _ => None,
+            })
+    };
+    let (lo, hi) = super::layout::value_range(
+        maps().flat_map(|r| {
+            r.raster
+                .values
+                .iter()
+                .filter(|v| **v > 0.0)
+                .map(|v| v.log10())
+                .collect::<Vec<_>>()
+        }),
+        f64::NEG_INFINITY,
+    );
+    let range = (lo.max(hi - 5.0), hi);
+    for f in out.iter_mut() {
+        if let (true, Chart::Raster(r)) = (f.name.starts_with("fig3_sed_map_"), &mut f.chart) {
+            r.range = Some(range);
+        }
+    }
+}
+
 /// Every figure the analysis allows, in the order the report lists them.
 pub fn figures(fa: &FileAnalysis, src: &dyn Source) -> Result<Vec<Figure>, AnalysisError> {
     let mut out = Vec::new();
     fig5(fa, &mut out);
     fig4(fa, &mut out);
     fig3_profiles(fa, &mut out);
-    fig10_11(fa, &mut out);
+    fig10_11(fa, src, &mut out)?;
     fig6e(fa, &mut out);
     maps(fa, src, &mut out)?;
     super::rheology::figures(fa, &mut out);

@@ -1,6 +1,7 @@
 //! Raster maps (SED maps, Figure 3 g-i; displacement maps, Figure 7):
 //! pixel values on a log or linear viridis scale with a colour bar over the
-//! values shown, pixels without data left white, an optional threshold
+//! values shown (or a range shared with the maps it is compared with),
+//! pixels without data left white (zero is a colour), an optional threshold
 //! drawn as a contour over the field (the field stays visible), the cells'
 //! reference outlines on top; equal scales on both axes.
 
@@ -23,7 +24,8 @@ pub struct RasterMap {
     pub title: String,
     /// The pixels (NaN: no data).
     pub raster: Raster,
-    /// Colour scale on log10 of the values (zeros and no data left white).
+    /// Colour scale on log10 of the values (zeros take the bottom colour;
+    /// only no data is left white).
     pub log: bool,
     /// Colour bar description.
     pub bar_desc: String,
@@ -48,8 +50,11 @@ impl RasterMap {
         if self.log {
             if v > 0.0 {
                 v.log10()
-            } else {
+            } else if v.is_nan() {
                 f64::NAN
+            } else {
+                // Zero: drawn at the bottom colour (data, never blank).
+                f64::NEG_INFINITY
             }
         } else {
             v
@@ -118,7 +123,7 @@ pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
                 .flat_map(|j| (0..r.nx).map(move |i| (i, j)))
                 .filter_map(|(i, j)| {
                     let t = m.scaled(at(i, j));
-                    if !t.is_finite() {
+                    if t.is_nan() {
                         return None;
                     }
                     let (xa, ya) = (x0 + i as f64 * px, y0 + j as f64 * px);
@@ -190,5 +195,5 @@ pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
     if r.values.iter().any(|v| v.is_nan()) && m.empty_label.is_some() {
         entries.push((Mark::Fill(WHITE), m.empty_label.clone().unwrap_or_default()));
     }
-    legend(&key, 5, &entries)
+    legend(&key, 5, &entries).map(|_| ())
 }

@@ -79,6 +79,8 @@ fn stress_plot(groups: &[RheologyGroup], log: bool) -> Plot {
         unit_line: false,
         series,
         bands,
+        notes: Vec::new(),
+        spans: Vec::new(),
     }
 }
 
@@ -128,6 +130,8 @@ fn shares_plot(title: String, strain: &[f64], shares: &[[f64; 3]], knee: Option<
         unit_line: false,
         series,
         bands: Vec::new(),
+        notes: Vec::new(),
+        spans: Vec::new(),
     }
 }
 

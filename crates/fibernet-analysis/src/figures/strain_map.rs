@@ -32,6 +32,9 @@ pub struct StrainMap {
     pub cells: Vec<Ellipse>,
 }
 
+/// The colour scale's end: 1 % strain (the paper's threshold).
+pub const STRAIN_RANGE: f64 = 0.01;
+
 const COMPRESSION: (f64, f64, f64) = (30.0, 70.0, 220.0);
 const NEUTRAL: (f64, f64, f64) = (205.0, 205.0, 205.0);
 const TENSION: (f64, f64, f64) = (215.0, 25.0, 25.0);
@@ -87,22 +90,11 @@ impl StrainMap {
         }
     }
 
-    /// The symmetric strain range of the colour scale: the 90th percentile
-    /// of `|strain|` in the window, at least 0.5 % (larger strains saturate).
+    /// The strain range of the colour scale, the same on every strain map:
+    /// +-1 %, the paper's threshold of a stretched fiber (larger strains
+    /// saturate), so maps side by side compare.
     pub fn colour_range(&self) -> (f64, f64) {
-        let mut a: Vec<f64> = self
-            .segments
-            .iter()
-            .map(|s| s.2.abs())
-            .filter(|x| x.is_finite())
-            .collect();
-        a.sort_by(f64::total_cmp);
-        let p90 = a
-            .get(((a.len() as f64 * 0.9) as usize).min(a.len().saturating_sub(1)))
-            .copied()
-            .unwrap_or(0.0);
-        let s = p90.max(0.005);
-        (-s, s)
+        (-STRAIN_RANGE, STRAIN_RANGE)
     }
 }
 
@@ -161,7 +153,7 @@ pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
         &bar,
         lo,
         hi,
-        "axial strain (l - l0) / l0, saturating beyond",
+        "axial strain (l - l0) / l0, saturating at +-1 %",
         20,
         &strain_cmap,
     )?;
@@ -174,4 +166,5 @@ pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
             (Mark::Line(BLACK), "cell (reference)".into()),
         ],
     )
+    .map(|_| ())
 }

@@ -96,6 +96,7 @@ pub fn figures(a: &Atlas) -> Vec<Figure> {
                 nonnegative: true,
                 contour: None,
                 colour_cap: Some(200.0),
+                range: None,
             }),
         });
     }

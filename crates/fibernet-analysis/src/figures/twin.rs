@@ -85,8 +85,12 @@ fn pair(
         names[0],
         Chart::Raster(map(
             format!("Fig. 7: network, {what} at {eps_n:.0} % ({})", data.id),
-            net_map.filled(),
-            Some("no fibers within 1 pixel"),
+            {
+                let mut m = net_map.filled();
+                super::paper::mask_cells(&mut m, &data.cells);
+                m
+            },
+            Some("no data: no fibers within 1 pixel, or the cell"),
         )),
     ));
     out.push(figure(
@@ -102,7 +106,13 @@ fn pair(
     ));
 }
 
-/// Mean `|u|` of the network's nodes in bins of `r0 / 4` from the first cell's centre.
+/// Nodes this close below `r0` (relative) are on the cell surface: `r / r0`
+/// of a surface node rounds to just below 1.
+const SURFACE_TOL: f64 = 1e-6;
+
+/// Mean `|u|` of the network's nodes in bins of `r0 / 4` from the cell
+/// surface outwards (`[1, 1.25) r0`, ...; the first cell's centre), the
+/// surface nodes in the first bin, nodes inside the cell left out.
 fn network_decay(data: &SceneData) -> Vec<(f64, f64)> {
     let Some(u) = data.displacement.last() else {
         return Vec::new();
@@ -111,7 +121,11 @@ fn network_decay(data: &SceneData) -> Vec<(f64, f64)> {
     let mut sum: Vec<(f64, usize)> = Vec::new();
     for (p, d) in data.nodes.iter().zip(u) {
         let (r, _) = polar(&data.cells[0], *p);
-        let b = (r / r0 / 0.25) as usize;
+        let x = r / r0;
+        if x < 1.0 - SURFACE_TOL {
+            continue;
+        }
+        let b = ((x - 1.0).max(0.0) / 0.25) as usize;
         if sum.len() <= b {
             sum.resize(b + 1, (0.0, 0));
         }
@@ -121,7 +135,7 @@ fn network_decay(data: &SceneData) -> Vec<(f64, f64)> {
     sum.iter()
         .enumerate()
         .filter(|(_, (_, n))| *n > 0)
-        .map(|(b, (s, n))| ((b as f64 + 0.5) * 0.25, s / *n as f64))
+        .map(|(b, (s, n))| (1.0 + (b as f64 + 0.5) * 0.25, s / *n as f64))
         .collect()
 }
 
@@ -139,51 +153,89 @@ fn extent_plot(fa: &FileAnalysis, sheet: &SheetAnalysis, out: &mut Vec<Figure>) 
         return;
     }
     let steps = nets.iter().map(|s| s.contraction.len()).min().unwrap_or(0);
+    // No region is no data (NaN), never an extent of 0.
+    let region = |v: f64| if v > 0.0 { v } else { f64::NAN };
     let mut series = Vec::new();
     let mut bands = Vec::new();
-    for (k, (axis, pick)) in [
+    let mut notes = Vec::new();
+    let first_with = |pts: &[(f64, f64)]| pts.iter().find(|p| p.1.is_finite()).map(|p| p.0);
+    let axes = [
         (
             "LA",
             (|z: &DisplacementZone| z.connected_la_over_r0) as fn(&DisplacementZone) -> f64,
         ),
         ("SA", |z: &DisplacementZone| z.connected_sa_over_r0),
-    ]
-    .into_iter()
-    .enumerate()
-    {
+    ];
+    for (k, (axis, pick)) in axes.into_iter().enumerate() {
         let mut mean = Vec::new();
         let mut band = Vec::new();
         for i in 0..steps {
-            let v: Vec<f64> = nets.iter().map(|s| pick(&s.displacement_zone[i])).collect();
-            let m = v.iter().sum::<f64>() / v.len() as f64;
-            let (lo, hi) = v
+            let v: Vec<f64> = nets
                 .iter()
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
-                    (a.min(x), b.max(x))
-                });
+                .map(|s| region(pick(&s.displacement_zone[i])))
+                .filter(|v| v.is_finite())
+                .collect();
             let x = 100.0 * nets[0].contraction[i];
-            mean.push((x, m));
-            band.push((x, lo, hi));
+            if v.is_empty() {
+                mean.push((x, f64::NAN));
+                continue;
+            }
+            mean.push((x, v.iter().sum::<f64>() / v.len() as f64));
+            if v.len() > 1 {
+                let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
+                let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                band.push((x, lo, hi));
+            }
+        }
+        if let Some(x) = first_with(&mean) {
+            notes.push(format!("network {axis}: no region below {x:.0} %"));
         }
         series.push(Series {
-            label: format!("network, {axis} (mean of {} seeds)", nets.len()),
+            label: format!(
+                "network, {axis} (mean of the {} seeds with a region)",
+                nets.len()
+            ),
             points: mean,
             color: palette(2 * k),
             dashed: false,
         });
-        bands.push(Band {
-            points: band,
-            color: palette(2 * k),
-        });
+        if !band.is_empty() {
+            bands.push(Band {
+                points: band,
+                color: palette(2 * k),
+            });
+        }
+    }
+    let sheet_pts = |pick: fn(&DisplacementZone) -> f64| -> Vec<(f64, f64)> {
+        sheet
+            .contraction
+            .iter()
+            .zip(&sheet.displacement_zone)
+            .map(|(&c, z)| (100.0 * c, region(pick(z))))
+            .collect()
+    };
+    let (la, sa) = (sheet_pts(axes[0].1), sheet_pts(axes[1].1));
+    let same = la
+        .iter()
+        .zip(&sa)
+        .all(|(a, b)| a.1 == b.1 || (a.1.is_nan() && b.1.is_nan()) || (a.1 - b.1).abs() < 1e-9);
+    // A circle's sheet has LA = SA: one curve, so neither hides the other.
+    let sheets: Vec<(String, Vec<(f64, f64)>, usize)> = if same {
+        vec![("neo-Hookean sheet, LA = SA".into(), la, 1)]
+    } else {
+        vec![
+            ("neo-Hookean sheet, LA".into(), la, 1),
+            ("neo-Hookean sheet, SA".into(), sa, 3),
+        ]
+    };
+    for (label, pts, colour) in sheets {
+        if let Some(x) = first_with(&pts) {
+            notes.push(format!("{label}: no region below {x:.0} %"));
+        }
         series.push(Series {
-            label: format!("neo-Hookean sheet, {axis}"),
-            points: sheet
-                .contraction
-                .iter()
-                .zip(&sheet.displacement_zone)
-                .map(|(&c, z)| (100.0 * c, pick(z)))
-                .collect(),
-            color: palette(2 * k + 1),
+            label,
+            points: pts,
+            color: palette(colour),
             dashed: true,
         });
     }
@@ -192,12 +244,17 @@ fn extent_plot(fa: &FileAnalysis, sheet: &SheetAnalysis, out: &mut Vec<Figure>) 
         Chart::Curves(Plot {
             title: "Fig. 7: extent of the connected |u| > 1 um region, one circular cell".into(),
             x_desc: "contraction (%)".into(),
-            y_desc: "extent from the cell centre r / r0 (0: no region)".into(),
+            y_desc: format!(
+                "extent r / r0 from the cell centre (r0 = {} um)",
+                super::curves::tick(nets[0].r0_um)
+            ),
             log_x: false,
             log_y: false,
             unit_line: false,
             series,
             bands,
+            notes,
+            spans: Vec::new(),
         }),
     ));
 }
@@ -284,7 +341,10 @@ pub fn figures(
                         "Fig. 7: |u| against distance, one circular cell at {:.0} %",
                         100.0 * eps
                     ),
-                    x_desc: "distance from the cell centre r / r0".into(),
+                    x_desc: format!(
+                        "r / r0 from the cell centre (r0 = {} um)",
+                        super::curves::tick(r0)
+                    ),
                     y_desc: "mean |u| (um)".into(),
                     log_x: false,
                     log_y: true,
@@ -310,6 +370,8 @@ pub fn figures(
                         },
                     ],
                     bands: Vec::new(),
+                    notes: Vec::new(),
+                    spans: Vec::new(),
                 }),
             ));
         }
