@@ -56,6 +56,7 @@ fn heatmap(m: &CalibrationMap, title: &str, bar: &str, none: &str) -> Heatmap {
         contour: None,
         colour_cap: None,
         range: None,
+        none_text: "none".into(),
     }
 }
 
@@ -144,6 +145,7 @@ pub fn figures(fa: &FileAnalysis, out: &mut Vec<Figure>) {
             contour: Some((1000.0, "1 GPa: the top of a few 100 MPa".into())),
             colour_cap: Some(2000.0),
             range: None,
+            none_text: "none".into(),
             ..heatmap(
                 m,
                 "Calibration: fiber E giving W(10 %) = 50 J/m^3 at 3 mg/ml",

@@ -83,6 +83,18 @@ fn bounds(p: &Plot) -> (f64, f64, f64, f64) {
     if pts.is_empty() {
         (x0, x1, y0, y1) = (0.0, 1.0, 0.1, 10.0);
     }
+    // The x axis spans every sample, with data or not (a gap stays visible),
+    // and the shaded spans.
+    for x in p
+        .series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|q| q.0))
+        .chain(p.spans.iter().flat_map(|s| [s.0, s.1]))
+        .filter(|&x| x.is_finite() && (!p.log_x || x > 0.0))
+    {
+        x0 = x0.min(x);
+        x1 = x1.max(x);
+    }
     if p.unit_line {
         y0 = y0.min(0.5);
         y1 = y1.max(2.0);
@@ -131,7 +143,7 @@ pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
     p: &Plot,
 ) -> Result<(), DrawError> {
     let (x0, x1, y0, y1) = bounds(p);
-    let body = area.titled(&p.title, (FONT, 21)).map_err(err)?;
+    let body = super::layout::titled(area, &p.title)?;
     let (w, _) = body.dim_in_pixel();
     let (main, side) = body.split_horizontally((w as f64 * 0.76) as u32);
     let mut cb = ChartBuilder::on(&main);

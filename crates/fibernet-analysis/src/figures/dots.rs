@@ -80,7 +80,7 @@ pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
     let pad = 0.06 * (x1 - x0);
     let (x0, x1) = (x0 - pad, x1 + pad);
     let n = d.rows.len().max(1);
-    let body = area.titled(&d.title, (FONT, 21)).map_err(err)?;
+    let body = super::layout::titled(area, &d.title)?;
     let (w, _) = body.dim_in_pixel();
     let (main, side) = body.split_horizontally((w as f64 * 0.8) as u32);
     let labels: Vec<String> = d

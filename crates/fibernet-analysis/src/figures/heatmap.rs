@@ -11,7 +11,7 @@ use crate::figures::DrawError;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::layout::{colour_bar, value_range};
+use super::layout::{chars_fitting, colour_bar, value_range};
 use super::{err, viridis, FONT, MIN_FONT};
 
 /// What a heat map shows.
@@ -49,6 +49,8 @@ pub struct Heatmap {
     /// physical range: values beyond it take the end colours and keep their
     /// printed number); `None`: the range of the values shown.
     pub range: Option<(f64, f64)>,
+    /// The word printed in a cell without a value (and in the key).
+    pub none_text: String,
 }
 
 /// Colour of "none" (no value): a light grey, far from every viridis colour
@@ -110,7 +112,7 @@ pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
 ) -> Result<(), DrawError> {
     let (nx, ny) = (h.x_labels.len(), h.y_labels.len());
     let (lo, hi) = h.colour_range();
-    let body = area.titled(&h.title, (FONT, 21)).map_err(err)?;
+    let body = super::layout::titled(area, &h.title)?;
     let (w, bh) = body.dim_in_pixel();
     let (main, side) = body.split_horizontally((w as f64 * 0.78) as u32);
     let mut chart = ChartBuilder::on(&main)
@@ -177,7 +179,7 @@ pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
             let text = if v.is_finite() {
                 value_text(v)
             } else {
-                "none".into()
+                h.none_text.clone()
             };
             let c = if !v.is_finite() || (v - lo) / (hi - lo) > 0.6 {
                 BLACK
@@ -252,8 +254,8 @@ pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
         .map_err(err)?;
     key.draw(&Rectangle::new([(10, 5), (28, 21)], BLACK.stroke_width(1)))
         .map_err(err)?;
-    let none_lines: Vec<String> = std::iter::once("none:".to_string())
-        .chain(wrap(&h.none_label, 24))
+    let none_lines: Vec<String> = std::iter::once(format!("{}:", h.none_text))
+        .chain(wrap(&h.none_label, chars_fitting(&key, 34)))
         .collect();
     for (k, line) in none_lines.iter().enumerate() {
         key.draw(&Text::new(
@@ -270,7 +272,7 @@ pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
             RGBColor(214, 39, 40).stroke_width(4),
         ))
         .map_err(err)?;
-        for (k, line) in wrap(label, 24).iter().enumerate() {
+        for (k, line) in wrap(label, chars_fitting(&key, 34)).iter().enumerate() {
             key.draw(&Text::new(
                 line.clone(),
                 (34, y + 18 * k as i32),

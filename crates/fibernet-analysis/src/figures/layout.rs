@@ -55,6 +55,38 @@ pub enum Mark {
     Halo(RGBColor),
 }
 
+/// Font size of titles, design pixels.
+pub const TITLE_FONT: u32 = 18;
+
+/// `title` centred at the top of `area`, wrapped to its width; returns the
+/// area below it.
+pub fn titled<DB: DrawingBackend<ErrorType: 'static>>(
+    area: &DrawingArea<DB, Shift>,
+    title: &str,
+) -> Result<DrawingArea<DB, Shift>, DrawError> {
+    let (w, _) = area.dim_in_pixel();
+    let width = ((w as f64 - 20.0) / (0.6 * TITLE_FONT as f64)) as usize;
+    let lines = wrap(title, width.max(20));
+    let style =
+        (FONT, TITLE_FONT)
+            .into_font()
+            .color(&BLACK)
+            .pos(plotters::style::text_anchor::Pos::new(
+                plotters::style::text_anchor::HPos::Center,
+                plotters::style::text_anchor::VPos::Top,
+            ));
+    let line = TITLE_FONT as i32 + 4;
+    for (k, l) in lines.iter().enumerate() {
+        area.draw(&Text::new(
+            l.clone(),
+            (w as i32 / 2, 6 + line * k as i32),
+            style.clone(),
+        ))
+        .map_err(err)?;
+    }
+    Ok(area.margin(10 + line as u32 * lines.len() as u32, 0, 0, 0))
+}
+
 /// Font size of legends and notes, design pixels.
 pub const LEGEND_FONT: u32 = 14;
 /// Line height of legends and notes, design pixels.
@@ -79,7 +111,7 @@ pub fn wrap(text: &str, width: usize) -> Vec<String> {
 
 /// Characters of legend text that fit from `x` to the right edge of `area`
 /// (DejaVu Sans: about 0.6 em a character).
-fn chars_fitting<DB: DrawingBackend<ErrorType: 'static>>(
+pub fn chars_fitting<DB: DrawingBackend<ErrorType: 'static>>(
     area: &DrawingArea<DB, Shift>,
     x: i32,
 ) -> usize {

@@ -46,11 +46,11 @@ pub fn register_font() {
 }
 
 /// The design canvas every figure is laid out on, in design pixels.
-pub const SIZE: (u32, u32) = (1000, 750);
+pub const SIZE: (u32, u32) = (800, 600);
 
 /// Output pixels per design pixel: PNG and SVG are `SCALE * SIZE`
 /// (2400 x 1800 px: 180 mm wide at 339 dpi).
-pub const SCALE: f64 = 2.4;
+pub const SCALE: f64 = 3.0;
 
 /// The output size of every figure in pixels.
 pub fn output_size() -> (u32, u32) {
@@ -60,8 +60,10 @@ pub fn output_size() -> (u32, u32) {
     )
 }
 
-/// The smallest font size in design pixels: 7 pt at 180 mm width is
-/// 7 / 72 in / (180 / 25.4 in) = 1.37 % of the width, 13.7 design pixels.
+/// The smallest font size in design pixels. 7 pt at 180 mm width is
+/// 7 / 72 in / (180 / 25.4 in) = 1.37 % of the width: 11.0 design pixels
+/// of em. A plotters font size is the glyph box, 1.24 em (the SVG backend
+/// writes `font-size` = size / 1.24), so 13.6; 14 is 7.2 pt.
 pub const MIN_FONT: u32 = 14;
 
 /// Why a backend could not draw: its own error, kept as the cause of

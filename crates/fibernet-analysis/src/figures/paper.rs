@@ -150,6 +150,7 @@ fn fig5(fa: &FileAnalysis, out: &mut Vec<Figure>) {
         contour: None,
         colour_cap: None,
         range: Some(ZONE_RANGE),
+        none_text: "none".into(),
     };
     let spread: Vec<Vec<f64>> = p
         .spread_la
@@ -164,7 +165,8 @@ fn fig5(fa: &FileAnalysis, out: &mut Vec<Figure>) {
         title: "Fig. 5, second panel: spread of the per-seed zones (max - min)".into(),
         values: t(&spread),
         bar_desc: "spread of r / r0 (max - min over seeds)".into(),
-        none_label: "no spread: fewer than two seeds have a zone".into(),
+        none_label: "fewer than two seeds have a zone".into(),
+        none_text: "no spread".into(),
         ..z.clone()
     };
     out.push(figure("fig5_zone_of_influence", Chart::Heatmap(z)));
@@ -427,11 +429,15 @@ fn fig10_11(
         for (when, disp) in [(0, None), (1, Some(last.as_slice()))] {
             let h = folded_histograms(&data, disp, reach);
             for sector in 0..2 {
+                // Drawn as steps: each bin flat from its left to its right edge.
                 hists[sector][when].push(
                     h[sector]
                         .iter()
                         .enumerate()
-                        .map(|(b, v)| ((b as f64 + 0.5) * HIST_BIN_DEG, 100.0 * v))
+                        .flat_map(|(b, v)| {
+                            let x = b as f64 * HIST_BIN_DEG;
+                            [(x, 100.0 * v), (x + HIST_BIN_DEG, 100.0 * v)]
+                        })
                         .collect(),
                 );
             }
@@ -507,7 +513,11 @@ fn fig10_11(
         series,
         bands,
         notes,
-        spans: vec![(0.0, 5.0, "within 5 deg of the axis (the claim)".into())],
+        spans: vec![(
+            0.0,
+            5.0,
+            "first bin: within 5 deg of the axis (the claim)".into(),
+        )],
     };
     out.push(figure("fig10_orientation", Chart::Curves(plot)));
     Ok(())
@@ -533,8 +543,10 @@ fn fig6e(fa: &FileAnalysis, out: &mut Vec<Figure>) {
         })
         .collect();
     let z = Heatmap {
-        title: "Fig. 6e: critical contraction for two cells to interact (strips pooled over seeds)"
-            .into(),
+        title:
+            "Fig. 6e: critical contraction for two cells to interact (strips pooled over seeds; \
+                the seeds' own values under each)"
+                .into(),
         x_labels: p.separations_um.iter().map(|d| format!("{d}")).collect(),
         x_desc: "centre separation (um)".into(),
         y_labels: p.aspect_ratios.iter().map(|a| format!("{a}")).collect(),
@@ -545,13 +557,14 @@ fn fig6e(fa: &FileAnalysis, out: &mut Vec<Figure>) {
             .map(|r| r.iter().map(|v| 100.0 * v).collect())
             .collect(),
         notes,
-        bar_desc: "critical contraction (%), pooled; per-seed values under it".into(),
+        bar_desc: "critical contraction (%)".into(),
         none_label: "no tract up to the largest contraction reached".into(),
         annotate: true,
         nonnegative: true,
         contour: None,
         colour_cap: None,
         range: Some(CRITICAL_RANGE_PCT),
+        none_text: "none".into(),
     };
     out.push(figure("fig6e_critical_contraction", Chart::Heatmap(z)));
 }
@@ -607,7 +620,7 @@ fn maps(fa: &FileAnalysis, src: &dyn Source, out: &mut Vec<Figure>) -> Result<()
                 threshold: None,
                 threshold_label: String::new(),
                 range: None,
-                empty_label: Some("no data: no fibers within 1 pixel, or the cell".into()),
+                empty_label: Some("no data: no fiber within 1 pixel, or the cell".into()),
             }),
         ));
         let last = data.contraction.len() - 1;
@@ -630,7 +643,7 @@ fn maps(fa: &FileAnalysis, src: &dyn Source, out: &mut Vec<Figure>) -> Result<()
                 threshold: Some(1.0),
                 threshold_label: "|u| = 1 um".into(),
                 range: None,
-                empty_label: Some("no data: no fibers within 1 pixel, or the cell".into()),
+                empty_label: Some("no data: no fiber within 1 pixel, or the cell".into()),
             }),
         ));
     }

@@ -80,6 +80,16 @@ impl RasterMap {
     }
 }
 
+impl RasterMap {
+    /// The colour of a pixel of value `v`, `None` (blank, white) only
+    /// without data: a zero on a log scale takes the bottom colour.
+    pub fn pixel_colour(&self, v: f64) -> Option<RGBColor> {
+        let (lo, hi) = self.colour_range();
+        let t = self.scaled(v);
+        (!t.is_nan()).then(|| viridis(((t - lo) / (hi - lo)).clamp(0.0, 1.0)))
+    }
+}
+
 /// Draw a raster map into `area`.
 pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
     area: &DrawingArea<DB, Shift>,
@@ -87,7 +97,7 @@ pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
 ) -> Result<(), DrawError> {
     let r = &m.raster;
     let (lo, hi) = m.colour_range();
-    let body = area.titled(&m.title, (FONT, 21)).map_err(err)?;
+    let body = super::layout::titled(area, &m.title)?;
     let (w, _) = body.dim_in_pixel();
     let (main, side) = body.split_horizontally((w as f64 * 0.8) as u32);
     let (x0, y0) = (r.origin[0], r.origin[1]);
@@ -122,12 +132,8 @@ pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
             (0..r.ny)
                 .flat_map(|j| (0..r.nx).map(move |i| (i, j)))
                 .filter_map(|(i, j)| {
-                    let t = m.scaled(at(i, j));
-                    if t.is_nan() {
-                        return None;
-                    }
+                    let c = m.pixel_colour(at(i, j))?;
                     let (xa, ya) = (x0 + i as f64 * px, y0 + j as f64 * px);
-                    let c = viridis(((t - lo) / (hi - lo)).clamp(0.0, 1.0));
                     Some(Rectangle::new([(xa, ya), (xa + px, ya + px)], c.filled()))
                 }),
         )
@@ -186,7 +192,7 @@ pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
         }
     }
     let (_, sh) = side.dim_in_pixel();
-    let (bar, key) = side.split_vertically((sh as f64 * 0.78) as u32);
+    let (bar, key) = side.split_vertically((sh as f64 * 0.6) as u32);
     colour_bar(&bar, lo, hi, &m.bar_desc, 20, &viridis)?;
     let mut entries = vec![(Mark::Halo(WHITE), "cell (reference)".to_string())];
     if m.threshold.is_some() {

@@ -103,7 +103,7 @@ pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
     area: &DrawingArea<DB, Shift>,
     m: &StrainMap,
 ) -> Result<(), DrawError> {
-    let body = area.titled(&m.title, (FONT, 21)).map_err(err)?;
+    let body = super::layout::titled(area, &m.title)?;
     let (w, _) = body.dim_in_pixel();
     let (main, side) = body.split_horizontally((w as f64 * 0.8) as u32);
     let (x, y) = (
@@ -148,7 +148,7 @@ pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
             .map_err(err)?;
     }
     let (_, sh) = side.dim_in_pixel();
-    let (bar, key) = side.split_vertically((sh as f64 * 0.78) as u32);
+    let (bar, key) = side.split_vertically((sh as f64 * 0.6) as u32);
     colour_bar(
         &bar,
         lo,

@@ -97,6 +97,7 @@ pub fn figures(a: &Atlas) -> Vec<Figure> {
                 contour: None,
                 colour_cap: Some(200.0),
                 range: None,
+                none_text: "none".into(),
             }),
         });
     }

@@ -90,7 +90,7 @@ fn pair(
                 super::paper::mask_cells(&mut m, &data.cells);
                 m
             },
-            Some("no data: no fibers within 1 pixel, or the cell"),
+            Some("no data: no fiber within 1 pixel, or the cell"),
         )),
     ));
     out.push(figure(
