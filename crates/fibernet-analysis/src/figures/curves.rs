@@ -132,6 +132,21 @@ pub fn tick(v: f64) -> String {
     }
 }
 
+/// A tick label; on a log axis only the 1, 2, 5 of each decade (the
+/// others stay unlabelled, so labels never crowd).
+fn axis_tick(v: f64, log: bool) -> String {
+    if log && v > 0.0 {
+        let m = v / 10f64.powf(v.log10().floor());
+        if ![1.0, 2.0, 5.0, 10.0]
+            .iter()
+            .any(|k| (m - k).abs() < 1e-6 * k)
+        {
+            return String::new();
+        }
+    }
+    tick(v)
+}
+
 /// A point that can be drawn on the plot's axes.
 fn visible(p: &Plot, x: f64, y: f64) -> bool {
     x.is_finite() && y.is_finite() && (!p.log_y || y > 0.0) && (!p.log_x || x > 0.0)
@@ -155,11 +170,11 @@ pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
                 .configure_mesh()
                 .x_desc(&p.x_desc)
                 .y_desc(&p.y_desc)
-                .x_label_formatter(&|v| tick(*v))
-                .y_label_formatter(&|v| tick(*v))
+                .x_label_formatter(&|v| axis_tick(*v, p.log_x))
+                .y_label_formatter(&|v| axis_tick(*v, p.log_y))
                 .label_style((FONT, 17))
                 .axis_desc_style((FONT, 18))
-                .light_line_style(RGBColor(235, 235, 235))
+                .light_line_style(TRANSPARENT)
                 .draw()
                 .map_err(err)?;
             if p.unit_line {

@@ -238,7 +238,7 @@ fn fig4(fa: &FileAnalysis, out: &mut Vec<Figure>) {
             unit_line: true,
             series,
             bands,
-            notes: vec!["LA solid, SA dotted".into()],
+            notes: vec!["LA: thick lines; SA: thin lines with dots".into()],
             spans: Vec::new(),
         };
         out.push(figure(
@@ -303,7 +303,7 @@ fn fig3_profiles(fa: &FileAnalysis, out: &mut Vec<Figure>) {
         unit_line: false,
         series,
         bands,
-        notes: vec!["LA solid, SA dotted".into()],
+        notes: vec!["LA: thick lines; SA: thin lines with dots".into()],
         spans: Vec::new(),
     };
     out.push(figure("fig3_sed_profiles", Chart::Curves(plot)));
@@ -410,7 +410,7 @@ fn fig10_11(
         unit_line: false,
         series,
         bands,
-        notes: vec!["LA solid, SA dotted".into()],
+        notes: vec!["LA: thick lines; SA: thin lines with dots".into()],
         spans: Vec::new(),
     };
     out.push(figure("fig11_alignment", Chart::Curves(plot)));

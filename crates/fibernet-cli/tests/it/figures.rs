@@ -236,7 +236,7 @@ fn smoke_figures_are_fit_to_print() {
                 let (a, b) = (&boxes[i], &boxes[j]);
                 let area = ((a.x1 - a.x0) * (a.y1 - a.y0)).min((b.x1 - b.x0) * (b.y1 - b.y0));
                 assert!(
-                    overlap(a, b) <= 0.1 * area,
+                    overlap(a, b) <= 0.01 * area,
                     "{}: {:?} at {:?} overlaps {:?} at {:?}",
                     p.display(),
                     a.text,
