@@ -29,6 +29,9 @@ pub fn step_near(c: &[f64], eps: f64) -> usize {
         .unwrap_or(0)
 }
 
+/// Points of one curve.
+type Curve = Vec<(f64, f64)>;
+
 /// The fixed colour range of zone maps, r / r0 from the centre (Figure 5).
 pub const ZONE_RANGE: (f64, f64) = (0.0, 10.0);
 /// The fixed colour range of critical contraction maps, % (Figure 6e).
@@ -418,7 +421,8 @@ fn fig10_11(
     let hi = *p.aspect_ratios.last().expect("non-empty");
     let m = members(fa, hi);
     let reach = m[0].semi_axes_um[0] + fa.options.orientation_reach_um;
-    let mut hists: [[Vec<Vec<(f64, f64)>>; 2]; 2] = Default::default();
+    // [sector][before, after]: one curve per seed.
+    let mut hists: [[Vec<Curve>; 2]; 2] = Default::default();
     let mut eps = f64::INFINITY;
     for x in &m {
         let data = load(src, &x.id)?;

@@ -135,6 +135,98 @@ fn shares_plot(title: String, strain: &[f64], shares: &[[f64; 3]], knee: Option<
     }
 }
 
+/// `v` at two significant figures ("980", "29000", "0.012").
+fn sig2(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let e = v.abs().log10().floor() as i32;
+    let r = (v / 10f64.powi(e - 1)).round() * 10f64.powi(e - 1);
+    super::curves::tick(r)
+}
+
+/// Stress (or force) against strain on log-log axes with the stored
+/// small-strain fit `G0 gamma` over its steps, extended as a dashed guide,
+/// and the knees: the curve Figure 9's caption describes. (The file holds
+/// no bilinear fit; only the small-strain branch is drawn.)
+fn stress_strain_plot(
+    title: String,
+    y_desc: &str,
+    strain: &[f64],
+    stress: &[f64],
+    summary: &crate::rheology::CurveSummary,
+    unit: &str,
+) -> Plot {
+    let curve: Vec<(f64, f64)> = strain
+        .iter()
+        .zip(stress)
+        .map(|(&g, &t)| (100.0 * g, t))
+        .collect();
+    let gmax = strain.iter().copied().fold(0.0, f64::max);
+    let mut series = vec![Series {
+        label: "simulated".into(),
+        points: curve,
+        color: RGBColor(31, 119, 180),
+        dashed: false,
+    }];
+    if summary.g0.is_finite() && summary.g0 > 0.0 {
+        let fit: Vec<(f64, f64)> = strain
+            .iter()
+            .filter(|&&g| g > 0.0 && g <= gmax)
+            .map(|&g| (100.0 * g, summary.g0 * g))
+            .collect();
+        series.push(Series {
+            label: format!(
+                "G0 gamma, G0 = {} {unit} (fit to {:.1} %)",
+                sig2(summary.g0),
+                100.0 * summary.g0_fit_max_strain
+            ),
+            points: fit,
+            color: RGBColor(127, 127, 127),
+            dashed: true,
+        });
+    }
+    let lo = stress
+        .iter()
+        .copied()
+        .filter(|v| *v > 0.0)
+        .fold(f64::INFINITY, f64::min);
+    let hi = stress.iter().copied().fold(0.0, f64::max);
+    for (knee, label, color) in [
+        (
+            summary.knee_energy_strain,
+            "energy knee (E_R = 1)",
+            RGBColor(214, 39, 40),
+        ),
+        (
+            summary.knee_modulus_strain,
+            "tangent modulus 2 G0",
+            RGBColor(44, 160, 44),
+        ),
+    ] {
+        if let Some(k) = knee.filter(|k| k.is_finite() && *k > 0.0 && lo.is_finite()) {
+            series.push(Series {
+                label: format!("{label} {:.1} %", 100.0 * k),
+                points: vec![(100.0 * k, lo), (100.0 * k, hi)],
+                color,
+                dashed: false,
+            });
+        }
+    }
+    Plot {
+        title,
+        x_desc: "strain (%)".into(),
+        y_desc: y_desc.into(),
+        log_x: true,
+        log_y: true,
+        unit_line: false,
+        series,
+        bands: Vec::new(),
+        notes: vec!["no bilinear fit in the file: the small-strain branch only".into()],
+        spans: Vec::new(),
+    }
+}
+
 /// The group Figure 9b shows: 3 mg/ml when present, else the middle one.
 pub fn network_group(groups: &[RheologyGroup]) -> Option<&RheologyGroup> {
     groups
@@ -166,6 +258,20 @@ pub fn figures(fa: &FileAnalysis, out: &mut Vec<Figure>) {
                 f.summary.knee_energy_strain,
             ),
         ));
+        out.push(figure(
+            "fig9a_fiber_force",
+            stress_strain_plot(
+                format!(
+                    "Fig. 9a: one fiber, L = {} um at {} deg: sideways force against strain",
+                    f.length_um, f.angle_deg
+                ),
+                "x reaction at the top (pN)",
+                &f.strain,
+                &f.force_x_pn,
+                &f.summary,
+                "pN",
+            ),
+        ));
     }
     if let Some(g) = network_group(groups) {
         out.push(figure(
@@ -178,6 +284,20 @@ pub fn figures(fa: &FileAnalysis, out: &mut Vec<Figure>) {
                 &g.strain,
                 &g.shares,
                 g.pooled.knee_energy_strain,
+            ),
+        ));
+        out.push(figure(
+            "fig9b_network_stress",
+            stress_strain_plot(
+                format!(
+                    "Fig. 9b: network in shear, {}: stress against strain (mean over seeds)",
+                    label(g, groups)
+                ),
+                "shear stress (Pa)",
+                &g.strain,
+                &g.stress_mean_pa,
+                &g.pooled,
+                "Pa",
             ),
         ));
     }

@@ -220,12 +220,12 @@ fn extent_plot(fa: &FileAnalysis, sheet: &SheetAnalysis, out: &mut Vec<Figure>) 
         .zip(&sa)
         .all(|(a, b)| a.1 == b.1 || (a.1.is_nan() && b.1.is_nan()) || (a.1 - b.1).abs() < 1e-9);
     // A circle's sheet has LA = SA: one curve, so neither hides the other.
-    let sheets: Vec<(String, Vec<(f64, f64)>, usize)> = if same {
-        vec![("neo-Hookean sheet, LA = SA".into(), la, 1)]
+    let sheets = if same {
+        vec![("neo-Hookean sheet, LA = SA".to_string(), la, 1)]
     } else {
         vec![
-            ("neo-Hookean sheet, LA".into(), la, 1),
-            ("neo-Hookean sheet, SA".into(), sa, 3),
+            ("neo-Hookean sheet, LA".to_string(), la, 1),
+            ("neo-Hookean sheet, SA".to_string(), sa, 3),
         ]
     };
     for (label, pts, colour) in sheets {
