@@ -31,6 +31,8 @@ pub struct Band {
     pub points: Vec<(f64, f64, f64)>,
     /// Colour (drawn light).
     pub color: RGBColor,
+    /// What the band spans, for the legend.
+    pub label: String,
 }
 
 /// What a line plot shows.
@@ -276,11 +278,10 @@ pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
             "E_R > 1: stretching".into(),
         ));
     }
-    if !p.bands.is_empty() {
-        entries.push((
-            Mark::Fill(RGBColor(200, 215, 230)),
-            "shaded: range of the seeds".into(),
-        ));
+    let mut band_labels: Vec<&str> = p.bands.iter().map(|b| b.label.as_str()).collect();
+    band_labels.dedup();
+    for l in band_labels {
+        entries.push((Mark::Fill(RGBColor(200, 215, 230)), format!("shaded: {l}")));
     }
     for (_, _, label) in &p.spans {
         entries.push((Mark::Fill(SPAN), label.clone()));

@@ -225,6 +225,7 @@ fn fig4(fa: &FileAnalysis, out: &mut Vec<Figure>) {
                     bands.push(Band {
                         points: band,
                         color: palette(k),
+                        label: "min-max over the seeds".into(),
                     });
                 }
             }
@@ -290,6 +291,7 @@ fn fig3_profiles(fa: &FileAnalysis, out: &mut Vec<Figure>) {
                 bands.push(Band {
                     points: band,
                     color: palette(k),
+                    label: "min-max over the seeds".into(),
                 });
             }
         }
@@ -397,6 +399,7 @@ fn fig10_11(
                 bands.push(Band {
                     points: band,
                     color: palette(k),
+                    label: "min-max over the seeds".into(),
                 });
             }
         }
@@ -471,6 +474,7 @@ fn fig10_11(
                 bands.push(Band {
                     points: band,
                     color: palette(colour),
+                    label: "min-max over the seeds".into(),
                 });
             }
         }

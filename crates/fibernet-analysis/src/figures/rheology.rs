@@ -64,6 +64,7 @@ fn stress_plot(groups: &[RheologyGroup], log: bool) -> Plot {
             bands.push(Band {
                 points: band,
                 color,
+                label: "mean +- one s.d. over the seeds".into(),
             });
         }
     }

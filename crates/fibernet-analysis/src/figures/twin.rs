@@ -203,6 +203,7 @@ fn extent_plot(fa: &FileAnalysis, sheet: &SheetAnalysis, out: &mut Vec<Figure>) 
             bands.push(Band {
                 points: band,
                 color: palette(2 * k),
+                label: "min-max over the seeds".into(),
             });
         }
     }

@@ -69,7 +69,7 @@ fn reproduce_smoke_end_to_end() {
     for name in FIGURES {
         let png = out.join("figures").join(format!("{name}.png"));
         let (w, h, ink) = png_stats(&png);
-        assert_eq!((w, h), (1000, 750), "{name}");
+        assert_eq!((w, h), fibernet_analysis::figures::output_size(), "{name}");
         assert!(
             ink > 0.02,
             "{name}: only {:.1} % of the pixels are drawn",
