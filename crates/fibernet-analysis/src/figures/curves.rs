@@ -1,7 +1,9 @@
 //! Line plots: E_R profiles with the `E_R = 1` line and the stretching zone
 //! shaded (Figure 4), SED profiles (Figure 3 j-l), dS against contraction
 //! (Figure 11) and orientation histograms (Figure 10). The legend stands in
-//! a column beside the data, never over it.
+//! a column beside the data, never over it; a point without data (NaN)
+//! breaks its curve (never drawn as zero); bands (seed spreads) are inside
+//! the axes.
 
 use crate::figures::DrawError;
 

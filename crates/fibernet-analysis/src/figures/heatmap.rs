@@ -1,5 +1,6 @@
 //! Heat maps over two categorical axes with a colour bar over the values
-//! shown and a separate colour for "none" (NaN), e.g. the zone of influence
+//! shown (or a fixed physical range shared by the maps compared) and a
+//! separate light grey for "none" (NaN, never a colour of the map), e.g. the zone of influence
 //! over aspect ratio x contraction (Figure 5) and the critical contraction
 //! over aspect ratio x separation (Figure 6e). Each cell may carry a note
 //! under its value (how many seeds agree); what "none" means is written in

@@ -1,7 +1,8 @@
 //! Fiber strain maps (Figures 3 d-f and 6 a-d): every element in a window,
 //! drawn in its deformed position on white, coloured by its axial strain on
 //! a diverging scale centred on zero (compression blue, tension red, both
-//! graded, near zero light grey) with a colour bar; the cells' reference
+//! graded, near zero light grey) on one scale for every map, saturating at
+//! +-1 % (the paper's threshold), with a colour bar in percent; the cells' reference
 //! outlines in black; equal scales on both axes.
 
 use crate::figures::DrawError;
@@ -152,12 +153,13 @@ pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
             .map_err(err)?;
     }
     let (_, sh) = side.dim_in_pixel();
-    let (bar, key) = side.split_vertically((sh as f64 * 0.6) as u32);
+    let (bar, key) = side.split_vertically((sh as f64 * 0.7) as u32);
+    // The bar in percent (the scale itself is the strain).
     colour_bar(
         &bar,
-        lo,
-        hi,
-        "axial strain (l - l0) / l0, saturating at +-1 %",
+        100.0 * lo,
+        100.0 * hi,
+        "axial strain (%), saturating at +-1 %",
         20,
         &strain_cmap,
     )?;

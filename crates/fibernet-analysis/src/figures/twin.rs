@@ -101,7 +101,7 @@ fn pair(
                 s.mu_pa
             ),
             sheet_map,
-            None,
+            Some("no data: the cell"),
         )),
     ));
 }
