@@ -1,7 +1,9 @@
 //! Line plots: E_R profiles with the `E_R = 1` line and the stretching zone
 //! shaded (Figure 4), SED profiles (Figure 3 j-l), dS against contraction
 //! (Figure 11) and orientation histograms (Figure 10). The legend stands in
-//! a column beside the data, never over it.
+//! a column beside the data, never over it; a point without data (NaN)
+//! breaks its curve (never drawn as zero); bands (seed spreads) are inside
+//! the axes.
 
 use crate::figures::DrawError;
 
@@ -31,6 +33,8 @@ pub struct Band {
     pub points: Vec<(f64, f64, f64)>,
     /// Colour (drawn light).
     pub color: RGBColor,
+    /// What the band spans, for the legend.
+    pub label: String,
 }
 
 /// What a line plot shows.
@@ -52,6 +56,11 @@ pub struct Plot {
     pub series: Vec<Series>,
     /// Shaded bands, drawn under the curves.
     pub bands: Vec<Band>,
+    /// Lines of text under the legend (e.g. where a curve has no data).
+    pub notes: Vec<String>,
+    /// Vertical spans `(x0, x1)` shaded light grey with their legend text
+    /// (e.g. the sector a claim uses).
+    pub spans: Vec<(f64, f64, String)>,
 }
 
 fn bounds(p: &Plot) -> (f64, f64, f64, f64) {
@@ -59,6 +68,11 @@ fn bounds(p: &Plot) -> (f64, f64, f64, f64) {
         .series
         .iter()
         .flat_map(|s| s.points.iter().copied())
+        .chain(
+            p.bands
+                .iter()
+                .flat_map(|b| b.points.iter().flat_map(|&(x, l, h)| [(x, l), (x, h)])),
+        )
         .filter(|&(x, y)| visible(p, x, y))
         .collect();
     let (mut x0, mut x1, mut y0, mut y1) = pts.iter().fold(
@@ -72,6 +86,18 @@ fn bounds(p: &Plot) -> (f64, f64, f64, f64) {
     );
     if pts.is_empty() {
         (x0, x1, y0, y1) = (0.0, 1.0, 0.1, 10.0);
+    }
+    // The x axis spans every sample, with data or not (a gap stays visible),
+    // and the shaded spans.
+    for x in p
+        .series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|q| q.0))
+        .chain(p.spans.iter().flat_map(|s| [s.0, s.1]))
+        .filter(|&x| x.is_finite() && (!p.log_x || x > 0.0))
+    {
+        x0 = x0.min(x);
+        x1 = x1.max(x);
     }
     if p.unit_line {
         y0 = y0.min(0.5);
@@ -110,6 +136,21 @@ pub fn tick(v: f64) -> String {
     }
 }
 
+/// A tick label; on a log axis only the 1, 2, 5 of each decade (the
+/// others stay unlabelled, so labels never crowd).
+fn axis_tick(v: f64, log: bool) -> String {
+    if log && v > 0.0 {
+        let m = v / 10f64.powf(v.log10().floor());
+        if ![1.0, 2.0, 5.0, 10.0]
+            .iter()
+            .any(|k| (m - k).abs() < 1e-6 * k)
+        {
+            return String::new();
+        }
+    }
+    tick(v)
+}
+
 /// A point that can be drawn on the plot's axes.
 fn visible(p: &Plot, x: f64, y: f64) -> bool {
     x.is_finite() && y.is_finite() && (!p.log_y || y > 0.0) && (!p.log_x || x > 0.0)
@@ -121,7 +162,7 @@ pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
     p: &Plot,
 ) -> Result<(), DrawError> {
     let (x0, x1, y0, y1) = bounds(p);
-    let body = area.titled(&p.title, (FONT, 21)).map_err(err)?;
+    let body = super::layout::titled(area, &p.title)?;
     let (w, _) = body.dim_in_pixel();
     let (main, side) = body.split_horizontally((w as f64 * 0.76) as u32);
     let mut cb = ChartBuilder::on(&main);
@@ -133,11 +174,11 @@ pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
                 .configure_mesh()
                 .x_desc(&p.x_desc)
                 .y_desc(&p.y_desc)
-                .x_label_formatter(&|v| tick(*v))
-                .y_label_formatter(&|v| tick(*v))
-                .label_style((FONT, 16))
+                .x_label_formatter(&|v| axis_tick(*v, p.log_x))
+                .y_label_formatter(&|v| axis_tick(*v, p.log_y))
+                .label_style((FONT, 17))
                 .axis_desc_style((FONT, 18))
-                .light_line_style(RGBColor(235, 235, 235))
+                .light_line_style(TRANSPARENT)
                 .draw()
                 .map_err(err)?;
             if p.unit_line {
@@ -168,25 +209,41 @@ pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
                         .map_err(err)?;
                 }
             }
+            for &(a, b, _) in &p.spans {
+                chart
+                    .draw_series(std::iter::once(Rectangle::new(
+                        [(a.max(x0), y0), (b.min(x1), y1)],
+                        SPAN.filled(),
+                    )))
+                    .map_err(err)?;
+            }
             for s in &p.series {
-                let pts: Vec<(f64, f64)> = s
+                // A point without data (NaN) breaks the line: no data is never drawn.
+                let runs: Vec<Vec<(f64, f64)>> = s
                     .points
-                    .iter()
-                    .copied()
-                    .filter(|&(x, y)| visible(p, x, y))
+                    .split(|&(x, y)| !visible(p, x, y))
+                    .filter(|r| !r.is_empty())
+                    .map(|r| r.to_vec())
                     .collect();
                 let c = s.color;
-                if s.dashed {
-                    chart
-                        .draw_series(LineSeries::new(pts.clone(), c.stroke_width(1)))
-                        .map_err(err)?;
-                    chart
-                        .draw_series(pts.iter().map(|&q| Circle::new(q, 3, c.filled())))
-                        .map_err(err)?;
-                } else {
-                    chart
-                        .draw_series(LineSeries::new(pts, c.stroke_width(3)))
-                        .map_err(err)?;
+                for pts in runs {
+                    if s.dashed {
+                        chart
+                            .draw_series(LineSeries::new(pts.clone(), c.stroke_width(1)))
+                            .map_err(err)?;
+                        chart
+                            .draw_series(pts.iter().map(|&q| Circle::new(q, 4, c.filled())))
+                            .map_err(err)?;
+                    } else {
+                        chart
+                            .draw_series(LineSeries::new(pts.clone(), c.stroke_width(3)))
+                            .map_err(err)?;
+                        if pts.len() == 1 {
+                            chart
+                                .draw_series(pts.iter().map(|&q| Circle::new(q, 4, c.filled())))
+                                .map_err(err)?;
+                        }
+                    }
                 }
             }
         }};
@@ -223,8 +280,20 @@ pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
             "E_R > 1: stretching".into(),
         ));
     }
-    legend(&side, 40, &entries)
+    let mut band_labels: Vec<&str> = p.bands.iter().map(|b| b.label.as_str()).collect();
+    band_labels.dedup();
+    for l in band_labels {
+        entries.push((Mark::Fill(RGBColor(200, 215, 230)), format!("shaded: {l}")));
+    }
+    for (_, _, label) in &p.spans {
+        entries.push((Mark::Fill(SPAN), label.clone()));
+    }
+    let bottom = legend(&side, 40, &entries)?;
+    super::layout::text_lines(&side, bottom + 10, &p.notes).map(|_| ())
 }
+
+/// Colour of the shaded spans.
+const SPAN: RGBColor = RGBColor(225, 225, 225);
 
 /// Colours for a family of curves.
 pub fn palette(k: usize) -> RGBColor {

@@ -1,6 +1,7 @@
 //! Raster maps (SED maps, Figure 3 g-i; displacement maps, Figure 7):
 //! pixel values on a log or linear viridis scale with a colour bar over the
-//! values shown, pixels without data left white, an optional threshold
+//! values shown (or a range shared with the maps it is compared with),
+//! pixels without data left white (zero is a colour), an optional threshold
 //! drawn as a contour over the field (the field stays visible), the cells'
 //! reference outlines on top; equal scales on both axes.
 
@@ -23,7 +24,8 @@ pub struct RasterMap {
     pub title: String,
     /// The pixels (NaN: no data).
     pub raster: Raster,
-    /// Colour scale on log10 of the values (zeros and no data left white).
+    /// Colour scale on log10 of the values (zeros take the bottom colour;
+    /// only no data is left white).
     pub log: bool,
     /// Colour bar description.
     pub bar_desc: String,
@@ -48,8 +50,11 @@ impl RasterMap {
         if self.log {
             if v > 0.0 {
                 v.log10()
-            } else {
+            } else if v.is_nan() {
                 f64::NAN
+            } else {
+                // Zero: drawn at the bottom colour (data, never blank).
+                f64::NEG_INFINITY
             }
         } else {
             v
@@ -75,6 +80,16 @@ impl RasterMap {
     }
 }
 
+impl RasterMap {
+    /// The colour of a pixel of value `v`, `None` (blank, white) only
+    /// without data: a zero on a log scale takes the bottom colour.
+    pub fn pixel_colour(&self, v: f64) -> Option<RGBColor> {
+        let (lo, hi) = self.colour_range();
+        let t = self.scaled(v);
+        (!t.is_nan()).then(|| viridis(((t - lo) / (hi - lo)).clamp(0.0, 1.0)))
+    }
+}
+
 /// Draw a raster map into `area`.
 pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
     area: &DrawingArea<DB, Shift>,
@@ -82,7 +97,7 @@ pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
 ) -> Result<(), DrawError> {
     let r = &m.raster;
     let (lo, hi) = m.colour_range();
-    let body = area.titled(&m.title, (FONT, 21)).map_err(err)?;
+    let body = super::layout::titled(area, &m.title)?;
     let (w, _) = body.dim_in_pixel();
     let (main, side) = body.split_horizontally((w as f64 * 0.8) as u32);
     let (x0, y0) = (r.origin[0], r.origin[1]);
@@ -106,6 +121,10 @@ pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
         .disable_mesh()
         .x_desc("x (um)")
         .y_desc("y (um)")
+        .x_labels(6)
+        .y_labels(6)
+        .x_label_formatter(&|v| super::curves::tick(*v))
+        .y_label_formatter(&|v| super::curves::tick(*v))
         .label_style((FONT, 15))
         .axis_desc_style((FONT, 17))
         .draw()
@@ -117,12 +136,8 @@ pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
             (0..r.ny)
                 .flat_map(|j| (0..r.nx).map(move |i| (i, j)))
                 .filter_map(|(i, j)| {
-                    let t = m.scaled(at(i, j));
-                    if !t.is_finite() {
-                        return None;
-                    }
+                    let c = m.pixel_colour(at(i, j))?;
                     let (xa, ya) = (x0 + i as f64 * px, y0 + j as f64 * px);
-                    let c = viridis(((t - lo) / (hi - lo)).clamp(0.0, 1.0));
                     Some(Rectangle::new([(xa, ya), (xa + px, ya + px)], c.filled()))
                 }),
         )
@@ -181,7 +196,7 @@ pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
         }
     }
     let (_, sh) = side.dim_in_pixel();
-    let (bar, key) = side.split_vertically((sh as f64 * 0.78) as u32);
+    let (bar, key) = side.split_vertically((sh as f64 * 0.6) as u32);
     colour_bar(&bar, lo, hi, &m.bar_desc, 20, &viridis)?;
     let mut entries = vec![(Mark::Halo(WHITE), "cell (reference)".to_string())];
     if m.threshold.is_some() {
@@ -190,5 +205,5 @@ pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
     if r.values.iter().any(|v| v.is_nan()) && m.empty_label.is_some() {
         entries.push((Mark::Fill(WHITE), m.empty_label.clone().unwrap_or_default()));
     }
-    legend(&key, 5, &entries)
+    legend(&key, 5, &entries).map(|_| ())
 }

@@ -1,7 +1,8 @@
 //! Fiber strain maps (Figures 3 d-f and 6 a-d): every element in a window,
 //! drawn in its deformed position on white, coloured by its axial strain on
 //! a diverging scale centred on zero (compression blue, tension red, both
-//! graded, near zero light grey) with a colour bar; the cells' reference
+//! graded, near zero light grey) on one scale for every map, saturating at
+//! +-1 % (the paper's threshold), with a colour bar in percent; the cells' reference
 //! outlines in black; equal scales on both axes.
 
 use crate::figures::DrawError;
@@ -31,6 +32,9 @@ pub struct StrainMap {
     /// Cells to outline.
     pub cells: Vec<Ellipse>,
 }
+
+/// The colour scale's end: 1 % strain (the paper's threshold).
+pub const STRAIN_RANGE: f64 = 0.01;
 
 const COMPRESSION: (f64, f64, f64) = (30.0, 70.0, 220.0);
 const NEUTRAL: (f64, f64, f64) = (205.0, 205.0, 205.0);
@@ -87,22 +91,11 @@ impl StrainMap {
         }
     }
 
-    /// The symmetric strain range of the colour scale: the 90th percentile
-    /// of `|strain|` in the window, at least 0.5 % (larger strains saturate).
+    /// The strain range of the colour scale, the same on every strain map:
+    /// +-1 %, the paper's threshold of a stretched fiber (larger strains
+    /// saturate), so maps side by side compare.
     pub fn colour_range(&self) -> (f64, f64) {
-        let mut a: Vec<f64> = self
-            .segments
-            .iter()
-            .map(|s| s.2.abs())
-            .filter(|x| x.is_finite())
-            .collect();
-        a.sort_by(f64::total_cmp);
-        let p90 = a
-            .get(((a.len() as f64 * 0.9) as usize).min(a.len().saturating_sub(1)))
-            .copied()
-            .unwrap_or(0.0);
-        let s = p90.max(0.005);
-        (-s, s)
+        (-STRAIN_RANGE, STRAIN_RANGE)
     }
 }
 
@@ -111,7 +104,7 @@ pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
     area: &DrawingArea<DB, Shift>,
     m: &StrainMap,
 ) -> Result<(), DrawError> {
-    let body = area.titled(&m.title, (FONT, 21)).map_err(err)?;
+    let body = super::layout::titled(area, &m.title)?;
     let (w, _) = body.dim_in_pixel();
     let (main, side) = body.split_horizontally((w as f64 * 0.8) as u32);
     let (x, y) = (
@@ -130,6 +123,10 @@ pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
         .disable_mesh()
         .x_desc("x (um)")
         .y_desc("y (um)")
+        .x_labels(6)
+        .y_labels(6)
+        .x_label_formatter(&|v| super::curves::tick(*v))
+        .y_label_formatter(&|v| super::curves::tick(*v))
         .label_style((FONT, 15))
         .axis_desc_style((FONT, 17))
         .draw()
@@ -156,12 +153,13 @@ pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
             .map_err(err)?;
     }
     let (_, sh) = side.dim_in_pixel();
-    let (bar, key) = side.split_vertically((sh as f64 * 0.78) as u32);
+    let (bar, key) = side.split_vertically((sh as f64 * 0.7) as u32);
+    // The bar in percent (the scale itself is the strain).
     colour_bar(
         &bar,
-        lo,
-        hi,
-        "axial strain (l - l0) / l0, saturating beyond",
+        100.0 * lo,
+        100.0 * hi,
+        "axial strain (%), saturating at +-1 %",
         20,
         &strain_cmap,
     )?;
@@ -174,4 +172,5 @@ pub fn draw<DB: DrawingBackend<ErrorType: 'static>>(
             (Mark::Line(BLACK), "cell (reference)".into()),
         ],
     )
+    .map(|_| ())
 }

@@ -96,6 +96,8 @@ pub fn figures(a: &Atlas) -> Vec<Figure> {
                 nonnegative: true,
                 contour: None,
                 colour_cap: Some(200.0),
+                range: None,
+                none_text: "none".into(),
             }),
         });
     }
