@@ -246,9 +246,22 @@ impl CellSweep {
                 r.n_el, r.above_rad, r.first_pass_steps
             ));
         }
+        let edge = match &self.far_field {
+            None => "domain edge clamped".to_string(),
+            Some(f) => format!(
+                "the network region surrounded by a continuum far field (a neo-Hookean sheet of mu = {} Pa, {}, \
+                 out to {} domain widths, clamped there; the measures read the network region only)",
+                f.mu_pa.map_or("?".into(), |m| m.to_string()),
+                match f.bulk_modulus_pa {
+                    None => "incompressible".to_string(),
+                    Some(k) => format!("bulk modulus {k} Pa"),
+                },
+                f.size_factor
+            ),
+        };
         format!(
             "2D Mikado network, L = {} um, {density}, fiber radius {} um, E = {} MPa, {elements}, \
-             {beam} corotational beams; cells of area {} um^2 contracting isotropically, domain edge clamped. \
+             {beam} corotational beams; cells of area {} um^2 contracting isotropically, {edge}. \
              E_R is the ratio of summed stretching to summed bending energy in {} um rings (seeds pooled). {}",
             self.network.fiber_length_um,
             self.material.radius_um,

@@ -81,6 +81,19 @@ pub fn write_report(
         file_bytes: std::fs::metadata(results).map(|m| m.len()).unwrap_or(0),
     };
     let mut preamble = report::preamble(&facts, fa);
+    if let SweepSpec::Cell(c) = &spec {
+        if c.far_field.is_some() {
+            preamble.push(
+                "Far field: the boundary check (and its column beside each claim) reads the energy within one fiber \
+                 length of the network region's edge, where the continuum takes over; its 2 % rule was made for a \
+                 clamped edge. The domain convergence of these networks with the far field was measured apart \
+                 (fibernet BENCHMARKS.md, domain convergence): zones unchanged and the cell pressure within a few \
+                 percent when the network region grows from 450 to 800 um (calibrated network) or from 100 to \
+                 180 um (default network)."
+                    .to_string(),
+            );
+        }
+    }
     if let Some(p) = r.beside {
         preamble.push(format!(
             "Beside each claim: the answers of another run, read from `{}`{}.",

@@ -502,7 +502,7 @@ fn sed_claim(scenes: &[SceneAnalysis], ar: f64, la: bool, paper: f64) -> Claim {
     // The path error is the preamble's (measured per tolerance in the
     // path-tolerance study); the domain error is not converged.
     let text = format!(
-        "{} (mean over seeds; {}); a near-cell value: with a clamped edge rings 1-3 E_R moved by up to 35 % in a 25 % larger domain (fibernet BENCHMARKS.md, domain-size check); the spread is the seeds'",
+        "{} (mean over seeds; {}); a near-cell value, its domain error given by the boundary check beside it (with a clamped edge rings 1-3 E_R moved by up to 35 % in a 25 % larger domain; with the far field by up to 7 % from 100 to 180 um: fibernet BENCHMARKS.md); the spread is the seeds'",
         fmt_opt(v, "J/m^3", "none"),
         fmt_spread(&sp, "J/m^3", "a value")
     );

@@ -100,19 +100,31 @@ fn sed_reversal(claims: &[Claim]) -> Option<String> {
     })
 }
 
-/// Alignment about equal along LA and SA.
+/// Alignment along LA not stronger than along SA (the paper has LA 2.5
+/// times SA): about the same when the means lie within a factor 1.25 and
+/// the seed ranges overlap, reversed when LA's mean is below 0.8 of SA's.
 fn equal_alignment(claims: &[Claim]) -> Option<String> {
     let (la, sa) = (by_key(claims, "ds_la")?, by_key(claims, "ds_sa")?);
     let (l, s) = (seeds(la)?, seeds(sa)?);
-    overlap(&l, &s).then(|| {
-        format!(
-            "Alignment is about the same along LA and SA around an AR 16 cell (dS {} and {}, seed ranges overlapping), where the paper has {} against {}.",
-            sig(l.mean, 2),
-            sig(s.mean, 2),
-            about(la),
-            about(sa)
-        )
-    })
+    let r = l.mean / s.mean;
+    let values = format!(
+        "dS {} along LA and {} along SA, means over seeds; the paper {} and {}",
+        sig(l.mean, 2),
+        sig(s.mean, 2),
+        about(la),
+        about(sa)
+    );
+    if r < 0.8 {
+        Some(format!(
+            "Around an AR 16 cell fibers align more along SA than along LA ({values}): the paper's order reversed."
+        ))
+    } else if r <= 1.25 && overlap(&l, &s) {
+        Some(format!(
+            "Around an AR 16 cell fibers align about as much along SA as along LA ({values})."
+        ))
+    } else {
+        None
+    }
 }
 
 /// The shear knee depends on its definition.

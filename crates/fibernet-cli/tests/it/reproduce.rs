@@ -28,7 +28,7 @@ fn png_stats(p: &Path) -> (u32, u32, f64) {
     (info.width, info.height, coloured as f64 / n as f64)
 }
 
-const FIGURES: [&str; 23] = [
+const FIGURES: [&str; 25] = [
     "fig3_sed_profiles",
     "fig3_sed_map_ar1",
     "fig3_sed_map_ar4",
@@ -47,7 +47,9 @@ const FIGURES: [&str; 23] = [
     "fig8_shear_stress",
     "fig8_shear_stress_loglog",
     "fig9a_fiber_energy",
+    "fig9a_fiber_force",
     "fig9b_network_energy",
+    "fig9b_network_stress",
     "fig7a_network_ar1",
     "fig7b_sheet_ar1",
     "fig7e_displacement_decay",
