@@ -115,9 +115,14 @@ pub fn field_map(
     }
 }
 
-/// Analyse a sheet record: the zone per step on a map of `pixel_um`
-/// pixels at `threshold_um`, and the decay at the last step in bins of
-/// `r0 / 4`.
+/// Fine pixels of the sheet's displacement zone: `r0 / FINE`.
+const FINE: f64 = 100.0;
+/// The most fine pixels along a side of the zone's window.
+const MAX_FINE: f64 = 2000.0;
+
+/// Analyse a sheet record: the zone per step at `threshold_um` (found on a
+/// map of `pixel_um` pixels, measured on pixels of `r0 / 100` over a window
+/// around it), and the decay at the last step in bins of `r0 / 4`.
 pub fn analyze_sheet(
     rec: &SceneRecord,
     pixel_um: f64,
@@ -157,18 +162,36 @@ pub fn analyze_sheet(
         ..Default::default()
     };
     let half = [data.domain_um[0] / 2.0, data.domain_um[1] / 2.0];
+    let map = |u: &[[f64; 3]], pixel: f64, window: [f64; 2]| {
+        let mut m = Raster::around(data.cells_centre(), pixel, window);
+        field_map(
+            &data.nodes,
+            rec.mesh.element_type,
+            &rec.mesh.connectivity,
+            u,
+            &mut m,
+        );
+        m
+    };
     let zones = displacement
         .iter()
         .map(|u| {
-            let mut m = Raster::around(data.cells_centre(), pixel_um, half);
-            field_map(
-                &data.nodes,
-                rec.mesh.element_type,
-                &rec.mesh.connectivity,
-                u,
-                &mut m,
-            );
-            displacement::zone(&data, u, &m, threshold_um)
+            // The connected region found on `pixel_um` pixels over the whole
+            // sheet, then measured again on pixels of r0 / FINE (at most
+            // MAX_FINE a side) over a window that holds it with two coarse
+            // pixels to spare: the extents to about 1 % of r0.
+            let coarse = displacement::zone(&data, u, &map(u, pixel_um, half), threshold_um);
+            let r0 = data.r0_um;
+            let shift = (data.cells[0].centre[0] - data.cells_centre()[0]).abs();
+            let reach = coarse.connected_la_over_r0.max(coarse.connected_sa_over_r0) * r0
+                + shift
+                + 2.0 * pixel_um;
+            let window = [half[0].min(reach), half[1].min(reach)];
+            let fine = (r0 / FINE).max(2.0 * window[0].max(window[1]) / MAX_FINE);
+            if fine >= pixel_um {
+                return coarse;
+            }
+            displacement::zone(&data, u, &map(u, fine, window), threshold_um)
         })
         .collect();
     let r0 = data.r0_um;

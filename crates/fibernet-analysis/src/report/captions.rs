@@ -20,14 +20,7 @@ fn seeds(n: usize) -> String {
 
 /// The seeds per aspect ratio of the single cells ("AR 1: 2 seeds, AR 16: 2 seeds").
 fn all_single_seeds(fa: &FileAnalysis) -> String {
-    let mut ars: Vec<f64> = fa
-        .scenes
-        .iter()
-        .filter(|s| s.separation_um.is_none())
-        .map(|s| s.aspect_ratio)
-        .collect();
-    ars.sort_by(f64::total_cmp);
-    ars.dedup();
+    let ars = super::single_aspect_ratios(&fa.scenes);
     ars.iter()
         .map(|&a| format!("AR {a}: {}", single_seeds(fa, a)))
         .collect::<Vec<_>>()

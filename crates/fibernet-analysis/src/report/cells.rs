@@ -203,13 +203,7 @@ fn sa_bending_claim(scenes: &[SceneAnalysis]) -> Claim {
         "holds",
         Expect::Holds,
     );
-    let mut ars: Vec<f64> = scenes
-        .iter()
-        .filter(|s| s.separation_um.is_none())
-        .map(|s| s.aspect_ratio)
-        .collect();
-    ars.sort_by(f64::total_cmp);
-    ars.dedup();
+    let ars = super::single_aspect_ratios(scenes);
     let mut parts = Vec::new();
     let mut holds = true;
     let mut used = Vec::new();

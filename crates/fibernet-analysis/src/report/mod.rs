@@ -345,6 +345,18 @@ fn crossed_in(counts: &[usize]) -> String {
     }
 }
 
+/// The aspect ratios of the single-cell scenes, sorted, each once.
+fn single_aspect_ratios(scenes: &[SceneAnalysis]) -> Vec<f64> {
+    let mut ars: Vec<f64> = scenes
+        .iter()
+        .filter(|s| s.separation_um.is_none())
+        .map(|s| s.aspect_ratio)
+        .collect();
+    ars.sort_by(f64::total_cmp);
+    ars.dedup();
+    ars
+}
+
 /// Each member that reached step `k`, with `k` (the members a value at
 /// step `k` pools).
 fn at_step<'a>(m: &[&'a SceneAnalysis], k: usize) -> Vec<(&'a SceneAnalysis, usize)> {

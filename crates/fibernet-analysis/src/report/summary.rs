@@ -164,14 +164,7 @@ fn no_tract(claims: &[Claim]) -> Option<String> {
 /// What the seeds can settle.
 fn seed_line(fa: &FileAnalysis) -> String {
     let mut counts: Vec<usize> = Vec::new();
-    let mut ars: Vec<f64> = fa
-        .scenes
-        .iter()
-        .filter(|s| s.separation_um.is_none())
-        .map(|s| s.aspect_ratio)
-        .collect();
-    ars.sort_by(f64::total_cmp);
-    ars.dedup();
+    let ars = super::single_aspect_ratios(&fa.scenes);
     for ar in &ars {
         counts.push(
             fa.scenes

@@ -6,3 +6,4 @@ mod path_independence;
 mod presets;
 mod record_codec;
 mod refinement;
+mod sheet_zone;
