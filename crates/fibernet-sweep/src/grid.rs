@@ -259,12 +259,18 @@ impl CellSweep {
                 f.size_factor
             ),
         };
+        let radius = if (self.material.radius_um - 0.125).abs() < 1e-12 {
+            "0.125 um (the paper writes 250 nm; with it this network is stretching dominated everywhere \
+             at small strain, against the paper's premise: fibernet docs/model.md)"
+                .to_string()
+        } else {
+            format!("{} um", self.material.radius_um)
+        };
         format!(
-            "2D Mikado network, L = {} um, {density}, fiber radius {} um, E = {} MPa, {elements}, \
+            "2D Mikado network, L = {} um, {density}, fiber radius {radius}, E = {} MPa, {elements}, \
              {beam} corotational beams; cells of area {} um^2 contracting isotropically, {edge}. \
              E_R is the ratio of summed stretching to summed bending energy in {} um rings (seeds pooled). {}",
             self.network.fiber_length_um,
-            self.material.radius_um,
             self.material.young_modulus_pa / 1e6,
             self.cells.area_um2,
             ring_width_um,

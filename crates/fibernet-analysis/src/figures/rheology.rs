@@ -246,7 +246,25 @@ pub fn figures(fa: &FileAnalysis, out: &mut Vec<Figure>) {
             stress_plot(groups, true),
         ));
     }
-    if let Some(f) = fa.fibers.first() {
+    // The fiber the report's claim reads: the network's own fiber length
+    // (that of the 3 mg/ml shear ensemble), else the longest run.
+    let network_l = groups
+        .iter()
+        .find(|g| g.network.concentration_mg_ml == Some(3.0))
+        .or(groups.first())
+        .map(|g| g.network.fiber_length_um);
+    let fiber = network_l
+        .and_then(|l| {
+            fa.fibers
+                .iter()
+                .find(|f| (f.length_um - l).abs() < 1e-9 * l)
+        })
+        .or_else(|| {
+            fa.fibers
+                .iter()
+                .max_by(|a, b| a.length_um.total_cmp(&b.length_um))
+        });
+    if let Some(f) = fiber {
         out.push(figure(
             "fig9a_fiber_energy",
             shares_plot(

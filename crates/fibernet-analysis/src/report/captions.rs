@@ -42,6 +42,11 @@ pub fn caption(name: &str, fa: &FileAnalysis) -> String {
             .count(),
     );
     let shear: usize = fa.rheology.iter().map(|g| g.ids.len()).sum();
+    let shear3 = fa
+        .rheology
+        .iter()
+        .find(|g| g.network.concentration_mg_ml == Some(3.0))
+        .map_or("no 3 mg/ml ensemble".into(), |g| seeds(g.ids.len()));
     let ar = ar_of(name);
     let one = |what: &str| {
         format!(
@@ -64,10 +69,10 @@ pub fn caption(name: &str, fa: &FileAnalysis) -> String {
             all_single_seeds(fa)
         ),
         "fig6_strain_two_cells" => format!(
-            "Paper Fig. 6 a-d. Fiber strain between two cells at the largest contraction; one network of the pairs run ({pairs} in all)."
+            "Paper Fig. 6 a-d. Fiber strain between two cells at the largest contraction; one network of the pairs run ({pairs} pair scenes in all)."
         ),
         "fig6e_critical_contraction" => format!(
-            "Paper Fig. 6e. Critical contraction at which a stretching-dominated tract joins two cells, over aspect ratio and separation, from strip energies pooled over the seeds ({pairs} in all)."
+            "Paper Fig. 6e. Critical contraction at which a stretching-dominated tract joins two cells, over aspect ratio and separation, from strip energies pooled over the seeds of each pair ({pairs} pair scenes in all); the seeds' own values are printed under each cell."
         ),
         "fig10_orientation" => format!(
             "Paper Fig. 10. Fiber orientation distribution around the AR 16 cell before and at the largest contraction, and the sector within 5 degrees of the axes that the alignment claims read ({}).",
@@ -93,15 +98,21 @@ pub fn caption(name: &str, fa: &FileAnalysis) -> String {
             single_seeds(fa, 1.0)
         ),
         "fig8_shear_stress" | "fig8_shear_stress_loglog" => format!(
-            "Paper Fig. 8. Shear stress against strain of square boxes in simple shear at each concentration run ({} boxes in all), linear{} axes.",
+            "Paper Fig. 8. Shear stress against strain of square boxes in simple shear at each concentration run ({} boxes in all), {} axes.",
             shear,
-            if name.ends_with("loglog") { " and logarithmic" } else { "" }
+            if name.ends_with("loglog") { "logarithmic" } else { "linear" }
         ),
-        "fig9a_fiber_energy" | "fig9a_fiber_force" => {
-            "Paper Fig. 9a. One fiber clamped at its base, its top moved sideways: stretching and bending energy (or force) against strain, for each fiber length run.".into()
+        "fig9a_fiber_energy" => {
+            "Paper Fig. 9a. One fiber of the network's length clamped at its base, its top moved sideways: the stretching and bending shares of its energy against strain (the fiber the report's claim reads).".into()
         }
-        "fig9b_network_energy" | "fig9b_network_stress" => format!(
-            "Paper Fig. 9b. The 3 mg/ml networks in simple shear: energy shares (or stress with the small-strain fit and both knees) against strain ({shear} boxes in all)."
+        "fig9a_fiber_force" => {
+            "Beside paper Fig. 9a. The same fiber's sideways force against strain, with its small-strain fit and knee.".into()
+        }
+        "fig9b_network_energy" => format!(
+            "Paper Fig. 9b. The 3 mg/ml networks in simple shear: the stretching and bending shares of the energy against strain ({shear3})."
+        ),
+        "fig9b_network_stress" => format!(
+            "Beside paper Fig. 9b. The 3 mg/ml networks' shear stress against strain with the small-strain fit G0 gamma and both knees ({shear3})."
         ),
         _ if name.starts_with("fig3_strain_ar") => one(
             "Paper Fig. 3 a-c. Fiber strain around the cell at 25 % contraction.",

@@ -60,7 +60,7 @@ fn zone_claim(scenes: &[SceneAnalysis], ar: f64, eps: f64, c: Claim, which: Prof
         pct(longest(&m)[k]),
         fmt_opt(pooled, "r0", "no zone")
     );
-    c.answer_seeds(every_seed(&sp), sp, text)
+    c.answer_per_seed(every_seed(&sp), per, text)
         .on_path(path_at(&at_step(&m, k)))
 }
 
@@ -190,12 +190,14 @@ fn onset_claim(scenes: &[SceneAnalysis]) -> Claim {
         per_seed(&per, &word, &not_reached, "%", "an onset"),
         onset.map_or(not_reached.clone(), word)
     );
-    c.answer_seeds(every_seed(&sp), sp, text)
+    c.answer_per_seed(every_seed(&sp), per, text)
         .on_path(path_at(&at_step(&m, axis.len().saturating_sub(1))))
 }
 
 /// Fig. 4d: along SA the deformation is entirely bending dominated at 50 %:
-/// every SA ring of the pooled profile of every aspect ratio has E_R < 1.
+/// every SA ring of every aspect ratio has E_R < 1, judged per seed (each
+/// seed's own rings; the seeds' verdicts combine as for any ensemble) with
+/// the pooled profile's largest ring beside it.
 fn sa_bending_claim(scenes: &[SceneAnalysis]) -> Claim {
     let c = claim(
         "Along SA the deformation is entirely bending dominated at 50 % contraction (every SA ring E_R < 1, every aspect ratio)",
@@ -203,48 +205,63 @@ fn sa_bending_claim(scenes: &[SceneAnalysis]) -> Claim {
         "holds",
         Expect::Holds,
     );
+    let worst_of = |rings: &[crate::rings::Ring]| {
+        rings
+            .iter()
+            .enumerate()
+            .filter(|(_, r)| r.count > 0)
+            .map(|(j, r)| (r.ratio(), j))
+            .fold((f64::NEG_INFINITY, 0), |a, b| if b.0 > a.0 { b } else { a })
+    };
     let ars = super::single_aspect_ratios(scenes);
     let mut parts = Vec::new();
-    let mut holds = true;
     let mut used = Vec::new();
+    // Per seed (scene order within each aspect ratio): 1 when every SA ring
+    // of that seed is below 1 at every aspect ratio it has.
+    let mut per: Vec<(u64, bool)> = Vec::new();
     for ar in ars {
         let m = members(scenes, ar);
         let Some(k) = step_near(&longest(&m), 0.5) else {
             continue;
         };
         used.extend(at_step(&m, k));
-        let profiles: Vec<_> = m
-            .iter()
-            .filter(|s| s.sa.len() > k)
-            .map(|s| s.sa[k].as_slice())
-            .collect();
-        let pooled = pool_rings(&profiles);
-        let (worst, at) = pooled
-            .iter()
-            .enumerate()
-            .filter(|(_, r)| r.count > 0)
-            .map(|(j, r)| (r.ratio(), j))
-            .fold((f64::NEG_INFINITY, 0), |a, b| if b.0 > a.0 { b } else { a });
-        holds &= worst < 1.0;
+        let with: Vec<_> = m.iter().filter(|s| s.sa.len() > k).collect();
+        let profiles: Vec<_> = with.iter().map(|s| s.sa[k].as_slice()).collect();
+        let (worst, at) = worst_of(&pool_rings(&profiles));
+        let seeds_worst: Vec<f64> = profiles.iter().map(|p| worst_of(p).0).collect();
+        for (s, w) in with.iter().zip(&seeds_worst) {
+            match per.iter_mut().find(|(seed, _)| *seed == s.seed) {
+                Some((_, ok)) => *ok &= *w < 1.0,
+                None => per.push((s.seed, *w < 1.0)),
+            }
+        }
         parts.push(format!(
-            "AR {ar}: largest SA ring E_R {} (ring {}, {} seeds)",
+            "AR {ar}: largest SA ring E_R per seed {} (pooled {}, ring {})",
+            seeds_worst
+                .iter()
+                .map(|&w| sig(w, 2))
+                .collect::<Vec<_>>()
+                .join(", "),
             sig(worst, 2),
-            at + 1,
-            profiles.len()
+            at + 1
         ));
     }
     if parts.is_empty() {
         return c.missing("no single-cell scene at 50 %");
     }
-    c.answer(
-        Some(if holds { 1.0 } else { 0.0 }),
-        format!(
-            "{}: {}",
-            if holds { "holds" } else { "does not hold" },
-            parts.join("; ")
-        ),
-    )
-    .on_path(path_at(&used))
+    let values: Vec<Option<f64>> = per
+        .iter()
+        .map(|(_, ok)| Some(if *ok { 1.0 } else { 0.0 }))
+        .collect();
+    let holding = per.iter().filter(|(_, ok)| *ok).count();
+    let head = match (holding, per.len()) {
+        (h, n) if h == n => "holds in every seed".to_string(),
+        (0, _) => "holds in no seed".to_string(),
+        (h, n) => format!("holds in {h} of {n} seeds"),
+    };
+    let value = (holding == per.len()).then_some(1.0).or(Some(0.0));
+    c.answer_per_seed(value, values, format!("{head}: {}", parts.join("; ")))
+        .on_path(path_at(&used))
 }
 
 fn critical_claim(fa: &FileAnalysis, ar: f64, paper: f64) -> Claim {
@@ -272,7 +289,8 @@ fn critical_claim(fa: &FileAnalysis, ar: f64, paper: f64) -> Claim {
         .iter()
         .map(|s| s.critical_contraction)
         .collect();
-    let seeds_text = if per.len() == sp.n + sp.n_none {
+    let exact = per.len() == sp.n + sp.n_none;
+    let seeds_text = if exact {
         per_seed(&per, &pct, &not_reached, "%", "a tract")
     } else {
         fmt_spread(&sp, "%", "a tract")
@@ -285,8 +303,12 @@ fn critical_claim(fa: &FileAnalysis, ar: f64, paper: f64) -> Claim {
         .into_iter()
         .map(|s| (s, s.contraction.len().saturating_sub(1)))
         .collect();
-    c.answer_seeds(every_seed(&sp), sp, text)
-        .on_path(path_at(&pairs))
+    let c = if exact {
+        c.answer_per_seed(every_seed(&sp), per, text)
+    } else {
+        c.answer_seeds(every_seed(&sp), sp, text)
+    };
+    c.on_path(path_at(&pairs))
 }
 
 /// The pairs of AR `ar` 50 um apart that the two-cell diagram pools (a
@@ -314,6 +336,9 @@ fn spindle_at_large(scenes: &[SceneAnalysis]) -> Result<(Vec<&SceneAnalysis>, us
     }
 }
 
+/// The mean over seeds, every seed's value, the contraction and the path.
+type SeedChange = (Option<f64>, Vec<Option<f64>>, f64, super::PathOf);
+
 /// The change of an orientation measure of AR 16 from the reference state
 /// to its largest contraction (at least 50 %), per seed: `change(initial, final)`
 /// of the LA (`la`) or SA sector. The values, their spread and the contraction.
@@ -321,7 +346,7 @@ fn spindle_orientation_change(
     scenes: &[SceneAnalysis],
     la: bool,
     change: &dyn Fn(&Orientation, &Orientation) -> f64,
-) -> Result<(Option<f64>, Spread, f64, super::PathOf), String> {
+) -> Result<SeedChange, String> {
     let (m, k, eps) = spindle_at_large(scenes)?;
     let vals: Vec<Option<f64>> = m
         .iter()
@@ -335,7 +360,7 @@ fn spindle_orientation_change(
     let sp = spread(&vals);
     Ok((
         (sp.n > 0).then_some(sp.mean),
-        sp,
+        vals,
         eps,
         path_at(&at_step(&m, k)),
     ))
@@ -351,14 +376,14 @@ fn alignment_claim(scenes: &[SceneAnalysis], la: bool) -> Claim {
     );
     match spindle_orientation_change(scenes, la, &|i, f| f.s - i.s) {
         Err(why) => c.missing(&why),
-        Ok((v, sp, eps, path)) => {
+        Ok((v, vals, eps, path)) => {
             let text = format!(
                 "{} (mean over seeds) at {} ({})",
                 fmt_opt(v, "", "none"),
                 pct(eps),
-                fmt_spread(&sp, "", "a value")
+                per_seed(&vals, &|x| sig(x, 2), "none", "", "a value")
             );
-            c.answer_seeds(v, sp, text).on_path(path)
+            c.answer_per_seed(v, vals, text).on_path(path)
         }
     }
 }
@@ -381,14 +406,14 @@ fn aligned_fraction_claim(scenes: &[SceneAnalysis], la: bool) -> Claim {
     );
     match spindle_orientation_change(scenes, la, &|i, f| f.aligned_fraction - i.aligned_fraction) {
         Err(why) => c.missing(&why),
-        Ok((v, sp, eps, path)) => {
+        Ok((v, vals, eps, path)) => {
             let text = format!(
                 "{} at {} (mean over seeds; {})",
                 fmt_opt(v, "%", "none"),
                 pct(eps),
-                fmt_spread(&sp, "%", "a value")
+                per_seed(&vals, &pct, "none", "%", "a value")
             );
-            c.answer_seeds(v, sp, text).on_path(path)
+            c.answer_per_seed(v, vals, text).on_path(path)
         }
     }
 }
@@ -407,29 +432,28 @@ fn displacement_claim(scenes: &[SceneAnalysis]) -> Claim {
     let Some(k) = axis.len().checked_sub(1) else {
         return c.missing("no AR 1 scene");
     };
-    let pick = |f: &dyn Fn(&crate::displacement::DisplacementZone) -> f64| -> Spread {
-        spread(
-            &m.iter()
-                .filter_map(|s| s.displacement_zone.get(k))
-                .map(|z| Some(f(z)))
-                .collect::<Vec<_>>(),
-        )
+    let values = |f: &dyn Fn(&crate::displacement::DisplacementZone) -> f64| {
+        m.iter()
+            .filter_map(|s| s.displacement_zone.get(k))
+            .map(|z| Some(f(z)))
+            .collect::<Vec<_>>()
     };
+    let la_values = values(&|z| z.connected_la_over_r0);
     let (la, sa, far) = (
-        pick(&|z| z.connected_la_over_r0),
-        pick(&|z| z.connected_sa_over_r0),
-        pick(&|z| z.la_extent_over_r0.max(z.sa_extent_over_r0)),
+        spread(&la_values),
+        spread(&values(&|z| z.connected_sa_over_r0)),
+        spread(&values(&|z| z.la_extent_over_r0.max(z.sa_extent_over_r0))),
     );
     let v = (la.n > 0).then_some(la.mean);
     let text = format!(
-        "{} along LA, {} r0 along SA (means over seeds; LA {}); the farthest single node above 1 um at {} r0; at {}",
+        "{} along LA, {} r0 along SA (means over seeds; LA {}); the farthest single node above 1 um at {} r0 (mean over seeds); at {}",
         fmt_opt(v, "r0", "none"),
         sig(sa.mean, 2),
         fmt_spread(&la, "r0", "a region"),
         sig(far.mean, 2),
         pct(axis[k])
     );
-    c.answer_seeds(v, la, text)
+    c.answer_per_seed(v, la_values, text)
         .on_path(path_at(&at_step(&m, k)))
 }
 
@@ -500,7 +524,7 @@ fn sed_claim(scenes: &[SceneAnalysis], ar: f64, la: bool, paper: f64) -> Claim {
         fmt_opt(v, "J/m^3", "none"),
         fmt_spread(&sp, "J/m^3", "a value")
     );
-    c.answer_seeds(v, sp, text)
+    c.answer_per_seed(v, vals, text)
         .on_path(path_at(&at_step(&m, k)))
 }
 

@@ -10,8 +10,9 @@
 //! holds here. "none" (no zone, no tract) against a value disagrees. Where
 //! the number is an ensemble, the verdict is the seeds': it agrees when
 //! every seed's value lies in the band, disagrees when none does (a seed
-//! without a value counts as outside), and is "undetermined" when the range
-//! of the seeds' values straddles the band's edge. A claim the run has no
+//! without a value counts as outside), and is "undetermined" when some seeds
+//! lie in it and some do not ([`verdict_of_values`]; for an ensemble known
+//! by its range alone, when more than two seeds span the band's edge). A claim the run has no
 //! data for (a scene kind, an aspect ratio or a contraction it did not run)
 //! is "not in this run". Nothing is tuned to match.
 
@@ -74,6 +75,11 @@ pub struct Claim {
     /// the seeds' ([`verdict_of_seeds`]).
     #[serde(default, skip_serializing_if = "Option::is_none", with = "spread_json")]
     pub seeds: Option<Spread>,
+    /// Every seed's value behind an ensemble number, in seed order (none:
+    /// no zone, onset or tract); the verdict is theirs when given
+    /// ([`verdict_of_values`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub seed_values: Vec<Option<f64>>,
     /// The scenes behind the number (ids), for the boundary-check marks.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub scenes: Vec<String>,
@@ -148,6 +154,32 @@ pub fn set_beside(claims: &mut [Claim], other: &[Claim]) {
     }
 }
 
+/// Is `v` in the band of `expect` (within 30 % of a value, or under a bound)?
+fn in_band(expect: Expect, v: f64) -> bool {
+    match expect {
+        Expect::About(p) => (v - p).abs() <= 0.3 * p.abs(),
+        Expect::Below(b) => v < b,
+        Expect::Holds => v == 1.0,
+    }
+}
+
+/// The verdict on every seed's value of an ensemble number: "agrees" when
+/// each lies in the band of `expect`, "disagrees" when none does (a seed
+/// without a value counts as outside), "undetermined" otherwise.
+pub fn verdict_of_values(expect: Expect, values: &[Option<f64>]) -> &'static str {
+    let inside = values
+        .iter()
+        .filter(|v| v.is_some_and(|x| in_band(expect, x)))
+        .count();
+    if values.is_empty() || inside == 0 {
+        "disagrees"
+    } else if inside == values.len() {
+        "agrees"
+    } else {
+        "undetermined"
+    }
+}
+
 /// The verdict on the seeds' values `sp` of an ensemble number against
 /// `expect`: "agrees" when every seed lies in the band, "disagrees" when
 /// none does (seeds without a value count as outside: no zone, no tract),
@@ -167,6 +199,13 @@ pub fn verdict_of_seeds(expect: Expect, value: Option<f64>, sp: &Spread) -> &'st
     };
     if sp.n == 0 {
         return "disagrees";
+    }
+    // With at most two values, the smallest and largest are the values.
+    if sp.n <= 2 {
+        let mut v = vec![Some(sp.min), Some(sp.max)];
+        v.truncate(sp.n);
+        v.extend(std::iter::repeat_n(None, sp.n_none));
+        return verdict_of_values(expect, &v);
     }
     let all_in = sp.n_none == 0 && inside(sp.min) && inside(sp.max);
     let all_out =
@@ -210,6 +249,7 @@ fn claim(claim: &str, source: &str, paper: &str, expect: Expect) -> Claim {
         this_run: "not in this run".into(),
         verdict: verdict(expect, None, false).into(),
         seeds: None,
+        seed_values: Vec::new(),
         scenes: Vec::new(),
         beside: None,
         path: "-".into(),
@@ -237,6 +277,22 @@ impl Claim {
     /// Name the claim for the summary.
     fn keyed(mut self, key: &str) -> Self {
         self.key = key.into();
+        self
+    }
+
+    /// The answer of an ensemble whose every seed's value is known: the
+    /// verdict is theirs ([`verdict_of_values`]).
+    fn answer_per_seed(
+        mut self,
+        value: Option<f64>,
+        per: Vec<Option<f64>>,
+        this_run: String,
+    ) -> Self {
+        self.verdict = verdict_of_values(self.expect, &per).into();
+        self.value = value;
+        self.seeds = Some(crate::ensemble::spread(&per));
+        self.seed_values = per;
+        self.this_run = this_run;
         self
     }
 

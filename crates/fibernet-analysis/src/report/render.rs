@@ -41,6 +41,14 @@ fn boundary_mark(c: &Claim, fa: &FileAnalysis) -> String {
     if c.scenes.is_empty() {
         return "-".into();
     }
+    let checked = fa
+        .table
+        .iter()
+        .filter(|e| e.boundary_share.is_finite() && c.scenes.contains(&e.id))
+        .count();
+    if checked == 0 {
+        return "n/a (no network edge)".into();
+    }
     let warned: Vec<&str> = fa
         .table
         .iter()
@@ -66,6 +74,15 @@ fn html_inline(t: &str) -> String {
         .replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;");
+    // **bold** (outside code spans) as <b>.
+    let mut bold = String::new();
+    for (k, part) in esc.split("**").enumerate() {
+        if k > 0 {
+            bold.push_str(if k % 2 == 1 { "<b>" } else { "</b>" });
+        }
+        bold.push_str(part);
+    }
+    let esc = bold;
     let mut out = String::new();
     for (k, part) in esc.split('`').enumerate() {
         if k % 2 == 1 {
@@ -175,7 +192,7 @@ fn blocks(
             "AR",
             "seed",
             "steps",
-            "last load",
+            "last load (contraction or strain)",
             "boundary share",
             "saddle steps",
             "limit points",
@@ -199,7 +216,11 @@ fn blocks(
                     num(e.aspect_ratio, 0),
                     e.seed.to_string(),
                     format!("{}/{}", e.steps.0, e.steps.1),
-                    num(e.last_load, 3),
+                    if e.last_load.is_finite() {
+                        super::format::pct(e.last_load)
+                    } else {
+                        "-".into()
+                    },
                     if e.boundary_share.is_finite() {
                         format!(
                             "{:.1} %{}",

@@ -45,15 +45,17 @@ fn overlap(a: &Spread, b: &Spread) -> bool {
 /// The tally line.
 fn tally(claims: &[Claim]) -> String {
     let count = |v: &str| claims.iter().filter(|c| c.verdict == v).count();
+    let are = |n: usize| if n == 1 { "is" } else { "are" };
+    let (u, m) = (count("undetermined"), count("not in this run"));
     format!(
         "**{} of {} claims agree** with the paper (within 30 % of its value, or as stated, in every seed), \
-         {} disagree (in every seed), {} are undetermined (the seeds fall on both sides of the 30 % band) \
-         and {} are not in this run. Nothing was tuned to a number of the paper.",
+         {} disagree (in every seed), {u} {} undetermined (some seeds in the 30 % band, some not) \
+         and {m} {} not in this run. Nothing was tuned to a number of the paper.",
         count("agrees"),
         claims.len(),
         count("disagrees"),
-        count("undetermined"),
-        count("not in this run")
+        are(u),
+        are(m)
     )
 }
 
@@ -83,10 +85,20 @@ fn sed_reversal(claims: &[Claim]) -> Option<String> {
             continue;
         };
         if s > l {
+            // In every seed only when the seeds' ranges do not overlap.
+            let every = match (seeds(la), seeds(sa)) {
+                (Some(a), Some(b)) => b.min > a.max,
+                _ => false,
+            };
             parts.push(format!(
-                "AR {ar}: {} against {} J/m^3, the paper {} against {}",
+                "AR {ar}: {} against {} J/m^3, {}; the paper {} against {}",
                 sig(s, 2),
                 sig(l, 2),
+                if every {
+                    "in every seed"
+                } else {
+                    "in the means only (the seed ranges overlap)"
+                },
                 about(sa),
                 about(la)
             ));
@@ -183,7 +195,7 @@ fn seed_line(fa: &FileAnalysis) -> String {
         format!("{lo}-{hi}")
     };
     format!(
-        "Each cell ensemble pools {n} random networks (seeds). That settles a verdict only where every seed falls on the same side of the 30 % band; it cannot resolve differences smaller than the seed spread, which the claims table gives as ranges."
+        "Each cell ensemble pools {n} random networks (seeds). That settles a verdict only where every seed falls on the same side of the 30 % band; it cannot resolve differences smaller than the seed spread, which the claims table gives per seed or as ranges. Near-cell numbers also carry the domain's error (the boundary check beside each claim)."
     )
 }
 

@@ -5,7 +5,7 @@ use fibernet_analysis::analysis::{analyze_scene, Options};
 use fibernet_analysis::ensemble::Spread;
 use fibernet_analysis::file::{analyze_all, FileAnalysis, Parts, Source, Use};
 use fibernet_analysis::interaction::{empty_bins, joined};
-use fibernet_analysis::report::{verdict, verdict_of_seeds, Expect};
+use fibernet_analysis::report::{verdict, verdict_of_seeds, verdict_of_values, Expect};
 use fibernet_analysis::{AnalysisError, SceneData};
 use fibernet_core::geometry::Ellipse;
 use fibernet_core::mesh::{ElementType, Mesh};
@@ -64,15 +64,37 @@ fn ensemble_verdicts_are_the_seeds() {
         verdict_of_seeds(about, Some(10.0), &sp(2, 0, 5.0, 12.0)),
         "undetermined"
     );
-    // A range spanning the whole band is undetermined too.
+    // Two seeds on both sides, neither in the band: exact, disagrees; with
+    // a third seed unknown between them, undetermined.
     assert_eq!(
         verdict_of_seeds(about, None, &sp(2, 0, 1.0, 50.0)),
+        "disagrees"
+    );
+    assert_eq!(
+        verdict_of_seeds(about, None, &sp(3, 0, 1.0, 50.0)),
         "undetermined"
     );
     // One seed in the band, one without a value.
     assert_eq!(
         verdict_of_seeds(about, None, &sp(1, 1, 9.0, 9.0)),
         "undetermined"
+    );
+    // Two seeds on both sides of the band, neither in it: both outside.
+    assert_eq!(
+        verdict_of_seeds(Expect::About(30.0), None, &sp(2, 0, 0.93, 620.0)),
+        "disagrees"
+    );
+    assert_eq!(
+        verdict_of_values(Expect::About(30.0), &[Some(0.93), Some(620.0), Some(31.0)]),
+        "undetermined"
+    );
+    assert_eq!(
+        verdict_of_values(Expect::About(30.0), &[Some(0.93), Some(620.0), None]),
+        "disagrees"
+    );
+    assert_eq!(
+        verdict_of_values(Expect::About(30.0), &[Some(25.0), Some(35.0)]),
+        "agrees"
     );
     // One seed far off, one without: both outside.
     assert_eq!(

@@ -137,6 +137,9 @@ fn reproduce_smoke_end_to_end() {
             let parsed: fibernet_analysis::report::Claim =
                 serde_json::from_value(row.clone()).unwrap();
             let want = match &parsed.seeds {
+                _ if !parsed.seed_values.is_empty() => {
+                    fibernet_analysis::report::verdict_of_values(parsed.expect, &parsed.seed_values)
+                }
                 Some(sp) => {
                     fibernet_analysis::report::verdict_of_seeds(parsed.expect, parsed.value, sp)
                 }

@@ -7,13 +7,14 @@ use fibernet_sweep::plan::SweepSpec;
 fn every_sweep_preset_plans() {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/sweeps");
     let expected = [
-        ("smoke.toml", 12),
-        ("quick.toml", 21),
-        ("paper.toml", 139),
+        ("smoke.toml", 13),
+        ("quick.toml", 23),
+        ("paper.toml", 141),
         ("paper-single-cell.toml", 20),
         ("shear.toml", 16),
         ("calibration.toml", 12),
         ("calibrated.toml", 124),
+        ("calibrated-far-field.toml", 20),
     ];
     let mut seen = 0;
     for entry in std::fs::read_dir(dir).unwrap() {
