@@ -182,16 +182,26 @@ pub fn analyze_sheet(
             // pixels to spare: the extents to about 1 % of r0.
             let coarse = displacement::zone(&data, u, &map(u, pixel_um, half), threshold_um);
             let r0 = data.r0_um;
-            let shift = (data.cells[0].centre[0] - data.cells_centre()[0]).abs();
-            let reach = coarse.connected_la_over_r0.max(coarse.connected_sa_over_r0) * r0
-                + shift
-                + 2.0 * pixel_um;
+            let (c0, c) = (data.cells[0].centre, data.cells_centre());
+            let shift = (c0[0] - c[0]).hypot(c0[1] - c[1]);
+            let extent = coarse.connected_la_over_r0.max(coarse.connected_sa_over_r0) * r0;
+            let reach = extent.max(data.cells[0].a) + shift + 2.0 * pixel_um;
             let window = [half[0].min(reach), half[1].min(reach)];
             let fine = (r0 / FINE).max(2.0 * window[0].max(window[1]) / MAX_FINE);
             if fine >= pixel_um {
                 return coarse;
             }
-            displacement::zone(&data, u, &map(u, fine, window), threshold_um)
+            let z = displacement::zone(&data, u, &map(u, fine, window), threshold_um);
+            // A region reaching into the window's margin may run on past
+            // it: keep the whole-sheet map's answer then.
+            let fine_extent = z.connected_la_over_r0.max(z.connected_sa_over_r0) * r0;
+            let clipped = (window[0] < half[0] || window[1] < half[1])
+                && fine_extent + shift > reach - pixel_um;
+            if clipped {
+                coarse
+            } else {
+                z
+            }
         })
         .collect();
     let r0 = data.r0_um;

@@ -160,7 +160,16 @@ fn main() {
                     let o = match (find((ar, seed, w as u64, far)), reference) {
                         (Ok(o), Ok(reference)) => (o, reference),
                         (Err(e), _) | (_, Err(e)) => {
-                            println!("| {ar} | {seed} | {w} | {edge} | {} |", e.replace('|', "/"));
+                            let whose = if find((ar, seed, w as u64, far)).is_err() {
+                                "this scene"
+                            } else {
+                                "the reference (largest domain)"
+                            };
+                            println!(
+                                "| {ar} | {seed} | {w} | {edge} | {whose}: {} |{}",
+                                e.replace('|', "/"),
+                                " - |".repeat(8)
+                            );
                             continue;
                         }
                     };

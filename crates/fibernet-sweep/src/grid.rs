@@ -251,7 +251,10 @@ impl CellSweep {
             Some(f) => format!(
                 "the network region surrounded by a continuum far field (a neo-Hookean sheet of mu = {} Pa, {}, \
                  out to {} domain widths, clamped there; the measures read the network region only)",
-                f.mu_pa.map_or("?".into(), |m| m.to_string()),
+                f.mu_pa.map_or_else(
+                    || format!("? ({})", f.mu_source),
+                    |m| fibernet_analysis::report::format::sig(m, 3)
+                ),
                 match f.bulk_modulus_pa {
                     None => "incompressible".to_string(),
                     Some(k) => format!("bulk modulus {k} Pa"),

@@ -86,10 +86,10 @@ pub fn write_report(
             preamble.push(
                 "Far field: the boundary check (and its column beside each claim) reads the energy within one fiber \
                  length of the network region's edge, where the continuum takes over; its 2 % rule was made for a \
-                 clamped edge. The domain convergence of these networks with the far field was measured apart \
-                 (fibernet BENCHMARKS.md, domain convergence): zones unchanged and the cell pressure within a few \
-                 percent when the network region grows from 450 to 800 um (calibrated network) or from 100 to \
-                 180 um (default network)."
+                 clamped edge. Domain convergence with the far field was measured apart (fibernet BENCHMARKS.md, \
+                 domain convergence): for the calibrated network the zones at 50 % did not change and the cell \
+                 pressure changed by 2-6 % from 450 to 800 um; for the default network the cell pressure by at \
+                 most 2 % and rings 1-3 by at most 7 % from 100 to 180 um. Other networks: not measured."
                     .to_string(),
             );
         }

@@ -8,7 +8,7 @@ use super::raster::RasterMap;
 use super::strain_map::StrainMap;
 use super::{Chart, Figure};
 use crate::analysis::SceneAnalysis;
-use crate::data::{in_la_quadrant, polar, SceneData};
+use crate::data::SceneData;
 use crate::ensemble::pool_rings;
 use crate::error::AnalysisError;
 use crate::file::{FileAnalysis, Source};
@@ -324,32 +324,14 @@ const HIST_BIN_DEG: f64 = 5.0;
 /// first bin is the aligned sector (within 5 degrees of the axis).
 fn folded_histograms(scene: &SceneData, disp: Option<&[[f64; 3]]>, radius: f64) -> [Vec<f64>; 2] {
     let nb = (90.0 / HIST_BIN_DEG).round() as usize;
-    let cell = scene.cells[0];
     let mut h = [vec![0.0; nb], vec![0.0; nb]];
     let mut w = [0.0; 2];
-    for (e, &[i, j]) in scene.elements.iter().enumerate() {
-        let (r, phi) = polar(&cell, scene.midpoint(e));
-        if r > radius {
-            continue;
-        }
-        let (mut a, mut b) = (scene.nodes[i as usize], scene.nodes[j as usize]);
-        if let Some(d) = disp {
-            a = [a[0] + d[i as usize][0], a[1] + d[i as usize][1]];
-            b = [b[0] + d[j as usize][0], b[1] + d[j as usize][1]];
-        }
-        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-        let len = dx.hypot(dy);
-        let la = in_la_quadrant(phi);
-        let mut theta = dy.atan2(dx) - cell.angle;
-        if !la {
-            theta -= std::f64::consts::FRAC_PI_2;
-        }
+    crate::orientation::for_each_element(scene, disp, radius, |k, theta, len| {
         let t = theta.rem_euclid(std::f64::consts::PI);
         let dev = t.min(std::f64::consts::PI - t).to_degrees();
-        let k = usize::from(!la);
         h[k][((dev / HIST_BIN_DEG) as usize).min(nb - 1)] += len;
         w[k] += len;
-    }
+    });
     for k in 0..2 {
         for v in h[k].iter_mut() {
             *v = if w[k] > 0.0 { *v / w[k] } else { f64::NAN };

@@ -57,11 +57,12 @@ pub fn caption(name: &str, fa: &FileAnalysis) -> String {
     };
     match name {
         "fig3_sed_profiles" => format!(
-            "Paper Fig. 3 j-l. Strain energy density of the 2 um rings along LA and SA against r / r0 from the cell centre, at 25 % contraction; means over the seeds ({}).",
+            "Paper Fig. 3 j-l. Strain energy density of the {} um rings along LA and SA against r / r0 from the cell centre, at the step nearest 25 % contraction; means over the seeds ({}).",
+            fa.options.rings.width_um,
             all_single_seeds(fa)
         ),
         "fig5_zone_of_influence" => format!(
-            "Paper Fig. 5. Zone of influence along LA (r / r0 of the last stretching-dominated ring adjoining the cell) over aspect ratio and contraction, from rings pooled over the seeds ({}); under each value the seeds that have a zone.",
+            "Paper Fig. 5. Zone of influence along LA (r / r0 of the last stretching-dominated ring adjoining the cell) over aspect ratio and contraction, from rings pooled over the seeds ({}); where a cell has room, the seeds that have a zone under its value.",
             all_single_seeds(fa)
         ),
         "fig5_zone_spread" => format!(
@@ -72,11 +73,11 @@ pub fn caption(name: &str, fa: &FileAnalysis) -> String {
             "Paper Fig. 6 a-d. Fiber strain between two cells at the largest contraction; one network of the pairs run ({pairs} pair scenes in all)."
         ),
         "fig6e_critical_contraction" => format!(
-            "Paper Fig. 6e. Critical contraction at which a stretching-dominated tract joins two cells, over aspect ratio and separation, from strip energies pooled over the seeds of each pair ({pairs} pair scenes in all); the seeds' own values are printed under each cell."
+            "Paper Fig. 6e. Critical contraction at which a stretching-dominated tract joins two cells, over aspect ratio and separation, from strip energies pooled over the seeds of each pair ({pairs} pair scenes in all); where a cell has room, how many seeds form a tract and their range under its value."
         ),
         "fig10_orientation" => format!(
-            "Paper Fig. 10. Fiber orientation distribution around the AR 16 cell before and at the largest contraction, and the sector within 5 degrees of the axes that the alignment claims read ({}).",
-            single_seeds(fa, 16.0)
+            "Paper Fig. 10. Fiber orientation distribution around the most elongated cell run, before and at the largest contraction, and the sector within 5 degrees of the axes that the alignment claims read ({}).",
+            single_seeds(fa, super::single_aspect_ratios(&fa.scenes).last().copied().unwrap_or(f64::NAN))
         ),
         "fig11_alignment" => format!(
             "Paper Fig. 11. Alignment dS = S - S_initial along LA and SA against contraction, means over the seeds ({}).",
@@ -124,7 +125,7 @@ pub fn caption(name: &str, fa: &FileAnalysis) -> String {
             "Paper Fig. 7. Displacement |u| around the cell at the largest contraction, with the |u| = 1 um contour.",
         ),
         _ if name.starts_with("fig4_energy_ratio_ar") => format!(
-            "Paper Fig. 4. Ring E_R = E_stretch / E_bend along LA and SA against r / r0 from the cell centre, at 10, 25, 40 and 50 % contraction, rings pooled over {} of AR {}.",
+            "Paper Fig. 4. Ring E_R = E_stretch / E_bend along LA and SA against r / r0 from the cell centre, at the steps nearest 10, 25, 40 and 50 % contraction, rings pooled over {} of AR {}.",
             ar.map_or("?".into(), |a| single_seeds(fa, a)),
             ar.map_or("?".into(), |a| a.to_string())
         ),

@@ -12,11 +12,14 @@ use crate::ensemble::{pool_rings, spread, zone_ensemble, zone_of, Profile, Sprea
 use crate::file::FileAnalysis;
 use crate::orientation::Orientation;
 
+/// The single cells of aspect ratio `ar`, in seed order.
 fn members(scenes: &[SceneAnalysis], ar: f64) -> Vec<&SceneAnalysis> {
-    scenes
+    let mut m: Vec<&SceneAnalysis> = scenes
         .iter()
         .filter(|s| s.separation_um.is_none() && (s.aspect_ratio - ar).abs() < 1e-9)
-        .collect()
+        .collect();
+    m.sort_by_key(|s| s.seed);
+    m
 }
 
 /// The step of `c` within 0.03 of `eps`, if any.
@@ -315,14 +318,17 @@ fn critical_claim(fa: &FileAnalysis, ar: f64, paper: f64) -> Claim {
 /// study's base point only).
 fn pair_scenes(fa: &FileAnalysis, ar: f64) -> Vec<&SceneAnalysis> {
     let variants = fa.scenes.iter().any(|s| !crate::study::is_base(&s.id));
-    fa.scenes
+    let mut pairs: Vec<&SceneAnalysis> = fa
+        .scenes
         .iter()
         .filter(|s| {
             (!variants || crate::study::is_base(&s.id))
                 && (s.aspect_ratio - ar).abs() < 1e-9
                 && s.separation_um.is_some_and(|d| (d - 50.0).abs() < 1e-9)
         })
-        .collect()
+        .collect();
+    pairs.sort_by_key(|s| s.seed);
+    pairs
 }
 
 /// The AR 16 members at their largest contraction, if it is at least 50 %.

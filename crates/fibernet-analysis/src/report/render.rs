@@ -56,16 +56,34 @@ fn boundary_mark(c: &Claim, fa: &FileAnalysis) -> String {
         .map(|e| e.id.as_str())
         .collect();
     if warned.is_empty() {
-        let n = c.scenes.len();
+        let n = checked;
         format!("passed ({n} scene{})", if n == 1 { "" } else { "s" })
     } else {
         format!(
             "{} of {} scenes warned (!): {}",
             warned.len(),
-            c.scenes.len(),
+            checked,
             warned.join(", ")
         )
     }
+}
+
+/// `**bold**` pairs as `<b>`; an unpaired `**` stays as it is.
+fn bold(t: &str) -> String {
+    let parts: Vec<&str> = t.split("**").collect();
+    let mut out = String::new();
+    for (k, part) in parts.iter().enumerate() {
+        if k > 0 {
+            let paired = k % 2 == 0 || k + 1 < parts.len();
+            out.push_str(match (paired, k % 2) {
+                (true, 1) => "<b>",
+                (true, _) => "</b>",
+                (false, _) => "**",
+            });
+        }
+        out.push_str(part);
+    }
+    out
 }
 
 /// Inline code: text between backticks.
@@ -74,15 +92,6 @@ fn html_inline(t: &str) -> String {
         .replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;");
-    // **bold** (outside code spans) as <b>.
-    let mut bold = String::new();
-    for (k, part) in esc.split("**").enumerate() {
-        if k > 0 {
-            bold.push_str(if k % 2 == 1 { "<b>" } else { "</b>" });
-        }
-        bold.push_str(part);
-    }
-    let esc = bold;
     let mut out = String::new();
     for (k, part) in esc.split('`').enumerate() {
         if k % 2 == 1 {
@@ -90,7 +99,7 @@ fn html_inline(t: &str) -> String {
             out.push_str(part);
             out.push_str("</code>");
         } else {
-            out.push_str(part);
+            out.push_str(&bold(part));
         }
     }
     out

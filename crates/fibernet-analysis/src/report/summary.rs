@@ -118,7 +118,9 @@ fn sed_reversal(claims: &[Claim]) -> Option<String> {
 fn equal_alignment(claims: &[Claim]) -> Option<String> {
     let (la, sa) = (by_key(claims, "ds_la")?, by_key(claims, "ds_sa")?);
     let (l, s) = (seeds(la)?, seeds(sa)?);
-    let r = l.mean / s.mean;
+    if !(s.mean > 0.0 && l.mean.is_finite()) {
+        return None;
+    }
     let values = format!(
         "dS {} along LA and {} along SA, means over seeds; the paper {} and {}",
         sig(l.mean, 2),
@@ -126,11 +128,11 @@ fn equal_alignment(claims: &[Claim]) -> Option<String> {
         about(la),
         about(sa)
     );
-    if r < 0.8 {
+    if l.mean < 0.8 * s.mean {
         Some(format!(
             "Around an AR 16 cell fibers align more along SA than along LA ({values}): the paper's order reversed."
         ))
-    } else if r <= 1.25 && overlap(&l, &s) {
+    } else if l.mean <= 1.25 * s.mean && overlap(&l, &s) {
         Some(format!(
             "Around an AR 16 cell fibers align about as much along SA as along LA ({values})."
         ))
@@ -148,9 +150,18 @@ fn knee(claims: &[Claim]) -> Option<String> {
     if e.verdict == m.verdict {
         return None;
     }
+    // The row's own words: "31 %", "not reached by 50 %", "from the first step".
     let word = |c: &Claim| {
-        c.value
-            .map_or("no knee".to_string(), |v| format!("{} %", sig(v, 2)))
+        c.value.map_or_else(
+            || {
+                c.this_run
+                    .split(" (mean curve)")
+                    .next()
+                    .unwrap_or("none")
+                    .to_string()
+            },
+            |v| format!("{} %", sig(v, 2)),
+        )
     };
     Some(format!(
         "The shear knee at 3 mg/ml depends on its definition: {} where total stretching overtakes bending ({}), {} where the tangent modulus reaches 2 G0 ({}), against the paper's ~10 %.",
@@ -165,10 +176,10 @@ fn knee(claims: &[Claim]) -> Option<String> {
 fn no_tract(claims: &[Claim]) -> Option<String> {
     let c = by_key(claims, "critical_ar1")?;
     let sp = seeds(c)?;
-    (sp.n == 0).then(|| {
+    (sp.n == 0 && sp.n_none > 0).then(|| {
         format!(
-            "Two circular cells 50 um apart never form a stretching-dominated tract within the contractions run, in {} of {} seeds (the paper: at ~80 %).",
-            sp.n_none, sp.n_none
+            "Two circular cells 50 um apart never form a stretching-dominated tract within the contractions run, in any of {} seeds (the paper: at ~80 %).",
+            sp.n_none
         )
     })
 }

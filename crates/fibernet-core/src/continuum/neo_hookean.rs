@@ -35,7 +35,9 @@
 //!
 //! At small strain it is linear isotropic in the plane with shear modulus
 //! `mu` and bulk modulus `K`: `W = mu eps:eps + lambda / 2 (tr eps)^2`
-//! (tested). At `J <= 0` either energy is infinite.
+//! (tested). With `K < mu` (`lambda < 0`) the energy has no lower bound as
+//! `J -> 0`, so sheets require `K >= mu` (a 2-D Poisson ratio `>= 0`). At
+//! `J <= 0` either energy is infinite.
 
 use nalgebra::{Matrix2, SMatrix};
 

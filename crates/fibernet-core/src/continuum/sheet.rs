@@ -249,6 +249,15 @@ pub(crate) fn check_mesh(
         ("thickness_um", material.thickness_um),
         ("bulk_modulus_pa", material.bulk_modulus_pa.unwrap_or(1.0)),
     ] {
+        if field == "bulk_modulus_pa" && material.bulk_modulus_pa.is_some() && v < material.mu_pa {
+            return Err(CoreError::invalid(
+                format!("{prefix}{field}"),
+                format!(
+                    "must be >= mu_pa ({}: a 2-D Poisson ratio >= 0, below which the energy is unbounded as J -> 0), got {v}",
+                    material.mu_pa
+                ),
+            ));
+        }
         if !(v.is_finite() && v > 0.0) {
             return Err(CoreError::invalid(
                 format!("{prefix}{field}"),

@@ -94,10 +94,17 @@ impl FarFieldSpec {
                 "is required: the network's G0 in Pa (or `fibernet run --mu-from FILE` with a shear ensemble)",
             ));
         };
-        let k = self.bulk_modulus_pa.unwrap_or(1.0);
+        // K >= mu (2-D Poisson ratio >= 0): below it the compressible
+        // energy has no lower bound as J -> 0.
+        let k = self.bulk_modulus_pa.unwrap_or(mu);
         let rules: [(&str, f64, bool, &str); 6] = [
             ("far_field.mu_pa", mu, mu > 0.0, "> 0"),
-            ("far_field.bulk_modulus_pa", k, k > 0.0, "> 0"),
+            (
+                "far_field.bulk_modulus_pa",
+                k,
+                k >= mu,
+                ">= far_field.mu_pa",
+            ),
             (
                 "far_field.size_factor",
                 self.size_factor,

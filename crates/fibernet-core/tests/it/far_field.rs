@@ -76,9 +76,10 @@ const SHEET: SheetMaterial = SheetMaterial {
     thickness_um: 1.0,
 };
 
-/// A compressible sheet: bulk modulus half the shear modulus (`lambda < 0`).
+/// A compressible sheet whose bulk modulus equals its shear modulus
+/// (`lambda = 0`: a 2-D Poisson ratio of 0, the softest allowed).
 const COMPRESSIBLE: SheetMaterial = SheetMaterial {
-    bulk_modulus_pa: Some(50.0),
+    bulk_modulus_pa: Some(100.0),
     ..SHEET
 };
 
@@ -366,9 +367,9 @@ fn bad_far_fields_are_refused_with_the_field_and_the_rule() {
     );
     let e = refused("[far_field]\nmu_pa = -5.0\n");
     assert!(e.contains("far_field.mu_pa") && e.contains("> 0"), "{e}");
-    let e = refused("[far_field]\nmu_pa = 975.0\nbulk_modulus_pa = 0.0\n");
+    let e = refused("[far_field]\nmu_pa = 975.0\nbulk_modulus_pa = 500.0\n");
     assert!(
-        e.contains("far_field.bulk_modulus_pa") && e.contains("> 0"),
+        e.contains("far_field.bulk_modulus_pa") && e.contains(">= far_field.mu_pa"),
         "{e}"
     );
     let e = refused("[far_field]\nmu_pa = 975.0\nsize_factor = 1.5\n");
@@ -640,7 +641,7 @@ fn the_far_field_decays_as_the_plane_solution() {
     // every node); the strength is that of the held circle within 3 %: the
     // edge is held at its vertices only, the sheet between them free, as
     // between fiber ends (2 % softer at this spacing). The same for a
-    // compressible sheet whose bulk modulus is half its shear modulus, and
+    // compressible sheet whose bulk modulus equals its shear modulus, and
     // one 20 times stiffer in bulk: the decay does not see the bulk modulus.
     for sheet_material in [
         SHEET,
