@@ -13,6 +13,7 @@ use crate::ensemble::pool_rings;
 use crate::error::AnalysisError;
 use crate::file::{FileAnalysis, Source};
 use crate::rings::Ring;
+use plotters::style::RGBColor;
 
 /// The single-cell analyses of aspect ratio `ar`.
 pub fn members(fa: &FileAnalysis, ar: f64) -> Vec<&SceneAnalysis> {
@@ -76,6 +77,17 @@ fn seed_band(curves: &[Vec<(f64, f64)>], positive: bool) -> Vec<(f64, f64, f64)>
             Some((v[0].0, lo, hi))
         })
         .collect()
+}
+
+/// The seeds' range of `curves` as a band drawn in `color`, if two seeds
+/// have values somewhere ([`seed_band`]).
+pub(crate) fn band_of(curves: &[Vec<(f64, f64)>], color: RGBColor, positive: bool) -> Option<Band> {
+    let points = seed_band(curves, positive);
+    (!points.is_empty()).then(|| Band {
+        points,
+        color,
+        label: "min-max over the seeds".into(),
+    })
 }
 
 /// The mean over seeds of curves that share their `x` (NaN where no seed
@@ -220,14 +232,7 @@ fn fig4(fa: &FileAnalysis, out: &mut Vec<Figure>) {
                             .collect()
                     })
                     .collect();
-                let band = seed_band(&curves, true);
-                if !band.is_empty() {
-                    bands.push(Band {
-                        points: band,
-                        color: palette(k),
-                        label: "min-max over the seeds".into(),
-                    });
-                }
+                bands.extend(band_of(&curves, palette(k), true));
             }
         }
         let plot = Plot {
@@ -286,14 +291,7 @@ fn fig3_profiles(fa: &FileAnalysis, out: &mut Vec<Figure>) {
                 color: palette(k),
                 dashed,
             });
-            let band = seed_band(&curves, true);
-            if !band.is_empty() {
-                bands.push(Band {
-                    points: band,
-                    color: palette(k),
-                    label: "min-max over the seeds".into(),
-                });
-            }
+            bands.extend(band_of(&curves, palette(k), true));
         }
     }
     let plot = Plot {
@@ -376,14 +374,7 @@ fn fig10_11(
                 color: palette(k),
                 dashed,
             });
-            let band = seed_band(&curves, false);
-            if !band.is_empty() {
-                bands.push(Band {
-                    points: band,
-                    color: palette(k),
-                    label: "min-max over the seeds".into(),
-                });
-            }
+            bands.extend(band_of(&curves, palette(k), false));
         }
     }
     if series.is_empty() {
@@ -451,14 +442,7 @@ fn fig10_11(
                 color: palette(colour),
                 dashed,
             });
-            let band = seed_band(curves, false);
-            if !band.is_empty() {
-                bands.push(Band {
-                    points: band,
-                    color: palette(colour),
-                    label: "min-max over the seeds".into(),
-                });
-            }
+            bands.extend(band_of(curves, palette(colour), false));
         }
         // The claim's quantity as the analysis stored it (mean over seeds).
         let mean = |f: &dyn Fn(&SceneAnalysis) -> f64| {

@@ -24,11 +24,6 @@ fn by_key<'a>(claims: &'a [Claim], key: &str) -> Option<&'a Claim> {
         .find(|c| c.key == key && !c.this_run.starts_with("not in this run"))
 }
 
-/// The seeds behind a claim: with a value, and in all.
-fn seeds(c: &Claim) -> Option<Spread> {
-    c.seeds
-}
-
 /// The paper's value of a claim "about" a number.
 fn about(c: &Claim) -> String {
     match c.expect {
@@ -62,7 +57,7 @@ fn tally(claims: &[Claim]) -> String {
 /// No zone around a circular cell in any seed.
 fn absent_zone(claims: &[Claim]) -> Option<String> {
     let c = by_key(claims, "zone_ar1")?;
-    let sp = seeds(c)?;
+    let sp = c.seeds?;
     (sp.n == 0).then(|| {
         format!(
             "There is no zone of influence around a circular cell: none of {} seeds has a stretching-dominated ring at the surface at 50 % contraction (the paper: ~2.5 r0).",
@@ -86,7 +81,7 @@ fn sed_reversal(claims: &[Claim]) -> Option<String> {
         };
         if s > l {
             // In every seed only when the seeds' ranges do not overlap.
-            let every = match (seeds(la), seeds(sa)) {
+            let every = match (la.seeds, sa.seeds) {
                 (Some(a), Some(b)) => b.min > a.max,
                 _ => false,
             };
@@ -117,7 +112,7 @@ fn sed_reversal(claims: &[Claim]) -> Option<String> {
 /// the seed ranges overlap, reversed when LA's mean is below 0.8 of SA's.
 fn equal_alignment(claims: &[Claim]) -> Option<String> {
     let (la, sa) = (by_key(claims, "ds_la")?, by_key(claims, "ds_sa")?);
-    let (l, s) = (seeds(la)?, seeds(sa)?);
+    let (l, s) = (la.seeds?, sa.seeds?);
     if !(s.mean > 0.0 && l.mean.is_finite()) {
         return None;
     }
@@ -175,7 +170,7 @@ fn knee(claims: &[Claim]) -> Option<String> {
 /// No tract between two circular cells 50 um apart.
 fn no_tract(claims: &[Claim]) -> Option<String> {
     let c = by_key(claims, "critical_ar1")?;
-    let sp = seeds(c)?;
+    let sp = c.seeds?;
     (sp.n == 0 && sp.n_none > 0).then(|| {
         format!(
             "Two circular cells 50 um apart never form a stretching-dominated tract within the contractions run, in any of {} seeds (the paper: at ~80 %).",
