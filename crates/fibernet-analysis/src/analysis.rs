@@ -89,6 +89,10 @@ pub struct SceneAnalysis {
     /// not recorded, as in files written before the defined path).
     #[serde(default)]
     pub limit_points: Vec<usize>,
+    /// The scene against its clipped twin (`None`: no twin was solved;
+    /// [`crate::domain_check`]).
+    #[serde(default)]
+    pub domain_check: Option<crate::domain_check::DomainCheck>,
 }
 
 /// Analyse `scene` (every stored step).
@@ -178,5 +182,6 @@ pub fn analyze_scene(scene: &SceneData, o: &Options) -> SceneAnalysis {
         strip,
         critical_contraction: critical,
         limit_points: Vec::new(),
+        domain_check: None,
     }
 }

@@ -161,11 +161,12 @@ impl FileAnalysis {
     }
 
     /// The scenes left out or truncated, one line each: id, aspect ratio,
-    /// seed, how far it got and why.
+    /// seed, how far it got and why (domain-check twins, never pooled, are
+    /// not listed: [`crate::domain_check`]).
     pub fn exceptions(&self) -> Vec<String> {
         self.table
             .iter()
-            .filter(|e| e.used != Use::Pooled)
+            .filter(|e| e.used != Use::Pooled && !crate::domain_check::is_twin(e))
             .map(|e| {
                 let reach = if e.last_load.is_finite() {
                     format!("last stored load {:.3}", e.last_load)
@@ -281,8 +282,12 @@ pub fn analyze_all(
     progress: &mut dyn FnMut(&str),
 ) -> Result<FileAnalysis, AnalysisError> {
     let (mut parts, mut table) = (Parts::default(), Vec::new());
+    let mut widths: Vec<(String, f64)> = Vec::new();
     for id in src.scene_ids()? {
         let head = src.record(&id, false)?;
+        if let fibernet_core::scene::SceneSpec::Cell(c) = &head.spec {
+            widths.push((id.clone(), c.domain.width_um));
+        }
         let mut e = entry(&head);
         let kind = head.spec.kind();
         e.used = match &head.failure {
@@ -313,5 +318,7 @@ pub fn analyze_all(
         });
         table.push(e);
     }
+    let width_of = |id: &str| widths.iter().find(|(i, _)| i == id).map(|w| w.1);
+    crate::domain_check::pair(&mut parts, &mut table, &width_of);
     Ok(FileAnalysis::assemble(*o, parts, table))
 }

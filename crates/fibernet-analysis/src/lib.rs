@@ -6,16 +6,18 @@
 //! ([`rings`], [`zone`]), the two-cell critical contraction
 //! ([`interaction`]), fiber orientation ([`orientation`]), strain energy
 //! density ([`sed`]), displacement zones ([`displacement`]), ensembles over
-//! seeds ([`ensemble`]) and phase diagrams ([`phase`]); network boxes
+//! seeds ([`ensemble`]) and phase diagrams ([`phase`]); the domain check of a scene against its clipped twin ([`domain_check`]); network boxes
 //! ([`network_box`]), single fibers ([`fiber`]), shear ensembles
-//! ([`rheology`]) and the calibration map over them ([`calibration`]); the
+//! ([`rheology`], with the bilinear fit of a curve: [`bilinear`]) and the calibration map over them ([`calibration`]); the
 //! discretisation indicator of a state ([`rotation`]); the analysis of a whole file ([`file`]); figures as
 //! values drawn with plotters ([`figures`]) and the report ([`report`]).
 
 pub mod analysis;
+pub mod bilinear;
 pub mod calibration;
 pub mod data;
 pub mod displacement;
+pub mod domain_check;
 pub mod ensemble;
 pub mod error;
 pub mod fiber;

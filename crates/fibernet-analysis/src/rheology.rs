@@ -13,7 +13,9 @@
 //! - modulus knee: the first strain after the fit range where the tangent
 //!   modulus reaches `2 G0`, linear between steps;
 //! - `W(10 %)`: the energy density at 10 % strain, interpolated as a power
-//!   law between the steps around it.
+//!   law between the steps around it;
+//! - the bilinear fit of `tau(gamma)` over every step, whose break is a
+//!   third knee ([`crate::bilinear`]).
 //!
 //! The affine bound: an affine simple shear `gamma` stretches a straight
 //! fiber at angle `phi` by `eps = gamma sin phi cos phi`; over an isotropic
@@ -52,6 +54,9 @@ pub struct CurveSummary {
     pub knee_modulus_strain: Option<f64>,
     /// Energy density (or energy) at 10 % strain.
     pub w10: Option<f64>,
+    /// The bilinear fit over every step ([`crate::bilinear`]).
+    #[serde(default)]
+    pub bilinear: Option<crate::bilinear::Bilinear>,
 }
 
 /// The first `x` where `a - b` turns from negative to non-negative (linear
@@ -122,6 +127,7 @@ pub fn summarize(
         ),
         knee_modulus_strain,
         w10: power_law_at(strain, energy, W_STRAIN),
+        bilinear: crate::bilinear::fit(strain, stress),
     }
 }
 

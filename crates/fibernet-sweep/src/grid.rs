@@ -57,6 +57,13 @@ pub struct Sizing {
     pub margin_per_semi_axis: f64,
     /// Round domain sides up to a multiple of this, um.
     pub round_to_um: f64,
+    /// The domain check: also solve every cell scene's *twin*, its network
+    /// clipped to this fraction of the region per side (0 < s < 1; 0.8:
+    /// the region grows 25 % from the twin to the scene), and store the
+    /// change of rings 1-3 `E_R` between them
+    /// (`fibernet_analysis::domain_check`). Default: none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub check_scale: Option<f64>,
 }
 
 impl Default for Sizing {
@@ -65,8 +72,31 @@ impl Default for Sizing {
             margin_um: 60.0,
             margin_per_semi_axis: 3.0,
             round_to_um: 10.0,
+            check_scale: None,
         }
     }
+}
+
+/// The domain-check twin of a cell scene: the same network (generated over
+/// the scene's generation box, by default its region) clipped to `scale`
+/// of the region per side; cells, steps and far field unchanged.
+pub fn domain_twin(spec: &CellSceneSpec, scale: f64) -> CellSceneSpec {
+    let d = spec.domain;
+    let mut twin = spec.clone();
+    twin.name = spec
+        .name
+        .as_deref()
+        .map(fibernet_analysis::domain_check::twin_id);
+    twin.domain = DomainSpec {
+        width_um: d.width_um * scale,
+        height_um: d.height_um * scale,
+    };
+    twin.network.generation_box_um = Some(
+        spec.network
+            .generation_box_um
+            .unwrap_or([d.width_um, d.height_um]),
+    );
+    twin
 }
 
 /// The single-cell grid: aspect ratios (times seeds times contraction steps).
@@ -302,6 +332,14 @@ impl CellSweep {
                 format!("must be >= 0, got {}", sz.margin_per_semi_axis),
             ));
         }
+        if let Some(c) = sz.check_scale {
+            if !(c.is_finite() && c > 0.0 && c < 1.0) {
+                return Err(invalid(
+                    "domain.check_scale",
+                    format!("must lie in (0, 1), got {c}"),
+                ));
+            }
+        }
         let mut points: Vec<(f64, Option<f64>, ContractionSpec)> = Vec::new();
         if let Some(g) = &self.single_cell {
             if g.aspect_ratios.is_empty() {
@@ -374,6 +412,22 @@ impl CellSweep {
                 };
                 spec.validate()
                     .map_err(|e| invalid(&format!("scene {id}"), e.to_string()))?;
+                if let Some(c) = sz.check_scale {
+                    let twin = domain_twin(&spec, c);
+                    twin.validate().map_err(|e| {
+                        invalid(
+                            "domain.check_scale",
+                            format!("the twin of scene {id} at {c} of its region: {e}"),
+                        )
+                    })?;
+                    let twin = SceneSpec::Cell(twin);
+                    out.push(Planned {
+                        id: fibernet_analysis::domain_check::twin_id(&id),
+                        seed,
+                        cost: twin.size_hint(),
+                        spec: twin,
+                    });
+                }
                 let spec = SceneSpec::Cell(spec);
                 out.push(Planned {
                     id,

@@ -83,15 +83,18 @@ pub fn write_report(
     let mut preamble = report::preamble(&facts, fa);
     if let SweepSpec::Cell(c) = &spec {
         if c.far_field.is_some() {
-            preamble.push(
+            preamble.push(format!(
                 "Far field: the boundary check (and its column beside each claim) reads the energy within one fiber \
                  length of the network region's edge, where the continuum takes over; its 2 % rule was made for a \
                  clamped edge. Domain convergence with the far field was measured apart (fibernet BENCHMARKS.md, \
                  domain convergence): for the calibrated network the zones at 50 % did not change and the cell \
                  pressure changed by 2-6 % from 450 to 800 um; for the default network the cell pressure by at \
-                 most 2 % and rings 1-3 by at most 7 % from 100 to 180 um. Other networks: not measured."
-                    .to_string(),
-            );
+                 most 2 % and rings 1-3 by at most 7 % from 100 to 180 um. {}",
+                match c.domain.check_scale {
+                    Some(_) => "In this run every cell scene also has its own domain check (above).",
+                    None => "Other networks: not measured; `[domain] check_scale` measures it per scene.",
+                }
+            ));
         }
     }
     if let Some(p) = r.beside {
@@ -122,7 +125,7 @@ pub fn write_report(
         ),
         (
             "report.html",
-            report::html(&title, &preamble, &claims, fa, figures, &|name| {
+            report::html(&title, &preamble, &claims, fa, figures, &chapter, &|name| {
                 std::fs::read(out.join("figures").join(format!("{name}.png"))).ok()
             }),
         ),

@@ -254,6 +254,12 @@ impl StudySpec {
                     ),
                 ));
             }
+            if *l == fibernet_analysis::domain_check::TWIN {
+                return Err(invalid(
+                    "study",
+                    format!("variant label {l:?} is reserved for domain-check twins"),
+                ));
+            }
         }
         labels.sort_unstable();
         if let Some(w) = labels.windows(2).find(|w| w[0] == w[1]) {

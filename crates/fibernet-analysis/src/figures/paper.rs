@@ -12,7 +12,7 @@ use crate::data::SceneData;
 use crate::ensemble::pool_rings;
 use crate::error::AnalysisError;
 use crate::file::{FileAnalysis, Source};
-use crate::rings::Ring;
+use crate::rings::{Axis, Ring};
 use plotters::style::RGBColor;
 
 /// The single-cell analyses of aspect ratio `ar`.
@@ -128,7 +128,7 @@ fn fig5(fa: &FileAnalysis, out: &mut Vec<Figure>) {
     let yl: Vec<String> = p
         .contraction
         .iter()
-        .map(|c| format!("{:.1}", 100.0 * c))
+        .map(|c| super::curves::tick(100.0 * c))
         .collect();
     let t = |m: &Vec<Vec<f64>>| -> Vec<Vec<f64>> {
         (0..p.contraction.len())
@@ -188,6 +188,11 @@ fn fig5(fa: &FileAnalysis, out: &mut Vec<Figure>) {
     out.push(figure("fig5_zone_spread", Chart::Heatmap(sz)));
 }
 
+/// The seed bands of the E_R profiles are drawn within this range (a ring
+/// with almost no bending has an E_R of 1e9, which would squash the axis);
+/// the curves themselves are not clipped.
+const ER_BAND: (f64, f64) = (1e-3, 1e3);
+
 /// Figure 4: E_R profiles for the least and most elongated cells (rings
 /// pooled over seeds, the per-seed range shaded).
 fn fig4(fa: &FileAnalysis, out: &mut Vec<Figure>) {
@@ -228,7 +233,12 @@ fn fig4(fa: &FileAnalysis, out: &mut Vec<Figure>) {
                     .iter()
                     .map(|r| {
                         r.iter()
-                            .map(|q| (0.5 * (q.r_inner + q.r_outer) / r0, q.ratio()))
+                            .map(|q| {
+                                (
+                                    0.5 * (q.r_inner + q.r_outer) / r0,
+                                    q.ratio().clamp(ER_BAND.0, ER_BAND.1),
+                                )
+                            })
                             .collect()
                     })
                     .collect();
@@ -247,12 +257,106 @@ fn fig4(fa: &FileAnalysis, out: &mut Vec<Figure>) {
             unit_line: true,
             series,
             bands,
-            notes: vec!["LA: thick lines; SA: thin lines with dots".into()],
+            notes: vec![
+                "LA: thick lines; SA: thin lines with dots".into(),
+                "seed ranges drawn within 0.001-1000".into(),
+            ],
             spans: Vec::new(),
         };
         out.push(figure(
             format!("fig4_energy_ratio_ar{ar}"),
             Chart::Curves(plot),
+        ));
+    }
+}
+
+/// Figure 4 c-d: E_R along LA (c) and SA (d) at the step nearest 50 % for
+/// every aspect ratio (rings pooled over seeds, the per-seed range shaded).
+fn fig4cd(fa: &FileAnalysis, out: &mut Vec<Figure>) {
+    let Some(p) = &fa.single else { return };
+    for (panel, axis) in [("c", Axis::La), ("d", Axis::Sa)] {
+        let (mut series, mut bands) = (Vec::new(), Vec::new());
+        let mut r0 = f64::NAN;
+        let mut at = Vec::new();
+        for (k, &ar) in p.aspect_ratios.iter().enumerate() {
+            let all = members(fa, ar);
+            let Some(&first) = all.first() else { continue };
+            let s = step_near(&first.contraction, 0.5);
+            let eps = first.contraction[s];
+            // The seeds that reached that step (a truncated one may not).
+            let m: Vec<&SceneAnalysis> = all
+                .into_iter()
+                .filter(|x| x.contraction.get(s).is_some_and(|c| (c - eps).abs() < 1e-9))
+                .collect();
+            r0 = first.r0_um;
+            at.push(eps);
+            let per: Vec<Vec<Ring>> = m
+                .iter()
+                .map(|x| match axis {
+                    Axis::La => x.la[s].clone(),
+                    Axis::Sa => x.sa[s].clone(),
+                })
+                .collect();
+            let refs: Vec<&[Ring]> = per.iter().map(|r| r.as_slice()).collect();
+            series.push(Series {
+                label: format!(
+                    "AR {ar} ({} seed{})",
+                    m.len(),
+                    if m.len() == 1 { "" } else { "s" }
+                ),
+                points: er_points(&pool_rings(&refs), r0),
+                color: palette(k),
+                dashed: false,
+            });
+            let curves: Vec<Vec<(f64, f64)>> = per
+                .iter()
+                .map(|r| {
+                    r.iter()
+                        .map(|q| {
+                            (
+                                0.5 * (q.r_inner + q.r_outer) / r0,
+                                q.ratio().clamp(ER_BAND.0, ER_BAND.1),
+                            )
+                        })
+                        .collect()
+                })
+                .collect();
+            bands.extend(band_of(&curves, palette(k), true));
+        }
+        if series.is_empty() {
+            continue;
+        }
+        let (lo, hi) = at
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+                (a.min(x), b.max(x))
+            });
+        let eps = if (hi - lo).abs() < 1e-9 {
+            format!("{:.0} %", 100.0 * hi)
+        } else {
+            format!("{:.0}-{:.0} %", 100.0 * lo, 100.0 * hi)
+        };
+        let name = match axis {
+            Axis::La => "la",
+            Axis::Sa => "sa",
+        };
+        out.push(figure(
+            format!("fig4{panel}_energy_ratio_{name}"),
+            Chart::Curves(Plot {
+                title: format!(
+                    "Fig. 4{panel}: E_R along {} at {eps} contraction, every aspect ratio (seeds pooled)",
+                    name.to_uppercase()
+                ),
+                x_desc: radial_desc(r0),
+                y_desc: "E_R".into(),
+                log_x: false,
+                log_y: true,
+                unit_line: true,
+                series,
+                bands,
+                notes: vec!["seed ranges drawn within 0.001-1000".into()],
+                spans: Vec::new(),
+            }),
         ));
     }
 }
@@ -516,23 +620,47 @@ fn fig6e(fa: &FileAnalysis, out: &mut Vec<Figure>) {
                 .collect()
         })
         .collect();
+    // The colour: the contraction by which at least half the seeds formed a
+    // tract (the lower median of the seeds' values, none counting as beyond
+    // every contraction), which cannot fall outside the seeds' own values
+    // (a pooled strip can join before any seed does).
+    let half = |ar: f64, d: f64| -> f64 {
+        let mut v: Vec<f64> = fa
+            .scenes
+            .iter()
+            .filter(|s| {
+                crate::study::is_base(&s.id) && s.aspect_ratio == ar && s.separation_um == Some(d)
+            })
+            .map(|s| s.critical_contraction.unwrap_or(f64::INFINITY))
+            .collect();
+        v.sort_by(f64::total_cmp);
+        match v.get((v.len().max(1) - 1) / 2) {
+            Some(x) if x.is_finite() => *x,
+            _ => f64::NAN,
+        }
+    };
+    let values: Vec<Vec<f64>> = p
+        .aspect_ratios
+        .iter()
+        .map(|&ar| {
+            p.separations_um
+                .iter()
+                .map(|&d| 100.0 * half(ar, d))
+                .collect()
+        })
+        .collect();
     let z = Heatmap {
-        title:
-            "Fig. 6e: critical contraction for two cells to interact (strips pooled over seeds; \
-                the seeds' own values under each)"
-                .into(),
+        title: "Fig. 6e: critical contraction for two cells to interact (the contraction by which half \
+                the seeds formed a tract; the seeds' own values under each)"
+            .into(),
         x_labels: p.separations_um.iter().map(|d| format!("{d}")).collect(),
         x_desc: "centre separation (um)".into(),
         y_labels: p.aspect_ratios.iter().map(|a| format!("{a}")).collect(),
         y_desc: "cell aspect ratio a/b".into(),
-        values: p
-            .critical
-            .iter()
-            .map(|r| r.iter().map(|v| 100.0 * v).collect())
-            .collect(),
+        values,
         notes,
         bar_desc: "critical contraction (%)".into(),
-        none_label: "no tract up to the largest contraction reached".into(),
+        none_label: "more than half the seeds form no tract up to the largest contraction reached".into(),
         annotate: true,
         nonnegative: true,
         contour: None,
@@ -622,6 +750,7 @@ fn maps(fa: &FileAnalysis, src: &dyn Source, out: &mut Vec<Figure>) -> Result<()
         ));
     }
     share_sed_range(out);
+    share_displacement_range(out);
     if let Some(s) = fa
         .scenes
         .iter()
@@ -674,6 +803,34 @@ pub fn mask_cells(r: &mut crate::sed::Raster, cells: &[fibernet_core::geometry::
     }
 }
 
+/// One colour range for the single-cell displacement maps (Figure 7): 0 to
+/// the largest |u| over all of them, so the aspect ratios compare.
+fn share_displacement_range(out: &mut [Figure]) {
+    const PREFIX: &str = "fig7_displacement_ar";
+    let hi = out
+        .iter()
+        .filter(|f| f.name.starts_with(PREFIX))
+        .filter_map(|f| match &f.chart {
+            Chart::Raster(r) => Some(
+                r.raster
+                    .values
+                    .iter()
+                    .copied()
+                    .filter(|v| v.is_finite())
+                    .fold(0.0, f64::max),
+            ),
+            _ => None,
+        })
+        .fold(0.0, f64::max);
+    if hi > 0.0 {
+        for f in out.iter_mut() {
+            if let (true, Chart::Raster(r)) = (f.name.starts_with(PREFIX), &mut f.chart) {
+                r.range = Some((0.0, hi));
+            }
+        }
+    }
+}
+
 /// One colour range for every SED map (Figure 3 g-i), so the panels
 /// compare: log10 from the largest value over all of them down at most
 /// five decades, to the smallest positive value shown.
@@ -710,6 +867,7 @@ pub fn figures(fa: &FileAnalysis, src: &dyn Source) -> Result<Vec<Figure>, Analy
     let mut out = Vec::new();
     fig5(fa, &mut out);
     fig4(fa, &mut out);
+    fig4cd(fa, &mut out);
     fig3_profiles(fa, &mut out);
     fig10_11(fa, src, &mut out)?;
     fig6e(fa, &mut out);

@@ -148,8 +148,9 @@ fn sig2(v: f64) -> String {
 
 /// Stress (or force) against strain on log-log axes with the stored
 /// small-strain fit `G0 gamma` over its steps, extended as a dashed guide,
-/// and the knees: the curve Figure 9's caption describes. (The file holds
-/// no bilinear fit; only the small-strain branch is drawn.)
+/// the bilinear fit of the whole curve ([`crate::bilinear`], dashed black
+/// as the paper draws it) and the knees: the curve Figure 9's caption
+/// describes.
 fn stress_strain_plot(
     title: String,
     y_desc: &str,
@@ -184,6 +185,28 @@ fn stress_strain_plot(
             ),
             points: fit,
             color: RGBColor(127, 127, 127),
+            dashed: true,
+        });
+    }
+    if let Some(b) = summary.bilinear {
+        series.push(Series {
+            label: format!(
+                "bilinear fit: slopes {} and {} {unit}, break at {:.1} %",
+                sig2(b.slope_initial),
+                sig2(b.slope_late),
+                100.0 * b.knee_strain
+            ),
+            // The samples and the break itself, so the corner is drawn.
+            points: {
+                let mut g: Vec<f64> = strain.iter().copied().filter(|&g| g > 0.0).collect();
+                g.push(b.knee_strain);
+                g.sort_by(f64::total_cmp);
+                g.iter()
+                    .map(|&g| (100.0 * g, b.at(g)))
+                    .filter(|p| p.1 > 0.0)
+                    .collect()
+            },
+            color: RGBColor(0, 0, 0),
             dashed: true,
         });
     }
@@ -223,7 +246,7 @@ fn stress_strain_plot(
         unit_line: false,
         series,
         bands: Vec::new(),
-        notes: vec!["no bilinear fit in the file: the small-strain branch only".into()],
+        notes: Vec::new(),
         spans: Vec::new(),
     }
 }

@@ -73,7 +73,7 @@ pub fn caption(name: &str, fa: &FileAnalysis) -> String {
             "Paper Fig. 6 a-d. Fiber strain between two cells at the largest contraction; one network of the pairs run ({pairs} pair scenes in all)."
         ),
         "fig6e_critical_contraction" => format!(
-            "Paper Fig. 6e. Critical contraction at which a stretching-dominated tract joins two cells, over aspect ratio and separation, from strip energies pooled over the seeds of each pair ({pairs} pair scenes in all); where a cell has room, how many seeds form a tract and their range under its value."
+            "Paper Fig. 6e. Critical contraction at which a stretching-dominated tract joins two cells, over aspect ratio and separation: the contraction by which at least half the seeds of each pair formed a tract (the lower median of the seeds' values; none where more than half form none), which cannot fall outside the seeds' values as a pooled strip can ({pairs} pair scenes in all); where a cell has room, how many seeds form a tract and their range under its value."
         ),
         "fig10_orientation" => format!(
             "Paper Fig. 10. Fiber orientation distribution around the most elongated cell run, before and at the largest contraction, and the sector within 5 degrees of the axes that the alignment claims read ({}).",
@@ -107,13 +107,13 @@ pub fn caption(name: &str, fa: &FileAnalysis) -> String {
             "Paper Fig. 9a. One fiber of the network's length clamped at its base, its top moved sideways: the stretching and bending shares of its energy against strain (the fiber the report's claim reads).".into()
         }
         "fig9a_fiber_force" => {
-            "Beside paper Fig. 9a. The same fiber's sideways force against strain, with its small-strain fit and knee.".into()
+            "Beside paper Fig. 9a. The same fiber's sideways force against strain, with its small-strain fit, the least-squares bilinear fit of the whole curve (black, the paper's dashed lines; fitted to the stresses themselves, so the large strains weigh most) and the knees.".into()
         }
         "fig9b_network_energy" => format!(
             "Paper Fig. 9b. The 3 mg/ml networks in simple shear: the stretching and bending shares of the energy against strain ({shear3})."
         ),
         "fig9b_network_stress" => format!(
-            "Beside paper Fig. 9b. The 3 mg/ml networks' shear stress against strain with the small-strain fit G0 gamma and both knees ({shear3})."
+            "Beside paper Fig. 9b. The 3 mg/ml networks' shear stress against strain with the small-strain fit G0 gamma, the least-squares bilinear fit of the whole curve (black, the paper's dashed lines; fitted to the stresses themselves, so the large strains weigh most) and both knees ({shear3})."
         ),
         _ if name.starts_with("fig3_strain_ar") => one(
             "Paper Fig. 3 a-c. Fiber strain around the cell at 25 % contraction.",
@@ -122,12 +122,17 @@ pub fn caption(name: &str, fa: &FileAnalysis) -> String {
             "Paper Fig. 3 d-i. Strain energy density around the cell at 25 % contraction.",
         ),
         _ if name.starts_with("fig7_displacement_ar") => one(
-            "Paper Fig. 7. Displacement |u| around the cell at the largest contraction, with the |u| = 1 um contour.",
+            "Paper Fig. 7. Displacement |u| around the cell at the largest contraction, with the |u| = 1 um contour; one colour range for every aspect ratio.",
         ),
         _ if name.starts_with("fig4_energy_ratio_ar") => format!(
             "Paper Fig. 4. Ring E_R = E_stretch / E_bend along LA and SA against r / r0 from the cell centre, at the steps nearest 10, 25, 40 and 50 % contraction, rings pooled over {} of AR {}.",
             ar.map_or("?".into(), |a| single_seeds(fa, a)),
             ar.map_or("?".into(), |a| a.to_string())
+        ),
+        "fig4c_energy_ratio_la" | "fig4d_energy_ratio_sa" => format!(
+            "Paper Fig. 4{}. Ring E_R along {} against r / r0 from the cell centre at the step nearest 50 % contraction, one curve per aspect ratio, rings pooled over its seeds (the per-seed range shaded; the line E_R = 1 divides bending from stretching).",
+            if name.contains("_la") { "c" } else { "d" },
+            if name.contains("_la") { "LA" } else { "SA" }
         ),
         _ if name.starts_with("calibration_") => {
             "This model's calibration map (beside paper Fig. 9b): each point one shear box at its L / l_c and kappa, mapped to 3 mg/ml.".into()

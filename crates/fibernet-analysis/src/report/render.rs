@@ -35,6 +35,59 @@ fn group_of(c: &Claim) -> usize {
         .unwrap_or(GROUPS.len() - 1)
 }
 
+/// The domain-check text for the scenes behind a claim (`None`: none of
+/// them has a twin): the largest change of rings 1-3 `E_R` and the scenes
+/// above the tolerance.
+fn domain_mark(c: &Claim, fa: &FileAnalysis) -> Option<String> {
+    let checks: Vec<(&str, f64, bool)> = fa
+        .scenes
+        .iter()
+        .filter(|s| c.scenes.contains(&s.id))
+        .filter_map(|s| {
+            s.domain_check
+                .as_ref()
+                .map(|d| (s.id.as_str(), d.largest(), d.passes()))
+        })
+        .collect();
+    if checks.is_empty() {
+        return None;
+    }
+    let worst = checks
+        .iter()
+        .map(|x| x.1)
+        .filter(|x| x.is_finite())
+        .fold(f64::NAN, f64::max);
+    let failed: Vec<&str> = checks.iter().filter(|x| !x.2).map(|x| x.0).collect();
+    let n = checks.len();
+    let largest = if worst.is_finite() {
+        format!("largest {} over the whole path", super::format::pct(worst))
+    } else {
+        "nothing compared".to_string()
+    };
+    Some(if failed.is_empty() {
+        format!(
+            "domain: passed ({n} scene{}, {largest})",
+            if n == 1 { "" } else { "s" }
+        )
+    } else {
+        format!(
+            "domain: {} of {n} above {} somewhere on the path or not compared at every step (!): {}; {largest}",
+            failed.len(),
+            super::format::pct(crate::domain_check::TOLERANCE),
+            failed.join(", ")
+        )
+    })
+}
+
+/// The checks column: the domain check where the scenes have twins, then
+/// the boundary check.
+fn checks_mark(c: &Claim, fa: &FileAnalysis) -> String {
+    match domain_mark(c, fa) {
+        Some(d) => format!("{d}; boundary {}", boundary_mark(c, fa)),
+        None => boundary_mark(c, fa),
+    }
+}
+
 /// The boundary-check column: the scenes behind the claim whose energy
 /// within one fiber length of the domain edge exceeded 2 %.
 fn boundary_mark(c: &Claim, fa: &FileAnalysis) -> String {
@@ -137,13 +190,18 @@ fn blocks(
             .into(),
     ));
     let beside = claims.iter().any(|c| c.beside.is_some());
+    let twins = fa.scenes.iter().any(|s| s.domain_check.is_some());
     let mut head: Vec<String> = [
         "claim",
         "paper",
         "this run",
         "verdict",
         "path",
-        "boundary check",
+        if twins {
+            "domain and boundary checks"
+        } else {
+            "boundary check"
+        },
     ]
     .map(String::from)
     .to_vec();
@@ -162,7 +220,7 @@ fn blocks(
                     c.this_run.clone(),
                     c.verdict.clone(),
                     c.path.clone(),
-                    boundary_mark(c, fa),
+                    checks_mark(c, fa),
                 ];
                 if beside {
                     row.push(c.beside.clone().unwrap_or_else(|| "-".into()));
@@ -180,7 +238,7 @@ fn blocks(
     b.push(Block::Heading("Scenes".into()));
     let exceptions = fa.exceptions();
     b.push(Block::Para(format!(
-        "{} scenes in the file: {} pooled whole, {} truncated (their converged steps pooled), {} left out. \
+        "{} scenes in the file: {} pooled whole, {} truncated (their converged steps pooled), {} left out{}. \
          Scenes whose accepted state is a saddle are left out{}. Boundary share: the largest share of a scene's \
          strain energy within one fiber length of the domain edge over its steps (above 2 % the domain may be too small). \
          Limit points: the instabilities its path crossed, each by gradient flow (fibernet docs/model.md section 4); the claims' \
@@ -189,26 +247,58 @@ fn blocks(
         fa.table.iter().filter(|e| e.used == Use::Pooled).count(),
         fa.table.iter().filter(|e| e.used == Use::Truncated).count(),
         fa.table.iter().filter(|e| matches!(e.used, Use::Excluded(_))).count(),
+        match fa.table.iter().filter(|e| crate::domain_check::is_twin(e)).count() {
+            0 => String::new(),
+            n => format!(" ({n} of them domain-check twins, compared with their scenes)"),
+        },
         if fa.options.include_saddles { " unless asked (they were included in this analysis)" } else { " by default" }
     )));
     if !exceptions.is_empty() {
         b.push(Block::Bullets(exceptions));
     }
+    let mut scene_head: Vec<String> = [
+        "scene",
+        "kind",
+        "AR",
+        "seed",
+        "steps",
+        "last load (contraction or strain)",
+        "boundary share",
+        "saddle steps",
+        "limit points",
+        "use",
+    ]
+    .map(String::from)
+    .to_vec();
+    if twins {
+        scene_head.insert(7, "domain change (rings 1-3)".into());
+    }
+    let domain_change = |id: &str| -> String {
+        if let Some(main) = crate::domain_check::checked_id(id) {
+            return format!("domain-check twin of {main}");
+        }
+        fa.scenes
+            .iter()
+            .find(|s| s.id == id)
+            .and_then(|s| s.domain_check.as_ref())
+            .map_or_else(
+                || "-".to_string(),
+                |d| {
+                    let x = d.largest();
+                    if !x.is_finite() {
+                        "nothing compared (!)".into()
+                    } else {
+                        format!(
+                            "{}{}",
+                            super::format::pct(x),
+                            if d.passes() { "" } else { " (!)" }
+                        )
+                    }
+                },
+            )
+    };
     b.push(Block::Table(
-        [
-            "scene",
-            "kind",
-            "AR",
-            "seed",
-            "steps",
-            "last load (contraction or strain)",
-            "boundary share",
-            "saddle steps",
-            "limit points",
-            "use",
-        ]
-        .map(String::from)
-        .to_vec(),
+        scene_head,
         fa.table
             .iter()
             .map(|e| {
@@ -219,7 +309,7 @@ fn blocks(
                         "-".into()
                     }
                 };
-                vec![
+                let mut row = vec![
                     e.id.clone(),
                     e.kind.clone(),
                     num(e.aspect_ratio, 0),
@@ -242,7 +332,11 @@ fn blocks(
                     e.saddle_steps.to_string(),
                     e.limit_points.to_string(),
                     e.used.label().into(),
-                ]
+                ];
+                if twins {
+                    row.insert(7, domain_change(&e.id));
+                }
+                row
             })
             .collect(),
     ));
@@ -331,16 +425,126 @@ fn base64(bytes: &[u8]) -> String {
     out
 }
 
+/// A chapter written in Markdown (a study's, as `study.md` holds it) as
+/// HTML: headings one level below the report's, tables, bullets,
+/// paragraphs, and images of `figures/<name>.png` embedded from
+/// `png(name)` (SVG twins of a PNG are left out; other images are linked).
+pub fn chapter_html(md: &str, png: &dyn Fn(&str) -> Option<Vec<u8>>) -> String {
+    let mut s = String::new();
+    let mut para: Vec<&str> = Vec::new();
+    let mut table: Vec<Vec<String>> = Vec::new();
+    let mut bullets: Vec<&str> = Vec::new();
+    let flush = |s: &mut String,
+                 para: &mut Vec<&str>,
+                 table: &mut Vec<Vec<String>>,
+                 bullets: &mut Vec<&str>| {
+        if !para.is_empty() {
+            s.push_str(&format!("<p>{}</p>", html_inline(&para.join(" "))));
+            para.clear();
+        }
+        if !bullets.is_empty() {
+            s.push_str("<ul>");
+            for b in bullets.iter() {
+                s.push_str(&format!("<li>{}</li>", html_inline(b)));
+            }
+            s.push_str("</ul>");
+            bullets.clear();
+        }
+        if !table.is_empty() {
+            s.push_str("<table>");
+            for (k, row) in table.iter().enumerate() {
+                let tag = if k == 0 { "th" } else { "td" };
+                s.push_str("<tr>");
+                for c in row {
+                    s.push_str(&format!("<{tag}>{}</{tag}>", html_inline(c)));
+                }
+                s.push_str("</tr>");
+            }
+            s.push_str("</table>");
+            table.clear();
+        }
+    };
+    for line in md.lines() {
+        let t = line.trim();
+        if t.starts_with('|') {
+            let cells: Vec<String> = t
+                .trim_matches('|')
+                .split('|')
+                .map(|c| c.trim().replace("\\|", "|"))
+                .collect();
+            let rule = cells
+                .iter()
+                .all(|c| !c.is_empty() && c.chars().all(|ch| matches!(ch, '-' | ':')));
+            if !rule {
+                table.push(cells);
+            }
+            continue;
+        }
+        if !table.is_empty() {
+            flush(&mut s, &mut para, &mut table, &mut bullets);
+        }
+        if t.is_empty() {
+            flush(&mut s, &mut para, &mut table, &mut bullets);
+        } else if let Some(rest) = t.strip_prefix("- ") {
+            if !para.is_empty() {
+                flush(&mut s, &mut para, &mut table, &mut bullets);
+            }
+            bullets.push(rest);
+        } else if t.starts_with('#') {
+            flush(&mut s, &mut para, &mut table, &mut bullets);
+            let level = t.chars().take_while(|&c| c == '#').count();
+            let tag = format!("h{}", level.clamp(2, 6));
+            s.push_str(&format!(
+                "<{tag}>{}</{tag}>",
+                html_inline(t[level..].trim())
+            ));
+        } else if let Some((alt, path)) = t
+            .strip_prefix("![")
+            .and_then(|r| r.split_once("]("))
+            .and_then(|(alt, r)| r.strip_suffix(')').map(|p| (alt, p)))
+        {
+            flush(&mut s, &mut para, &mut table, &mut bullets);
+            let name = path.trim_start_matches("figures/");
+            if let Some(stem) = name.strip_suffix(".png") {
+                let src = png(stem).map_or(path.to_string(), |bytes| {
+                    format!("data:image/png;base64,{}", base64(&bytes))
+                });
+                s.push_str(&format!(
+                    "<figure><img src=\"{src}\" alt=\"{}\"><figcaption>{}</figcaption></figure>",
+                    alt.replace('&', "&amp;")
+                        .replace('"', "&quot;")
+                        .replace('<', "&lt;"),
+                    html_inline(alt)
+                ));
+            } else if !name.ends_with(".svg") {
+                s.push_str(&format!(
+                    "<p><a href=\"{path}\">{}</a></p>",
+                    html_inline(alt)
+                ));
+            }
+        } else {
+            if !bullets.is_empty() {
+                flush(&mut s, &mut para, &mut table, &mut bullets);
+            }
+            para.push(t);
+        }
+    }
+    flush(&mut s, &mut para, &mut table, &mut bullets);
+    s
+}
+
 /// The same report as a self-contained HTML page: every sentence of the
 /// Markdown one, inline code rendered, and each figure embedded as a PNG
 /// data URI from `png(name)` (so the page can be mailed alone); a figure
-/// whose PNG is not given is linked by its relative path.
+/// whose PNG is not given is linked by its relative path. `chapter`: a
+/// chapter in Markdown closing the page (a study's; empty for none).
 pub fn html(
     title: &str,
     preamble: &[String],
     claims: &[Claim],
     fa: &FileAnalysis,
     figures: &[String],
+    chapter: &str,
     png: &dyn Fn(&str) -> Option<Vec<u8>>,
 ) -> String {
     let mut s = format!(
@@ -400,6 +604,7 @@ pub fn html(
             }
         }
     }
+    s.push_str(&chapter_html(chapter, png));
     s.push_str("</body></html>\n");
     s
 }
@@ -407,6 +612,25 @@ pub fn html(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_chapter_becomes_html_with_its_png_embedded() {
+        let md = "## Atlas\n\nA paragraph\non two lines.\n\n| a | b |\n|---|---|\n| 1 | 2 |\n\n- one\n- two\n\n![study_x](figures/study_x.png)\n\n![study_x](figures/study_x.svg)\n";
+        let h = chapter_html(md, &|name| (name == "study_x").then(|| b"PNG".to_vec()));
+        assert!(h.contains("<h2>Atlas</h2>"), "{h}");
+        assert!(h.contains("<p>A paragraph on two lines.</p>"), "{h}");
+        assert!(
+            h.contains("<tr><th>a</th><th>b</th></tr><tr><td>1</td><td>2</td></tr>"),
+            "{h}"
+        );
+        assert!(!h.contains("---"), "{h}");
+        assert!(h.contains("<ul><li>one</li><li>two</li></ul>"), "{h}");
+        assert_eq!(h.matches("<img").count(), 1, "{h}");
+        assert!(
+            h.contains(&format!("data:image/png;base64,{}", base64(b"PNG"))),
+            "{h}"
+        );
+    }
 
     #[test]
     fn base64_of_rfc4648_vectors() {

@@ -6,7 +6,8 @@
 //!    numbers show them: no zone around a circular cell; the first-ring SED
 //!    higher along SA than along LA (the paper's order reversed); alignment
 //!    about equal along LA and SA; the shear knee depending on its
-//!    definition; no tract between two circular cells.
+//!    definition; the tracts between two cells 50 um apart (AR 1 and 16),
+//!    per seed.
 //! 3. How many seeds the ensembles pool, and what that can and cannot
 //!    settle.
 
@@ -167,16 +168,41 @@ fn knee(claims: &[Claim]) -> Option<String> {
     ))
 }
 
-/// No tract between two circular cells 50 um apart.
-fn no_tract(claims: &[Claim]) -> Option<String> {
-    let c = by_key(claims, "critical_ar1")?;
-    let sp = c.seeds?;
-    (sp.n == 0 && sp.n_none > 0).then(|| {
+/// The tracts between two cells 50 um apart (AR 1 and 16), per seed.
+fn pairs(claims: &[Claim]) -> Option<String> {
+    let parts: Vec<String> = [("critical_ar1", "AR 1"), ("critical_ar16", "AR 16")]
+        .iter()
+        .filter_map(|(key, ar)| {
+            let c = by_key(claims, key)?;
+            if c.seed_values.is_empty() {
+                return None;
+            }
+            let per: Vec<String> = c
+                .seed_values
+                .iter()
+                .map(|v| v.map_or_else(|| "none".to_string(), super::format::pct))
+                .collect();
+            Some(format!(
+                "{ar} {} (the paper ~{} %)",
+                per.join(", "),
+                sig(100.0 * about_value(c)?, 2)
+            ))
+        })
+        .collect();
+    (!parts.is_empty()).then(|| {
         format!(
-            "Two circular cells 50 um apart never form a stretching-dominated tract within the contractions run, in any of {} seeds (the paper: at ~80 %).",
-            sp.n_none
+            "Tracts between two cells 50 um apart, per seed (the contraction at which a stretching-dominated one forms; none: not within the contractions run): {}.",
+            parts.join("; ")
         )
     })
+}
+
+/// The paper's number of a claim "about" or "below" a value.
+fn about_value(c: &Claim) -> Option<f64> {
+    match c.expect {
+        super::Expect::About(v) | super::Expect::Below(v) => Some(v),
+        super::Expect::Holds => None,
+    }
 }
 
 /// What the seeds can settle.
@@ -200,15 +226,23 @@ fn seed_line(fa: &FileAnalysis) -> String {
     } else {
         format!("{lo}-{hi}")
     };
+    let domain = match fa.scenes.iter().find_map(|s| s.domain_check.as_ref()) {
+        Some(d) if d.scale > 0.0 && d.scale < 1.0 => format!(
+            "the domain check beside each claim: the change when the network region grows {}",
+            super::format::pct(1.0 / d.scale - 1.0)
+        ),
+        Some(_) => "the domain check beside each claim".to_string(),
+        None => "the boundary check beside each claim".to_string(),
+    };
     format!(
-        "Each cell ensemble pools {n} random networks (seeds). That settles a verdict only where every seed falls on the same side of the 30 % band; it cannot resolve differences smaller than the seed spread, which the claims table gives per seed or as ranges. Near-cell numbers also carry the domain's error (the boundary check beside each claim)."
+        "Each cell ensemble pools {n} random networks (seeds). That settles a verdict only where every seed falls on the same side of the 30 % band; it cannot resolve differences smaller than the seed spread, which the claims table gives per seed or as ranges. Near-cell numbers also carry the domain's error ({domain})."
     )
 }
 
 /// The summary lines (at most eight), from the claims and the analysis.
 pub fn summary(claims: &[Claim], fa: &FileAnalysis) -> Vec<String> {
     let mut lines = vec![tally(claims)];
-    let findings: [Finding; 5] = [absent_zone, sed_reversal, equal_alignment, knee, no_tract];
+    let findings: [Finding; 5] = [absent_zone, sed_reversal, equal_alignment, knee, pairs];
     lines.extend(findings.iter().filter_map(|f| f(claims)));
     if !fa.scenes.is_empty() {
         lines.push(seed_line(fa));

@@ -28,7 +28,7 @@ fn png_stats(p: &Path) -> (u32, u32, f64) {
     (info.width, info.height, coloured as f64 / n as f64)
 }
 
-const FIGURES: [&str; 25] = [
+const FIGURES: [&str; 27] = [
     "fig3_sed_profiles",
     "fig3_sed_map_ar1",
     "fig3_sed_map_ar4",
@@ -38,6 +38,8 @@ const FIGURES: [&str; 25] = [
     "fig3_strain_ar4",
     "fig4_energy_ratio_ar1",
     "fig4_energy_ratio_ar4",
+    "fig4c_energy_ratio_la",
+    "fig4d_energy_ratio_sa",
     "fig5_zone_of_influence",
     "fig5_zone_spread",
     "fig6_strain_two_cells",

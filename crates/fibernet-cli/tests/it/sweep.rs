@@ -379,3 +379,84 @@ fn a_file_in_use_is_refused_in_plain_words() {
     assert_eq!(std::fs::read(&out).unwrap(), bytes);
     std::fs::remove_dir_all(dir).ok();
 }
+
+/// `[domain] check_scale`: the twin is solved, compared and left out of the
+/// pools; the stored change equals the one recomputed from the twin's own
+/// record; the report states the check beside the claims and in its run
+/// paragraph.
+#[test]
+fn the_domain_check_is_stored_compared_and_reported() {
+    use fibernet_analysis::analysis::Options;
+    use fibernet_analysis::domain_check::{compare, twin_id};
+    use fibernet_analysis::file::{analyze_record, KindAnalysis, Use};
+    let dir = scratch("sweep", "domain-check");
+    let text = r#"
+name = "domain-check"
+seeds = [1]
+[network]
+concentration_mg_ml = 3.0
+n_el = 2
+[contraction]
+max = 0.2
+step = 0.1
+[domain]
+margin_um = 25.0
+margin_per_semi_axis = 0.0
+check_scale = 0.8
+[single_cell]
+aspect_ratios = [1.0]
+[far_field]
+mu_pa = 975.0
+"#;
+    let spec = write_sweep(&dir, "t.toml", text);
+    let out = dir.join("out");
+    let (code, err) = fibernet(&[
+        "reproduce",
+        "--sweep",
+        spec.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let results = out.join("results.h5");
+    let fa = fibernet_store::analysis::read(&results).unwrap();
+    let main = "single-ar1-seed1";
+    let twin = twin_id(main);
+    assert_eq!(fa.scenes.len(), 1, "the twin is not pooled");
+    let stored = fa.scenes[0]
+        .domain_check
+        .clone()
+        .expect("a stored domain check");
+    let row = fa.table.iter().find(|e| e.id == twin).unwrap();
+    assert!(
+        matches!(&row.used, Use::Excluded(w) if w.contains(main)),
+        "{:?}",
+        row.used
+    );
+    let f = ResultFile::open(&results).unwrap();
+    let analysed =
+        |id: &str| match analyze_record(&f.record(id, true).unwrap(), &Options::default()).unwrap()
+        {
+            Some(KindAnalysis::Cell(a)) => *a,
+            _ => panic!("a cell analysis"),
+        };
+    let again = compare(&analysed(main), &analysed(&twin), 0.8);
+    assert!((stored.scale - 0.8).abs() < 1e-12, "{}", stored.scale);
+    assert_eq!(stored.er_change.len(), 2);
+    for (a, b) in stored.er_change.iter().zip(&again.er_change) {
+        assert!(a.is_finite() && (a - b).abs() <= 1e-12 * b.abs(), "{a} {b}");
+    }
+    let (pooled, _) = f.u32s("phase_diagrams/single_cell/seeds_pooled").unwrap();
+    assert!(pooled.iter().all(|&n| n == 1), "{pooled:?}");
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(
+        md.contains("Domain check: 1 scene was solved again")
+            && md.contains("domain and boundary checks"),
+        "{md}"
+    );
+    assert!(
+        !md.contains(&format!("{twin} (")),
+        "twins are not listed as left out"
+    );
+    std::fs::remove_dir_all(dir).ok();
+}

@@ -316,22 +316,111 @@ fn hole_force(nr: usize) -> f64 {
     total
 }
 
-/// Large contraction: the hole force on 4, 8 and 16 rings converges
-/// monotonically (observed order 2.49: 229 383, 225 198, 224 452 pN), and
-/// the finest lies within 1e-3 of the Richardson limit (224 290 pN).
-#[test]
-fn large_contraction_converges_to_its_richardson_limit() {
-    let f: Vec<f64> = [4, 8, 16].iter().map(|&n| hole_force(n)).collect();
-    let (d1, d2) = (f[1] - f[0], f[2] - f[1]);
-    assert!(d1 * d2 > 0.0 && d2.abs() < d1.abs(), "forces {f:?}");
-    let p = (d1 / d2).log2();
-    let limit = f[2] + d2 / (2f64.powf(p) - 1.0);
-    eprintln!("hole forces {f:?} pN, order {p:.2}, limit {limit:.6e}");
-    assert!(p > 1.5, "order {p:.2}");
+/// The exact hole force of that annulus (`a` 4 um, `b` 16 um, outer edge
+/// clamped, hole contracted by `eps`): the axisymmetric finite-strain
+/// solution of the incompressible plane-stress neo-Hookean sheet,
+/// `W = mu / 2 (l_r^2 + l_t^2 + l_r^-2 l_t^-2 - 3)` per reference volume.
+/// With `r(R)`, `l_r = r'`, `l_t = r / R` and `p = R dW/dl_r`, equilibrium
+/// is `dp/dR = dW/dl_t`; shooting on `l_r(a)` (bisection) with RK4 over
+/// 4000 steps meets `r(b) = b`, and the inward force on the hole is
+/// `2 pi h p(a)`.
+fn exact_hole_force(eps: f64) -> f64 {
+    let (a, b) = (4.0f64, 16.0f64);
+    let w1 = |lr: f64, lt: f64| MU * (lr - 1.0 / (lr.powi(3) * lt * lt));
+    let w2 = |lr: f64, lt: f64| MU * (lt - 1.0 / (lr * lr * lt.powi(3)));
+    // l_r from dW/dl_r = q at l_t (increasing in l_r): Newton from `guess`.
+    let stretch = |q: f64, lt: f64, guess: f64| {
+        let mut l = guess;
+        for _ in 0..60 {
+            let f = w1(l, lt) - q;
+            let df = MU * (1.0 + 3.0 / (l.powi(4) * lt * lt));
+            let next = (l - f / df).max(0.5 * l);
+            if (next - l).abs() < 1e-15 * l {
+                return next;
+            }
+            l = next;
+        }
+        l
+    };
+    // r(b) for a shot l_r(a) = l0, and p(a).
+    let shoot = |l0: f64| -> (f64, f64) {
+        let n = 4000;
+        let h = (b - a) / n as f64;
+        let r_a = (1.0 - eps) * a;
+        let p_a = a * w1(l0, r_a / a);
+        let (mut r, mut p, mut lr) = (r_a, p_a, l0);
+        let rhs = |rr: f64, y: [f64; 2], lr: &mut f64| -> [f64; 2] {
+            let lt = y[0] / rr;
+            *lr = stretch(y[1] / rr, lt, *lr);
+            [*lr, w2(*lr, lt)]
+        };
+        for k in 0..n {
+            let rr = a + h * k as f64;
+            let y = [r, p];
+            let k1 = rhs(rr, y, &mut lr);
+            let k2 = rhs(
+                rr + h / 2.0,
+                [y[0] + h / 2.0 * k1[0], y[1] + h / 2.0 * k1[1]],
+                &mut lr,
+            );
+            let k3 = rhs(
+                rr + h / 2.0,
+                [y[0] + h / 2.0 * k2[0], y[1] + h / 2.0 * k2[1]],
+                &mut lr,
+            );
+            let k4 = rhs(rr + h, [y[0] + h * k3[0], y[1] + h * k3[1]], &mut lr);
+            r += h / 6.0 * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0]);
+            p += h / 6.0 * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1]);
+        }
+        (r, p_a)
+    };
+    let (mut lo, mut hi) = (1.0f64, 20.0f64);
     assert!(
-        ((f[2] - limit) / limit).abs() < 1e-3,
-        "finest {} against {limit}",
-        f[2]
+        shoot(lo).0 < b && shoot(hi).0 > b,
+        "the bracket holds the shot"
     );
-    assert!(limit > 0.0);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if shoot(mid).0 < b {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+        if hi - lo < 1e-14 {
+            break;
+        }
+    }
+    2.0 * std::f64::consts::PI * H * shoot(0.5 * (lo + hi)).1
+}
+
+/// The shooting reference itself: at small contraction it is the linear
+/// solution's hole force, `2 pi a h sigma_r(a)` with `E = 3 mu`, `nu = 1/2`:
+/// `sigma_r(a) = 4 mu A (3/2 + b^2 / (2 a^2))`, `A = eps a^2 / (b^2 - a^2)`,
+/// to 1e-5.
+#[test]
+fn the_shooting_reference_is_linear_at_small_contraction() {
+    let (a, b, eps) = (4.0f64, 16.0f64, 1e-6);
+    let big_a = eps * a * a / (b * b - a * a);
+    let linear =
+        2.0 * std::f64::consts::PI * a * H * 4.0 * MU * big_a * (1.5 + 0.5 * b * b / (a * a));
+    let exact = exact_hole_force(eps);
+    assert!(
+        ((exact - linear) / linear).abs() < 1e-5,
+        "shooting {exact}, linear {linear}"
+    );
+}
+
+/// Large contraction (eps 0.5): the hole force on 4, 8 and 16 rings of Tri6
+/// converges to the exact axisymmetric value (224 356 pN) at an observed
+/// order above 2 (measured 2.6 and 3.1: errors 5.0e3, 8.4e2, 96 pN), and
+/// the finest lies within 1e-3 of it (measured 4.3e-4).
+#[test]
+fn large_contraction_converges_to_the_exact_hole_force() {
+    let exact = exact_hole_force(0.5);
+    let f: Vec<f64> = [4, 8, 16].iter().map(|&n| hole_force(n)).collect();
+    let e: Vec<f64> = f.iter().map(|x| (x - exact).abs()).collect();
+    let orders = [(e[0] / e[1]).log2(), (e[1] / e[2]).log2()];
+    eprintln!("hole forces {f:?} pN, exact {exact:.6e}, errors {e:?}, orders {orders:?}");
+    assert!(orders.iter().all(|&p| p > 2.0), "orders {orders:?}");
+    assert!(e[2] < 1e-3 * exact, "finest {} against {exact}", f[2]);
 }

@@ -11,6 +11,7 @@ use serde::{Deserialize, Serialize};
 use fibernet_analysis::analysis::{Options, SceneAnalysis};
 
 use super::parts::displacement::{put_displacement, read_displacement};
+use super::parts::domain::{put_domain, read_domain};
 use super::parts::orientation::{
     empty_pair, orientations, read_orientations, Orientations, ORIENTATION_NOTES,
 };
@@ -103,6 +104,9 @@ pub fn write(a: &SceneAnalysis, o: &Options) -> Result<Tree, Error> {
     if let Some(st) = &a.strip {
         put(&mut t, "strip_", &strip(st), &STRIP_NOTES)?;
     }
+    if let Some(d) = &a.domain_check {
+        put_domain(&mut t, d)?;
+    }
     Ok(t)
 }
 
@@ -165,6 +169,7 @@ pub fn read(t: &Tree, id: &str) -> Result<SceneAnalysis, Error> {
             .into_iter()
             .map(|n| n as usize)
             .collect(),
+        domain_check: read_domain(t, s)?,
     })
 }
 
@@ -242,6 +247,14 @@ mod tests {
             strip: Some(vec![vec![(1.0, 2.0, 3), (0.0, 0.0, 0)]; s]),
             critical_contraction: Some(0.2),
             limit_points: vec![0, 2, 0][..s].to_vec(),
+            domain_check: Some(fibernet_analysis::domain_check::DomainCheck {
+                scale: 0.8,
+                er_change: (0..s)
+                    .map(|k| if k == 1 { f64::NAN } else { 0.01 * k as f64 })
+                    .collect(),
+                zone_la_twin: (0..s).map(|k| (k > 0).then_some(1.5 * k as f64)).collect(),
+                critical_twin: None,
+            }),
         }
     }
 
@@ -269,6 +282,7 @@ mod tests {
         a.orientation.clear();
         a.displacement_zone.clear();
         a.strip = None;
+        a.domain_check = None;
         a.critical_contraction = None;
         a.separation_um = None;
         let t = write(&a, &Options::default()).unwrap();
@@ -277,6 +291,7 @@ mod tests {
             "displacement_joins_cells",
             "strip_er",
             "critical_contraction",
+            "domain_check_er_change",
         ] {
             assert!(
                 t.get_dataset(absent).is_none() && t.get_attr(absent).is_none(),
@@ -310,6 +325,11 @@ mod tests {
             unknown_notes::<Orientations>(&ORIENTATION_NOTES, &[]).unwrap(),
             unknown_notes::<Displacement>(&DISPLACEMENT_NOTES, &[]).unwrap(),
             unknown_notes::<Strip>(&STRIP_NOTES, &[]).unwrap(),
+            unknown_notes::<super::super::parts::domain::Domain>(
+                &super::super::parts::domain::DOMAIN_NOTES,
+                &[],
+            )
+            .unwrap(),
         ];
         assert!(stale.iter().all(Vec::is_empty), "{stale:?}");
     }

@@ -59,6 +59,16 @@ pub(super) fn summary_attrs(t: &mut Tree, s: &CurveSummary, unit: &str) {
             },
             o(s.w10),
         );
+    let b = s.bilinear;
+    t.attr("bilinear_knee_strain", o(b.map(|b| b.knee_strain)))
+        .attr(
+            &format!("bilinear_slope_initial_{unit}"),
+            o(b.map(|b| b.slope_initial)),
+        )
+        .attr(
+            &format!("bilinear_slope_late_{unit}"),
+            o(b.map(|b| b.slope_late)),
+        );
 }
 
 /// Read an analysis stored as named series.

@@ -2,6 +2,7 @@
 //! them, and the test threads share the files' tests (`cargo test --test it
 //! <file>::<test>` runs one).
 
+mod domain_check;
 mod path_independence;
 mod presets;
 mod record_codec;

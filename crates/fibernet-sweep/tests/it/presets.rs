@@ -14,7 +14,7 @@ fn every_sweep_preset_plans() {
         ("shear.toml", 16),
         ("calibration.toml", 12),
         ("calibrated.toml", 124),
-        ("calibrated-far-field.toml", 20),
+        ("calibrated-far-field.toml", 40),
     ];
     let mut seen = 0;
     for entry in std::fs::read_dir(dir).unwrap() {

@@ -2,10 +2,12 @@
 //! into the scene's flat `analysis` group under a name prefix
 //! ([`crate::codec::columns`]): ring profiles and zones ([`rings`]),
 //! orientation ([`orientation`]), the displacement zone ([`displacement`],
-//! shared with the sheets) and the two-cell strip ([`strip`]). Each has its
+//! shared with the sheets), the two-cell strip ([`strip`]) and the domain
+//! check against a clipped twin ([`domain`]). Each has its
 //! units and definitions beside it, and a conversion each way.
 
 pub mod displacement;
+pub mod domain;
 pub mod orientation;
 pub mod rings;
 pub mod strip;
