@@ -193,6 +193,25 @@ fn fig5(fa: &FileAnalysis, out: &mut Vec<Figure>) {
 /// the curves themselves are not clipped.
 const ER_BAND: (f64, f64) = (1e-3, 1e3);
 
+/// The min-max band over the seeds' ring profiles `per` (E_R against
+/// r / r0, within [`ER_BAND`]).
+fn er_band(per: &[Vec<Ring>], r0: f64, color: RGBColor) -> Option<Band> {
+    let curves: Vec<Vec<(f64, f64)>> = per
+        .iter()
+        .map(|r| {
+            r.iter()
+                .map(|q| {
+                    (
+                        0.5 * (q.r_inner + q.r_outer) / r0,
+                        q.ratio().clamp(ER_BAND.0, ER_BAND.1),
+                    )
+                })
+                .collect()
+        })
+        .collect();
+    band_of(&curves, color, true)
+}
+
 /// Figure 4: E_R profiles for the least and most elongated cells (rings
 /// pooled over seeds, the per-seed range shaded).
 fn fig4(fa: &FileAnalysis, out: &mut Vec<Figure>) {
@@ -229,20 +248,7 @@ fn fig4(fa: &FileAnalysis, out: &mut Vec<Figure>) {
                     color: palette(k),
                     dashed,
                 });
-                let curves: Vec<Vec<(f64, f64)>> = per
-                    .iter()
-                    .map(|r| {
-                        r.iter()
-                            .map(|q| {
-                                (
-                                    0.5 * (q.r_inner + q.r_outer) / r0,
-                                    q.ratio().clamp(ER_BAND.0, ER_BAND.1),
-                                )
-                            })
-                            .collect()
-                    })
-                    .collect();
-                bands.extend(band_of(&curves, palette(k), true));
+                bands.extend(er_band(&per, r0, palette(k)));
             }
         }
         let plot = Plot {
@@ -308,20 +314,7 @@ fn fig4cd(fa: &FileAnalysis, out: &mut Vec<Figure>) {
                 color: palette(k),
                 dashed: false,
             });
-            let curves: Vec<Vec<(f64, f64)>> = per
-                .iter()
-                .map(|r| {
-                    r.iter()
-                        .map(|q| {
-                            (
-                                0.5 * (q.r_inner + q.r_outer) / r0,
-                                q.ratio().clamp(ER_BAND.0, ER_BAND.1),
-                            )
-                        })
-                        .collect()
-                })
-                .collect();
-            bands.extend(band_of(&curves, palette(k), true));
+            bands.extend(er_band(&per, r0, palette(k)));
         }
         if series.is_empty() {
             continue;
