@@ -49,6 +49,33 @@ pub struct SheetAnalysis {
     pub decay_u_um: Vec<f64>,
 }
 
+/// The displacement of every stored step of a sheet record, `[ux, uy, 0]`
+/// per node (the record's DOFs per node, whatever their number).
+pub fn displacements(rec: &SceneRecord) -> Vec<Vec<[f64; 3]>> {
+    let d = rec.dof_names.len();
+    rec.fields
+        .iter()
+        .map(|f| {
+            f.displacement
+                .chunks_exact(d)
+                .map(|u| [u[0], u[1], 0.0])
+                .collect()
+        })
+        .collect()
+}
+
+/// `|u|` of the displacement `u` on `rec`'s mesh at every pixel centre of
+/// `map` ([`field_map`]).
+pub fn record_map(rec: &SceneRecord, u: &[[f64; 3]], map: &mut Raster) {
+    field_map(
+        &rec.mesh.nodes,
+        rec.mesh.element_type,
+        &rec.mesh.connectivity,
+        u,
+        map,
+    );
+}
+
 /// `|u|` at every pixel centre of `map` from the element field (NaN
 /// outside the mesh and inside the cells).
 pub fn field_map(
@@ -138,17 +165,7 @@ pub fn analyze_sheet(
     if !matches!(rec.mesh.element_type, ElementType::Tri3 | ElementType::Tri6) {
         return Err(bad("its mesh is not made of triangles".into()));
     }
-    let d = rec.dof_names.len();
-    let displacement: Vec<Vec<[f64; 3]>> = rec
-        .fields
-        .iter()
-        .map(|f| {
-            f.displacement
-                .chunks_exact(d)
-                .map(|u| [u[0], u[1], 0.0])
-                .collect()
-        })
-        .collect();
+    let displacement = displacements(rec);
     let data = SceneData {
         id: rec.id.clone(),
         aspect_ratio: spec.cells.aspect_ratio,
@@ -164,13 +181,7 @@ pub fn analyze_sheet(
     let half = [data.domain_um[0] / 2.0, data.domain_um[1] / 2.0];
     let map = |u: &[[f64; 3]], pixel: f64, window: [f64; 2]| {
         let mut m = Raster::around(data.cells_centre(), pixel, window);
-        field_map(
-            &data.nodes,
-            rec.mesh.element_type,
-            &rec.mesh.connectivity,
-            u,
-            &mut m,
-        );
+        record_map(rec, u, &mut m);
         m
     };
     let zones = displacement

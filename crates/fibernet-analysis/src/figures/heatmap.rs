@@ -12,7 +12,7 @@ use crate::figures::DrawError;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::layout::{chars_fitting, colour_bar, value_range};
+use super::layout::{chars_fitting, colour_bar, value_range, wrap};
 use super::{err, viridis, FONT, MIN_FONT};
 
 /// What a heat map shows.
@@ -87,23 +87,6 @@ pub fn value_text(v: f64) -> String {
     } else {
         format!("{v:.2}")
     }
-}
-
-/// Split `text` into lines of at most `width` characters at spaces.
-fn wrap(text: &str, width: usize) -> Vec<String> {
-    let mut lines = vec![String::new()];
-    for word in text.split_whitespace() {
-        let last = lines.last_mut().expect("one line");
-        if !last.is_empty() && last.len() + 1 + word.len() > width {
-            lines.push(word.to_string());
-        } else {
-            if !last.is_empty() {
-                last.push(' ');
-            }
-            last.push_str(word);
-        }
-    }
-    lines
 }
 
 /// Draw a heat map into `area`.

@@ -15,7 +15,7 @@ use crate::displacement::DisplacementZone;
 use crate::error::AnalysisError;
 use crate::file::{FileAnalysis, Source};
 use crate::sed::Raster;
-use crate::sheet::{field_map, SheetAnalysis};
+use crate::sheet::{displacements, record_map, SheetAnalysis};
 
 /// The sheet's record as map data: nodes, displacements at the last step.
 fn sheet_map(
@@ -25,25 +25,9 @@ fn sheet_map(
     half: [f64; 2],
 ) -> Result<Raster, AnalysisError> {
     let rec = src.record(&s.id, true)?;
-    let d = rec.dof_names.len();
-    let u: Vec<[f64; 3]> = rec
-        .fields
-        .last()
-        .map(|f| {
-            f.displacement
-                .chunks_exact(d)
-                .map(|u| [u[0], u[1], 0.0])
-                .collect()
-        })
-        .unwrap_or_default();
+    let u = displacements(&rec).pop().unwrap_or_default();
     let mut m = Raster::around(centre, 1.0, half);
-    field_map(
-        &rec.mesh.nodes,
-        rec.mesh.element_type,
-        &rec.mesh.connectivity,
-        &u,
-        &mut m,
-    );
+    record_map(&rec, &u, &mut m);
     Ok(m)
 }
 

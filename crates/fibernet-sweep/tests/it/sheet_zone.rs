@@ -5,7 +5,7 @@
 //! pixel map). The analysis measures it within 1 % of that radius.
 
 use fibernet_analysis::sed::Raster;
-use fibernet_analysis::sheet::{analyze_sheet, field_map};
+use fibernet_analysis::sheet::{analyze_sheet, displacements, record_map};
 use fibernet_core::scene::SceneSpec;
 use fibernet_sweep::runner::run_scene;
 
@@ -29,25 +29,11 @@ fn sheet_zone_follows_the_field_contour() {
     let rec = run_scene("sheet", &spec, &mut |_| {}, None).unwrap();
     assert!(rec.failure.is_none(), "{:?}", rec.failure);
     let a = analyze_sheet(&rec, 1.0, 1.0).unwrap();
-    let d = rec.dof_names.len();
-    let u: Vec<[f64; 3]> = rec
-        .fields
-        .last()
-        .unwrap()
-        .displacement
-        .chunks_exact(d)
-        .map(|v| [v[0], v[1], 0.0])
-        .collect();
+    let u = displacements(&rec).pop().unwrap();
     // |u| at one point (x, 0): a raster of one pixel centred there.
     let at = |x: f64| {
         let mut m = Raster::around([x, 0.0], 1e-6, [0.5e-6, 0.5e-6]);
-        field_map(
-            &rec.mesh.nodes,
-            rec.mesh.element_type,
-            &rec.mesh.connectivity,
-            &u,
-            &mut m,
-        );
+        record_map(&rec, &u, &mut m);
         m.values[0]
     };
     let r0 = a.r0_um;
