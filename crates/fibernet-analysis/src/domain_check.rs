@@ -23,8 +23,9 @@
 //! `change / (s^-p - 1)` (at `s = 0.8`, about twice the change for the
 //! `p` near 1.8 that the tests measure). A scene passes when it was
 //! compared at every step and the largest change is at most
-//! [`TOLERANCE`]; the LA zone per step and the critical contraction of the
-//! twin are kept beside it.
+//! [`TOLERANCE`]; the median over the steps ([`DomainCheck::median`]) tells
+//! a drift of the whole path from a few steps. The LA zone per step and the
+//! critical contraction of the twin are kept beside it.
 //!
 //! Twins are not pooled: [`pair`] moves each twin's result into its scene's
 //! [`DomainCheck`] and marks the twin's table entry.
@@ -91,6 +92,23 @@ impl DomainCheck {
             .fold(f64::NAN, f64::max)
     }
 
+    /// The median change over the compared steps (NaN: none compared): a
+    /// drift of the whole path, where [`Self::largest`] may be one step.
+    pub fn median(&self) -> f64 {
+        let mut v: Vec<f64> = self
+            .er_change
+            .iter()
+            .copied()
+            .filter(|x| x.is_finite())
+            .collect();
+        v.sort_by(f64::total_cmp);
+        match v.len() {
+            0 => f64::NAN,
+            n if n % 2 == 1 => v[n / 2],
+            n => 0.5 * (v[n / 2 - 1] + v[n / 2]),
+        }
+    }
+
     /// Steps compared (the twin reached them and a ring had a finite ratio).
     pub fn compared(&self) -> usize {
         self.er_change.iter().filter(|x| x.is_finite()).count()
@@ -154,16 +172,19 @@ pub fn pair(parts: &mut Parts, table: &mut [SceneEntry], width_of: &dyn Fn(&str)
     parts.scenes = scenes;
     for e in table.iter_mut() {
         if let Some(main) = checked_id(&e.id) {
-            let compared =
-                twins.iter().any(|t| t.id == e.id) && parts.scenes.iter().any(|s| s.id == main);
-            e.used = Use::Excluded(match (&e.used, compared) {
-                (Use::Excluded(why), _) => {
+            let analysed = twins.iter().any(|t| t.id == e.id);
+            let scene = parts.scenes.iter().any(|s| s.id == main);
+            e.used = Use::Excluded(match (&e.used, analysed, scene) {
+                (Use::Excluded(why), _, _) => {
                     format!("the domain-check twin of {main}, not compared: {why}")
                 }
-                (_, true) => format!(
+                (_, true, true) => format!(
                     "the domain-check twin of {main} (its network clipped to a smaller region): compared with it, not pooled"
                 ),
-                (_, false) => format!("the domain-check twin of {main}, not compared: no analysis"),
+                (_, true, false) => format!(
+                    "the domain-check twin of {main}, not compared: that scene was left out or is not in the file"
+                ),
+                (_, false, _) => format!("the domain-check twin of {main}, not compared: no analysis"),
             });
         }
     }
@@ -284,6 +305,7 @@ mod tests {
         assert!((d.er_change[1] - 0.20).abs() < 1e-12, "{:?}", d.er_change);
         assert!(d.er_change[2].is_nan());
         assert!((d.largest() - 0.20).abs() < 1e-12);
+        assert!((d.median() - 0.125).abs() < 1e-12, "{}", d.median());
         assert!(!d.passes());
         // Within 10 % at both steps the twin reached, but not compared at
         // the third: not a pass.

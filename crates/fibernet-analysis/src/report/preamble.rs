@@ -154,8 +154,12 @@ fn domain_sentence(fa: &FileAnalysis) -> Option<String> {
     };
     let worst = changes.last().copied().unwrap_or(f64::NAN);
     let passed = checked.iter().filter(|c| c.1.passes()).count();
+    let steady = checked
+        .iter()
+        .filter(|c| c.1.median().is_finite() && c.1.median() <= TOLERANCE)
+        .count();
     let mut text = format!(
-        "Domain check: {twins} scene{pl} solved again as {its} domain-check twin{pl2}, the same network {grows}; the twins are not pooled. {passed} of {n} compared scenes pass: rings 1-3 E_R (LA and SA; rings with E_R above {free} in both left out) within {t} of the twin's at every step (median of the largest changes {m}, largest {w}).",
+        "Domain check: {twins} scene{pl} solved again as {its} domain-check twin{pl2}, the same network {grows}; the twins are not pooled. {passed} of {n} compared scenes pass: rings 1-3 E_R (LA and SA; rings with E_R above {free} in both left out) within {t} of the twin's at every step (median of the largest changes {m}, largest {w}); the median change over a scene's steps is within {t} in {steady} of {n}.",
         pl = if twins == 1 { " was" } else { "s were" },
         its = if twins == 1 { "its" } else { "their" },
         pl2 = if twins == 1 { "" } else { "s" },

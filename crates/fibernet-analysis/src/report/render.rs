@@ -249,7 +249,7 @@ fn blocks(
         fa.table.iter().filter(|e| matches!(e.used, Use::Excluded(_))).count(),
         match fa.table.iter().filter(|e| crate::domain_check::is_twin(e)).count() {
             0 => String::new(),
-            n => format!(" ({n} of them domain-check twins, compared with their scenes)"),
+            n => format!(" ({n} of them domain-check twins)"),
         },
         if fa.options.include_saddles { " unless asked (they were included in this analysis)" } else { " by default" }
     )));
@@ -271,7 +271,7 @@ fn blocks(
     .map(String::from)
     .to_vec();
     if twins {
-        scene_head.insert(7, "domain change (rings 1-3)".into());
+        scene_head.insert(7, "domain change (rings 1-3, largest)".into());
     }
     let domain_change = |id: &str| -> String {
         if let Some(main) = crate::domain_check::checked_id(id) {
@@ -289,9 +289,10 @@ fn blocks(
                         "nothing compared (!)".into()
                     } else {
                         format!(
-                            "{}{}",
+                            "{}{} (median over steps {})",
                             super::format::pct(x),
-                            if d.passes() { "" } else { " (!)" }
+                            if d.passes() { "" } else { " (!)" },
+                            super::format::pct(d.median())
                         )
                     }
                 },
