@@ -244,26 +244,29 @@ pub(crate) fn check_mesh(
             format!("node id {bad} out of range ({} nodes)", nodes.len()),
         ));
     }
-    for (field, v) in [
-        ("mu_pa", material.mu_pa),
-        ("thickness_um", material.thickness_um),
-        ("bulk_modulus_pa", material.bulk_modulus_pa.unwrap_or(1.0)),
-    ] {
-        if field == "bulk_modulus_pa" && material.bulk_modulus_pa.is_some() && v < material.mu_pa {
-            return Err(CoreError::invalid(
+    let positive = |field: &str, v: f64| {
+        if v.is_finite() && v > 0.0 {
+            Ok(())
+        } else {
+            Err(CoreError::invalid(
                 format!("{prefix}{field}"),
+                format!("must be a positive finite number, got {v}"),
+            ))
+        }
+    };
+    positive("mu_pa", material.mu_pa)?;
+    positive("thickness_um", material.thickness_um)?;
+    if let Some(k) = material.bulk_modulus_pa {
+        if k < material.mu_pa {
+            return Err(CoreError::invalid(
+                format!("{prefix}bulk_modulus_pa"),
                 format!(
-                    "must be >= mu_pa ({}: a 2-D Poisson ratio >= 0, below which the energy is unbounded as J -> 0), got {v}",
+                    "must be >= mu_pa ({}: a 2-D Poisson ratio >= 0, below which the energy is unbounded as J -> 0), got {k}",
                     material.mu_pa
                 ),
             ));
         }
-        if !(v.is_finite() && v > 0.0) {
-            return Err(CoreError::invalid(
-                format!("{prefix}{field}"),
-                format!("must be a positive finite number, got {v}"),
-            ));
-        }
+        positive("bulk_modulus_pa", k)?;
     }
     for (e, ids) in connectivity.chunks_exact(arity).enumerate() {
         let a = element_area(nodes, element_type, ids);
