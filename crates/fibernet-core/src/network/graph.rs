@@ -57,6 +57,38 @@ pub struct Graph {
     pub merged: usize,
 }
 
+impl Graph {
+    /// Whether one connected part of the segments touches all four edges of
+    /// the box `[-half[0], half[0]] x [-half[1], half[1]]` (within `tol`,
+    /// um): a fiber path joins left to right and bottom to top. In a
+    /// network whose crossings are nodes, two such paths of different parts
+    /// would cross, so "both pairs of edges spanned" is this.
+    pub fn spans_box(&self, half: [f64; 2], tol: f64) -> bool {
+        let n = self.nodes.len();
+        let mut parent: Vec<u32> = (0..n as u32).collect();
+        for (e, _) in &self.segments {
+            let (a, b) = (find(&mut parent, e[0]), find(&mut parent, e[1]));
+            if a != b {
+                parent[a.max(b) as usize] = a.min(b);
+            }
+        }
+        // Per part: a bit per edge touched (left, right, bottom, top).
+        let mut touched = vec![0u8; n];
+        for (e, _) in &self.segments {
+            for &i in e {
+                let p = self.nodes[i as usize];
+                let bits = u8::from(p[0] <= -half[0] + tol)
+                    | u8::from(p[0] >= half[0] - tol) << 1
+                    | u8::from(p[1] <= -half[1] + tol) << 2
+                    | u8::from(p[1] >= half[1] - tol) << 3;
+                let r = find(&mut parent, i) as usize;
+                touched[r] |= bits;
+            }
+        }
+        touched.contains(&0b1111)
+    }
+}
+
 struct Piece {
     p0: P2,
     p1: P2,
@@ -249,4 +281,44 @@ pub fn build(
         }
     }
     g
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn graph(nodes: Vec<P2>, segments: &[[u32; 2]]) -> Graph {
+        Graph {
+            kind: vec![NodeKind::Crosslink; nodes.len()],
+            nodes,
+            segments: segments.iter().map(|&e| (e, 0)).collect(),
+            ..Graph::default()
+        }
+    }
+
+    /// A cross whose arms meet at a shared node spans the unit box both
+    /// ways; the same arms without the shared node (two parts, one each
+    /// way) do not, nor does a horizontal fiber alone.
+    #[test]
+    fn a_box_is_spanned_only_by_one_part_touching_every_edge() {
+        let half = [1.0, 2.0];
+        let joined = graph(
+            vec![[-1.0, 0.0], [1.0, 0.0], [0.0, -2.0], [0.0, 2.0], [0.0, 0.0]],
+            &[[0, 4], [4, 1], [2, 4], [4, 3]],
+        );
+        assert!(joined.spans_box(half, 1e-9));
+        let apart = graph(
+            vec![[-1.0, 0.0], [1.0, 0.0], [0.0, -2.0], [0.0, 2.0]],
+            &[[0, 1], [2, 3]],
+        );
+        assert!(!apart.spans_box(half, 1e-9));
+        let one_way = graph(vec![[-1.0, 0.5], [1.0, 0.5]], &[[0, 1]]);
+        assert!(!one_way.spans_box(half, 1e-9));
+        // Short of the top edge by more than the tolerance.
+        let short = graph(
+            vec![[-1.0, 0.0], [1.0, 0.0], [0.0, -2.0], [0.0, 1.9], [0.0, 0.0]],
+            &[[0, 4], [4, 1], [2, 4], [4, 3]],
+        );
+        assert!(!short.spans_box(half, 1e-9));
+    }
 }

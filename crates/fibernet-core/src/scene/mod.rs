@@ -18,6 +18,8 @@
 
 pub mod boundary;
 pub mod cells;
+#[cfg(test)]
+mod embedded_shear_tests;
 pub mod far_field;
 pub mod fiber;
 pub mod kind;

@@ -6,7 +6,8 @@
 //! `stretch` kind moves the loaded edge away by `eps` times the distance `D`
 //! between the two edges (uniaxial tension); with `loaded_edge = "all"` it
 //! moves every edge node `p` (from the box centre) by `eps p`, rotations
-//! held (equibiaxial strain, for the in-plane bulk modulus). The `shear`
+//! held (equibiaxial strain, for the in-plane bulk modulus); a network with
+//! no fiber path spanning both pairs of opposite edges is refused there. The `shear`
 //! kind moves it along
 //! itself by `gamma D` in a square box at least ten fiber lengths wide
 //! (simple shear, the paper's Appendix A and B).
@@ -379,6 +380,17 @@ impl BoxScene {
         if g.segments.is_empty() || !held || !pulled {
             return Err(below_rigidity(
                 "the loaded edge to the clamped edge",
+                net.seed,
+                &stats,
+            ));
+        }
+        // An equibiaxial box measures the in-plane bulk modulus only where
+        // fibers carry load both ways: one part must span both pairs of
+        // edges (a network spanning one way only would measure a uniaxial
+        // stiffness and call it `K`).
+        if all && !g.spans_box([w / 2.0, h / 2.0], tol) {
+            return Err(below_rigidity(
+                "both pairs of opposite edges (loaded_edge = \"all\")",
                 net.seed,
                 &stats,
             ));
