@@ -523,6 +523,7 @@ fn failure_from(code: &str, detail: f64, text: &str) -> LevelFailure {
             LevelFailure::Singular(SingularCause::LinearResidual { relative: detail })
         }
         "unphysical" => LevelFailure::Unphysical(text.to_string()),
+        "interrupted" => LevelFailure::Interrupted,
         _ => LevelFailure::Singular(SingularCause::Symbolic(text.to_string())),
     }
 }

@@ -87,7 +87,7 @@ pub fn bench(
         sums.time.add(&r.time);
         sums.last_step_at = t_solve.elapsed().as_secs_f64();
     };
-    let mut rec = crate::runner::solve(id, spec, scene.as_mut(), &mut on_step, None);
+    let mut rec = crate::runner::solve(id, spec, scene.as_mut(), &mut on_step, None, &mut || false);
     let t_total_solve = t_solve.elapsed().as_secs_f64();
     rec.wall_time_s = start.elapsed().as_secs_f64();
     let t_path = sums.last_step_at;

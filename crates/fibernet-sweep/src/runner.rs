@@ -35,11 +35,31 @@ pub fn run_scene(
     on_step: &mut dyn FnMut(&StepRecord),
     sink: Option<&mut dyn StepSink>,
 ) -> Result<SceneRecord, CoreError> {
+    run_scene_until(id, spec, on_step, sink, &mut || false)
+}
+
+/// [`run_scene`], asking `stop` after every converged step whether to end
+/// the path there: a record stopped so ends with the cause
+/// [`LevelFailure::Interrupted`], its converged steps kept (the Python
+/// package stops on Ctrl-C so).
+pub fn run_scene_until(
+    id: &str,
+    spec: &SceneSpec,
+    on_step: &mut dyn FnMut(&StepRecord),
+    sink: Option<&mut dyn StepSink>,
+    stop: &mut dyn FnMut() -> bool,
+) -> Result<SceneRecord, CoreError> {
     let start = Instant::now();
     let mut scene = spec.build()?;
-    let mut rec = solve(id, spec, scene.as_mut(), on_step, sink);
+    let mut rec = solve(id, spec, scene.as_mut(), on_step, sink, stop);
     rec.wall_time_s = start.elapsed().as_secs_f64();
     Ok(rec)
+}
+
+/// Whether the record's path was stopped by its caller.
+pub fn interrupted(rec: &SceneRecord) -> bool {
+    matches!(&rec.failure, Some(Failure::Solve(f))
+        if f.causes.iter().any(|c| c.failure == LevelFailure::Interrupted))
 }
 
 /// The record of a scene that could not be built: its parameters and why.
@@ -83,16 +103,19 @@ pub fn build_failed(id: &str, spec: &SceneSpec, error: &CoreError) -> SceneRecor
 /// given `n_el` elements, the scene is built again with them, and its load
 /// path is the record (with the first pass's size and cost in its
 /// attributes; `on_step` sees the steps of both passes). Without flagged
-/// segments the load path is solved on the scene as built.
+/// segments the load path is solved on the scene as built. `stop` is asked
+/// after every converged step whether to end there ([`run_scene_until`];
+/// a first pass stopped so is the record).
 pub fn solve(
     id: &str,
     spec: &SceneSpec,
     scene: &mut dyn Scene,
     on_step: &mut dyn FnMut(&StepRecord),
     sink: Option<&mut dyn StepSink>,
+    stop: &mut dyn FnMut() -> bool,
 ) -> SceneRecord {
     let (Some(refine), true) = (spec.refine(), scene.element_segments().is_some()) else {
-        return solve_once(id, spec, scene, None, on_step, &mut keep_or(sink));
+        return solve_once(id, spec, scene, None, on_step, &mut keep_or(sink), stop);
     };
     let start = Instant::now();
     let m = refine.first_pass_steps;
@@ -111,7 +134,11 @@ pub fn solve(
                 refine.above_rad,
             ))
         },
+        stop,
     );
+    if interrupted(&first) {
+        return first;
+    }
     flagged.sort_unstable();
     flagged.dedup();
     let first_stopped = first.failure.as_ref().map(|f| {
@@ -157,7 +184,7 @@ pub fn solve(
     ];
     let mut per_step = keep_or(sink);
     if flagged.is_empty() {
-        let mut rec = solve_once(id, spec, scene, None, on_step, &mut per_step);
+        let mut rec = solve_once(id, spec, scene, None, on_step, &mut per_step, stop);
         rec.attrs.append(&mut attrs);
         rec.warnings.extend(first_stopped);
         return rec;
@@ -175,13 +202,13 @@ pub fn solve(
                     *v = Meta::I64(refined as i64);
                 }
             }
-            let mut rec = solve_once(id, spec, fine.as_mut(), None, on_step, &mut per_step);
+            let mut rec = solve_once(id, spec, fine.as_mut(), None, on_step, &mut per_step, stop);
             rec.attrs.append(&mut attrs);
             rec.warnings.extend(first_stopped);
             rec
         }
         Err(e) => {
-            let mut rec = solve_once(id, spec, scene, None, on_step, &mut per_step);
+            let mut rec = solve_once(id, spec, scene, None, on_step, &mut per_step, stop);
             rec.attrs.append(&mut attrs);
             rec.warnings.push(format!(
                 "the refined scene could not be built ({e}); the scene is solved unrefined"
@@ -288,6 +315,7 @@ fn solve_once(
     targets: Option<Vec<f64>>,
     on_step: &mut dyn FnMut(&StepRecord),
     per_step: &mut dyn PassFields,
+    stop: &mut dyn FnMut() -> bool,
 ) -> SceneRecord {
     let steps = scene.n_steps();
     let mut solvers = scene.solver().build();
@@ -365,6 +393,27 @@ fn solve_once(
                 per_step.take(&layout, stats.len(), fields);
                 loads.push(load.at(r.load_factor));
                 stats.push(StepStats::from(&r));
+                if !path.done() && stop() {
+                    failure = Some(SolveFailure {
+                        step: r.step + 1,
+                        steps: targets.len(),
+                        load_factor: targets.get(r.step).copied().unwrap_or(1.0),
+                        converged_load_factor: r.load_factor,
+                        smallest_increment: f64::NAN,
+                        causes: vec![Cause {
+                            method: "caller".to_string(),
+                            failure: LevelFailure::Interrupted,
+                            load_factor: r.load_factor,
+                            extrapolated: false,
+                            iterations: 0,
+                            residual: f64::NAN,
+                            energy_change: f64::NAN,
+                            negative_pivots: 0,
+                        }],
+                        residual_history: Vec::new(),
+                    });
+                    break;
+                }
             }
             Err(f) => {
                 failure = Some(f);

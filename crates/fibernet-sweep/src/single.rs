@@ -19,7 +19,7 @@ use fibernet_store::write::FileMeta;
 use fibernet_store::StoreError;
 
 use crate::error::SweepError;
-use crate::runner::{run_scene, StepSink};
+use crate::runner::{run_scene_until, StepSink};
 
 /// Writes each step's fields into the open file, the first one after
 /// beginning the scene; the first error stops the writing and is kept.
@@ -67,6 +67,21 @@ pub fn run_to_file(
     precision: FieldPrecision,
     on_step: &mut dyn FnMut(&StepRecord),
 ) -> Result<SceneRecord, SweepError> {
+    run_to_file_until(id, spec, path, meta, precision, on_step, &mut || false)
+}
+
+/// [`run_to_file`], asking `stop` after every converged step whether to
+/// end the path there ([`crate::runner::run_scene_until`]): the file is
+/// then complete with the steps converged and the cause `interrupted`.
+pub fn run_to_file_until(
+    id: &str,
+    spec: &SceneSpec,
+    path: &Path,
+    meta: &FileMeta,
+    precision: FieldPrecision,
+    on_step: &mut dyn FnMut(&StepRecord),
+    stop: &mut dyn FnMut() -> bool,
+) -> Result<SceneRecord, SweepError> {
     let tmp = temporary_path(path);
     let mut file = SweepFile::create_plain(&tmp, meta)?;
     let result = (|| -> Result<SceneRecord, SweepError> {
@@ -77,7 +92,7 @@ pub fn run_to_file(
             begun: false,
             error: None,
         };
-        let rec = run_scene(id, spec, on_step, Some(&mut sink))?;
+        let rec = run_scene_until(id, spec, on_step, Some(&mut sink), stop)?;
         let (begun, error) = (sink.begun, sink.error.take());
         if let Some(e) = error {
             return Err(e.into());

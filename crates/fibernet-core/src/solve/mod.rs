@@ -189,6 +189,9 @@ pub enum LevelFailure {
     /// The level converged to a state the scene rejects as unphysical
     /// ([`crate::scene::Scene::check_state`]): why.
     Unphysical(String),
+    /// The caller asked the path to stop after its last converged step
+    /// (Ctrl-C in the Python package); not a failure of the solver.
+    Interrupted,
 }
 
 impl std::fmt::Display for LevelFailure {
@@ -212,14 +215,15 @@ impl std::fmt::Display for LevelFailure {
                 "left the predicted branch (an iterate moved more than {radius_um:.3e} um from the prediction)"
             ),
             LevelFailure::Unphysical(why) => write!(f, "converged to an unphysical state: {why}"),
+            LevelFailure::Interrupted => write!(f, "interrupted by the caller"),
         }
     }
 }
 
 impl LevelFailure {
     /// A short code for files (`non_positive_pivot`, `line_search_stalled`,
-    /// `max_iterations`, `time_limit`, `diverged`, `left_branch`, or the code
-    /// of the singular cause).
+    /// `max_iterations`, `time_limit`, `diverged`, `left_branch`,
+    /// `unphysical`, `interrupted`, or the code of the singular cause).
     pub fn code(&self) -> &'static str {
         match self {
             LevelFailure::NonPositivePivot => "non_positive_pivot",
@@ -230,6 +234,7 @@ impl LevelFailure {
             LevelFailure::Unphysical(_) => "unphysical",
             LevelFailure::Singular(s) => s.code(),
             LevelFailure::LeftBranch { .. } => "left_branch",
+            LevelFailure::Interrupted => "interrupted",
         }
     }
 }

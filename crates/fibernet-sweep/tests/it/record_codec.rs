@@ -11,7 +11,7 @@ use fibernet_core::scene::SceneSpec;
 use fibernet_store::tree::{vstr, Tree};
 use fibernet_store::write::{write_file, write_tree_file, FileMeta};
 use fibernet_store::ResultFile;
-use fibernet_sweep::runner::{build_failed, run_scene};
+use fibernet_sweep::runner::{build_failed, interrupted, run_scene, run_scene_until};
 
 fn scratch(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("fibernet-codec-{}-{name}", std::process::id()));
@@ -42,7 +42,15 @@ fn round_trip(name: &str, records: &[SceneRecord]) {
     let f = ResultFile::open(&path).unwrap();
     for r in records {
         let back = f.record(&r.id, true).unwrap();
-        assert_eq!(normalised(back), normalised(r.clone()), "{}", r.id);
+        // Compared as text: `Debug` prints each float's shortest round-trip
+        // form, so equal text is equal bits, and NaN (an absent value)
+        // equals NaN.
+        assert_eq!(
+            format!("{:?}", normalised(back)),
+            format!("{:?}", normalised(r.clone())),
+            "{}",
+            r.id
+        );
         let head = f.record(&r.id, false).unwrap();
         assert!(head.fields.is_empty() && head.steps.len() == r.steps.len());
     }
@@ -104,6 +112,36 @@ fn records_of_every_kind_round_trip() {
     let e = sparse.build().err().unwrap();
     records.push(build_failed("sparse", &sparse, &e));
     round_trip("kinds", &records);
+}
+
+/// A path stopped by its caller after two converged steps keeps those
+/// two, bit for bit as the uninterrupted path's first two, ends with the
+/// cause `interrupted`, and comes back so from the file.
+#[test]
+fn a_stopped_path_keeps_its_converged_steps() {
+    let text = CELL.replace("max = 0.1", "max = 0.2");
+    let spec = SceneSpec::from_toml(&text).unwrap();
+    let whole = run_scene("cell", &spec, &mut |_| {}, None).unwrap();
+    assert_eq!(whole.steps.len(), 4, "{:?}", whole.failure);
+    assert!(whole.failure.is_none() && !interrupted(&whole));
+    let seen = std::cell::Cell::new(0);
+    let stopped = run_scene_until(
+        "cell",
+        &spec,
+        &mut |_| seen.set(seen.get() + 1),
+        None,
+        &mut || seen.get() == 2,
+    )
+    .unwrap();
+    assert_eq!(stopped.steps.len(), 2);
+    assert!(interrupted(&stopped), "{:?}", stopped.failure);
+    for (a, b) in stopped.steps.iter().zip(&whole.steps) {
+        assert_eq!(a.energy.to_bits(), b.energy.to_bits());
+    }
+    assert_eq!(stopped.fields[1].displacement, whole.fields[1].displacement);
+    let text = stopped.failure.as_ref().unwrap().to_string();
+    assert!(text.contains("interrupted"), "{text}");
+    round_trip("stopped", &[stopped]);
 }
 
 #[test]
