@@ -23,6 +23,7 @@ pub mod plan;
 pub mod presets;
 pub mod progress;
 pub mod report;
+pub mod reproduce;
 pub mod runner;
 pub mod schedule;
 pub mod single;

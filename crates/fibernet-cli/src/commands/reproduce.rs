@@ -12,11 +12,8 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result};
 use clap::Args;
-use fibernet_analysis::analysis::Options;
-use fibernet_store::write::FileMeta;
-use fibernet_sweep::plan::SweepSpec;
 use fibernet_sweep::presets::{self, NAMES as PRESET_NAMES};
-use fibernet_sweep::schedule::{run_sweep, RunOptions};
+use fibernet_sweep::reproduce::{reproduce, Reproduce};
 
 /// Arguments of `fibernet reproduce`.
 #[derive(Args)]
@@ -50,7 +47,6 @@ pub struct ReproduceArgs {
 
 /// Run the command.
 pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
-    let start = std::time::Instant::now();
     let (text, label) = match &args.sweep {
         Some(p) => (
             std::fs::read_to_string(p).with_context(|| format!("cannot read {}", p.display()))?,
@@ -63,80 +59,36 @@ pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
             args.preset.clone(),
         ),
     };
-    let spec = SweepSpec::from_toml(&text).with_context(|| format!("in {label}"))?;
-    let out = args
-        .output
-        .clone()
-        .unwrap_or_else(|| PathBuf::from(format!("reproduce-{}", spec.name())));
-    std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
-    std::fs::write(out.join("sweep.toml"), &text).context("writing sweep.toml")?;
-    let results = out.join("results.h5");
-    let jobs = super::jobs(args.jobs)?;
-    let meta = FileMeta {
-        command: std::env::args().collect::<Vec<_>>().join(" "),
-        config_json: spec.canonical_json(),
-    };
-    eprintln!(
-        "reproduce ({}): sweep of {} scenes into {}",
-        spec.name(),
-        spec.plan()?.len(),
-        results.display()
-    );
-    let summary = run_sweep(
-        &spec,
-        &results,
-        RunOptions {
-            jobs,
-            shard: None,
-            quiet: false,
+    let done = reproduce(
+        &Reproduce {
+            sweep_toml: &text,
+            out: args.output.as_deref(),
+            jobs: super::jobs(args.jobs)?,
             max_memory_gb: super::check_memory(args.max_memory_gb)?,
-            smallest_first: false,
-            only: None,
-        },
-        &meta,
-    )?;
-    eprintln!(
-        "reproduce: {} scenes complete now, {} already, {} failed; analysing",
-        summary.completed,
-        summary.skipped,
-        summary.failed.len()
-    );
-    let options = Options {
-        include_saddles: args.include_saddles,
-        ..Options::default()
-    };
-    let fa = fibernet_sweep::analyze::analyze_file(&results, &options, &mut |_| {})?;
-    let figures = fibernet_sweep::analyze::plot_file(&results, &fa, &out.join("figures"))?;
-    let claims = fibernet_sweep::report::write_report(
-        &fibernet_sweep::report::ReportRun {
-            spec: &spec,
-            results: &results,
-            out: &out,
-            options: &options,
+            include_saddles: args.include_saddles,
             beside: args.beside.as_deref(),
-            scenes: summary.total,
-            failed_now: summary.failed.len(),
-            started: start,
+            quiet: false,
+            command: std::env::args().collect::<Vec<_>>().join(" "),
         },
-        &fa,
-        &figures,
-    )?;
-    for line in fa.exceptions() {
+        &mut |line| eprintln!("{line}"),
+    )
+    .with_context(|| format!("in {label}"))?;
+    for line in &done.exceptions {
         eprintln!("reproduce: {line}");
     }
     eprintln!(
         "reproduce: wrote {}/report.md, report.html, claims.json and {} figures in {:.0} s",
-        out.display(),
-        figures.len(),
-        start.elapsed().as_secs_f64()
+        done.out.display(),
+        done.figures.len(),
+        done.seconds
     );
-    for c in &claims {
+    for c in &done.claims {
         eprintln!(
             "  {:<15} {} | paper {} | {}",
             c.verdict, c.claim, c.paper, c.this_run
         );
     }
-    Ok(if summary.failed.is_empty() {
+    Ok(if done.summary.failed.is_empty() {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(super::EXIT_SOLVER)
