@@ -1,0 +1,56 @@
+"""Sweeps and reproduce from Python run the command line's runner:
+resumable, the same files."""
+
+from __future__ import annotations
+
+import json
+
+import h5py
+
+import fibernet
+
+
+TINY = """
+name = "tiny"
+seeds = [1]
+[network]
+concentration_mg_ml = 3.0
+n_el = 2
+[contraction]
+max = 0.1
+step = 0.05
+[domain]
+margin_um = 25.0
+margin_per_semi_axis = 0.0
+[single_cell]
+aspect_ratios = [1.0, 4.0]
+"""
+
+
+def test_a_sweep_runs_and_resumes(tmp_path):
+    sweep = tmp_path / "tiny.toml"
+    sweep.write_text(TINY)
+    out = tmp_path / "s.h5"
+    first = fibernet.sweep(sweep, out, jobs=2)
+    assert first["completed"] == first["total"] > 0 and not first["failed"]
+    again = fibernet.sweep(sweep, out, jobs=2)
+    assert again["completed"] == 0 and again["skipped"] == first["total"]
+    ids = fibernet.scenes(out)
+    assert len(ids) == first["total"]
+    r = fibernet.open(out, ids[0])
+    assert r.complete and r.kind == "cell"
+
+
+def test_reproduce_smoke_writes_the_report(tmp_path):
+    assert "smoke" in fibernet.presets()
+    done = fibernet.reproduce("smoke", tmp_path / "smoke", jobs=2)
+    folder = tmp_path / "smoke"
+    for name in ("report.md", "report.html", "claims.json", "results.h5", "sweep.toml"):
+        assert (folder / name).exists(), name
+    assert done["figures"] and (folder / "figures" / f"{done['figures'][0]}.png").exists()
+    stored = json.loads((folder / "claims.json").read_text())
+    claims = stored["claims"] if isinstance(stored, dict) else stored
+    assert [c["claim"] for c in done["claims"]] == [c["claim"] for c in claims]
+    assert [c["verdict"] for c in done["claims"]] == [c["verdict"] for c in claims]
+    with h5py.File(folder / "results.h5") as f:
+        assert len(f["scenes"]) == done["total"]
