@@ -46,6 +46,16 @@ pub enum SweepError {
         #[source]
         cause: serde_json::Error,
     },
+    /// The caller stopped a sweep (`RunOptions::stop`) before it ended.
+    #[error(
+        "stopped by the caller with {done} scenes complete and {left} not started; rerun to resume"
+    )]
+    Interrupted {
+        /// Scenes complete in the file.
+        done: usize,
+        /// Scenes not started.
+        left: usize,
+    },
     /// Plain I/O failed.
     #[error("{path}: {cause}")]
     Io {

@@ -17,6 +17,7 @@ pub mod bench;
 pub mod chapter;
 pub mod error;
 pub mod grid;
+pub mod limits;
 pub mod merge;
 pub mod mu_from;
 pub mod plan;

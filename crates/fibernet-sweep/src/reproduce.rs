@@ -35,6 +35,9 @@ pub struct Reproduce<'a> {
     pub quiet: bool,
     /// The command stored in the result file.
     pub command: String,
+    /// Set by the caller to start no further scene ([`RunOptions::stop`]):
+    /// the run then ends after the sweep with [`SweepError::Interrupted`].
+    pub stop: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
 }
 
 /// What a reproduce run did.
@@ -92,9 +95,16 @@ pub fn reproduce(r: &Reproduce<'_>, log: &mut dyn FnMut(&str)) -> Result<Reprodu
             max_memory_gb: r.max_memory_gb,
             smallest_first: false,
             only: None,
+            stop: r.stop.clone(),
         },
         &meta,
     )?;
+    if summary.not_started > 0 {
+        return Err(SweepError::Interrupted {
+            done: summary.completed + summary.skipped,
+            left: summary.not_started,
+        });
+    }
     log(&format!(
         "reproduce: {} scenes complete now, {} already, {} failed; analysing",
         summary.completed,

@@ -137,7 +137,14 @@ pub fn solve(
         stop,
     );
     if interrupted(&first) {
-        return first;
+        // The first pass's steps are on the unrefined scene at its own
+        // equal steps, and their fields went to the flagging only: the
+        // record keeps none of them (no step of the scene was solved).
+        let target = scene
+            .load_factors()
+            .and_then(|t| t.first().copied())
+            .unwrap_or(1.0 / spec.n_steps().max(1) as f64);
+        return interrupted_before_start(first, spec.n_steps(), target);
     }
     flagged.sort_unstable();
     flagged.dedup();
@@ -217,6 +224,33 @@ pub fn solve(
             rec
         }
     }
+}
+
+/// A refinement's first pass stopped by its caller as the record of a
+/// scene stopped before its first step: no steps, the cause kept.
+fn interrupted_before_start(mut first: SceneRecord, steps: usize, target: f64) -> SceneRecord {
+    first.steps.clear();
+    first.load.values.clear();
+    for m in &mut first.measures {
+        m.values.clear();
+    }
+    first.fields.clear();
+    first.limit_points.clear();
+    first.steps_requested = steps;
+    if let Some(Failure::Solve(f)) = &mut first.failure {
+        f.step = 1;
+        f.steps = steps;
+        f.load_factor = target;
+        f.converged_load_factor = 0.0;
+        for c in &mut f.causes {
+            c.load_factor = target;
+        }
+    }
+    first.warnings.push(
+        "interrupted during the refinement's first pass: no step of the refined scene was solved"
+            .into(),
+    );
+    first
 }
 
 /// The segments whose element count differs between two element-to-segment
@@ -403,7 +437,7 @@ fn solve_once(
                         causes: vec![Cause {
                             method: "caller".to_string(),
                             failure: LevelFailure::Interrupted,
-                            load_factor: r.load_factor,
+                            load_factor: targets.get(r.step).copied().unwrap_or(1.0),
                             extrapolated: false,
                             iterations: 0,
                             residual: f64::NAN,

@@ -66,6 +66,10 @@ pub struct RunOptions {
     /// Only the scenes whose id contains this text (the rest are left for
     /// a later run); None: all.
     pub only: Option<String>,
+    /// Set by the caller to start no further scene (the scenes being solved
+    /// finish and are written; a rerun resumes): the Python package sets it
+    /// on Ctrl-C. None: run to the end.
+    pub stop: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
 }
 
 /// What a sweep run did.
@@ -84,6 +88,8 @@ pub struct Summary {
     pub completed: usize,
     /// Failed now: id and error.
     pub failed: Vec<(String, String)>,
+    /// Scenes left unstarted because the caller set `stop`.
+    pub not_started: usize,
     /// Wall time, s.
     pub wall_time_s: f64,
 }
@@ -203,9 +209,12 @@ pub fn run_sweep(
     let (tx, rx) = mpsc::sync_channel::<Msg<'_>>(2 * jobs);
     let precision = spec.output().field_precision;
     let mut write_error = None;
+    let stop = opts.stop.as_deref();
+    let started = std::sync::atomic::AtomicUsize::new(0);
     std::thread::scope(|scope| {
         let progress = &progress;
         let todo = &todo;
+        let started = &started;
         scope.spawn(move || {
             // A work queue in `todo` order (largest first): every pool thread
             // takes the next scene when it finishes one.
@@ -214,9 +223,14 @@ pub fn run_sweep(
                 for _ in 0..jobs {
                     let tx = tx.clone();
                     let next = &next;
+                    let started = &started;
                     s.spawn(move |_| loop {
+                        if stop.is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed)) {
+                            break;
+                        }
                         let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
                         let Some(p) = todo.get(k) else { break };
+                        started.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
                         let sp = progress.start(&p.id, p.spec.n_steps());
                         let load = p.spec.load_path();
                         let mut sink = ToWriter {
@@ -306,6 +320,7 @@ pub fn run_sweep(
     }
     drop(file);
     fibernet_store::xdmf::write_beside(path)?;
+    summary.not_started = todo.len() - started.into_inner().min(todo.len());
     summary.wall_time_s = start.elapsed().as_secs_f64();
     Ok(summary)
 }

@@ -24,35 +24,17 @@ pub const EXIT_INPUT: u8 = 1;
 pub const EXIT_SOLVER: u8 = 3;
 
 /// Default limit of the estimated memory of one scene, GB.
-pub const MAX_MEMORY_GB: f64 = 8.0;
+pub const MAX_MEMORY_GB: f64 = fibernet_sweep::limits::MAX_MEMORY_GB;
 
-/// The most scenes at once per core: more only shares the cores and
-/// multiplies the memory.
-pub const MAX_JOBS_PER_CORE: usize = 4;
-
-/// The number of scenes to solve at once: `-j` if given (>= 1, at most
-/// [`MAX_JOBS_PER_CORE`] times the cores), else the cores.
+/// The number of scenes to solve at once: `-j` if given
+/// ([`fibernet_sweep::limits::jobs`]), else the cores.
 pub fn jobs(j: Option<usize>) -> anyhow::Result<usize> {
-    let cores = std::thread::available_parallelism()
-        .map(|n| n.get())
-        .unwrap_or(1);
-    match j {
-        Some(0) => anyhow::bail!("-j must be >= 1, got 0"),
-        Some(j) if j > MAX_JOBS_PER_CORE * cores => anyhow::bail!(
-            "-j must be at most {} ({MAX_JOBS_PER_CORE} per core on this machine's {cores}), got {j}",
-            MAX_JOBS_PER_CORE * cores
-        ),
-        Some(j) => Ok(j),
-        None => Ok(cores),
-    }
+    fibernet_sweep::limits::jobs("-j", j).map_err(anyhow::Error::msg)
 }
 
 /// Check `--max-memory-gb`: a positive finite number.
 pub fn check_memory(gb: f64) -> anyhow::Result<f64> {
-    if !(gb.is_finite() && gb > 0.0) {
-        anyhow::bail!("--max-memory-gb must be a positive finite number, got {gb}");
-    }
-    Ok(gb)
+    fibernet_sweep::limits::max_memory_gb("--max-memory-gb", gb).map_err(anyhow::Error::msg)
 }
 
 /// Refuse an output that is one of the inputs (the same file by device and
@@ -98,30 +80,5 @@ pub fn check_output(path: &Path) -> anyhow::Result<()> {
 /// a folder, its folder exists and can be written (probed with a file
 /// created and removed there), so a solve never ends in a failed write.
 pub fn check_output_of(flag: &str, path: &Path) -> anyhow::Result<()> {
-    if path.is_dir() {
-        anyhow::bail!("{flag} {}: is a folder, give a file name", path.display());
-    }
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    if !dir.is_dir() {
-        anyhow::bail!(
-            "{flag} {}: the folder {} does not exist",
-            path.display(),
-            dir.display()
-        );
-    }
-    let probe = dir.join(format!(".fibernet-write-probe-{}", std::process::id()));
-    match std::fs::File::create(&probe) {
-        Ok(_) => {
-            std::fs::remove_file(&probe).ok();
-            Ok(())
-        }
-        Err(e) => anyhow::bail!(
-            "{flag} {}: the folder {} cannot be written: {e}",
-            path.display(),
-            dir.display()
-        ),
-    }
+    fibernet_sweep::limits::output(flag, path).map_err(anyhow::Error::msg)
 }

@@ -69,6 +69,7 @@ pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
             beside: args.beside.as_deref(),
             quiet: false,
             command: std::env::args().collect::<Vec<_>>().join(" "),
+            stop: None,
         },
         &mut |line| eprintln!("{line}"),
     )

@@ -94,6 +94,7 @@ pub fn run(args: StudyArgs) -> Result<ExitCode> {
                     max_memory_gb: super::check_memory(args.max_memory_gb)?,
                     smallest_first: args.smallest_first,
                     only: args.only.clone(),
+                    stop: None,
                 },
                 &FileMeta {
                     command: std::env::args().collect::<Vec<_>>().join(" "),

@@ -124,6 +124,7 @@ pub fn run(args: SweepArgs) -> Result<ExitCode> {
         max_memory_gb: super::check_memory(args.max_memory_gb)?,
         smallest_first: args.smallest_first,
         only: args.only.clone(),
+        stop: None,
     };
     let s = run_sweep(&spec, &args.output, opts, &meta)
         .with_context(|| format!("sweep {}", spec.name()))?;

@@ -375,6 +375,17 @@ const HISTORY_SHOWN: usize = 10;
 
 impl std::fmt::Display for SolveFailure {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self
+            .causes
+            .iter()
+            .any(|c| c.failure == LevelFailure::Interrupted)
+        {
+            return write!(
+                f,
+                "interrupted by the caller before step {} of {} (load factor {:.6}; last converged {:.6})",
+                self.step, self.steps, self.load_factor, self.converged_load_factor
+            );
+        }
         let smallest = if self.smallest_increment.is_finite() {
             format!("; smallest increment {:.3e}", self.smallest_increment)
         } else {

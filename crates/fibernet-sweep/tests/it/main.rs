@@ -8,3 +8,4 @@ mod presets;
 mod record_codec;
 mod refinement;
 mod sheet_zone;
+mod stop;

@@ -45,12 +45,20 @@ fn round_trip(name: &str, records: &[SceneRecord]) {
         // Compared as text: `Debug` prints each float's shortest round-trip
         // form, so equal text is equal bits, and NaN (an absent value)
         // equals NaN.
-        assert_eq!(
+        let (a, b) = (
             format!("{:?}", normalised(back)),
             format!("{:?}", normalised(r.clone())),
-            "{}",
-            r.id
         );
+        if a != b {
+            let at = a.bytes().zip(b.bytes()).take_while(|(x, y)| x == y).count();
+            let from = at.saturating_sub(200);
+            panic!(
+                "{}: read back differs at byte {at}:\n  read:    ...{}\n  written: ...{}",
+                r.id,
+                &a[from..(at + 200).min(a.len())],
+                &b[from..(at + 200).min(b.len())]
+            );
+        }
         let head = f.record(&r.id, false).unwrap();
         assert!(head.fields.is_empty() && head.steps.len() == r.steps.len());
     }
@@ -119,8 +127,7 @@ fn records_of_every_kind_round_trip() {
 /// cause `interrupted`, and comes back so from the file.
 #[test]
 fn a_stopped_path_keeps_its_converged_steps() {
-    let text = CELL.replace("max = 0.1", "max = 0.2");
-    let spec = SceneSpec::from_toml(&text).unwrap();
+    let spec = SceneSpec::from_toml(&text_of_cell()).unwrap();
     let whole = run_scene("cell", &spec, &mut |_| {}, None).unwrap();
     assert_eq!(whole.steps.len(), 4, "{:?}", whole.failure);
     assert!(whole.failure.is_none() && !interrupted(&whole));
@@ -139,9 +146,51 @@ fn a_stopped_path_keeps_its_converged_steps() {
         assert_eq!(a.energy.to_bits(), b.energy.to_bits());
     }
     assert_eq!(stopped.fields[1].displacement, whole.fields[1].displacement);
+    let Some(Failure::Solve(f)) = &stopped.failure else {
+        panic!("{:?}", stopped.failure)
+    };
+    // Stopped before step 3 of 4 (load factor 0.75), after 0.5.
+    assert_eq!((f.step, f.steps), (3, 4));
+    assert_eq!((f.load_factor, f.converged_load_factor), (0.75, 0.5));
     let text = stopped.failure.as_ref().unwrap().to_string();
-    assert!(text.contains("interrupted"), "{text}");
-    round_trip("stopped", &[stopped]);
+    assert!(
+        text.starts_with("interrupted by the caller before step 3 of 4"),
+        "{text}"
+    );
+    // With refinement, a stop in the first pass keeps no step: those were
+    // the unrefined scene's, at the first pass's own steps.
+    let refined = SceneSpec::from_toml(&text_with_refine(&text_of_cell())).unwrap();
+    let seen = std::cell::Cell::new(0);
+    let first = run_scene_until(
+        "refined",
+        &refined,
+        &mut |_| seen.set(seen.get() + 1),
+        None,
+        &mut || seen.get() == 1,
+    )
+    .unwrap();
+    assert!(first.steps.is_empty() && first.fields.is_empty() && interrupted(&first));
+    assert_eq!(first.steps_requested, 4);
+    let Some(Failure::Solve(f)) = &first.failure else {
+        panic!("{:?}", first.failure)
+    };
+    assert_eq!(
+        (f.step, f.load_factor, f.converged_load_factor),
+        (1, 0.25, 0.0)
+    );
+    assert!(first.warnings.iter().any(|w| w.contains("first pass")));
+    round_trip("stopped", &[stopped, first]);
+}
+
+fn text_of_cell() -> String {
+    CELL.replace("max = 0.1", "max = 0.2")
+}
+
+fn text_with_refine(cell: &str) -> String {
+    cell.replace(
+        "n_el = 2",
+        "n_el = 2\nrefine = { above_rad = 0.05, n_el = 4, first_pass_steps = 3 }",
+    )
 }
 
 #[test]
