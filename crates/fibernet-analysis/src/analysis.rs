@@ -3,6 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::error::AnalysisError;
+
 use crate::data::SceneData;
 use crate::displacement::{self, DisplacementZone};
 use crate::interaction::{critical_contraction, Strip, StripEnergy, StripSpec};
@@ -39,6 +41,56 @@ impl Default for Options {
             pixel_um: 1.0,
             include_saddles: false,
         }
+    }
+}
+
+/// Finest pixel of the displacement map, um: a map of a 1 mm domain at
+/// this pixel holds 1e8 values.
+pub const MIN_PIXEL_UM: f64 = 0.1;
+
+/// `value` of option `field` must be finite and above `low` (or at least
+/// `low` when `inclusive`).
+pub(crate) fn positive(
+    field: &str,
+    value: f64,
+    low: f64,
+    inclusive: bool,
+) -> Result<(), AnalysisError> {
+    let ok = value.is_finite() && if inclusive { value >= low } else { value > low };
+    if ok {
+        return Ok(());
+    }
+    Err(AnalysisError::Option {
+        field: field.to_string(),
+        rule: format!(
+            "must be a finite number {} {low}, got {value}",
+            if inclusive { ">=" } else { ">" }
+        ),
+    })
+}
+
+impl Options {
+    /// Refuse options no analysis can use, naming the option and the rule:
+    /// ring and strip widths and the orientation reach above 0, the ring
+    /// reach at least 0, the displacement threshold above 0 and the pixel
+    /// at least [`MIN_PIXEL_UM`].
+    pub fn validate(&self) -> Result<(), AnalysisError> {
+        positive("rings.width_um", self.rings.width_um, 0.0, false)?;
+        positive("rings.reach_um", self.rings.reach_um, 0.0, true)?;
+        positive("strip.width_um", self.strip.width_um, 0.0, false)?;
+        positive(
+            "orientation_reach_um",
+            self.orientation_reach_um,
+            0.0,
+            false,
+        )?;
+        positive(
+            "displacement_threshold_um",
+            self.displacement_threshold_um,
+            0.0,
+            false,
+        )?;
+        positive("pixel_um", self.pixel_um, MIN_PIXEL_UM, true)
     }
 }
 

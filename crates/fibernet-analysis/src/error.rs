@@ -26,6 +26,14 @@ pub enum AnalysisError {
     /// names the file).
     #[error(transparent)]
     Source(Box<dyn std::error::Error + Send + Sync>),
+    /// An analysis option or zone rule is out of its range.
+    #[error("{field} {rule}")]
+    Option {
+        /// The option, by its dotted name (`rings.width_um`).
+        field: String,
+        /// The rule and the value given (`must be > 0, got 0`).
+        rule: String,
+    },
     /// Writing a report failed.
     #[error("{path}: {cause}")]
     Io {

@@ -243,6 +243,29 @@ pub enum KindAnalysis {
     Sheet(Box<SheetAnalysis>),
 }
 
+/// How the analysis of a file uses the record `head` (read with or without
+/// its fields): pooled, truncated at its last converged step, or left out
+/// and why (a given network, a traction cell, a failed build, no step, a
+/// saddle as an accepted state unless `o.include_saddles`).
+pub fn use_of(head: &SceneRecord, o: &Options) -> Use {
+    let saddle_steps = head.saddle_steps();
+    match &head.failure {
+        _ if head.spec.kind() == Kind::Network => {
+            Use::Excluded("a given network: no pooled measure".into())
+        }
+        _ if is_traction(head) => Use::Excluded(
+            "a traction cell: its contraction is measured (cell_contraction), not prescribed, and the ring, zone and phase analyses pool prescribed contractions".into(),
+        ),
+        Some(Failure::Build(reason)) => Use::Excluded(format!("could not be built: {reason}")),
+        _ if head.steps.is_empty() => Use::Excluded("no step converged".into()),
+        _ if saddle_steps > 0 && !o.include_saddles => Use::Excluded(format!(
+            "the accepted state is a saddle (negative pivots left) at {saddle_steps} of its steps"
+        )),
+        Some(Failure::Solve(_)) => Use::Truncated,
+        None => Use::Pooled,
+    }
+}
+
 /// Analyse one record.
 pub fn analyze_record(
     rec: &SceneRecord,
@@ -290,20 +313,7 @@ pub fn analyze_all(
         }
         let mut e = entry(&head);
         let kind = head.spec.kind();
-        e.used = match &head.failure {
-            _ if kind == Kind::Network => Use::Excluded("a given network: no pooled measure".into()),
-            _ if is_traction(&head) => Use::Excluded(
-                "a traction cell: its contraction is measured (cell_contraction), not prescribed, and the ring, zone and phase analyses pool prescribed contractions".into(),
-            ),
-            Some(Failure::Build(reason)) => Use::Excluded(format!("could not be built: {reason}")),
-            _ if head.steps.is_empty() => Use::Excluded("no step converged".into()),
-            _ if e.saddle_steps > 0 && !o.include_saddles => Use::Excluded(format!(
-                "the accepted state is a saddle (negative pivots left) at {} of its steps",
-                e.saddle_steps
-            )),
-            Some(Failure::Solve(_)) => Use::Truncated,
-            None => Use::Pooled,
-        };
+        e.used = use_of(&head, o);
         if !matches!(e.used, Use::Excluded(_)) {
             let rec = src.record(&id, true)?;
             match analyze_record(&rec, o)? {

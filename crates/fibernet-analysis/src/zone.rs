@@ -87,6 +87,18 @@ impl Default for ZoneRule {
 }
 
 impl ZoneRule {
+    /// Refuse a threshold that is not a finite number, naming the field.
+    pub fn validate(&self) -> Result<(), crate::error::AnalysisError> {
+        if self.threshold.is_finite() {
+            Ok(())
+        } else {
+            Err(crate::error::AnalysisError::Option {
+                field: "threshold".into(),
+                rule: format!("must be a finite number, got {}", self.threshold),
+            })
+        }
+    }
+
     /// The value of a ring under this rule (NaN for an empty ring).
     pub fn value(&self, r: &Ring) -> f64 {
         if r.count == 0 {
