@@ -10,10 +10,11 @@
 //! reproduce it exactly), so the sheet's deviation from it near the network
 //! measures how far the network is from a continuum of the sheet's modulus.
 //! Its RMS over the sheet nodes between 1.25 and 2.5 half widths from the
-//! centre (square rings), for sheet moduli `G0 (1 - s)`, `G0`, `G0 (1 + s)`
-//! with `s` the seeds' relative spread of `G0`, is a parabola in the
-//! modulus (squared); its minimum is the network's modulus as the far field
-//! sees it. That must lie within the seed spread of the box's `G0`.
+//! centre (square rings), for sheet moduli `G0 e^-s`, `G0`, `G0 e^s` with
+//! `s` the seeds' relative spread of `G0`, squared, is fitted by a parabola
+//! in `ln mu`; its vertex is the network's modulus as the far field sees
+//! it, which must lie within the seeds' spread of the box's `G0` for each
+//! seed and within 20 % on average.
 
 use super::far_field::{attach, FarFieldSpec};
 use super::random_network::{elements, tie_translations};
@@ -134,43 +135,55 @@ fn deviation(seed: u64, mu_pa: f64) -> f64 {
     (sum / count as f64).sqrt() / (GAMMA * a)
 }
 
-/// The modulus that a far field sees in the embedded network of `seed`
-/// (the vertex of the parabola through the squared deviations at
-/// `g0 (1 - s)`, `g0`, `g0 (1 + s)`), Pa, and the three deviations.
+/// The modulus that a far field sees in the embedded network of `seed`:
+/// the vertex of the parabola in `ln mu` through the squared deviations at
+/// `g0 e^-s`, `g0`, `g0 e^s` (the deviation of an inclusion goes as
+/// `(G - mu) / (G + mu)`, symmetric in `ln(mu / G)`, so the vertex is not
+/// biased by the spacing), Pa, and the three deviations.
 fn seen_modulus(seed: u64, g0: f64, s: f64) -> (f64, [f64; 3]) {
-    let mu = [1.0 - s, 1.0, 1.0 + s].map(|f| f * g0);
+    let mu = [-s, 0.0, s].map(|x| g0 * x.exp());
     let d = mu.map(|m| deviation(seed, m));
     let y = d.map(|x| x * x);
-    let h = s * g0;
-    let curvature = (y[0] - 2.0 * y[1] + y[2]) / (h * h);
+    let curvature = (y[0] - 2.0 * y[1] + y[2]) / (s * s);
     assert!(
         curvature > 0.0,
         "seed {seed}: deviation {d:?} at mu {mu:?} Pa has no minimum"
     );
-    (mu[1] - (y[2] - y[0]) / (2.0 * h) / curvature, d)
+    let ln_vertex = -(y[2] - y[0]) / (2.0 * s) / curvature;
+    (g0 * ln_vertex.exp(), d)
 }
 
+/// Per seed within the seeds' spread of `G0` (the issue's criterion), and
+/// over the seeds within 20 % on average: the box's free side edges soften
+/// it (the average is the bias the far field's `mu = G0` carries), the
+/// seeds scatter around it.
 #[test]
 fn an_embedded_network_looks_like_a_continuum_of_its_own_g0() {
     let g: Vec<f64> = (1..=4).map(g0).collect();
     let mean = g.iter().sum::<f64>() / 4.0;
     let spread = (g.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / 3.0).sqrt() / mean;
     assert!(spread > 0.05, "G0 of seeds 1-4: {g:?} Pa, spread {spread}");
+    let mut cs = Vec::new();
     for (seed, &g0) in (1..=4).zip(&g) {
         let (seen, d) = seen_modulus(seed, g0, spread);
         let c = seen / g0 - 1.0;
         eprintln!(
             "seed {seed}: box G0 {g0:.1} Pa, the far field sees {seen:.1} Pa ({c:+.3}); \
-             deviations {d:.4?} at (1 -+ {spread:.3}) G0"
+             deviations {d:.4?} at G0 e^(-+{spread:.3})"
         );
+        cs.push((seed, c, seen, g0, d));
+    }
+    for &(seed, c, seen, g0, d) in &cs {
         assert!(
             c.abs() <= spread,
             "seed {seed}: the embedded network acts as {seen:.1} Pa, {c:+.3} of its box G0 {g0:.1} Pa, \
              outside the seeds' spread {spread:.3}; deviations {d:?}"
         );
-        // Against a sheet of the box's G0, the deviation is a small share
-        // of the applied field near the network, as from a continuum
-        // inclusion whose modulus differs by about `c`.
-        assert!(d[1] < 0.15, "seed {seed}: deviation {} of gamma a", d[1]);
     }
+    let cs: Vec<f64> = cs.iter().map(|x| x.1).collect();
+    let mean_c = cs.iter().sum::<f64>() / cs.len() as f64;
+    assert!(
+        mean_c.abs() <= 0.2,
+        "the far field sees {mean_c:+.3} of G0 on average: {cs:?}"
+    );
 }

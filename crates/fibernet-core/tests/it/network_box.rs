@@ -192,3 +192,24 @@ fn equibiaxial_box_stress_and_the_affine_bound() {
     );
     assert!(u_solved > 0.0);
 }
+
+/// An equibiaxial box whose fibers span only one pair of edges is refused:
+/// in a strip 2 um high and 200 um wide every fiber that crosses it joins
+/// bottom to top, and none crosses another inside it, so no path joins
+/// left to right; the refusal names the rule. The same strip is a valid
+/// uniaxial box (top edge loaded).
+#[test]
+fn an_equibiaxial_box_spanning_one_way_is_refused() {
+    let strip = BOX
+        .replace("width_um = 40.0", "width_um = 200.0")
+        .replace("height_um = 40.0", "height_um = 2.0");
+    let all = strip.replace("[domain]", "loaded_edge = \"all\"\n[domain]");
+    let e = SceneSpec::from_toml(&all)
+        .unwrap()
+        .build()
+        .err()
+        .expect("refused");
+    let msg = e.to_string();
+    assert!(msg.contains("both pairs of opposite edges"), "{msg}");
+    assert!(SceneSpec::from_toml(&strip).unwrap().build().is_ok());
+}
