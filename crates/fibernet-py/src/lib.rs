@@ -7,8 +7,9 @@
 //! file `fibernet run` writes, read back by `fibernet-store`, and measured
 //! by `fibernet-analysis`; sweeps and `reproduce` are the command line's own
 //! library calls. The Python half (`python/fibernet/`) adds the progress
-//! bar, the `Result` object and the numpy views. Arrays cross without a copy
-//! (a `Vec` handed to numpy); small tables cross as JSON.
+//! bar, the `Result` object and the measure dataclasses. Field arrays cross
+//! as a `Vec` handed to numpy (no second copy); the analysis, options and
+//! zone rules as Python objects (pythonize, NaN and infinities kept).
 
 mod convert;
 mod record;

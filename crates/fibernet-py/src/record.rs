@@ -305,52 +305,65 @@ impl Record {
     }
 }
 
-/// The analysis options of `fibernet analyze` with their defaults, as JSON.
+/// The analysis options of `fibernet analyze` with their defaults.
 #[pyfunction]
-pub fn default_options() -> PyResult<String> {
-    serde_json::to_string(&Options::default()).map_err(|e| PyValueError::new_err(e.to_string()))
+pub fn default_options<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+    Ok(pythonize::pythonize(py, &Options::default())?)
+}
+
+/// `user` (a dictionary, any part) over the defaults of `T`, refusing
+/// unknown keys, as `T`.
+fn overlaid<T>(py: Python<'_>, user: Option<&Bound<'_, PyDict>>, what: &str) -> PyResult<T>
+where
+    T: Default + serde::Serialize + serde::de::DeserializeOwned,
+{
+    let base = pythonize::pythonize(py, &T::default())?;
+    let base = base.cast::<PyDict>()?;
+    if let Some(u) = user {
+        convert::overlay(base, u, what, "")?;
+    }
+    pythonize::depythonize::<T>(base.as_any())
+        .map_err(|e| PyValueError::new_err(format!("{what}: {e}")))
 }
 
 /// The analysis of scene `id` in the file at `path` by `fibernet analyze`'s
-/// code, with `options_json` (any part of the options, the rest default),
-/// as JSON: `{"analysis_kind": "cell" | "box" | "fiber" | "sheet", ...}`, or `None`
-/// for a scene without steps or without a measure (`network`).
+/// code with `options` (any part of the options, the rest default, each
+/// checked), as a dictionary tagged `analysis_kind` (`cell`, `box`,
+/// `fiber`, `sheet`) and `used` (how `fibernet analyze` uses the scene:
+/// `pooled`, `truncated`, or `excluded: why`), or `None` for a scene
+/// without steps or without a measure (`network`).
 #[pyfunction]
-#[pyo3(signature = (path, id, options_json="{}"))]
-pub fn analyze(
-    py: Python<'_>,
+#[pyo3(signature = (path, id, options=None))]
+pub fn analyze<'py>(
+    py: Python<'py>,
     path: PathBuf,
     id: String,
-    options_json: &str,
-) -> PyResult<Option<String>> {
-    let mut o = serde_json::to_value(Options::default())
-        .map_err(|e| PyValueError::new_err(e.to_string()))?;
-    let user: serde_json::Value =
-        serde_json::from_str(options_json).map_err(|e| PyValueError::new_err(e.to_string()))?;
-    convert::overlay(&mut o, user);
-    let o: Options = serde_json::from_value(o)
-        .map_err(|e| PyValueError::new_err(format!("analysis options: {e}")))?;
-    py.detach(|| {
+    options: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Option<Bound<'py, PyAny>>> {
+    let o: Options = overlaid(py, options, "analysis option")?;
+    o.validate().map_err(convert::analysis)?;
+    let (analysis, used) = py.detach(|| -> PyResult<_> {
         let rec = open(&path)?.record(&id, true).map_err(convert::store)?;
-        let a = analyze_record(&rec, &o)
-            .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(convert::chain(&e)))?;
-        let tagged = |kind: &str, v: Result<serde_json::Value, serde_json::Error>| {
-            v.map(|mut v| {
-                if let serde_json::Value::Object(m) = &mut v {
-                    m.insert("analysis_kind".into(), kind.into());
-                }
-                v.to_string()
-            })
-            .map_err(|e| PyValueError::new_err(e.to_string()))
+        let used = match fibernet_analysis::file::use_of(&rec, &o) {
+            fibernet_analysis::file::Use::Excluded(why) => format!("excluded: {why}"),
+            u => u.label().to_string(),
         };
-        a.map(|a| match a {
-            KindAnalysis::Cell(c) => tagged("cell", serde_json::to_value(&*c)),
-            KindAnalysis::Box(b) => tagged("box", serde_json::to_value(&b)),
-            KindAnalysis::Fiber(f) => tagged("fiber", serde_json::to_value(&f)),
-            KindAnalysis::Sheet(s) => tagged("sheet", serde_json::to_value(&*s)),
-        })
-        .transpose()
-    })
+        let a = analyze_record(&rec, &o).map_err(convert::analysis)?;
+        Ok((a, used))
+    })?;
+    let Some(a) = analysis else {
+        return Ok(None);
+    };
+    let (kind, value) = match a {
+        KindAnalysis::Cell(c) => ("cell", pythonize::pythonize(py, &*c)?),
+        KindAnalysis::Box(b) => ("box", pythonize::pythonize(py, &b)?),
+        KindAnalysis::Fiber(f) => ("fiber", pythonize::pythonize(py, &f)?),
+        KindAnalysis::Sheet(s) => ("sheet", pythonize::pythonize(py, &*s)?),
+    };
+    let d = value.cast::<PyDict>()?;
+    d.set_item("analysis_kind", kind)?;
+    d.set_item("used", used)?;
+    Ok(Some(value))
 }
 
 /// Write the XDMF description beside the result file at `path` (what
@@ -361,48 +374,31 @@ pub fn write_xdmf(path: PathBuf) -> PyResult<PathBuf> {
     Ok(fibernet_store::xdmf::path_for(&path))
 }
 
-/// The zone of a ring profile (`rings_json`: the rings of one step, as the
-/// analysis gives them) under a zone rule (`rule_json`: `measure`,
-/// `threshold`, `end`, any part, the rest default) with `r0` um, by the
-/// studies' code; `None` when the first ring is not above the threshold.
+/// The zone of a ring profile (`rings`: the rings of one step, as the
+/// analysis gives them) under a zone rule (`rule`: `measure`, `threshold`,
+/// `end`, any part, the rest default) with `r0_um` um, by the studies'
+/// code, as a dictionary; `None` when the first ring is not above the
+/// threshold.
 #[pyfunction]
-#[pyo3(signature = (rings_json, r0_um, rule_json="{}"))]
-pub fn zone_by(rings_json: &str, r0_um: f64, rule_json: &str) -> PyResult<Option<String>> {
+#[pyo3(signature = (rings, r0_um, rule=None))]
+pub fn zone_by<'py>(
+    py: Python<'py>,
+    rings: &Bound<'py, PyAny>,
+    r0_um: f64,
+    rule: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Option<Bound<'py, PyAny>>> {
     use fibernet_analysis::rings::Ring;
     use fibernet_analysis::zone::{zone_by, ZoneRule};
-    let bad = |e: serde_json::Error| PyValueError::new_err(e.to_string());
-    /// A ring as JSON gives it: NaN (an empty ring's median) came as null.
-    #[derive(serde::Deserialize)]
-    struct RingIn {
-        r_inner: Option<f64>,
-        r_outer: Option<f64>,
-        stretch: Option<f64>,
-        bend: Option<f64>,
-        total: Option<f64>,
-        median: Option<f64>,
-        mean: Option<f64>,
-        count: usize,
+    if !(r0_um.is_finite() && r0_um > 0.0) {
+        return Err(PyValueError::new_err(format!(
+            "r0_um must be a positive finite number, got {r0_um}"
+        )));
     }
-    let nan = |x: Option<f64>| x.unwrap_or(f64::NAN);
-    let rings: Vec<Ring> = serde_json::from_str::<Vec<RingIn>>(rings_json)
-        .map_err(bad)?
-        .into_iter()
-        .map(|r| Ring {
-            r_inner: nan(r.r_inner),
-            r_outer: nan(r.r_outer),
-            stretch: nan(r.stretch),
-            bend: nan(r.bend),
-            total: nan(r.total),
-            median: nan(r.median),
-            mean: nan(r.mean),
-            count: r.count,
-        })
-        .collect();
-    let mut rule = serde_json::to_value(ZoneRule::default()).map_err(bad)?;
-    convert::overlay(&mut rule, serde_json::from_str(rule_json).map_err(bad)?);
-    let rule: ZoneRule = serde_json::from_value(rule)
-        .map_err(|e| PyValueError::new_err(format!("zone rule: {e}")))?;
+    let rings: Vec<Ring> =
+        pythonize::depythonize(rings).map_err(|e| PyValueError::new_err(format!("rings: {e}")))?;
+    let rule: ZoneRule = overlaid(py, rule, "zone rule")?;
+    rule.validate().map_err(convert::analysis)?;
     zone_by(&rings, r0_um, &rule)
-        .map(|z| serde_json::to_string(&z).map_err(bad))
+        .map(|z| pythonize::pythonize(py, &z).map_err(PyErr::from))
         .transpose()
 }

@@ -1,30 +1,60 @@
 //! Sweeps and `reproduce` from Python: the command line's own library
 //! calls (`fibernet_sweep::schedule::run_sweep`,
-//! `fibernet_sweep::reproduce::reproduce`), resumable as they are, the GIL
-//! released while they run.
+//! `fibernet_sweep::reproduce::reproduce`), resumable as they are. They run
+//! on a thread of their own while the calling thread, the GIL released,
+//! checks Python's signals every 50 ms: Ctrl-C starts no further scene
+//! (those being solved finish and are written), then raises
+//! `KeyboardInterrupt`; a rerun resumes.
 
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::Duration;
 
 use fibernet_store::write::FileMeta;
-use fibernet_sweep::plan::SweepSpec;
+use fibernet_sweep::plan::{Shard, SweepSpec};
 use fibernet_sweep::reproduce::Reproduce;
 use fibernet_sweep::schedule::{run_sweep, RunOptions};
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::convert;
 
-fn check(jobs: usize, max_memory_gb: f64) -> PyResult<()> {
-    if jobs == 0 {
-        return Err(PyValueError::new_err("jobs must be >= 1, got 0"));
-    }
-    if !(max_memory_gb.is_finite() && max_memory_gb > 0.0) {
-        return Err(PyValueError::new_err(format!(
-            "max_memory_gb must be a positive finite number, got {max_memory_gb}"
-        )));
-    }
-    Ok(())
+/// `jobs` and `max_memory_gb` by the command line's rules, named as Python
+/// spells them.
+fn check(jobs: Option<usize>, max_memory_gb: f64) -> PyResult<usize> {
+    fibernet_sweep::limits::max_memory_gb("max_memory_gb", max_memory_gb)
+        .map_err(PyValueError::new_err)?;
+    fibernet_sweep::limits::jobs("jobs", jobs).map_err(PyValueError::new_err)
+}
+
+/// Run `f` (given the stop flag) on a thread of its own, checking Python's
+/// signals meanwhile; the result and the signal's exception, if one came.
+fn interruptible<T: Send>(
+    py: Python<'_>,
+    f: impl FnOnce(Arc<AtomicBool>) -> T + Send,
+) -> PyResult<(T, Option<PyErr>)> {
+    let stop = Arc::new(AtomicBool::new(false));
+    let mut signal: Option<PyErr> = None;
+    let joined = py.detach(|| {
+        std::thread::scope(|s| {
+            let flag = stop.clone();
+            let h = s.spawn(move || f(flag));
+            while !h.is_finished() {
+                std::thread::sleep(Duration::from_millis(50));
+                if signal.is_none() {
+                    if let Err(e) = Python::attach(|py| py.check_signals()) {
+                        stop.store(true, Ordering::Relaxed);
+                        signal = Some(e);
+                    }
+                }
+            }
+            h.join()
+        })
+    });
+    let out = joined.map_err(|_| PyRuntimeError::new_err("the sweep's thread panicked"))?;
+    Ok((out, signal))
 }
 
 /// The preset names of `reproduce`.
@@ -49,38 +79,53 @@ pub fn preset_text(name: &str) -> PyResult<String> {
 /// Run the sweep file text `sweep_toml` into the result file `out`
 /// (resumed where it holds complete scenes); a summary.
 #[pyfunction]
-#[pyo3(signature = (sweep_toml, out, jobs, quiet=true, max_memory_gb=8.0, only=None, command=String::new()))]
+#[pyo3(signature = (sweep_toml, out, jobs=None, quiet=true, max_memory_gb=8.0, only=None, shard=None, smallest_first=false, command=String::new()))]
 #[allow(clippy::too_many_arguments)]
 pub fn sweep<'py>(
     py: Python<'py>,
     sweep_toml: &str,
     out: PathBuf,
-    jobs: usize,
+    jobs: Option<usize>,
     quiet: bool,
     max_memory_gb: f64,
     only: Option<String>,
+    shard: Option<String>,
+    smallest_first: bool,
     command: String,
 ) -> PyResult<Bound<'py, PyDict>> {
-    check(jobs, max_memory_gb)?;
+    let jobs = check(jobs, max_memory_gb)?;
+    fibernet_sweep::limits::output("out", &out).map_err(pyo3::exceptions::PyOSError::new_err)?;
+    let shard: Option<Shard> = shard
+        .map(|s| {
+            s.parse()
+                .map_err(|e: String| PyValueError::new_err(format!("shard: {e}")))
+        })
+        .transpose()?;
     let spec = SweepSpec::from_toml(sweep_toml).map_err(convert::sweep)?;
     let meta = FileMeta {
         command,
         config_json: spec.canonical_json(),
     };
-    let opts = RunOptions {
-        jobs,
-        shard: None,
-        quiet,
-        max_memory_gb,
-        smallest_first: false,
-        only,
-    };
-    let s = py
-        .detach(|| run_sweep(&spec, &out, opts, &meta))
-        .map_err(convert::sweep)?;
+    let (s, signal) = interruptible(py, |stop| {
+        let opts = RunOptions {
+            jobs,
+            shard,
+            quiet,
+            max_memory_gb,
+            smallest_first,
+            only,
+            stop: Some(stop),
+        };
+        run_sweep(&spec, &out, opts, &meta)
+    })?;
+    let s = s.map_err(convert::sweep)?;
+    if let Some(e) = signal {
+        return Err(e);
+    }
     let d = PyDict::new(py);
     d.set_item("name", spec.name())?;
     d.set_item("total", s.total)?;
+    d.set_item("selected", s.selected)?;
     d.set_item("completed", s.completed)?;
     d.set_item("skipped", s.skipped)?;
     d.set_item("redone", s.redone)?;
@@ -97,36 +142,40 @@ pub fn sweep<'py>(
 }
 
 /// `fibernet reproduce` on the sweep text `sweep_toml` into the folder
-/// `out` (`None`: `reproduce-<sweep name>`); a summary with the claims
-/// (as JSON objects).
+/// `out` (`None`: `reproduce-<sweep name>`); a summary with the claims.
 #[pyfunction]
-#[pyo3(signature = (sweep_toml, out, jobs, quiet=true, max_memory_gb=8.0, include_saddles=false, beside=None, command=String::new()))]
+#[pyo3(signature = (sweep_toml, out=None, jobs=None, quiet=true, max_memory_gb=8.0, include_saddles=false, beside=None, command=String::new()))]
 #[allow(clippy::too_many_arguments)]
 pub fn reproduce<'py>(
     py: Python<'py>,
     sweep_toml: &str,
     out: Option<PathBuf>,
-    jobs: usize,
+    jobs: Option<usize>,
     quiet: bool,
     max_memory_gb: f64,
     include_saddles: bool,
     beside: Option<PathBuf>,
     command: String,
 ) -> PyResult<Bound<'py, PyDict>> {
-    check(jobs, max_memory_gb)?;
-    let r = Reproduce {
-        sweep_toml,
-        out: out.as_deref(),
-        jobs,
-        max_memory_gb,
-        include_saddles,
-        beside: beside.as_deref(),
-        quiet,
-        command,
-    };
-    let done = py
-        .detach(|| fibernet_sweep::reproduce::reproduce(&r, &mut |_| {}))
-        .map_err(convert::sweep)?;
+    let jobs = check(jobs, max_memory_gb)?;
+    let (done, signal) = interruptible(py, |stop| {
+        let r = Reproduce {
+            sweep_toml,
+            out: out.as_deref(),
+            jobs,
+            max_memory_gb,
+            include_saddles,
+            beside: beside.as_deref(),
+            quiet,
+            command,
+            stop: Some(stop),
+        };
+        fibernet_sweep::reproduce::reproduce(&r, &mut |_| {})
+    })?;
+    if let Some(e) = signal {
+        return Err(e);
+    }
+    let done = done.map_err(convert::sweep)?;
     let d = PyDict::new(py);
     d.set_item("out", done.out.clone())?;
     d.set_item("results", done.results.clone())?;
@@ -143,10 +192,7 @@ pub fn reproduce<'py>(
     )?;
     d.set_item("figures", done.figures.clone())?;
     d.set_item("exceptions", done.exceptions.clone())?;
-    d.set_item(
-        "claims_json",
-        serde_json::to_string(&done.claims).map_err(|e| PyValueError::new_err(e.to_string()))?,
-    )?;
+    d.set_item("claims", pythonize::pythonize(py, &done.claims)?)?;
     d.set_item("wall_time_s", done.seconds)?;
     Ok(d)
 }

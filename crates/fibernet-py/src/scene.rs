@@ -27,11 +27,13 @@ pub struct Scene {
     id: String,
 }
 
+/// `spec` validated, or the `ValueError` that names the field and the rule.
 fn checked(spec: SceneSpec) -> PyResult<SceneSpec> {
     spec.validate().map_err(convert::invalid)?;
     Ok(spec)
 }
 
+/// A scene's id: its `name`, else `fallback`, else `scene`.
 fn id_of(spec: &SceneSpec, fallback: Option<String>) -> String {
     spec.name()
         .map(str::to_string)
@@ -39,6 +41,7 @@ fn id_of(spec: &SceneSpec, fallback: Option<String>) -> String {
         .unwrap_or_else(|| "scene".into())
 }
 
+/// What the progress callback is given for a converged step (`step` from 1).
 fn step_dict<'py>(
     py: Python<'py>,
     r: &StepRecord,
@@ -71,10 +74,12 @@ impl Scene {
                 "this is JSON, not a scene file (TOML): a network in the JSON format is read with Scene.from_network_json",
             ));
         }
+        // Parsed as text for the parser's messages with line numbers, and
+        // kept as a table for `with_changes`.
+        let spec = checked(SceneSpec::from_toml(text).map_err(convert::invalid)?)?;
         let table: toml::Table = text
             .parse()
             .map_err(|e: toml::de::Error| PyValueError::new_err(format!("scene file: {e}")))?;
-        let spec = checked(SceneSpec::from_toml(text).map_err(convert::invalid)?)?;
         Ok(Scene {
             id: id_of(&spec, fallback_id),
             spec,
@@ -82,16 +87,12 @@ impl Scene {
         })
     }
 
-    /// A scene from a dictionary, given as JSON text (the tables of a
-    /// scene file as nested dictionaries).
+    /// A scene from a dictionary of its tables (nested dictionaries, as a
+    /// scene file nests them).
     #[staticmethod]
-    fn from_json_dict(json: &str) -> PyResult<Self> {
-        let value: serde_json::Value =
-            serde_json::from_str(json).map_err(|e| PyValueError::new_err(e.to_string()))?;
-        let toml::Value::Table(table) = convert::toml_value("", value)? else {
-            return Err(PyValueError::new_err(
-                "a scene is a dictionary of its tables (kind, name, domain, network, ...)",
-            ));
+    fn from_dict(tables: &Bound<'_, PyDict>) -> PyResult<Self> {
+        let toml::Value::Table(table) = convert::toml_value("", tables.as_any())? else {
+            unreachable!("a dict converts to a table")
         };
         Self::from_table(table, None)
     }
@@ -110,24 +111,51 @@ impl Scene {
         })
     }
 
-    /// The same scene with the values of `changes_json` (a JSON object of
-    /// dotted keys, `{"network.n_el": 2}`) set, validated again.
-    fn with_changes(&self, changes_json: &str) -> PyResult<Self> {
+    /// The same scene with the values of `changes` (a dictionary of dotted
+    /// keys, `{"network.n_el": 2}`) set, validated again.
+    fn with_changes(&self, changes: &Bound<'_, PyDict>) -> PyResult<Self> {
         let Some(table) = &self.table else {
             return Err(PyValueError::new_err(
                 "a network given in the JSON format has no dotted keys to change; edit its JSON",
             ));
         };
-        let changes: serde_json::Map<String, serde_json::Value> =
-            serde_json::from_str(changes_json).map_err(|e| PyValueError::new_err(e.to_string()))?;
         let mut table = table.clone();
-        for (key, v) in changes {
-            let value = convert::toml_value(&key, v)?;
+        for (k, v) in changes.iter() {
+            let key: String = k.extract()?;
+            let value = convert::toml_value(&key, &v)?;
             fibernet_sweep::axes::set_path(&mut table, &key, value)
                 .map_err(|e| PyValueError::new_err(format!("{key}: {e}")))?;
         }
-        let scene = Self::from_table(table, Some(self.id.clone()))?;
-        Ok(scene)
+        Self::from_table(table, Some(self.id.clone()))
+    }
+
+    /// The same scene with its sheet's `mu` (a `neo_hookean` scene) or its
+    /// far field's `mu` (a cell scene with `[far_field]`) taken from the
+    /// small-strain shear modulus `G0` of the shear ensemble at
+    /// `concentration_mg_ml` in the analysed result file `results` (what
+    /// `fibernet run --mu-from` does).
+    fn with_mu_from(&self, results: PathBuf, concentration_mg_ml: f64) -> PyResult<Self> {
+        let mut spec = self.spec.clone();
+        fibernet_sweep::mu_from::set_mu_from(&mut spec, &results, concentration_mg_ml)
+            .map_err(convert::sweep)?;
+        Ok(Scene {
+            spec: checked(spec)?,
+            // The table no longer describes the scene; changes start again
+            // from a file or a dictionary.
+            table: None,
+            id: self.id.clone(),
+        })
+    }
+
+    /// A JSON network scene's network in the JSON format (`None` for
+    /// other kinds): what pickling keeps of it.
+    fn network_json(&self) -> PyResult<Option<String>> {
+        match &self.spec {
+            SceneSpec::Network(n) => serde_json::to_string(&**n)
+                .map(Some)
+                .map_err(|e| PyValueError::new_err(e.to_string())),
+            _ => Ok(None),
+        }
     }
 
     /// The scene kind (`cell`, `stretch`, `shear`, `fiber`, `neo_hookean`, `network`).
@@ -184,11 +212,10 @@ impl Scene {
         max_memory_gb: f64,
         command: String,
     ) -> PyResult<Bound<'py, PyDict>> {
-        if !(max_memory_gb.is_finite() && max_memory_gb > 0.0) {
-            return Err(PyValueError::new_err(format!(
-                "max_memory_gb must be a positive finite number, got {max_memory_gb}"
-            )));
-        }
+        fibernet_sweep::limits::max_memory_gb("max_memory_gb", max_memory_gb)
+            .map_err(PyValueError::new_err)?;
+        fibernet_sweep::limits::output("path", &path)
+            .map_err(pyo3::exceptions::PyOSError::new_err)?;
         self.spec
             .check_size(max_memory_gb)
             .map_err(convert::invalid)?;
@@ -199,8 +226,10 @@ impl Scene {
         };
         let (spec, id) = (&self.spec, self.id.as_str());
         let raised: Mutex<Option<PyErr>> = Mutex::new(None);
+        // Nothing panics while holding the lock; a poisoned one is used as is.
+        let lock = || raised.lock().unwrap_or_else(|e| e.into_inner());
         let keep = |e: PyErr| {
-            raised.lock().expect("one thread").get_or_insert(e);
+            lock().get_or_insert(e);
         };
         let result = py.detach(|| {
             let mut seen = |r: &StepRecord| {
@@ -218,7 +247,7 @@ impl Scene {
                         keep(e);
                     }
                 });
-                raised.lock().expect("one thread").is_some()
+                lock().is_some()
             };
             run_to_file_until(
                 id,
@@ -231,7 +260,7 @@ impl Scene {
             )
         });
         let rec = result.map_err(convert::sweep)?;
-        if let Some(e) = raised.into_inner().expect("one thread") {
+        if let Some(e) = raised.into_inner().unwrap_or_else(|e| e.into_inner()) {
             // The file holds the converged steps; the Python half opens it.
             return Err(e);
         }
@@ -264,6 +293,7 @@ impl Scene {
 }
 
 impl Scene {
+    /// A scene from a table (a scene file's or a dictionary's), validated.
     fn from_table(table: toml::Table, fallback_id: Option<String>) -> PyResult<Self> {
         let spec = checked(SceneSpec::from_table(table.clone()).map_err(convert::invalid)?)?;
         Ok(Scene {

@@ -64,3 +64,15 @@ n_el = 2
 max = 0.2
 step = 0.02
 """
+
+
+@pytest.fixture
+def ctrl_c():
+    """Python's own Ctrl-C handler, as at a terminal: a process started in
+    the background of a non-interactive shell (a CI job) inherits SIGINT
+    ignored, and Python then installs no handler of its own."""
+    import signal
+
+    old = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, old)

@@ -76,14 +76,27 @@ def test_a_zone_rule_reads_the_profile_as_a_study_would(analysed_cell):
             assert z.rings == n and z.r_over_r0 == p.r_outer_um[n - 1] / p.r0_um
     with pytest.raises(ValueError, match="zone rule"):
         fibernet.zone(a, "la", -1, rule={"measure": "largest"})
+    with pytest.raises(ValueError, match="zone rule treshold: unknown"):
+        fibernet.zone(a, "la", -1, rule={"treshold": 1.0})
+    with pytest.raises(ValueError, match="threshold must be a finite number"):
+        fibernet.zone(a, "la", -1, rule={"threshold": float("nan")})
 
 
 def test_options_change_the_analysis_as_they_do_the_command_line(analysed_cell):
     a = fibernet.analyze(analysed_cell, rings={"width_um": 5.0})
     p = fibernet.er_profile(a, "la", -1)
     np.testing.assert_allclose(np.diff(p.r_inner_um), 5.0, rtol=1e-9)
-    with pytest.raises(ValueError, match="analysis options"):
+    with pytest.raises(ValueError, match="analysis option"):
         fibernet.analyze(analysed_cell, rings={"width_um": "wide"})
+    with pytest.raises(ValueError, match="rings.width_um must be a finite number > 0, got 0"):
+        fibernet.analyze(analysed_cell, rings={"width_um": 0.0})
+    with pytest.raises(ValueError, match="pixel_um must be"):
+        fibernet.analyze(analysed_cell, pixel_um=1e-9)
+    with pytest.raises(ValueError, match="analysis option pixle_um: unknown"):
+        fibernet.analyze(analysed_cell, pixle_um=0.5)
+    with pytest.raises(ValueError, match="options apply when a measure analyses a result"):
+        fibernet.er_profile(fibernet.analyze(analysed_cell), "la", rings={"width_um": 5.0})
+    assert fibernet.analyze(analysed_cell)["used"] == "pooled"
     with pytest.raises(ValueError, match="needs a box scene"):
         fibernet.rheology(analysed_cell)
 
@@ -97,8 +110,12 @@ def test_rheology_equals_the_stored_fits(tmp_path, cli):
     with h5py.File(path) as f:
         g = f["scenes/shear/analysis"]
         assert h.g0_pa == g.attrs["g0_pa"]
-        w10 = g.attrs["w10_j_m3"]
-        assert (h.w10_j_m3 is None and np.isnan(w10)) or h.w10_j_m3 == w10
+        for mine, stored in (
+            (h.w10_j_m3, g.attrs["w10_j_m3"]),
+            (h.knee_energy_strain, g.attrs["knee_energy_strain"]),
+            (h.knee_modulus_strain, g.attrs["knee_modulus_strain"]),
+        ):
+            assert (mine is None and np.isnan(stored)) or mine == stored, (mine, stored)
         np.testing.assert_array_equal(h.stress_pa, g["stress_pa"][()])
     # The stress is the measure the solve stored.
     np.testing.assert_array_equal(h.stress_pa, r.steps["nominal_stress_pa"])

@@ -54,3 +54,30 @@ def test_reproduce_smoke_writes_the_report(tmp_path):
     assert [c["verdict"] for c in done["claims"]] == [c["verdict"] for c in claims]
     with h5py.File(folder / "results.h5") as f:
         assert len(f["scenes"]) == done["total"]
+
+
+def test_ctrl_c_stops_a_sweep_between_scenes_and_a_rerun_resumes(tmp_path):
+    import signal
+
+    import pytest
+
+    sweep = tmp_path / "four.toml"
+    sweep.write_text(TINY.replace("seeds = [1]", "seeds = [1, 2]"))
+    out = tmp_path / "four.h5"
+
+    def interrupt(signum, frame):
+        raise KeyboardInterrupt
+
+    old = signal.signal(signal.SIGALRM, interrupt)
+    try:
+        # 50 ms in: the first scene (about 0.3 s) is being solved.
+        signal.setitimer(signal.ITIMER_REAL, 0.05)
+        with pytest.raises(KeyboardInterrupt):
+            fibernet.sweep(sweep, out, jobs=1)
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, old)
+    done = fibernet.scenes(out)
+    assert len(done) < 4
+    rest = fibernet.sweep(sweep, out, jobs=1)
+    assert rest["skipped"] == len(done) and rest["completed"] == 4 - len(done)

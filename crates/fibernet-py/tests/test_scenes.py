@@ -20,19 +20,52 @@ def test_every_kind_reads_from_its_file(root):
         assert s.kind == "network" and s.id == path.stem
         kinds.setdefault(s.kind, s)
     assert set(kinds) == {"cell", "shear", "fiber", "neo_hookean", "network"}, sorted(kinds)
+    # The one kind without a file in data/scenes: a stretched box.
+    stretch = fibernet.Scene.from_dict(
+        {"kind": "stretch", "domain": {"width_um": 30.0, "height_um": 30.0}, "network": {"concentration_mg_ml": 3.0}, "strain": {"max": 0.01, "step": 0.005}}
+    )
+    assert stretch.kind == "stretch" and stretch.load[0] == "strain"
     cell = kinds["cell"]
     assert repr(cell).startswith("Scene(kind='cell', id=")
     assert cell.load[0] == "contraction"
 
 
-def test_a_dict_is_the_same_scene_as_its_file(root):
-    text = (root / "data" / "scenes" / "shear-3mg.toml").read_text()
-    import tomllib
-
-    from_file = fibernet.Scene.from_toml_str(text)
-    from_dict = fibernet.Scene.from_dict(tomllib.loads(text))
+def test_a_dict_is_the_same_scene_as_its_file():
+    from_file = fibernet.Scene.from_toml_str(SMALL_CELL)
+    from_dict = fibernet.Scene.from_dict(
+        {
+            "name": "small",
+            "domain": {"width_um": 60.0, "height_um": 60.0},
+            "network": {"concentration_mg_ml": 3.0, "seed": 3, "n_el": 2},
+            "cells": {"aspect_ratio": 4.0},
+            "contraction": {"max": 0.1, "step": 0.025},
+        }
+    )
     assert from_file == from_dict
-    assert from_dict.to_dict()["kind"] == "shear"
+    assert from_dict.to_dict()["cells"]["aspect_ratio"] == 4.0
+
+
+def test_numpy_values_are_numbers_and_nan_is_judged_by_the_parser():
+    import numpy as np
+
+    s = fibernet.Scene.from_toml_str(SMALL_CELL)
+    assert s.with_({"network.n_el": np.int64(4), "cells.aspect_ratio": np.float64(2.0)}) == s.with_(
+        {"network.n_el": 4, "cells.aspect_ratio": 2.0}
+    )
+    with pytest.raises(ValueError, match="cells.aspect_ratio"):
+        s.with_({"cells.aspect_ratio": float("nan")})
+    with pytest.raises(ValueError, match="network.seed: a object is not a value|network.seed: a"):
+        s.with_({"network.seed": object()})
+
+
+def test_scenes_pickle_as_their_source(root):
+    import pickle
+
+    s = fibernet.Scene.from_toml_str(SMALL_CELL).with_(network__n_el=4)
+    back = pickle.loads(pickle.dumps(s))
+    assert back == s and back.id == "small" and back.with_(network__n_el=2) == fibernet.Scene.from_toml_str(SMALL_CELL)
+    net = fibernet.Scene.from_network_json(root / "data" / "examples" / "axial-bar.json")
+    assert pickle.loads(pickle.dumps(net)) == net
 
 
 def test_changes_by_dotted_key_match_the_file_changed_by_hand():
@@ -78,3 +111,8 @@ def test_bad_inputs_are_refused(tmp_path, root):
         fibernet.Scene.from_toml(bad)
     with pytest.raises(ValueError, match="max_memory_gb"):
         fibernet.Scene.from_toml_str(SMALL_CELL).solve(tmp_path / "x.h5", max_memory_gb=0.0)
+    # The output is checked before the solve, as the command line checks -o.
+    with pytest.raises(OSError, match="is a folder"):
+        fibernet.Scene.from_toml_str(SMALL_CELL).solve(tmp_path, progress=False)
+    with pytest.raises(OSError, match="does not exist"):
+        fibernet.Scene.from_toml_str(SMALL_CELL).solve(tmp_path / "no" / "x.h5", progress=False)

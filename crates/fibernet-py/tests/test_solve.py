@@ -92,7 +92,7 @@ def test_arrays_have_the_documented_dtypes_and_shapes(tmp_path):
     assert fibernet.scenes(saved) == ["small"]
 
 
-def test_ctrl_c_keeps_the_converged_steps(tmp_path):
+def test_ctrl_c_keeps_the_converged_steps(tmp_path, ctrl_c):
     scene = fibernet.Scene.from_toml_str(SMALL_CELL)
     whole = scene.solve(progress=False)
 
@@ -110,6 +110,47 @@ def test_ctrl_c_keeps_the_converged_steps(tmp_path):
     np.testing.assert_array_equal(part.fields(1)["displacement"], whole.fields(1)["displacement"])
     # The file on disk is complete with those two steps.
     assert len(fibernet.open(tmp_path / "cut.h5")) == 2
+
+
+def test_ctrl_c_without_a_path_keeps_the_steps_in_the_result(ctrl_c):
+    def interrupt_first(step):
+        if step["step"] == 1:
+            os.kill(os.getpid(), signal.SIGINT)
+
+    with pytest.raises(fibernet.Interrupted) as e:
+        fibernet.Scene.from_toml_str(SMALL_CELL).solve(progress=interrupt_first)
+    part = e.value.result
+    assert len(part) == 1 and part.path.exists()
+    assert part.fields(0)["displacement"].shape[1] == 3
+
+
+def test_a_result_refuses_a_file_written_over(tmp_path):
+    scene = fibernet.Scene.from_toml_str(SMALL_CELL)
+    first = scene.solve(tmp_path / "a.h5", progress=False)
+    first.fields(-1)
+    scene.with_({"contraction.max": 0.2, "contraction.step": 0.05}).solve(tmp_path / "a.h5", progress=False)
+    with pytest.raises(OSError, match="changed since this result read it"):
+        first.fields(-1)
+    with pytest.raises(OSError, match="changed since"):
+        first.analyze()
+    assert len(fibernet.open(tmp_path / "a.h5")) == 4
+
+
+def test_every_random_network_kind_solves(root):
+    # A stretched box, a fiber and a neo-Hookean sheet, small: each kind's
+    # measures reach Python with its load.
+    stretch = fibernet.Scene.from_dict(
+        {"kind": "stretch", "domain": {"width_um": 30.0, "height_um": 30.0}, "network": {"concentration_mg_ml": 3.0, "n_el": 2},
+         "strain": {"max": 0.01, "step": 0.005}}
+    ).solve(progress=False)
+    assert stretch.complete and "nominal_stress_pa" in stretch.steps
+    assert stretch.steps["nominal_stress_pa"][-1] > stretch.steps["nominal_stress_pa"][0] > 0
+    fiber = fibernet.Scene.from_toml(root / "data" / "scenes" / "fiber.toml").solve(progress=False)
+    assert fiber.complete and fiber.kind == "fiber"
+    sheet = fibernet.Scene.from_toml(root / "data" / "scenes" / "neo-hookean-ar1.toml")
+    r = sheet.with_({"contraction.max": 0.1, "contraction.step": 0.05}).solve(progress=False)
+    assert r.complete and r.mesh.element_type in ("tri3", "tri6")
+    assert r.analyze()["analysis_kind"] == "sheet"
 
 
 def test_a_solver_failure_is_a_result(root, tmp_path):

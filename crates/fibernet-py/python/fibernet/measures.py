@@ -17,8 +17,8 @@ as ``fibernet analyze`` would) or the dictionary :func:`analyze` returned.
 from __future__ import annotations
 
 import dataclasses
-import json
 import os
+import warnings
 from typing import Any, Dict, List, Optional
 
 import numpy as np
@@ -29,10 +29,11 @@ Analysis = Dict[str, Any]
 
 
 def _arrays(v: Any) -> Any:
-    """Lists of numbers as float64 arrays (JSON null as NaN); the rest as is."""
+    """Lists of numbers as float64 arrays (``None``, an absent value, as
+    NaN); the rest as is."""
     if isinstance(v, dict):
         return {k: _arrays(x) for k, x in v.items()}
-    if isinstance(v, list):
+    if isinstance(v, (list, tuple)):
         if v and all(isinstance(x, (int, float)) or x is None for x in v) and not all(
             isinstance(x, bool) for x in v
         ):
@@ -41,17 +42,30 @@ def _arrays(v: Any) -> Any:
     return v
 
 
+def _f(x: Any) -> float:
+    """A float from the analysis: ``None`` (absent) as NaN."""
+    return float("nan") if x is None else float(x)
+
+
 def analyze(result: Any, **options: Any) -> Optional[Analysis]:
     """The analysis of one scene by ``fibernet analyze``'s code, as a
-    dictionary (``analysis_kind``: ``cell``, ``box``, ``fiber`` or ``sheet``; numbers
-    per step as float64 arrays). ``options`` set any of the analysis
-    options (``rings={"width_um": 5.0}``, ``displacement_threshold_um=0.5``,
-    ...; :func:`default_options` lists them). ``None`` for a scene without
-    steps or without a measure (a JSON network)."""
-    text = _fibernet.analyze(os.fspath(result.path), result.id, json.dumps(options))
-    if text is None:
+    dictionary: ``analysis_kind`` (``cell``, ``box``, ``fiber``,
+    ``sheet``), ``used`` (how ``fibernet analyze`` uses the scene:
+    ``pooled``, ``truncated``, or ``excluded: why``; a warning is issued for
+    an excluded one), and the measures, numbers per step as float64 arrays
+    (``_raw`` holds them as the Rust types give them). ``options`` set any
+    analysis option (``rings={"width_um": 5.0}``,
+    ``displacement_threshold_um=0.5``; :func:`default_options` lists them);
+    an unknown one or one out of range raises ``ValueError``. ``None`` for a
+    scene without steps or without a measure (a JSON network). A scene's
+    domain check (``domain_check``) needs its twin in the same file and is
+    ``None`` here; the stored analysis of a sweep has it."""
+    result._check()
+    raw = _fibernet.analyze(os.fspath(result.path), result.id, options or None)
+    if raw is None:
         return None
-    raw = json.loads(text)
+    if raw["used"].startswith("excluded"):
+        warnings.warn(f"{result.id}: fibernet analyze leaves this scene out ({raw['used']})", stacklevel=2)
     out = _arrays(raw)
     out["_raw"] = raw
     return out
@@ -59,11 +73,19 @@ def analyze(result: Any, **options: Any) -> Optional[Analysis]:
 
 def default_options() -> Dict[str, Any]:
     """The analysis options with their defaults."""
-    return json.loads(_fibernet.default_options())
+    return _fibernet.default_options()
 
 
 def _analysis(source: Any, kind: str, options: Dict[str, Any]) -> Analysis:
-    a = source if isinstance(source, dict) else analyze(source, **options)
+    if isinstance(source, dict):
+        if options:
+            raise ValueError(
+                "options apply when a measure analyses a result; this is an analysis already: "
+                f"call fibernet.analyze(result, {', '.join(options)}=...) instead"
+            )
+        a: Optional[Analysis] = source
+    else:
+        a = analyze(source, **options)
     if a is None:
         raise ValueError(f"{source!r} has no analysis (no stored step, or a JSON network)")
     if a["analysis_kind"] != kind:
@@ -72,18 +94,32 @@ def _analysis(source: Any, kind: str, options: Dict[str, Any]) -> Analysis:
 
 
 def _step(a: Analysis, step: int) -> int:
-    n = len(a["contraction"])
+    n = len(a["_raw"]["contraction"])
     k = step + n if step < 0 else step
     if not 0 <= k < n:
-        raise IndexError(f"step {step} of a scene with {n} analysed steps")
+        raise IndexError(f"step {step} of a scene with {n} analysed steps (0-based)")
     return k
+
+
+def _short(x: Any) -> str:
+    if isinstance(x, np.ndarray):
+        return f"array({x.shape[0]})"
+    return repr(x)
+
+
+class _Shown:
+    """A repr that shows arrays by their length."""
+
+    def __repr__(self) -> str:
+        fields = ", ".join(f"{f.name}={_short(getattr(self, f.name))}" for f in dataclasses.fields(self))  # type: ignore[arg-type]
+        return f"{type(self).__name__}({fields})"
 
 
 _AXES = {"la": "la", "sa": "sa", "la_cone": "la_cone"}
 
 
-@dataclasses.dataclass(frozen=True)
-class RingProfile:
+@dataclasses.dataclass(frozen=True, eq=False, repr=False)
+class RingProfile(_Shown):
     """Rings from the cell surface outward along one axis at one step:
     bounds (um from the centre), energy sums (pN um), the ring ``E_R``
     (ratio of sums, NaN for an empty ring), the median and mean of the
@@ -128,8 +164,8 @@ def er_profile(source: Any, axis: str = "la", step: int = -1, **options: Any) ->
     return RingProfile(
         axis=axis,
         step=k,
-        contraction=float(a["contraction"][k]),
-        r0_um=float(a["r0_um"]),
+        contraction=float(a["_raw"]["contraction"][k]),
+        r0_um=float(a["_raw"]["r0_um"]),
         r_inner_um=col("r_inner"),
         r_outer_um=col("r_outer"),
         stretch_pn_um=stretch,
@@ -171,15 +207,12 @@ def zone(
     if rule is None:
         z = a["_raw"]["zone_" + axis][k]
     else:
-        text = _fibernet.zone_by(
-            json.dumps(a["_raw"][_AXES[axis]][k]), float(a["r0_um"]), json.dumps(rule)
-        )
-        z = None if text is None else json.loads(text)
+        z = _fibernet.zone_by(a["_raw"][_AXES[axis]][k], float(a["_raw"]["r0_um"]), rule)
     return None if z is None else Zone(**z)
 
 
-@dataclasses.dataclass(frozen=True)
-class Orientation:
+@dataclasses.dataclass(frozen=True, eq=False, repr=False)
+class Orientation(_Shown):
     """Fiber alignment in the LA and SA sectors near the cell at one step:
     the order parameter ``S`` (1: radial, -1: tangential, 0: isotropic),
     its change from the reference state ``dS``, the aligned fraction and
@@ -195,6 +228,12 @@ class Orientation:
     histogram_la: np.ndarray
     histogram_sa: np.ndarray
 
+    @property
+    def bin_edges_deg(self) -> np.ndarray:
+        """The histograms' bin edges: the fiber angle to the axis, 18 bins
+        of 10 degrees over [0, 180)."""
+        return np.arange(0.0, 181.0, 10.0)
+
 
 def orientation(source: Any, step: int = -1, **options: Any) -> Orientation:
     """``S`` and ``dS`` along LA and SA at step ``step``."""
@@ -204,12 +243,12 @@ def orientation(source: Any, step: int = -1, **options: Any) -> Orientation:
     (la, sa) = a["_raw"]["orientation"][k]
     return Orientation(
         step=k,
-        s_la=la["s"],
-        s_sa=sa["s"],
-        ds_la=la["s"] - la0["s"],
-        ds_sa=sa["s"] - sa0["s"],
-        aligned_fraction_la=la["aligned_fraction"],
-        aligned_fraction_sa=sa["aligned_fraction"],
+        s_la=_f(la["s"]),
+        s_sa=_f(sa["s"]),
+        ds_la=_f(la["s"]) - _f(la0["s"]),
+        ds_sa=_f(sa["s"]) - _f(sa0["s"]),
+        aligned_fraction_la=_f(la["aligned_fraction"]),
+        aligned_fraction_sa=_f(sa["aligned_fraction"]),
         histogram_la=np.array(la["histogram"], dtype=np.float64),
         histogram_sa=np.array(sa["histogram"], dtype=np.float64),
     )
@@ -236,11 +275,19 @@ def displacement_zone(source: Any, step: int = -1, **options: Any) -> Displaceme
     a = _analysis(source, "cell", options)
     k = _step(a, step)
     z = a["_raw"]["displacement_zone"][k]
-    return DisplacementZone(step=k, **{f.name: z[f.name] for f in dataclasses.fields(DisplacementZone) if f.name != "step"})
+    return DisplacementZone(
+        step=k,
+        equivalent_radius_over_r0=_f(z["equivalent_radius_over_r0"]),
+        la_extent_over_r0=_f(z["la_extent_over_r0"]),
+        sa_extent_over_r0=_f(z["sa_extent_over_r0"]),
+        connected_la_over_r0=_f(z["connected_la_over_r0"]),
+        connected_sa_over_r0=_f(z["connected_sa_over_r0"]),
+        joins_cells=bool(z["joins_cells"]),
+    )
 
 
-@dataclasses.dataclass(frozen=True)
-class Rheology:
+@dataclasses.dataclass(frozen=True, eq=False, repr=False)
+class Rheology(_Shown):
     """A box's curve and its fits: strain, stress (Pa), tangent modulus
     (Pa), energy density (J/m^3) per step; ``G0`` (the small-strain
     modulus, Pa), the strains of the energy knee (stretching overtakes
@@ -272,8 +319,8 @@ def rheology(source: Any, **options: Any) -> Rheology:
         stress_pa=arr("stress_pa"),
         tangent_modulus_pa=arr("tangent_modulus_pa"),
         energy_density_j_m3=arr("energy_density_j_m3"),
-        g0_pa=s["g0"],
-        g0_fit_max_strain=s["g0_fit_max_strain"],
+        g0_pa=_f(s["g0"]),
+        g0_fit_max_strain=_f(s["g0_fit_max_strain"]),
         knee_energy_strain=s["knee_energy_strain"],
         knee_modulus_strain=s["knee_modulus_strain"],
         w10_j_m3=s["w10"],

@@ -8,7 +8,8 @@ import dataclasses
 import os
 import pathlib
 import shutil
-from typing import Any, Dict, List, Optional, Union
+import types
+from typing import Any, Dict, List, Mapping, Optional, Union
 
 import numpy as np
 
@@ -17,7 +18,7 @@ from . import _fibernet
 PathLike = Union[str, "os.PathLike[str]"]
 
 
-@dataclasses.dataclass(frozen=True)
+@dataclasses.dataclass(frozen=True, eq=False)
 class Mesh:
     """The mesh of a scene: node positions, um, ``(n_nodes, 2)`` float64;
     element connectivity ``(n_elements, arity)`` uint32; the element type
@@ -61,11 +62,32 @@ class Result:
                 )
             id = ids[0]
         self._rec = _fibernet.read(os.fspath(self._path), id)
+        # What the file was when read: a result never mixes its record with
+        # the fields of a file written over it since.
+        self._stamp = self._identity()
         # A temporary folder the result owns (Scene.solve without a path):
         # removed with the result.
         self._owner = _owner
         self._mesh: Optional[Mesh] = None
-        self._steps: Optional[Dict[str, Any]] = None
+        self._steps: Optional[Mapping[str, Any]] = None
+
+    def _identity(self) -> Any:
+        # fibernet writes a new file under a temporary name and renames it:
+        # a file written over is another inode. Adding an analysis
+        # (`fibernet analyze`) keeps the inode and the scene.
+        st = os.stat(self._path)
+        return (st.st_dev, st.st_ino)
+
+    def _check(self) -> None:
+        try:
+            same = self._identity() == self._stamp
+        except FileNotFoundError:
+            same = False
+        if not same:
+            raise OSError(
+                f"{self._path} changed since this result read it (written over or removed); "
+                "open it again with fibernet.open"
+            )
 
     @property
     def path(self) -> pathlib.Path:
@@ -102,13 +124,15 @@ class Result:
         return self._mesh
 
     @property
-    def steps(self) -> Dict[str, Any]:
+    def steps(self) -> Mapping[str, Any]:
         """Per-step arrays, one entry per stored step: ``load_factor``, the
         load by its name (``contraction``, ``strain``), ``energy_pn_um``,
         ``residual``, ``iterations``, ... and the kind's measures
         (``cell_pressure_pa``, ``nominal_stress_pa``, ...)."""
         if self._steps is None:
-            self._steps = {k: _frozen(v) for k, v in self._rec.steps().items()}
+            self._steps = types.MappingProxyType(
+                {k: _frozen(v) if isinstance(v, np.ndarray) else tuple(v) for k, v in self._rec.steps().items()}
+            )
         return self._steps
 
     @property
@@ -120,7 +144,9 @@ class Result:
         """The fields of stored step ``k`` (0-based, negative from the end):
         ``displacement`` and ``reaction`` ``(n_nodes, dofs per node)`` (um,
         rad; pN, pN um), ``energy`` ``(n_elements, parts)`` pN um, and the
-        element fields by name (``axial_strain``, ``local_rotation``)."""
+        element fields by name (``axial_strain``, ``local_rotation``).
+        Steps count from 0 here (the progress callback's ``step`` from 1)."""
+        self._check()
         return {name: _frozen(v) for name, v in self._rec.fields(k).items()}
 
     @property
@@ -174,7 +200,9 @@ class Result:
 
     def save(self, path: PathLike) -> pathlib.Path:
         """Copy the result file to ``path`` (the same bytes ``fibernet run``
-        writes) with its XDMF description (``.xmf``) beside it; returns ``path``."""
+        writes; the whole file, every scene of a sweep's) with its XDMF
+        description (``.xmf``) beside it; returns ``path``."""
+        self._check()
         dest = pathlib.Path(path)
         if dest.resolve() != self._path.resolve():
             shutil.copyfile(self._path, dest)

@@ -3,7 +3,6 @@ rerun into the same file or folder solves only what is not complete)."""
 
 from __future__ import annotations
 
-import json
 import os
 import pathlib
 from typing import Any, Dict, List, Optional, Union
@@ -18,10 +17,6 @@ def presets() -> List[str]:
     return list(_fibernet.presets())
 
 
-def _jobs(jobs: Optional[int]) -> int:
-    return jobs if jobs is not None else (os.cpu_count() or 1)
-
-
 def sweep(
     path: PathLike,
     out: PathLike,
@@ -29,20 +24,29 @@ def sweep(
     *,
     quiet: bool = True,
     only: Optional[str] = None,
+    shard: Optional[str] = None,
+    smallest_first: bool = False,
     max_memory_gb: float = 8.0,
 ) -> Dict[str, Any]:
     """Run the sweep file ``path`` into the result file ``out`` with
-    ``jobs`` scenes at once (default: the cores), as ``fibernet sweep``
-    does; ``only``: the scenes whose id contains this text. Returns what
-    ran (``completed``, ``skipped``, ``failed`` with why)."""
+    ``jobs`` scenes at once (default: the cores; at most 4 per core), as
+    ``fibernet sweep`` does; ``only``: the scenes whose id contains this
+    text; ``shard``: ``"k/n"``, the k-th of n shards; ``smallest_first``:
+    the smallest scenes first. Returns what ran (``completed``,
+    ``skipped``, ``failed`` with why). Ctrl-C starts no further scene (those
+    being solved finish and are written) and raises ``KeyboardInterrupt``;
+    a rerun resumes. With ``quiet=False`` the per-scene progress goes to
+    the process's stderr (a terminal, not a notebook's cell)."""
     text = pathlib.Path(path).read_text()
     return _fibernet.sweep(
         text,
         os.fspath(out),
-        _jobs(jobs),
+        jobs,
         quiet=quiet,
         max_memory_gb=max_memory_gb,
         only=only,
+        shard=shard,
+        smallest_first=smallest_first,
         command=f"python: fibernet.sweep({os.fspath(path)!r})",
     )
 
@@ -62,7 +66,7 @@ def reproduce(
     ``out/results.h5`` (default folder ``reproduce-<name>``), analysed,
     plotted (``out/figures``) and reported (``report.md``,
     ``report.html``, ``claims.json``). Returns the summary with the
-    ``claims`` and their verdicts."""
+    ``claims`` and their verdicts. Ctrl-C as in :func:`sweep`."""
     if sweep_file is not None:
         text = pathlib.Path(sweep_file).read_text()
         label = os.fspath(sweep_file)
@@ -76,12 +80,11 @@ def reproduce(
     summary = _fibernet.reproduce(
         text,
         os.fspath(folder) if folder is not None else None,
-        _jobs(jobs),
+        jobs,
         quiet=quiet,
         max_memory_gb=max_memory_gb,
         include_saddles=include_saddles,
         beside=os.fspath(beside) if beside is not None else None,
         command=f"python: fibernet.reproduce({label!r})",
     )
-    summary["claims"] = json.loads(summary.pop("claims_json"))
     return summary

@@ -47,7 +47,7 @@ class Scene:
         """A scene from a dictionary of its tables, as a scene file nests
         them: ``{"kind": "shear", "domain": {"width_um": 100.0, ...}, ...}``
         (``kind`` omitted: a cell scene)."""
-        return cls(_fibernet.Scene.from_json_dict(json.dumps(tables)))
+        return cls(_fibernet.Scene.from_dict(tables))
 
     @classmethod
     def from_network_json(cls, path: PathLike) -> "Scene":
@@ -67,7 +67,15 @@ class Scene:
         rule."""
         merged: Dict[str, Any] = dict(changes or {})
         merged.update({k.replace("__", "."): v for k, v in kwargs.items()})
-        return Scene(self._s.with_changes(json.dumps(merged)))
+        return Scene(self._s.with_changes(merged))
+
+    def with_mu_from(self, results: PathLike, concentration_mg_ml: float = 3.0) -> "Scene":
+        """A copy whose sheet ``mu`` (a ``neo_hookean`` scene) or far-field
+        ``mu`` (a cell scene with ``[far_field]``) is the small-strain shear
+        modulus ``G0`` of the shear ensemble at ``concentration_mg_ml`` in the
+        analysed result file ``results`` (``fibernet run --mu-from``). The
+        copy has no dotted keys left to change (:meth:`with_` refuses)."""
+        return Scene(self._s.with_mu_from(os.fspath(results), concentration_mg_ml))
 
     @property
     def kind(self) -> str:
@@ -109,9 +117,11 @@ class Scene:
         """Build and solve the scene; the result.
 
         The fields of every converged step are written as it converges to
-        ``path`` (the HDF5 file ``fibernet run`` writes, with its XDMF
-        beside it), or to a temporary file that lives as long as the
-        result (keep it with :meth:`Result.save`). The solver runs with
+        ``<path>.tmp`` (renamed to ``path`` when the solve ends: the HDF5
+        file ``fibernet run`` writes, with its XDMF ``.xmf`` beside it), or
+        to a temporary file that lives as long as the result (keep it with
+        :meth:`Result.save`). ``path`` is checked before solving (a folder,
+        or a folder that does not exist, raises ``OSError``). The solver runs with
         the GIL released. ``progress``: ``True`` a progress bar (tqdm where
         installed, Jupyter included, else lines on stderr), ``False`` none,
         or a callable given a dictionary per step.
@@ -151,6 +161,17 @@ class Scene:
                 close()
         return Result(out, self.id, _owner=tmp)
 
+    def __reduce__(self) -> Any:
+        # Pickled as its source: the scene file's tables (with changes) or
+        # the JSON network, and its id; restored through the parser.
+        toml_text = self._s.to_toml()
+        if toml_text is not None:
+            return (_restore, ("toml", toml_text, self.id))
+        net = self._s.network_json()
+        if net is not None:
+            return (_restore, ("network", net, self.id))
+        raise TypeError("a scene changed by with_mu_from cannot be pickled; pickle the scene before it")
+
     def __repr__(self) -> str:
         return repr(self._s)
 
@@ -159,3 +180,9 @@ class Scene:
 
     def __hash__(self) -> int:
         return hash(self._s.to_json())
+
+
+def _restore(kind: str, text: str, id: str) -> Scene:
+    if kind == "toml":
+        return Scene(_fibernet.Scene.from_toml_str(text, id))
+    return Scene(_fibernet.Scene.from_network_json(text, id))
