@@ -16,7 +16,7 @@ from conftest import SMALL_CELL, SMALL_SHEAR, run_cli
 @pytest.fixture(scope="module")
 def analysed_cell(tmp_path_factory, cli):
     d = tmp_path_factory.mktemp("cell")
-    r = fibernet.Scene.from_toml_str(SMALL_CELL).solve(d / "cell.h5", progress=False)
+    fibernet.Scene.from_toml_str(SMALL_CELL).solve(d / "cell.h5", progress=False)
     run_cli(cli, "analyze", os.fspath(d / "cell.h5"))
     return fibernet.open(d / "cell.h5")
 

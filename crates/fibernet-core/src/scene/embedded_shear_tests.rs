@@ -47,7 +47,7 @@ step = {GAMMA}
     )
 }
 
-/// Solve `model` to full load in one Newton step; the full displacements.
+/// Solve `model` to full load in one Newton step: its free displacements.
 fn solve(model: &mut dyn FieldModel) -> Vec<f64> {
     let u0 = vec![0.0; model.n_free()];
     let res = solve_path(
@@ -60,25 +60,15 @@ fn solve(model: &mut dyn FieldModel) -> Vec<f64> {
         &mut |_| {},
     );
     assert!(res.failure.is_none(), "{:?}", res.failure);
-    model.state(&res.steps[0].u, 1.0).displacement
+    res.steps.into_iter().next().expect("one step").u
 }
 
 /// The box's small-strain shear modulus, Pa.
 fn g0(seed: u64) -> f64 {
     let spec = SceneSpec::from_toml(&shear_toml(seed)).unwrap();
     let mut scene = spec.build().unwrap();
-    let u0 = vec![0.0; scene.model().n_free()];
-    let res = solve_path(
-        scene.model(),
-        1,
-        &u0,
-        &mut Newton::new(NewtonOptions::default()),
-        None,
-        &StepOptions::default(),
-        &mut |_| {},
-    );
-    assert!(res.failure.is_none(), "{:?}", res.failure);
-    let state = scene.model().state(&res.steps[0].u, 1.0);
+    let u = solve(scene.model());
+    let state = scene.model().state(&u, 1.0);
     scene.measure(&state)[0] / GAMMA
 }
 
@@ -120,7 +110,8 @@ fn deviation(seed: u64, mu_pa: f64) -> f64 {
     }
     let frame = Frame::uniform(nodes.clone(), d.elements, spec.material.section());
     let mut model = FrameModel::with_sheet(frame, loads, sheet).unwrap();
-    let u = solve(&mut model);
+    let free = solve(&mut model);
+    let u = model.state(&free, 1.0).displacement;
     let (mut sum, mut count) = (0.0, 0usize);
     for (i, p) in nodes.iter().enumerate().skip(built.network_nodes) {
         let r = p[0].abs().max(p[1].abs());

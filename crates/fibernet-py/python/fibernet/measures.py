@@ -19,7 +19,7 @@ from __future__ import annotations
 import dataclasses
 import os
 import warnings
-from typing import Any, Dict, List, Optional
+from typing import Any, Dict, Optional
 
 import numpy as np
 
@@ -329,17 +329,3 @@ def rheology(source: Any, **options: Any) -> Rheology:
     )
 
 
-__all__: List[str] = [
-    "analyze",
-    "default_options",
-    "er_profile",
-    "zone",
-    "orientation",
-    "displacement_zone",
-    "rheology",
-    "RingProfile",
-    "Zone",
-    "Orientation",
-    "DisplacementZone",
-    "Rheology",
-]
