@@ -116,3 +116,9 @@ def test_bad_inputs_are_refused(tmp_path, root):
         fibernet.Scene.from_toml_str(SMALL_CELL).solve(tmp_path, progress=False)
     with pytest.raises(OSError, match="does not exist"):
         fibernet.Scene.from_toml_str(SMALL_CELL).solve(tmp_path / "no" / "x.h5", progress=False)
+
+
+def test_to_dict_round_trips_through_from_dict(root):
+    for path in sorted((root / "data" / "scenes").glob("*.toml")):
+        s = fibernet.Scene.from_toml(path)
+        assert fibernet.Scene.from_dict(s.to_dict()) == s, path.name

@@ -7,7 +7,7 @@ writes, read back as numpy arrays, and measured by the same code as
 
 >>> import fibernet
 >>> scene = fibernet.Scene.from_toml("data/scenes/single-cell-ar4.toml")
->>> result = scene.with_(**{"network.n_el": 2}).solve()
+>>> result = scene.with_({"network.n_el": 2}).solve()
 >>> profile = fibernet.er_profile(result, axis="la", step=-1)
 
 Units follow the scene files: lengths in um, forces in pN, stresses in Pa,

@@ -161,8 +161,20 @@ class Result:
 
     @property
     def attrs(self) -> Dict[str, Any]:
-        """The scene's attributes (the network's facts, the cells, ...)."""
-        return self._rec.attrs()
+        """The scene's attributes (the network's facts, the cells, ...);
+        those stored as JSON text (``cells``, ``network_stats``,
+        ``prune_report``) as dicts and lists."""
+        import json
+
+        out: Dict[str, Any] = {}
+        for k, v in self._rec.attrs().items():
+            if isinstance(v, str) and v[:1] in "[{":
+                try:
+                    v = json.loads(v)
+                except ValueError:
+                    pass
+            out[k] = v
+        return out
 
     @property
     def warnings(self) -> List[str]:

@@ -99,8 +99,14 @@ class Scene:
 
     def to_dict(self) -> Dict[str, Any]:
         """The scene with every default filled in (what the result file
-        stores as its configuration)."""
-        return json.loads(self._s.to_json())
+        stores as its configuration); unset optional values are left out,
+        so ``Scene.from_dict(scene.to_dict())`` is the same scene."""
+        d = _without_none(json.loads(self._s.to_json()))
+        # The stored configuration spells the kind in kebab case
+        # (`neo-hookean`); a scene file, and so from_dict, in the kind's own
+        # name (`neo_hookean`).
+        d["kind"] = self.kind
+        return d
 
     def to_toml(self) -> Optional[str]:
         """The scene file's tables with the changes made, as TOML (``None``
@@ -186,3 +192,11 @@ def _restore(kind: str, text: str, id: str) -> Scene:
     if kind == "toml":
         return Scene(_fibernet.Scene.from_toml_str(text, id))
     return Scene(_fibernet.Scene.from_network_json(text, id))
+
+
+def _without_none(v: Any) -> Any:
+    if isinstance(v, dict):
+        return {k: _without_none(x) for k, x in v.items() if x is not None}
+    if isinstance(v, list):
+        return [_without_none(x) for x in v]
+    return v
