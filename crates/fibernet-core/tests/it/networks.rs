@@ -9,7 +9,7 @@ use std::collections::HashMap;
 use fibernet_core::frame::Frame;
 use fibernet_core::geometry::Ellipse;
 use fibernet_core::loads::Loads;
-use fibernet_core::model::{EnergyModel, FrameModel};
+use fibernet_core::model::{EnergyModel, FieldModel, FrameModel};
 use fibernet_core::network::{graph, mikado};
 use fibernet_core::scene::CellScene;
 use fibernet_core::scene::CellSceneSpec as SceneSpec;
@@ -187,7 +187,8 @@ fn determinism() {
 }
 
 /// Objectivity: the same network and cell rotated by 30 degrees give the
-/// same total energy (1e-6 relative).
+/// same energies at every step (1e-13 relative) and the rotated
+/// displacements (1e-10 of the largest translation).
 #[test]
 fn objectivity_under_rotation() {
     let mut s = CellScene::build(&scene("")).unwrap();
@@ -217,8 +218,35 @@ fn objectivity_under_rotation() {
     let mut m2 = FrameModel::new(rotated, loads).unwrap();
     let r1 = solve(&mut s.model, 5);
     let r2 = solve(&mut m2, 5);
+    assert_eq!(r1.steps.len(), r2.steps.len());
+    let (mut worst_e, mut worst_u) = (0.0f64, 0.0f64);
+    for (a, b) in r1.steps.iter().zip(&r2.steps) {
+        // Energies at every step: an objective model gives the rotated
+        // scene the same energy, to round-off of the rotated coordinates
+        // (measured 2e-15).
+        let (e1, e2) = (a.energy, b.energy);
+        worst_e = worst_e.max(((e1 - e2) / e1).abs());
+        // Displacements: the rotated scene's translations are the
+        // original's turned by 30 degrees, its rotations the same; the two
+        // Newton paths take the same steps, so they agree far below the
+        // solver's tolerance (measured 4e-12 of the largest translation).
+        let u1 = s.model.state(&a.u, a.load_factor).displacement;
+        let u2 = m2.state(&b.u, b.load_factor).displacement;
+        let scale = u1.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        for n in 0..u1.len() / 3 {
+            let t = rot([u1[3 * n], u1[3 * n + 1]]);
+            let d = (t[0] - u2[3 * n])
+                .abs()
+                .max((t[1] - u2[3 * n + 1]).abs())
+                .max((u1[3 * n + 2] - u2[3 * n + 2]).abs());
+            worst_u = worst_u.max(d / scale);
+        }
+    }
+    eprintln!("objectivity: energy {worst_e:.2e}, displacement {worst_u:.2e} of the largest");
+    assert!(worst_e < 1e-13, "energies differ by {worst_e:.2e}");
+    assert!(worst_u < 1e-10, "displacements differ by {worst_u:.2e} of the largest");
     let (e1, e2) = (total_energy(&mut s.model, &r1), total_energy(&mut m2, &r2));
-    assert!(((e1 - e2) / e1).abs() < 1e-6, "{e1} vs {e2}");
+    assert!(((e1 - e2) / e1).abs() < 1e-13, "{e1} vs {e2}");
 }
 
 /// The exported network at 15 % contraction, solved as a plain network
