@@ -349,3 +349,102 @@ fn surface_rings_and_tip_cone() {
     let polar = RingIndex::new(&s, &RingSpec::default());
     assert_eq!(polar.of[1], Some((Axis::Sa, 1)));
 }
+
+/// A grid of nodes every 0.5 um over `[-h, h]^2` outside the `cells`, with
+/// the displacement `field(p)` (um) at each: the synthetic scene of the
+/// displacement-zone test.
+fn field_scene(cells: Vec<Ellipse>, h: f64, field: impl Fn([f64; 2]) -> [f64; 2]) -> SceneData {
+    let mut s = SceneData {
+        id: "field".into(),
+        aspect_ratio: 1.0,
+        r0_um: 4.0,
+        h_ref_um: 25.0,
+        domain_um: [2.0 * h, 2.0 * h],
+        cells,
+        ..Default::default()
+    };
+    let n = (2.0 * h / 0.5) as i64;
+    let mut u = Vec::new();
+    for j in 0..=n {
+        for i in 0..=n {
+            let p = [-h + 0.5 * i as f64 + 0.25, -h + 0.5 * j as f64 + 0.25];
+            if p[0].abs() > h || p[1].abs() > h || s.cells.iter().any(|c| c.level(p) < 1.0) {
+                continue;
+            }
+            s.nodes.push(p);
+            let d = field(p);
+            u.push([d[0], d[1], 0.0]);
+        }
+    }
+    s.displacement = vec![u];
+    s
+}
+
+fn circle(x: f64) -> Ellipse {
+    Ellipse {
+        centre: [x, 0.0],
+        a: 4.0,
+        b: 4.0,
+        angle: 0.0,
+    }
+}
+
+/// The displacement zone on a synthetic field: `|u| = A r0^2 / r` inward
+/// around a circular cell (r0 = 4 um, A = 1.25), whose `|u| > 1 um` zone
+/// is the disc of radius `A r0^2` = 20 um = 5 r0, plus a detached island
+/// (|u| = 3 um over `x` in [30, 33], `|y| <= 1.5`, beyond a gap where
+/// `|u| < 1`). The connected extent along LA and SA is 5 r0 within a pixel
+/// and leaves the island out; the farthest node above 1 um along LA is the
+/// island's corner, exactly; the equivalent radius of all pixels above 1 um
+/// counts the island's area too (the disc's within a pixel ring). Two such
+/// cells 24 um apart join; 60 um apart they do not.
+#[test]
+fn displacement_zone_on_a_synthetic_field() {
+    use fibernet_analysis::displacement::{magnitude_map, zone};
+    let (r0, a) = (4.0, 1.25);
+    let radial = |c: [f64; 2], p: [f64; 2]| {
+        let (dx, dy) = (p[0] - c[0], p[1] - c[1]);
+        let r = dx.hypot(dy);
+        let m = a * r0 * r0 / r;
+        [-m * dx / r, -m * dy / r]
+    };
+    let island = |p: [f64; 2]| (30.0..=33.0).contains(&p[0]) && p[1].abs() <= 1.5;
+    let s = field_scene(vec![circle(0.0)], 40.0, |p| {
+        if island(p) {
+            [3.0, 0.0]
+        } else {
+            radial([0.0, 0.0], p)
+        }
+    });
+    let u = &s.displacement[0];
+    let map = magnitude_map(&s, u, 1.0, [40.0, 40.0]);
+    let z = zone(&s, u, &map, 1.0);
+    let pixel = 1.0 / r0;
+    assert!((z.connected_la_over_r0 - 5.0).abs() <= 1.5 * pixel, "{z:?}");
+    assert!((z.connected_sa_over_r0 - 5.0).abs() <= 1.5 * pixel, "{z:?}");
+    // The island's farthest node: the grid's nodes sit at 0.25 + 0.5 k um,
+    // so the corner node is (32.75, +-1.25).
+    let corner = 32.75f64.hypot(1.25) / r0;
+    assert!((z.la_extent_over_r0 - corner).abs() < 1e-12, "{z:?} vs {corner}");
+    // SA: the farthest node inside the disc, within the node spacing.
+    assert!((z.sa_extent_over_r0 * r0 - 20.0).abs() <= 0.5, "{z:?}");
+    // All pixels above 1 um: the annulus 4-20 um and the island (3 x 3 um).
+    let exact = ((std::f64::consts::PI * (400.0 - 16.0) + 9.0) / std::f64::consts::PI).sqrt() / r0;
+    assert!(
+        (z.equivalent_radius_over_r0 / exact - 1.0).abs() < 0.03,
+        "{} vs {exact}",
+        z.equivalent_radius_over_r0
+    );
+    assert!(!z.joins_cells);
+    // Two cells: the superposed fields' zones touch at 24 um apart.
+    for (d, joined) in [(24.0, true), (60.0, false)] {
+        let s = field_scene(vec![circle(-d / 2.0), circle(d / 2.0)], 60.0, |p| {
+            let (u1, u2) = (radial([-d / 2.0, 0.0], p), radial([d / 2.0, 0.0], p));
+            [u1[0] + u2[0], u1[1] + u2[1]]
+        });
+        let u = &s.displacement[0];
+        let map = magnitude_map(&s, u, 1.0, [60.0, 60.0]);
+        let z = zone(&s, u, &map, 1.0);
+        assert_eq!(z.joins_cells, joined, "{d} um apart: {z:?}");
+    }
+}
