@@ -425,7 +425,10 @@ fn displacement_zone_on_a_synthetic_field() {
     // The island's farthest node: the grid's nodes sit at 0.25 + 0.5 k um,
     // so the corner node is (32.75, +-1.25).
     let corner = 32.75f64.hypot(1.25) / r0;
-    assert!((z.la_extent_over_r0 - corner).abs() < 1e-12, "{z:?} vs {corner}");
+    assert!(
+        (z.la_extent_over_r0 - corner).abs() < 1e-12,
+        "{z:?} vs {corner}"
+    );
     // SA: the farthest node inside the disc, within the node spacing.
     assert!((z.sa_extent_over_r0 * r0 - 20.0).abs() <= 0.5, "{z:?}");
     // All pixels above 1 um: the annulus 4-20 um and the island (3 x 3 um).

@@ -16,6 +16,7 @@ mod network_box;
 mod networks;
 mod path;
 mod predictor;
+mod recovery;
 mod relax;
 mod shear;
 mod sheet;

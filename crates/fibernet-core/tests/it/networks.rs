@@ -244,7 +244,10 @@ fn objectivity_under_rotation() {
     }
     eprintln!("objectivity: energy {worst_e:.2e}, displacement {worst_u:.2e} of the largest");
     assert!(worst_e < 1e-13, "energies differ by {worst_e:.2e}");
-    assert!(worst_u < 1e-10, "displacements differ by {worst_u:.2e} of the largest");
+    assert!(
+        worst_u < 1e-10,
+        "displacements differ by {worst_u:.2e} of the largest"
+    );
     let (e1, e2) = (total_energy(&mut s.model, &r1), total_energy(&mut m2, &r2));
     assert!(((e1 - e2) / e1).abs() < 1e-13, "{e1} vs {e2}");
 }
