@@ -1,7 +1,8 @@
 //! Traction-controlled cells: a uniform inward pressure lumped on the
 //! surface nodes' tributary arcs. Closed form on a radial bar, the reaction
 //! balance `sum r . n = p h_ref P` on networks, and the measures of a
-//! displacement-controlled cell (its mean contraction is the prescribed one).
+//! displacement-controlled cell (its mean contraction is the prescribed one,
+//! its pressure the energy's derivative).
 
 use crate::common;
 
@@ -153,6 +154,53 @@ fn a_displacement_cell_measures_its_prescribed_contraction() {
         );
         assert!(m[k][ip] > 0.0, "step {k}: pressure {} Pa", m[k][ip]);
     }
+}
+
+/// The pressure a displacement-controlled circular cell reports is the
+/// energy's derivative: with the surface nodes at `p_i = c + R e_i` moved
+/// by `-eps (p_i - c)`, `dU/d eps = -sum r_i . (p_i - c) = R sum r_i . n_i`,
+/// so `p = sum r_i . n_i / (h_ref 2 pi R) = (dU/d eps) / (h_ref 2 pi r0^2)`.
+/// `dU/d eps` by central differences over +-0.1 % of contraction about 5 %
+/// (the path is elastic there, the equilibrium unique): within 1e-4.
+#[test]
+fn a_displacement_cells_pressure_is_the_energy_derivative() {
+    let energy_at = |eps: f64| -> (f64, f64) {
+        let text = cell_scene("displacement", 1.0)
+            .replace("max = 0.1", &format!("max = {eps}"))
+            .replace("step = 0.05", &format!("step = {eps}"));
+        let spec = SceneSpec::from_toml(&text).unwrap();
+        let mut scene = spec.build().unwrap();
+        let (_, m) = solve_scene(scene.as_mut());
+        let model = scene.model();
+        let u0 = vec![0.0; model.n_free()];
+        let res = fibernet_core::solve::solve_path(
+            model,
+            1,
+            &u0,
+            &mut Newton::new(NewtonOptions::default()),
+            None,
+            &fibernet_core::solve::StepOptions::default(),
+            &mut |_| {},
+        );
+        (res.steps[0].energy, m[0][measure_index(CELL_PRESSURE)])
+    };
+    let (eps, d) = (0.05, 0.0005);
+    let (_, p) = energy_at(eps);
+    let (up, _) = energy_at(eps + d);
+    let (um, _) = energy_at(eps - d);
+    let du = (up - um) / (2.0 * d);
+    let spec = SceneSpec::from_toml(&cell_scene("displacement", 1.0)).unwrap();
+    let SceneSpec::Cell(c) = &spec else {
+        unreachable!()
+    };
+    let (h, area) = (c.network.h_ref_um, c.cells.area_um2);
+    // 2 pi r0^2 = 2 x the cell's area.
+    let want = du / (h * 2.0 * area);
+    assert!(p > 0.0);
+    assert!(
+        (p / want - 1.0).abs() < 1e-4,
+        "pressure {p} Pa against dU/deps / (h 2 pi r0^2) = {want} Pa"
+    );
 }
 
 /// Bad traction input gets a clear error naming the field.
