@@ -9,7 +9,10 @@
 //!
 //! Random numbers: ChaCha8 seeded with the scene seed (`rand_chacha`), turned
 //! into doubles as `(x >> 11) 2^-53`: the same seed gives bit-identical
-//! fibers on every machine.
+//! random numbers on every machine. The fibers' ends pass through the
+//! platform's `sin_cos`, so across machines they agree to round-off (a test
+//! holds them to 1e-12 um against a committed network, and its graph
+//! exactly: `tests/it/fixture.rs`); within one build they are bit-identical.
 
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;

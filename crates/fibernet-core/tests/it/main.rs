@@ -9,6 +9,7 @@ mod common;
 mod crosslinks;
 mod far_field;
 mod fiber;
+mod fixture;
 mod linear_solver;
 mod mesher;
 mod neo_hookean_scene;
