@@ -203,6 +203,47 @@ fn a_displacement_cells_pressure_is_the_energy_derivative() {
     );
 }
 
+/// The stored total energy of a step is the strain energy minus the work
+/// of the nodal loads (docs/file-layout.md, `steps/total_energy`): for a
+/// traction cell, whose surface nodes carry `lambda f`, the path's energy
+/// equals the elements' summed energies minus `lambda f . u`, to 1e-12;
+/// the work is a fair share of it (the test sees a load).
+#[test]
+fn the_total_energy_is_strain_energy_minus_the_loads_work() {
+    use fibernet_core::model::FieldModel;
+    use fibernet_core::scene::CellScene;
+    let SceneSpec::Cell(spec) = SceneSpec::from_toml(&cell_scene("traction", 1.0)).unwrap() else {
+        unreachable!()
+    };
+    let mut scene = CellScene::build(&spec).unwrap();
+    let forces = scene.model.loads.forces.clone();
+    assert!(!forces.is_empty());
+    let res = run(
+        &mut scene.model,
+        2,
+        &mut Newton::new(NewtonOptions::default()),
+        None,
+    );
+    for step in &res.steps {
+        let f = scene.model.state(&step.u, step.load_factor);
+        let strain: f64 = f.energy.iter().sum();
+        let work: f64 = forces
+            .iter()
+            .map(|(&dof, &v)| step.load_factor * v * f.displacement[dof as usize])
+            .sum();
+        assert!(
+            work > 0.1 * strain,
+            "work {work} against strain energy {strain}"
+        );
+        let total = strain - work;
+        assert!(
+            (step.energy - total).abs() <= 1e-12 * strain,
+            "energy {} against {strain} - {work} = {total}",
+            step.energy
+        );
+    }
+}
+
 /// Bad traction input gets a clear error naming the field.
 #[test]
 fn traction_fields_are_validated() {
