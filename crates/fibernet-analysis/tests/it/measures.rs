@@ -395,9 +395,10 @@ fn circle(x: f64) -> Ellipse {
 /// (|u| = 3 um over `x` in [30, 33], `|y| <= 1.5`, beyond a gap where
 /// `|u| < 1`). The connected extent along LA and SA is 5 r0 within a pixel
 /// and leaves the island out; the farthest node above 1 um along LA is the
-/// island's corner, exactly; the equivalent radius of all pixels above 1 um
-/// counts the island's area too (the disc's within a pixel ring). Two such
-/// cells 24 um apart join; 60 um apart they do not.
+/// island's corner, exactly; the area of all pixels above 1 um counts the
+/// island's 12 pixels, exactly (the disc's within a pixel ring). Two such
+/// cells 24 um apart join (around the midpoint, where their fields
+/// cancel); 60 um apart they do not.
 #[test]
 fn displacement_zone_on_a_synthetic_field() {
     use fibernet_analysis::displacement::{magnitude_map, zone};
@@ -431,13 +432,34 @@ fn displacement_zone_on_a_synthetic_field() {
     );
     // SA: the farthest node inside the disc, within the node spacing.
     assert!((z.sa_extent_over_r0 * r0 - 20.0).abs() <= 0.5, "{z:?}");
-    // All pixels above 1 um: the annulus 4-20 um and the island (3 x 3 um).
-    let exact = ((std::f64::consts::PI * (400.0 - 16.0) + 9.0) / std::f64::consts::PI).sqrt() / r0;
+    // All pixels above 1 um: the annulus 4-20 um within a pixel ring, and
+    // the island's 12 pixels (3 columns of 1 um over x in [30, 33], 4 rows:
+    // the rows at |y| in [1, 2] hold one island node at 3 um and one at
+    // 0.67 um, mean above 1), exactly: with and without the island, the
+    // areas differ by 12 um^2.
+    let annulus = ((400.0 - 16.0) as f64).sqrt() / r0;
     assert!(
-        (z.equivalent_radius_over_r0 / exact - 1.0).abs() < 0.03,
-        "{} vs {exact}",
+        (z.equivalent_radius_over_r0 / annulus - 1.0).abs() < 0.03,
+        "{} vs {annulus}",
         z.equivalent_radius_over_r0
     );
+    let plain = field_scene(vec![circle(0.0)], 40.0, |p| radial([0.0, 0.0], p));
+    let up = &plain.displacement[0];
+    let zp = zone(
+        &plain,
+        up,
+        &magnitude_map(&plain, up, 1.0, [40.0, 40.0]),
+        1.0,
+    );
+    let area = |z: &fibernet_analysis::displacement::DisplacementZone| {
+        std::f64::consts::PI * (z.equivalent_radius_over_r0 * r0).powi(2)
+    };
+    assert!(
+        (area(&z) - area(&zp) - 12.0).abs() < 1e-9,
+        "the island adds {} um^2",
+        area(&z) - area(&zp)
+    );
+    assert_eq!(zp.connected_la_over_r0, z.connected_la_over_r0);
     assert!(!z.joins_cells);
     // Two cells: the superposed fields' zones touch at 24 um apart.
     for (d, joined) in [(24.0, true), (60.0, false)] {

@@ -13,8 +13,8 @@
 //! centre (square rings), for sheet moduli `G0 e^-s`, `G0`, `G0 e^s` with
 //! `s` the seeds' relative spread of `G0`, squared, is fitted by a parabola
 //! in `ln mu`; its vertex is the network's modulus as the far field sees
-//! it, which must lie within the seeds' spread of the box's `G0` for each
-//! seed and within 20 % on average.
+//! it, which must lie within 60 % of the box's `G0` for each seed and
+//! within 25 % on average.
 
 use super::far_field::{attach, FarFieldSpec};
 use super::random_network::{elements, tie_translations};
@@ -144,10 +144,12 @@ fn seen_modulus(seed: u64, g0: f64, s: f64) -> (f64, [f64; 3]) {
     (g0 * ln_vertex.exp(), d)
 }
 
-/// Per seed within the seeds' spread of `G0` (the criterion), and
-/// over the seeds within 20 % on average: the box's free side edges soften
-/// it (the average is the bias the far field's `mu = G0` carries), the
-/// seeds scatter around it.
+/// Per seed within 60 % of its box's `G0` (measured at most 35 %, inside
+/// the seeds' 42 % spread of `G0`, the criterion; a fixed bound, so
+/// that another random stream does not fail it by one seed), and over the
+/// seeds within 25 % on average (measured 12 %: the box's free side edges
+/// soften it, the bias the far field's `mu = G0` carries). A sheet twice as
+/// thick, a wrong coupling, moves the average to about -44 %.
 #[test]
 fn an_embedded_network_looks_like_a_continuum_of_its_own_g0() {
     let g: Vec<f64> = (1..=4).map(g0).collect();

@@ -188,7 +188,7 @@ fn determinism() {
 
 /// Objectivity: the same network and cell rotated by 30 degrees give the
 /// same energies at every step (1e-13 relative) and the rotated
-/// displacements (1e-10 of the largest translation).
+/// displacements (1e-8 of the largest translation, the solver's tolerance).
 #[test]
 fn objectivity_under_rotation() {
     let mut s = CellScene::build(&scene("")).unwrap();
@@ -227,9 +227,11 @@ fn objectivity_under_rotation() {
         let (e1, e2) = (a.energy, b.energy);
         worst_e = worst_e.max(((e1 - e2) / e1).abs());
         // Displacements: the rotated scene's translations are the
-        // original's turned by 30 degrees, its rotations the same; the two
-        // Newton paths take the same steps, so they agree far below the
-        // solver's tolerance (measured 4e-12 of the largest translation).
+        // original's turned by 30 degrees, its rotations the same. Both
+        // paths stop at a relative residual of 1e-9; the bound is that
+        // tolerance's order, so it holds even if round-off sends the two
+        // Newton paths through different iterations (measured 4e-12: they
+        // take the same ones).
         let u1 = s.model.state(&a.u, a.load_factor).displacement;
         let u2 = m2.state(&b.u, b.load_factor).displacement;
         let scale = u1.iter().fold(0.0f64, |m, v| m.max(v.abs()));

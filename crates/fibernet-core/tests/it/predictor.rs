@@ -83,8 +83,9 @@ fn tangent_predictor_error_is_second_order_in_the_increment() {
 /// through the state before) leaves a start residual third order in the
 /// increment: over two equal steps the second step's relative residual
 /// falls about fourfold with the increment halved, against twofold for the
-/// tangent predictor alone, and it is at least 30 times below the tangent
-/// predictor's (measured 38-270 times); the
+/// tangent predictor alone, and it is below the tangent predictor's by at
+/// least 20 times at 0.8 %, the bound growing as the increment shrinks
+/// (measured 38-270 times); the
 /// converged states agree within 1e-9 in energy.
 #[test]
 fn quadratic_predictor_error_is_third_order_in_the_increment() {
@@ -108,8 +109,14 @@ fn quadratic_predictor_error_is_third_order_in_the_increment() {
         );
         println!("contraction {max}: second step starts at {ra:.3e} tangent, {rb:.3e} quadratic");
         // Measured 38, 72, 138 and 270 times below the tangent start at
-        // 0.8, 0.4, 0.2 and 0.1 % (docs/model.md).
-        assert!(rb < ra / 30.0, "{max}: {rb:.3e} against {ra:.3e}");
+        // 0.8, 0.4, 0.2 and 0.1 % (docs/model.md): the gain grows as the
+        // increment shrinks (third order against second); bound 20 times
+        // at 0.8 %, growing with it.
+        let gain = 20.0 * 0.008 / max;
+        assert!(
+            rb < ra / gain,
+            "{max}: {rb:.3e} against {ra:.3e}, gain below {gain}"
+        );
         if let Some((pa, pb)) = last {
             let (qa, qb) = (ra / pa, rb / pb);
             println!("  ratios to the increment before: tangent {qa:.3}, quadratic {qb:.3}");

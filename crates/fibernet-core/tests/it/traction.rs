@@ -14,7 +14,7 @@ use fibernet_core::model::FrameModel;
 use fibernet_core::params::material::BeamTheory;
 use fibernet_core::scene::cells::{CELL_CONTRACTION, CELL_PRESSURE, MEASURES};
 use fibernet_core::scene::traction::Surface;
-use fibernet_core::scene::SceneSpec;
+use fibernet_core::scene::{CellSceneSpec, SceneSpec};
 use fibernet_core::solve::{Newton, NewtonOptions};
 
 /// A circular cell of radius `R` with one radial bar of length `L` from its
@@ -160,45 +160,80 @@ fn a_displacement_cell_measures_its_prescribed_contraction() {
 /// energy's derivative: with the surface nodes at `p_i = c + R e_i` moved
 /// by `-eps (p_i - c)`, `dU/d eps = -sum r_i . (p_i - c) = R sum r_i . n_i`,
 /// so `p = sum r_i . n_i / (h_ref 2 pi R) = (dU/d eps) / (h_ref 2 pi r0^2)`.
-/// `dU/d eps` by central differences over +-0.1 % of contraction about 5 %
-/// (the path is elastic there, the equilibrium unique): within 1e-4.
+/// `dU/d eps` by central differences over +-2e-5 of contraction about 5 %,
+/// each neighbour solved from the 5 % state (the same branch): truncation
+/// `(d / eps)^2` about 1e-7, the energies' round-off about 1e-9 of the
+/// derivative; within 1e-7 (measured 2e-9).
 #[test]
 fn a_displacement_cells_pressure_is_the_energy_derivative() {
-    let energy_at = |eps: f64| -> (f64, f64) {
-        let text = cell_scene("displacement", 1.0)
-            .replace("max = 0.1", &format!("max = {eps}"))
-            .replace("step = 0.05", &format!("step = {eps}"));
-        let spec = SceneSpec::from_toml(&text).unwrap();
-        let mut scene = spec.build().unwrap();
-        let (_, m) = solve_scene(scene.as_mut());
-        let model = scene.model();
-        let u0 = vec![0.0; model.n_free()];
-        let res = fibernet_core::solve::solve_path(
-            model,
-            1,
-            &u0,
-            &mut Newton::new(NewtonOptions::default()),
-            None,
-            &fibernet_core::solve::StepOptions::default(),
-            &mut |_| {},
-        );
-        (res.steps[0].energy, m[0][measure_index(CELL_PRESSURE)])
-    };
-    let (eps, d) = (0.05, 0.0005);
-    let (_, p) = energy_at(eps);
-    let (up, _) = energy_at(eps + d);
-    let (um, _) = energy_at(eps - d);
-    let du = (up - um) / (2.0 * d);
-    let spec = SceneSpec::from_toml(&cell_scene("displacement", 1.0)).unwrap();
-    let SceneSpec::Cell(c) = &spec else {
+    use fibernet_core::model::EnergyModel;
+    use fibernet_core::scene::CellScene;
+    let (eps, d) = (0.05, 2e-5);
+    let SceneSpec::Cell(spec) = SceneSpec::from_toml(&cell_scene("displacement", 1.0)).unwrap()
+    else {
         unreachable!()
     };
-    let (h, area) = (c.network.h_ref_um, c.cells.area_um2);
+    let mut scene = CellScene::build(&spec).unwrap();
+    let full = spec.contraction.max;
+    // Load factors of eps - d, eps, eps + d: the path to eps, then each
+    // neighbour from there.
+    let targets = [eps / full];
+    let u0 = vec![0.0; scene.model.n_free()];
+    let mut newton = Newton::new(NewtonOptions::default());
+    let opts = fibernet_core::solve::StepOptions::default();
+    let base = fibernet_core::solve::solve_path_at(
+        &mut scene.model,
+        &targets,
+        &u0,
+        &mut newton,
+        None,
+        &opts,
+        &mut |_| {},
+    );
+    assert!(base.failure.is_none(), "{:?}", base.failure);
+    let at = base.steps.last().unwrap();
+    let energy_at = |model: &mut fibernet_core::model::FrameModel, e: f64| -> f64 {
+        let mut newton = Newton::new(NewtonOptions::default());
+        let r = fibernet_core::solve::solve_path_at(
+            model,
+            &[e / full],
+            &at.u,
+            &mut newton,
+            None,
+            &fibernet_core::solve::StepOptions {
+                path_tolerance: f64::INFINITY,
+                ..Default::default()
+            },
+            &mut |_| {},
+        );
+        assert!(r.failure.is_none(), "{:?}", r.failure);
+        r.steps[0].energy
+    };
+    let (_, m) = {
+        let spec = SceneSpec::Cell(CellSceneSpec {
+            contraction: fibernet_core::params::ContractionSpec {
+                max: eps,
+                step: eps,
+            },
+            ..spec.clone()
+        });
+        let mut s = spec.build().unwrap();
+        solve_scene(s.as_mut())
+    };
+    let p = m[0][measure_index(CELL_PRESSURE)];
+    let up = energy_at(&mut scene.model, eps + d);
+    let um = energy_at(&mut scene.model, eps - d);
+    let du = (up - um) / (2.0 * d);
+    let (h, area) = (spec.network.h_ref_um, spec.cells.area_um2);
     // 2 pi r0^2 = 2 x the cell's area.
     let want = du / (h * 2.0 * area);
+    eprintln!(
+        "pressure {p} Pa, (dU/deps) / (h 2 pi r0^2) = {want} Pa: {:.2e}",
+        p / want - 1.0
+    );
     assert!(p > 0.0);
     assert!(
-        (p / want - 1.0).abs() < 1e-4,
+        (p / want - 1.0).abs() < 1e-7,
         "pressure {p} Pa against dU/deps / (h 2 pi r0^2) = {want} Pa"
     );
 }
