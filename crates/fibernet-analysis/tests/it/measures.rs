@@ -437,7 +437,7 @@ fn displacement_zone_on_a_synthetic_field() {
     // the rows at |y| in [1, 2] hold one island node at 3 um and one at
     // 0.67 um, mean above 1), exactly: with and without the island, the
     // areas differ by 12 um^2.
-    let annulus = ((400.0 - 16.0) as f64).sqrt() / r0;
+    let annulus = (400.0f64 - 16.0).sqrt() / r0;
     assert!(
         (z.equivalent_radius_over_r0 / annulus - 1.0).abs() < 0.03,
         "{} vs {annulus}",
