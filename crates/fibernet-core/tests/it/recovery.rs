@@ -65,8 +65,8 @@ fn gap(a: &[f64], b: &[f64]) -> f64 {
         / scale
 }
 
-#[test]
-fn a_halved_level_converges_and_the_steps_grow_back() {
+/// The equilibrium at full load by 64 default Newton steps: the reference.
+fn fine_equilibrium() -> Vec<f64> {
     let mut m = cantilever();
     let fine = path(
         &mut m,
@@ -75,7 +75,12 @@ fn a_halved_level_converges_and_the_steps_grow_back() {
         false,
         StepOptions::default(),
     );
-    let reference = &fine.steps.last().unwrap().u;
+    fine.steps.last().unwrap().u.clone()
+}
+
+#[test]
+fn a_halved_level_converges_and_the_steps_grow_back() {
+    let reference = &fine_equilibrium();
     // Three Newton iterations per level: a quarter of the path in one
     // increment needs more, a smaller one does not.
     let tight = NewtonOptions {
@@ -105,15 +110,7 @@ fn a_halved_level_converges_and_the_steps_grow_back() {
 
 #[test]
 fn a_newton_failing_every_level_is_rescued_by_fire() {
-    let mut m = cantilever();
-    let fine = path(
-        &mut m,
-        64,
-        NewtonOptions::default(),
-        false,
-        StepOptions::default(),
-    );
-    let reference = &fine.steps.last().unwrap().u;
+    let reference = &fine_equilibrium();
     // One iteration per level: Newton fails every level of this path; no
     // cuts and no path control, so a failed level goes to the fallback
     // (with them, the stepping would cut, then follow the gradient flow).
