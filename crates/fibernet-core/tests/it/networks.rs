@@ -480,21 +480,47 @@ fn adaptive_elements_follow_the_length_rule() {
     assert!(ones > 0 && total < 4 * g.segments.len());
 }
 
-/// A scene with adaptive elements (h = 0.5 um, at most 4) has fewer DOFs
-/// than uniform `n_el = 4`, and its total strain energy at 25 % contraction
-/// is within 5 % of an `n_el = 8` reference (the benchmark measured 2.2 %
-/// on the 100 um default scene; uniform `n_el = 4`: 1.4 %).
+/// Element convergence at 25 % contraction: the total strain energy with
+/// `n_el` = 4, 8, 16, 32 falls monotonically (a coarser beam is stiffer
+/// under prescribed motion) at an observed order `log2(d_k / d_k+1)` of
+/// successive differences near 2 (measured 1.81 and 2.01: the corotational
+/// beam's second order); the Richardson limit from the last three gives
+/// each its error. Adaptive elements (h = 0.5 um, at most 4) have fewer
+/// DOFs than uniform `n_el = 4` and an error no larger than 1.5 times its.
 #[test]
-fn adaptive_elements_keep_the_energy() {
+fn elements_converge_at_second_order_and_adaptive_ones_keep_the_energy() {
     let energy_and_dofs = |extra: &str| {
         let mut s = CellScene::build(&scene(extra)).unwrap();
         let res = solve(&mut s.model, 5);
         (total_energy(&mut s.model, &res), s.model.n_free())
     };
-    let (e8, _) = energy_and_dofs("n_el = 8");
-    let (e4, d4) = energy_and_dofs("n_el = 4");
+    let runs: Vec<(f64, usize)> = [4, 8, 16, 32]
+        .iter()
+        .map(|n| energy_and_dofs(&format!("n_el = {n}")))
+        .collect();
+    let e: Vec<f64> = runs.iter().map(|r| r.0).collect();
+    let d: Vec<f64> = e.windows(2).map(|w| w[0] - w[1]).collect();
+    assert!(d.iter().all(|&x| x > 0.0), "energies {e:?} not falling");
+    let p: Vec<f64> = d.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
+    println!("energies n_el 4-32 {e:?}; observed orders {p:?}");
+    assert!(
+        (1.5..=2.5).contains(&p[0]) && (1.6..=2.4).contains(&p[1]),
+        "orders {p:?}"
+    );
+    let limit = e[3] - d[2] / (2f64.powf(p[1]) - 1.0);
+    let err = |x: f64| ((x - limit) / limit).abs();
+    let (e4, d4) = runs[0];
     let (ea, da) = energy_and_dofs("n_el = 4\nelement_length_um = 0.5");
-    println!("energy n_el 8 {e8:.6e}, n_el 4 {e4:.6e} ({d4} DOFs), adaptive {ea:.6e} ({da} DOFs)");
+    println!(
+        "limit {limit:.6e}: n_el 4 {:.2e} ({d4} DOFs), adaptive {:.2e} ({da} DOFs)",
+        err(e4),
+        err(ea)
+    );
     assert!(da < d4, "{da} >= {d4}");
-    assert!(((ea - e8) / e8).abs() < 0.05, "adaptive {ea} vs {e8}");
+    assert!(
+        err(ea) <= 1.5 * err(e4),
+        "adaptive {} against n_el 4 {}",
+        err(ea),
+        err(e4)
+    );
 }
