@@ -60,7 +60,9 @@ const FIGURES: [&str; 27] = [
 
 /// The smoke preset runs end to end: results, every figure (PNG of the
 /// stated size, not blank, and SVG with text), and a report that lists every
-/// claim of the paper; `analyze` run again changes nothing.
+/// claim of the paper, each verdict following from its numbers by the 30 %
+/// rule and every claim the same when judged again from the analysis
+/// stored in `results.h5`; `analyze` run again changes nothing.
 #[test]
 fn reproduce_smoke_end_to_end() {
     let dir = scratch("repro", "smoke");
@@ -168,6 +170,44 @@ fn reproduce_smoke_end_to_end() {
             assert!(
                 path.starts_with("none crossed in") || path.contains("crossed in"),
                 "{claim}: path {path}"
+            );
+        }
+    }
+    // The claims follow from the analysis stored in results.h5: read back
+    // and judged again, the same claims, numbers and verdicts, in order.
+    let fa = fibernet_store::analysis::read(&out.join("results.h5")).unwrap();
+    let again = fibernet_analysis::report::claims(&fa);
+    assert_eq!(again.len(), claims.len());
+    for (mine, row) in again.iter().zip(claims) {
+        assert_eq!(mine.claim, row["claim"].as_str().unwrap());
+        assert_eq!(
+            mine.verdict,
+            row["verdict"].as_str().unwrap(),
+            "{}",
+            mine.claim
+        );
+        let stored = row["value"].as_f64();
+        assert_eq!(
+            mine.value.map(f64::to_bits),
+            stored.map(f64::to_bits),
+            "{}",
+            mine.claim
+        );
+        // A single number's verdict by the 30 % rule, written out here.
+        if mine.seeds.is_none() && mine.seed_values.is_empty() && mine.verdict != "not in this run"
+        {
+            use fibernet_analysis::report::Expect;
+            let agrees = match (mine.expect, mine.value) {
+                (_, None) => false,
+                (Expect::About(p), Some(v)) => (v - p).abs() <= 0.3 * p.abs(),
+                (Expect::Below(b), Some(v)) => v < b,
+                (Expect::Holds, Some(v)) => v == 1.0,
+            };
+            let want = if agrees { "agrees" } else { "disagrees" };
+            assert_eq!(
+                mine.verdict, want,
+                "{}: {:?} {:?}",
+                mine.claim, mine.expect, mine.value
             );
         }
     }
