@@ -238,6 +238,94 @@ fn a_displacement_cells_pressure_is_the_energy_derivative() {
     );
 }
 
+/// Each surface node of a traction cell carries `p h_ref s_i n_i`, its
+/// share of the perimeter's load, with `s_i` and `n_i` computed here from
+/// the nodes alone: sorted by their parametric angle `t_i` on the ellipse,
+/// node `i` owns the arc between the parameter midpoints to its
+/// neighbours, integrated by Simpson's rule over 2 000 panels of
+/// `|dp/dt| = sqrt(a^2 sin^2 t + b^2 cos^2 t)`; `n_i` is the unit inward
+/// normal `-(cos t / a, sin t / b)` normalised. For AR 1 and AR 4: to 1e-9
+/// of the mean nodal force (the code integrates by Gauss-Legendre).
+#[test]
+fn each_surface_node_carries_its_share_of_the_pressure() {
+    use fibernet_core::scene::CellScene;
+    for ar in [1.0, 4.0] {
+        let SceneSpec::Cell(spec) = SceneSpec::from_toml(&cell_scene("traction", ar)).unwrap()
+        else {
+            unreachable!()
+        };
+        let scene = CellScene::build(&spec).unwrap();
+        let cell = scene.cells[0];
+        // The ellipse frame is the global one turned by nothing.
+        assert_eq!(cell.angle, 0.0);
+        let (p, h) = (spec.cells.pressure_pa.unwrap(), spec.network.h_ref_um);
+        let nodes = &scene.model.frame.nodes;
+        let local = |q: [f64; 2]| [q[0] - cell.centre[0], q[1] - cell.centre[1]];
+        let mut own: Vec<(f64, u32)> = scene
+            .cell_nodes
+            .iter()
+            .map(|&i| {
+                let q = local(nodes[i as usize]);
+                ((q[1] / cell.b).atan2(q[0] / cell.a), i)
+            })
+            .collect();
+        own.sort_by(|x, y| x.0.total_cmp(&y.0));
+        let speed = |t: f64| (cell.a * t.sin()).hypot(cell.b * t.cos());
+        let arc = |t0: f64, t1: f64| {
+            let n = 2000;
+            let dt = (t1 - t0) / n as f64;
+            let mut sum = speed(t0) + speed(t1);
+            for k in 1..n {
+                sum += if k % 2 == 1 { 4.0 } else { 2.0 } * speed(t0 + k as f64 * dt);
+            }
+            sum * dt / 3.0
+        };
+        let tau = 2.0 * std::f64::consts::PI;
+        let m = own.len();
+        assert!(m > 8, "AR {ar}: {m} surface nodes");
+        let force = |i: u32, c: usize| {
+            scene
+                .model
+                .loads
+                .forces
+                .get(&(3 * i + c as u32))
+                .copied()
+                .unwrap_or(0.0)
+        };
+        let scale = p * h * cell.perimeter() / m as f64;
+        let mut total = 0.0;
+        for k in 0..m {
+            let (t, i) = own[k];
+            let prev = if k == 0 {
+                own[m - 1].0 - tau
+            } else {
+                own[k - 1].0
+            };
+            let next = if k + 1 == m {
+                own[0].0 + tau
+            } else {
+                own[k + 1].0
+            };
+            let s_i = arc(0.5 * (prev + t), 0.5 * (t + next));
+            total += s_i;
+            let (nx, ny) = (t.cos() / cell.a, t.sin() / cell.b);
+            let n = nx.hypot(ny);
+            let want = [-p * h * s_i * nx / n, -p * h * s_i * ny / n];
+            for (c, w) in want.iter().enumerate() {
+                let got = force(i, c);
+                assert!(
+                    (got - w).abs() <= 1e-9 * scale,
+                    "AR {ar}, node {i}: force {c} {got} pN against {w} pN"
+                );
+            }
+        }
+        assert!(
+            (total / cell.perimeter() - 1.0).abs() < 1e-9,
+            "AR {ar}: arcs sum to {total}"
+        );
+    }
+}
+
 /// The stored total energy of a step is the strain energy minus the work
 /// of the nodal loads (docs/file-layout.md, `steps/total_energy`): for a
 /// traction cell, whose surface nodes carry `lambda f`, the path's energy
