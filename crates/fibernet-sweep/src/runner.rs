@@ -339,6 +339,21 @@ impl<F: FnMut(usize, Fields)> PassFields for F {
     }
 }
 
+/// A path ended before output step `step` of `steps` (after load factor
+/// `converged`) by one `cause` that is not a solver's failure (a rejected
+/// state, the caller's stop): the attempted load factor is the cause's.
+fn ended_by(step: usize, steps: usize, converged: f64, cause: Cause) -> SolveFailure {
+    SolveFailure {
+        step,
+        steps,
+        load_factor: cause.load_factor,
+        converged_load_factor: converged,
+        smallest_increment: f64::NAN,
+        causes: vec![cause],
+        residual_history: Vec::new(),
+    }
+}
+
 /// One pass of [`solve`]: the load path of `scene` (through `targets` when
 /// given, else the scene's own output steps) into a record, the fields of
 /// each converged step handed to `per_step` as it converges.
@@ -400,13 +415,11 @@ fn solve_once(
                 if let Some(why) = scene.check_state(&fields) {
                     // Not stored: the path ends before this state.
                     let before = stats.last().map_or(0.0, |s: &StepStats| s.load_factor);
-                    failure = Some(SolveFailure {
-                        step: r.step,
-                        steps: targets.len(),
-                        load_factor: r.load_factor,
-                        converged_load_factor: before,
-                        smallest_increment: f64::NAN,
-                        causes: vec![Cause {
+                    failure = Some(ended_by(
+                        r.step,
+                        targets.len(),
+                        before,
+                        Cause {
                             method: r.method.to_string(),
                             failure: LevelFailure::Unphysical(why),
                             load_factor: r.load_factor,
@@ -415,9 +428,8 @@ fn solve_once(
                             residual: r.residual,
                             energy_change: r.energy_change,
                             negative_pivots: r.negative_pivots,
-                        }],
-                        residual_history: Vec::new(),
-                    });
+                        },
+                    ));
                     // The rejected step's limit points go with it.
                     path.limit_points.retain(|p| p.step != r.step);
                     break;
@@ -428,13 +440,11 @@ fn solve_once(
                 loads.push(load.at(r.load_factor));
                 stats.push(StepStats::from(&r));
                 if !path.done() && stop() {
-                    failure = Some(SolveFailure {
-                        step: r.step + 1,
-                        steps: targets.len(),
-                        load_factor: targets.get(r.step).copied().unwrap_or(1.0),
-                        converged_load_factor: r.load_factor,
-                        smallest_increment: f64::NAN,
-                        causes: vec![Cause {
+                    failure = Some(ended_by(
+                        r.step + 1,
+                        targets.len(),
+                        r.load_factor,
+                        Cause {
                             method: "caller".to_string(),
                             failure: LevelFailure::Interrupted,
                             load_factor: targets.get(r.step).copied().unwrap_or(1.0),
@@ -443,9 +453,8 @@ fn solve_once(
                             residual: f64::NAN,
                             energy_change: f64::NAN,
                             negative_pivots: 0,
-                        }],
-                        residual_history: Vec::new(),
-                    });
+                        },
+                    ));
                     break;
                 }
             }
