@@ -93,6 +93,28 @@ impl DofMap {
         }
     }
 
+    /// [`DofMap::expand`], telling whether any entry of `full` changed (to
+    /// the bit): an evaluation at an unchanged state may reuse what it
+    /// computed from `full` before.
+    pub fn expand_changed(&self, u: &[f64], lambda: f64, full: &mut [f64]) -> bool {
+        let mut changed = false;
+        let mut put = |slot: &mut f64, v: f64| {
+            changed |= slot.to_bits() != v.to_bits();
+            *slot = v;
+        };
+        for (k, &dof) in self.free_dofs.iter().enumerate() {
+            put(&mut full[dof as usize], u[k]);
+        }
+        for &(dof, v) in &self.prescribed {
+            put(&mut full[dof as usize], lambda * v);
+        }
+        for &(dof, master) in &self.tied {
+            let v = full[master as usize];
+            put(&mut full[dof as usize], v);
+        }
+        changed
+    }
+
     /// The gradient on the free DOFs from a full per-DOF vector `f` (tied
     /// DOFs add into their master's entry).
     pub fn gather(&self, f: &[f64], g: &mut [f64]) {

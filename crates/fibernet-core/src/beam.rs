@@ -83,7 +83,7 @@ fn wrap_angle(a: f64) -> f64 {
 
 /// Corotational state of one element: chord direction, length and local
 /// deformations, with the local forces they give.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, Default)]
 pub struct Corotated {
     /// Reference length `l0`, um.
     pub l0: f64,
@@ -101,28 +101,71 @@ pub struct Corotated {
     pub stiff: [f64; 4],
 }
 
+/// What a beam's corotational state needs of its reference configuration,
+/// computed once per element: the reference chord `X2 - X1`, its length
+/// `l0` and direction `(c0, s0)`, and the local stiffnesses `EA / l0`,
+/// `k11` and `k12` ([`corotate_from`] computes with exactly these values,
+/// so its state is the bit-identical [`corotate`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Chord {
+    /// Reference chord `X2 - X1`, um.
+    pub d0: [f64; 2],
+    /// Reference length `l0`, um.
+    pub l0: f64,
+    /// Reference direction `(c0, s0)`.
+    pub e0: [f64; 2],
+    /// `EA / l0`, pN / um.
+    pub ka: f64,
+    /// `EI (4 + phi) / (l0 (1 + phi))`, pN um.
+    pub k11: f64,
+    /// `EI (2 - phi) / (l0 (1 + phi))`, pN um.
+    pub k12: f64,
+}
+
+impl Chord {
+    /// The reference chord of an element of `section` from `x1` to `x2` (um).
+    #[inline]
+    pub fn new(section: &Section, x1: [f64; 2], x2: [f64; 2]) -> Chord {
+        let dx0 = x2[0] - x1[0];
+        let dy0 = x2[1] - x1[1];
+        let l0 = (dx0 * dx0 + dy0 * dy0).sqrt();
+        let phi = section.shear_length_sq() / (l0 * l0);
+        let kb = section.ei / (l0 * (1.0 + phi));
+        Chord {
+            d0: [dx0, dy0],
+            l0,
+            e0: [dx0 / l0, dy0 / l0],
+            ka: section.ea / l0,
+            k11: kb * (4.0 + phi),
+            k12: kb * (2.0 - phi),
+        }
+    }
+}
+
 /// The corotational state of an element with reference end points `x1`, `x2`
 /// (um) and element displacements `d`.
 #[inline]
 pub fn corotate(section: &Section, x1: [f64; 2], x2: [f64; 2], d: &[f64; 6]) -> Corotated {
-    let dx0 = x2[0] - x1[0];
-    let dy0 = x2[1] - x1[1];
-    let l0 = (dx0 * dx0 + dy0 * dy0).sqrt();
+    corotate_from(&Chord::new(section, x1, x2), d)
+}
+
+/// The corotational state of an element of reference chord `chord` under
+/// element displacements `d`.
+#[inline]
+pub fn corotate_from(chord: &Chord, d: &[f64; 6]) -> Corotated {
+    let [dx0, dy0] = chord.d0;
     let dx = dx0 + d[3] - d[0];
     let dy = dy0 + d[4] - d[1];
     let l = (dx * dx + dy * dy).sqrt();
     let (c, s) = (dx / l, dy / l);
-    let (c0, s0) = (dx0 / l0, dy0 / l0);
+    let [c0, s0] = chord.e0;
     // Rigid rotation of the chord, exact in (-pi, pi].
     let alpha = (c0 * s - s0 * c).atan2(c0 * c + s0 * s);
+    let l0 = chord.l0;
     let ul = l - l0;
     let tb1 = wrap_angle(d[2] - alpha);
     let tb2 = wrap_angle(d[5] - alpha);
-    let phi = section.shear_length_sq() / (l0 * l0);
-    let kb = section.ei / (l0 * (1.0 + phi));
-    let k11 = kb * (4.0 + phi);
-    let k12 = kb * (2.0 - phi);
-    let ka = section.ea / l0;
+    let (ka, k11, k12) = (chord.ka, chord.k11, chord.k12);
     let n = ka * ul;
     let m1 = k11 * tb1 + k12 * tb2;
     let m2 = k12 * tb1 + k11 * tb2;

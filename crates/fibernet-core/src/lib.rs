@@ -36,6 +36,7 @@ pub mod loads;
 pub mod mesh;
 pub mod model;
 pub mod network;
+pub mod parallel;
 pub mod params;
 pub mod record;
 pub mod reference;

@@ -6,7 +6,7 @@
 //! tangent, symmetric, upper triangle in a fixed [`Pattern`]).
 
 use crate::assembly::{Block, DofMap, Pattern};
-use crate::beam::{corotate, EnergySplit};
+use crate::beam::{corotate_from, Chord, Corotated, EnergySplit};
 use crate::continuum::attached::AttachedSheet;
 use crate::error::CoreError;
 use crate::frame::Frame;
@@ -41,6 +41,14 @@ pub(crate) struct Assembled<'a> {
     pub(crate) fint: &'a [f64],
     pub(crate) fabs: &'a [f64],
     pub(crate) fext: &'a [f64],
+    /// `|fext|`, computed once with the model ([`load_norm`]).
+    pub(crate) fext_norm: f64,
+}
+
+/// The norm of the full-load vector `fext` (constant for a model, so kept
+/// with it rather than summed at every evaluation).
+pub(crate) fn load_norm(fext: &[f64]) -> f64 {
+    fext.iter().map(|v| v * v).sum::<f64>().sqrt()
 }
 
 impl Assembled<'_> {
@@ -59,8 +67,7 @@ impl Assembled<'_> {
             }
             self.dofs.gather(net, g);
             let fi: f64 = self.fint.iter().map(|v| v * v).sum::<f64>().sqrt();
-            let fe: f64 = self.fext.iter().map(|v| v * v).sum::<f64>().sqrt();
-            scale = fi + self.lambda.abs() * fe;
+            scale = fi + self.lambda.abs() * self.fext_norm;
             let na: f64 = self
                 .dofs
                 .free_dofs
@@ -77,9 +84,31 @@ impl Assembled<'_> {
     }
 }
 
+/// Evaluations of a model since it was built, by what they computed.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Evaluations {
+    /// The energy only (line searches, predictor choices, branch checks).
+    pub energy: usize,
+    /// The energy and the gradient (residual).
+    pub gradient: usize,
+    /// The energy, the gradient and the tangent.
+    pub tangent: usize,
+}
+
+impl std::ops::Sub for Evaluations {
+    type Output = Evaluations;
+    fn sub(self, o: Evaluations) -> Evaluations {
+        Evaluations {
+            energy: self.energy - o.energy,
+            gradient: self.gradient - o.gradient,
+            tangent: self.tangent - o.tangent,
+        }
+    }
+}
+
 /// The [`EnergyModel`] methods an element model derives from its DOF map
 /// (`dofs`), load factor (`lambda`), sparsity `pattern`, `force_floor`,
-/// `length_scale` and one evaluation `evaluate(u, gradient, tangent)` of
+/// `length_scale`, a count of its `evaluations` and one evaluation `evaluate(u, gradient, tangent)` of
 /// the energy with the gradient and the tangent where asked: the frame and
 /// the sheet, written once.
 macro_rules! element_model_methods {
@@ -94,13 +123,19 @@ macro_rules! element_model_methods {
             self.lambda
         }
         fn energy(&mut self, u: &[f64]) -> f64 {
+            self.evaluations.energy += 1;
             self.evaluate(u, None, None).energy
         }
         fn gradient(&mut self, u: &[f64], g: &mut [f64]) -> Eval {
+            self.evaluations.gradient += 1;
             self.evaluate(u, Some(g), None)
         }
         fn hessian(&mut self, u: &[f64], g: &mut [f64], h: &mut [f64]) -> Eval {
+            self.evaluations.tangent += 1;
             self.evaluate(u, Some(g), Some(h))
+        }
+        fn evaluations(&self) -> $crate::model::Evaluations {
+            self.evaluations
         }
         fn pattern(&self) -> &Pattern {
             &self.pattern
@@ -166,6 +201,11 @@ pub trait EnergyModel {
     /// Default: 0.
     fn prescribed_rate(&self) -> f64 {
         0.0
+    }
+    /// The evaluations made since the model was built (for `fibernet
+    /// bench`). Default: none counted.
+    fn evaluations(&self) -> Evaluations {
+        Evaluations::default()
     }
 }
 
@@ -298,9 +338,20 @@ pub struct FrameModel {
     fint: Vec<f64>,
     fabs: Vec<f64>,
     fext: Vec<f64>,
+    fext_norm: f64,
     net: Vec<f64>,
+    /// The corotational state of every element in the last evaluation
+    /// (scratch for the parallel kernels, [`crate::parallel`]).
+    states: Vec<BeamState>,
+    /// The energy of every element in the last evaluation, pN um.
+    energies: Vec<f64>,
+    /// The reference chord of every element (computed once).
+    chords: Vec<Chord>,
+    /// Whether `states` belong to `full` (false until the first evaluation).
+    states_current: bool,
     force_floor: f64,
     length_scale: f64,
+    evaluations: Evaluations,
 }
 
 /// Per-element results of a state.
@@ -438,6 +489,16 @@ impl FrameModel {
         let sheet_floor = sheet.as_ref().map_or(0.0, |s| {
             1e-13 * s.material.mu_pa * s.material.thickness_um * mean_len
         });
+        let chords = (0..n_beams)
+            .map(|e| {
+                let [i, j] = frame.elements[e];
+                Chord::new(
+                    frame.section(e),
+                    frame.nodes[i as usize],
+                    frame.nodes[j as usize],
+                )
+            })
+            .collect();
         FrameModel {
             frame,
             loads,
@@ -448,68 +509,103 @@ impl FrameModel {
             full: vec![0.0; n_dof],
             fint: vec![0.0; n_dof],
             fabs: vec![0.0; n_dof],
+            fext_norm: load_norm(&fext),
             fext,
             net: vec![0.0; n_dof],
+            states: vec![BeamState::default(); n_beams],
+            energies: vec![0.0; n_beams],
+            chords,
+            states_current: false,
+            evaluations: Evaluations::default(),
             force_floor: (1e-13 * max_ea).max(sheet_floor),
             length_scale: mean_len,
         }
     }
 
-    /// End nodes, element displacements (from the expanded full vector) and
-    /// corotational state of element `e`.
+    /// The corotational state of element `e` of `frame` (reference chords
+    /// `chords`) under the expanded full displacement `full`, with the
+    /// round-off weights of its force components
+    /// ([`Corotated::round_off`] of its largest displacement component).
     #[inline]
-    fn element_state(&self, e: usize) -> (usize, usize, [f64; 6], crate::beam::Corotated) {
-        let [i, j] = self.frame.elements[e];
+    fn element_state(frame: &Frame, chords: &[Chord], full: &[f64], e: usize) -> BeamState {
+        let [i, j] = frame.elements[e];
         let (i, j) = (i as usize, j as usize);
-        let f = &self.full;
         let d = [
-            f[3 * i],
-            f[3 * i + 1],
-            f[3 * i + 2],
-            f[3 * j],
-            f[3 * j + 1],
-            f[3 * j + 2],
+            full[3 * i],
+            full[3 * i + 1],
+            full[3 * i + 2],
+            full[3 * j],
+            full[3 * j + 1],
+            full[3 * j + 2],
         ];
-        let st = corotate(
-            self.frame.section(e),
-            self.frame.nodes[i],
-            self.frame.nodes[j],
-            &d,
-        );
-        (i, j, d, st)
+        let st = corotate_from(&chords[e], &d);
+        let dmag = d.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        BeamState {
+            round_off: st.round_off(dmag),
+            st,
+        }
     }
 
     /// Evaluate element by element. `g`: gradient on free DOFs; `h`: Hessian values.
     fn evaluate(&mut self, u: &[f64], g: Option<&mut [f64]>, h: Option<&mut [f64]>) -> Eval {
-        self.dofs.expand(u, self.lambda, &mut self.full);
+        let changed = self.dofs.expand_changed(u, self.lambda, &mut self.full);
         let want_force = g.is_some();
-        if want_force {
-            self.fint.iter_mut().for_each(|v| *v = 0.0);
-            self.fabs.iter_mut().for_each(|v| *v = 0.0);
-        }
         let mut h = h;
-        if let Some(h) = h.as_deref_mut() {
-            h.iter_mut().for_each(|v| *v = 0.0);
-        }
+        // The kernels, in parallel where allowed; the states of an unchanged
+        // displacement are those of the last evaluation (a residual, then its
+        // tangent). An energy alone at a new displacement (a line search's
+        // trial) keeps no states: writing them would cost more memory
+        // traffic than a later tangent at the same point saves.
+        let (frame, chords, full) = (&self.frame, &self.chords, &self.full);
+        let fresh = changed || !self.states_current;
+        let energy_alone = fresh && !want_force && h.is_none();
         let mut energy = 0.0;
-        for e in 0..self.frame.n_elements() {
-            let (i, j, d, st) = self.element_state(e);
-            energy += st.energy_total();
-            if want_force {
-                let f = st.force();
-                let dmag = d.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-                let w = st.round_off(dmag);
-                for k in 0..3 {
-                    let kin = w[k / 2];
-                    self.fint[3 * i + k] += f[k];
-                    self.fint[3 * j + k] += f[3 + k];
-                    self.fabs[3 * i + k] += f[k].abs() + kin;
-                    self.fabs[3 * j + k] += f[3 + k].abs() + kin;
-                }
+        if energy_alone {
+            self.states_current = false;
+            for e in 0..self.chords.len() {
+                energy += Self::element_state(frame, chords, full, e)
+                    .st
+                    .energy_total();
             }
-            if let Some(h) = h.as_deref_mut() {
-                let k = st.tangent();
-                self.pattern.scatter(e, |a, b| k[(a, b)], h);
+        } else if fresh {
+            crate::parallel::fill_pair(&mut self.states, &mut self.energies, |e| {
+                let b = Self::element_state(frame, chords, full, e);
+                let energy = b.st.energy_total();
+                (b, energy)
+            });
+            self.states_current = true;
+        }
+        // The sums, in element order.
+        if !energy_alone {
+            for &w in &self.energies {
+                energy += w;
+            }
+        }
+        if want_force {
+            self.fint.fill(0.0);
+            self.fabs.fill(0.0);
+        }
+        if let Some(h) = h.as_deref_mut() {
+            h.fill(0.0);
+        }
+        if want_force || h.is_some() {
+            for (e, b) in self.states.iter().enumerate() {
+                if want_force {
+                    let [i, j] = self.frame.elements[e];
+                    let (i, j) = (i as usize, j as usize);
+                    let (f, w) = (b.st.force(), b.round_off);
+                    for k in 0..3 {
+                        let kin = w[k / 2];
+                        self.fint[3 * i + k] += f[k];
+                        self.fint[3 * j + k] += f[3 + k];
+                        self.fabs[3 * i + k] += f[k].abs() + kin;
+                        self.fabs[3 * j + k] += f[3 + k].abs() + kin;
+                    }
+                }
+                if let Some(h) = h.as_deref_mut() {
+                    let k = b.st.tangent();
+                    self.pattern.scatter(e, |a, b| k[(a, b)], h);
+                }
             }
         }
         if let Some(sheet) = &self.sheet {
@@ -533,6 +629,7 @@ impl FrameModel {
             fint: &self.fint,
             fabs: &self.fabs,
             fext: &self.fext,
+            fext_norm: self.fext_norm,
         };
         state.finish(energy, g, &mut self.net)
     }
@@ -563,7 +660,7 @@ impl FrameModel {
         let mut axial_strain = Vec::with_capacity(self.frame.n_elements());
         let mut local_rotation = Vec::with_capacity(self.frame.n_elements());
         for e in 0..self.frame.n_elements() {
-            let (_, _, _, st) = self.element_state(e);
+            let st = &self.states[e].st;
             energy.push(st.energy(self.frame.section(e)));
             axial_strain.push(st.local[0] / st.l0);
             local_rotation.push(st.local_rotation());
@@ -615,6 +712,14 @@ impl FieldModel for FrameModel {
             ],
         }
     }
+}
+
+/// A beam's corotational state in an evaluation and the round-off weights
+/// of its force components.
+#[derive(Debug, Clone, Copy, Default)]
+struct BeamState {
+    st: Corotated,
+    round_off: [f64; 2],
 }
 
 impl EnergyModel for FrameModel {

@@ -67,9 +67,11 @@ pub struct SheetModel {
     fint: Vec<f64>,
     fabs: Vec<f64>,
     fext: Vec<f64>,
+    fext_norm: f64,
     net: Vec<f64>,
     force_floor: f64,
     length_scale: f64,
+    evaluations: crate::model::Evaluations,
 }
 
 impl SheetModel {
@@ -113,6 +115,7 @@ impl SheetModel {
         Ok(SheetModel {
             force_floor: 1e-13 * material.mu_pa * material.thickness_um * size,
             length_scale: size,
+            evaluations: Default::default(),
             nodes,
             element_type,
             connectivity,
@@ -124,6 +127,7 @@ impl SheetModel {
             full: vec![0.0; n_dof],
             fint: vec![0.0; n_dof],
             fabs: vec![0.0; n_dof],
+            fext_norm: crate::model::load_norm(&fext),
             fext,
             net: vec![0.0; n_dof],
         })
@@ -204,6 +208,7 @@ impl SheetModel {
             fint: &self.fint,
             fabs: &self.fabs,
             fext: &self.fext,
+            fext_norm: self.fext_norm,
         }
         .finish(energy, g, &mut self.net)
     }

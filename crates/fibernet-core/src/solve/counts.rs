@@ -46,6 +46,10 @@ pub struct Counts {
     pub flow_steps: usize,
     /// Sub-increments started from the quadratic predictor.
     pub quadratic_starts: usize,
+    /// Evaluations of the whole model, by what they computed (a step's:
+    /// every evaluation from its start to its end; local solves' restricted
+    /// models are not counted).
+    pub evaluations: crate::model::Evaluations,
 }
 
 impl Counts {
@@ -82,6 +86,9 @@ impl AddAssign<&Counts> for Counts {
         self.limit_points += o.limit_points;
         self.flow_steps += o.flow_steps;
         self.quadratic_starts += o.quadratic_starts;
+        self.evaluations.energy += o.evaluations.energy;
+        self.evaluations.gradient += o.evaluations.gradient;
+        self.evaluations.tangent += o.evaluations.tangent;
     }
 }
 

@@ -746,6 +746,7 @@ impl PathFollower {
         };
         self.inc = self.inc.min(spacing);
         let mut acc = StepRecord::new(k, target, primary.name());
+        let evaluations_before = model.evaluations();
         let mut causes: Vec<Cause> = Vec::new();
         let mut last_hist = Vec::new();
         while self.lam_c < target - 1e-14 {
@@ -920,6 +921,7 @@ impl PathFollower {
         self.lam_c = target;
         self.next += 1;
         acc.load_factor = target;
+        acc.counts.evaluations = model.evaluations() - evaluations_before;
         Ok(acc)
     }
 }

@@ -1,0 +1,161 @@
+//! The speed work changes no number: element kernels on several threads,
+//! the reuse of an unchanged state's kernels, and the counts of
+//! evaluations (`fibernet_core::parallel`, `FrameModel::evaluate`).
+//!
+//! Every comparison here is to the bit (`f64::to_bits`): the sums run in
+//! element order whatever the threads, so any difference is a defect, not
+//! round-off.
+
+use fibernet_core::model::{EnergyModel, Evaluations, FrameModel};
+use fibernet_core::parallel::{with_threads, MIN_ELEMENTS};
+use fibernet_core::scene::{CellScene, CellSceneSpec, Scene};
+use fibernet_core::solve::{solve_path, Newton, NewtonOptions, StepOptions};
+
+use crate::common::{material, random_frame, Rng};
+
+/// A 70 x 70 random frame (over 4 096 elements, so that its kernels are
+/// split), its top row moved by 0.3 um at full load.
+fn big_model() -> FrameModel {
+    let sec = material(0.125, fibernet_core::params::BeamTheory::Timoshenko).section();
+    let (frame, mut loads) = random_frame(70, 70, 1.0, sec, 11);
+    for i in 0..70u32 {
+        loads.prescribe(69 * 70 + i, 0, 0.3);
+    }
+    let m = FrameModel::new(frame, loads).unwrap();
+    assert!(
+        m.frame.n_elements() > MIN_ELEMENTS,
+        "{} elements",
+        m.frame.n_elements()
+    );
+    m
+}
+
+/// A random state of `n` free unknowns, about 0.05 um (rad) each.
+fn state(n: usize, seed: u64) -> Vec<f64> {
+    let mut rng = Rng(seed);
+    (0..n).map(|_| 0.1 * (rng.next() - 0.5)).collect()
+}
+
+/// Energy, gradient and tangent values of `m` at `u` and load factor `lambda`.
+fn evaluate(m: &mut FrameModel, u: &[f64], lambda: f64) -> (f64, Vec<f64>, Vec<f64>) {
+    m.set_load_factor(lambda);
+    let n = m.n_free();
+    let (mut g, mut h) = (vec![0.0; n], vec![0.0; m.pattern().row_idx.len()]);
+    let e = m.energy(u);
+    let ev = m.hessian(u, &mut g, &mut h);
+    assert_eq!(
+        e.to_bits(),
+        ev.energy.to_bits(),
+        "energy alone and with the tangent"
+    );
+    (ev.energy, g, h)
+}
+
+fn bits(v: &[f64]) -> Vec<u64> {
+    v.iter().map(|x| x.to_bits()).collect()
+}
+
+#[test]
+fn threads_do_not_change_an_evaluation() {
+    let mut m = big_model();
+    let u = state(m.n_free(), 3);
+    let (e1, g1, h1) = with_threads(1, || evaluate(&mut big_model(), &u, 0.6));
+    for t in [2, 3, 8] {
+        let (e, g, h) = with_threads(t, || evaluate(&mut m, &u, 0.6));
+        assert_eq!(e.to_bits(), e1.to_bits(), "energy on {t} threads");
+        assert_eq!(bits(&g), bits(&g1), "gradient on {t} threads");
+        assert_eq!(bits(&h), bits(&h1), "tangent on {t} threads");
+    }
+    // The comparison can fail: another state gives other bits.
+    let (e2, g2, _) = evaluate(&mut big_model(), &state(m.n_free(), 4), 0.6);
+    assert_ne!(e2.to_bits(), e1.to_bits());
+    assert_ne!(bits(&g2), bits(&g1));
+}
+
+#[test]
+fn an_unchanged_state_reuses_its_kernels_and_a_changed_one_does_not() {
+    let n = big_model().n_free();
+    let (u1, u2) = (state(n, 5), state(n, 6));
+    let fresh = |u: &[f64], lambda: f64| evaluate(&mut big_model(), u, lambda);
+    let mut m = big_model();
+    // u1, then u2, then u1 again: the last must be u1's, not u2's kept.
+    evaluate(&mut m, &u1, 0.5);
+    evaluate(&mut m, &u2, 0.5);
+    let (e, g, h) = evaluate(&mut m, &u1, 0.5);
+    let (e0, g0, h0) = fresh(&u1, 0.5);
+    assert_eq!(
+        (e.to_bits(), bits(&g), bits(&h)),
+        (e0.to_bits(), bits(&g0), bits(&h0))
+    );
+    // The same free unknowns at another load factor move the prescribed
+    // DOFs: the kernels must be computed again.
+    let (e, g, _) = evaluate(&mut m, &u1, 0.9);
+    let (e9, g9, _) = fresh(&u1, 0.9);
+    assert_eq!((e.to_bits(), bits(&g)), (e9.to_bits(), bits(&g9)));
+    assert_ne!(
+        e9.to_bits(),
+        e0.to_bits(),
+        "the load factor changes the energy"
+    );
+    // A change in one unknown only (the smallest a line search makes).
+    let mut u3 = u1.clone();
+    u3[n / 2] += 1e-9;
+    let (e, g, _) = evaluate(&mut m, &u3, 0.9);
+    let (e3, g3, _) = fresh(&u3, 0.9);
+    assert_eq!((e.to_bits(), bits(&g)), (e3.to_bits(), bits(&g3)));
+    assert_ne!(bits(&g3), bits(&g9));
+}
+
+#[test]
+fn evaluations_are_counted_by_kind() {
+    let mut m = big_model();
+    let u = state(m.n_free(), 7);
+    assert_eq!(m.evaluations(), Evaluations::default());
+    evaluate(&mut m, &u, 0.5);
+    let mut g = vec![0.0; m.n_free()];
+    m.gradient(&u, &mut g);
+    m.gradient(&u, &mut g);
+    assert_eq!(
+        m.evaluations(),
+        Evaluations {
+            energy: 1,
+            gradient: 2,
+            tangent: 1
+        }
+    );
+}
+
+/// A network scene of the solver tests (over 4 096 elements) solved along
+/// its path on `threads` threads: every step's free unknowns and energy.
+fn path_on(threads: usize) -> Vec<(f64, Vec<u64>)> {
+    let toml = crate::common::ar4_scene_toml(0.1, 0.05).replace("60.0", "80.0");
+    let spec = CellSceneSpec::from_toml(&toml).unwrap();
+    let mut scene = CellScene::build(&spec).unwrap();
+    assert!(scene.model.frame.n_elements() > MIN_ELEMENTS);
+    let mut newton = Newton::new(NewtonOptions::default());
+    let model = scene.model();
+    let u0 = vec![0.0; model.n_free()];
+    let res = with_threads(threads, || {
+        solve_path(
+            model,
+            2,
+            &u0,
+            &mut newton,
+            None,
+            &StepOptions::default(),
+            &mut |_| {},
+        )
+    });
+    assert!(res.failure.is_none());
+    res.steps.iter().map(|s| (s.energy, bits(&s.u))).collect()
+}
+
+#[test]
+fn a_path_on_two_threads_is_the_path_on_one() {
+    let (one, two) = (path_on(1), path_on(2));
+    assert_eq!(one.len(), 2);
+    for (k, (a, b)) in one.iter().zip(&two).enumerate() {
+        assert_eq!(a.0.to_bits(), b.0.to_bits(), "energy of step {}", k + 1);
+        assert!(a.1 == b.1, "state of step {}", k + 1);
+    }
+}
