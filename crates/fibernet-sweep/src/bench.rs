@@ -2,7 +2,9 @@
 //! phase. Generation (network, pruning, model), the solver's phases
 //! (assembly, numeric factorisation, linear and Krylov solves, line search,
 //! local solves; the rest of the load stepping is "stepping"), fields and
-//! measures, and writing the HDF5 file; the solver's counts summed over the
+//! measures, and writing the HDF5 file (as `fibernet run` writes it: the
+//! steps by a writer thread beside the solve, whose busy time is reported
+//! apart from the wait at the end that the solve does not hide); the solver's counts summed over the
 //! steps ([`Counts`]) per load step and per iteration; the process's peak
 //! resident memory.
 
@@ -10,12 +12,18 @@ use std::path::Path;
 use std::time::Instant;
 
 use fibernet_analysis::rotation::RotationSummary;
+use fibernet_core::model::Fields;
+use fibernet_core::parallel;
 use fibernet_core::scene::SceneSpec;
 use fibernet_core::solve::{Counts, PhaseTimes, StepRecord};
-use fibernet_store::write::{write_file, FileMeta};
+use fibernet_store::record::{FieldLayout, FieldPrecision};
+use fibernet_store::sweepfile::SweepFile;
+use fibernet_store::write::FileMeta;
 use serde_json::json;
 
 use crate::error::SweepError;
+use crate::runner::StepSink;
+use crate::stream::StepWriter;
 
 /// A benchmarked scene: its record, the JSON summary and two lines for people.
 pub struct Bench {
@@ -42,12 +50,7 @@ fn peak_rss_mb() -> f64 {
 
 /// The discretisation indicator at the last stored step (`null` for models
 /// without beams).
-fn local_rotation_summary(rec: &fibernet_core::record::SceneRecord) -> serde_json::Value {
-    let summary = rec
-        .fields
-        .last()
-        .and_then(|f| f.element_field(fibernet_core::model::LOCAL_ROTATION))
-        .and_then(RotationSummary::of);
+fn local_rotation_summary(summary: Option<RotationSummary>) -> serde_json::Value {
     match summary {
         Some(s) => json!({
             "max_rad": s.max_rad,
@@ -56,6 +59,22 @@ fn local_rotation_summary(rec: &fibernet_core::record::SceneRecord) -> serde_jso
             "share_above_0.1_rad": s.share_above_01,
         }),
         None => serde_json::Value::Null,
+    }
+}
+
+/// The writer's sink, keeping the discretisation indicator of the last
+/// step on the way.
+struct LastRotation {
+    writer: StepWriter,
+    last: Option<RotationSummary>,
+}
+
+impl StepSink for LastRotation {
+    fn step(&mut self, layout: &FieldLayout, k: usize, fields: Fields) {
+        self.last = fields
+            .element_field(fibernet_core::model::LOCAL_ROTATION)
+            .and_then(RotationSummary::of);
+        self.writer.step(layout, k, fields);
     }
 }
 
@@ -87,11 +106,6 @@ pub fn bench(
         sums.time.add(&r.time);
         sums.last_step_at = t_solve.elapsed().as_secs_f64();
     };
-    let mut rec = crate::runner::solve(id, spec, scene.as_mut(), &mut on_step, None, &mut || false);
-    let t_total_solve = t_solve.elapsed().as_secs_f64();
-    rec.wall_time_s = start.elapsed().as_secs_f64();
-    let t_path = sums.last_step_at;
-    let t_fields = t_total_solve - t_path;
     let (out, temporary) = match output {
         Some(o) => (o.to_path_buf(), false),
         None => (
@@ -99,9 +113,33 @@ pub fn bench(
             true,
         ),
     };
-    let t_io = Instant::now();
-    write_file(&out, meta, std::slice::from_ref(&rec))?;
-    let t_io = t_io.elapsed().as_secs_f64();
+    // The file is written as `fibernet run` writes it: each step by the
+    // writer thread while the next one solves.
+    let file = SweepFile::create_plain(&out, meta)?;
+    let mut sink = LastRotation {
+        writer: StepWriter::start(file, id, FieldPrecision::F64),
+        last: None,
+    };
+    let threads = parallel::available();
+    let mut rec = parallel::with_threads(threads, || {
+        crate::runner::solve(
+            id,
+            spec,
+            scene.as_mut(),
+            &mut on_step,
+            Some(&mut sink),
+            &mut || false,
+        )
+    });
+    let t_total_solve = t_solve.elapsed().as_secs_f64();
+    rec.wall_time_s = start.elapsed().as_secs_f64();
+    let t_path = sums.last_step_at;
+    let t_fields = t_total_solve - t_path;
+    let LastRotation { writer, last } = sink;
+    let (file, write) = writer.finish(&rec)?;
+    drop(file);
+    fibernet_store::xdmf::write_beside(&out)?;
+    let t_io = write.finish_s;
     if temporary {
         let _ = std::fs::remove_file(&out);
         let _ = std::fs::remove_file(fibernet_store::xdmf::path_for(&out));
@@ -133,6 +171,11 @@ pub fn bench(
         "flipped_pivot_steps": c.flipped_steps,
         "chord_steps": c.chord_steps,
         "quadratic_predictor_starts": c.quadratic_starts,
+        "evaluations": {
+            "energy": c.evaluations.energy,
+            "gradient": c.evaluations.gradient,
+            "tangent": c.evaluations.tangent,
+        },
         "krylov_iterations": c.krylov_iterations,
         "local_solves": {
             "count": c.local_solves,
@@ -161,19 +204,20 @@ pub fn bench(
             "stepping": stepping,
             "fields_and_measures": t_fields,
             "io": t_io,
+            "io_overlapped": write.steps_busy_s,
             "total": total,
             "one_factorization": per_fact,
         },
-        "local_rotation": local_rotation_summary(&rec),
+        "local_rotation": local_rotation_summary(last),
         "peak_rss_mb": peak_rss_mb(),
-        "threads": 1,
+        "threads": threads,
         "version": env!("CARGO_PKG_VERSION"),
     });
     let counts_line = format!(
         "{} free DOFs, {} elements; {} of {} steps, {} iterations ({:.2} per step), \
          {} factorisations ({:.2} per step, {:.2} per iteration), {} iterations on a held factor \
          ({} Krylov iterations), {} chord steps, {} levels accepted on a held factor, {} quadratic \
-         starts; {} local solves ({} iterations, {} small factorisations); {} sub-increments, {} \
+         starts; evaluations: {} energy, {} gradient, {} tangent; {} local solves ({} iterations, {} small factorisations); {} sub-increments, {} \
          rejected, {} limit points ({} flow steps)",
         rec.n_free,
         rec.mesh.n_elements(),
@@ -189,6 +233,9 @@ pub fn bench(
         c.chord_steps,
         c.held_acceptances,
         c.quadratic_starts,
+        c.evaluations.energy,
+        c.evaluations.gradient,
+        c.evaluations.tangent,
         c.local_solves,
         c.local_iterations,
         c.local_factorizations,
@@ -200,12 +247,13 @@ pub fn bench(
     let time_line = format!(
         "wall {total:.3} s = generation {t_gen:.3} + assembly {:.3} + factorisation {:.3} \
          + solves {:.3} + line search {:.3} + local solves {:.3} + stepping {stepping:.3} + fields {t_fields:.3} \
-         + I/O {t_io:.3}; {}; peak memory {:.0} MB",
+         + I/O {t_io:.3} (the writer {:.3} beside the solve); {}; peak memory {:.0} MB",
         t.assembly_s,
         t.factorization_s,
         t.solve_s,
         t.line_search_s,
         t.local_s,
+        write.steps_busy_s,
         iter_cost.map_or("no factorisation".to_string(), |c| format!(
             "one iteration = {c:.2} factorisations"
         )),

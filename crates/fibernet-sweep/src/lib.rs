@@ -2,7 +2,7 @@
 //!
 //! Running scenes of any kind and grids of scenes into result files
 //! (written by `fibernet-store`), and analysing them ([`analyze`]): one scene ([`runner`]), one scene into a
-//! file of its own ([`single`]), sweep files and
+//! file of its own ([`single`]) by a writer thread ([`stream`]), sweep files and
 //! their plans ([`plan`]: cell grids in [`grid`], parameter axes of any
 //! kind in [`axes`], studies of model choices in [`study`]), parallel runs with resume ([`schedule`]), shards and
 //! merging ([`merge`]), Slurm job arrays ([`slurm`]) and progress
@@ -29,6 +29,7 @@ pub mod runner;
 pub mod schedule;
 pub mod single;
 pub mod slurm;
+pub mod stream;
 pub mod study;
 
 pub use error::SweepError;

@@ -7,6 +7,7 @@ use std::path::Path;
 use std::sync::mpsc;
 
 use fibernet_core::model::Fields;
+use fibernet_core::parallel;
 use fibernet_core::record::{SceneRecord, Status};
 use fibernet_store::record::{scene_tree, step_fields_tree, FieldLayout, FieldPrecision};
 use fibernet_store::sweepfile::{fnv1a_hex, read_identity, SweepFile, SweepIdentity};
@@ -201,6 +202,9 @@ pub fn run_sweep(
     let progress = Progress::new(todo.len(), opts.quiet);
     // No more workers than scenes to solve.
     let jobs = opts.jobs.min(todo.len()).max(1);
+    // The cores the scenes leave free go to each scene's element kernels
+    // (bit-identical for any count: `fibernet_core::parallel`).
+    let kernel_threads = (parallel::available() / jobs).max(1);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs)
         .build()
@@ -238,19 +242,21 @@ pub fn run_sweep(
                             precision,
                             tx: &tx,
                         };
-                        let res = run_scene(
-                            &p.id,
-                            &p.spec,
-                            &mut |r| {
-                                sp.step(
-                                    r.step,
-                                    load.name,
-                                    load.at(r.load_factor),
-                                    r.counts.iterations,
-                                )
-                            },
-                            Some(&mut sink),
-                        )
+                        let res = parallel::with_threads(kernel_threads, || {
+                            run_scene(
+                                &p.id,
+                                &p.spec,
+                                &mut |r| {
+                                    sp.step(
+                                        r.step,
+                                        load.name,
+                                        load.at(r.load_factor),
+                                        r.counts.iterations,
+                                    )
+                                },
+                                Some(&mut sink),
+                            )
+                        })
                         .unwrap_or_else(|e| build_failed(&p.id, &p.spec, &e));
                         if tx.send(Msg::Done(Box::new((p.clone(), res, sp)))).is_err() {
                             break;

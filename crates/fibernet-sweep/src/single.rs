@@ -4,51 +4,22 @@
 //! The file is created under `<name>.h5.tmp` and renamed when the scene is
 //! done, so a killed run never leaves a file under the final name; between
 //! steps the scene group has the status `running` and every committed step
-//! is intact (hdf5-pure commits are all or nothing). Only one step's fields
-//! are in memory at a time.
+//! is intact (hdf5-pure commits are all or nothing). The steps are written
+//! by a thread of their own while the next one solves ([`crate::stream`]).
 
 use std::path::{Path, PathBuf};
 
-use fibernet_core::model::Fields;
+use fibernet_core::parallel;
 use fibernet_core::record::SceneRecord;
 use fibernet_core::scene::SceneSpec;
 use fibernet_core::solve::StepRecord;
-use fibernet_store::record::{scene_tree, step_fields_tree, FieldLayout, FieldPrecision};
+use fibernet_store::record::FieldPrecision;
 use fibernet_store::sweepfile::SweepFile;
 use fibernet_store::write::FileMeta;
-use fibernet_store::StoreError;
 
 use crate::error::SweepError;
-use crate::runner::{run_scene_until, StepSink};
-
-/// Writes each step's fields into the open file, the first one after
-/// beginning the scene; the first error stops the writing and is kept.
-struct FileSink<'f> {
-    file: &'f mut SweepFile,
-    id: String,
-    precision: FieldPrecision,
-    begun: bool,
-    error: Option<StoreError>,
-}
-
-impl StepSink for FileSink<'_> {
-    fn step(&mut self, layout: &FieldLayout, k: usize, fields: Fields) {
-        if self.error.is_some() {
-            return;
-        }
-        let tree = step_fields_tree(layout, &fields, self.precision);
-        drop(fields);
-        let begin = if self.begun {
-            Ok(())
-        } else {
-            self.begun = true;
-            self.file.begin_scene(&self.id)
-        };
-        if let Err(e) = begin.and_then(|_| self.file.add_step_fields(&self.id, k, &tree)) {
-            self.error = Some(e);
-        }
-    }
-}
+use crate::runner::run_scene_until;
+use crate::stream::StepWriter;
 
 /// The temporary name a file is written under before it is renamed.
 pub fn temporary_path(path: &Path) -> PathBuf {
@@ -83,29 +54,17 @@ pub fn run_to_file_until(
     stop: &mut dyn FnMut() -> bool,
 ) -> Result<SceneRecord, SweepError> {
     let tmp = temporary_path(path);
-    let mut file = SweepFile::create_plain(&tmp, meta)?;
     let result = (|| -> Result<SceneRecord, SweepError> {
-        let mut sink = FileSink {
-            file: &mut file,
-            id: id.to_string(),
-            precision,
-            begun: false,
-            error: None,
-        };
-        let rec = run_scene_until(id, spec, on_step, Some(&mut sink), stop)?;
-        let (begun, error) = (sink.begun, sink.error.take());
-        if let Some(e) = error {
-            return Err(e.into());
-        }
-        let tree = scene_tree(&rec, precision);
-        if begun {
-            file.finish_scene(id, &tree)?;
-        } else {
-            file.add_scene(id, &tree)?;
-        }
+        let file = SweepFile::create_plain(&tmp, meta)?;
+        let mut writer = StepWriter::start(file, id, precision);
+        // The scene runs alone: its element kernels may use every core.
+        let rec = parallel::with_threads(parallel::available(), || {
+            run_scene_until(id, spec, on_step, Some(&mut writer), stop)
+        })?;
+        let (file, _) = writer.finish(&rec)?;
+        drop(file);
         Ok(rec)
     })();
-    drop(file);
     let rec = match result {
         Ok(rec) => rec,
         Err(e) => {

@@ -9,3 +9,4 @@ mod record_codec;
 mod refinement;
 mod sheet_zone;
 mod stop;
+mod stream;
