@@ -13,7 +13,9 @@ ignores the corotational transformation; the sparse solver `--system` (MUMPS by 
 the same load steps, Newton with line search (`NewtonLineSearch`: plain Newton diverges on
 these networks in the first step) and a displacement-increment test (`NormDispIncr`).
 
-fibernet runs through `fibernet bench --network` (one thread, Newton with its defaults).
+fibernet runs through `fibernet bench --network` (Newton with its defaults; its element kernels on
+the machine's cores and its file written by a thread of its own beside the solve, as `fibernet run`;
+`FIBERNET_THREADS=1` keeps it to one core).
 
 Agreement: the strain energy of both final displacement fields, each evaluated with the same
 corotational beam energy (numpy, below), and the largest nodal displacement difference.
