@@ -82,15 +82,7 @@ impl DofMap {
 
     /// Write the full displacement vector at load factor `lambda` from the free values `u`.
     pub fn expand(&self, u: &[f64], lambda: f64, full: &mut [f64]) {
-        for (k, &dof) in self.free_dofs.iter().enumerate() {
-            full[dof as usize] = u[k];
-        }
-        for &(dof, v) in &self.prescribed {
-            full[dof as usize] = lambda * v;
-        }
-        for &(dof, master) in &self.tied {
-            full[dof as usize] = full[master as usize];
-        }
+        self.expand_changed(u, lambda, full);
     }
 
     /// [`DofMap::expand`], telling whether any entry of `full` changed (to

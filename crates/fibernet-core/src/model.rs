@@ -84,7 +84,9 @@ impl Assembled<'_> {
     }
 }
 
-/// Evaluations of a model since it was built, by what they computed.
+/// Evaluations of a model since it was built, by what they computed (the
+/// calls through [`EnergyModel`]; `kernels` counts every pass of the
+/// element kernels, those of a frame's `fields` too).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct Evaluations {
     /// The energy only (line searches, predictor choices, branch checks).
@@ -93,6 +95,9 @@ pub struct Evaluations {
     pub gradient: usize,
     /// The energy, the gradient and the tangent.
     pub tangent: usize,
+    /// Passes of the element kernels (the others reused the states of a
+    /// displacement unchanged to the bit).
+    pub kernels: usize,
 }
 
 impl std::ops::Sub for Evaluations {
@@ -102,7 +107,17 @@ impl std::ops::Sub for Evaluations {
             energy: self.energy - o.energy,
             gradient: self.gradient - o.gradient,
             tangent: self.tangent - o.tangent,
+            kernels: self.kernels - o.kernels,
         }
+    }
+}
+
+impl std::ops::AddAssign for Evaluations {
+    fn add_assign(&mut self, o: Evaluations) {
+        self.energy += o.energy;
+        self.gradient += o.gradient;
+        self.tangent += o.tangent;
+        self.kernels += o.kernels;
     }
 }
 
@@ -554,19 +569,23 @@ impl FrameModel {
         // The kernels, in parallel where allowed; the states of an unchanged
         // displacement are those of the last evaluation (a residual, then its
         // tangent). An energy alone at a new displacement (a line search's
-        // trial) keeps no states: writing them would cost more memory
-        // traffic than a later tangent at the same point saves.
+        // trial) keeps the element energies only: writing the states would
+        // cost more memory traffic than a later tangent at the point saves.
         let (frame, chords, full) = (&self.frame, &self.chords, &self.full);
         let fresh = changed || !self.states_current;
         let energy_alone = fresh && !want_force && h.is_none();
-        let mut energy = 0.0;
-        if energy_alone {
+        if fresh {
+            self.evaluations.kernels += 1;
+            // False until the fill below completes (a kernel that panics
+            // leaves no states claimed for the new displacement).
             self.states_current = false;
-            for e in 0..self.chords.len() {
-                energy += Self::element_state(frame, chords, full, e)
+        }
+        if energy_alone {
+            crate::parallel::fill(&mut self.energies, |e| {
+                Self::element_state(frame, chords, full, e)
                     .st
-                    .energy_total();
-            }
+                    .energy_total()
+            });
         } else if fresh {
             crate::parallel::fill_pair(&mut self.states, &mut self.energies, |e| {
                 let b = Self::element_state(frame, chords, full, e);
@@ -576,10 +595,9 @@ impl FrameModel {
             self.states_current = true;
         }
         // The sums, in element order.
-        if !energy_alone {
-            for &w in &self.energies {
-                energy += w;
-            }
+        let mut energy = 0.0;
+        for &w in &self.energies {
+            energy += w;
         }
         if want_force {
             self.fint.fill(0.0);

@@ -4,7 +4,7 @@
 //! state of every beam: a square root, an `atan2`, the local forces and the
 //! element energy) depend on their own element only, so they may run on
 //! several threads, each element's result written to its own slot
-//! ([`fill_pair`]). The sums (energy, forces, tangent) then run on one
+//! ([`fill`], [`fill_pair`]). The sums (energy, forces, tangent) then run on one
 //! thread in element order, exactly as a sequential pass adds them: the
 //! result is bit-identical for any number of threads (tested in
 //! `tests/it/parallel.rs`).
@@ -26,8 +26,9 @@ thread_local! {
     static THREADS: Cell<usize> = const { Cell::new(1) };
 }
 
-/// The fewest elements a loop must have to be split over threads: below
-/// it, starting a thread (about 20 us) outweighs what it saves.
+/// The fewest elements each thread of a split loop gets: for fewer,
+/// starting a thread (about 20 us) outweighs what it saves. A loop of fewer
+/// than twice this runs on the calling thread alone.
 pub const MIN_ELEMENTS: usize = 4096;
 
 /// The threads this thread's element loops may use (1 unless inside
@@ -90,18 +91,49 @@ pub fn even_bounds(n: usize, parts: usize) -> Vec<usize> {
     (0..=parts).map(|t| n * t / parts).collect()
 }
 
-/// Fill `(a[e], b[e]) = kernel(e)` for every element, in [`threads`]
-/// contiguous parts at once when that is above 1 and the loop is long
-/// enough to gain from it. Each slot depends on its own index only, so the
-/// result does not depend on the threads.
+/// The parts a loop of `n` elements is split into on [`threads`] threads:
+/// at most one per [`MIN_ELEMENTS`] elements, so that every thread started
+/// has at least that many.
+fn parts(n: usize) -> usize {
+    threads().min(n / MIN_ELEMENTS).max(1)
+}
+
+/// Fill `out[e] = kernel(e)` for every element, in [`parts`] contiguous
+/// parts at once. Each slot depends on its own index only, so the result
+/// does not depend on the threads.
+pub fn fill<T: Send>(out: &mut [T], kernel: impl Fn(usize) -> T + Sync) {
+    let t = parts(out.len());
+    if t > 1 {
+        let bounds = even_bounds(out.len(), t);
+        let mut items = Vec::with_capacity(t);
+        let mut rest = out;
+        for w in bounds.windows(2) {
+            let (head, tail) = rest.split_at_mut(w[1] - w[0]);
+            items.push((w[0], head));
+            rest = tail;
+        }
+        run_parts(items, |(start, chunk)| {
+            for (k, slot) in chunk.iter_mut().enumerate() {
+                *slot = kernel(start + k);
+            }
+        });
+    } else {
+        for (e, slot) in out.iter_mut().enumerate() {
+            *slot = kernel(e);
+        }
+    }
+}
+
+/// [`fill`] of two slices of one length at once: `(a[e], b[e]) =
+/// kernel(e)`.
 pub fn fill_pair<A: Send, B: Send>(
     a: &mut [A],
     b: &mut [B],
     kernel: impl Fn(usize) -> (A, B) + Sync,
 ) {
     assert_eq!(a.len(), b.len(), "fill_pair needs slices of one length");
-    let t = threads();
-    if t > 1 && a.len() > MIN_ELEMENTS {
+    let t = parts(a.len());
+    if t > 1 {
         let bounds = even_bounds(a.len(), t);
         let mut items = Vec::with_capacity(t);
         let (mut ra, mut rb) = (a, b);

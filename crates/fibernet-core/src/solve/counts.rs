@@ -86,9 +86,7 @@ impl AddAssign<&Counts> for Counts {
         self.limit_points += o.limit_points;
         self.flow_steps += o.flow_steps;
         self.quadratic_starts += o.quadratic_starts;
-        self.evaluations.energy += o.evaluations.energy;
-        self.evaluations.gradient += o.evaluations.gradient;
-        self.evaluations.tangent += o.evaluations.tangent;
+        self.evaluations += o.evaluations;
     }
 }
 

@@ -1,6 +1,8 @@
 //! The speed work changes no number: element kernels on several threads,
 //! the reuse of an unchanged state's kernels, and the counts of
-//! evaluations (`fibernet_core::parallel`, `FrameModel::evaluate`).
+//! evaluations (`fibernet_core::parallel`, `FrameModel::evaluate`). The
+//! path on two threads against one also runs the reuse on both sides, so
+//! the reuse is held against fresh models separately.
 //!
 //! Every comparison here is to the bit (`f64::to_bits`): the sums run in
 //! element order whatever the threads, so any difference is a defect, not
@@ -57,53 +59,93 @@ fn bits(v: &[f64]) -> Vec<u64> {
 
 #[test]
 fn threads_do_not_change_an_evaluation() {
-    let mut m = big_model();
-    let u = state(m.n_free(), 3);
+    let n = big_model().n_free();
+    let u = state(n, 3);
     let (e1, g1, h1) = with_threads(1, || evaluate(&mut big_model(), &u, 0.6));
-    for t in [2, 3, 8] {
-        let (e, g, h) = with_threads(t, || evaluate(&mut m, &u, 0.6));
+    // A fresh model on each count: the kernels run on that many threads.
+    for t in [2, 3, 6] {
+        let (e, g, h) = with_threads(t, || evaluate(&mut big_model(), &u, 0.6));
         assert_eq!(e.to_bits(), e1.to_bits(), "energy on {t} threads");
         assert_eq!(bits(&g), bits(&g1), "gradient on {t} threads");
         assert_eq!(bits(&h), bits(&h1), "tangent on {t} threads");
     }
     // The comparison can fail: another state gives other bits.
-    let (e2, g2, _) = evaluate(&mut big_model(), &state(m.n_free(), 4), 0.6);
+    let (e2, g2, _) = evaluate(&mut big_model(), &state(n, 4), 0.6);
     assert_ne!(e2.to_bits(), e1.to_bits());
     assert_ne!(bits(&g2), bits(&g1));
+}
+
+/// Energy, gradient and tangent values of a fresh model at `u`, `lambda`
+/// (nothing to reuse), through the tangent alone.
+fn fresh(u: &[f64], lambda: f64) -> (u64, Vec<u64>, Vec<u64>) {
+    let mut m = big_model();
+    m.set_load_factor(lambda);
+    let (mut g, mut h) = (vec![0.0; m.n_free()], vec![0.0; m.pattern().row_idx.len()]);
+    let ev = m.hessian(u, &mut g, &mut h);
+    (ev.energy.to_bits(), bits(&g), bits(&h))
 }
 
 #[test]
 fn an_unchanged_state_reuses_its_kernels_and_a_changed_one_does_not() {
     let n = big_model().n_free();
     let (u1, u2) = (state(n, 5), state(n, 6));
-    let fresh = |u: &[f64], lambda: f64| evaluate(&mut big_model(), u, lambda);
     let mut m = big_model();
-    // u1, then u2, then u1 again: the last must be u1's, not u2's kept.
-    evaluate(&mut m, &u1, 0.5);
-    evaluate(&mut m, &u2, 0.5);
-    let (e, g, h) = evaluate(&mut m, &u1, 0.5);
-    let (e0, g0, h0) = fresh(&u1, 0.5);
+    m.set_load_factor(0.5);
+    let (mut g, mut h) = (vec![0.0; n], vec![0.0; m.pattern().row_idx.len()]);
+    let mut tangent_at = |m: &mut FrameModel, u: &[f64]| {
+        let ev = m.hessian(u, &mut g, &mut h);
+        (ev.energy.to_bits(), bits(&g), bits(&h))
+    };
+    // A residual, then the tangent at the same point: one kernel pass, and
+    // the values of a fresh model.
+    let mut r = vec![0.0; n];
+    m.gradient(&u1, &mut r);
+    let reused = tangent_at(&mut m, &u1);
     assert_eq!(
-        (e.to_bits(), bits(&g), bits(&h)),
-        (e0.to_bits(), bits(&g0), bits(&h0))
+        m.evaluations().kernels,
+        1,
+        "the tangent reused the residual's states"
     );
+    assert_eq!(reused, fresh(&u1, 0.5));
+    // Then an energy at u2 (its own pass, keeping no states) and the
+    // tangent at u1 again: computed afresh, not u2's.
+    m.energy(&u2);
+    let again = tangent_at(&mut m, &u1);
+    assert_eq!(m.evaluations().kernels, 3);
+    assert_eq!(again, fresh(&u1, 0.5));
+    // An energy after the tangent at the same point reuses it.
+    let e = m.energy(&u1);
+    assert_eq!(m.evaluations().kernels, 3);
+    assert_eq!(e.to_bits(), fresh(&u1, 0.5).0);
     // The same free unknowns at another load factor move the prescribed
-    // DOFs: the kernels must be computed again.
-    let (e, g, _) = evaluate(&mut m, &u1, 0.9);
-    let (e9, g9, _) = fresh(&u1, 0.9);
-    assert_eq!((e.to_bits(), bits(&g)), (e9.to_bits(), bits(&g9)));
-    assert_ne!(
-        e9.to_bits(),
-        e0.to_bits(),
-        "the load factor changes the energy"
-    );
-    // A change in one unknown only (the smallest a line search makes).
+    // DOFs: computed afresh.
+    m.set_load_factor(0.9);
+    let moved = tangent_at(&mut m, &u1);
+    assert_eq!(m.evaluations().kernels, 4);
+    assert_eq!(moved, fresh(&u1, 0.9));
+    assert_ne!(moved.0, again.0, "the load factor changes the energy");
+    // One unknown moved by 1e-9 (the smallest step a line search makes).
     let mut u3 = u1.clone();
     u3[n / 2] += 1e-9;
-    let (e, g, _) = evaluate(&mut m, &u3, 0.9);
-    let (e3, g3, _) = fresh(&u3, 0.9);
-    assert_eq!((e.to_bits(), bits(&g)), (e3.to_bits(), bits(&g3)));
-    assert_ne!(bits(&g3), bits(&g9));
+    let nudged = tangent_at(&mut m, &u3);
+    assert_eq!(m.evaluations().kernels, 5);
+    assert_eq!(nudged, fresh(&u3, 0.9));
+    assert_ne!(nudged.1, moved.1);
+    // The fields after an energy alone at the same point: the states are
+    // those of the point (fields evaluates its residual afresh).
+    let mut f = big_model();
+    f.set_load_factor(0.9);
+    f.energy(&u3);
+    let a = f.fields(&u3, 0.9);
+    let b = big_model().fields(&u3, 0.9);
+    let split = |v: &[fibernet_core::beam::EnergySplit]| {
+        v.iter()
+            .flat_map(|s| [s.stretch, s.bend, s.shear])
+            .map(f64::to_bits)
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(split(&a.energy), split(&b.energy));
+    assert_eq!(bits(&a.axial_strain), bits(&b.axial_strain));
 }
 
 #[test]
@@ -115,23 +157,27 @@ fn evaluations_are_counted_by_kind() {
     let mut g = vec![0.0; m.n_free()];
     m.gradient(&u, &mut g);
     m.gradient(&u, &mut g);
+    // energy(u) then hessian(u) at a new point: two kernel passes (the
+    // energy alone keeps no states); the gradients at it reuse the tangent's.
     assert_eq!(
         m.evaluations(),
         Evaluations {
             energy: 1,
             gradient: 2,
-            tangent: 1
+            tangent: 1,
+            kernels: 2,
         }
     );
 }
 
-/// A network scene of the solver tests (over 4 096 elements) solved along
-/// its path on `threads` threads: every step's free unknowns and energy.
+/// A network scene of the solver tests (in a 100 um box: its kernels split
+/// in two) solved along its path on `threads` threads: every step's free
+/// unknowns and energy.
 fn path_on(threads: usize) -> Vec<(f64, Vec<u64>)> {
-    let toml = crate::common::ar4_scene_toml(0.1, 0.05).replace("60.0", "80.0");
+    let toml = crate::common::ar4_scene_toml(0.1, 0.05).replace("60.0", "100.0");
     let spec = CellSceneSpec::from_toml(&toml).unwrap();
     let mut scene = CellScene::build(&spec).unwrap();
-    assert!(scene.model.frame.n_elements() > MIN_ELEMENTS);
+    assert!(scene.model.frame.n_elements() >= 2 * MIN_ELEMENTS);
     let mut newton = Newton::new(NewtonOptions::default());
     let model = scene.model();
     let u0 = vec![0.0; model.n_free()];
