@@ -117,7 +117,7 @@ pub fn bench(
     // writer thread while the next one solves.
     let file = SweepFile::create_plain(&out, meta)?;
     let mut sink = LastRotation {
-        writer: StepWriter::start(file, id, FieldPrecision::F64),
+        writer: StepWriter::start(file, id, FieldPrecision::F64)?,
         last: None,
     };
     let threads = parallel::available();
@@ -136,14 +136,17 @@ pub fn bench(
     let t_path = sums.last_step_at;
     let t_fields = t_total_solve - t_path;
     let LastRotation { writer, last } = sink;
-    let (file, write) = writer.finish(&rec)?;
-    drop(file);
-    fibernet_store::xdmf::write_beside(&out)?;
-    let t_io = write.finish_s;
-    if temporary {
+    let written = writer.finish(&rec).and_then(|(file, write)| {
+        drop(file);
+        fibernet_store::xdmf::write_beside(&out)?;
+        Ok(write)
+    });
+    if temporary || written.is_err() {
         let _ = std::fs::remove_file(&out);
         let _ = std::fs::remove_file(fibernet_store::xdmf::path_for(&out));
     }
+    let write = written?;
+    let t_io = write.finish_s;
     let total = start.elapsed().as_secs_f64();
     let steps = rec.steps.len().max(1) as f64;
     let t = sums.time;

@@ -56,6 +56,15 @@ pub enum SweepError {
         /// Scenes not started.
         left: usize,
     },
+    /// The thread writing a scene's steps could not start or stopped
+    /// abnormally (the steps it committed stay in the file).
+    #[error("the writer thread of scene {scene}: {reason}")]
+    Writer {
+        /// The scene being written.
+        scene: String,
+        /// Why.
+        reason: String,
+    },
     /// Plain I/O failed.
     #[error("{path}: {cause}")]
     Io {

@@ -56,7 +56,7 @@ pub fn run_to_file_until(
     let tmp = temporary_path(path);
     let result = (|| -> Result<SceneRecord, SweepError> {
         let file = SweepFile::create_plain(&tmp, meta)?;
-        let mut writer = StepWriter::start(file, id, precision);
+        let mut writer = StepWriter::start(file, id, precision)?;
         // The scene runs alone: its element kernels may use every core.
         let rec = parallel::with_threads(parallel::available(), || {
             run_scene_until(id, spec, on_step, Some(&mut writer), stop)

@@ -61,8 +61,13 @@ pub struct StepWriter {
 
 impl StepWriter {
     /// Start the writer for scene `id` of `file` (a file without that
-    /// scene), the fields at `precision`.
-    pub fn start(file: SweepFile, id: &str, precision: FieldPrecision) -> StepWriter {
+    /// scene), the fields at `precision`; an error where the system gives
+    /// no thread.
+    pub fn start(
+        file: SweepFile,
+        id: &str,
+        precision: FieldPrecision,
+    ) -> Result<StepWriter, SweepError> {
         let (tx, rx) = mpsc::sync_channel::<Job>(1);
         let scene = id.to_string();
         let handle = thread::Builder::new()
@@ -95,13 +100,16 @@ impl StepWriter {
                 }
                 w
             })
-            .expect("spawning the writer thread");
-        StepWriter {
+            .map_err(|e| SweepError::Writer {
+                scene: id.to_string(),
+                reason: format!("could not start: {e}"),
+            })?;
+        Ok(StepWriter {
             id: id.to_string(),
             precision,
             tx: Some(tx),
             handle: Some(handle),
-        }
+        })
     }
 
     /// Wait for the steps handed over, then write the scene's record `rec`
@@ -110,7 +118,7 @@ impl StepWriter {
     /// unfinished in the file.
     pub fn finish(mut self, rec: &SceneRecord) -> Result<(SweepFile, WriteTimes), SweepError> {
         let t = Instant::now();
-        let w = self.join();
+        let w = self.join()?;
         if let Some(e) = w.error {
             return Err(e.into());
         }
@@ -128,15 +136,22 @@ impl StepWriter {
         Ok((file, times))
     }
 
-    /// Close the channel and wait for the writer (a writer that panicked
-    /// passes its panic on).
-    fn join(&mut self) -> Written {
+    /// Close the channel and wait for the writer (one that panicked is an
+    /// error, so that the caller can remove what it left).
+    fn join(&mut self) -> Result<Written, SweepError> {
         drop(self.tx.take());
         let handle = self.handle.take().expect("the writer is joined once");
-        match handle.join() {
-            Ok(w) => w,
-            Err(panic) => std::panic::resume_unwind(panic),
-        }
+        handle.join().map_err(|panic| SweepError::Writer {
+            scene: self.id.clone(),
+            reason: format!(
+                "panicked: {}",
+                panic
+                    .downcast_ref::<&str>()
+                    .map(|s| s.to_string())
+                    .or_else(|| panic.downcast_ref::<String>().cloned())
+                    .unwrap_or_default()
+            ),
+        })
     }
 }
 
