@@ -15,6 +15,7 @@ mod mesher;
 mod neo_hookean_scene;
 mod network_box;
 mod networks;
+mod newton_criteria;
 mod parallel;
 mod path;
 mod predictor;
