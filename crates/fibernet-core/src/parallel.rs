@@ -4,7 +4,7 @@
 //! state of every beam: a square root, an `atan2`, the local forces and the
 //! element energy) depend on their own element only, so they may run on
 //! several threads, each element's result written to its own slot
-//! ([`fill`], [`fill_pair`]). The sums (energy, forces, tangent) then run on one
+//! ([`fill_pair`]). The sums (energy, forces, tangent) then run on one
 //! thread in element order, exactly as a sequential pass adds them: the
 //! result is bit-identical for any number of threads (tested in
 //! `tests/it/parallel.rs`).
@@ -98,34 +98,9 @@ fn parts(n: usize) -> usize {
     threads().min(n / MIN_ELEMENTS).max(1)
 }
 
-/// Fill `out[e] = kernel(e)` for every element, in [`parts`] contiguous
-/// parts at once. Each slot depends on its own index only, so the result
-/// does not depend on the threads.
-pub fn fill<T: Send>(out: &mut [T], kernel: impl Fn(usize) -> T + Sync) {
-    let t = parts(out.len());
-    if t > 1 {
-        let bounds = even_bounds(out.len(), t);
-        let mut items = Vec::with_capacity(t);
-        let mut rest = out;
-        for w in bounds.windows(2) {
-            let (head, tail) = rest.split_at_mut(w[1] - w[0]);
-            items.push((w[0], head));
-            rest = tail;
-        }
-        run_parts(items, |(start, chunk)| {
-            for (k, slot) in chunk.iter_mut().enumerate() {
-                *slot = kernel(start + k);
-            }
-        });
-    } else {
-        for (e, slot) in out.iter_mut().enumerate() {
-            *slot = kernel(e);
-        }
-    }
-}
-
-/// [`fill`] of two slices of one length at once: `(a[e], b[e]) =
-/// kernel(e)`.
+/// Fill `(a[e], b[e]) = kernel(e)` for every element, in [`parts`]
+/// contiguous parts at once. Each slot depends on its own index only, so
+/// the result does not depend on the threads.
 pub fn fill_pair<A: Send, B: Send>(
     a: &mut [A],
     b: &mut [B],

@@ -178,6 +178,7 @@ pub fn bench(
             "energy": c.evaluations.energy,
             "gradient": c.evaluations.gradient,
             "tangent": c.evaluations.tangent,
+            "kernel_passes": c.evaluations.kernels,
         },
         "krylov_iterations": c.krylov_iterations,
         "local_solves": {
@@ -220,7 +221,7 @@ pub fn bench(
         "{} free DOFs, {} elements; {} of {} steps, {} iterations ({:.2} per step), \
          {} factorisations ({:.2} per step, {:.2} per iteration), {} iterations on a held factor \
          ({} Krylov iterations), {} chord steps, {} levels accepted on a held factor, {} quadratic \
-         starts; evaluations: {} energy, {} gradient, {} tangent; {} local solves ({} iterations, {} small factorisations); {} sub-increments, {} \
+         starts; evaluations: {} energy, {} gradient, {} tangent ({} kernel passes); {} local solves ({} iterations, {} small factorisations); {} sub-increments, {} \
          rejected, {} limit points ({} flow steps)",
         rec.n_free,
         rec.mesh.n_elements(),
@@ -239,6 +240,7 @@ pub fn bench(
         c.evaluations.energy,
         c.evaluations.gradient,
         c.evaluations.tangent,
+        c.evaluations.kernels,
         c.local_solves,
         c.local_iterations,
         c.local_factorizations,

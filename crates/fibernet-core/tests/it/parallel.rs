@@ -107,8 +107,8 @@ fn an_unchanged_state_reuses_its_kernels_and_a_changed_one_does_not() {
         "the tangent reused the residual's states"
     );
     assert_eq!(reused, fresh(&u1, 0.5));
-    // Then an energy at u2 (its own pass, keeping no states) and the
-    // tangent at u1 again: computed afresh, not u2's.
+    // Then an energy at u2 (its own pass) and the tangent at u1 again:
+    // computed afresh, not u2's.
     m.energy(&u2);
     let again = tangent_at(&mut m, &u1);
     assert_eq!(m.evaluations().kernels, 3);
@@ -131,8 +131,8 @@ fn an_unchanged_state_reuses_its_kernels_and_a_changed_one_does_not() {
     assert_eq!(m.evaluations().kernels, 5);
     assert_eq!(nudged, fresh(&u3, 0.9));
     assert_ne!(nudged.1, moved.1);
-    // The fields after an energy alone at the same point: the states are
-    // those of the point (fields evaluates its residual afresh).
+    // The fields after an energy at the same point (their residual reuses
+    // the energy's states).
     let mut f = big_model();
     f.set_load_factor(0.9);
     f.energy(&u3);
@@ -157,15 +157,15 @@ fn evaluations_are_counted_by_kind() {
     let mut g = vec![0.0; m.n_free()];
     m.gradient(&u, &mut g);
     m.gradient(&u, &mut g);
-    // energy(u) then hessian(u) at a new point: two kernel passes (the
-    // energy alone keeps no states); the gradients at it reuse the tangent's.
+    // energy(u) then hessian(u) and two gradients at it: one kernel pass,
+    // the energy's states reused.
     assert_eq!(
         m.evaluations(),
         Evaluations {
             energy: 1,
             gradient: 2,
             tangent: 1,
-            kernels: 2,
+            kernels: 1,
         }
     );
 }
