@@ -227,9 +227,15 @@ fn file_layout_has_the_documented_shapes() {
 }
 
 /// A solver failure exits with code 3, names the step, the load factor and the
-/// residual history, and the file keeps the converged steps with status failed.
+/// residual history, and the file keeps the converged steps with status
+/// failed. The failure group is read back and held to itself and to the
+/// steps, not to a step number: the failed step follows the last converged
+/// one, the converged load factor is that step's to the bit, every cause
+/// (`failure/cause_*`) lies between it and the failed step's target, and
+/// plain Newton's cause is its first non-positive pivot.
 #[test]
 fn solver_failure_keeps_converged_steps() {
+    use hdf5_pure::AttrValue;
     let dir = scratch("failure");
     let mut s = spec("snap-through-arch.json");
     s.solver.method = fibernet_core::params::SolverMethod::PlainNewton;
@@ -245,21 +251,63 @@ fn solver_failure_keeps_converged_steps() {
         "-q",
     ]);
     assert_eq!(o.code, 3, "{}", o.stderr);
-    assert!(
-        o.stderr.contains("step 7 of 10") && o.stderr.contains("residual history"),
-        "{}",
-        o.stderr
-    );
     let f = ResultFile::open(&out).unwrap();
     let a = f.attrs("scenes/arch-plain").unwrap();
     assert_eq!(attr_str(&a, "status").as_deref(), Some("failed"));
     assert!(attr_str(&a, "error")
         .unwrap()
         .contains("non-positive pivot"));
+    let fa = f.attrs("scenes/arch-plain/failure").unwrap();
+    let int = |k: &str| match fa.get(k) {
+        Some(AttrValue::I64(v)) => *v as usize,
+        other => panic!("failure attribute {k}: {other:?}"),
+    };
+    let real = |k: &str| match fa.get(k) {
+        Some(AttrValue::F64(v)) => *v,
+        other => panic!("failure attribute {k}: {other:?}"),
+    };
+    let (step, steps) = (int("step"), int("steps"));
+    let lf = f.f64s("scenes/arch-plain/steps/load_factor").unwrap().0;
+    assert_eq!(steps, 10);
     assert_eq!(
-        f.f64s("scenes/arch-plain/steps/load_factor").unwrap().1,
-        vec![6]
+        step,
+        lf.len() + 1,
+        "the failed step follows the converged ones"
     );
+    assert!(step > 1, "the arch carries load before it snaps");
+    assert!(
+        o.stderr.contains(&format!("step {step} of {steps}"))
+            && o.stderr.contains("residual history"),
+        "{}",
+        o.stderr
+    );
+    let (converged, failed) = (real("converged_load_factor"), real("load_factor"));
+    assert_eq!(converged.to_bits(), lf.last().unwrap().to_bits());
+    let target = step as f64 / steps as f64;
+    assert!(
+        converged < failed && failed <= target + 1e-12,
+        "{converged} < {failed} <= {target}"
+    );
+    let codes = f
+        .strings("scenes/arch-plain/failure/cause_failure")
+        .unwrap();
+    let methods = f.strings("scenes/arch-plain/failure/cause_method").unwrap();
+    let at = f
+        .f64s("scenes/arch-plain/failure/cause_load_factor")
+        .unwrap()
+        .0;
+    assert!(!codes.is_empty());
+    assert_eq!((methods.len(), at.len()), (codes.len(), codes.len()));
+    assert!(codes.iter().all(|c| c == "non_positive_pivot"), "{codes:?}");
+    assert!(
+        at.iter().all(|&x| converged < x && x <= target + 1e-12),
+        "{at:?}"
+    );
+    let history = f
+        .f64s("scenes/arch-plain/failure/residual_history")
+        .unwrap()
+        .0;
+    assert!(!history.is_empty() && history.iter().all(|r| r.is_finite() && *r >= 0.0));
     std::fs::remove_dir_all(dir).ok();
 }
 

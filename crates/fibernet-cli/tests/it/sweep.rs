@@ -208,6 +208,59 @@ fn shards_merge_to_the_whole() {
     std::fs::remove_dir_all(dir).ok();
 }
 
+/// `--slurm` writes a job array and a merge job whose scripts, run by bash as
+/// Slurm runs them (the `#SBATCH` lines are comments to bash) with the
+/// array's environment, give the file of the sweep run at once.
+#[test]
+fn slurm_scripts_run_to_the_whole() {
+    let dir = scratch("sweep", "slurm");
+    let spec = write_sweep(&dir, "s.toml", SWEEP);
+    let whole = dir.join("whole.h5");
+    assert_eq!(sweep(&spec, &whole, &[]).0, 0);
+    let out = dir.join("cluster.h5");
+    let (code, err) = fibernet(&[
+        "sweep",
+        spec.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--slurm",
+        "--shards",
+        "3",
+        "--cpus-per-task",
+        "1",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!out.exists(), "--slurm writes scripts, not the file");
+    let scripts = out.with_extension("slurm");
+    let shards = std::fs::read_to_string(scripts.join("shards.sbatch")).unwrap();
+    assert!(
+        shards.contains("#SBATCH --array=1-3") && shards.contains("#SBATCH --cpus-per-task=1"),
+        "{shards}"
+    );
+    let submit = std::fs::read_to_string(scripts.join("submit.sh")).unwrap();
+    assert!(submit.contains("--dependency=afterok"), "{submit}");
+    let bash = |script: &str, task: Option<usize>| {
+        let mut c = Command::new("bash");
+        c.arg(scripts.join(script)).env("SLURM_CPUS_PER_TASK", "1");
+        if let Some(k) = task {
+            c.env("SLURM_ARRAY_TASK_ID", k.to_string());
+        }
+        let o = c.output().unwrap();
+        assert!(
+            o.status.success(),
+            "{script} {task:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    };
+    for k in 1..=3 {
+        bash("shards.sbatch", Some(k));
+    }
+    assert!(!out.exists(), "the file is the merge's");
+    bash("merge.sbatch", None);
+    assert_eq!(scenes(&out), scenes(&whole));
+    std::fs::remove_dir_all(dir).ok();
+}
+
 /// Bad input: a clear error, exit code 1, and existing files untouched.
 #[test]
 fn bad_sweep_input() {
