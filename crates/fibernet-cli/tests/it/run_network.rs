@@ -87,26 +87,49 @@ fn examples_match_closed_form() {
     let stretch: f64 = e.chunks(3).map(|c| c[0]).sum();
     assert!((stretch / (sec.ea * u * u / (2.0 * l)) - 1.0).abs() < 1e-6);
 
-    // Euler-Bernoulli cantilever: tip 1e-4 um (0.5 %).
+    // Cantilevers under a small tip load, against P L^3 / (3 E I) (+ P L /
+    // (k_s G A)) with the section constants computed here from E = 2e8 Pa
+    // (= pN / um^2), nu = 0.3 and the radius, not by the library. The
+    // elements are nodally exact in linear theory; the corotational
+    // solution differs by the geometric nonlinearity, of the order of the
+    // squared tip rotation (about 1e-10 here; measured 1.0e-10 and
+    // 3.2e-11): bounds 1e-8 and 1e-9.
+    let (e_mod, nu): (f64, f64) = (2e8, 0.3);
+    let pi = std::f64::consts::PI;
     let f = run(
         &examples().join("cantilever-euler-bernoulli.json"),
         &dir.join("eb.h5"),
     );
+    let (r, l, p): (f64, f64, f64) = (0.1, 10.0, 0.004712388980384691);
+    let ei = e_mod * pi * r.powi(4) / 4.0;
+    let expected = p * l.powi(3) / (3.0 * ei);
+    assert!(
+        (expected / 1e-4 - 1.0).abs() < 1e-12,
+        "the example's load gives 1e-4 um"
+    );
     let d = last_row(&f, "cantilever-euler-bernoulli", "displacement");
-    assert!((d[13] / 1e-4 - 1.0).abs() < 5e-3, "tip {}", d[13]);
+    assert!(
+        (d[13] / expected - 1.0).abs() < 1e-8,
+        "tip {} vs {expected}: {:e}",
+        d[13],
+        d[13] / expected - 1.0
+    );
 
-    // Thick Timoshenko cantilever: bending plus shear (0.5 %).
     let f = run(
         &examples().join("cantilever-timoshenko-thick.json"),
         &dir.join("tim.h5"),
     );
-    let sec = spec("cantilever-timoshenko-thick.json").material.section();
-    let expected = 10.0 * (1.0 / (3.0 * sec.ei) + 1.0 / sec.ksga);
+    let (r, l, p): (f64, f64, f64) = (0.25, 1.0, 10.0);
+    let (area, inertia) = (pi * r * r, pi * r.powi(4) / 4.0);
+    let g_mod = e_mod / (2.0 * (1.0 + nu));
+    let k_s = 6.0 * (1.0 + nu) / (7.0 + 6.0 * nu);
+    let expected = p * l.powi(3) / (3.0 * e_mod * inertia) + p * l / (k_s * g_mod * area);
     let d = last_row(&f, "cantilever-timoshenko-thick", "displacement");
     assert!(
-        (d[13] / expected - 1.0).abs() < 5e-3,
-        "tip {} vs {expected}",
-        d[13]
+        (d[13] / expected - 1.0).abs() < 1e-9,
+        "tip {} vs {expected}: {:e}",
+        d[13],
+        d[13] / expected - 1.0
     );
 
     // Elastica, alpha = 10, 16 elements: tip within 1e-3 L of the closed form.
