@@ -1,7 +1,8 @@
 //! The `shear` scene kind (a square network box, bottom edge clamped, top
 //! edge moved sideways): stress from reactions against the energy
 //! derivative, energy = work, the small-strain modulus below the affine
-//! bound and rising with concentration, and isotropy (x against y shear).
+//! bound and rising with concentration, isotropy (x against y shear over
+//! seeds) and orientation (one network turned by 90 degrees).
 
 use crate::common;
 
@@ -187,6 +188,74 @@ fn shear_along_x_and_y_gives_the_same_modulus() {
             k + 1,
             gx[k],
             gy[k]
+        );
+    }
+}
+
+/// Orientation: the same network turned by 90 degrees, `(x, y) -> (-y, x)`
+/// (exact in floating point), its prescribed displacements turned with it,
+/// so that the top edge moving along x becomes the left edge moving along
+/// y. Measured by the scene's own nominal stress (the turned box read as a
+/// box sheared along y), `G0 = tau / gamma` at 0.05 % is the original's to
+/// 1e-10 and the energy to 1e-12 for each of 3 networks; what can differ is
+/// the rounding of the turned chords' directions and the Newton iterates
+/// (measured: 2-5e-12 in `G0`, 1-3e-14 in the energy). The statistical
+/// test above checks another claim: that the generator makes networks
+/// alike along x and y.
+#[test]
+fn a_network_turned_by_90_degrees_has_the_same_modulus() {
+    use fibernet_core::frame::Frame;
+    use fibernet_core::loads::Loads;
+    use fibernet_core::model::FrameModel;
+    use fibernet_core::scene::network_box::{BoxLoad, BoxScene, Edge};
+    for seed in 1..=3 {
+        let SceneSpec::Shear(s) =
+            SceneSpec::from_toml(&shear(3.0, seed, "top", "max = 0.0005\nstep = 0.0005")).unwrap()
+        else {
+            unreachable!()
+        };
+        let original = BoxScene::build_with(&s.0, BoxLoad::Shear).unwrap();
+        let turn = |p: [f64; 2]| [-p[1], p[0]];
+        let frame = &original.model.frame;
+        let turned_frame = Frame {
+            nodes: frame.nodes.iter().map(|&p| turn(p)).collect(),
+            ..frame.clone()
+        };
+        let l = &original.model.loads;
+        let mut loads = Loads::default();
+        loads.ties = l.ties.clone();
+        for (&dof, &v) in &l.prescribed {
+            let (node, c) = (dof / 3, dof % 3);
+            let (ux, uy) = (
+                l.prescribed.get(&(3 * node)).copied(),
+                l.prescribed.get(&(3 * node + 1)).copied(),
+            );
+            let value = match (c, ux, uy) {
+                (0, _, Some(uy)) => -uy,
+                (1, Some(ux), _) => ux,
+                (2, _, _) => v,
+                _ => panic!("node {node}: only one translation prescribed"),
+            };
+            loads.prescribed.insert(dof, value);
+        }
+        assert!(l.forces.is_empty());
+        let mut turned = original.clone();
+        turned.model = FrameModel::new(turned_frame, loads).unwrap();
+        turned.spec.loaded_edge = Edge::Right;
+        let mut g0_energy = Vec::new();
+        for mut scene in [original, turned] {
+            let (gamma, m) = solve_scene(&mut scene);
+            g0_energy.push((m[0][0] / gamma[0], m[0][1]));
+        }
+        let ((g, e), (gt, et)) = (g0_energy[0], g0_energy[1]);
+        assert!(g > 0.0 && e > 0.0);
+        assert!(
+            ((gt - g) / g).abs() < 1e-10,
+            "seed {seed}: G0 {g} Pa, turned {gt} Pa"
+        );
+        assert!(
+            ((et - e) / e).abs() < 1e-12,
+            "seed {seed}: energy density {e}, turned {et}"
         );
     }
 }
