@@ -222,8 +222,10 @@ fn a_network_turned_by_90_degrees_has_the_same_modulus() {
             ..frame.clone()
         };
         let l = &original.model.loads;
-        let mut loads = Loads::default();
-        loads.ties = l.ties.clone();
+        let mut loads = Loads {
+            ties: l.ties.clone(),
+            ..Loads::default()
+        };
         for (&dof, &v) in &l.prescribed {
             let (node, c) = (dof / 3, dof % 3);
             let (ux, uy) = (
