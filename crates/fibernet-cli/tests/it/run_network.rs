@@ -298,6 +298,18 @@ fn solver_failure_keeps_converged_steps() {
         "the failed step follows the converged ones"
     );
     assert!(step > 1, "the arch carries load before it snaps");
+    // The converged steps are the path's first ones, each with its fields.
+    for (k, &x) in lf.iter().enumerate() {
+        assert!(
+            (x - (k + 1) as f64 / steps as f64).abs() < 1e-12,
+            "step {}: {x}",
+            k + 1
+        );
+    }
+    assert_eq!(
+        f.groups("scenes/arch-plain/fields").unwrap().len(),
+        lf.len()
+    );
     assert!(
         o.stderr.contains(&format!("step {step} of {steps}"))
             && o.stderr.contains("residual history"),

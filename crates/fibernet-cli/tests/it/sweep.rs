@@ -254,6 +254,9 @@ fn slurm_scripts_run_to_the_whole() {
     };
     for k in 1..=3 {
         bash("shards.sbatch", Some(k));
+        // Each task solved its own third of the 6 scenes, not all of them.
+        let shard = scripts.join(format!("shard-{k}.h5"));
+        assert_eq!(complete(&shard), 2, "shard {k}");
     }
     assert!(!out.exists(), "the file is the merge's");
     bash("merge.sbatch", None);

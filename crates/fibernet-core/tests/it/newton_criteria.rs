@@ -3,9 +3,9 @@
 //!
 //! - convergence needs the Newton decrement `|R . du| <= energy_rel |U|`
 //!   besides the residual test: with a force scale so large that the
-//!   residual test holds from the start, the decrement alone decides, and
-//!   the state returned meets it (checked here from `R` and `K` in closed
-//!   form) where a looser `energy_rel` stops earlier and does not;
+//!   residual test holds from the start, the decrement alone decides; the
+//!   accepted iterate meets it, and a looser `energy_rel` stops earlier at
+//!   an iterate that does not;
 //! - an exactly zero pivot (a singular tangent) is refactored as
 //!   `K + 1e-13 D`, and the solve goes on to the closed-form minimum (a
 //!   tangent singular along a direction the residual has no part in, as a
@@ -128,7 +128,10 @@ fn decrement(x: f64) -> f64 {
     r * r / (3.0 * x * x + 1.0)
 }
 
-fn solve(model: &mut Small, u: &mut [f64], energy_rel: f64) -> usize {
+/// Minimise from `u`: the iterations and the decrement `|R . du|` of the
+/// accepted iterate (Newton then takes that last step `du` before it
+/// returns, so the state returned is one quadratic step further).
+fn solve(model: &mut Small, u: &mut [f64], energy_rel: f64) -> (usize, f64) {
     let mut newton = Newton::new(NewtonOptions {
         tolerances: Tolerances {
             residual_rel: 1e-9,
@@ -137,7 +140,7 @@ fn solve(model: &mut Small, u: &mut [f64], energy_rel: f64) -> usize {
         ..NewtonOptions::default()
     });
     match newton.minimize(model, u) {
-        Ok(s) => s.counts.iterations,
+        Ok(s) => (s.counts.iterations, s.energy_change),
         Err(e) => panic!("{:?}", e.failure),
     }
 }
@@ -148,32 +151,30 @@ fn the_newton_decrement_decides_convergence_when_the_residual_test_holds_at_once
     let mut model = Small::new(1, quartic, 1e12);
     let root = quartic_root();
     assert!((root.powi(3) + root - 1.0).abs() < 1e-15);
+    let u_min = quartic(&[root]).0.abs();
     let mut tight = [0.0];
-    let it_tight = solve(&mut model, &mut tight, 1e-12);
-    let u = quartic(&tight).0.abs();
+    let (it_tight, dec_tight) = solve(&mut model, &mut tight, 1e-12);
+    // The accepted iterate's decrement (the solver's, and the closed form's
+    // at the state before the last step) meets the tight bound ...
+    assert!(dec_tight <= 1e-12 * u_min, "decrement {dec_tight:e}");
+    // ... and the state after the last quadratic step is the root to
+    // round-off (measured 2e-15).
     assert!(
-        decrement(tight[0]) <= 1e-12 * u,
-        "decrement {:e} against {:e}",
-        decrement(tight[0]),
-        1e-12 * u
-    );
-    // The decrement bounds the energy error, so the state error is about
-    // sqrt(2 * 1e-12 |U| / K): 3e-7 here.
-    assert!(
-        (tight[0] - root).abs() < 1e-6,
+        (tight[0] - root).abs() < 1e-13,
         "{} against {root}",
         tight[0]
     );
+    assert!(decrement(tight[0]) <= 1e-12 * u_min);
     let mut loose = [0.0];
-    let it_loose = solve(&mut model, &mut loose, 1e-3);
+    let (it_loose, dec_loose) = solve(&mut model, &mut loose, 1e-3);
     assert!(
         it_loose < it_tight,
         "the looser decrement stops earlier: {it_loose} against {it_tight} iterations"
     );
-    assert!(decrement(loose[0]) <= 1e-3 * quartic(&loose).0.abs());
+    assert!(dec_loose <= 1e-3 * u_min, "decrement {dec_loose:e}");
     assert!(
-        decrement(loose[0]) > 1e-12 * quartic(&loose).0.abs(),
-        "the loose state would have passed the tight decrement"
+        dec_loose > 1e-12 * u_min,
+        "the loose run's accepted iterate would have passed the tight decrement: {dec_loose:e}"
     );
 }
 
@@ -210,6 +211,10 @@ fn a_zero_pivot_is_shifted_and_newton_reaches_the_minimum() {
         (u[0] - 0.5).abs() < 1e-8 && (u[1] - 0.5).abs() < 1e-8,
         "minimum (1/2, 1/2), reached {u:?}"
     );
-    // The shift makes the zero pivot positive and no other negative.
+    // The shift makes the zero pivot positive and no other negative. The
+    // 1e-8 is not the convergence criteria's (along the null direction the
+    // energy is quartic: they bound x - y to about 1e-3) but the shifted
+    // 2 x 2 factor's exact arithmetic, which keeps x = y to round-off
+    // (measured 2.5e-14).
     assert_eq!(stats.final_negative_pivots, 0);
 }

@@ -15,17 +15,18 @@ use fibernet_core::solve::{solve_path, Newton, NewtonOptions, StepOptions};
 
 use crate::common::{material, random_frame, Rng};
 
-/// A 70 x 70 random frame (over 4 096 elements, so that its kernels are
-/// split), its top row moved by 0.3 um at full load.
+/// A 100 x 100 random frame (about 25 000 elements: its kernels split into
+/// up to 6 parts of at least `MIN_ELEMENTS`), its top row moved by 0.3 um at
+/// full load.
 fn big_model() -> FrameModel {
     let sec = material(0.125, fibernet_core::params::BeamTheory::Timoshenko).section();
-    let (frame, mut loads) = random_frame(70, 70, 1.0, sec, 11);
-    for i in 0..70u32 {
-        loads.prescribe(69 * 70 + i, 0, 0.3);
+    let (frame, mut loads) = random_frame(100, 100, 1.0, sec, 11);
+    for i in 0..100u32 {
+        loads.prescribe(99 * 100 + i, 0, 0.3);
     }
     let m = FrameModel::new(frame, loads).unwrap();
     assert!(
-        m.frame.n_elements() > MIN_ELEMENTS,
+        m.frame.n_elements() >= 6 * MIN_ELEMENTS,
         "{} elements",
         m.frame.n_elements()
     );
@@ -137,6 +138,11 @@ fn an_unchanged_state_reuses_its_kernels_and_a_changed_one_does_not() {
     f.set_load_factor(0.9);
     f.energy(&u3);
     let a = f.fields(&u3, 0.9);
+    assert_eq!(
+        f.evaluations().kernels,
+        1,
+        "the fields reused the energy's states"
+    );
     let b = big_model().fields(&u3, 0.9);
     let split = |v: &[fibernet_core::beam::EnergySplit]| {
         v.iter()

@@ -1,6 +1,7 @@
 //! A file streamed by the writer thread (`fibernet run`, `bench`, the
 //! Python package) holds what a file written at once from the record holds:
-//! every step's fields and every series to the bit.
+//! every step's fields, every series, the steps' statistics (timings left
+//! out), the mesh and the id sets, to the bit.
 
 use fibernet_core::record::SceneRecord;
 use fibernet_core::scene::SceneSpec;
@@ -74,6 +75,33 @@ fn a_streamed_file_holds_what_a_file_written_at_once_holds() {
         }
     }
     assert_eq!(bits(&a.load.values), bits(&b.load.values));
+    assert_eq!(a.steps.len(), b.steps.len());
+    for (x, y) in a.steps.iter().zip(&b.steps) {
+        assert_eq!(
+            (
+                x.load_factor.to_bits(),
+                x.energy.to_bits(),
+                x.residual.to_bits()
+            ),
+            (
+                y.load_factor.to_bits(),
+                y.energy.to_bits(),
+                y.residual.to_bits()
+            )
+        );
+        assert_eq!(
+            (x.iterations, x.levels, x.cuts),
+            (y.iterations, y.levels, y.cuts)
+        );
+    }
+    assert_eq!(a.limit_points.len(), b.limit_points.len());
+    assert_eq!(a.sets.len(), b.sets.len());
+    for (x, y) in a.sets.iter().zip(&b.sets) {
+        assert_eq!((&x.name, &x.values), (&y.name, &y.values));
+    }
+    assert_eq!(bits(&a.mesh.nodes.concat()), bits(&b.mesh.nodes.concat()));
+    assert_eq!(a.mesh.connectivity, b.mesh.connectivity);
+    assert_eq!(a.failure.is_some(), b.failure.is_some());
     assert_eq!(a.measures.len(), b.measures.len());
     for (x, y) in a.measures.iter().zip(&b.measures) {
         assert_eq!((&x.name, bits(&x.values)), (&y.name, bits(&y.values)));
