@@ -2,6 +2,7 @@
 //! them, and the test threads share the files' tests (`cargo test --test it
 //! <file>::<test>` runs one).
 
+mod affine_lattice;
 mod assembly_generic;
 mod beam_kernel;
 mod closed_form;
