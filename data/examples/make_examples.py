@@ -74,7 +74,7 @@ def main():
         "material": {**MAT, "radius_um": 0.05, "beam": "timoshenko"},
         "prescribed": [{"node": 0, "ux": 0.0, "uy": 0.0}, {"node": m, "ux": 0.0, "uy": 0.0}],
         "forces": [{"node": m // 2, "fy": -133.0}], "steps": 10},
-        "Shallow pinned arch under an apex load of 1.5 times its limit load (88.7 pN): snaps through to the inverted shape")
+        "Shallow pinned arch under an apex load of 1.49 times its limit load (89.5 pN under displacement control of the apex in 0.01 um steps; 88.7 pN in 0.025 um steps): snaps through to the inverted shape")
 
     rng = random.Random(21)
     nx = ny = 5

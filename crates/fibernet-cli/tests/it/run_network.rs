@@ -168,6 +168,47 @@ fn examples_match_closed_form() {
     assert!(d[31] < -1.0, "apex {}", d[31]);
     let attrs = f.attrs("scenes/snap-through-arch").unwrap();
     assert_eq!(attr_str(&attrs, "status").as_deref(), Some("complete"));
+    // Its snap against the limit load: the force path's first limit point
+    // (between the last stable state and the one the flow reached) holds
+    // the largest apex force of the same arch under displacement control
+    // of its apex (0.01 um steps), its snap load (measured 89.52 pN in
+    // [89.36, 89.77] pN). The 2e-3 allows for the samples' maximum lying
+    // below the true one.
+    let before = f
+        .f64s("scenes/snap-through-arch/limit_points/load_factor_before")
+        .unwrap()
+        .0;
+    let after = f
+        .f64s("scenes/snap-through-arch/limit_points/load_factor")
+        .unwrap()
+        .0;
+    assert!(!before.is_empty(), "the force path crosses a limit point");
+    let p_full = 133.0;
+    let (p_before, p_after) = (before[0] * p_full, after[0] * p_full);
+    let mut dc: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(examples().join("snap-through-arch.json")).unwrap(),
+    )
+    .unwrap();
+    dc.as_object_mut().unwrap().remove("forces");
+    dc["prescribed"]
+        .as_array_mut()
+        .unwrap()
+        .push(serde_json::json!({"node": 10, "uy": -1.25}));
+    dc["steps"] = 125.into();
+    let dc_path = dir.join("arch-dc.json");
+    std::fs::write(&dc_path, dc.to_string()).unwrap();
+    let g = run(&dc_path, &dir.join("arch-dc.h5"));
+    let apex_force: Vec<f64> = (0..125)
+        .map(|k| -g.f64s(&field_path("arch-dc", k, "reaction")).unwrap().0[31])
+        .collect();
+    let k = (1..apex_force.len())
+        .find(|&k| apex_force[k] < apex_force[k - 1])
+        .expect("the arch has a limit point under displacement control");
+    let p_snap = apex_force[k - 1];
+    assert!(
+        p_before <= p_snap * (1.0 + 2e-3) && p_snap <= p_after * (1.0 + 2e-3),
+        "snap load {p_snap} pN outside the force path's limit point [{p_before}, {p_after}] pN"
+    );
 
     // Random frame: Newton and FIRE agree on the energy (1e-6).
     let f = run(
