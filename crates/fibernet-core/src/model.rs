@@ -355,8 +355,9 @@ pub struct FrameModel {
     fext: Vec<f64>,
     fext_norm: f64,
     net: Vec<f64>,
-    /// The corotational state of every element in the last evaluation
-    /// (scratch for the parallel kernels, [`crate::parallel`]).
+    /// The corotational state of every element in the last evaluation,
+    /// filled by the kernels ([`crate::parallel`]) and reused while the
+    /// displacement is unchanged.
     states: Vec<BeamState>,
     /// The energy of every element in the last evaluation, pN um.
     energies: Vec<f64>,

@@ -13,7 +13,8 @@
 //! 2-core machine the project is measured on: parts that own contiguous
 //! node and value ranges (each entry still summed in element order) share a
 //! third of a network's elements, since node numbers do not follow space,
-//! and the run was no faster (BENCHMARKS, "Parallel assembly").
+//! and the run was no faster (docs/history/benchmarks-log.md, "Parallel
+//! assembly, measured").
 //!
 //! The number of threads is scoped to the calling thread: a scene that runs
 //! alone (`fibernet run`, `bench`, `sweep -j 1`, the Python package) asks
