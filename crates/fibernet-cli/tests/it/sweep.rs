@@ -123,10 +123,20 @@ fn only_and_smallest_first_then_the_rest() {
 
 /// Kill the sweep after its first committed scene: the file opens, keeps
 /// that scene, and resuming gives the same scenes as an uninterrupted run.
+///
+/// The kill follows a file event, not a timer. The scenes run smallest
+/// first in a region large enough (45 um margins) that the first commit
+/// comes after about 0.1 s while the five scenes after it take about 2 s
+/// (measured on 2 cores): the poll, every 5 ms, would have to stall for
+/// that long for every scene to commit before the kill.
 #[test]
 fn kill_and_resume_equals_uninterrupted() {
     let dir = scratch("sweep", "kill");
-    let spec = write_sweep(&dir, "s.toml", SWEEP);
+    let spec = write_sweep(
+        &dir,
+        "s.toml",
+        &SWEEP.replace("margin_um = 16.0", "margin_um = 45.0"),
+    );
     let full = dir.join("full.h5");
     assert_eq!(sweep(&spec, &full, &["-j", "1"]).0, 0);
     let out = dir.join("killed.h5");
@@ -139,6 +149,7 @@ fn kill_and_resume_equals_uninterrupted() {
             "-q",
             "-j",
             "1",
+            "--smallest-first",
         ])
         .stderr(Stdio::null())
         .spawn()
@@ -156,7 +167,7 @@ fn kill_and_resume_equals_uninterrupted() {
     let after_kill = complete(&out);
     assert!(
         (1..6).contains(&after_kill),
-        "killed too late to test: {after_kill} complete"
+        "killed after every scene committed (the poll stalled for seconds): {after_kill} complete"
     );
     let (code, err) = sweep(&spec, &out, &["-j", "2"]);
     assert_eq!(code, 0, "{err}");

@@ -71,6 +71,40 @@ fn density_and_crosslink_spacing() {
     assert!((spacing / expected - 1.0).abs() < 0.05, "spacing {spacing}");
 }
 
+/// The generator's orientations are uniform (the network is isotropic).
+/// For `n` directions uniform in `[0, pi)`, the circular moments
+/// `Q_m = <exp(i m theta)>` for `m = 2, 4` have mean 0 and independent real
+/// and imaginary parts of variance `1 / (2 n)`, so `2 n (|Q_2|^2 + |Q_4|^2)`
+/// is chi-squared with 4 degrees of freedom: it exceeds 40 with probability
+/// `e^-20 21 = 4e-8`, so no change of the random stream flips this test.
+/// `Q_2` measures a preferred direction, `Q_4` a preference for two
+/// perpendicular ones (which `Q_2` misses). At the 400 000 fibers of a
+/// 2 mm box the bound is `|Q| < 0.007`: drawing `theta = pi u^1.03` instead of
+/// `pi u` (`|Q_2| = 0.013`) fails it. The domain is square, so clipping keeps
+/// the moments' mean at 0 (a quarter turn and a mirror map it to itself).
+#[test]
+fn fiber_orientations_are_uniform() {
+    let w = 2000.0;
+    let fibers = mikado::generate(w, w, 10.0, 1.0, 5);
+    let n = fibers.len() as f64;
+    let mut q = [[0.0f64; 2]; 2];
+    for f in &fibers {
+        let theta = (f.p1[1] - f.p0[1]).atan2(f.p1[0] - f.p0[0]);
+        for (k, m) in [2.0, 4.0].into_iter().enumerate() {
+            q[k][0] += (m * theta).cos() / n;
+            q[k][1] += (m * theta).sin() / n;
+        }
+    }
+    let chi2 = 2.0 * n * q.iter().flatten().map(|x| x * x).sum::<f64>();
+    println!(
+        "{n} fibers: |Q2| {:.2e}, |Q4| {:.2e}, chi2(4) {chi2:.2}",
+        q[0][0].hypot(q[0][1]),
+        q[1][0].hypot(q[1][1])
+    );
+    assert!(n > 3.9e5, "{n} fibers");
+    assert!(chi2 < 40.0, "chi2 {chi2} of the moments {q:?}");
+}
+
 /// The binned crossing search finds exactly the crossings of an all-pairs
 /// search on a small network.
 #[test]

@@ -1,8 +1,9 @@
 //! The `shear` scene kind (a square network box, bottom edge clamped, top
 //! edge moved sideways): stress from reactions against the energy
 //! derivative, energy = work, the small-strain modulus below the affine
-//! bound and rising with concentration, isotropy (x against y shear over
-//! seeds) and orientation (one network turned by 90 degrees).
+//! bound and rising with concentration, and orientation (one network
+//! turned by 90 degrees gives the same modulus). The generator's isotropy
+//! is tested on its orientations (`networks.rs`), not on moduli over seeds.
 
 use crate::common;
 
@@ -136,7 +137,15 @@ fn mean_std(x: &[f64]) -> (f64, f64) {
 }
 
 /// `G0` below the affine bound `rho E A / (8 h_ref)` for every network, and
-/// its mean over 4 seeds rising from 2 to 5 mg/ml by more than its spread.
+/// rising with concentration from 2 to 5 mg/ml: the mean of `ln G0` over
+/// 4 seeds rises from each concentration to the next by more than 3
+/// standard errors of the difference (Welch's, from the seeds' spread of
+/// `ln G0`). Measured: geometric means 19, 991, 5 098 and 13 237 Pa, the
+/// rises 18, 7.5 and 11 standard errors; the bound fails only if a new
+/// random stream made the seeds' spread some 2.5 times larger than its
+/// expectation (probability below 1e-3 for 4 seeds). `G0` grows like a power of the
+/// concentration, so the logarithm is the scale on which seeds spread
+/// alike at every concentration.
 #[test]
 fn small_strain_modulus_is_below_affine_and_rises_with_concentration() {
     let mut means = Vec::new();
@@ -148,46 +157,26 @@ fn small_strain_modulus_is_below_affine_and_rises_with_concentration() {
                     g > 0.0 && g < affine,
                     "{c} mg/ml seed {seed}: G0 {g} Pa vs affine {affine} Pa"
                 );
-                g
+                g.ln()
             })
             .collect();
-        means.push((c, mean_std(&g)));
+        let (m, sd) = mean_std(&g);
+        println!(
+            "{c} mg/ml: G0 {:.0} Pa (geometric mean), ln G0 {m:.3} +- {sd:.3} over 4 seeds",
+            m.exp()
+        );
+        means.push((c, (m, sd)));
     }
     for w in means.windows(2) {
         let ((c0, (m0, s0)), (c1, (m1, s1))) = (w[0], w[1]);
-        assert!(
-            m1 - m0 > s0.max(s1),
-            "G0 {m0} +- {s0} Pa at {c0} mg/ml, {m1} +- {s1} Pa at {c1} mg/ml"
+        let se = (s0 * s0 / 4.0 + s1 * s1 / 4.0).sqrt();
+        println!(
+            "{c0} -> {c1} mg/ml: ln G0 rises {:.1} standard errors",
+            (m1 - m0) / se
         );
-    }
-}
-
-/// Isotropy: each of 8 networks sheared along x (top edge moving) and
-/// along y (right edge moving, the box turned by 90 degrees with its
-/// load): the two means of `G0` within the standard error of the 8-seed
-/// spread (times 2.5), and each network's two moduli within twice the
-/// spread (measured: means 1075 and 1052 Pa, spread 320 Pa, the largest
-/// difference of one network 580 Pa).
-#[test]
-fn shear_along_x_and_y_gives_the_same_modulus() {
-    let (gx, gy): (Vec<f64>, Vec<f64>) = (1..=8)
-        .map(|seed| (g0(3.0, seed, "top").0, g0(3.0, seed, "right").0))
-        .unzip();
-    let both: Vec<f64> = gx.iter().chain(&gy).copied().collect();
-    let (_, spread) = mean_std(&both);
-    let (mx, _) = mean_std(&gx);
-    let (my, _) = mean_std(&gy);
-    assert!(
-        (mx - my).abs() < 2.5 * spread / 8f64.sqrt(),
-        "mean G0 along x {mx} Pa, along y {my} Pa, seed spread {spread} Pa"
-    );
-    for k in 0..8 {
         assert!(
-            (gx[k] - gy[k]).abs() < 2.0 * spread,
-            "seed {}: G0 {} (x) vs {} (y), seed spread {spread} Pa",
-            k + 1,
-            gx[k],
-            gy[k]
+            m1 - m0 > 3.0 * se,
+            "ln G0 {m0} +- {s0} at {c0} mg/ml, {m1} +- {s1} at {c1} mg/ml (standard error {se})"
         );
     }
 }
