@@ -46,6 +46,10 @@ def main():
     with tempfile.TemporaryDirectory() as d:
         out = os.path.join(d, "buckling.h5")
         subprocess.run([BIN, "run", "--network", example, "-o", out, "-q"], check=True)
+        # docs/file-layout.md: superblock version 3 (HDF5 1.10 or newer).
+        with open(out, "rb") as raw:
+            head = raw.read(9)
+        check("superblock v3", head[:8] == b"\x89HDF\r\n\x1a\n" and head[8] == 3, repr(head))
         with h5py.File(out, "r") as f:
             for a in ["format", "fibernet_version", "created", "command"]:
                 check(f"root attr {a} is str", isinstance(f.attrs[a], str), repr(f.attrs.get(a)))
@@ -107,6 +111,9 @@ def main():
                 check(f"{name} dtype", ds.dtype == dtype, f"{ds.dtype} != {dtype}")
             check("field groups", sorted(g["fields"].keys()) == [f"{k:04d}" for k in range(s)])
             check("displacement chunked", g["fields/0000/displacement"].chunks == (n, 2))
+            check("fields deflated", all(g[f"fields/0000/{k}"].compression == "gzip"
+                                         for k in g["fields/0000"].keys()),
+                  repr([(k, g[f"fields/0000/{k}"].compression) for k in g["fields/0000"].keys()]))
             methods = g["steps/method"].asstr()[:]
             check("method strings", list(methods) == ["newton"] * s, repr(methods[:3]))
             check("units attr", g["fields/0000/energy"].attrs["units"] == "pN um")
@@ -128,6 +135,11 @@ def main():
             # Reactions balance: base and tip axial forces are equal and opposite.
             r = np.stack([g[f"fields/{k:04d}/reaction"][:] for k in range(s)])
             check("equilibrium", np.allclose(r[:, 0, 0] + r[:, 16, 0], 0, atol=1e-9 * np.abs(r[:, 0, 0]).max()))
+            # Reactions are zero but at the prescribed DOFs (this example has no loads).
+            held = np.zeros((n, 3), dtype=bool)
+            for node, dof in g["mesh/prescribed"][:]:
+                held[node, dof] = True
+            check("reaction zero elsewhere", bool((r[:, ~held] == 0.0).all()) and bool((r[:, held] != 0.0).any()))
             check("no failure group", "failure" not in g)
             lp = g["limit_points"]
             check("limit point count", int(g.attrs["limit_points_total"]) == lp["step"].shape[0]
@@ -136,11 +148,32 @@ def main():
             check("path error in [0, tolerance]", bool(((g["steps/path_error"][:] >= 0)
                   & (g["steps/path_error"][:] <= json.loads(g.attrs["params"])["solver"]["stepping"]["path_tolerance"])).all()))
         xdmf_checks(out, "euler-buckling")
+    limit_point_checks()
     scene_checks()
     large_chunk_checks()
     sweep_checks()
     print(f"{passed} passed, {failed} failed")
     return 1 if failed else 0
+
+
+def limit_point_checks():
+    """The arch snaps once: `limit_points/step` is 1-based, its step counted
+    in `steps/limit_points`, and its last stable load factor lies in that
+    step's increment."""
+    example = os.path.join(ROOT, "data", "examples", "snap-through-arch.json")
+    with tempfile.TemporaryDirectory() as d:
+        out = os.path.join(d, "arch.h5")
+        subprocess.run([BIN, "run", "--network", example, "-o", out, "-q"], check=True)
+        with h5py.File(out, "r") as f:
+            g = f["scenes/snap-through-arch"]
+            lf = g["steps/load_factor"][:]
+            counted = g["steps/limit_points"][:]
+            steps = g["limit_points/step"][:]
+            check("arch limit points", len(steps) == 1 == int(counted.sum()), repr(steps))
+            for k, before in zip(steps, g["limit_points/load_factor_before"][:]):
+                check("limit point step 1-based", 1 <= k <= len(lf) and counted[k - 1] == 1, f"{k}, {counted}")
+                low = lf[k - 2] if k >= 2 else 0.0
+                check("limit point inside its step", low <= before <= lf[k - 1], f"{low} {before} {lf[k - 1]}")
 
 
 SCENE = """

@@ -81,6 +81,45 @@ max = 0.1
 step = 0.05
 "#;
 
+/// A shear box of 10 um fibers with 20 000 output steps.
+const SHEAR_BOX: &str = r#"
+kind = "shear"
+[domain]
+width_um = 100.0
+height_um = 100.0
+[network]
+concentration_mg_ml = 3.0
+[strain]
+max = 0.5
+step = 0.000025
+"#;
+
+/// A shear box of 10 um fibers 90 um wide.
+const SHEAR_NARROW: &str = r#"
+kind = "shear"
+[domain]
+width_um = 90.0
+height_um = 90.0
+[network]
+concentration_mg_ml = 3.0
+[strain]
+max = 0.1
+step = 0.05
+"#;
+
+/// A shear box that is not square.
+const SHEAR_OBLONG: &str = r#"
+kind = "shear"
+[domain]
+width_um = 120.0
+height_um = 100.0
+[network]
+concentration_mg_ml = 3.0
+[strain]
+max = 0.1
+step = 0.05
+"#;
+
 /// The smoke sweep, a valid input for `sweep`.
 const SWEEP: &str = include_str!("../../../../data/sweeps/smoke.toml");
 
@@ -131,6 +170,32 @@ const ROWS: &[Row] = &[
         base: SWEEP,
         extra: "",
         says: "-j must be at most",
+    },
+    Row {
+        // The rule's reason, 4 per core, is in the message.
+        args: &["sweep", "SCENE", "-o", "OUT", "-j", "100000"],
+        base: SWEEP,
+        extra: "",
+        says: "(4 per core on this machine's",
+    },
+    Row {
+        // 0.5 / 2.5e-5 = 20 000 output steps, twice the most.
+        args: &["run", "SCENE", "-o", "OUT", "-q"],
+        base: SHEAR_BOX,
+        extra: "",
+        says: "strain.step: must give at most 10000 steps",
+    },
+    Row {
+        args: &["run", "SCENE", "-o", "OUT", "-q"],
+        base: SHEAR_NARROW,
+        extra: "",
+        says: "domain.width_um: must be at least ten fiber lengths (100 um) for a shear box, got 90",
+    },
+    Row {
+        args: &["run", "SCENE", "-o", "OUT", "-q"],
+        base: SHEAR_OBLONG,
+        extra: "",
+        says: "domain: a shear box is square, got 120 x 100 um",
     },
     Row {
         args: &["run", "SCENE", "-o", "OUT", "-q"],
@@ -458,4 +523,30 @@ fn export_of_a_refined_scene_is_refused() {
     assert_eq!(code, 1, "{err}");
     assert!(err.contains("network.refine"), "{err}");
     assert!(!out.exists());
+}
+
+/// A usage error (an unknown option, a missing argument) exits with 2, as
+/// the README's exit codes say, before any work.
+#[test]
+fn usage_errors_exit_with_2() {
+    let dir = scratch("refusals", "usage");
+    let scene = dir.join("s.toml");
+    std::fs::write(&scene, SCENE).unwrap();
+    let out = dir.join("o.h5");
+    for args in [
+        vec![
+            "run",
+            scene.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--no-such-option",
+        ],
+        vec!["run", scene.to_str().unwrap()],
+        vec!["no-such-command"],
+    ] {
+        let (code, err) = fibernet(&args);
+        assert_eq!(code, 2, "{args:?}: exit {code}: {err}");
+        assert!(err.contains("Usage"), "{args:?}: {err}");
+        assert!(!out.exists(), "{args:?}: an output was written");
+    }
 }

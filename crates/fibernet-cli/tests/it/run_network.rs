@@ -339,6 +339,19 @@ fn solver_failure_keeps_converged_steps() {
         "the failed step follows the converged ones"
     );
     assert!(step > 1, "the arch carries load before it snaps");
+    // The message names the scene, the step, the load factors and the
+    // residual history (README, exit codes).
+    for part in [
+        format!("arch-plain: solver failed at step {step} of {steps}"),
+        format!(
+            "(load factor {:.6}; last converged {:.6}",
+            step as f64 / 10.0,
+            lf[lf.len() - 1]
+        ),
+        "residual history [".to_string(),
+    ] {
+        assert!(o.stderr.contains(&part), "`{part}` not in {}", o.stderr);
+    }
     // The converged steps are the path's first ones, each with its fields.
     for (k, &x) in lf.iter().enumerate() {
         assert!(
