@@ -4,17 +4,20 @@
 //! on a thread of their own while the calling thread, the GIL released,
 //! checks Python's signals every 50 ms: Ctrl-C starts no further scene
 //! (those being solved finish and are written), then raises
-//! `KeyboardInterrupt`; a rerun resumes.
+//! `KeyboardInterrupt`; a rerun resumes. `on_scene`, a callable, receives a
+//! dictionary as each scene's solve ends (on the scene's thread, the GIL
+//! taken): progress in a notebook, or a stop (an exception it raises starts
+//! no further scene and is raised when the run ends).
 
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
 use fibernet_store::write::FileMeta;
 use fibernet_sweep::plan::{Shard, SweepSpec};
 use fibernet_sweep::reproduce::Reproduce;
-use fibernet_sweep::schedule::{run_sweep, RunOptions};
+use fibernet_sweep::schedule::{run_sweep, RunOptions, SceneDone, SceneHook};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -57,6 +60,47 @@ fn interruptible<T: Send>(
     Ok((out, signal))
 }
 
+/// The first exception an `on_scene` callable raised.
+type HookError = Arc<Mutex<Option<PyErr>>>;
+
+/// The sweep's hook calling `on_scene` with a dictionary of the scene
+/// (`id`, `status`, `steps`, `steps_requested`, `wall_time_s`, `finished`,
+/// `to_solve`); an exception it raises sets `stop` and is kept in `error`.
+fn scene_hook(
+    on_scene: Option<Py<PyAny>>,
+    stop: Arc<AtomicBool>,
+    error: HookError,
+) -> Option<SceneHook> {
+    let f = on_scene?;
+    Some(SceneHook(Arc::new(move |d: &SceneDone<'_>| {
+        Python::attach(|py| {
+            let call = || -> PyResult<()> {
+                let x = PyDict::new(py);
+                x.set_item("id", d.id)?;
+                x.set_item("status", d.status.as_str())?;
+                x.set_item("steps", d.steps)?;
+                x.set_item("steps_requested", d.steps_requested)?;
+                x.set_item("wall_time_s", d.wall_time_s)?;
+                x.set_item("finished", d.finished)?;
+                x.set_item("to_solve", d.to_solve)?;
+                f.call1(py, (x,))?;
+                Ok(())
+            };
+            if let Err(e) = call() {
+                stop.store(true, Ordering::Relaxed);
+                let mut slot = error.lock().unwrap_or_else(|p| p.into_inner());
+                slot.get_or_insert(e);
+            }
+        })
+    })))
+}
+
+/// The run's outcome as Python sees it: the signal's exception first, then
+/// the `on_scene` callable's.
+fn raised(signal: Option<PyErr>, error: &HookError) -> Option<PyErr> {
+    signal.or_else(|| error.lock().unwrap_or_else(|p| p.into_inner()).take())
+}
+
 /// The preset names of `reproduce`.
 #[pyfunction]
 pub fn presets() -> Vec<&'static str> {
@@ -79,7 +123,7 @@ pub fn preset_text(name: &str) -> PyResult<String> {
 /// Run the sweep file text `sweep_toml` into the result file `out`
 /// (resumed where it holds complete scenes); a summary.
 #[pyfunction]
-#[pyo3(signature = (sweep_toml, out, jobs=None, quiet=true, max_memory_gb=8.0, only=None, shard=None, smallest_first=false, command=String::new()))]
+#[pyo3(signature = (sweep_toml, out, jobs=None, quiet=true, max_memory_gb=8.0, only=None, shard=None, smallest_first=false, command=String::new(), on_scene=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn sweep<'py>(
     py: Python<'py>,
@@ -92,6 +136,7 @@ pub fn sweep<'py>(
     shard: Option<String>,
     smallest_first: bool,
     command: String,
+    on_scene: Option<Py<PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let jobs = check(jobs, max_memory_gb)?;
     fibernet_sweep::limits::output("out", &out).map_err(pyo3::exceptions::PyOSError::new_err)?;
@@ -106,6 +151,7 @@ pub fn sweep<'py>(
         command,
         config_json: spec.canonical_json(),
     };
+    let error = HookError::default();
     let (s, signal) = interruptible(py, |stop| {
         let opts = RunOptions {
             jobs,
@@ -114,12 +160,13 @@ pub fn sweep<'py>(
             max_memory_gb,
             smallest_first,
             only,
+            on_scene: scene_hook(on_scene, stop.clone(), error.clone()),
             stop: Some(stop),
         };
         run_sweep(&spec, &out, opts, &meta)
     })?;
     let s = s.map_err(convert::sweep)?;
-    if let Some(e) = signal {
+    if let Some(e) = raised(signal, &error) {
         return Err(e);
     }
     let d = PyDict::new(py);
@@ -144,7 +191,7 @@ pub fn sweep<'py>(
 /// `fibernet reproduce` on the sweep text `sweep_toml` into the folder
 /// `out` (`None`: `reproduce-<sweep name>`); a summary with the claims.
 #[pyfunction]
-#[pyo3(signature = (sweep_toml, out=None, jobs=None, quiet=true, max_memory_gb=8.0, include_saddles=false, beside=None, command=String::new()))]
+#[pyo3(signature = (sweep_toml, out=None, jobs=None, quiet=true, max_memory_gb=8.0, include_saddles=false, beside=None, command=String::new(), on_scene=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn reproduce<'py>(
     py: Python<'py>,
@@ -156,8 +203,10 @@ pub fn reproduce<'py>(
     include_saddles: bool,
     beside: Option<PathBuf>,
     command: String,
+    on_scene: Option<Py<PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let jobs = check(jobs, max_memory_gb)?;
+    let error = HookError::default();
     let (done, signal) = interruptible(py, |stop| {
         let r = Reproduce {
             sweep_toml,
@@ -168,11 +217,12 @@ pub fn reproduce<'py>(
             beside: beside.as_deref(),
             quiet,
             command,
+            on_scene: scene_hook(on_scene, stop.clone(), error.clone()),
             stop: Some(stop),
         };
         fibernet_sweep::reproduce::reproduce(&r, &mut |_| {})
     })?;
-    if let Some(e) = signal {
+    if let Some(e) = raised(signal, &error) {
         return Err(e);
     }
     let done = done.map_err(convert::sweep)?;

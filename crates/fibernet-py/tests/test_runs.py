@@ -56,6 +56,44 @@ def test_reproduce_smoke_writes_the_report(tmp_path):
         assert len(f["scenes"]) == done["total"]
 
 
+def test_on_scene_reports_each_scene_and_its_exception_stops_the_sweep(tmp_path):
+    import pytest
+
+    sweep = tmp_path / "four.toml"
+    sweep.write_text(TINY.replace("seeds = [1]", "seeds = [1, 2]"))
+    out = tmp_path / "four.h5"
+    seen = []
+
+    def stop_after_first(d):
+        seen.append(d)
+        raise KeyboardInterrupt
+
+    # The callable runs before the scene's thread takes its next scene: one
+    # scene, whatever the scenes' times.
+    with pytest.raises(KeyboardInterrupt):
+        fibernet.sweep(sweep, out, jobs=1, on_scene=stop_after_first)
+    assert len(seen) == 1 and fibernet.scenes(out) == [seen[0]["id"]]
+    d = seen[0]
+    stopped_id = d["id"]
+    assert (d["status"], d["finished"], d["to_solve"]) == ("complete", 1, 4)
+    assert d["steps"] == d["steps_requested"] == 2 and d["wall_time_s"] > 0
+    seen.clear()
+    rest = fibernet.sweep(sweep, out, jobs=1, on_scene=seen.append)
+    assert (rest["completed"], rest["skipped"]) == (3, 1)
+    assert [(d["finished"], d["to_solve"]) for d in seen] == [(1, 3), (2, 3), (3, 3)]
+    assert sorted(fibernet.scenes(out)) == sorted([d["id"] for d in seen] + [stopped_id])
+
+
+def test_jobs_are_limited_to_4_per_core(tmp_path):
+    import pytest
+
+    sweep = tmp_path / "tiny.toml"
+    sweep.write_text(TINY)
+    with pytest.raises(ValueError, match=r"jobs must be at most \d+ \(4 per core on this machine's \d+\), got 100000"):
+        fibernet.sweep(sweep, tmp_path / "t.h5", jobs=100000)
+    assert not (tmp_path / "t.h5").exists()
+
+
 def test_ctrl_c_stops_a_sweep_between_scenes_and_a_rerun_resumes(tmp_path):
     import signal
 

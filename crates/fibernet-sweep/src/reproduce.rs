@@ -38,6 +38,8 @@ pub struct Reproduce<'a> {
     /// Set by the caller to start no further scene ([`RunOptions::stop`]):
     /// the run then ends after the sweep with [`SweepError::Interrupted`].
     pub stop: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
+    /// Called as each scene's solve ends ([`RunOptions::on_scene`]).
+    pub on_scene: Option<crate::schedule::SceneHook>,
 }
 
 /// What a reproduce run did.
@@ -96,6 +98,7 @@ pub fn reproduce(r: &Reproduce<'_>, log: &mut dyn FnMut(&str)) -> Result<Reprodu
             smallest_first: false,
             only: None,
             stop: r.stop.clone(),
+            on_scene: r.on_scene.clone(),
         },
         &meta,
     )?;

@@ -71,6 +71,42 @@ pub struct RunOptions {
     /// finish and are written; a rerun resumes): the Python package sets it
     /// on Ctrl-C. None: run to the end.
     pub stop: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
+    /// Called as each scene's solve ends ([`SceneHook`]); None: nothing.
+    pub on_scene: Option<SceneHook>,
+}
+
+/// A scene whose solve has just ended, as a [`SceneHook`] sees it.
+#[derive(Debug, Clone, Copy)]
+pub struct SceneDone<'a> {
+    /// The scene's id.
+    pub id: &'a str,
+    /// Complete or failed.
+    pub status: Status,
+    /// Converged output steps.
+    pub steps: usize,
+    /// Output steps of the scene's path.
+    pub steps_requested: usize,
+    /// The scene's solve, s.
+    pub wall_time_s: f64,
+    /// Scenes of this run whose solve has ended, this one included.
+    pub finished: usize,
+    /// Scenes this run solves (selected and not already complete).
+    pub to_solve: usize,
+}
+
+/// A caller's function of each finished scene: progress (the Python
+/// package's `on_scene`), or a stop decided per scene. It runs on the
+/// scene's worker thread after the solve and before the worker takes its
+/// next scene, so setting [`RunOptions::stop`] in it starts no further
+/// scene on that worker (with `jobs = 1`, none at all). The scene is
+/// written after it returns.
+#[derive(Clone)]
+pub struct SceneHook(pub std::sync::Arc<dyn Fn(&SceneDone<'_>) + Send + Sync>);
+
+impl std::fmt::Debug for SceneHook {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("SceneHook(..)")
+    }
 }
 
 /// What a sweep run did.
@@ -214,11 +250,14 @@ pub fn run_sweep(
     let precision = spec.output().field_precision;
     let mut write_error = None;
     let stop = opts.stop.as_deref();
+    let on_scene = opts.on_scene.as_ref();
     let started = std::sync::atomic::AtomicUsize::new(0);
+    let finished = std::sync::atomic::AtomicUsize::new(0);
     std::thread::scope(|scope| {
         let progress = &progress;
         let todo = &todo;
         let started = &started;
+        let finished = &finished;
         scope.spawn(move || {
             // A work queue in `todo` order (largest first): every pool thread
             // takes the next scene when it finishes one.
@@ -258,6 +297,19 @@ pub fn run_sweep(
                             )
                         })
                         .unwrap_or_else(|e| build_failed(&p.id, &p.spec, &e));
+                        if let Some(hook) = on_scene {
+                            (hook.0)(&SceneDone {
+                                id: &p.id,
+                                status: res.status(),
+                                steps: res.steps.len(),
+                                steps_requested: res.steps_requested,
+                                wall_time_s: res.wall_time_s,
+                                finished: finished
+                                    .fetch_add(1, std::sync::atomic::Ordering::Relaxed)
+                                    + 1,
+                                to_solve: todo.len(),
+                            });
+                        }
                         if tx.send(Msg::Done(Box::new((p.clone(), res, sp)))).is_err() {
                             break;
                         }

@@ -70,6 +70,7 @@ pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
             quiet: false,
             command: std::env::args().collect::<Vec<_>>().join(" "),
             stop: None,
+            on_scene: None,
         },
         &mut |line| eprintln!("{line}"),
     )

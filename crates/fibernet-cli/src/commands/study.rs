@@ -95,6 +95,7 @@ pub fn run(args: StudyArgs) -> Result<ExitCode> {
                     smallest_first: args.smallest_first,
                     only: args.only.clone(),
                     stop: None,
+                    on_scene: None,
                 },
                 &FileMeta {
                     command: std::env::args().collect::<Vec<_>>().join(" "),

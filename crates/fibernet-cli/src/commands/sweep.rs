@@ -125,6 +125,7 @@ pub fn run(args: SweepArgs) -> Result<ExitCode> {
         smallest_first: args.smallest_first,
         only: args.only.clone(),
         stop: None,
+        on_scene: None,
     };
     let s = run_sweep(&spec, &args.output, opts, &meta)
         .with_context(|| format!("sweep {}", spec.name()))?;

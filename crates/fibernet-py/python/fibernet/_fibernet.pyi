@@ -90,6 +90,7 @@ def sweep(
     shard: Optional[str] = None,
     smallest_first: bool = False,
     command: str = "",
+    on_scene: Optional[Callable[[Dict[str, Any]], Any]] = None,
 ) -> Dict[str, Any]: ...
 def reproduce(
     sweep_toml: str,
@@ -100,6 +101,7 @@ def reproduce(
     include_saddles: bool = False,
     beside: Optional[_Path] = None,
     command: str = "",
+    on_scene: Optional[Callable[[Dict[str, Any]], Any]] = None,
 ) -> Dict[str, Any]: ...
 def presets() -> List[str]: ...
 def preset_text(name: str) -> str: ...

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import os
 import pathlib
-from typing import Any, Dict, List, Optional, Union
+from typing import Any, Callable, Dict, List, Optional, Union
 
 from . import _fibernet
 
@@ -27,6 +27,7 @@ def sweep(
     shard: Optional[str] = None,
     smallest_first: bool = False,
     max_memory_gb: float = 8.0,
+    on_scene: Optional[Callable[[Dict[str, Any]], Any]] = None,
 ) -> Dict[str, Any]:
     """Run the sweep file ``path`` into the result file ``out`` with
     ``jobs`` scenes at once (default: the cores; at most 4 per core), as
@@ -36,7 +37,15 @@ def sweep(
     ``skipped``, ``failed`` with why). Ctrl-C starts no further scene (those
     being solved finish and are written) and raises ``KeyboardInterrupt``;
     a rerun resumes. With ``quiet=False`` the per-scene progress goes to
-    the process's stderr (a terminal, not a notebook's cell)."""
+    the process's stderr (a terminal, not a notebook's cell).
+
+    ``on_scene``, a callable, receives a dictionary as each scene's solve
+    ends (``id``, ``status``, ``steps``, ``steps_requested``,
+    ``wall_time_s``, ``finished``, ``to_solve``): progress in a notebook
+    (a tqdm bar's ``update``). It runs on the scene's thread before that
+    thread takes its next scene; an exception it raises starts no further
+    scene (those being solved finish and are written) and is raised when
+    the sweep ends."""
     text = pathlib.Path(path).read_text()
     return _fibernet.sweep(
         text,
@@ -48,6 +57,7 @@ def sweep(
         shard=shard,
         smallest_first=smallest_first,
         command=f"python: fibernet.sweep({os.fspath(path)!r})",
+        on_scene=on_scene,
     )
 
 
@@ -61,12 +71,14 @@ def reproduce(
     include_saddles: bool = False,
     beside: Optional[PathLike] = None,
     max_memory_gb: float = 8.0,
+    on_scene: Optional[Callable[[Dict[str, Any]], Any]] = None,
 ) -> Dict[str, Any]:
     """``fibernet reproduce``: a preset (or ``sweep_file``) swept into
     ``out/results.h5`` (default folder ``reproduce-<name>``), analysed,
     plotted (``out/figures``) and reported (``report.md``,
     ``report.html``, ``claims.json``). Returns the summary with the
-    ``claims`` and their verdicts. Ctrl-C as in :func:`sweep`."""
+    ``claims`` and their verdicts. Ctrl-C and ``on_scene`` as in
+    :func:`sweep`."""
     if sweep_file is not None:
         text = pathlib.Path(sweep_file).read_text()
         label = os.fspath(sweep_file)
@@ -86,5 +98,6 @@ def reproduce(
         include_saddles=include_saddles,
         beside=os.fspath(beside) if beside is not None else None,
         command=f"python: fibernet.reproduce({label!r})",
+        on_scene=on_scene,
     )
     return summary
