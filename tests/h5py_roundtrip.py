@@ -340,6 +340,13 @@ def nan_checks(h5):
 
     with h5py.File(h5, "r") as f:
         f.visititems(walk)
+        # docs/file-layout.md: orientation histograms of 18 bins per step.
+        for sid in f["scenes"]:
+            a = f[f"scenes/{sid}/analysis"]
+            steps = f[f"scenes/{sid}/steps/load_factor"].shape[0]
+            for p in ("la", "sa"):
+                check(f"{sid} histogram_{p} (S, 18)", a[f"histogram_{p}"].shape == (steps, 18), repr(a[f"histogram_{p}"].shape))
+                check(f"{sid} histogram_{p}_initial (18)", a[f"histogram_{p}_initial"].shape == (18,))
     check("float datasets read", seen[0] > 50, str(seen[0]))
     check("NaN only where documented", not undocumented, ", ".join(undocumented[:20]))
 

@@ -113,15 +113,31 @@ def test_ctrl_c_keeps_the_converged_steps(tmp_path, ctrl_c):
 
 
 def test_ctrl_c_without_a_path_keeps_the_steps_in_the_result(ctrl_c):
-    def interrupt_first(step):
-        if step["step"] == 1:
+    scene = fibernet.Scene.from_toml_str(SMALL_CELL)
+    whole = scene.solve(progress=False)
+
+    def interrupt_after_two(step):
+        if step["step"] == 2:
             os.kill(os.getpid(), signal.SIGINT)
 
     with pytest.raises(fibernet.Interrupted) as e:
-        fibernet.Scene.from_toml_str(SMALL_CELL).solve(progress=interrupt_first)
+        scene.solve(progress=interrupt_after_two)
     part = e.value.result
-    assert len(part) == 1 and part.path.exists()
-    assert part.fields(0)["displacement"].shape[1] == 3
+    assert len(part) == 2 and part.path.exists()
+    np.testing.assert_array_equal(part.steps["energy_pn_um"], whole.steps["energy_pn_um"][:2])
+    for k in range(2):
+        for name in ("displacement", "reaction", "energy"):
+            np.testing.assert_array_equal(part.fields(k)[name], whole.fields(k)[name])
+
+
+def test_field_arrays_are_handed_over_without_a_copy():
+    # docs/python.md: fields are read into a Rust vector and given to numpy
+    # as they are, so numpy does not own their memory (a copy would).
+    r = fibernet.Scene.from_toml_str(SMALL_CELL).solve(progress=False)
+    for name, a in r.fields(0).items():
+        if isinstance(a, np.ndarray):
+            assert not a.flags.owndata and a.base is not None, name
+            assert not a.flags.writeable, name
 
 
 def test_a_result_refuses_a_file_written_over(tmp_path):

@@ -1,4 +1,4 @@
-//! The summary that opens the report: at most eight lines, each computed
+//! The summary that opens the report: at most seven lines, each computed
 //! from the claims below it.
 //!
 //! 1. The tally of verdicts.
@@ -239,7 +239,8 @@ fn seed_line(fa: &FileAnalysis) -> String {
     )
 }
 
-/// The summary lines (at most eight), from the claims and the analysis.
+/// The summary lines, from the claims and the analysis: at most seven (the
+/// tally, one line per finding of five, what the seeds can settle).
 pub fn summary(claims: &[Claim], fa: &FileAnalysis) -> Vec<String> {
     let mut lines = vec![tally(claims)];
     let findings: [Finding; 5] = [absent_zone, sed_reversal, equal_alignment, knee, pairs];
@@ -247,6 +248,5 @@ pub fn summary(claims: &[Claim], fa: &FileAnalysis) -> Vec<String> {
     if !fa.scenes.is_empty() {
         lines.push(seed_line(fa));
     }
-    lines.truncate(8);
     lines
 }

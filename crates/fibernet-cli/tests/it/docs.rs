@@ -1,7 +1,9 @@
 //! The docs against the code: every TOML example of the README and of
 //! `docs/*.md` parses and validates as what it shows (a sweep file when it
 //! has `seeds`, with its whole plan; else a scene file), and the scene
-//! reference `docs/scenes.md` lists exactly the keys the scene types read.
+//! reference `docs/scenes.md` lists exactly the keys the scene types read;
+//! every test, section and file the verification page cites exists; the
+//! command files stay as small as ARCHITECTURE.md says.
 
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
@@ -265,4 +267,126 @@ fn the_scene_reference_gives_the_defaults_of_the_types() {
     let base = minimal[0];
     let changed = spec(&with_key(base, "network.n_el", toml::Value::Integer(7))).unwrap();
     assert_ne!(changed, spec(base).unwrap());
+}
+
+/// ARCHITECTURE.md: every command file of the CLI is a few library calls,
+/// at most 150 lines.
+#[test]
+fn command_files_are_at_most_150_lines() {
+    let dir = repo().join("crates/fibernet-cli/src/commands");
+    let mut seen = 0;
+    for e in std::fs::read_dir(&dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "rs") {
+            let n = std::fs::read_to_string(&p).unwrap().lines().count();
+            assert!(n <= 150, "{}: {n} lines", p.display());
+            seen += 1;
+        }
+    }
+    assert!(seen >= 10, "{seen} command files");
+}
+
+/// Every file under `crates/` and `tests/` (build outputs left out).
+fn sources(dir: &Path, out: &mut Vec<PathBuf>) {
+    for e in std::fs::read_dir(dir).unwrap() {
+        let p = e.unwrap().path();
+        let name = p.file_name().unwrap().to_string_lossy().to_string();
+        if p.is_dir() {
+            if !["target", ".venv", "__pycache__"].contains(&name.as_str()) {
+                sources(&p, out);
+            }
+        } else if name.ends_with(".rs") || name.ends_with(".py") {
+            out.push(p);
+        }
+    }
+}
+
+/// The headings of a Markdown file, without their `#`s.
+fn headings(path: &Path) -> BTreeSet<String> {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .filter(|l| l.starts_with('#'))
+        .map(|l| l.trim_start_matches('#').trim().to_string())
+        .collect()
+}
+
+/// docs/verification.md cites tests as `file.rs::function` (Rust) and
+/// `file.py::test_name` (pytest), files as `file.rs` or `file.py`, and
+/// measurements as `BENCHMARKS.md` § "Heading" (or another Markdown file's):
+/// each test is defined in a file of that name, each file exists, each
+/// heading is one of that file's headings. A renamed test or section fails
+/// this until the page follows.
+#[test]
+fn every_test_and_section_the_verification_page_cites_exists() {
+    let root = repo();
+    let page = std::fs::read_to_string(root.join("docs/verification.md")).unwrap();
+    let mut files = Vec::new();
+    sources(&root.join("crates"), &mut files);
+    sources(&root.join("tests"), &mut files);
+    let by_name = |name: &str| -> Vec<String> {
+        files
+            .iter()
+            .filter(|p| p.file_name().unwrap().to_string_lossy() == name)
+            .map(|p| std::fs::read_to_string(p).unwrap())
+            .collect()
+    };
+    let mut tests = 0;
+    let mut missing = Vec::new();
+    for (k, chunk) in page.split('`').enumerate() {
+        if k % 2 == 0 {
+            continue;
+        }
+        let (file, func) = match chunk.split_once("::") {
+            Some((f, g)) => (f, Some(g)),
+            None => (chunk, None),
+        };
+        let file = file.rsplit('/').next().unwrap();
+        let is_source = (file.ends_with(".rs") || file.ends_with(".py"))
+            && !file.contains(' ')
+            && file.len() > 3;
+        if !is_source {
+            continue;
+        }
+        let texts = by_name(file);
+        if texts.is_empty() {
+            missing.push(format!("no file {file}"));
+            continue;
+        }
+        if let Some(func) = func {
+            let def = if file.ends_with(".py") {
+                format!("def {func}(")
+            } else {
+                format!("fn {func}(")
+            };
+            if !texts.iter().any(|t| t.contains(&def)) {
+                missing.push(format!("{file}::{func}"));
+            }
+            tests += 1;
+        }
+    }
+    let mut sections = 0;
+    for (doc, rest) in page
+        .match_indices(" § \"")
+        .map(|(i, _)| {
+            let before = &page[..i];
+            let doc = before.rsplit('`').nth(1).unwrap_or("").to_string();
+            (doc, &page[i + " § \"".len()..])
+        })
+        .collect::<Vec<_>>()
+    {
+        let heading = rest.split('"').next().unwrap();
+        let path = root.join(&doc);
+        if !doc.ends_with(".md") || !path.exists() {
+            missing.push(format!("no Markdown file `{doc}` for § \"{heading}\""));
+        } else if !headings(&path).contains(heading) {
+            missing.push(format!("{doc} § \"{heading}\""));
+        }
+        sections += 1;
+    }
+    assert!(missing.is_empty(), "cited but not found: {missing:#?}");
+    assert!(
+        tests >= 100 && sections >= 10,
+        "{tests} tests, {sections} sections cited"
+    );
 }

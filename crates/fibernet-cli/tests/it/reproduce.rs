@@ -231,6 +231,23 @@ fn reproduce_smoke_end_to_end() {
         head.contains(&format!("{} disagree", count("disagrees"))),
         "{head}"
     );
+    // At most seven summary lines (docs/model.md): the tally, five findings
+    // at most, what the seeds can settle.
+    let summary: Vec<&str> = md
+        .split("## Summary")
+        .nth(1)
+        .unwrap()
+        .split("\n## ")
+        .next()
+        .unwrap()
+        .lines()
+        .filter(|l| l.starts_with("- "))
+        .collect();
+    assert!(
+        (2..=7).contains(&summary.len()) && summary[0].contains(&tally),
+        "{} summary lines: {summary:#?}",
+        summary.len()
+    );
     // No claim row prints a number with more than three significant figures
     // (years, seeds and ids aside, numbers with a decimal point carry at most
     // three digits).

@@ -107,6 +107,20 @@ fn scene_run_and_export_round_trip() {
             band / total
         );
     }
+    // The scene warns exactly when a step's share exceeds 2 % (docs/scenes.md).
+    let warnings = attr_str(&f.attrs(g).unwrap(), "warnings").unwrap_or_default();
+    let largest = share.iter().cloned().fold(0.0, f64::max);
+    assert_eq!(
+        warnings.contains("boundary check failed"),
+        largest > 0.02,
+        "largest share {largest}: {warnings}"
+    );
+    if largest > 0.02 {
+        assert!(
+            warnings.contains(&format!("{:.1} %", 100.0 * largest)),
+            "{warnings}"
+        );
+    }
 
     let json = dir.join("net.json");
     let (code, err) = fibernet(&[

@@ -272,6 +272,21 @@ fn slurm_scripts_run_to_the_whole() {
     assert!(!out.exists(), "the file is the merge's");
     bash("merge.sbatch", None);
     assert_eq!(scenes(&out), scenes(&whole));
+    // More shards than scenes: cut to one task per scene.
+    let many = dir.join("many.h5");
+    let (code, err) = fibernet(&[
+        "sweep",
+        spec.to_str().unwrap(),
+        "-o",
+        many.to_str().unwrap(),
+        "--slurm",
+        "--shards",
+        "50",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let shards =
+        std::fs::read_to_string(many.with_extension("slurm").join("shards.sbatch")).unwrap();
+    assert!(shards.contains("#SBATCH --array=1-6\n"), "{shards}");
     std::fs::remove_dir_all(dir).ok();
 }
 

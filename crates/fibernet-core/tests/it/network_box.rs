@@ -213,3 +213,34 @@ fn an_equibiaxial_box_spanning_one_way_is_refused() {
     assert!(msg.contains("both pairs of opposite edges"), "{msg}");
     assert!(SceneSpec::from_toml(&strip).unwrap().build().is_ok());
 }
+
+/// A shear box without a `[strain]` table takes 30 output steps graded
+/// geometrically from 0.1 % to 50 % (docs/scenes.md): the built scene's
+/// load factors times the full strain.
+#[test]
+fn a_shear_box_without_strain_steps_is_graded_from_0_1_to_50_percent() {
+    let spec = SceneSpec::from_toml(
+        "kind = \"shear\"\n[domain]\nwidth_um = 100.0\nheight_um = 100.0\n\
+         [network]\nconcentration_mg_ml = 3.0\nn_el = 2\n",
+    )
+    .unwrap();
+    assert_eq!(spec.n_steps(), 30);
+    let scene = spec.build().unwrap();
+    let load = scene.load();
+    assert_eq!((load.name, load.full), ("strain", 0.5));
+    let strains: Vec<f64> = scene
+        .load_factors()
+        .unwrap()
+        .iter()
+        .map(|&f| load.at(f))
+        .collect();
+    assert_eq!(strains.len(), 30);
+    assert!(
+        (strains[0] - 0.001).abs() < 1e-15 && strains[29] == 0.5,
+        "{strains:?}"
+    );
+    let ratio = (0.5f64 / 0.001).powf(1.0 / 29.0);
+    for w in strains.windows(2) {
+        assert!((w[1] / w[0] / ratio - 1.0).abs() < 1e-12, "{strains:?}");
+    }
+}

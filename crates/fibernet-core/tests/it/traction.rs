@@ -103,8 +103,9 @@ fn measure_index(name: &str) -> usize {
     MEASURES.iter().position(|m| m.name == name).unwrap()
 }
 
-/// On a random network, a traction cell's surface nodes push back with the
-/// applied pressure at every step (the sum of their forces along the
+/// On a random network, a traction cell's pressure ramps linearly to
+/// `pressure_pa` over the contraction's steps, its surface nodes push back
+/// with the applied pressure at every step (the sum of their forces along the
 /// inward normals equals `p h_ref P` to the solver's tolerance), and the
 /// cell contracts more as the pressure grows.
 #[test]
@@ -118,7 +119,9 @@ fn a_traction_cell_balances_its_pressure_on_a_network() {
             measure_index(CELL_CONTRACTION),
             measure_index(CELL_PRESSURE),
         );
-        assert_eq!(pressure.len(), 2);
+        // The pressure ramps linearly over contraction.max / contraction.step
+        // = 2 steps to pressure_pa = 30 Pa.
+        assert_eq!(pressure, vec![15.0, 30.0]);
         for (k, &p) in pressure.iter().enumerate() {
             let back = m[k][ip];
             assert!(

@@ -194,7 +194,7 @@ fn text_with_refine(cell: &str) -> String {
 }
 
 #[test]
-fn other_layout_versions_are_refused() {
+fn layouts_2_and_3_open_and_others_are_refused() {
     let dir = scratch("version");
     let path = dir.join("old.h5");
     let mut t = Tree::default();
@@ -210,5 +210,20 @@ fn other_layout_versions_are_refused() {
             && e.contains("rerun"),
         "{e}"
     );
+    // Layout 2 opens (its sheets' JSON analysis is read by the store's
+    // `analysis::sheet` unit test); a newer layout than this build's is refused.
+    for (version, opens) in [(2, true), (3, true), (4, false)] {
+        let mut t = Tree::default();
+        t.attr("format", vstr("fibernet"))
+            .attr("format_version", hdf5_pure::AttrValue::I64(version))
+            .attr("fibernet_version", vstr("0.1.0"));
+        t.group("scenes");
+        write_tree_file(&path, &t).unwrap();
+        let r = ResultFile::open(&path);
+        assert_eq!(r.is_ok(), opens, "layout {version}: {:?}", r.err());
+        if opens {
+            assert!(r.unwrap().scene_ids().unwrap().is_empty());
+        }
+    }
     std::fs::remove_dir_all(dir).ok();
 }
