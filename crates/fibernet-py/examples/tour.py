@@ -1,6 +1,6 @@
 """A tour of fibernet from Python (docs/python.md): one cell scene and its
 ring E_R profile, a scan over the elements per segment, and a shear curve
-with its fits. Writes tour.png; takes about 12 s on 2 cores.
+with its fits. Writes tour.png; takes about 6 s on 2 cores.
 
     python crates/fibernet-py/examples/tour.py [OUT.png]
 """

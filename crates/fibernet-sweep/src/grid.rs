@@ -293,8 +293,8 @@ impl CellSweep {
             ),
         };
         let radius = if (self.material.radius_um - 0.125).abs() < 1e-12 {
-            "0.125 um (the paper writes 250 nm; with it this network is stretching dominated everywhere \
-             at small strain, against the paper's premise: fibernet docs/model.md)"
+            "0.125 um (the paper writes 250 nm; at the same concentration that radius gives a quarter of \
+             the line density, at 3 mg/ml L / l_c = 1.8, below the rigidity threshold: fibernet docs/model.md)"
                 .to_string()
         } else {
             format!("{} um", self.material.radius_um)

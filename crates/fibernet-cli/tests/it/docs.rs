@@ -286,7 +286,7 @@ fn command_files_are_at_most_150_lines() {
     assert!(seen >= 10, "{seen} command files");
 }
 
-/// Every file under `crates/` and `tests/` (build outputs left out).
+/// Every Rust and Python file under `dir` (build outputs left out).
 fn sources(dir: &Path, out: &mut Vec<PathBuf>) {
     for e in std::fs::read_dir(dir).unwrap() {
         let p = e.unwrap().path();
@@ -324,6 +324,7 @@ fn every_test_and_section_the_verification_page_cites_exists() {
     let mut files = Vec::new();
     sources(&root.join("crates"), &mut files);
     sources(&root.join("tests"), &mut files);
+    sources(&root.join("benches"), &mut files);
     let by_name = |name: &str| -> Vec<String> {
         files
             .iter()
@@ -344,6 +345,7 @@ fn every_test_and_section_the_verification_page_cites_exists() {
         let file = file.rsplit('/').next().unwrap();
         let is_source = (file.ends_with(".rs") || file.ends_with(".py"))
             && !file.contains(' ')
+            && !file.contains('*')
             && file.len() > 3;
         if !is_source {
             continue;
