@@ -65,7 +65,8 @@ type HookError = Arc<Mutex<Option<PyErr>>>;
 
 /// The sweep's hook calling `on_scene` with a dictionary of the scene
 /// (`id`, `status`, `steps`, `steps_requested`, `wall_time_s`, `finished`,
-/// `to_solve`); an exception it raises sets `stop` and is kept in `error`.
+/// `to_solve`); an exception it raises sets `stop` and is kept in `error`,
+/// and the callable is not called again.
 fn scene_hook(
     on_scene: Option<Py<PyAny>>,
     stop: Arc<AtomicBool>,
@@ -73,6 +74,11 @@ fn scene_hook(
 ) -> Option<SceneHook> {
     let f = on_scene?;
     Some(SceneHook(Arc::new(move |d: &SceneDone<'_>| {
+        // Once the callable raised, it is not called again (scenes that
+        // were being solved on other workers still finish and are written).
+        if error.lock().unwrap_or_else(|p| p.into_inner()).is_some() {
+            return;
+        }
         Python::attach(|py| {
             let call = || -> PyResult<()> {
                 let x = PyDict::new(py);

@@ -4,6 +4,10 @@ resumable, the same files."""
 from __future__ import annotations
 
 import json
+import math
+import os
+import signal
+import time
 
 import h5py
 
@@ -56,6 +60,10 @@ def test_reproduce_smoke_writes_the_report(tmp_path):
         assert len(f["scenes"]) == done["total"]
 
 
+class Stop(Exception):
+    """The callable's own exception, told from an interrupt."""
+
+
 def test_on_scene_reports_each_scene_and_its_exception_stops_the_sweep(tmp_path):
     import pytest
 
@@ -63,25 +71,43 @@ def test_on_scene_reports_each_scene_and_its_exception_stops_the_sweep(tmp_path)
     sweep.write_text(TINY.replace("seeds = [1]", "seeds = [1, 2]"))
     out = tmp_path / "four.h5"
     seen = []
+    raised = Stop("after the first scene")
 
     def stop_after_first(d):
         seen.append(d)
-        raise KeyboardInterrupt
+        raise raised
 
     # The callable runs before the scene's thread takes its next scene: one
-    # scene, whatever the scenes' times.
-    with pytest.raises(KeyboardInterrupt):
+    # scene, whatever the scenes' times; its own exception comes back.
+    with pytest.raises(Stop) as e:
         fibernet.sweep(sweep, out, jobs=1, on_scene=stop_after_first)
+    assert e.value is raised
     assert len(seen) == 1 and fibernet.scenes(out) == [seen[0]["id"]]
     d = seen[0]
     stopped_id = d["id"]
     assert (d["status"], d["finished"], d["to_solve"]) == ("complete", 1, 4)
-    assert d["steps"] == d["steps_requested"] == 2 and d["wall_time_s"] > 0
+    assert d["steps"] == d["steps_requested"] == 2 and math.isfinite(d["wall_time_s"])
     seen.clear()
     rest = fibernet.sweep(sweep, out, jobs=1, on_scene=seen.append)
     assert (rest["completed"], rest["skipped"]) == (3, 1)
     assert [(d["finished"], d["to_solve"]) for d in seen] == [(1, 3), (2, 3), (3, 3)]
     assert sorted(fibernet.scenes(out)) == sorted([d["id"] for d in seen] + [stopped_id])
+
+
+def test_reproduce_stopped_by_on_scene_analyses_nothing(tmp_path):
+    import pytest
+
+    sweep = tmp_path / "four.toml"
+    sweep.write_text(TINY.replace("seeds = [1]", "seeds = [1, 2]"))
+    folder = tmp_path / "r"
+
+    def stop(d):
+        raise Stop(d["id"])
+
+    with pytest.raises(Stop):
+        fibernet.reproduce(sweep_file=sweep, out=folder, jobs=1, on_scene=stop)
+    assert len(fibernet.scenes(folder / "results.h5")) == 1
+    assert not (folder / "report.md").exists() and not (folder / "claims.json").exists()
 
 
 def test_jobs_are_limited_to_4_per_core(tmp_path):
@@ -94,28 +120,25 @@ def test_jobs_are_limited_to_4_per_core(tmp_path):
     assert not (tmp_path / "t.h5").exists()
 
 
-def test_ctrl_c_stops_a_sweep_between_scenes_and_a_rerun_resumes(tmp_path):
-    import signal
-
+def test_ctrl_c_stops_a_sweep_between_scenes_and_a_rerun_resumes(tmp_path, ctrl_c):
     import pytest
 
     sweep = tmp_path / "four.toml"
     sweep.write_text(TINY.replace("seeds = [1]", "seeds = [1, 2]"))
     out = tmp_path / "four.h5"
 
-    def interrupt(signum, frame):
-        raise KeyboardInterrupt
+    def interrupt_after_first(d):
+        # A Ctrl-C as the first scene ends. The calling thread checks the
+        # signals every 50 ms; the callable waits 0.5 s (the GIL released),
+        # so the stop is set before this worker takes its next scene, and
+        # even a late check leaves the scene after it unfinished at most.
+        if d["finished"] == 1:
+            os.kill(os.getpid(), signal.SIGINT)
+            time.sleep(0.5)
 
-    old = signal.signal(signal.SIGALRM, interrupt)
-    try:
-        # 50 ms in: the first scene (about 0.3 s) is being solved.
-        signal.setitimer(signal.ITIMER_REAL, 0.05)
-        with pytest.raises(KeyboardInterrupt):
-            fibernet.sweep(sweep, out, jobs=1)
-    finally:
-        signal.setitimer(signal.ITIMER_REAL, 0)
-        signal.signal(signal.SIGALRM, old)
+    with pytest.raises(KeyboardInterrupt):
+        fibernet.sweep(sweep, out, jobs=1, on_scene=interrupt_after_first)
     done = fibernet.scenes(out)
-    assert len(done) < 4
+    assert 1 <= len(done) <= 2, done
     rest = fibernet.sweep(sweep, out, jobs=1)
     assert rest["skipped"] == len(done) and rest["completed"] == 4 - len(done)

@@ -132,12 +132,19 @@ def test_ctrl_c_without_a_path_keeps_the_steps_in_the_result(ctrl_c):
 
 def test_field_arrays_are_handed_over_without_a_copy():
     # docs/python.md: fields are read into a Rust vector and given to numpy
-    # as they are, so numpy does not own their memory (a copy would).
+    # as they are, so numpy owns none of their memory (a copy would): the
+    # root of each array's chain of views is a Rust container, not an array.
     r = fibernet.Scene.from_toml_str(SMALL_CELL).solve(progress=False)
+    seen = 0
     for name, a in r.fields(0).items():
         if isinstance(a, np.ndarray):
-            assert not a.flags.owndata and a.base is not None, name
+            root = a
+            while isinstance(root.base, np.ndarray):
+                root = root.base
+            assert not root.flags.owndata and root.base is not None, name
             assert not a.flags.writeable, name
+            seen += 1
+    assert seen >= 5
 
 
 def test_a_result_refuses_a_file_written_over(tmp_path):

@@ -36,7 +36,8 @@ pub struct Reproduce<'a> {
     /// The command stored in the result file.
     pub command: String,
     /// Set by the caller to start no further scene ([`RunOptions::stop`]):
-    /// the run then ends after the sweep with [`SweepError::Interrupted`].
+    /// the run then ends after the sweep with [`SweepError::Interrupted`]
+    /// (also when it was set after the last scene had started).
     pub stop: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
     /// Called as each scene's solve ends ([`RunOptions::on_scene`]).
     pub on_scene: Option<crate::schedule::SceneHook>,
@@ -102,7 +103,13 @@ pub fn reproduce(r: &Reproduce<'_>, log: &mut dyn FnMut(&str)) -> Result<Reprodu
         },
         &meta,
     )?;
-    if summary.not_started > 0 {
+    // A stop set while the last scenes were solving leaves none unstarted,
+    // but the caller asked to stop: no analysis, figures or report.
+    let stopped = r
+        .stop
+        .as_ref()
+        .is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed));
+    if summary.not_started > 0 || stopped {
         return Err(SweepError::Interrupted {
             done: summary.completed + summary.skipped,
             left: summary.not_started,

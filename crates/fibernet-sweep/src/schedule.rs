@@ -88,7 +88,9 @@ pub struct SceneDone<'a> {
     pub steps_requested: usize,
     /// The scene's solve, s.
     pub wall_time_s: f64,
-    /// Scenes of this run whose solve has ended, this one included.
+    /// Scenes of this run whose solve has ended, this one included: each
+    /// value in `1..=to_solve` once; with several workers the hook may see
+    /// them out of order, and run on several threads at once.
     pub finished: usize,
     /// Scenes this run solves (selected and not already complete).
     pub to_solve: usize,
@@ -98,8 +100,10 @@ pub struct SceneDone<'a> {
 /// package's `on_scene`), or a stop decided per scene. It runs on the
 /// scene's worker thread after the solve and before the worker takes its
 /// next scene, so setting [`RunOptions::stop`] in it starts no further
-/// scene on that worker (with `jobs = 1`, none at all). The scene is
-/// written after it returns.
+/// scene on that worker (with `jobs = 1`, none at all); the hook sets the
+/// flag through a clone of the `Arc` it was given in `stop`. The scene's
+/// steps are already in the file; its record is written after the hook
+/// returns.
 #[derive(Clone)]
 pub struct SceneHook(pub std::sync::Arc<dyn Fn(&SceneDone<'_>) + Send + Sync>);
 

@@ -301,14 +301,38 @@ fn sources(dir: &Path, out: &mut Vec<PathBuf>) {
     }
 }
 
-/// The headings of a Markdown file, without their `#`s.
+/// The headings of a Markdown file, without their `#`s (code blocks,
+/// whose comments also start with `#`, left out).
 fn headings(path: &Path) -> BTreeSet<String> {
-    std::fs::read_to_string(path)
-        .unwrap()
-        .lines()
-        .filter(|l| l.starts_with('#'))
-        .map(|l| l.trim_start_matches('#').trim().to_string())
-        .collect()
+    let mut fenced = false;
+    let mut out = BTreeSet::new();
+    for l in std::fs::read_to_string(path).unwrap().lines() {
+        if l.starts_with("```") {
+            fenced = !fenced;
+        } else if !fenced && l.starts_with('#') {
+            out.insert(l.trim_start_matches('#').trim().to_string());
+        }
+    }
+    out
+}
+
+/// Whether `text` defines the test `func`: a pytest function `test_...`,
+/// or a Rust function under a `#[test]` attribute (doc comments and other
+/// attributes between them).
+fn defines_test(text: &str, func: &str, python: bool) -> bool {
+    if python {
+        return func.starts_with("test_") && text.contains(&format!("def {func}("));
+    }
+    let lines: Vec<&str> = text.lines().collect();
+    lines.iter().enumerate().any(|(i, l)| {
+        l.trim_start().starts_with(&format!("fn {func}("))
+            && lines[..i]
+                .iter()
+                .rev()
+                .map(|l| l.trim())
+                .take_while(|l| l.starts_with("#[") || l.starts_with("///") || l.starts_with("//"))
+                .any(|l| l == "#[test]")
+    })
 }
 
 /// docs/verification.md cites tests as `file.rs::function` (Rust) and
@@ -325,16 +349,33 @@ fn every_test_and_section_the_verification_page_cites_exists() {
     sources(&root.join("crates"), &mut files);
     sources(&root.join("tests"), &mut files);
     sources(&root.join("benches"), &mut files);
-    let by_name = |name: &str| -> Vec<String> {
+    // The files a citation names: by the path it gives (a suffix of the
+    // file's path, `core/src/beam.rs` for crates/fibernet-core/src/beam.rs),
+    // or by the file name alone.
+    let cited = |path: &str| -> Vec<String> {
         files
             .iter()
-            .filter(|p| p.file_name().unwrap().to_string_lossy() == name)
+            .filter(|p| p.to_string_lossy().replace('\\', "/").ends_with(path))
+            .filter(|p| {
+                let name = path.rsplit('/').next().unwrap();
+                p.file_name().unwrap().to_string_lossy() == name
+            })
             .map(|p| std::fs::read_to_string(p).unwrap())
             .collect()
     };
     let mut tests = 0;
     let mut missing = Vec::new();
-    for (k, chunk) in page.split('`').enumerate() {
+    // Code spans inside a cited heading (` § "..."`) are the heading's
+    // words, not citations.
+    let mut spans = String::new();
+    let mut rest = page.as_str();
+    while let Some(i) = rest.find(" § \"") {
+        spans.push_str(&rest[..i]);
+        let after = &rest[i + " § \"".len()..];
+        rest = after.split_once('"').map_or("", |(_, r)| r);
+    }
+    spans.push_str(rest);
+    for (k, chunk) in spans.split('`').enumerate() {
         if k % 2 == 0 {
             continue;
         }
@@ -342,27 +383,25 @@ fn every_test_and_section_the_verification_page_cites_exists() {
             Some((f, g)) => (f, Some(g)),
             None => (chunk, None),
         };
-        let file = file.rsplit('/').next().unwrap();
-        let is_source = (file.ends_with(".rs") || file.ends_with(".py"))
+        let name = file.rsplit('/').next().unwrap();
+        let is_source = (name.ends_with(".rs") || name.ends_with(".py"))
             && !file.contains(' ')
             && !file.contains('*')
-            && file.len() > 3;
+            && name.len() > 3;
         if !is_source {
             continue;
         }
-        let texts = by_name(file);
+        let texts = cited(file);
         if texts.is_empty() {
             missing.push(format!("no file {file}"));
             continue;
         }
         if let Some(func) = func {
-            let def = if file.ends_with(".py") {
-                format!("def {func}(")
-            } else {
-                format!("fn {func}(")
-            };
-            if !texts.iter().any(|t| t.contains(&def)) {
-                missing.push(format!("{file}::{func}"));
+            if !texts
+                .iter()
+                .any(|t| defines_test(t, func, name.ends_with(".py")))
+            {
+                missing.push(format!("{file}::{func} (no such test)"));
             }
             tests += 1;
         }

@@ -547,6 +547,9 @@ fn usage_errors_exit_with_2() {
         let (code, err) = fibernet(&args);
         assert_eq!(code, 2, "{args:?}: exit {code}: {err}");
         assert!(err.contains("Usage"), "{args:?}: {err}");
-        assert!(!out.exists(), "{args:?}: an output was written");
     }
+    assert!(
+        !out.exists(),
+        "the run with an unknown option wrote its output"
+    );
 }

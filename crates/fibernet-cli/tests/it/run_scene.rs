@@ -293,6 +293,12 @@ fn a_far_field_scene_is_stored_analysed_and_not_exported() {
     assert_eq!(tshape, vec![tri.len() as u64 / 3, 3]);
     // ParaView sees the sheet as a second grid on the same nodes.
     let xmf = std::fs::read_to_string(dir.join("far.xmf")).unwrap();
+    let (sheet_at, network_at) = (
+        xmf.find("<Grid Name=\"far far field\"")
+            .expect("a far-field grid"),
+        xmf.find("<Grid Name=\"far\" ").expect("the network's grid"),
+    );
+    assert!(sheet_at < network_at, "the far field's grid comes first");
     let sheet = xmf
         .split("<Grid Name=\"far far field\"")
         .nth(1)

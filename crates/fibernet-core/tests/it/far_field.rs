@@ -718,3 +718,47 @@ fn decays_as_the_plane_solution(sheet_material: SheetMaterial) {
         "{sheet_material:?}: strength {mean:.4} of the held circle's"
     );
 }
+
+/// The boundary check warns exactly above 2 % of the energy near the edge,
+/// with a message of its own when a far field takes over there: a cell
+/// scene's warnings for measured shares around the limit (the share is
+/// the first measure; `run_scene.rs` holds it to its recomputation).
+#[test]
+fn the_boundary_check_warns_above_2_percent_with_or_without_a_far_field() {
+    let base = crate::common::ar4_scene_toml(0.05, 0.05).replace("60.0", "40.0");
+    for (extra, says) in [
+        ("", "enlarge the domain"),
+        (
+            "[far_field]\nmu_pa = 975.0\n",
+            "where the far field takes over",
+        ),
+    ] {
+        let spec = fibernet_core::scene::SceneSpec::from_toml(&format!("{base}{extra}")).unwrap();
+        let scene = spec.build().unwrap();
+        let n = scene.measures().len();
+        let steps = |shares: &[f64]| -> Vec<Vec<f64>> {
+            shares
+                .iter()
+                .map(|&x| {
+                    let mut m = vec![0.0; n];
+                    m[0] = x;
+                    m
+                })
+                .collect()
+        };
+        for quiet in [[0.0, 0.0199], [0.01, 0.02]] {
+            assert!(
+                scene.warnings(&steps(&quiet)).is_empty(),
+                "{extra}: {quiet:?}"
+            );
+        }
+        let w = scene.warnings(&steps(&[0.0201, 0.005]));
+        assert_eq!(w.len(), 1, "{extra}: {w:?}");
+        assert!(
+            w[0].contains("boundary check failed: up to 2.0 %")
+                && w[0].contains("(limit 2 %)")
+                && w[0].contains(says),
+            "{extra}: {w:?}"
+        );
+    }
+}

@@ -244,3 +244,84 @@ fn a_shear_box_without_strain_steps_is_graded_from_0_1_to_50_percent() {
         assert!((w[1] / w[0] / ratio - 1.0).abs() < 1e-12, "{strains:?}");
     }
 }
+
+/// `loaded_edge = "right"` turns a box's load by 90 degrees: the left edge
+/// (x = -W/2) is clamped, the right edge (x = W/2) moves, by `(0, gamma W)`
+/// in shear and `(eps W, 0)` in a stretch, its rotations held; the nominal
+/// stress from the right edge's reactions is the derivative of the energy
+/// density (central differences, 1 %), as for the top edge.
+#[test]
+fn a_box_loaded_on_its_right_edge_is_held_on_its_left() {
+    use fibernet_core::scene::network_box::{BoxLoad, BoxScene};
+    for (kind, load, shear) in [
+        ("shear", BoxLoad::Shear, true),
+        ("stretch", BoxLoad::Stretch, false),
+    ] {
+        let want = |d: f64| if shear { (0.0, d) } else { (d, 0.0) };
+        let text = BOX
+            .replace(
+                "kind = \"stretch\"",
+                &format!("kind = \"{kind}\"\nloaded_edge = \"right\""),
+            )
+            .replace("width_um = 40.0", "width_um = 100.0")
+            .replace("height_um = 40.0", "height_um = 100.0");
+        let spec = SceneSpec::from_toml(&text).unwrap();
+        let (SceneSpec::Shear(fibernet_core::scene::ShearSceneSpec(b)) | SceneSpec::Stretch(b)) =
+            &spec
+        else {
+            unreachable!()
+        };
+        let scene = BoxScene::build_with(b, load).unwrap();
+        let (w, nodes, p) = (
+            100.0,
+            &scene.model.frame.nodes,
+            &scene.model.loads.prescribed,
+        );
+        assert!(!scene.bottom.is_empty() && !scene.top.is_empty());
+        let (dx, dy) = want(0.02 * w);
+        for &i in &scene.bottom {
+            assert!(
+                nodes[i as usize][0] <= -w / 2.0 + 1e-6,
+                "{kind}: held node {i} at {:?}",
+                nodes[i as usize]
+            );
+            for c in 0..3 {
+                assert_eq!(
+                    p.get(&(3 * i + c)),
+                    Some(&0.0),
+                    "{kind}: held node {i} dof {c}"
+                );
+            }
+        }
+        for &i in &scene.top {
+            assert!(
+                nodes[i as usize][0] >= w / 2.0 - 1e-6,
+                "{kind}: moved node {i} at {:?}",
+                nodes[i as usize]
+            );
+            assert_eq!(
+                (p[&(3 * i)], p[&(3 * i + 1)], p[&(3 * i + 2)]),
+                (dx, dy, 0.0),
+                "{kind}: moved node {i}"
+            );
+        }
+    }
+    // The right-loaded shear box's stress is its energy's derivative.
+    let text = BOX
+        .replace(
+            "kind = \"stretch\"",
+            "kind = \"shear\"\nloaded_edge = \"right\"",
+        )
+        .replace("width_um = 40.0", "width_um = 100.0")
+        .replace("height_um = 40.0", "height_um = 100.0");
+    let mut scene = SceneSpec::from_toml(&text).unwrap().build().unwrap();
+    let (gamma, m) = solve(scene.as_mut());
+    for k in 1..gamma.len() - 1 {
+        let dw = (m[k + 1][1] - m[k - 1][1]) / (gamma[k + 1] - gamma[k - 1]);
+        assert!(
+            (m[k][0] - dw).abs() < 0.01 * m[k][0].abs(),
+            "step {k}: stress {} Pa, dW/dgamma {dw} Pa",
+            m[k][0]
+        );
+    }
+}

@@ -76,12 +76,15 @@ fn density_and_crosslink_spacing() {
 /// `Q_m = <exp(i m theta)>` for `m = 2, 4` have mean 0 and independent real
 /// and imaginary parts of variance `1 / (2 n)`, so `2 n (|Q_2|^2 + |Q_4|^2)`
 /// is chi-squared with 4 degrees of freedom: it exceeds 40 with probability
-/// `e^-20 21 = 4e-8`, so no change of the random stream flips this test.
-/// `Q_2` measures a preferred direction, `Q_4` a preference for two
-/// perpendicular ones (which `Q_2` misses). At the 400 000 fibers of a
-/// 2 mm box the bound is `|Q| < 0.007`: drawing `theta = pi u^1.03` instead of
-/// `pi u` (`|Q_2| = 0.013`) fails it. The domain is square, so clipping keeps
-/// the moments' mean at 0 (a quarter turn and a mirror map it to itself).
+/// `e^-20 21 = 4e-8`. `Q_2` measures a preferred direction, `Q_4` a
+/// preference for two perpendicular ones (which `Q_2` misses). At the
+/// 400 000 fibers of a 2 mm box the bound is `|Q| < 0.007`: drawing
+/// `theta = pi u^1.03` instead of `pi u` (`|Q_2| = 0.013`) fails it. The
+/// square domain's symmetry (a quarter turn, a mirror) keeps the mean of
+/// `Q_2` and `Im Q_4` at 0; dropping the fibers that miss the box biases
+/// `Re Q_4` by `-(4 / 15 pi) (L / W) / (1 + 4 L / (pi W)) = -4e-4`, 0.4 of its
+/// standard deviation, which raises the probability to 8e-8: no change of
+/// the random stream flips this test.
 #[test]
 fn fiber_orientations_are_uniform() {
     let w = 2000.0;
@@ -222,7 +225,7 @@ fn determinism() {
 
 /// Objectivity: the same network and cell rotated by 30 degrees give the
 /// same energies at every step (1e-13 relative) and the rotated
-/// displacements (1e-8 of the largest translation, the solver's tolerance).
+/// displacements (1e-10 of the largest translation; measured 4e-12).
 #[test]
 fn objectivity_under_rotation() {
     let mut s = CellScene::build(&scene("")).unwrap();

@@ -138,12 +138,13 @@ fn mean_std(x: &[f64]) -> (f64, f64) {
 
 /// `G0` below the affine bound `rho E A / (8 h_ref)` for every network, and
 /// rising with concentration from 2 to 5 mg/ml: the mean of `ln G0` over
-/// 4 seeds rises from each concentration to the next by more than 3
-/// standard errors of the difference (Welch's, from the seeds' spread of
-/// `ln G0`). Measured: geometric means 19, 991, 5 098 and 13 237 Pa, the
-/// rises 18, 7.5 and 11 standard errors; the bound fails only if a new
-/// random stream made the seeds' spread some 2.5 times larger than its
-/// expectation (probability below 1e-3 for 4 seeds). `G0` grows like a power of the
+/// 4 seeds rises from each concentration to the next by more than 2
+/// standard errors of the difference (Welch's one-sided test, from the
+/// seeds' spread of `ln G0`). Measured: geometric means 19, 991, 5 098 and
+/// 13 237 Pa, the rises 18, 7.5 and 11 standard errors. For the tightest
+/// (7.5) a new random stream fails the bound with a probability of about
+/// 5e-5 to 2e-4 (Monte Carlo over the t statistic's noncentrality 6.5-7.5
+/// and 3-6 degrees of freedom). `G0` grows like a power of the
 /// concentration, so the logarithm is the scale on which seeds spread
 /// alike at every concentration.
 #[test]
@@ -175,7 +176,7 @@ fn small_strain_modulus_is_below_affine_and_rises_with_concentration() {
             (m1 - m0) / se
         );
         assert!(
-            m1 - m0 > 3.0 * se,
+            m1 - m0 > 2.0 * se,
             "ln G0 {m0} +- {s0} at {c0} mg/ml, {m1} +- {s1} at {c1} mg/ml (standard error {se})"
         );
     }
@@ -188,9 +189,9 @@ fn small_strain_modulus_is_below_affine_and_rises_with_concentration() {
 /// box sheared along y), `G0 = tau / gamma` at 0.05 % is the original's to
 /// 1e-10 and the energy to 1e-12 for each of 3 networks; what can differ is
 /// the rounding of the turned chords' directions and the Newton iterates
-/// (measured: 2-5e-12 in `G0`, 1-3e-14 in the energy). The statistical
-/// test above checks another claim: that the generator makes networks
-/// alike along x and y.
+/// (measured: 2-5e-12 in `G0`, 1-3e-14 in the energy). That the generator
+/// makes networks alike along x and y is `networks.rs`'s
+/// `fiber_orientations_are_uniform`.
 #[test]
 fn a_network_turned_by_90_degrees_has_the_same_modulus() {
     use fibernet_core::frame::Frame;

@@ -120,8 +120,13 @@ fn a_traction_cell_balances_its_pressure_on_a_network() {
             measure_index(CELL_PRESSURE),
         );
         // The pressure ramps linearly over contraction.max / contraction.step
-        // = 2 steps to pressure_pa = 30 Pa.
-        assert_eq!(pressure, vec![15.0, 30.0]);
+        // = 2 steps to pressure_pa = 30 Pa (the load factors of
+        // `equal_targets`, which the runner uses).
+        assert_eq!(scene.n_steps(), 2);
+        assert!(
+            (pressure[0] - 15.0).abs() < 1e-12 && (pressure[1] - 30.0).abs() < 1e-12,
+            "{pressure:?}"
+        );
         for (k, &p) in pressure.iter().enumerate() {
             let back = m[k][ip];
             assert!(

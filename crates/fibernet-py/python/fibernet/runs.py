@@ -43,9 +43,12 @@ def sweep(
     ends (``id``, ``status``, ``steps``, ``steps_requested``,
     ``wall_time_s``, ``finished``, ``to_solve``): progress in a notebook
     (a tqdm bar's ``update``). It runs on the scene's thread before that
-    thread takes its next scene; an exception it raises starts no further
-    scene (those being solved finish and are written) and is raised when
-    the sweep ends."""
+    thread takes its next scene, and before the scene is written to ``out``;
+    with ``jobs > 1`` calls may come out of ``finished`` order. An exception
+    it raises starts no further scene (exactly, with ``jobs=1``; with more,
+    a worker may already be taking its next one), is raised when the sweep
+    ends, and the callable is not called again; the scenes being solved
+    finish and are written."""
     text = pathlib.Path(path).read_text()
     return _fibernet.sweep(
         text,

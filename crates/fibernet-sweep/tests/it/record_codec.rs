@@ -212,17 +212,24 @@ fn layouts_2_and_3_open_and_others_are_refused() {
     );
     // Layout 2 opens (its sheets' JSON analysis is read by the store's
     // `analysis::sheet` unit test); a newer layout than this build's is refused.
-    for (version, opens) in [(2, true), (3, true), (4, false)] {
+    let newest = fibernet_store::FORMAT_VERSION;
+    for (version, opens) in [(2, true), (newest, true), (newest + 1, false)] {
         let mut t = Tree::default();
         t.attr("format", vstr("fibernet"))
             .attr("format_version", hdf5_pure::AttrValue::I64(version))
             .attr("fibernet_version", vstr("0.1.0"));
         t.group("scenes");
         write_tree_file(&path, &t).unwrap();
-        let r = ResultFile::open(&path);
-        assert_eq!(r.is_ok(), opens, "layout {version}: {:?}", r.err());
-        if opens {
-            assert!(r.unwrap().scene_ids().unwrap().is_empty());
+        match ResultFile::open(&path) {
+            Ok(f) => {
+                assert!(opens, "layout {version} opened");
+                assert!(f.scene_ids().unwrap().is_empty());
+            }
+            Err(e) => {
+                let e = e.to_string();
+                assert!(!opens, "layout {version}: {e}");
+                assert!(e.contains(&format!("layout version {version}")), "{e}");
+            }
         }
     }
     std::fs::remove_dir_all(dir).ok();

@@ -122,14 +122,13 @@ pub fn random_frame(
 
 pub mod reissner;
 
-/// Solve a scene along its own load path (graded or equal steps) with
-/// Newton: its load values and the measures of every step.
+/// Solve a scene along its own load path (graded or equal steps, the
+/// latter by the runner's own `equal_targets`) with Newton: its load values
+/// and the measures of every step.
 pub fn solve_scene(scene: &mut dyn fibernet_core::scene::Scene) -> (Vec<f64>, Vec<Vec<f64>>) {
-    use fibernet_core::solve::{solve_path_at, Newton, NewtonOptions};
+    use fibernet_core::solve::{equal_targets, solve_path_at, Newton, NewtonOptions};
     let n = scene.n_steps();
-    let targets = scene
-        .load_factors()
-        .unwrap_or_else(|| (1..=n).map(|k| k as f64 / n as f64).collect());
+    let targets = scene.load_factors().unwrap_or_else(|| equal_targets(n));
     let load = scene.load();
     let mut newton = Newton::new(NewtonOptions::default());
     let model = scene.model();
