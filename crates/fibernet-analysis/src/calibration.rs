@@ -233,18 +233,25 @@ mod tests {
 
     /// The 3 mg/ml realisation of the paper's own network (r = 0.125 um at
     /// 3 mg/ml: l_c = 1.408 um, kappa = 1.97e-3) is itself; energy density
-    /// scales with the spacing; E_50 makes W(10 %) = 50.
+    /// scales with the spacing; E_50 makes W(10 %) = 50. Closed-form
+    /// scalings: 1e-12 relative (measured 0).
     #[test]
     fn mapping_to_3_mg_ml() {
         let lc = 1.4083339613426595;
         let kappa = (0.125f64 / (2.0 * lc)).powi(2);
         let p = point(lc, kappa, 5.0);
+        let q = point(1.0, kappa, 5.0);
+        println!(
+            "w10 {:.1e}, scaled {:.1e}, E {:.1e} (relative)",
+            p.w10_3mg_j_m3() / 5.0 - 1.0,
+            q.w10_3mg_j_m3() / (5.0 * lc) - 1.0,
+            p.young_for_paper_w10_pa() / 2e9 - 1.0
+        );
         assert!((p.spacing_3mg_um() / lc - 1.0).abs() < 1e-12);
         assert!((p.radius_3mg_um() - 0.125).abs() < 1e-12);
-        assert!((p.w10_3mg_j_m3() - 5.0).abs() < 1e-9);
-        let q = point(1.0, kappa, 5.0);
-        assert!((q.w10_3mg_j_m3() - 5.0 * lc).abs() < 1e-9);
-        assert!((p.young_for_paper_w10_pa() - 2e9).abs() < 1.0);
+        assert!((p.w10_3mg_j_m3() / 5.0 - 1.0).abs() < 1e-12);
+        assert!((q.w10_3mg_j_m3() / (5.0 * lc) - 1.0).abs() < 1e-12);
+        assert!((p.young_for_paper_w10_pa() / 2e9 - 1.0).abs() < 1e-12);
         assert!(matches_paper(0.125) && !matches_paper(0.135) && !matches_paper(f64::NAN));
     }
 }

@@ -301,6 +301,8 @@ mod tests {
     use super::*;
 
     /// A bilinear curve: `G0 = 100` to 10 %, then 500; shares crossing at 20 %.
+    /// Exact data, so `G0` within 1e-11 and the knees within 1e-13
+    /// (measured 0: round-off).
     #[test]
     fn summary_of_a_constructed_curve() {
         let strain: Vec<f64> = (1..=40).map(|k| 0.005 * k as f64).collect();
@@ -319,15 +321,21 @@ mod tests {
         let be: Vec<f64> = st.iter().map(|s| 1.0 - s).collect();
         let w: Vec<f64> = strain.iter().map(|&g| 3.0 * g * g).collect();
         let s = summarize(&strain, &stress, &tangent, &st, &be, &w);
-        assert!((s.g0 - 100.0).abs() < 1e-9, "{}", s.g0);
+        assert!((s.g0 - 100.0).abs() < 1e-11, "{}", s.g0);
         assert_eq!(s.g0_fit_steps, 2);
         assert!((s.g0_fit_max_strain - 0.01).abs() < 1e-12);
         let ke = s.knee_energy_strain.unwrap();
-        assert!((ke - 0.2).abs() < 1e-9, "{ke}");
+        let km = s.knee_modulus_strain.unwrap();
+        println!(
+            "G0 {:.1e}, knees {:.1e} and {:.1e} off",
+            s.g0 - 100.0,
+            ke - 0.2,
+            km - 0.0975
+        );
+        assert!((ke - 0.2).abs() < 1e-13, "{ke}");
         // The central-difference tangent is 100 at 9.5 %, 300 at 10 %
         // (its stencil straddles the kink) and 500 beyond: 2 G0 at 9.75 %.
-        let km = s.knee_modulus_strain.unwrap();
-        assert!((km - 0.0975).abs() < 1e-9, "{km}");
+        assert!((km - 0.0975).abs() < 1e-13, "{km}");
         let w10 = s.w10.unwrap();
         assert!((w10 - 0.03).abs() < 1e-12, "{w10}");
         assert!(!s.stretch_dominated_from_start);

@@ -219,7 +219,8 @@ fn tract_gives_critical_contraction() {
 
 /// Fibers all along the long axis give S = 1 in the LA sector (and -1 in
 /// the SA sector, where theta is measured from the short axis); an
-/// isotropic set gives S near 0.
+/// isotropic set (3 600 equal elements at evenly spaced angles) gives S = 0
+/// to round-off (1e-13; measured 2.9e-16).
 #[test]
 fn orientation_parameter() {
     let mut s = radial(&[]);
@@ -243,19 +244,27 @@ fn orientation_parameter() {
         iso.elements.push([n, n + 1]);
     }
     let (la, _) = orientation(&iso, None, 100.0);
-    assert!(la.s.abs() < 1e-3, "{}", la.s);
+    println!("isotropic set: S = {:.1e}", la.s);
+    assert!(la.s.abs() < 1e-13, "{}", la.s);
     let total: f64 = la.histogram.iter().sum();
     assert!((total - 1.0).abs() < 1e-12);
 }
 
-/// The sector area of a full LA annulus outside a circle is half the annulus.
+/// The sector area of a full LA annulus outside a circle is half the annulus,
+/// to round-off (1e-12; measured 8.9e-15): the midpoints split evenly
+/// between the sectors, none on a boundary.
 #[test]
 fn sector_areas() {
     let a = sector_area(4.0, 4.0, 4.0, 6.0, Axis::La);
     let exact = 0.5 * std::f64::consts::PI * (36.0 - 16.0);
-    assert!((a / exact - 1.0).abs() < 1e-6, "{a} vs {exact}");
+    println!(
+        "sector areas {:.1e} and {:.1e} off",
+        a / exact - 1.0,
+        sector_area(4.0, 4.0, 4.0, 6.0, Axis::Sa) / exact - 1.0
+    );
+    assert!((a / exact - 1.0).abs() < 1e-12, "{a} vs {exact}");
     let s = sector_area(4.0, 4.0, 4.0, 6.0, Axis::Sa);
-    assert!((s / exact - 1.0).abs() < 1e-6);
+    assert!((s / exact - 1.0).abs() < 1e-12);
 }
 
 /// Rasters: the SED of one element in one pixel is its energy over the
@@ -284,12 +293,16 @@ fn rasters() {
     assert!((d.values[d.index([10.1, 0.0]).unwrap()] - 1.0).abs() < 1e-15);
 }
 
-/// The nearest point on an ellipse lies on it, and the offset is normal to it.
+/// The nearest point on an ellipse lies on it (level within 1e-13; measured
+/// 6.7e-16), and the offset is normal to it (2e-11; measured 1.5e-13, the
+/// round-off of the point over the offset's length, largest for the points
+/// closest to the ellipse).
 #[test]
 fn nearest_point_on_ellipse() {
     use fibernet_analysis::rings::nearest_on_ellipse;
     let (a, b) = (16.0, 1.0);
     let mut seed: u64 = 1;
+    let (mut level, mut normal) = (0.0f64, 0.0f64);
     for _ in 0..2000 {
         seed = seed
             .wrapping_mul(6364136223846793005)
@@ -304,15 +317,18 @@ fn nearest_point_on_ellipse() {
             continue;
         }
         let q = nearest_on_ellipse(a, b, px, py);
+        level = level.max(((q[0] / a).powi(2) + (q[1] / b).powi(2) - 1.0).abs());
         assert!(
-            ((q[0] / a).powi(2) + (q[1] / b).powi(2) - 1.0).abs() < 1e-9,
+            ((q[0] / a).powi(2) + (q[1] / b).powi(2) - 1.0).abs() < 1e-13,
             "{q:?}"
         );
         let n = [q[0] / (a * a), q[1] / (b * b)];
         let d = [px - q[0], py - q[1]];
         let cross = (n[0] * d[1] - n[1] * d[0]).abs() / (n[0].hypot(n[1]) * d[0].hypot(d[1]));
-        assert!(cross < 1e-6, "offset not normal at {px}, {py}: {cross}");
+        normal = normal.max(cross);
+        assert!(cross < 2e-11, "offset not normal at {px}, {py}: {cross}");
     }
+    println!("nearest points: level within {level:.1e}, offsets normal within {normal:.1e}");
     let q = nearest_on_ellipse(4.0, 2.0, 10.0, 0.0);
     assert!((q[0] - 4.0).abs() < 1e-12 && q[1] == 0.0, "{q:?}");
 }

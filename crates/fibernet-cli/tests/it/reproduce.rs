@@ -354,7 +354,8 @@ fn reproduce_smoke_end_to_end() {
         assert!(a == b, "{name}.svg differs between reproduce and plot");
     }
     // A sheet takes its mu from the 3 mg/ml shear ensemble of this file
-    // (the scene needs no mu_pa of its own).
+    // (the scene needs no mu_pa of its own): a copy of the stored pooled
+    // G0, equal to the bit (measured so).
     let sheet = dir.join("sheet.toml");
     std::fs::write(
         &sheet,
@@ -397,11 +398,11 @@ fn reproduce_smoke_end_to_end() {
     let f = fibernet_store::ResultFile::open(&sheet_h5).unwrap();
     let a = f.attrs("scenes/sheet").unwrap();
     let mu = a.get("mu_pa").and_then(|v| v.as_f64()).unwrap();
-    assert!(
-        (mu - g0).abs() < 1e-9 * g0 && g0 > 0.0,
-        "mu {mu} Pa, G0 {g0} Pa"
-    );
-    // A cell scene's far field takes it too (its table needs no mu_pa).
+    println!("sheet mu {mu:e} Pa, G0 {g0:e} Pa: {:.1e}", mu / g0 - 1.0);
+    assert!(g0 > 0.0, "G0 {g0} Pa");
+    assert_eq!(mu.to_bits(), g0.to_bits(), "mu {mu} Pa, G0 {g0} Pa");
+    // A cell scene's far field takes it too (its table needs no mu_pa),
+    // equal to the bit.
     let cell = dir.join("far.toml");
     std::fs::write(
         &cell,
@@ -429,8 +430,13 @@ fn reproduce_smoke_end_to_end() {
         .get("far_field_mu_pa")
         .and_then(|v| v.as_f64())
         .unwrap();
-    assert!(
-        (mu - g0).abs() < 1e-9 * g0,
+    println!(
+        "far field mu {mu:e} Pa, G0 {g0:e} Pa: {:.1e}",
+        mu / g0 - 1.0
+    );
+    assert_eq!(
+        mu.to_bits(),
+        g0.to_bits(),
         "far field mu {mu} Pa, G0 {g0} Pa"
     );
     let source = fibernet_store::attr_str(&far_attrs, "far_field_mu_source").unwrap();

@@ -73,19 +73,26 @@ fn spec(name: &str) -> NetworkSpec {
 fn examples_match_closed_form() {
     let dir = scratch("examples");
 
-    // Axial bar: N = E A u / L, energy E A u^2 / (2 L).
+    // Axial bar: N = E A u / L (1e-9, the solver's tolerance), energy
+    // E A u^2 / (2 L) (5e-12), as closed_form.rs; measured 2.1e-14 and
+    // 4.3e-14.
     let f = run(&examples().join("axial-bar.json"), &dir.join("bar.h5"));
     let sec = spec("axial-bar.json").material.section();
     let (l, u) = (10.0, 0.01);
     let r = last_row(&f, "axial-bar", "reaction");
     assert!(
-        (r[12] / (sec.ea * u / l) - 1.0).abs() < 1e-6,
+        (r[12] / (sec.ea * u / l) - 1.0).abs() < 1e-9,
         "reaction {}",
         r[12]
     );
     let e = last_row(&f, "axial-bar", "energy");
     let stretch: f64 = e.chunks(3).map(|c| c[0]).sum();
-    assert!((stretch / (sec.ea * u * u / (2.0 * l)) - 1.0).abs() < 1e-6);
+    println!(
+        "axial bar: reaction {:.1e}, energy {:.1e} off",
+        r[12] / (sec.ea * u / l) - 1.0,
+        stretch / (sec.ea * u * u / (2.0 * l)) - 1.0
+    );
+    assert!((stretch / (sec.ea * u * u / (2.0 * l)) - 1.0).abs() < 5e-12);
 
     // Cantilevers under a small tip load, against P L^3 / (3 E I) (+ P L /
     // (k_s G A)) with the section constants computed here from E = 2e8 Pa
@@ -210,7 +217,8 @@ fn examples_match_closed_form() {
         "snap load {p_snap} pN outside the force path's limit point [{p_before}, {p_after}] pN"
     );
 
-    // Random frame: Newton and FIRE agree on the energy (1e-6).
+    // Random frame: Newton and FIRE agree on the energy (1e-12, Newton's
+    // decrement bound; measured 1.3e-15).
     let f = run(
         &examples().join("random-frame.json"),
         &dir.join("rf-newton.h5"),
@@ -222,7 +230,11 @@ fn examples_match_closed_form() {
     std::fs::write(&fire_json, serde_json::to_string(&s).unwrap()).unwrap();
     let f = run(&fire_json, &dir.join("rf-fire.h5"));
     let ef: f64 = last_row(&f, "random-frame", "energy").iter().sum();
-    assert!(((en - ef) / en).abs() < 1e-6, "Newton {en} vs FIRE {ef}");
+    println!(
+        "random frame: Newton {en}, FIRE {ef}: {:.1e}",
+        ef / en - 1.0
+    );
+    assert!(((en - ef) / en).abs() < 1e-12, "Newton {en} vs FIRE {ef}");
     std::fs::remove_dir_all(dir).ok();
 }
 

@@ -311,15 +311,24 @@ fn a_far_field_scene_is_stored_analysed_and_not_exported() {
     assert!(sheet.contains("Name=\"displacement\"") && !sheet.contains("Name=\"energy\""));
     assert!(tri.iter().any(|&n| n < network_nodes) && tri.iter().all(|&n| n < n_nodes));
     // The beams stay on the network's nodes; the clamped nodes are the
-    // sheet's outer edge, 6 x 20 um out.
+    // sheet's outer edge, 6 x 20 um out (to 1e-9 um, as far_field.rs;
+    // measured 0: stored as placed).
     let (beams, _) = f.u32s(&format!("{g}/mesh/elements")).unwrap();
     assert!(beams.iter().all(|&n| n < network_nodes));
     let (fixed, _) = f.u32s(&format!("{g}/mesh/fixed")).unwrap();
     assert!(!fixed.is_empty());
+    let off = fixed
+        .iter()
+        .map(|&n| {
+            let (x, y) = (nodes[2 * n as usize], nodes[2 * n as usize + 1]);
+            (x.abs().max(y.abs()) - 120.0).abs()
+        })
+        .fold(0.0, f64::max);
+    println!("fixed nodes within {off:.1e} um of the outer square");
     for &n in &fixed {
         let (x, y) = (nodes[2 * n as usize], nodes[2 * n as usize + 1]);
         assert!(
-            (x.abs().max(y.abs()) - 120.0).abs() < 1e-6,
+            (x.abs().max(y.abs()) - 120.0).abs() < 1e-9,
             "fixed node at ({x}, {y})"
         );
     }

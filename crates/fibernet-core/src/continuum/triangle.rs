@@ -327,8 +327,9 @@ mod tests {
     }
 
     /// A uniform deformation gradient is reproduced exactly by both
-    /// elements (straight or curved sides): the energy is `W(F) h area`,
-    /// rigid motions cost nothing, inversion is infinite.
+    /// elements (straight or curved sides): the energy is `W(F) h area`
+    /// (1e-12), rigid motions cost nothing (energy and force below 5e-13
+    /// `mu h`; measured 0 and 4.1e-15), inversion is infinite.
     #[test]
     fn uniform_deformation_and_rigid_motion() {
         let fm = Matrix2::new(1.2, 0.1, -0.05, 0.9);
@@ -351,7 +352,12 @@ mod tests {
             ]
         });
         let (e, f, _) = element::<Tri6, 6, 12>(&x, &rigid, LAW, H).unwrap();
-        assert!(e.abs() < 1e-10 * MU * H && f.norm() < 1e-10 * MU * H);
+        println!(
+            "rigid motion: energy {:.1e}, force {:.1e} (MU H)",
+            e.abs() / (MU * H),
+            f.norm() / (MU * H)
+        );
+        assert!(e.abs() < 5e-13 * MU * H && f.norm() < 5e-13 * MU * H);
         let flip: [[f64; 2]; 6] = x.map(|p| [0.0, -2.0 * p[1]]);
         assert_eq!(energy::<Tri6, 6>(&x, &flip, LAW, H), f64::INFINITY);
         assert!(element::<Tri6, 6, 12>(&x, &flip, LAW, H).is_none());

@@ -102,11 +102,14 @@ fn energy_split_adds_up() {
 /// A whole frame translated and rotated rigidly carries no force and no
 /// energy (to round-off), at rotations of every quadrant and beyond a full
 /// turn, where the chord angle wraps while the nodal rotations do not.
+/// Forces below 1e-12 EA (measured 3.2e-15 EA), energy below 1e-27 EA um
+/// (measured 4.3e-30 EA um: strains of order machine epsilon, squared).
 #[test]
 fn rigid_body_motion_gives_zero_force_and_energy() {
     let sec = material(0.1, BeamTheory::Timoshenko).section();
     let (frame, _) = random_frame(5, 4, 1.0, sec, 3);
     let ea = sec.ea;
+    let (mut e_max, mut f_max) = (0.0f64, 0.0f64);
     for rot in [
         0.3,
         std::f64::consts::FRAC_PI_2,
@@ -143,15 +146,22 @@ fn rigid_body_motion_gives_zero_force_and_energy() {
             fmax <= 1e-12 * ea,
             "rotation {rot}: max force {fmax:e} (EA = {ea:e})"
         );
-        assert!(e <= 1e-20 * ea, "rotation {rot}: energy {e:e}");
+        assert!(e <= 1e-27 * ea, "rotation {rot}: energy {e:e}");
+        (e_max, f_max) = (e_max.max(e.abs()), f_max.max(fmax));
     }
+    println!(
+        "rigid motion: energy up to {:.1e} EA, force up to {:.1e} EA",
+        e_max / ea,
+        f_max / ea
+    );
 }
 
 /// A bent and stretched beam spun through three half turns in 24 steps,
 /// each solved from the last (interior nodes free, both ends prescribed to
 /// the rotated state): at every step the energy is that of the unrotated
-/// beam and the free nodes sit where the rotation puts them (1e-9), though
-/// the chords pass through angles beyond pi where `atan2` wraps.
+/// beam (2e-12 relative; measured 2.1e-14) and the free nodes sit where the
+/// rotation puts them (1e-9, the solver's tolerance), though the chords pass
+/// through angles beyond pi where `atan2` wraps.
 #[test]
 fn a_beam_spun_through_three_pi_keeps_its_state() {
     use fibernet_core::solve::{Minimizer, Newton, NewtonOptions};
@@ -192,13 +202,15 @@ fn a_beam_spun_through_three_pi_keeps_its_state() {
     assert!(e0 > 0.0);
     let steps = 24;
     let mut start = vec![0.0; 3 * (n - 1)];
+    let mut de_max = 0.0f64;
     for k in 1..=steps {
         let phi = 3.0 * std::f64::consts::PI * k as f64 / steps as f64;
         let (c, s) = (phi.cos(), phi.sin());
         // Newton starts from the state of the previous angle.
         let (e, d) = solve_at(phi, &start);
+        de_max = de_max.max(((e - e0) / e0).abs());
         assert!(
-            ((e - e0) / e0).abs() < 1e-9,
+            ((e - e0) / e0).abs() < 2e-12,
             "phi {phi}: energy {e} vs {e0}"
         );
         for i in 1..n {
@@ -219,6 +231,7 @@ fn a_beam_spun_through_three_pi_keeps_its_state() {
             .flat_map(|i| [d[3 * i], d[3 * i + 1], d[3 * i + 2]])
             .collect();
     }
+    println!("spun beam: energy within {de_max:.1e} of the unrotated one's");
 }
 
 /// The assembled residual is the gradient of the assembled energy and the

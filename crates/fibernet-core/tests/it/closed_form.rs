@@ -23,9 +23,10 @@ fn section_by_hand(r: f64) -> (f64, f64, f64) {
     (e * area, e * inertia, ks * g * area)
 }
 
-/// Axial bar along two directions: force `E A u / L`, energy
-/// `E A u^2 / (2 L)` (1e-9 relative, `E A` computed in the test), no
-/// bending or shear.
+/// Axial bar along two directions: force `E A u / L` (1e-9 relative, the
+/// solver's tolerance; measured 2.1e-14), energy `E A u^2 / (2 L)` (5e-12;
+/// measured 4.3e-14, the round-off of `l - l0` at `u / L = 1e-3`), `E A`
+/// computed in the test; no bending or shear.
 #[test]
 fn axial_bar() {
     let mat = material(0.25, BeamTheory::Timoshenko);
@@ -61,8 +62,14 @@ fn axial_bar() {
         assert!(t_fe.abs() <= 1e-9 * n_exact, "transverse {t_fe}");
         let e: f64 = f.energy.iter().map(|e| e.stretch).sum();
         let e_exact = ea * u * u / (2.0 * l);
+        println!(
+            "angle {angle}: N {:.1e}, energy {:.1e}, transverse {:.1e} (relative)",
+            n_fe / n_exact - 1.0,
+            e / e_exact - 1.0,
+            t_fe / n_exact
+        );
         assert!(
-            (e - e_exact).abs() <= 1e-9 * e_exact,
+            (e - e_exact).abs() <= 5e-12 * e_exact,
             "energy {e} vs {e_exact}"
         );
         let eb: f64 = f.energy.iter().map(|e| e.bend + e.shear).sum();
@@ -148,13 +155,21 @@ fn cantilever_timoshenko_short_thick() {
     );
 }
 
-/// The reference elastica itself: small loads recover `y/L = alpha / 3`, and
-/// the length identity `x^2 + ...` is checked by a direct quadrature of
-/// `y = int sin(theta) ds`.
+/// The reference elastica itself: small loads recover `y/L = alpha / 3`
+/// (1e-5 at `alpha = 1e-4`; measured -7.7e-8, the next term of order
+/// `alpha^2`), and the length identity `x^2 + ...` is checked by a direct
+/// quadrature of `y = int sin(theta) ds` (midpoint rule, 20 000 points):
+/// length within 3e-9 and tip `y` within 2e-8 for `alpha` = 1-10 (measured
+/// up to 3.0e-11 and 1.8e-10).
 #[test]
 fn elastica_reference_is_right() {
     let (x, y, _) = elastica_tip(1e-4);
-    assert!((y / (1e-4 / 3.0) - 1.0).abs() < 1e-3, "y {y}");
+    println!(
+        "alpha 1e-4: y / (alpha / 3) - 1 = {:.2e}, x - 1 = {:.1e}",
+        y / (1e-4 / 3.0) - 1.0,
+        x - 1.0
+    );
+    assert!((y / (1e-4 / 3.0) - 1.0).abs() < 1e-5, "y {y}");
     assert!((x - 1.0).abs() < 1e-8);
     // Quadrature of L = sqrt(EI / 2P) int_0^t0 dtheta / sqrt(sin t0 - sin theta),
     // with theta = t0 (1 - v^2) to remove the end singularity.
@@ -170,13 +185,18 @@ fn elastica_reference_is_right() {
             yy += th.sin() * jac / n as f64;
         }
         // In units of L: L = sqrt(1 / (2 alpha)) * len, so len = sqrt(2 alpha).
+        println!(
+            "alpha {alpha}: length {:.1e}, y {:.1e}",
+            len / (2.0 * alpha).sqrt() - 1.0,
+            yy / len - y_ref
+        );
         assert!(
-            (len / (2.0 * alpha).sqrt() - 1.0).abs() < 1e-6,
+            (len / (2.0 * alpha).sqrt() - 1.0).abs() < 3e-9,
             "alpha {alpha}: length {len}"
         );
         let y_q = yy / len;
         assert!(
-            (y_q - y_ref).abs() < 1e-6,
+            (y_q - y_ref).abs() < 2e-8,
             "alpha {alpha}: y {y_q} vs {y_ref}"
         );
     }
@@ -226,7 +246,9 @@ fn elastica_convergence() {
 /// imperfect-column closed form: with `p = P / P_cr` and the imperfection
 /// `w0 = a0 (1 - cos(pi x / 2L))` amplified to `a0 / (1 - p)`, the end
 /// shortening is `P L / (E A) + a0^2 ((1 - p)^-2 - 1) pi^2 / (16 L)`
-/// (within 0.1 %; the straight bar's `E A d / L` is 8 to 18 % off).
+/// (within 1e-3 on 64 elements; measured 5e-6 to 1.3e-5, growing with the
+/// load: the discretisation error, which is 1.3e-4 to 3.3e-4 on 16
+/// elements; the straight bar's `E A d / L` is 8 to 18 % off).
 #[test]
 fn euler_buckling_clamped_free() {
     let (l, r, n_el) = (10.0, 0.05, 16);
@@ -259,18 +281,20 @@ fn euler_buckling_clamped_free() {
             p / p_cr
         );
     }
-    // Before buckling: the imperfect-column closed form.
+    // Before buckling: the imperfect-column closed form, on 64 elements
+    // (the discretisation error of 16 is 1.3e-4 to 3.3e-4 there).
+    let n_fine = 64;
     let a0 = 1e-3 * l;
     let shortening = |p: f64| {
         p * l / sec.ea + a0 * a0 * ((1.0 - p / p_cr).powi(-2) - 1.0) * PI * PI / (16.0 * l)
     };
     let d_max = 0.8 * shortening(0.5 * p_cr);
-    let frame = line(n_el, l, 0.0, sec, |s| {
+    let frame = line(n_fine, l, 0.0, sec, |s| {
         1e-3 * l * (1.0 - (PI * s / 2.0).cos())
     });
     let mut loads = Loads::default();
     loads.clamp(0);
-    loads.prescribe(n_el as u32, UX, -d_max);
+    loads.prescribe(n_fine as u32, UX, -d_max);
     let mut model = FrameModel::new(frame, loads).unwrap();
     let res = run(
         &mut model,
@@ -279,7 +303,7 @@ fn euler_buckling_clamped_free() {
         None,
     );
     for s in &res.steps {
-        let p_fe = -model.fields(&s.u, s.load_factor).reaction[n_el][0];
+        let p_fe = -model.fields(&s.u, s.load_factor).reaction[n_fine][0];
         // Invert the closed form by bisection on [0, P_cr).
         let d = s.load_factor * d_max;
         let (mut lo, mut hi) = (0.0, p_cr * (1.0 - 1e-12));

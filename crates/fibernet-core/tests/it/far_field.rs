@@ -184,7 +184,8 @@ fn the_annulus_keeps_every_interface_vertex_and_fills_the_ring() {
     for (k, &n) in m.inner_nodes.iter().enumerate() {
         assert_eq!(m.nodes[n as usize], inner[k], "vertex {k}");
     }
-    // The elements fill the ring exactly: outer area minus the square.
+    // The elements fill the ring exactly: outer area minus the square, to
+    // round-off (1e-12; measured 3.3e-15).
     let area: f64 = m
         .connectivity
         .chunks_exact(6)
@@ -194,8 +195,9 @@ fn the_annulus_keeps_every_interface_vertex_and_fills_the_ring() {
         })
         .sum();
     let expected = 160.0 * 160.0 - 20.0 * 20.0;
+    println!("ring area {:.1e} off", area / expected - 1.0);
     assert!(
-        (area - expected).abs() < 1e-9 * expected,
+        (area - expected).abs() < 1e-12 * expected,
         "area {area}, expected {expected}"
     );
     // No element inside the square.
@@ -315,7 +317,9 @@ fn the_coupled_energy_is_its_parts_with_a_consistent_gradient_and_tangent() {
 #[test]
 fn a_local_solve_sees_the_triangles_it_touches() {
     // The restriction to the unknowns near the interface (beams and
-    // triangles touching them) has the whole model's gradient there.
+    // triangles touching them) has the whole model's gradient there, to
+    // round-off (1e-12 of the largest, as relax.rs; measured 0: the same
+    // kernels on the same elements).
     let (mut model, edge, _, _) = coupled(0.5);
     model.set_load_factor(0.6);
     let n = model.n_free();
@@ -338,9 +342,19 @@ fn a_local_solve_sees_the_triangles_it_touches() {
     let mut gs = vec![0.0; us.len()];
     sub.gradient(&us, &mut gs);
     let scale = g.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let dev = r
+        .free
+        .iter()
+        .enumerate()
+        .map(|(k, &f)| (gs[k] - g[f as usize]).abs())
+        .fold(0.0, f64::max);
+    println!(
+        "restricted gradient within {:.1e} of the largest",
+        dev / scale
+    );
     for (k, &f) in r.free.iter().enumerate() {
         assert!(
-            (gs[k] - g[f as usize]).abs() <= 1e-9 * scale,
+            (gs[k] - g[f as usize]).abs() <= 1e-12 * scale,
             "unknown {f}: restricted {} against whole {}",
             gs[k],
             g[f as usize]
@@ -509,7 +523,11 @@ fn a_cell_scene_hands_its_network_edge_to_the_far_field() {
     assert_eq!(scene.measures().len(), 5);
     // A far field 10^4 times stiffer than the network holds its edge as
     // pins do (translations held, rotations free): the same network with
-    // its edge pinned needs the same cell pressure, to 1 %.
+    // its edge pinned needs the same cell pressure, to 1 %, and the far
+    // field holds below 1 % of the energy. Measured 3.2e-3 and 3.3e-3: the
+    // far field's finite stiffness (G0 / mu = 1e-4, raised by the point
+    // attachment at the edge nodes), a difference of the limit case, not
+    // an error, the same on every machine.
     let mut loads = plain.model.loads.clone();
     for &n in &plain.fixed_nodes {
         loads.prescribed.remove(&(3 * n + 2));
@@ -525,6 +543,11 @@ fn a_cell_scene_hands_its_network_edge_to_the_far_field() {
     let flat = |v: &[[f64; 3]]| v.iter().flatten().copied().collect::<Vec<f64>>();
     let (_, p_pinned) = plain.cell_measures(&flat(&f.displacement), &flat(&f.reaction));
     let (stiff, _) = cell_scene(Some(1e7));
+    println!(
+        "stiff far field: pressure {:.2e} off the pinned edge's, energy share {:.2e}",
+        stiff[3] / p_pinned - 1.0,
+        stiff[4]
+    );
     assert!(
         p_soft < p_pinned && p_pinned < p_clamped,
         "pinned {p_pinned} Pa between soft {p_soft} and clamped {p_clamped}"
@@ -638,7 +661,9 @@ fn the_far_field_decays_as_the_plane_solution() {
     // (pure shear, whatever the bulk modulus: the strain B / r^2 is
     // traceless), so u_r r = -eps a^2 far from the outer edge. Between 2 a
     // and 4 a the sheet's nodes follow that law to 1 % (one strength for
-    // every node); the strength is that of the held circle within 3 %: the
+    // every node; measured within 2.7e-3 of the mean over the three sheets,
+    // the graded mesh's discretisation error); the strength is that of the
+    // held circle within 3 % (measured 1.4-2.2 % below): the
     // edge is held at its vertices only, the sheet between them free, as
     // between fiber ends (2 % softer at this spacing). The same for a
     // compressible sheet whose bulk modulus equals its shear modulus, and
@@ -707,6 +732,14 @@ fn decays_as_the_plane_solution(sheet_material: SheetMaterial) {
     }
     assert!(ratios.len() > 50, "{} nodes checked", ratios.len());
     let mean = ratios.iter().map(|x| x.1).sum::<f64>() / ratios.len() as f64;
+    let spread = ratios
+        .iter()
+        .map(|x| (x.1 / mean - 1.0).abs())
+        .fold(0.0, f64::max);
+    println!(
+        "{} nodes: within {spread:.2e} of the mean {mean:.4}",
+        ratios.len()
+    );
     for &(r, q) in &ratios {
         assert!(
             (q / mean - 1.0).abs() <= 0.01,

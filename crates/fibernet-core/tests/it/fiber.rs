@@ -55,8 +55,14 @@ fn reference_matches_the_clamped_guided_beam() {
 
 /// Vertical and inclined fibers (90 and 60 degrees) against the elastica
 /// over 30 graded steps from 0.1 % to 50 % (20 % inclined): top force and
-/// energy within 1 %, energy shares within 0.01 of the total (the shear
-/// share within 0.02 once the tension exceeds 0.1 k_s G A).
+/// energy within 1 %, energy shares within 0.01 of the total (the stretch
+/// and shear shares within 0.02 once the tension exceeds 0.1 k_s G A).
+/// These are the two models' differences, not round-off: the element's
+/// discretisation and, at high tension, the shear force's definition
+/// (below). Measured at worst, vertical: force 2.3e-3 of `|F|`, energy
+/// 1.3e-3; shares below 0.1 k_s G A 6.3e-4 (stretch), 2.7e-3 (bend) and
+/// 1.5e-3 (shear), above it 9.8e-3 (stretch) and 1.25e-2 (shear), at 50 %;
+/// inclined all below 1.6e-3. The same on every machine.
 #[test]
 fn fiber_matches_the_elastica_over_the_sweep() {
     // The inclined fiber is a stretched string by 20 % (its chord 11 %
@@ -69,10 +75,27 @@ fn fiber_matches_the_elastica_over_the_sweep() {
         assert_eq!(m[0].len(), MEASURES.len());
         let refs = reference(&s, &gamma);
         let sec = s.material.section();
+        // Worst F (of |F|), U, then the shares: stretch, bend and shear
+        // below 0.1 k_s G A, stretch and shear above it.
+        let mut worst = [0.0f64; 7];
         for (k, (mk, r)) in m.iter().zip(&refs).enumerate() {
             let fref = r.force[0].hypot(r.force[1]);
             let u: f64 = r.energy.iter().sum();
             let ctx = format!("{angle} deg, step {k}, strain {:.4}", gamma[k]);
+            worst[0] = worst[0]
+                .max((mk[0] - r.force[0]).abs() / fref)
+                .max((mk[1] - r.force[1]).abs() / fref);
+            worst[1] = worst[1].max((mk[2] / u - 1.0).abs());
+            for i in 0..3 {
+                let d = (mk[3 + i] - r.energy[i] / u).abs();
+                let high = fref / sec.ksga >= 0.1;
+                let j = match i {
+                    0 if high => 5,
+                    2 if high => 6,
+                    _ => 2 + i,
+                };
+                worst[j] = worst[j].max(d);
+            }
             assert!(
                 (mk[0] - r.force[0]).abs() < 0.01 * fref,
                 "{ctx}: F_x {} vs {} pN",
@@ -89,11 +112,12 @@ fn fiber_matches_the_elastica_over_the_sweep() {
             // The transverse shear force is normal to the section in the
             // elastica and normal to the chord in the corotational element:
             // they differ by `N gamma_s`, which matters once the tension is a
-            // fair part of `k_s G A` (an axial strain of several per cent).
+            // fair part of `k_s G A` (an axial strain of several per cent),
+            // and moves as much energy between shear and stretching.
             let tension = fref / sec.ksga;
             let shear_tol = if tension < 0.1 { 0.01 } else { 0.02 };
             for (i, part) in ["stretch", "bend", "shear"].iter().enumerate() {
-                let tol = if i == 2 { shear_tol } else { 0.01 };
+                let tol = if i == 1 { 0.01 } else { shear_tol };
                 assert!(
                     (mk[3 + i] - r.energy[i] / u).abs() < tol,
                     "{ctx}: {part} share {} vs {} (|F| / k_s G A = {tension:.3})",
@@ -102,15 +126,23 @@ fn fiber_matches_the_elastica_over_the_sweep() {
                 );
             }
         }
+        println!(
+            "{angle} deg: F {:.1e}, U {:.1e}, shares {:.1e} {:.1e} {:.1e}, above 0.1 k_s G A {:.1e} {:.1e}",
+            worst[0], worst[1], worst[2], worst[3], worst[4], worst[5], worst[6]
+        );
     }
 }
 
 /// The knee of the vertical fiber (stretching overtakes bending): within
-/// 1 % of the elastica's (found by bisection), and of the order of the
-/// small-strain estimate `sqrt(25/3) r / L` (which neglects the tension's
-/// stiffening of the bending: the exact knee lies above it, within a
-/// factor 1.5). At the first step (0.1 %) the ratio of stretching to
-/// bending energy is the estimate's `0.03 (EA / EI) delta^2` within 1 %.
+/// 1 % of the elastica's (found by bisection; measured 6.5e-3: the linear
+/// interpolation between output steps 24 % apart and the models' share
+/// differences, the same on every machine), and of the order of the
+/// small-strain estimate
+/// `sqrt(25/3) r / L` (which neglects the tension's stiffening of the
+/// bending: the exact knee lies above it, within a factor 1.5). At the
+/// first step (0.1 %) the ratio of stretching to bending energy is the
+/// estimate's `0.03 (EA / EI) delta^2` within 2 %: measured 9.9e-3, and the
+/// elastica's own ratio is 1.14e-2 off it, the estimate's error.
 #[test]
 fn fiber_knee_matches_the_elastica_and_the_estimate() {
     let s = FiberSceneSpec::default();
@@ -147,6 +179,18 @@ fn fiber_knee_matches_the_elastica_and_the_estimate() {
         }
     }
     let exact = 0.5 * (lo + hi);
+    let d = gamma[0] * l;
+    let small = 0.03 * sec.ea / sec.ei * d * d;
+    println!(
+        "knee {knee} against {exact}: {:.1e}; first step {:.1e} off the estimate",
+        knee / exact - 1.0,
+        m[0][3] / m[0][4] / small - 1.0
+    );
+    let r0 = &reference(&s, &gamma[..1])[0];
+    println!(
+        "the elastica's first step {:.1e} off the estimate",
+        r0.energy[0] / r0.energy[1] / small - 1.0
+    );
     assert!(
         (knee / exact - 1.0).abs() < 0.01,
         "knee {knee} vs elastica {exact}"
@@ -156,10 +200,8 @@ fn fiber_knee_matches_the_elastica_and_the_estimate() {
         exact > estimate && exact < 1.5 * estimate,
         "elastica knee {exact} vs estimate {estimate}"
     );
-    let d = gamma[0] * l;
-    let small = 0.03 * sec.ea / sec.ei * d * d;
     assert!(
-        (m[0][3] / m[0][4] / small - 1.0).abs() < 0.01,
+        (m[0][3] / m[0][4] / small - 1.0).abs() < 0.02,
         "first step: E_stretch / E_bend {} vs {small}",
         m[0][3] / m[0][4]
     );

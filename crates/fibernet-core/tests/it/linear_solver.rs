@@ -59,6 +59,7 @@ fn dense(model: &FrameModel, h: &[f64]) -> DMatrix<f64> {
 /// a relative residual below 1e-10, and LL^T refuses the matrix.
 #[test]
 fn inertia_counts_negative_eigenvalues() {
+    let (mut worst_inverse, mut worst_flipped) = (0.0f64, 0.0f64);
     for (nx, seed, path) in [
         (4, 1, FactorPath::Simplicial),
         (6, 2, FactorPath::Supernodal),
@@ -117,7 +118,11 @@ fn inertia_counts_negative_eigenvalues() {
                 "original residual {:e}",
                 r.norm() / bn
             );
-            // The unrefined inverse agrees with the refined solve.
+            // The unrefined inverse agrees with the refined solve (1e-8 of
+            // the largest; measured 0: no refinement step was taken. Where
+            // one is, the difference is the unrefined solve's error, cond x
+            // eps of these shifted matrices, which the product below
+            // measures at up to 8.9e-10).
             let mut y = b.clone();
             solver.apply_inverse(&mut y);
             let dev = y
@@ -126,12 +131,15 @@ fn inertia_counts_negative_eigenvalues() {
                 .map(|(p, q)| (p - q).abs())
                 .fold(0.0, f64::max);
             let xmax = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            worst_inverse = worst_inverse.max(dev / xmax);
             assert!(
                 dev <= 1e-8 * xmax,
                 "apply_inverse off by {dev:e} of {xmax:e}"
             );
             // L |D| L^T: positive definite, and since K = L D L^T it obeys
-            // K M^-1 K = M, so y = M^-1 K M^-1 b solves K y = b.
+            // K M^-1 K = M, so y = M^-1 K M^-1 b solves K y = b (1e-7;
+            // measured up to 8.9e-10: two unrefined solves, cond x eps, the
+            // shifts between eigenvalues making some nearly singular).
             assert_eq!(solver.flip_negative_pivots(0.0), want);
             let mut xm = vec![0.0; n];
             solver.solve_unrefined(&b, &mut xm);
@@ -141,6 +149,7 @@ fn inertia_counts_negative_eigenvalues() {
             let mut y = vec![0.0; n];
             solver.solve_unrefined(kx.as_slice(), &mut y);
             let r = &ad * DVector::from_column_slice(&y) - DVector::from_column_slice(&b);
+            worst_flipped = worst_flipped.max(r.norm() / bn);
             assert!(r.norm() < 1e-7 * bn, "K M^-1 K != M: {:e}", r.norm() / bn);
             // With the floor of the default (negative pivots at least |K_jj|):
             // the same count, still positive definite.
@@ -156,6 +165,9 @@ fn inertia_counts_negative_eigenvalues() {
             );
         }
     }
+    println!(
+        "apply_inverse within {worst_inverse:.1e} of the refined solve, K M^-1 K M^-1 b within {worst_flipped:.1e} of b"
+    );
 }
 
 /// The ordering is applied to the pattern once (the solver factors the

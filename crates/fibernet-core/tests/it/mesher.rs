@@ -56,6 +56,7 @@ fn check(m: &SheetMesh, s: &MeshSpec, area_tol: f64) {
             .map(|e| std::f64::consts::PI * e.a * e.b)
             .sum::<f64>();
     let a = area(m);
+    println!("area {:.1e} off", a / exact - 1.0);
     assert!(
         (a - exact).abs() < area_tol * exact,
         "area {a} against {exact}"
@@ -75,7 +76,8 @@ fn check(m: &SheetMesh, s: &MeshSpec, area_tol: f64) {
         }
     }
     assert!(!m.edge_nodes.is_empty());
-    // Grading: edges on a hole about h_hole, none longer than 1.6 h_far.
+    // Grading: edges on a hole about h_hole (their mean within 25 %;
+    // measured 0.997-0.999 h_hole), none longer than 1.6 h_far.
     let k = m.element_type.arity();
     let mut on_hole = (0.0, 0usize);
     let mut longest = 0.0f64;
@@ -99,6 +101,7 @@ fn check(m: &SheetMesh, s: &MeshSpec, area_tol: f64) {
         );
     }
     let mean = on_hole.0 / on_hole.1 as f64;
+    println!("hole edges {:.3} h_hole", mean / s.h_hole_um);
     assert!(
         (mean - s.h_hole_um).abs() < 0.25 * s.h_hole_um,
         "hole edges {mean} against {}",
@@ -112,7 +115,9 @@ fn one_circular_hole() {
     for quadratic in [false, true] {
         let s = spec(vec![cell(1.0, 0.0)], 60.0, 60.0, quadratic);
         let m = mesh(&s).unwrap();
-        // Curved Tri6 follow the hole; Tri3 cut it by chords of length h_hole.
+        // Curved Tri6 follow the hole; Tri3 cut it by chords of length
+        // h_hole. Areas measured 2.9e-9 (Tri6) and 2.3e-5 (Tri3, the chords'
+        // deficit, the same on every machine) off.
         check(&m, &s, if quadratic { 1e-7 } else { 1e-4 });
     }
 }
@@ -121,7 +126,8 @@ fn one_circular_hole() {
 fn two_spindle_holes() {
     let s = spec(vec![cell(16.0, -25.0), cell(16.0, 25.0)], 150.0, 60.0, true);
     let m = mesh(&s).unwrap();
-    check(&m, &s, 1e-6);
+    // Area within 1e-7 (measured 1.3e-9).
+    check(&m, &s, 1e-7);
     let per_hole = |h: u8| m.hole_nodes.iter().filter(|x| x.1 == h).count();
     assert!(per_hole(0) > 100 && per_hole(0) == per_hole(1));
 }

@@ -49,7 +49,9 @@ fn solve(scene: &mut dyn Scene) -> (Vec<f64>, Vec<Vec<f64>>) {
 /// The nominal stress from the top-edge reactions is the derivative of the
 /// nominal energy density, `sigma = dW / d eps` (energy = work of the top
 /// edge): central differences over 0.2 % strain steps agree within 1 %;
-/// the energy shares sum to one.
+/// the energy shares sum to one. The 1 % is the differences' truncation
+/// over the output steps (`h^2 W''' / 6`, set by the curve, the same on
+/// every machine): measured 4.8e-3 at worst.
 #[test]
 fn stress_from_reactions_is_the_energy_derivative() {
     let spec = SceneSpec::from_toml(BOX).unwrap();
@@ -59,6 +61,10 @@ fn stress_from_reactions_is_the_energy_derivative() {
     assert_eq!(scene.measures().len(), MEASURES.len());
     let (eps, m) = solve(scene.as_mut());
     assert!((eps[9] - 0.02).abs() < 1e-15);
+    let worst = (1..eps.len() - 1)
+        .map(|k| ((m[k + 1][1] - m[k - 1][1]) / (eps[k + 1] - eps[k - 1]) / m[k][0] - 1.0).abs())
+        .fold(0.0, f64::max);
+    println!("top edge: dW/deps within {worst:.2e} of the stress");
     for k in 1..eps.len() - 1 {
         let dw = (m[k + 1][1] - m[k - 1][1]) / (eps[k + 1] - eps[k - 1]);
         let sigma = m[k][0];
@@ -74,7 +80,7 @@ fn stress_from_reactions_is_the_energy_derivative() {
 }
 
 /// Pruning is exact for the box load too: with dangling ends kept, the
-/// energy density at every step is the same within 1e-9.
+/// energy density at every step is the same within 1e-12 (measured 4.8e-15).
 #[test]
 fn pruning_is_exact_for_boxes() {
     let pruned = SceneSpec::from_toml(BOX).unwrap();
@@ -82,9 +88,13 @@ fn pruning_is_exact_for_boxes() {
         SceneSpec::from_toml(&BOX.replace("n_el = 2", "n_el = 2\nprune_dangling = false")).unwrap();
     let (_, a) = solve(pruned.build().unwrap().as_mut());
     let (_, b) = solve(kept.build().unwrap().as_mut());
+    let worst = (0..a.len())
+        .map(|k| ((a[k][1] - b[k][1]) / a[k][1]).abs())
+        .fold(0.0, f64::max);
+    println!("pruned box: energy densities within {worst:.1e}");
     for k in 0..a.len() {
         assert!(
-            ((a[k][1] - b[k][1]) / a[k][1]).abs() < 1e-9,
+            ((a[k][1] - b[k][1]) / a[k][1]).abs() < 1e-12,
             "step {k}: {} vs {}",
             a[k][1],
             b[k][1]
@@ -141,10 +151,12 @@ fn scene_specs_round_trip_through_json() {
 /// The equibiaxial box (`loaded_edge = "all"`, every edge node `p` moved by
 /// `eps p`): the mean in-plane stress from the reactions, `sum r.p / (2 W H
 /// h_ref)`, is half the derivative of the energy density (`dU / d eps` is
-/// the reactions' work) within 1 %; and the solved energy lies below the
-/// energy of the affine field `u = eps p` (interior nodes too, rotations
-/// zero), which is admissible, by the minimum principle, while the network
-/// relaxes non-affinely (more than 1 % below it).
+/// the reactions' work) within 1 % (central differences over the 0.2 %
+/// output steps, whose truncation the curve sets: measured 2.8e-3 at
+/// worst); and the solved energy lies below the energy of the affine field
+/// `u = eps p` (interior nodes too, rotations zero), which is admissible,
+/// by the minimum principle, while the network relaxes non-affinely (more
+/// than 1 % below it; measured 0.107 of it).
 #[test]
 fn equibiaxial_box_stress_and_the_affine_bound() {
     use fibernet_core::model::EnergyModel;
@@ -153,6 +165,12 @@ fn equibiaxial_box_stress_and_the_affine_bound() {
     let spec = SceneSpec::from_toml(&text).unwrap();
     let mut scene = spec.build().unwrap();
     let (eps, m) = solve(scene.as_mut());
+    let worst = (1..eps.len() - 1)
+        .map(|k| {
+            ((m[k + 1][1] - m[k - 1][1]) / (eps[k + 1] - eps[k - 1]) / (2.0 * m[k][0]) - 1.0).abs()
+        })
+        .fold(0.0, f64::max);
+    println!("equibiaxial: dW/deps within {worst:.2e} of 2 sigma_m");
     for k in 1..eps.len() - 1 {
         let dw = (m[k + 1][1] - m[k - 1][1]) / (eps[k + 1] - eps[k - 1]);
         let sigma = m[k][0];
@@ -186,6 +204,7 @@ fn equibiaxial_box_stress_and_the_affine_bound() {
     let u_affine = b.model.energy(&affine);
     let (w, h, h_ref) = (40.0, 40.0, box_spec.network.h_ref_um);
     let u_solved = m.last().unwrap()[1] * w * h * h_ref;
+    println!("solved / affine energy {:.3}", u_solved / u_affine);
     assert!(
         u_solved < 0.99 * u_affine,
         "solved {u_solved} pN um against the affine field's {u_affine}"
@@ -249,7 +268,8 @@ fn a_shear_box_without_strain_steps_is_graded_from_0_1_to_50_percent() {
 /// (x = -W/2) is clamped, the right edge (x = W/2) moves, by `(0, gamma W)`
 /// in shear and `(eps W, 0)` in a stretch, its rotations held; the nominal
 /// stress from the right edge's reactions is the derivative of the energy
-/// density (central differences, 1 %), as for the top edge.
+/// density (central differences over the 0.2 % output steps, 1 %; measured
+/// 1.7e-4), as for the top edge.
 #[test]
 fn a_box_loaded_on_its_right_edge_is_held_on_its_left() {
     use fibernet_core::scene::network_box::{BoxLoad, BoxScene};
@@ -316,6 +336,13 @@ fn a_box_loaded_on_its_right_edge_is_held_on_its_left() {
         .replace("height_um = 40.0", "height_um = 100.0");
     let mut scene = SceneSpec::from_toml(&text).unwrap().build().unwrap();
     let (gamma, m) = solve(scene.as_mut());
+    let worst = (1..gamma.len() - 1)
+        .map(|k| {
+            let dw = (m[k + 1][1] - m[k - 1][1]) / (gamma[k + 1] - gamma[k - 1]);
+            (m[k][0] - dw).abs() / m[k][0].abs()
+        })
+        .fold(0.0, f64::max);
+    println!("right edge: dW/dgamma within {worst:.2e} of the stress");
     for k in 1..gamma.len() - 1 {
         let dw = (m[k + 1][1] - m[k - 1][1]) / (gamma[k + 1] - gamma[k - 1]);
         assert!(

@@ -150,8 +150,10 @@ fn rigidity_threshold() {
     assert!(!ok.fixed_nodes.is_empty() && !ok.cell_nodes.is_empty());
 }
 
-/// Pruning dangling ends changes nothing: total energy and the displacements
-/// of every kept node agree with the unpruned network to 1e-9 (relative).
+/// Pruning dangling ends changes nothing: the total energy agrees with the
+/// unpruned network's to 1e-12 relative (measured 2.3e-15), the
+/// displacements of every kept node to 1e-9 of the largest (the solver's
+/// tolerance).
 #[test]
 fn pruning_is_exact() {
     let mut pruned = CellScene::build(&scene("")).unwrap();
@@ -164,7 +166,8 @@ fn pruning_is_exact() {
         total_energy(&mut pruned.model, &rp),
         total_energy(&mut full.model, &rf),
     );
-    assert!(((ep - ef) / ep).abs() < 1e-9, "energy {ep} vs {ef}");
+    println!("pruned: energy {:.1e} apart", ((ep - ef) / ep).abs());
+    assert!(((ep - ef) / ep).abs() < 1e-12, "energy {ep} vs {ef}");
     let dp = pruned
         .model
         .fields(&rp.steps.last().unwrap().u, 1.0)
@@ -437,7 +440,9 @@ fn scene_validation() {
 
 /// The size estimate made before building (expected fibers, crossings and
 /// segments of a Mikado network) is within 5 % of the elements the built
-/// scene had before pruning, for three domains and two concentrations; a
+/// scene had before pruning, for three domains and two concentrations
+/// (measured -2.5 %, +0.3 % and +0.4 %: the estimate is an expectation,
+/// each network one seeded draw, the same on every machine); a
 /// scene far above the memory limit is refused before it is built, naming
 /// its size.
 #[test]
@@ -451,6 +456,10 @@ fn size_estimate_before_building() {
         let est = spec.estimate().unwrap();
         let s = CellScene::build(&spec).unwrap();
         let before = (s.model.frame.n_elements() + s.network.prune.elements_removed) as f64;
+        println!(
+            "{w} um, {c} mg/ml: estimate / built {:.4}",
+            est.elements / before
+        );
         assert!(
             (est.elements / before - 1.0).abs() < 0.05,
             "{w} um, {c} mg/ml: estimate {} vs {before} elements",
@@ -472,7 +481,8 @@ fn size_estimate_before_building() {
 /// The adaptive rule (`element_length_um = h`): a segment of length `L` gets
 /// one element where `L <= pi r` (it cannot buckle below a strain of 1),
 /// else `ceil(L / h)` clamped to `[2, n_el]`; the elements of a segment are
-/// equal and end at its ends. Checked segment by segment on a Mikado network.
+/// equal and end at its ends (lengths summed within 1e-13 of the segment's;
+/// measured 3.1e-16). Checked segment by segment on a Mikado network.
 #[test]
 fn adaptive_elements_follow_the_length_rule() {
     let (w, l) = (60.0, 10.0);
@@ -496,6 +506,7 @@ fn adaptive_elements_follow_the_length_rule() {
         length[s] += ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
     }
     let (mut ones, mut total) = (0, 0);
+    let mut worst = 0.0f64;
     for (s, &([a, b], _)) in g.segments.iter().enumerate() {
         let (pa, pb) = (g.nodes[a as usize], g.nodes[b as usize]);
         let len = ((pb[0] - pa[0]).powi(2) + (pb[1] - pa[1]).powi(2)).sqrt();
@@ -505,12 +516,16 @@ fn adaptive_elements_follow_the_length_rule() {
             ((len / 0.5).ceil() as usize).clamp(2, 4)
         };
         assert_eq!(count[s], want, "segment {s} of length {len}");
-        assert!((length[s] - len).abs() < 1e-9 * len.max(1.0), "segment {s}");
+        worst = worst.max((length[s] - len).abs() / len.max(1.0));
+        assert!(
+            (length[s] - len).abs() < 1e-13 * len.max(1.0),
+            "segment {s}"
+        );
         ones += usize::from(want == 1);
         total += want;
     }
     println!(
-        "{} segments: {ones} with one element, {total} elements (uniform n_el 4: {})",
+        "{} segments: {ones} with one element, {total} elements (uniform n_el 4: {}); lengths within {worst:.1e}",
         g.segments.len(),
         4 * g.segments.len()
     );

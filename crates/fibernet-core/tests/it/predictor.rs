@@ -37,8 +37,10 @@ fn path(spec: &CellSceneSpec, steps: usize, options: StepOptions) -> PathResult 
 /// relative to the force scale (itself first order) it halves with the
 /// increment (measured ratios 0.50-0.51 from 0.4 % to 0.05 % contraction in
 /// one step), while without a predictor the free nodes stay put and the
-/// relative residual stays near 0.7 whatever the increment. The converged
-/// states agree within 1e-9 in energy.
+/// relative residual stays near 0.8 whatever the increment; the predicted
+/// one is below a quarter of it (measured at most 0.032 of it, at 0.4 %).
+/// The converged states agree within 1e-11 in energy (measured up to
+/// 1.0e-13, at 0.05 %).
 #[test]
 fn tangent_predictor_error_is_second_order_in_the_increment() {
     let none = StepOptions {
@@ -75,7 +77,8 @@ fn tangent_predictor_error_is_second_order_in_the_increment() {
         }
         last = Some(rb);
         let (x, y) = (a.steps[0].energy, b.steps[0].energy);
-        assert!(((x - y) / x).abs() < 1e-9, "{max}: {x} vs {y}");
+        println!("  energies {:.1e} apart", ((x - y) / x).abs());
+        assert!(((x - y) / x).abs() < 1e-11, "{max}: {x} vs {y}");
     }
 }
 
@@ -85,8 +88,8 @@ fn tangent_predictor_error_is_second_order_in_the_increment() {
 /// falls about fourfold with the increment halved, against twofold for the
 /// tangent predictor alone, and it is below the tangent predictor's by at
 /// least 20 times at 0.8 %, the bound growing as the increment shrinks
-/// (measured 38-270 times); the
-/// converged states agree within 1e-9 in energy.
+/// (measured 38-270 times); the converged states agree within 1e-12 in
+/// energy (measured up to 6.7e-15).
 #[test]
 fn quadratic_predictor_error_is_third_order_in_the_increment() {
     let tangent = StepOptions {
@@ -127,9 +130,16 @@ fn quadratic_predictor_error_is_third_order_in_the_increment() {
             );
         }
         last = Some((ra, rb));
+        let de = a
+            .steps
+            .iter()
+            .zip(&b.steps)
+            .map(|(x, y)| ((x.energy - y.energy) / x.energy).abs())
+            .fold(0.0, f64::max);
+        println!("  energies {de:.1e} apart");
         for (x, y) in a.steps.iter().zip(&b.steps) {
             assert!(
-                ((x.energy - y.energy) / x.energy).abs() < 1e-9,
+                ((x.energy - y.energy) / x.energy).abs() < 1e-12,
                 "{max}: {} vs {}",
                 x.energy,
                 y.energy

@@ -103,8 +103,10 @@ fn restriction_is_the_whole_energy_on_its_unknowns() {
     }
 }
 
-/// A local solve lowers the whole energy and leaves the whole residual at
-/// round-off on its unknowns; outside them nothing moves.
+/// A local solve lowers the whole energy, by the drop it reports (1e-12 of
+/// the energy; measured 0: the restricted energy is the whole one up to a
+/// constant), and leaves the whole residual at round-off on its unknowns;
+/// outside them nothing moves.
 #[test]
 fn local_solve_zeroes_the_residual_on_its_unknowns() {
     let mut m = model();
@@ -132,7 +134,11 @@ fn local_solve_zeroes_the_residual_on_its_unknowns() {
     assert_eq!(stats.counts.local_solves, 1);
     let ev = m.gradient(&u, &mut g);
     assert!(ev.energy < e0);
-    assert!(((e0 - ev.energy) - done.energy_drop).abs() <= 1e-9 * e0.abs());
+    println!(
+        "energy drop {:.1e} of e0 off",
+        ((e0 - ev.energy) - done.energy_drop).abs() / e0.abs()
+    );
+    assert!(((e0 - ev.energy) - done.energy_drop).abs() <= 1e-12 * e0.abs());
     for i in 0..n {
         if inside[i] {
             assert!(

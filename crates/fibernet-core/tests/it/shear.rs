@@ -35,9 +35,13 @@ n_el = 2
 /// Stress from the top-edge reactions against `dU/d gamma / (W^2 h_ref)`
 /// at every output step of a graded sweep (10 steps, 0.2 % to 30 %), the
 /// derivative by central differences over `+-0.1 %` of the step's strain:
-/// within 1 %. Energy = work: the energy density at every step against the
-/// integral of the stress (Hermite cubic between steps, from the stress and
-/// its derivative at both ends), within 1 %.
+/// within 1e-4 (measured 7.2e-7). Energy = work: the energy density at
+/// every step against the integral of the stress (Hermite cubic between
+/// steps, from the stress and its derivative at both ends), within 1 %.
+/// That is the rule's error over the graded steps, not round-off: measured
+/// 2e-5 to 6e-4 up to 10 %, and 8.5e-3 at 17 %, after a step of 7.3 %
+/// across the curve's stiffening (4.0e-3 at 30 %). It is set by the
+/// curve, the same on every machine; a finer sweep would lower it.
 #[test]
 fn shear_stress_is_the_energy_derivative_and_energy_is_work() {
     let spec = SceneSpec::from_toml(&shear(
@@ -77,12 +81,14 @@ fn shear_stress_is_the_energy_derivative_and_energy_is_work() {
     let m: Vec<Vec<f64>> = fields.iter().map(|f| scene.measure(f)).collect();
     let g: Vec<f64> = res.steps.iter().map(|s| load.at(s.load_factor)).collect();
     let (mut tau, mut dtau, mut w, mut gam) = (vec![], vec![], vec![], vec![]);
+    let (mut fd_worst, mut work_worst) = (0.0f64, 0.0f64);
     for k in 0..outputs.len() {
         let (a, b, c) = (3 * k, 3 * k + 1, 3 * k + 2);
         let dw = (m[c][1] - m[a][1]) / (g[c] - g[a]);
+        fd_worst = fd_worst.max((dw / m[b][0] - 1.0).abs());
         assert!(m[b][0] > 0.0, "step {k}: shear stress {}", m[b][0]);
         assert!(
-            (dw / m[b][0] - 1.0).abs() < 0.01,
+            (dw / m[b][0] - 1.0).abs() < 1e-4,
             "step {k}, strain {:.4}: dW/dgamma {dw} vs stress {} Pa",
             g[b],
             m[b][0]
@@ -99,6 +105,7 @@ fn shear_stress_is_the_energy_derivative_and_energy_is_work() {
     for k in 1..gam.len() {
         let d = gam[k] - gam[k - 1];
         work += d / 2.0 * (tau[k - 1] + tau[k]) + d * d / 12.0 * (dtau[k - 1] - dtau[k]);
+        work_worst = work_worst.max((work / w[k] - 1.0).abs());
         assert!(
             (work / w[k] - 1.0).abs() < 0.01,
             "strain {:.4}: work {work} vs energy density {} J/m^3",
@@ -106,6 +113,7 @@ fn shear_stress_is_the_energy_derivative_and_energy_is_work() {
             w[k]
         );
     }
+    println!("dW/dgamma within {fd_worst:.1e} of the stress, work within {work_worst:.1e} of W");
 }
 
 /// The small-strain modulus `G0 = tau / gamma` at 0.05 % strain.

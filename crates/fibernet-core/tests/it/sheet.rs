@@ -153,7 +153,9 @@ fn patch_test() {
 /// Uniaxial stretch `lambda` of a 10 x 4 um rectangle: the left edge held
 /// in x, the right edge moved by `(lambda - 1) L`; transverse edges free
 /// (one node held in y) gives `mu (lambda - lambda^-2)`, held in y gives
-/// `mu (lambda - lambda^-3)`, both as the right edge's reaction over `W h`.
+/// `mu (lambda - lambda^-3)`, both as the right edge's reaction over `W h`,
+/// within 1e-12 (the elements reproduce the homogeneous state; measured up
+/// to 1.3e-14).
 #[test]
 fn homogeneous_stretch_free_and_held() {
     let (lx, ly) = (10.0, 4.0);
@@ -188,8 +190,12 @@ fn homogeneous_stretch_free_and_held() {
             } else {
                 MU * (lambda - lambda.powi(-2))
             };
+            println!(
+                "held {held}, lambda {lambda}: stress {:.1e} off",
+                nominal / want - 1.0
+            );
             assert!(
-                (nominal - want).abs() < 1e-6 * want,
+                (nominal - want).abs() < 1e-12 * want,
                 "held {held}, lambda {lambda}: {nominal} Pa against {want} Pa"
             );
         }
@@ -246,11 +252,11 @@ fn annulus_error(nr: usize, quadratic: bool) -> f64 {
 
 /// The contracting hole against the linear solution: the nodal error falls
 /// at the element's order between 8 and 16 rings (observed 1.91 for Tri3
-/// and 3.52 for Tri6, nodal errors 2.3e-3 and 4.5e-5 of eps a at 16 rings;
-/// asserted above 1.8 and 2.7).
+/// and 3.52 for Tri6, asserted above 1.8 and 2.7), the nodal errors at 16
+/// rings 2.3e-3 and 4.5e-5 of eps a (asserted below 0.05 and 4.5e-3).
 #[test]
 fn annulus_converges_at_the_elements_order() {
-    for (quadratic, min_order) in [(false, 1.8), (true, 2.7)] {
+    for (quadratic, min_order, max_error) in [(false, 1.8, 0.05), (true, 2.7, 4.5e-3)] {
         let (e1, e2) = (annulus_error(8, quadratic), annulus_error(16, quadratic));
         let order = (e1 / e2).log2();
         eprintln!("quadratic {quadratic}: errors {e1:.3e} {e2:.3e}, order {order:.2}");
@@ -258,12 +264,13 @@ fn annulus_converges_at_the_elements_order() {
             order > min_order,
             "quadratic {quadratic}: errors {e1:.3e}, {e2:.3e}, order {order:.2}"
         );
-        assert!(e2 < 0.05, "quadratic {quadratic}: relative error {e2}");
+        assert!(e2 < max_error, "quadratic {quadratic}: relative error {e2}");
     }
 }
 
-/// Energy = work along a large contraction (trapezoid rule over 40 steps,
-/// 1e-3), and Newton and FIRE find the same state (energy 1e-6).
+/// Energy = work along a large contraction (trapezoid rule over 40 steps:
+/// 2e-4, measured 1.6e-6, the rule's error), and Newton and FIRE find the
+/// same state (energy 1e-12, Newton's decrement bound; measured 1.2e-15).
 #[test]
 fn energy_equals_work_and_newton_agrees_with_fire() {
     let eps = 0.4;
@@ -284,8 +291,9 @@ fn energy_equals_work_and_newton_agrees_with_fire() {
     let last = res.steps.last().unwrap();
     model.set_load_factor(1.0);
     let energy = model.energy(&last.u);
+    println!("energy {energy}, work {work}: {:.1e}", work / energy - 1.0);
     assert!(
-        (energy - work).abs() < 1e-3 * energy,
+        (energy - work).abs() < 2e-4 * energy,
         "energy {energy} pN um, work {work} pN um"
     );
     let (mut fire_model, _, _) = annulus(3, 12, true, eps);
@@ -293,8 +301,9 @@ fn energy_equals_work_and_newton_agrees_with_fire() {
     let fres = solve(&mut fire_model, 4, &mut fire);
     fire_model.set_load_factor(1.0);
     let fe = fire_model.energy(&fres.steps.last().unwrap().u);
+    println!("FIRE {fe}, Newton {energy}: {:.1e}", fe / energy - 1.0);
     assert!(
-        (fe - energy).abs() < 1e-6 * energy,
+        (fe - energy).abs() < 1e-12 * energy,
         "FIRE {fe}, Newton {energy}"
     );
 }

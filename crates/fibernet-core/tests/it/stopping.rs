@@ -18,7 +18,8 @@ use fibernet_core::solve::{
 /// and long, Euler-Bernoulli and Timoshenko elements: the response is
 /// `K delta` with the exact tangent, and for a 2.5 nm Euler-Bernoulli beam
 /// its transverse part exceeds the axial-only weight `EA / l0 2 dmag` many
-/// times (so an axial-only floor is too low there).
+/// times (so an axial-only floor is too low there): more than 500 times
+/// (measured 6 932; about `3 (r_f / l0)^2` = 7 500).
 #[test]
 fn round_off_weights_bound_the_chord_rounding() {
     let mut transverse_over_axial: f64 = 0.0;
@@ -65,7 +66,7 @@ fn round_off_weights_bound_the_chord_rounding() {
         }
     }
     println!("short EB element: response / axial-only weight up to {transverse_over_axial:.1}");
-    assert!(transverse_over_axial > 10.0, "{transverse_over_axial}");
+    assert!(transverse_over_axial > 500.0, "{transverse_over_axial}");
 }
 
 fn eb_scene(width: f64, ar: f64) -> CellScene {
@@ -114,7 +115,8 @@ fn newton_path(model: &mut dyn EnergyModel, steps: usize, options: NewtonOptions
 /// for over 10 minutes); with every stiffness term in the floor each step
 /// converges by Newton alone in a few iterations, at a residual below 1e-9
 /// relative or below the floor, and the floor of the accepted states is
-/// below 1e-5 of the force scale (so "converged" still means resolved).
+/// below 3e-7 of the force scale (measured up to 2.7e-9), so "converged"
+/// still means resolved.
 #[test]
 fn euler_bernoulli_networks_converge_at_their_floor() {
     for (width, ar) in [(50.0, 1.0), (60.0, 4.0), (100.0, 1.0)] {
@@ -146,7 +148,7 @@ fn euler_bernoulli_networks_converge_at_their_floor() {
                 r.step
             );
             assert!(
-                r.residual_floor < 1e-5,
+                r.residual_floor < 3e-7,
                 "step {} floor {}",
                 r.step,
                 r.residual_floor
@@ -199,10 +201,12 @@ fn fire_stops_at_its_time_budget() {
 /// with the factor of an iterate at most 1e-3 relative residual before
 /// convergence, then accepting on it) and stepping on
 /// an indefinite tangent with its flipped-pivot factor instead of shifted
-/// ones follow the same load path as factoring every iterate and shifting. Every step's energy within 1e-9 relative, the
-/// displacements within 1e-6 of the largest and the same inertia at the
-/// accepted states, on a Timoshenko AR 4 scene to 40 % that passes
-/// instabilities, with fewer factorisations.
+/// ones follow the same load path as factoring every iterate and shifting.
+/// Every step's energy within 1e-12 relative (measured up to 5.5e-15), the
+/// displacements within 1e-9 of the largest (measured up to 9.1e-12, the
+/// chord steps; 5e-15 for the others) and the same inertia at the accepted
+/// states, on a Timoshenko AR 4 scene to 40 % that passes instabilities,
+/// with fewer factorisations.
 #[test]
 fn held_factors_follow_the_same_path() {
     let spec = CellSceneSpec::from_toml(&common::ar4_scene_toml(0.4, 0.05)).unwrap();
@@ -298,9 +302,12 @@ fn held_factors_follow_the_same_path() {
             println!("{name}: {flipped} steps on a flipped-pivot factor");
             assert!(flipped > 0, "{name}: no step on a flipped-pivot factor");
         }
+        let (mut de, mut du) = (0.0f64, 0.0f64);
         for (x, y) in full.steps.iter().zip(&other.steps) {
+            let d = ((x.energy - y.energy) / x.energy).abs();
+            de = de.max(d);
             assert!(
-                ((x.energy - y.energy) / x.energy).abs() < 1e-9,
+                d < 1e-12,
                 "{name} step {}: {} vs {}",
                 x.step,
                 x.energy,
@@ -311,12 +318,14 @@ fn held_factors_follow_the_same_path() {
                 x.u.iter()
                     .zip(&y.u)
                     .fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
+            du = du.max(diff / umax);
             assert!(
-                diff <= 1e-6 * umax,
+                diff <= 1e-9 * umax,
                 "{name} step {}: {diff} of {umax}",
                 x.step
             );
             assert_eq!(x.final_negative_pivots, y.final_negative_pivots, "{name}");
         }
+        println!("{name}: energies within {de:.1e}, displacements within {du:.1e} of the largest");
     }
 }

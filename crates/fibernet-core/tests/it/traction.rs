@@ -106,8 +106,8 @@ fn measure_index(name: &str) -> usize {
 /// On a random network, a traction cell's pressure ramps linearly to
 /// `pressure_pa` over the contraction's steps, its surface nodes push back
 /// with the applied pressure at every step (the sum of their forces along the
-/// inward normals equals `p h_ref P` to the solver's tolerance), and the
-/// cell contracts more as the pressure grows.
+/// inward normals equals `p h_ref P` within 5e-11; measured up to 4.9e-13),
+/// and the cell contracts more as the pressure grows.
 #[test]
 fn a_traction_cell_balances_its_pressure_on_a_network() {
     for ar in [1.0, 4.0] {
@@ -129,8 +129,9 @@ fn a_traction_cell_balances_its_pressure_on_a_network() {
         );
         for (k, &p) in pressure.iter().enumerate() {
             let back = m[k][ip];
+            println!("AR {ar} step {k}: pressure back {:.1e} off", back / p - 1.0);
             assert!(
-                (back - p).abs() < 1e-6 * p,
+                (back - p).abs() < 5e-11 * p,
                 "AR {ar} step {k}: pressure back {back} Pa, applied {p} Pa"
             );
         }
@@ -252,8 +253,10 @@ fn a_displacement_cells_pressure_is_the_energy_derivative() {
 /// node `i` owns the arc between the parameter midpoints to its
 /// neighbours, integrated by Simpson's rule over 2 000 panels of
 /// `|dp/dt| = sqrt(a^2 sin^2 t + b^2 cos^2 t)`; `n_i` is the unit inward
-/// normal `-(cos t / a, sin t / b)` normalised. For AR 1 and AR 4: to 1e-9
-/// of the mean nodal force (the code integrates by Gauss-Legendre).
+/// normal `-(cos t / a, sin t / b)` normalised. For AR 1 and AR 4: to 1e-11
+/// of the mean nodal force (measured 1.3e-13; the code integrates by
+/// Gauss-Legendre), the arcs summing to the perimeter within 1e-11
+/// (measured 4.9e-14).
 #[test]
 fn each_surface_node_carries_its_share_of_the_pressure() {
     use fibernet_core::scene::CellScene;
@@ -302,6 +305,7 @@ fn each_surface_node_carries_its_share_of_the_pressure() {
         };
         let scale = p * h * cell.perimeter() / m as f64;
         let mut total = 0.0;
+        let mut worst = 0.0f64;
         for k in 0..m {
             let (t, i) = own[k];
             let prev = if k == 0 {
@@ -321,14 +325,19 @@ fn each_surface_node_carries_its_share_of_the_pressure() {
             let want = [-p * h * s_i * nx / n, -p * h * s_i * ny / n];
             for (c, w) in want.iter().enumerate() {
                 let got = force(i, c);
+                worst = worst.max((got - w).abs() / scale);
                 assert!(
-                    (got - w).abs() <= 1e-9 * scale,
+                    (got - w).abs() <= 1e-11 * scale,
                     "AR {ar}, node {i}: force {c} {got} pN against {w} pN"
                 );
             }
         }
+        println!(
+            "AR {ar}: nodal forces within {worst:.1e} of the mean, arcs sum {:.1e} off",
+            total / cell.perimeter() - 1.0
+        );
         assert!(
-            (total / cell.perimeter() - 1.0).abs() < 1e-9,
+            (total / cell.perimeter() - 1.0).abs() < 1e-11,
             "AR {ar}: arcs sum to {total}"
         );
     }

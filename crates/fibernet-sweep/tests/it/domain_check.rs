@@ -131,7 +131,8 @@ fn checked(
 
 /// A twin of nearly the whole region moves rings 1-3 `E_R` by far less than
 /// another network in the same twin region does: the check measures the
-/// domain, not the network (measured: 1.3 % against 7 800 %).
+/// domain, not the network (measured: 1.3 % against 7 800 %, the largest
+/// changes 6 000 times apart; asserted more than 100 times).
 #[test]
 fn a_near_twin_changes_little_and_another_network_much() {
     let (a, twin, near) = checked(60.0, 0.95);
@@ -148,7 +149,11 @@ fn a_near_twin_changes_little_and_another_network_much() {
         near.er_change
     );
     assert!(near.largest() < 0.03, "{:?}", near.er_change);
-    assert!(far.largest() > 10.0 * near.largest(), "{:?}", far.er_change);
+    assert!(
+        far.largest() > 100.0 * near.largest(),
+        "{:?}",
+        far.er_change
+    );
     assert!(near.passes() && !far.passes());
 }
 

@@ -1,7 +1,8 @@
 //! One quasi-static path whatever the output steps (solve/stepping.rs): the
 //! same scene solved with `S` and with `2 S` output steps reaches the same
-//! states at their common contractions, energy within 1e-6 relative and
-//! rings 1-3 `E_R` along LA within 1 %.
+//! states at their common contractions, in energy and in rings 1-3 `E_R`
+//! along LA, to bounds 100 times what each case measured (`Limits`): the CI
+//! tests 1e-12 and 2e-8 (measured up to 1.1e-14 and 1.9e-10).
 //!
 //! Between output steps a network beside a contracting cell passes limit
 //! points (fibers snapping); without path control, which stable state
@@ -106,8 +107,25 @@ fn compare(
     (de, der, matched)
 }
 
-/// Both paths of each seed to the end, compared at every coarse step; the
-/// limit points crossed by the coarse paths of all seeds, returned.
+/// The largest relative differences `check` allows between the two paths:
+/// in total energy and in rings 1-3 `E_R` along LA.
+#[derive(Clone, Copy)]
+struct Limits {
+    energy: f64,
+    rings: f64,
+}
+
+/// The CI tests' small domains: measured up to 1.1e-14 in energy and
+/// 1.9e-10 in rings 1-3 `E_R` (the AR 1 pair of seed 1), both seeds.
+const SMALL: Limits = Limits {
+    energy: 1e-12,
+    rings: 2e-8,
+};
+
+/// Both paths of each seed to the end, compared at every coarse step within
+/// `limits`; the limit points crossed by the coarse paths of all seeds,
+/// returned.
+#[allow(clippy::too_many_arguments)]
 fn check(
     ar: f64,
     count: u32,
@@ -116,6 +134,7 @@ fn check(
     steps: usize,
     margin: f64,
     per_axis: f64,
+    limits: Limits,
 ) -> usize {
     let mut points = 0;
     for &seed in seeds {
@@ -134,11 +153,11 @@ fn check(
             crossed(&fine.0)
         );
         assert!(
-            de < 1e-6,
+            de < limits.energy,
             "AR {ar} x {count}, seed {seed}: energy {de:.2e} apart"
         );
         assert!(
-            der < 1e-2,
+            der < limits.rings,
             "AR {ar} x {count}, seed {seed}: rings 1-3 E_R {der:.2e} apart"
         );
     }
@@ -150,7 +169,7 @@ fn check(
 fn single_cells(seed: u64) {
     let points: usize = [1.0, 4.0, 16.0]
         .iter()
-        .map(|&ar| check(ar, 1, &[seed], 0.55, 11, 25.0, 0.0))
+        .map(|&ar| check(ar, 1, &[seed], 0.55, 11, 25.0, 0.0, SMALL))
         .sum();
     assert!(points > 0, "no limit point crossed: the test means nothing");
 }
@@ -160,7 +179,7 @@ fn single_cells(seed: u64) {
 fn pairs(seed: u64) {
     let points: usize = [1.0, 16.0]
         .iter()
-        .map(|&ar| check(ar, 2, &[seed], 0.9, 18, 25.0, 0.0))
+        .map(|&ar| check(ar, 2, &[seed], 0.9, 18, 25.0, 0.0, SMALL))
         .sum();
     assert!(points > 0, "no limit point crossed: the test means nothing");
 }
@@ -188,28 +207,45 @@ fn pairs_of_seed_2_reach_the_same_states_in_18_and_36_steps() {
 }
 
 /// The quick preset's single cells (60 um + 3 semi-axes of network), both
-/// seeds, 11 and 22 steps to 55 %.
+/// seeds, 11 and 22 steps to 55 %: energy within 3e-12 and rings 1-3 `E_R`
+/// within 2e-9, 100 times what BENCHMARKS.md § "Path tolerance" measured
+/// (3.0e-14 and 2.1e-11, at the path tolerance 0.5; not yet at the
+/// default 0.25).
 #[test]
 #[ignore = "the quick preset's cells: about 3 minutes"]
 fn quick_preset_cells_reach_the_same_states() {
+    let limits = Limits {
+        energy: 3e-12,
+        rings: 2e-9,
+    };
     for ar in [1.0, 4.0, 16.0] {
-        check(ar, 1, &[1, 2], 0.55, 11, 60.0, 3.0);
+        check(ar, 1, &[1, 2], 0.55, 11, 60.0, 3.0, limits);
     }
 }
 
-/// The quick preset's pairs, both seeds, 18 and 36 steps to 90 %.
+/// The quick preset's pairs, both seeds, 18 and 36 steps to 90 %: energy
+/// within 2e-12 and rings 1-3 `E_R` within 2e-8, 100 times what
+/// BENCHMARKS.md § "Path tolerance" and docs/history/benchmarks-log.md
+/// measured: energy 1.6e-14 for the AR 1 pairs (at the path tolerance
+/// 0.5) and 1.5e-14 for the AR 16 pair (at the default 0.25, by `fibernet
+/// run`); rings 2.2e-10 for the AR 1 pairs (at 0.5), the AR 16 pair's not
+/// recorded.
 #[test]
 #[ignore = "the quick preset's pairs: about 11 minutes (passed at the default 0.25 in 628 s; at 0.5 it failed on the AR 16 pair of seed 1, BENCHMARKS.md)"]
 fn quick_preset_pairs_reach_the_same_states() {
+    let limits = Limits {
+        energy: 2e-12,
+        rings: 2e-8,
+    };
     for ar in [1.0, 16.0] {
-        check(ar, 2, &[1, 2], 0.9, 18, 60.0, 3.0);
+        check(ar, 2, &[1, 2], 0.9, 18, 60.0, 3.0, limits);
     }
 }
 
 /// Newton and FIRE as the primary method follow the same path: on a scene
 /// that crosses a limit point, every output state's energy agrees within
-/// 1e-8 relative (both stop at the relative residual 1e-9), and so do the
-/// limit points crossed.
+/// 1e-12 relative (Newton's decrement bound; measured up to 4.4e-15), and
+/// so do the limit points crossed.
 #[test]
 fn newton_and_fire_reach_the_same_states() {
     // AR 1, seed 1, to 40 % in 8 steps in a 10 um margin (4 204 free
@@ -235,7 +271,7 @@ fn newton_and_fire_reach_the_same_states() {
             y.energy
         );
         assert!(
-            d < 1e-8,
+            d < 1e-12,
             "at load {}: {} vs {}",
             x.load_factor,
             x.energy,

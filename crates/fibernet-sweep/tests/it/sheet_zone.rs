@@ -2,7 +2,10 @@
 //! field's own contour: around a circular cell the connected region's extent
 //! along LA is where `|u|` falls through 1 um on the x axis, found here by
 //! bisection on the element field at single points (independent of any
-//! pixel map). The analysis measures it within 1 % of that radius.
+//! pixel map). The analysis measures it within 1 % of that radius: its
+//! extent is the farthest pixel centre above 1 um, on pixels of r0 / 100,
+//! so it may differ by about a pixel, 0.73 % of the 1.38 r0 here
+//! (measured 1.3e-5: where the contour falls on the pixel grid).
 
 use fibernet_analysis::sed::Raster;
 use fibernet_analysis::sheet::{analyze_sheet, displacements, record_map};
@@ -49,6 +52,10 @@ fn sheet_zone_follows_the_field_contour() {
     }
     let contour = lo / r0;
     let measured = a.displacement_zone.last().unwrap().connected_la_over_r0;
+    println!(
+        "zone {measured:.4} r0, contour {contour:.4} r0: {:.2e}",
+        measured / contour - 1.0
+    );
     assert!(
         (measured / contour - 1.0).abs() < 0.01,
         "zone {measured:.4} r0 against the field's contour {contour:.4} r0"
