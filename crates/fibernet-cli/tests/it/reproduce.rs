@@ -398,7 +398,6 @@ fn reproduce_smoke_end_to_end() {
     let f = fibernet_store::ResultFile::open(&sheet_h5).unwrap();
     let a = f.attrs("scenes/sheet").unwrap();
     let mu = a.get("mu_pa").and_then(|v| v.as_f64()).unwrap();
-    println!("sheet mu {mu:e} Pa, G0 {g0:e} Pa: {:.1e}", mu / g0 - 1.0);
     assert!(g0 > 0.0, "G0 {g0} Pa");
     assert_eq!(mu.to_bits(), g0.to_bits(), "mu {mu} Pa, G0 {g0} Pa");
     // A cell scene's far field takes it too (its table needs no mu_pa),
@@ -430,10 +429,6 @@ fn reproduce_smoke_end_to_end() {
         .get("far_field_mu_pa")
         .and_then(|v| v.as_f64())
         .unwrap();
-    println!(
-        "far field mu {mu:e} Pa, G0 {g0:e} Pa: {:.1e}",
-        mu / g0 - 1.0
-    );
     assert_eq!(
         mu.to_bits(),
         g0.to_bits(),

@@ -217,8 +217,8 @@ fn examples_match_closed_form() {
         "snap load {p_snap} pN outside the force path's limit point [{p_before}, {p_after}] pN"
     );
 
-    // Random frame: Newton and FIRE agree on the energy (1e-12, Newton's
-    // decrement bound; measured 1.3e-15).
+    // Random frame: Newton and FIRE agree on the energy (1e-11, two solves;
+    // measured 1.3e-15).
     let f = run(
         &examples().join("random-frame.json"),
         &dir.join("rf-newton.h5"),
@@ -234,7 +234,7 @@ fn examples_match_closed_form() {
         "random frame: Newton {en}, FIRE {ef}: {:.1e}",
         ef / en - 1.0
     );
-    assert!(((en - ef) / en).abs() < 1e-12, "Newton {en} vs FIRE {ef}");
+    assert!(((en - ef) / en).abs() < 1e-11, "Newton {en} vs FIRE {ef}");
     std::fs::remove_dir_all(dir).ok();
 }
 

@@ -150,7 +150,7 @@ fn rigid_body_motion_gives_zero_force_and_energy() {
         (e_max, f_max) = (e_max.max(e.abs()), f_max.max(fmax));
     }
     println!(
-        "rigid motion: energy up to {:.1e} EA, force up to {:.1e} EA",
+        "rigid motion: energy up to {:.1e} EA um, force up to {:.1e} EA",
         e_max / ea,
         f_max / ea
     );

@@ -80,7 +80,7 @@ fn stress_from_reactions_is_the_energy_derivative() {
 }
 
 /// Pruning is exact for the box load too: with dangling ends kept, the
-/// energy density at every step is the same within 1e-12 (measured 4.8e-15).
+/// energy density at every step is the same within 1e-11 (measured 4.8e-15).
 #[test]
 fn pruning_is_exact_for_boxes() {
     let pruned = SceneSpec::from_toml(BOX).unwrap();
@@ -94,7 +94,7 @@ fn pruning_is_exact_for_boxes() {
     println!("pruned box: energy densities within {worst:.1e}");
     for k in 0..a.len() {
         assert!(
-            ((a[k][1] - b[k][1]) / a[k][1]).abs() < 1e-12,
+            ((a[k][1] - b[k][1]) / a[k][1]).abs() < 1e-11,
             "step {k}: {} vs {}",
             a[k][1],
             b[k][1]

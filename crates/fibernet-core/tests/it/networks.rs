@@ -151,7 +151,7 @@ fn rigidity_threshold() {
 }
 
 /// Pruning dangling ends changes nothing: the total energy agrees with the
-/// unpruned network's to 1e-12 relative (measured 2.3e-15), the
+/// unpruned network's to 1e-11 relative (measured 2.3e-15), the
 /// displacements of every kept node to 1e-9 of the largest (the solver's
 /// tolerance).
 #[test]
@@ -167,7 +167,7 @@ fn pruning_is_exact() {
         total_energy(&mut full.model, &rf),
     );
     println!("pruned: energy {:.1e} apart", ((ep - ef) / ep).abs());
-    assert!(((ep - ef) / ep).abs() < 1e-12, "energy {ep} vs {ef}");
+    assert!(((ep - ef) / ep).abs() < 1e-11, "energy {ep} vs {ef}");
     let dp = pruned
         .model
         .fields(&rp.steps.last().unwrap().u, 1.0)

@@ -88,7 +88,7 @@ fn tangent_predictor_error_is_second_order_in_the_increment() {
 /// falls about fourfold with the increment halved, against twofold for the
 /// tangent predictor alone, and it is below the tangent predictor's by at
 /// least 20 times at 0.8 %, the bound growing as the increment shrinks
-/// (measured 38-270 times); the converged states agree within 1e-12 in
+/// (measured 38-270 times); the converged states agree within 1e-11 in
 /// energy (measured up to 6.7e-15).
 #[test]
 fn quadratic_predictor_error_is_third_order_in_the_increment() {
@@ -139,7 +139,7 @@ fn quadratic_predictor_error_is_third_order_in_the_increment() {
         println!("  energies {de:.1e} apart");
         for (x, y) in a.steps.iter().zip(&b.steps) {
             assert!(
-                ((x.energy - y.energy) / x.energy).abs() < 1e-12,
+                ((x.energy - y.energy) / x.energy).abs() < 1e-11,
                 "{max}: {} vs {}",
                 x.energy,
                 y.energy

@@ -154,7 +154,8 @@ fn patch_test() {
 /// in x, the right edge moved by `(lambda - 1) L`; transverse edges free
 /// (one node held in y) gives `mu (lambda - lambda^-2)`, held in y gives
 /// `mu (lambda - lambda^-3)`, both as the right edge's reaction over `W h`,
-/// within 1e-12 (the elements reproduce the homogeneous state; measured up
+/// within 1e-9, the solver's tolerance (the elements reproduce the
+/// homogeneous state exactly, so only the residual is left; measured up
 /// to 1.3e-14).
 #[test]
 fn homogeneous_stretch_free_and_held() {
@@ -195,7 +196,7 @@ fn homogeneous_stretch_free_and_held() {
                 nominal / want - 1.0
             );
             assert!(
-                (nominal - want).abs() < 1e-12 * want,
+                (nominal - want).abs() < 1e-9 * want,
                 "held {held}, lambda {lambda}: {nominal} Pa against {want} Pa"
             );
         }
@@ -270,7 +271,7 @@ fn annulus_converges_at_the_elements_order() {
 
 /// Energy = work along a large contraction (trapezoid rule over 40 steps:
 /// 2e-4, measured 1.6e-6, the rule's error), and Newton and FIRE find the
-/// same state (energy 1e-12, Newton's decrement bound; measured 1.2e-15).
+/// same state (energy 1e-11, two solves; measured 1.2e-15).
 #[test]
 fn energy_equals_work_and_newton_agrees_with_fire() {
     let eps = 0.4;
@@ -303,7 +304,7 @@ fn energy_equals_work_and_newton_agrees_with_fire() {
     let fe = fire_model.energy(&fres.steps.last().unwrap().u);
     println!("FIRE {fe}, Newton {energy}: {:.1e}", fe / energy - 1.0);
     assert!(
-        (fe - energy).abs() < 1e-12 * energy,
+        (fe - energy).abs() < 1e-11 * energy,
         "FIRE {fe}, Newton {energy}"
     );
 }

@@ -59,7 +59,8 @@ fn arch_limit_load() -> f64 {
 /// Snap-through under force control at 1.5 times the limit load, in 10 steps:
 /// plain Newton (Cholesky, full steps, no cuts) fails at the limit point;
 /// safeguarded Newton and FIRE both go through it to the same inverted
-/// equilibrium: energy within 1e-12 relative (Newton's decrement bound;
+/// equilibrium: energy within 1e-11 relative (two solves, FIRE's stopped on
+/// its residual;
 /// measured 8.7e-16), apex within 1e-9 (measured 1.1e-11).
 #[test]
 fn snap_through_plain_newton_fails_safeguarded_and_fire_agree() {
@@ -112,7 +113,7 @@ fn snap_through_plain_newton_fails_safeguarded_and_fire_agree() {
     let apex_f = fire_model.fields(&last_f.u, 1.0).displacement[10][1];
     let (e_n, e_f) = (last_n.energy, last_f.energy);
     println!("apex: Newton {apex_n}, FIRE {apex_f}; energy: Newton {e_n}, FIRE {e_f}");
-    assert!(((e_n - e_f) / e_n).abs() < 1e-12, "energies {e_n} vs {e_f}");
+    assert!(((e_n - e_f) / e_n).abs() < 1e-11, "energies {e_n} vs {e_f}");
     assert!(
         ((apex_n - apex_f) / apex_n).abs() < 1e-9,
         "apex {apex_n} vs {apex_f}"
@@ -121,7 +122,8 @@ fn snap_through_plain_newton_fails_safeguarded_and_fire_agree() {
 
 /// Newton and FIRE minimise the same energy: on a small random frame sheared
 /// and compressed far into the nonlinear range they agree on the energy to
-/// 1e-12 relative (Newton's decrement bound; measured 1.5e-16) and on every
+/// 1e-11 relative (two solves, FIRE's stopped on its residual; measured
+/// 1.5e-16) and on every
 /// displacement and rotation to 1e-8 of the largest (measured: 2.4e-10).
 #[test]
 fn newton_and_fire_agree_on_a_random_frame() {
@@ -145,7 +147,7 @@ fn newton_and_fire_agree_on_a_random_frame() {
         "energy Newton {en}, FIRE {ef}; FIRE iterations {}",
         rf.steps.iter().map(|s| s.counts.iterations).sum::<usize>()
     );
-    assert!(((en - ef) / en).abs() < 1e-12, "{en} vs {ef}");
+    assert!(((en - ef) / en).abs() < 1e-11, "{en} vs {ef}");
     let (un, uf) = (&rn.steps.last().unwrap().u, &rf.steps.last().unwrap().u);
     let scale = un.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     let diff = un

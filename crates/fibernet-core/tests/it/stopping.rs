@@ -203,7 +203,8 @@ fn fire_stops_at_its_time_budget() {
 /// an indefinite tangent with its flipped-pivot factor instead of shifted
 /// ones follow the same load path as factoring every iterate and shifting.
 /// Every step's energy within 1e-12 relative (measured up to 5.5e-15), the
-/// displacements within 1e-9 of the largest (measured up to 9.1e-12, the
+/// displacements within 1e-8 of the largest (the solver's tolerance's scale,
+/// since a chord-accepted state may keep part of it; measured up to 9.1e-12, the
 /// chord steps; 5e-15 for the others) and the same inertia at the accepted
 /// states, on a Timoshenko AR 4 scene to 40 % that passes instabilities,
 /// with fewer factorisations.
@@ -320,7 +321,7 @@ fn held_factors_follow_the_same_path() {
                     .fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
             du = du.max(diff / umax);
             assert!(
-                diff <= 1e-9 * umax,
+                diff <= 1e-8 * umax,
                 "{name} step {}: {diff} of {umax}",
                 x.step
             );

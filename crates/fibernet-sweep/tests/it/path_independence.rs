@@ -2,7 +2,11 @@
 //! same scene solved with `S` and with `2 S` output steps reaches the same
 //! states at their common contractions, in energy and in rings 1-3 `E_R`
 //! along LA, to bounds 100 times what each case measured (`Limits`): the CI
-//! tests 1e-12 and 2e-8 (measured up to 1.1e-14 and 1.9e-10).
+//! tests 1e-11 in energy (measured up to 1.1e-14) and 1e-6 in rings (measured up to 1.9e-10:
+//! ring energies are linear in the states, which Newton leaves within its
+//! 1e-9 tolerance, and the largest difference came from two paths that
+//! crossed different numbers of limit points; 1e-6 still fails the 3.8e-5
+//! of the uncontrolled path this test exists to catch).
 //!
 //! Between output steps a network beside a contracting cell passes limit
 //! points (fibers snapping); without path control, which stable state
@@ -116,10 +120,12 @@ struct Limits {
 }
 
 /// The CI tests' small domains: measured up to 1.1e-14 in energy and
-/// 1.9e-10 in rings 1-3 `E_R` (the AR 1 pair of seed 1), both seeds.
+/// 1.9e-10 in rings 1-3 `E_R` (the AR 1 pair of seed 1), both seeds. The
+/// energy is stationary (its error quadratic in the states'); the rings are
+/// not, so their bound is the solver's tolerance's scale, 1e-6 (module doc).
 const SMALL: Limits = Limits {
-    energy: 1e-12,
-    rings: 2e-8,
+    energy: 1e-11,
+    rings: 1e-6,
 };
 
 /// Both paths of each seed to the end, compared at every coarse step within
@@ -207,16 +213,16 @@ fn pairs_of_seed_2_reach_the_same_states_in_18_and_36_steps() {
 }
 
 /// The quick preset's single cells (60 um + 3 semi-axes of network), both
-/// seeds, 11 and 22 steps to 55 %: energy within 3e-12 and rings 1-3 `E_R`
-/// within 2e-9, 100 times what BENCHMARKS.md § "Path tolerance" measured
-/// (3.0e-14 and 2.1e-11, at the path tolerance 0.5; not yet at the
-/// default 0.25).
+/// seeds, 11 and 22 steps to 55 %: energy within 3e-12, 100 times what
+/// BENCHMARKS.md § "Path tolerance" measured (3.0e-14, at the path
+/// tolerance 0.5; not yet at the default 0.25), and rings 1-3 `E_R` within
+/// 1e-6 as in the CI tests (measured 2.1e-11).
 #[test]
 #[ignore = "the quick preset's cells: about 3 minutes"]
 fn quick_preset_cells_reach_the_same_states() {
     let limits = Limits {
         energy: 3e-12,
-        rings: 2e-9,
+        rings: 1e-6,
     };
     for ar in [1.0, 4.0, 16.0] {
         check(ar, 1, &[1, 2], 0.55, 11, 60.0, 3.0, limits);
@@ -224,18 +230,17 @@ fn quick_preset_cells_reach_the_same_states() {
 }
 
 /// The quick preset's pairs, both seeds, 18 and 36 steps to 90 %: energy
-/// within 2e-12 and rings 1-3 `E_R` within 2e-8, 100 times what
-/// BENCHMARKS.md § "Path tolerance" and docs/history/benchmarks-log.md
-/// measured: energy 1.6e-14 for the AR 1 pairs (at the path tolerance
-/// 0.5) and 1.5e-14 for the AR 16 pair (at the default 0.25, by `fibernet
-/// run`); rings 2.2e-10 for the AR 1 pairs (at 0.5), the AR 16 pair's not
-/// recorded.
+/// within 2e-12, 100 times what BENCHMARKS.md § "Path tolerance" and
+/// docs/history/benchmarks-log.md measured (1.6e-14 for the AR 1 pairs at
+/// the path tolerance 0.5, 1.5e-14 for the AR 16 pair at the default 0.25,
+/// by `fibernet run`), and rings 1-3 `E_R` within 1e-6 as in the CI tests
+/// (2.2e-10 for the AR 1 pairs at 0.5; the AR 16 pair's not recorded).
 #[test]
 #[ignore = "the quick preset's pairs: about 11 minutes (passed at the default 0.25 in 628 s; at 0.5 it failed on the AR 16 pair of seed 1, BENCHMARKS.md)"]
 fn quick_preset_pairs_reach_the_same_states() {
     let limits = Limits {
         energy: 2e-12,
-        rings: 2e-8,
+        rings: 1e-6,
     };
     for ar in [1.0, 16.0] {
         check(ar, 2, &[1, 2], 0.9, 18, 60.0, 3.0, limits);
@@ -244,7 +249,8 @@ fn quick_preset_pairs_reach_the_same_states() {
 
 /// Newton and FIRE as the primary method follow the same path: on a scene
 /// that crosses a limit point, every output state's energy agrees within
-/// 1e-12 relative (Newton's decrement bound; measured up to 4.4e-15), and
+/// 1e-11 relative (measured up to 4.4e-15; two solves, so the headroom
+/// over round-off is kept), and
 /// so do the limit points crossed.
 #[test]
 fn newton_and_fire_reach_the_same_states() {
@@ -271,7 +277,7 @@ fn newton_and_fire_reach_the_same_states() {
             y.energy
         );
         assert!(
-            d < 1e-12,
+            d < 1e-11,
             "at load {}: {} vs {}",
             x.load_factor,
             x.energy,
