@@ -213,12 +213,11 @@ fn pairs_of_seed_2_reach_the_same_states_in_18_and_36_steps() {
 }
 
 /// The quick preset's single cells (60 um + 3 semi-axes of network), both
-/// seeds, 11 and 22 steps to 55 %: energy within 3e-12, 100 times what
-/// BENCHMARKS.md § "Path tolerance" measured (3.0e-14, at the path
-/// tolerance 0.5; not yet at the default 0.25), and rings 1-3 `E_R` within
-/// 1e-6 as in the CI tests (measured 2.1e-11).
+/// seeds, 11 and 22 steps to 55 %: energy within 3e-12 and rings 1-3
+/// `E_R` within 1e-6 as in the CI tests. Measured at the default path
+/// tolerance 0.25 (2026-12-24): energy up to 2.1e-14, rings up to 4.6e-11.
 #[test]
-#[ignore = "the quick preset's cells: about 3 minutes"]
+#[ignore = "the quick preset's cells: minutes (with the pairs' test, 522 s on 2 cores)"]
 fn quick_preset_cells_reach_the_same_states() {
     let limits = Limits {
         energy: 3e-12,
@@ -230,13 +229,12 @@ fn quick_preset_cells_reach_the_same_states() {
 }
 
 /// The quick preset's pairs, both seeds, 18 and 36 steps to 90 %: energy
-/// within 2e-12, 100 times what BENCHMARKS.md § "Path tolerance" and
-/// docs/history/benchmarks-log.md measured (1.6e-14 for the AR 1 pairs at
-/// the path tolerance 0.5, 1.5e-14 for the AR 16 pair at the default 0.25,
-/// by `fibernet run`), and rings 1-3 `E_R` within 1e-6 as in the CI tests
-/// (2.2e-10 for the AR 1 pairs at 0.5; the AR 16 pair's not recorded).
+/// within 2e-12 and rings 1-3 `E_R` within 1e-6 as in the CI tests.
+/// Measured at the default path tolerance 0.25 (2026-12-24; both tests
+/// together 522 s): energy up to 2.3e-14, rings up to 1.7e-10 (the AR 16
+/// pair of seed 2, after 16 and 15 limit points; seed 1 25 and 22).
 #[test]
-#[ignore = "the quick preset's pairs: about 11 minutes (passed at the default 0.25 in 628 s; at 0.5 it failed on the AR 16 pair of seed 1, BENCHMARKS.md)"]
+#[ignore = "the quick preset's pairs: minutes (with the cells' test, 522 s on 2 cores; at the path tolerance 0.5 it failed on the AR 16 pair of seed 1, BENCHMARKS.md)"]
 fn quick_preset_pairs_reach_the_same_states() {
     let limits = Limits {
         energy: 2e-12,
