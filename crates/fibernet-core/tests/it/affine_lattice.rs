@@ -33,9 +33,8 @@
 
 use fibernet_core::frame::Frame;
 use fibernet_core::loads::Loads;
-use fibernet_core::model::{EnergyModel, FrameModel};
+use fibernet_core::model::FrameModel;
 use fibernet_core::params::material::Material;
-use fibernet_core::solve::{solve_path, Newton, NewtonOptions, StepOptions};
 
 #[test]
 fn a_triangular_lattice_shears_affinely_with_its_closed_form_modulus() {
@@ -99,18 +98,7 @@ fn a_triangular_lattice_shears_affinely_with_its_closed_form_modulus() {
     }
     let frame = Frame::uniform(nodes.clone(), elements.clone(), material.section());
     let mut model = FrameModel::new(frame, loads).unwrap();
-    let mut newton = Newton::new(NewtonOptions::default());
-    let u0 = vec![0.0; model.n_free()];
-    let res = solve_path(
-        &mut model,
-        1,
-        &u0,
-        &mut newton,
-        None,
-        &StepOptions::default(),
-        &mut |_| {},
-    );
-    assert!(res.failure.is_none());
+    let res = crate::common::newton_path(&mut model, 1);
     let last = res.steps.last().unwrap();
     let f = model.fields(&last.u, 1.0);
     // The interior is affine: translations (gamma y, 0), rotation omega.

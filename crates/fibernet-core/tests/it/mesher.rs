@@ -8,8 +8,7 @@ use fibernet_core::continuum::triangle::{self, Tri3, Tri6};
 use fibernet_core::geometry::Ellipse;
 use fibernet_core::loads::{Loads, UX, UY};
 use fibernet_core::mesh::ElementType;
-use fibernet_core::model::{EnergyModel, FieldModel};
-use fibernet_core::solve::{solve_path, Newton, NewtonOptions, StepOptions};
+use fibernet_core::model::FieldModel;
 
 const R0: f64 = 3.989_422_804_014_327; // sqrt(50 / pi)
 
@@ -178,18 +177,7 @@ fn contracting_hole_on_a_graded_mesh() {
         loads,
     )
     .unwrap();
-    let u0 = vec![0.0; model.n_free()];
-    let mut newton = Newton::new(NewtonOptions::default());
-    let res = solve_path(
-        &mut model,
-        1,
-        &u0,
-        &mut newton,
-        None,
-        &StepOptions::default(),
-        &mut |_| {},
-    );
-    assert!(res.failure.is_none());
+    let res = crate::common::newton_path(&mut model, 1);
     let f = model.state(&res.steps[0].u, 1.0);
     let (a, b) = (R0, w / 2.0);
     let big_a = eps * a * a / (b * b - a * a);

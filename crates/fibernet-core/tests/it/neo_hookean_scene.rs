@@ -58,19 +58,7 @@ fn the_sheet_follows_its_cells_and_solves() {
     // energy positive.
     let model = built.model();
     let f = {
-        use fibernet_core::solve::{solve_path, Newton, NewtonOptions, StepOptions};
-        let u0 = vec![0.0; model.n_free()];
-        let mut newton = Newton::new(NewtonOptions::default());
-        let res = solve_path(
-            model,
-            2,
-            &u0,
-            &mut newton,
-            None,
-            &StepOptions::default(),
-            &mut |_| {},
-        );
-        assert!(res.failure.is_none());
+        let res = crate::common::newton_path(model, 2);
         // A sheet has no restricted models: no local solves, no time spent on them.
         assert!(!model.can_restrict());
         assert!(res

@@ -13,31 +13,13 @@ use fibernet_core::model::{EnergyModel, FieldModel, FrameModel};
 use fibernet_core::network::{graph, mikado};
 use fibernet_core::scene::CellScene;
 use fibernet_core::scene::CellSceneSpec as SceneSpec;
-use fibernet_core::solve::{solve_path, Newton, NewtonOptions, PathResult, StepOptions};
+use fibernet_core::solve::PathResult;
 use fibernet_core::CoreError;
 
 fn scene(extra: &str) -> SceneSpec {
     let text =
         common::ar4_scene_toml(0.25, 0.05).replace("seed = 7", &format!("seed = 7\n{extra}"));
     SceneSpec::from_toml(&text).unwrap()
-}
-
-fn solve(model: &mut FrameModel, steps: usize) -> PathResult {
-    let u0 = vec![0.0; model.n_free()];
-    let mut newton = Newton::new(NewtonOptions::default());
-    let res = solve_path(
-        model,
-        steps,
-        &u0,
-        &mut newton,
-        None,
-        &StepOptions::default(),
-        &mut |_| {},
-    );
-    if let Some(f) = &res.failure {
-        panic!("{f}");
-    }
-    res
 }
 
 fn total_energy(model: &mut FrameModel, res: &PathResult) -> f64 {
@@ -160,8 +142,8 @@ fn pruning_is_exact() {
     let mut full = CellScene::build(&scene("prune_dangling = false")).unwrap();
     assert!(pruned.network.prune.dangling_segments_removed > 0);
     assert!(full.model.frame.n_elements() > pruned.model.frame.n_elements());
-    let rp = solve(&mut pruned.model, 5);
-    let rf = solve(&mut full.model, 5);
+    let rp = common::newton_path(&mut pruned.model, 5);
+    let rf = common::newton_path(&mut full.model, 5);
     let (ep, ef) = (
         total_energy(&mut pruned.model, &rp),
         total_energy(&mut full.model, &rf),
@@ -219,7 +201,10 @@ fn determinism() {
     assert_eq!(a.model.frame.elements, b.model.frame.elements);
     assert_ne!(bits(&a), bits(&c));
     let (mut ma, mut mb) = (a.model, b.model);
-    let (ra, rb) = (solve(&mut ma, 5), solve(&mut mb, 5));
+    let (ra, rb) = (
+        common::newton_path(&mut ma, 5),
+        common::newton_path(&mut mb, 5),
+    );
     assert_eq!(
         total_energy(&mut ma, &ra).to_bits(),
         total_energy(&mut mb, &rb).to_bits()
@@ -256,8 +241,8 @@ fn objectivity_under_rotation() {
         }
     }
     let mut m2 = FrameModel::new(rotated, loads).unwrap();
-    let r1 = solve(&mut s.model, 5);
-    let r2 = solve(&mut m2, 5);
+    let r1 = common::newton_path(&mut s.model, 5);
+    let r2 = common::newton_path(&mut m2, 5);
     assert_eq!(r1.steps.len(), r2.steps.len());
     let (mut worst_e, mut worst_u) = (0.0f64, 0.0f64);
     for (a, b) in r1.steps.iter().zip(&r2.steps) {
@@ -299,7 +284,7 @@ fn objectivity_under_rotation() {
 #[test]
 fn export_reproduces_the_scene() {
     let mut s = CellScene::build(&scene("")).unwrap();
-    let res = solve(&mut s.model, 5);
+    let res = common::newton_path(&mut s.model, 5);
     let step = &res.steps[2];
     assert!((s.contraction(step.load_factor) - 0.15).abs() < 1e-12);
     let f_scene = s.model.fields(&step.u, step.load_factor);
@@ -308,7 +293,7 @@ fn export_reproduces_the_scene() {
     let json = serde_json::to_string(&spec).unwrap();
     let back = fibernet_core::params::NetworkSpec::from_json(&json).unwrap();
     let mut m = back.to_model().unwrap();
-    let r = solve(&mut m, back.steps);
+    let r = common::newton_path(&mut m, back.steps);
     let f_net = m.fields(&r.steps.last().unwrap().u, 1.0);
     for k in 0..3 {
         let a: f64 = f_scene
@@ -331,7 +316,7 @@ fn export_reproduces_the_scene() {
 #[test]
 fn poles_carry_more_energy_than_flanks() {
     let mut s = CellScene::build(&scene("")).unwrap();
-    let res = solve(&mut s.model, 5);
+    let res = common::newton_path(&mut s.model, 5);
     let last = res.steps.last().unwrap();
     let f = s.model.fields(&last.u, 1.0);
     let cell: Ellipse = s.cells[0];
@@ -543,7 +528,7 @@ fn adaptive_elements_follow_the_length_rule() {
 fn elements_converge_at_second_order_and_adaptive_ones_keep_the_energy() {
     let energy_and_dofs = |extra: &str| {
         let mut s = CellScene::build(&scene(extra)).unwrap();
-        let res = solve(&mut s.model, 5);
+        let res = common::newton_path(&mut s.model, 5);
         (total_energy(&mut s.model, &res), s.model.n_free())
     };
     let runs: Vec<(f64, usize)> = [4, 8, 16, 32]

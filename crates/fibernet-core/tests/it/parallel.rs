@@ -11,7 +11,6 @@
 use fibernet_core::model::{EnergyModel, Evaluations, FrameModel};
 use fibernet_core::parallel::{with_threads, MIN_ELEMENTS};
 use fibernet_core::scene::{CellScene, CellSceneSpec, Scene};
-use fibernet_core::solve::{solve_path, Newton, NewtonOptions, StepOptions};
 
 use crate::common::{material, random_frame, Rng};
 
@@ -184,21 +183,8 @@ fn path_on(threads: usize) -> Vec<(f64, Vec<u64>)> {
     let spec = CellSceneSpec::from_toml(&toml).unwrap();
     let mut scene = CellScene::build(&spec).unwrap();
     assert!(scene.model.frame.n_elements() >= 2 * MIN_ELEMENTS);
-    let mut newton = Newton::new(NewtonOptions::default());
     let model = scene.model();
-    let u0 = vec![0.0; model.n_free()];
-    let res = with_threads(threads, || {
-        solve_path(
-            model,
-            2,
-            &u0,
-            &mut newton,
-            None,
-            &StepOptions::default(),
-            &mut |_| {},
-        )
-    });
-    assert!(res.failure.is_none());
+    let res = with_threads(threads, || crate::common::newton_path(model, 2));
     res.steps.iter().map(|s| (s.energy, bits(&s.u))).collect()
 }
 

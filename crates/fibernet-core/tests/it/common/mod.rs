@@ -122,6 +122,30 @@ pub fn random_frame(
 
 pub mod reissner;
 
+/// `model` solved from rest in `steps` equal steps with Newton (default
+/// options, no fallback); a failure panics with its message.
+pub fn newton_path(
+    model: &mut dyn fibernet_core::model::EnergyModel,
+    steps: usize,
+) -> fibernet_core::solve::PathResult {
+    use fibernet_core::solve::{solve_path, Newton, NewtonOptions, StepOptions};
+    let u0 = vec![0.0; model.n_free()];
+    let mut newton = Newton::new(NewtonOptions::default());
+    let res = solve_path(
+        model,
+        steps,
+        &u0,
+        &mut newton,
+        None,
+        &StepOptions::default(),
+        &mut |_| {},
+    );
+    if let Some(f) = &res.failure {
+        panic!("{f}");
+    }
+    res
+}
+
 /// Solve a scene along its own load path (graded or equal steps, the
 /// latter by the runner's own `equal_targets`) with Newton: its load values
 /// and the measures of every step.
